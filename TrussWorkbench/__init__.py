@@ -1,0 +1,22 @@
+"""TrussWorkbench: truss structures with equal members on minimal and free-form surfaces.
+
+``import TrussWorkbench as tw`` gives the App-only scripting API (``tw.make_boundary`` and the
+other ``make_*`` functions, ``tw.export_step``, ``tw.export_cutlist``).  They are loaded on first
+use so that the pure core and ``python3 -m TrussWorkbench solve`` work without FreeCAD.
+"""
+
+__version__ = "0.1.0"
+
+_API = ("make_boundary", "make_patch", "make_network", "make_form_finding", "make_remesh",
+        "make_truss", "export_step", "export_cutlist")
+
+
+def __getattr__(name):
+    if name in _API:
+        from . import make
+        return getattr(make, name)
+    raise AttributeError(f"module 'TrussWorkbench' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_API))

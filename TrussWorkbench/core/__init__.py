@@ -1,0 +1,1 @@
+"""The pure numerical core: numpy and scipy only, never FreeCAD or openmesh."""

@@ -1,0 +1,38 @@
+"""The errors a user can meet, one class per kind of bad input.
+
+Every message names the object that is wrong and says how to fix it; the CLI prints it as one
+line and FreeCAD objects put it in their ``Status``.  All derive from ``TrussError`` so callers
+catch one class.
+"""
+
+
+class TrussError(ValueError):
+    """Bad input: the message names the object and the fix."""
+
+
+class ExpressionError(TrussError):
+    """A formula is not plain arithmetic in t."""
+
+
+class BoundaryError(TrussError):
+    """Boundary sides that do not form the required closed loop(s)."""
+
+
+class MeshError(TrussError):
+    """A triangle mesh that is degenerate, non-manifold or has invalid faces."""
+
+
+class NetworkError(TrussError):
+    """A curve network that breaks the paper's rules (a node on three curves, ...)."""
+
+
+class SpecError(TrussError):
+    """A spec file that is not valid TOML or has wrong keys, types or values."""
+
+
+class SolverError(TrussError):
+    """The solver could not reach a valid result (folded mesh, unreachable length, NaN)."""
+
+
+class SolveCancelled(Exception):
+    """The user cancelled a running solve; not an error of the input."""

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Idempotent setup for TrussWorkbench: Debian packages, the OpenMesh wheel (built once, cached),
+# and the checkout linked into FreeCAD's Mod folders.  Safe to run again; fast when done.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+PY=/usr/bin/python3
+OPENMESH_VERSION=1.2.1
+cache="${TRUSS_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trussworkbench}"
+packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib
+          xvfb xauth cmake g++ python3-dev)
+
+sudo_cmd=()
+[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing Debian packages: ${missing[*]}"
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+if ! "$PY" -c "import openmesh" 2>/dev/null; then
+  mkdir -p "$cache/wheels"
+  wheel=$(ls "$cache"/wheels/openmesh-"$OPENMESH_VERSION"-*.whl 2>/dev/null | head -n 1 || true)
+  if [ -z "$wheel" ]; then
+    echo "setup: building the OpenMesh $OPENMESH_VERSION wheel (about two minutes, cached in $cache)"
+    "$PY" -m pip wheel -q --no-deps --no-build-isolation -w "$cache/wheels" "openmesh==$OPENMESH_VERSION"
+    wheel=$(ls "$cache"/wheels/openmesh-"$OPENMESH_VERSION"-*.whl | head -n 1)
+  fi
+  "${sudo_cmd[@]}" "$PY" -m pip install -q --no-deps --break-system-packages "$wheel"
+  "$PY" -c "import openmesh" || { echo "setup: openmesh does not import after install" >&2; exit 1; }
+fi
+
+# FreeCAD 0.20 reads ~/.FreeCAD/Mod, 0.21 and later ~/.local/share/FreeCAD/Mod.
+for mod in "$HOME/.FreeCAD/Mod" "$HOME/.local/share/FreeCAD/Mod"; do
+  mkdir -p "$mod"
+  ln -sfn "$here" "$mod/TrussWorkbench"
+done
+echo "setup: ready (FreeCAD $("$PY" -c 'import sys; sys.path.append("/usr/lib/freecad-python3/lib"); import FreeCAD; print(".".join(FreeCAD.Version()[:3]))'), openmesh $("$PY" -c 'import openmesh; print(getattr(openmesh, "__version__", "'"$OPENMESH_VERSION"'"))'))"
