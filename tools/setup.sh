@@ -31,7 +31,7 @@ if ! "$PY" -c "import openmesh" 2>/dev/null; then
     "$PY" -m pip wheel -q --no-deps --no-build-isolation -w "$cache/wheels" "openmesh==$OPENMESH_VERSION"
     wheel=$(ls "$cache"/wheels/openmesh-"$OPENMESH_VERSION"-*.whl | head -n 1)
   fi
-  "${sudo_cmd[@]}" "$PY" -m pip install -q --no-deps --break-system-packages "$wheel"
+  "${sudo_cmd[@]}" "$PY" -m pip install -q --no-deps --break-system-packages --root-user-action=ignore "$wheel"
   "$PY" -c "import openmesh" || { echo "setup: openmesh does not import after install" >&2; exit 1; }
 fi
 
