@@ -1,0 +1,4 @@
+# FreeCAD runs this file at start-up in every mode (FreeCADCmd and the GUI), before any
+# workbench loads.  It stays cheap and App-only on purpose: the document objects and the
+# scripting API (`import TrussWorkbench as tw`) are imported on first use, never here, so a
+# FreeCADCmd session that does not use the workbench pays nothing for it.

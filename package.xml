@@ -1,0 +1,29 @@
+<?xml version="1.0" encoding="UTF-8" standalone="no" ?>
+<package format="1" xmlns="https://wiki.freecad.org/Package_Metadata">
+  <name>TrussWorkbench</name>
+  <description>Truss structures with equal-length members on minimal and free-form surfaces:
+    mean curvature flow with length-oriented tangential redistribution (Mikula, Remesikova,
+    Novysedlak), strut and node solids, cut lists and STEP export.</description>
+  <version>0.1.0</version>
+  <date>2026-12-13</date>
+  <maintainer email="maintainers@users.noreply.github.com">TrussWorkbench maintainers</maintainer>
+  <license file="LICENSE">LGPL-2.1-or-later</license>
+  <icon>Resources/icons/TrussWorkbench.svg</icon>
+  <tag>truss</tag>
+  <tag>minimal surface</tag>
+  <tag>remeshing</tag>
+  <tag>gridshell</tag>
+  <freecadmin>0.20</freecadmin>
+  <depend type="python">numpy</depend>
+  <depend type="python">scipy</depend>
+  <depend type="python">openmesh</depend>
+  <content>
+    <workbench>
+      <name>TrussWorkbench</name>
+      <classname>TrussWorkbench</classname>
+      <subdirectory>./</subdirectory>
+      <icon>Resources/icons/TrussWorkbench.svg</icon>
+      <freecadmin>0.20</freecadmin>
+    </workbench>
+  </content>
+</package>
