@@ -1,0 +1,220 @@
+"""The headless commands (DESIGN.md section 5).
+
+    /usr/bin/python3 -m TrussWorkbench solve SPEC.toml --report REPORT.json   (core only)
+    /usr/bin/python3 -m TrussWorkbench run SPEC.toml --out DIR                (FreeCAD document)
+    /usr/bin/python3 -m TrussWorkbench demo [--out DIR]                       (Example 2, 10 m)
+
+Exit codes: 0 done, 2 bad input (one line ``error: ...`` on stderr), 130 interrupted (Ctrl-C),
+1 an internal error (a short message; the traceback with --debug).  Progress goes to stderr as
+one line per 10 %; results and summaries go to stdout.
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+
+EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+HERE = os.path.dirname(os.path.abspath(__file__))
+EXAMPLES = os.path.join(os.path.dirname(HERE), "examples")
+DEMO_SPEC = os.path.join(EXAMPLES, "demo.toml")
+
+
+def main(argv=None):
+    """Entry point; returns the exit code."""
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return EXIT_INPUT
+    from .core.errors import SolveCancelled, TrussError
+    try:
+        return args.handler(args)
+    except TrussError as error:
+        _error(_one_line(error))
+        return EXIT_INPUT
+    except (KeyboardInterrupt, SolveCancelled):
+        _error("interrupted (Ctrl-C); stopped")
+        return EXIT_INTERRUPTED
+    except Exception as error:  # an internal bug: short message, traceback on request
+        if args.debug:
+            import traceback
+            traceback.print_exc()
+        _error(f"internal error: {type(error).__name__}: {_one_line(error)} "
+               "(rerun with --debug for the traceback)")
+        return EXIT_INTERNAL
+
+
+def _parser():
+    parser = argparse.ArgumentParser(prog="python3 -m TrussWorkbench",
+                                     description="Truss structures with equal members.")
+    parser.set_defaults(command=None, debug=False)
+    commands = parser.add_subparsers(dest="command")
+
+    solve = commands.add_parser("solve", help="run the core on a spec and write the report")
+    solve.add_argument("spec", help="spec file (TOML)")
+    solve.add_argument("--report", help="where to write the report JSON (default: stdout)")
+    _common(solve)
+    solve.set_defaults(handler=cmd_solve)
+
+    run = commands.add_parser("run", help="build the FreeCAD document and write every output")
+    run.add_argument("spec", help="spec file (TOML)")
+    run.add_argument("--out", required=True, help="output folder (created if missing)")
+    _common(run)
+    run.set_defaults(handler=cmd_run)
+
+    demo = commands.add_parser("demo", help="the paper's Example 2 at 10 m span, members 1 m")
+    demo.add_argument("--out", default=os.path.join("out", "demo"), help="output folder")
+    demo.add_argument("--spec", default=DEMO_SPEC, help=argparse.SUPPRESS)
+    _common(demo)
+    demo.set_defaults(handler=cmd_demo)
+    return parser
+
+
+def _common(parser):
+    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+
+
+# --------------------------------------------------------------------------- commands
+
+
+def cmd_solve(args):
+    from .core.pipeline import solve_spec
+    from .spec import load_spec
+    spec = load_spec(args.spec)
+    solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
+    text = report_json(solution.report)
+    if args.report:
+        _write_text(args.report, text)
+        print(summary(solution.report))
+        print(f"report: {os.path.abspath(args.report)}")
+    else:
+        print(text)
+    return EXIT_OK
+
+
+def cmd_run(args):
+    from .spec import load_spec
+    spec = load_spec(args.spec)
+    from . import run_document
+    files, report = run_document.run_spec(spec, args.out,
+                                          progress=None if args.quiet else Progress(spec.name))
+    print(summary(report))
+    for label, path in files.items():
+        print(f"{label}: {path}")
+    return EXIT_OK
+
+
+def cmd_demo(args):
+    from .spec import load_spec
+    spec = load_spec(args.spec)
+    progress = None if args.quiet else Progress(spec.name)
+    if _make_api_available():
+        from . import run_document
+        files, report = run_document.run_spec(spec, args.out, progress=progress)
+        print(f"demo: {spec.name} ({_span_text(spec)}), outputs in {os.path.abspath(args.out)}")
+        for label, path in files.items():
+            print(f"  {label}: {path}")
+    else:
+        from .core.pipeline import solve_spec
+        solution = solve_spec(spec, progress=progress)
+        report = solution.report
+        os.makedirs(args.out, exist_ok=True)
+        path = os.path.join(args.out, f"{spec.name}-report.json")
+        _write_text(path, report_json(report))
+        print("demo: the FreeCAD document builder (TrussWorkbench/make.py) is not available; "
+              "ran the core only")
+        print(f"  report: {os.path.abspath(path)}")
+    print(summary(report))
+    print(lengths_table(report))
+    return EXIT_OK
+
+
+def _make_api_available():
+    return os.path.isfile(os.path.join(HERE, "make.py"))
+
+
+def _span_text(spec):
+    return f"units {spec.units}, target {spec.redistribution.length} {spec.units}" \
+        if spec.redistribution.length else f"units {spec.units}"
+
+
+# --------------------------------------------------------------------------- output
+
+
+class Progress:
+    """progress(fraction, message) -> one stderr line per 10 % (and the last one)."""
+
+    def __init__(self, name, stream=None, every=0.1):
+        self.name, self.stream, self.every = name, stream or sys.stderr, every
+        self.next = every
+        self.started = time.perf_counter()
+
+    def __call__(self, fraction, message):
+        if fraction + 1e-12 < self.next and fraction < 1.0:
+            return
+        while self.next <= fraction + 1e-12:
+            self.next += self.every
+        elapsed = time.perf_counter() - self.started
+        print(f"{self.name}: {100 * min(fraction, 1.0):3.0f} %  {message}  [{elapsed:.1f} s]",
+              file=self.stream, flush=True)
+
+
+def report_json(report):
+    from .core.report import check_finite, to_json_ready
+    check_finite(report)
+    return json.dumps(to_json_ready(report), indent=2, allow_nan=False) + "\n"
+
+
+def summary(report):
+    """A few lines: members, groups, share of equal members, the largest group's spread."""
+    members = report["members"]
+    groups = members["groups"]
+    units = report["units"]
+    largest = max(groups, key=lambda g: g["count"]) if groups else None
+    lines = [f"{report.get('name', 'truss')}: {report['mesh']['vertices']} nodes, "
+             f"{members['count']} members in {members['distinct_lengths']} length groups "
+             f"(tolerance {members.get('group_tolerance', 0):g} {units})"]
+    if largest:
+        lines.append(f"  equal members: {largest['count']} of {members['count']} "
+                     f"({100 * members['equal_fraction']:.2f} %), length {largest['length']:.6g} "
+                     f"{units}, spread {largest['max'] - largest['min']:.3g} {units} "
+                     f"({largest['min']:.6g}..{largest['max']:.6g})")
+    solver = report["solver"]
+    lines.append(f"  solver: {solver['steps']} steps in {solver['seconds']:.2f} s "
+                 f"({1000 * solver['seconds_per_step']:.1f} ms/step); surface area "
+                 f"{report['surface']['area']:.6g} {units}^2")
+    lines += [f"  warning: {w}" for w in report["warnings"]]
+    return "\n".join(lines)
+
+
+def lengths_table(report):
+    """The families' member lengths (target, min, max, mean) like the paper's Table 4."""
+    units = report["units"]
+    rows = [f"{'family':<14} {'members':>7} {'target':>10} {'min':>10} {'max':>10} "
+            f"{'mean':>10} {'max dev':>8}   ({units})"]
+    for f in report["families"]:
+        target = "-" if f["target"] is None else f"{f['target']:.6g}"
+        rows.append(f"{f['name']:<14} {f['members']:>7} {target:>10} {f['min']:>10.6g} "
+                    f"{f['max']:>10.6g} {f['mean']:>10.6g} {100 * f['max_rel_dev']:>7.3f}%")
+    return "\n".join(rows)
+
+
+def _write_text(path, text):
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    temporary = path + ".part"
+    with open(temporary, "w", encoding="utf-8") as stream:
+        stream.write(text)
+    os.replace(temporary, path)
+
+
+def _one_line(error):
+    text = " ".join(str(error).split())
+    return text or type(error).__name__
+
+
+def _error(message):
+    print(f"error: {message}", file=sys.stderr, flush=True)

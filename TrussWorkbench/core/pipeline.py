@@ -1,0 +1,236 @@
+"""Spec -> sides -> patch -> network -> flow -> report: the whole headless solve in one call.
+
+Everything stays in the spec's units; the solver scales to unit size internally.  The spec
+object is duck-typed (``TrussWorkbench.spec.Spec``): the core never imports outside itself.
+
+Shapes follow the core: V (n, 3) float64, F (m, 3) int64, edges (e, 2) int64.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import SolverError, SpecError, TrussError
+
+# Outside this band of the natural member length a prescribed length folds the mesh or leaves
+# the end segments of every curve absorbing the difference (measured on Example 2, see
+# tests/core/test_cli_solve.py): refuse it before spending the solve.
+REACHABLE_LENGTH_RATIO = (0.5, 2.0)
+
+
+@dataclass
+class Solution:
+    """What a solve produced.
+
+    Attributes:
+        spec: the Spec solved.
+        patch: the Patch (initial surface and curve families).
+        network: the CurveNetwork redistributed along (None for mode "none").
+        result: the FlowResult (final V in the spec's units).
+        report: the report dict (DESIGN.md section 5).
+        reference: the ReferenceSurface of a static or two-phase run, else None.
+        phases: FlowResults of earlier phases (two-phase: the refined flow).
+    """
+    spec: object
+    patch: object
+    network: object
+    result: object
+    report: dict
+    reference: object = None
+    phases: list = field(default_factory=list)
+
+    @property
+    def V(self):
+        return self.result.V
+
+    @property
+    def F(self):
+        return self.patch.mesh.F
+
+    @property
+    def edges(self):
+        return self.patch.mesh.edges
+
+
+def build_sides(boundary):
+    """The boundary spec's sides as core ``Side`` objects, chained (disk) or paired (annulus)."""
+    from .boundary import chain_rings, chain_sides, formula_side, polyline_side
+    sides = []
+    for side in boundary.sides:
+        if side.kind == "polyline":
+            sides.append(polyline_side(np.array(side.points, dtype=np.float64), name=side.name))
+        else:
+            sides.append(formula_side(side.x, side.y, side.z, side.range, name=side.name))
+    if boundary.topology == "annulus":
+        return chain_rings(sides)
+    if boundary.tolerance is None:
+        return chain_sides(sides)
+    return chain_sides(sides, tolerance=boundary.tolerance)
+
+
+def make_patch(sides, topology, pattern, divisions, initial):
+    """Dispatch to the patch maker of a pattern (core/patch.py)."""
+    from . import patch as makers
+    if topology == "annulus":
+        return makers.annulus_patch(sides, divisions=tuple(divisions), initial=initial)
+    if pattern == "diamond":
+        return makers.diamond_patch(sides, divisions=tuple(divisions), initial=initial)
+    return makers.grid_patch(sides, divisions=tuple(divisions), initial=initial)
+
+
+def build_network(patch, redistribution):
+    """The CurveNetwork of the chosen families, or None when nothing is redistributed."""
+    if redistribution.mode == "none":
+        return None
+    from .network import network_from_patch
+    return network_from_patch(patch, list(redistribution.families))
+
+
+def flow_settings(spec, model=None, mode=None):
+    """FlowSettings from the spec's [flow] and [redistribution] tables."""
+    from .flow import FlowSettings
+    r = spec.redistribution
+    mode = r.mode if mode is None else mode
+    return FlowSettings(model=model or spec.flow.model, time_step=spec.flow.time_step,
+                        steps=spec.flow.steps, tolerance=spec.flow.tolerance, mode=mode,
+                        omega=r.omega if mode != "none" else 0.0,
+                        length=r.length if mode == "length" else None)
+
+
+def check_reachable_length(patch, network, target, units=""):
+    """Refuse a target length far outside the mesh's natural member length.
+
+    The natural length is the median of the length-controlled members (inner segments of the
+    inner curves) on the Coons start.  Raises SpecError naming the band that can be reached.
+    """
+    from .metrics import curve_segments
+    segments = curve_segments(network)
+    inner = ((segments["position"] >= 1) & (segments["position"] <= segments["count"] - 2)
+             & (np.asarray(network.side)[segments["curve"]] < 0)
+             & ~np.asarray(network.closed, dtype=bool)[segments["curve"]])
+    if not inner.any():
+        raise SpecError("redistribution.length: no curve of the chosen families has inner "
+                        "segments whose length could be set; add inner families or use "
+                        'mode = "uniform"')
+    V = patch.mesh.V
+    h = np.linalg.norm(V[segments["end"][inner]] - V[segments["start"][inner]], axis=1)
+    natural = float(np.median(h))
+    low, high = (ratio * natural for ratio in REACHABLE_LENGTH_RATIO)
+    if not low <= target <= high:
+        raise SpecError(f"redistribution.length = {target:g} {units} cannot be reached on this "
+                        f"mesh: its members are about {natural:.4g} {units} long; choose a "
+                        f"length between {low:.4g} and {high:.4g} or change mesh.divisions")
+
+
+def solve_spec(spec, progress=None, cancel=None):
+    """Solve a validated spec with the core alone.
+
+    Args:
+        spec: a Spec (TrussWorkbench.spec.load_spec).
+        progress: optional callable(fraction in [0, 1], message) called about every 1 %.
+        cancel: optional callable() -> bool polled every step (SolveCancelled when true).
+
+    Returns:
+        Solution with the report in the spec's units.
+
+    Raises:
+        TrussError subclasses for bad input or a failed solve; SolveCancelled.
+    """
+    if spec.flow.model == "static":
+        from .static_source import static_patch
+        patch, reference = static_patch(spec)
+        return _solve(spec, patch, reference, progress, cancel)
+    sides = build_sides(spec.boundary)
+    patch = make_patch(sides, spec.boundary.topology, spec.mesh.pattern, spec.mesh.divisions,
+                       spec.mesh.initial)
+    if spec.flow.method == "two-phase":
+        return _solve_two_phase(spec, sides, patch, progress, cancel)
+    return _solve(spec, patch, None, progress, cancel)
+
+
+def _solve(spec, patch, reference, progress, cancel, phases=(), model=None, span=(0.0, 1.0),
+           seconds_before=0.0, steps_before=0):
+    from .flow import FlowSolver
+    network = build_network(patch, spec.redistribution)
+    if spec.redistribution.mode == "length":
+        start = patch
+        if spec.mesh.initial == "origin" and patch.sides:
+            start = make_patch(patch.sides, patch.topology, spec.mesh.pattern,
+                               spec.mesh.divisions, "coons")
+        check_reachable_length(start, network, spec.redistribution.length, spec.units)
+    settings = flow_settings(spec, model=model)
+    solver = FlowSolver(patch, network, settings, reference=reference)
+    result = solver.run(progress=_phase_progress(progress, span, "flow" if model is None
+                                                 else model), cancel=cancel)
+    if not np.isfinite(result.V).all():
+        raise SolverError(f"{spec.name}: the solver diverged (non-finite vertices); lower "
+                          "flow.time_step or redistribution.omega")
+    extra = {"model": settings.model, "method": spec.flow.method,
+             "converged": bool(result.converged)}
+    for earlier in phases:
+        extra.setdefault("phases", []).append({"steps": int(earlier.steps),
+                                               "seconds": float(earlier.seconds)})
+    from .report import build_report
+    mesh = patch.mesh
+    report = build_report(
+        name=spec.name, units=spec.units, V=result.V, F=mesh.F, edges=mesh.edges,
+        network=network, mode=spec.redistribution.mode, target=spec.redistribution.length,
+        group_tolerance=spec.truss.group_tolerance, steps=steps_before + result.steps,
+        seconds=seconds_before + result.seconds, reference=reference,
+        warnings=[w for earlier in phases for w in earlier.warnings] + list(result.warnings),
+        extra=extra)
+    if progress is not None:
+        progress(span[1], "done")
+    return Solution(spec, patch, network, result, report, reference, list(phases))
+
+
+def _solve_two_phase(spec, sides, patch, progress, cancel):
+    """Flow on a mesh refined ``flow.refine`` times, then the truss mesh remeshed statically
+    onto that fine minimal surface (DESIGN.md section 4: equal members to round-off)."""
+    from .flow import solve_flow
+    from .patch import refine_patch
+    from .projection import ReferenceSurface
+    fine = refine_patch(sides, topology=spec.boundary.topology, pattern=spec.mesh.pattern,
+                        divisions=spec.mesh.divisions, refine=spec.flow.refine,
+                        initial=spec.mesh.initial)
+    started = time.perf_counter()
+    fine_result = solve_flow(fine, None, flow_settings(spec, mode="none"),
+                             progress=_phase_progress(progress, (0.0, 0.5), "flow"),
+                             cancel=cancel)
+    reference = ReferenceSurface(fine_result.V, fine.mesh.F, name="refined minimal surface")
+    # The truss mesh starts on the fine surface: its Coons start projected onto it.
+    start = patch.mesh.with_vertices(reference.project(_coons_start(spec, sides, patch))[0])
+    patch.mesh = start
+    return _solve(spec, patch, reference, progress, cancel, phases=[fine_result],
+                  model="static", span=(0.5, 1.0),
+                  seconds_before=time.perf_counter() - started - fine_result.seconds
+                  + fine_result.seconds, steps_before=fine_result.steps)
+
+
+def _coons_start(spec, sides, patch):
+    if spec.mesh.initial == "coons":
+        return patch.mesh.V
+    return make_patch(sides, spec.boundary.topology, spec.mesh.pattern, spec.mesh.divisions,
+                      "coons").mesh.V
+
+
+def _phase_progress(progress, span, label):
+    """Map the solver's progress(step, steps, info) to progress(fraction, message)."""
+    if progress is None:
+        return None
+    low, high = span
+
+    def report(step, steps, info=None):
+        fraction = low + (high - low) * (step / max(steps, 1))
+        details = ""
+        if info:
+            shown = [f"{k} {v:.3g}" for k, v in info.items()
+                     if isinstance(v, (int, float, np.floating)) and k != "step"]
+            details = ", ".join(shown[:3])
+        progress(fraction, f"{label} step {step}/{steps}" + (f" ({details})" if details else ""))
+    return report
+
+
+__all__ = ["Solution", "solve_spec", "build_sides", "make_patch", "build_network",
+           "flow_settings", "check_reachable_length", "TrussError"]

@@ -1,0 +1,462 @@
+"""The spec file (TOML) of a headless run, read into frozen dataclasses and validated once.
+
+Every key, type and range is checked here so that a bad spec stops before any work with one line
+naming the file, the key and the fix (``SpecError``).  Lengths stay in the spec's ``units``; the
+core is scale invariant and the FreeCAD path converts with ``Spec.mm_per_unit``.  Formulas are
+only parsed by ``core/expressions.py`` (an ast whitelist), never evaluated as Python.
+
+Limits worth knowing: ``flow.time_step`` is dimensionless (geometry scaled to unit size) and
+must be at most 1 (the paper uses 6.25e-3; anything near 1 jumps straight to the limit state and
+larger values are an input mistake).  ``mesh.divisions`` are at most 2000 each.
+"""
+
+import math
+import os
+import re
+import tomllib
+from dataclasses import dataclass
+
+from .core.errors import SpecError, TrussError
+
+UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
+TOPOLOGIES = ("disk", "annulus")
+PATTERNS = {"disk": ("grid", "diamond"), "annulus": ("annulus",)}
+FAMILIES = {"grid": ("rows", "columns", "diagonals", "boundary"),
+            "diamond": ("diagonals", "antidiagonals", "boundary"),
+            "annulus": ("rings", "meridians", "boundary")}
+DEFAULT_FAMILIES = {"grid": ("rows", "columns", "boundary"),
+                    "diamond": ("diagonals", "antidiagonals", "boundary"),
+                    "annulus": ("rings", "meridians")}
+INITIALS = ("coons", "origin")
+MODELS = ("mean-curvature", "static")
+METHODS = ("coupled", "two-phase")
+MODES = ("none", "uniform", "length")
+PROFILES = ("tube", "rod")
+MESH_FILES = (".obj", ".off", ".ply", ".stl")
+STEP_FILES = (".step", ".stp")
+MAX_DIVISIONS = 2000
+MAX_TIME_STEP = 1.0
+# Truss defaults are physical sizes (mm), converted to the spec's units.
+TRUSS_DEFAULTS_MM = {"diameter": 20.0, "wall": 2.0, "node_diameter": 50.0, "group_tolerance": 0.5}
+
+TOP_KEYS = ("name", "description", "units", "boundary", "mesh", "surface", "flow",
+            "redistribution", "truss")
+BOUNDARY_KEYS = ("topology", "sides", "tolerance")
+FORMULA_KEYS = ("x", "y", "z", "range", "name")
+POLYLINE_KEYS = ("points", "name")
+MESH_KEYS = ("divisions", "pattern", "initial")
+SURFACE_KEYS = ("bezier", "file", "samples")
+FLOW_KEYS = ("model", "method", "refine", "time_step", "steps", "tolerance")
+REDISTRIBUTION_KEYS = ("mode", "omega", "length", "families")
+TRUSS_KEYS = ("profile", "diameter", "wall", "node_diameter", "group_tolerance")
+
+
+@dataclass(frozen=True)
+class SideSpec:
+    """One boundary side: a formula in t over ``range`` or a polyline through ``points``."""
+    index: int                     # 1-based, as given in the file
+    name: str
+    x: str = None
+    y: str = None
+    z: str = None
+    range: tuple = None            # (t0, t1)
+    points: tuple = None           # ((x, y, z), ...)
+
+    @property
+    def kind(self):
+        return "polyline" if self.points is not None else "formula"
+
+
+@dataclass(frozen=True)
+class BoundarySpec:
+    topology: str
+    sides: tuple                   # tuple[SideSpec]
+    tolerance: float = None        # chaining gap tolerance in units; None: the core's default
+
+
+@dataclass(frozen=True)
+class MeshSpec:
+    divisions: tuple               # (n, m)
+    pattern: str
+    initial: str
+
+
+@dataclass(frozen=True)
+class SurfaceSpec:
+    """The surface to remesh (model = static): a Bezier control net or a file."""
+    bezier: tuple = None           # rows of (x, y, z) control points
+    file: str = None               # absolute path
+    samples: int = 4               # reference triangulation: samples x the mesh divisions
+
+    @property
+    def kind(self):
+        if self.bezier is not None:
+            return "bezier"
+        return "step" if self.file.lower().endswith(STEP_FILES) else "mesh"
+
+
+@dataclass(frozen=True)
+class FlowSpec:
+    model: str
+    method: str
+    refine: int
+    time_step: float
+    steps: int
+    tolerance: float
+
+
+@dataclass(frozen=True)
+class RedistributionSpec:
+    mode: str
+    omega: float
+    length: float                  # None unless mode = length
+    families: tuple
+
+
+@dataclass(frozen=True)
+class TrussSpec:
+    profile: str
+    diameter: float
+    wall: float                    # None for a rod
+    node_diameter: float
+    group_tolerance: float
+
+
+@dataclass(frozen=True)
+class Spec:
+    name: str
+    units: str
+    mesh: MeshSpec
+    flow: FlowSpec
+    redistribution: RedistributionSpec
+    truss: TrussSpec
+    boundary: BoundarySpec = None  # model = mean-curvature
+    surface: SurfaceSpec = None    # model = static
+    path: str = ""
+    description: str = ""
+
+    @property
+    def mm_per_unit(self):
+        return UNITS[self.units]
+
+
+_REQUIRED = object()
+
+
+class _Reader:
+    """Typed access to one TOML table; every error names the dotted key and the file."""
+
+    def __init__(self, table, prefix, where, allowed):
+        self.table, self.prefix, self.where = table, prefix, where
+        unknown = sorted(set(table) - set(allowed))
+        if unknown:
+            self.fail(f"unknown key `{self.key(unknown[0])}`; allowed keys in "
+                      f"{self.scope()}: {', '.join(allowed)}")
+
+    def scope(self):
+        return f"[{self.prefix}]" if self.prefix else "the top level"
+
+    def key(self, name):
+        return f"{self.prefix}.{name}" if self.prefix else name
+
+    def fail(self, message):
+        raise SpecError(f"{self.where}: {message}")
+
+    def has(self, name):
+        return name in self.table
+
+    def raw(self, name, default):
+        if name in self.table:
+            return self.table[name]
+        if default is _REQUIRED:
+            self.fail(f"missing required key `{self.key(name)}`")
+        return default
+
+    def string(self, name, default=None, required=False):
+        if not required and name not in self.table:
+            return default
+        value = self.raw(name, _REQUIRED)
+        if not isinstance(value, str) or not value.strip():
+            self.fail(f"{self.key(name)} must be a non-empty string, got {value!r}")
+        return value
+
+    def choice(self, name, allowed, default=None):
+        value = self.raw(name, _REQUIRED if default is None else default)
+        if value not in allowed:
+            self.fail(f"{self.key(name)} must be one of {', '.join(allowed)}; got {value!r}")
+        return value
+
+    def number(self, name, default=None, positive=False, minimum=None, maximum=None,
+               required=False):
+        value = self.raw(name, _REQUIRED if required else default)
+        if value is None:
+            return None
+        if not _is_number(value) or not math.isfinite(value):
+            self.fail(f"{self.key(name)} must be a finite number, got {value!r}")
+        if positive and not value > 0:
+            self.fail(f"{self.key(name)} must be positive, got {value!r}")
+        if minimum is not None and value < minimum:
+            self.fail(f"{self.key(name)} must be at least {minimum}, got {value!r}")
+        if maximum is not None and value > maximum:
+            self.fail(f"{self.key(name)} must be at most {maximum}, got {value!r}")
+        return float(value)
+
+    def integer(self, name, default=None, minimum=1, maximum=None):
+        value = self.raw(name, _REQUIRED if default is None else default)
+        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+            self.fail(f"{self.key(name)} must be an integer >= {minimum}, got {value!r}")
+        if maximum is not None and value > maximum:
+            self.fail(f"{self.key(name)} must be at most {maximum}, got {value!r}")
+        return value
+
+    def table_of(self, name, required=False):
+        value = self.raw(name, _REQUIRED if required else None)
+        if value is not None and not isinstance(value, dict):
+            self.fail(f"`{self.key(name)}` must be a table ([{self.key(name)}]), "
+                      f"got {type(value).__name__}")
+        return value
+
+
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _point(value, length=3):
+    return (isinstance(value, list) and len(value) == length
+            and all(_is_number(c) and math.isfinite(c) for c in value))
+
+
+def load_spec(path):
+    """Read and validate a spec file.
+
+    Args:
+        path: a .toml file.
+
+    Returns:
+        Spec with lengths in the spec's units and file paths made absolute.
+
+    Raises:
+        SpecError: not TOML (with line and column), unknown keys, wrong types or values.
+    """
+    where = os.path.basename(path)
+    try:
+        with open(path, "rb") as stream:
+            data = tomllib.load(stream)
+    except FileNotFoundError:
+        raise SpecError(f"{path}: no such spec file") from None
+    except OSError as error:
+        raise SpecError(f"{path}: cannot read the spec ({error.strerror})") from None
+    except tomllib.TOMLDecodeError as error:
+        raise SpecError(f"{where}: not valid TOML: {error}") from None
+    except UnicodeDecodeError:
+        raise SpecError(f"{where}: not valid TOML: the file is not UTF-8 text") from None
+    return parse_spec(data, where, os.path.dirname(os.path.abspath(path)),
+                      default_name=os.path.splitext(where)[0], path=os.path.abspath(path))
+
+
+def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
+    """Validate an already parsed TOML dict (see ``load_spec``)."""
+    top = _Reader(data, "", where, TOP_KEYS)
+    name = top.string("name", default_name)
+    if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,99}", name):
+        top.fail(f"name must be letters, digits, '_', '-' or '.' (it names the output files), "
+                 f"got {name!r}")
+    description = top.string("description", "")
+    units = top.choice("units", tuple(UNITS), "mm")
+    flow = _flow(top.table_of("flow") or {}, where)
+    surface_table, boundary_table = top.table_of("surface"), top.table_of("boundary")
+    boundary = surface = None
+    if flow.model == "static":
+        if surface_table is None:
+            top.fail('flow.model = "static" needs a [surface] table (bezier = ... or file = ...)')
+        if boundary_table is not None:
+            top.fail('[boundary] is not used with flow.model = "static" (the surface\'s edges '
+                     'are the boundary); remove it')
+        surface = _surface(surface_table, where, folder)
+    else:
+        if surface_table is not None:
+            top.fail('[surface] is only used with flow.model = "static"; remove it or set '
+                     'flow.model = "static"')
+        boundary = _boundary(top.table_of("boundary", required=True), where)
+    topology = boundary.topology if boundary else "disk"
+    mesh = _mesh(top.table_of("mesh", required=True), where, topology)
+    if surface is not None and surface.kind == "bezier" and mesh.initial == "origin":
+        top.fail('mesh.initial = "origin" is for mean-curvature flow; a static surface starts '
+                 'on itself: remove mesh.initial')
+    redistribution = _redistribution(top.table_of("redistribution") or {}, where, mesh.pattern)
+    truss = _truss(top.table_of("truss") or {}, where, UNITS[units])
+    return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
+                truss=truss, boundary=boundary, surface=surface, path=path,
+                description=description)
+
+
+def _flow(table, where):
+    r = _Reader(table, "flow", where, FLOW_KEYS)
+    model = r.choice("model", MODELS, "mean-curvature")
+    method = r.choice("method", METHODS, "coupled")
+    if method == "two-phase" and model == "static":
+        r.fail('flow.method = "two-phase" runs a flow first; a static model has none: use '
+               'method = "coupled"')
+    if r.has("refine") and method != "two-phase":
+        r.fail('flow.refine is only used with flow.method = "two-phase"; remove it')
+    refine = r.integer("refine", 4, minimum=2, maximum=16)
+    time_step = r.number("time_step", 6.25e-3, positive=True)
+    if time_step > MAX_TIME_STEP:
+        r.fail(f"flow.time_step is dimensionless (geometry scaled to unit size) and must be at "
+               f"most {MAX_TIME_STEP}, got {time_step!r}; the paper uses 6.25e-3")
+    steps = r.integer("steps", 800, maximum=1_000_000)
+    tolerance = r.number("tolerance", 0.0, minimum=0.0, maximum=0.5)
+    return FlowSpec(model, method, refine, time_step, steps, tolerance)
+
+
+def _boundary(table, where):
+    r = _Reader(table, "boundary", where, BOUNDARY_KEYS)
+    topology = r.choice("topology", TOPOLOGIES, "disk")
+    tolerance = r.number("tolerance", None, positive=True)
+    raw = r.raw("sides", _REQUIRED)
+    if not isinstance(raw, list) or not all(isinstance(s, dict) for s in raw):
+        r.fail("boundary.sides must be an array of tables ([[boundary.sides]])")
+    wanted = 4 if topology == "disk" else 2
+    if len(raw) != wanted:
+        kind = "4 sides" if topology == "disk" else "2 closed rings"
+        r.fail(f"boundary.sides: a {topology} needs {kind}, got {len(raw)}")
+    sides = tuple(_side(side, index + 1, where) for index, side in enumerate(raw))
+    return BoundarySpec(topology, sides, tolerance)
+
+
+def _side(table, index, where):
+    prefix = f"boundary.sides[{index}]"
+    is_polyline = "points" in table
+    r = _Reader(table, prefix, where, POLYLINE_KEYS if is_polyline else FORMULA_KEYS)
+    name = r.string("name", f"side {index}")
+    if is_polyline:
+        points = table["points"]
+        if not isinstance(points, list) or len(points) < 2 or not all(map(_point, points)):
+            r.fail(f"{prefix}.points must be at least two [x, y, z] points of finite numbers")
+        return SideSpec(index, name, points=tuple(tuple(float(c) for c in p) for p in points))
+    formulas = {}
+    for axis in "xyz":
+        value = r.raw(axis, _REQUIRED)
+        if _is_number(value) and math.isfinite(value):
+            value = repr(float(value))
+        if not isinstance(value, str) or not value.strip():
+            r.fail(f"{prefix}.{axis} must be a formula in t (a string), got {value!r}")
+        formulas[axis] = value
+    t_range = r.raw("range", _REQUIRED)
+    if not _point(t_range, 2) or not t_range[0] < t_range[1]:
+        r.fail(f"{prefix}.range must be two finite numbers [t0, t1] with t0 < t1, got {t_range!r}")
+    for axis in "xyz":
+        _checked_formula(formulas[axis], f"{prefix}.{axis}", where, t_range)
+    return SideSpec(index, name, range=(float(t_range[0]), float(t_range[1])), **formulas)
+
+
+def _checked_formula(text, key, where, t_range=None):
+    """Parse (and, given the range, sample) a formula with the safe evaluator, so that a typo or
+    a formula undefined on its range stops at load time."""
+    from .core import expressions
+    try:
+        function = expressions.compile_expression(text, name=key)
+        if t_range is not None:
+            import numpy as np
+            expressions.evaluate_checked(function, np.linspace(t_range[0], t_range[1], 129),
+                                         name=key)
+    except TrussError as error:
+        raise SpecError(f"{where}: {error}") from None
+    return text
+
+
+def _mesh(table, where, topology):
+    r = _Reader(table, "mesh", where, MESH_KEYS)
+    divisions = r.raw("divisions", _REQUIRED)
+    if (not isinstance(divisions, list) or len(divisions) != 2
+            or not all(isinstance(d, int) and not isinstance(d, bool) and d > 0
+                       for d in divisions)):
+        r.fail(f"mesh.divisions must be two positive integers, got {divisions!r}")
+    if max(divisions) > MAX_DIVISIONS:
+        r.fail(f"mesh.divisions must be at most {MAX_DIVISIONS} each, got {divisions!r}")
+    patterns = PATTERNS[topology]
+    pattern = r.choice("pattern", patterns, patterns[0])
+    initial = r.choice("initial", INITIALS, "coons")
+    return MeshSpec(tuple(divisions), pattern, initial)
+
+
+def _surface(table, where, folder):
+    r = _Reader(table, "surface", where, SURFACE_KEYS)
+    if r.has("bezier") == r.has("file"):
+        r.fail("[surface] needs exactly one of `surface.bezier` (a control net) or "
+               "`surface.file` (a mesh or STEP file)")
+    samples = r.integer("samples", 4, minimum=1, maximum=32)
+    if r.has("bezier"):
+        net = table["bezier"]
+        if (not isinstance(net, list) or len(net) < 2
+                or not all(isinstance(row, list) and len(row) >= 2 and all(map(_point, row))
+                           for row in net)):
+            r.fail("surface.bezier must be at least 2 rows of at least 2 [x, y, z] points")
+        if len({len(row) for row in net}) != 1:
+            r.fail(f"surface.bezier rows must have the same number of points, got "
+                   f"{[len(row) for row in net]}")
+        rows = tuple(tuple(tuple(float(c) for c in p) for p in row) for row in net)
+        return SurfaceSpec(bezier=rows, samples=samples)
+    file = r.string("file", required=True)
+    full = os.path.normpath(os.path.join(folder, os.path.expanduser(file)))
+    extension = os.path.splitext(full)[1].lower()
+    if extension not in MESH_FILES + STEP_FILES:
+        r.fail(f"surface.file must end in one of {', '.join(MESH_FILES + STEP_FILES)}, "
+               f"got {file!r}")
+    if not os.path.isfile(full):
+        r.fail(f"surface.file {file!r}: no such file (looked at {full})")
+    return SurfaceSpec(file=full, samples=samples)
+
+
+def _redistribution(table, where, pattern):
+    r = _Reader(table, "redistribution", where, REDISTRIBUTION_KEYS)
+    mode = r.choice("mode", MODES, "none")
+    if mode == "none":
+        for key in ("omega", "length"):
+            if r.has(key):
+                r.fail(f'redistribution.{key} is not used with mode = "none"; remove it or '
+                       f'set mode = "uniform" or "length"')
+    omega = r.number("omega", None, positive=True, required=mode != "none")
+    if mode == "length":
+        length = r.number("length", None, positive=True, required=True)
+    elif r.has("length"):
+        r.fail(f'redistribution.length is only used with mode = "length" (mode is "{mode}"); '
+               'remove it')
+    else:
+        length = None
+    allowed = FAMILIES[pattern]
+    families = r.raw("families", list(DEFAULT_FAMILIES[pattern]))
+    if not isinstance(families, list) or not all(isinstance(f, str) for f in families):
+        r.fail(f"redistribution.families must be a list of names, got {families!r}")
+    for family in families:
+        if family not in allowed:
+            r.fail(f"redistribution.families: unknown family {family!r} for pattern "
+                   f"{pattern!r}; allowed: {', '.join(allowed)}")
+    if len(set(families)) != len(families):
+        r.fail(f"redistribution.families lists a family twice: {families!r}")
+    if mode != "none" and not families:
+        r.fail(f'redistribution.families is empty; mode = "{mode}" needs at least one family')
+    return RedistributionSpec(mode, omega or 0.0, length, tuple(families))
+
+
+def _truss(table, where, mm_per_unit):
+    r = _Reader(table, "truss", where, TRUSS_KEYS)
+    defaults = {key: value / mm_per_unit for key, value in TRUSS_DEFAULTS_MM.items()}
+    profile = r.choice("profile", PROFILES, "tube")
+    diameter = r.number("diameter", defaults["diameter"], positive=True)
+    wall = None
+    if profile == "tube":
+        wall = r.number("wall", defaults["wall"] if not r.has("diameter")
+                        else min(defaults["wall"], 0.1 * diameter), positive=True)
+        if not wall < diameter / 2:
+            r.fail(f"truss.wall must be less than half of truss.diameter ({diameter / 2!r}), "
+                   f"got {wall!r}")
+    elif r.has("wall"):
+        r.fail('truss.wall is only used with profile = "tube"; remove it')
+    node_diameter = r.number("node_diameter", max(defaults["node_diameter"], 2.5 * diameter),
+                             positive=True)
+    if node_diameter < diameter:
+        r.fail(f"truss.node_diameter ({node_diameter!r}) must be at least truss.diameter "
+               f"({diameter!r}) so that the struts end inside the nodes")
+    group_tolerance = r.number("group_tolerance", defaults["group_tolerance"], positive=True)
+    return TrussSpec(profile, diameter, wall, node_diameter, group_tolerance)
