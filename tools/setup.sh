@@ -7,7 +7,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PY=/usr/bin/python3
 OPENMESH_VERSION=1.2.1
 cache="${TRUSS_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trussworkbench}"
-packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib python3-hypothesis python3-hypothesis
+packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib python3-hypothesis
           xvfb xauth cmake g++ python3-dev)
 
 sudo_cmd=()
@@ -20,7 +20,7 @@ done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing Debian packages: ${missing[*]}"
   "${sudo_cmd[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}" >/dev/null
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}" >/dev/null 2>&1
 fi
 
 if ! "$PY" -c "import openmesh" 2>/dev/null; then
