@@ -20,7 +20,11 @@ done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing Debian packages: ${missing[*]}"
   "${sudo_cmd[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}" >/dev/null 2>&1
+  log=$(mktemp)
+  if ! DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}" >"$log" 2>&1; then
+    tail -n 20 "$log" >&2; echo "setup: apt-get install failed (log above)" >&2; exit 1
+  fi
+  rm -f "$log"
 fi
 
 if ! "$PY" -c "import openmesh" 2>/dev/null; then
