@@ -1,0 +1,120 @@
+"""The SPD linear solver behind the flow: one class, the method chosen by size.
+
+The flow solves (M/tau + L) X = B every step with a fixed sparsity pattern and new values.
+Measured on this machine (2 cores): a 100 x 100 system costs 0.8 ms with ``splu`` and 0.14 ms
+with a dense LAPACK Cholesky (``dpotrf``/``dpotrs``), so small systems go dense.  Large systems
+use CHOLMOD when scikit-sparse is importable (it reuses the symbolic analysis of the fixed
+pattern), otherwise conjugate gradients warm-started from the previous solution with a Jacobi
+preconditioner (faster than ``splu`` from about 8k unknowns, DESIGN.md section 4), falling
+back to ``splu`` if CG does not converge.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg import lapack
+from scipy.sparse.linalg import splu
+
+from .errors import SolverError
+
+DENSE_LIMIT = 400
+CG_RTOL = 1e-12      # relative residual per column
+CG_MAXITER = 2000
+
+try:  # optional, never installed by us
+    from sksparse.cholmod import analyze as _cholmod_analyze  # type: ignore
+except Exception:  # pragma: no cover - depends on the machine
+    _cholmod_analyze = None
+
+
+class SPDSolver:
+    """Solves A X = B for SPD matrices sharing one csr pattern.
+
+    Args:
+        indptr, indices: the csr pattern of A (n, n), sorted, without duplicates.
+        method: "auto" | "dense" | "cholmod" | "cg" | "splu".
+    """
+
+    def __init__(self, indptr, indices, method="auto"):
+        self.indptr = np.asarray(indptr, dtype=np.int64)
+        self.indices = np.asarray(indices, dtype=np.int64)
+        self.n = len(self.indptr) - 1
+        if method == "auto":
+            if self.n <= DENSE_LIMIT:
+                method = "dense"
+            elif _cholmod_analyze is not None:
+                method = "cholmod"
+            else:
+                method = "cg"
+        if method == "cholmod" and _cholmod_analyze is None:
+            raise SolverError("linear solver: method 'cholmod' needs scikit-sparse; "
+                              "use method 'auto'")
+        self.method = method
+        self._previous = None
+        self._symbolic = None
+        if method == "dense":
+            rows = np.repeat(np.arange(self.n), np.diff(self.indptr))
+            self._flat = rows * self.n + self.indices
+
+    def matrix(self, data):
+        """The csr matrix for values `data` in the fixed pattern."""
+        return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+
+    def solve(self, data, B):
+        """X (n, k) with A(data) X = B (n, k)."""
+        B = np.asarray(B, dtype=np.float64)
+        if self.n == 0:
+            return np.zeros_like(B)
+        X = getattr(self, "_solve_" + self.method)(data, B)
+        if not np.isfinite(X).all():
+            raise SolverError("linear solve produced NaN: the mesh degenerated; "
+                              "use a smaller time step")
+        self._previous = X
+        return X
+
+    def _solve_dense(self, data, B):
+        A = np.zeros(self.n * self.n)
+        A[self._flat] = data
+        factor, info = lapack.dpotrf(A.reshape(self.n, self.n), lower=0)
+        if info != 0:
+            raise SolverError("linear solve: the system matrix is not positive definite "
+                              "(a triangle flipped or collapsed); use a smaller time step")
+        X, info = lapack.dpotrs(factor, B, lower=0)
+        return X
+
+    def _solve_cholmod(self, data, B):  # pragma: no cover - needs scikit-sparse
+        A = self.matrix(data).tocsc()
+        if self._symbolic is None:
+            self._symbolic = _cholmod_analyze(A)
+        factor = self._symbolic.cholesky(A)
+        return factor(B)
+
+    def _solve_splu(self, data, B):
+        return splu(self.matrix(data).tocsc()).solve(B)
+
+    def _solve_cg(self, data, B):
+        """Jacobi-preconditioned CG on all columns at once, warm-started."""
+        A = self.matrix(data)
+        diagonal = A.diagonal()
+        if (diagonal <= 0).any():
+            raise SolverError("linear solve: a non-positive diagonal entry (a collapsed "
+                              "triangle); use a smaller time step")
+        inverse = (1.0 / diagonal)[:, None]
+        X = self._previous.copy() if self._previous is not None and \
+            self._previous.shape == B.shape else np.zeros_like(B)
+        R = B - A @ X
+        goal = CG_RTOL * np.linalg.norm(B, axis=0) + 1e-300
+        Z = inverse * R
+        D = Z.copy()
+        rz = np.einsum("ij,ij->j", R, Z)
+        for _ in range(CG_MAXITER):
+            if (np.linalg.norm(R, axis=0) <= goal).all():
+                return X
+            AD = A @ D
+            step = rz / np.maximum(np.einsum("ij,ij->j", D, AD), 1e-300)
+            X += step * D
+            R -= step * AD
+            Z = inverse * R
+            rz_new = np.einsum("ij,ij->j", R, Z)
+            D = Z + (rz_new / np.maximum(rz, 1e-300)) * D
+            rz = rz_new
+        return self._solve_splu(data, B)
