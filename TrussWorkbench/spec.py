@@ -318,8 +318,8 @@ def _boundary(table, where):
         r.fail("boundary.sides must be an array of tables ([[boundary.sides]])")
     wanted = 4 if topology == "disk" else 2
     if len(raw) != wanted:
-        kind = "4 sides" if topology == "disk" else "2 closed rings"
-        r.fail(f"boundary.sides: a {topology} needs {kind}, got {len(raw)}")
+        kind = "a disk needs 4 sides" if topology == "disk" else "an annulus needs 2 closed rings"
+        r.fail(f"boundary.sides: {kind}, got {len(raw)}")
     sides = tuple(_side(side, index + 1, where) for index, side in enumerate(raw))
     return BoundarySpec(topology, sides, tolerance)
 
