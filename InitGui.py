@@ -1,0 +1,8 @@
+# FreeCAD runs this file with exec() inside a function (0.20) or as a module (later versions):
+# __file__ may be missing and names defined here are not visible inside functions defined here.
+# So everything real lives in the importable package; this file only registers the workbench.
+import FreeCADGui
+
+from TrussWorkbench.gui.workbench import TrussWorkbench as _TrussWorkbench
+
+FreeCADGui.addWorkbench(_TrussWorkbench())

@@ -1,0 +1,191 @@
+"""The Truss_* commands, declared in one table (the freecad.gears pattern).
+
+Every command that changes the document runs its ``make_*`` call through
+``FreeCADGui.doCommand`` so that the Python console and a recording macro show exactly the
+scripting API call (``tw.make_patch(...)``), inside an undo transaction, followed by a
+recompute.  A command is active only when its input is selected.
+"""
+
+import FreeCAD
+import FreeCADGui
+
+from . import reporting
+from .resources import icon_path
+from .selection import (boundary_inputs, form_finding_inputs, kind, ref, remesh_source,
+                        selected, single_of_kind, surface_of)
+
+
+class TrussCommand:
+    """One Truss_* command: resources, IsActive from the selection, Activated as a macro."""
+
+    def __init__(self, name, menu, tooltip, inputs, macro, icon=None, accel=None):
+        self.name = name
+        self.menu = menu
+        self.tooltip = tooltip
+        self.inputs = inputs      # selection -> inputs (anything truthy) or None when inactive
+        self.macro = macro        # inputs -> list of Python lines for doCommand
+        self.icon = icon or name
+        self.accel = accel
+
+    def GetResources(self):
+        resources = {"Pixmap": icon_path(self.icon), "MenuText": self.menu,
+                     "ToolTip": self.tooltip}
+        if self.accel:
+            resources["Accel"] = self.accel
+        return resources
+
+    def IsActive(self):
+        if FreeCAD.ActiveDocument is None:
+            return False
+        try:
+            return bool(self.inputs(selected()))
+        except Exception:  # IsActive runs on every GUI refresh: never let it raise
+            return False
+
+    def Activated(self):
+        run_command(self, self.inputs(selected()))
+
+
+def run_command(command, inputs):
+    """Run ``command``'s macro lines in one undo transaction; report failures.
+
+    Returns the objects the command created (they end up selected).
+    """
+    doc = FreeCAD.ActiveDocument
+    if doc is None or not inputs:
+        return []
+    before = {obj.Name for obj in doc.Objects}
+    doc.openTransaction(command.menu)
+    try:
+        FreeCADGui.doCommand("import TrussWorkbench as tw")
+        for line in command.macro(inputs):
+            FreeCADGui.doCommand(line)
+    except Exception as error:
+        doc.abortTransaction()
+        reporting.report_exception(command.name, error)
+        return []
+    doc.commitTransaction()
+    created = [obj for obj in doc.Objects if obj.Name not in before]
+    reporting.report_new_objects(created, command.name)
+    if created:
+        FreeCADGui.Selection.clearSelection()
+        FreeCADGui.Selection.addSelection(created[-1])
+    return created
+
+
+# --- macros: each returns the console lines of one command ---------------------------------
+
+RECOMPUTE = "FreeCAD.ActiveDocument.recompute()"
+
+
+def _boundary_macro(items):
+    args = ", ".join(f"({ref(obj)}, {tuple(subs)!r})" if subs else ref(obj) for obj, subs in items)
+    return [f"tw.make_boundary(FreeCAD.ActiveDocument, [{args}])", RECOMPUTE]
+
+
+def _patch_macro(boundary):
+    return [f"tw.make_patch({ref(boundary)})", RECOMPUTE]
+
+
+def _network_macro(patch):
+    return [f"tw.make_network({ref(patch)})", RECOMPUTE]
+
+
+def _form_finding_macro(pair):
+    patch, network = pair
+    return [f"tw.make_form_finding({ref(patch)}, {ref(network)})", RECOMPUTE]
+
+
+def _remesh_macro(source):
+    return [f"tw.make_remesh({ref(source)})", RECOMPUTE]
+
+
+def _truss_macro(surface):
+    return [f"tw.make_truss({ref(surface)})", RECOMPUTE]
+
+
+def _export_macro(function, extension, title, file_filter):
+    def macro(truss):
+        path = ask_save_path(title, truss.Label + extension, file_filter)
+        if not path:
+            return []
+        return [f"tw.{function}({ref(truss)}, {path!r})"]
+    return macro
+
+
+def ask_save_path(title, default_name, file_filter):
+    """The file dialog of the export commands (tests replace this function)."""
+    import os
+    from PySide import QtGui
+    start = os.path.join(os.path.dirname(FreeCAD.ActiveDocument.FileName or "") or os.getcwd(),
+                         default_name)
+    path, _ = QtGui.QFileDialog.getSaveFileName(FreeCADGui.getMainWindow(), title, start,
+                                                file_filter)
+    return path
+
+
+def _edit_inputs(selection):
+    from .task_panels import EDITABLE_KINDS
+    objects = [obj for obj, _ in selection]
+    if len(objects) == 1 and kind(objects[0]) in EDITABLE_KINDS:
+        return objects[0]
+    return None
+
+
+def _edit_macro(obj):
+    return [f"FreeCADGui.ActiveDocument.setEdit({ref(obj)}, 0)"]
+
+
+def _truss_of(selection):
+    return single_of_kind(selection, "Truss")
+
+
+COMMANDS = [
+    TrussCommand("Truss_Boundary", "Boundary",
+                 "Boundary loop from the selected edges, sketches, wires or curves",
+                 boundary_inputs, _boundary_macro),
+    TrussCommand("Truss_Patch", "Patch",
+                 "Structured triangulation spanning the selected boundary (grid or diamond)",
+                 lambda s: single_of_kind(s, "Boundary"), _patch_macro),
+    TrussCommand("Truss_Network", "Curve network",
+                 "Network of mesh curves of the selected patch whose members are redistributed",
+                 lambda s: single_of_kind(s, "Patch"), _network_macro),
+    TrussCommand("Truss_FormFinding", "Form finding",
+                 "Mean curvature flow with length-oriented redistribution on the selected "
+                 "curve network (and patch)", form_finding_inputs, _form_finding_macro),
+    TrussCommand("Truss_Remesh", "Static remeshing",
+                 "Length-oriented remeshing of the selected face, mesh or form-finding result, "
+                 "projected onto it", remesh_source, _remesh_macro),
+    TrussCommand("Truss_Truss", "Truss",
+                 "Struts and nodes on the selected form-finding or remeshing result",
+                 surface_of, _truss_macro),
+    TrussCommand("Truss_Edit", "Edit parameters",
+                 "Edit the parameters of the selected Truss object in a task panel",
+                 _edit_inputs, _edit_macro),
+    TrussCommand("Truss_ExportStep", "Export STEP",
+                 "STEP file of the selected truss: one part per cut-list group, named instances",
+                 _truss_of, _export_macro("export_step", ".step", "Export truss to STEP",
+                                          "STEP (*.step *.stp)")),
+    TrussCommand("Truss_ExportCutList", "Export cut list",
+                 "CSV cut list of the selected truss, members grouped by length",
+                 _truss_of, _export_macro("export_cutlist", "-cutlist.csv", "Export cut list",
+                                          "CSV (*.csv)")),
+]
+
+REGISTRY = {command.name: command for command in COMMANDS}
+_registered = False
+
+
+def register_all():
+    """Add every Truss_* command to FreeCADGui (idempotent)."""
+    global _registered
+    if _registered:
+        return
+    for command in COMMANDS:
+        FreeCADGui.addCommand(command.name, command)
+    _registered = True
+
+
+def is_active(name):
+    return REGISTRY[name].IsActive()
+

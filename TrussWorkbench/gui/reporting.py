@@ -1,0 +1,78 @@
+"""Errors of Truss objects: always in the Report view, a dialog only right after creation.
+
+The Lattice2 pattern (lattice2Executer): a user who has just clicked a command expects to hear
+at once why nothing appeared, so a failed new object gets a message box; later recomputes (a
+sketch edited, a property changed) only write to the Report view, where FreeCAD's recompute
+already puts the exception of a failed ``execute``.
+"""
+
+import FreeCAD
+
+# Tests and scripted sessions turn the dialog off; the Report view lines are always written.
+SHOW_DIALOGS = True
+
+
+def status_message(obj):
+    """The reason an object is invalid: its ``Status`` property or FreeCAD's status string."""
+    status = getattr(obj, "Status", "") or ""
+    try:
+        fc_status = obj.getStatusString()
+    except AttributeError:
+        fc_status = ""
+    for text in (status, fc_status):
+        if text and text.lower() not in ("", "valid", "ok", "touched"):
+            return str(text)
+    return "recompute failed (see the Report view)"
+
+
+def is_cancel(message):
+    return "cancel" in message.lower()
+
+
+def failed_objects(objects):
+    """The objects of ``objects`` that are still alive and invalid after a recompute."""
+    failed = []
+    for obj in objects:
+        try:
+            if not obj.isValid():
+                failed.append(obj)
+        except (ReferenceError, RuntimeError):
+            continue
+    return failed
+
+
+def report_new_objects(objects, command_name):
+    """After a command created ``objects``: Report view line per failure, one dialog for all.
+
+    Returns the list of (object, message) that failed.  A cancelled solve is a warning and
+    gets no dialog: the user asked for it.
+    """
+    failures = [(obj, status_message(obj)) for obj in failed_objects(objects)]
+    errors = []
+    for obj, message in failures:
+        if is_cancel(message):
+            FreeCAD.Console.PrintWarning(f"{command_name}: {obj.Label}: {message}\n")
+        else:
+            FreeCAD.Console.PrintError(f"{command_name}: {obj.Label}: {message}\n")
+            errors.append(f"{obj.Label}: {message}")
+    if errors:
+        show_error_dialog(command_name, "\n".join(errors))
+    return failures
+
+
+def report_exception(command_name, error):
+    """A command that raised before producing objects (bad selection, bad input)."""
+    message = f"{type(error).__name__}: {error}" if not str(error) else str(error)
+    FreeCAD.Console.PrintError(f"{command_name}: {message}\n")
+    show_error_dialog(command_name, message)
+
+
+def show_error_dialog(title, message):
+    if not SHOW_DIALOGS:
+        return
+    from PySide import QtGui
+    import FreeCADGui
+    box = QtGui.QMessageBox(QtGui.QMessageBox.Critical, title, message,
+                            QtGui.QMessageBox.Ok, FreeCADGui.getMainWindow())
+    box.setObjectName("TrussErrorDialog")
+    box.exec_()

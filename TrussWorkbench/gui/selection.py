@@ -1,0 +1,110 @@
+"""What the Truss_* commands accept from the selection.
+
+Each ``*_inputs`` function takes the list of (object, subelement names) and returns the
+command's inputs, or None when the selection does not fit (the command is then greyed out).
+"""
+
+import FreeCADGui
+
+TRUSS_KINDS = ("Boundary", "Patch", "CurveNetwork", "FormFinding", "Remesh", "Truss")
+SURFACE_KINDS = ("FormFinding", "Remesh")
+
+
+def selected():
+    """The current selection as a list of (object, tuple of subelement names)."""
+    return [(item.Object, tuple(item.SubElementNames))
+            for item in FreeCADGui.Selection.getSelectionEx()]
+
+
+def kind(obj):
+    """The Truss object type ("Boundary", ..., "Truss") or None for other objects."""
+    proxy = getattr(obj, "Proxy", None)
+    if proxy is None:
+        return None
+    name = getattr(proxy, "Type", None) or type(proxy).__name__
+    return name if name in TRUSS_KINDS else None
+
+
+def ref(obj):
+    """The console expression of a document object."""
+    return f"FreeCAD.ActiveDocument.getObject({obj.Name!r})"
+
+
+def single_of_kind(selection, *kinds):
+    objects = [obj for obj, _ in selection]
+    if len(objects) == 1 and kind(objects[0]) in kinds:
+        return objects[0]
+    return None
+
+
+def _has_edges(obj):
+    shape = getattr(obj, "Shape", None)
+    try:
+        return shape is not None and not shape.isNull() and len(shape.Edges) > 0
+    except Exception:
+        return False
+
+
+def _has_faces(obj):
+    shape = getattr(obj, "Shape", None)
+    try:
+        return shape is not None and not shape.isNull() and len(shape.Faces) > 0
+    except Exception:
+        return False
+
+
+def _is_mesh(obj):
+    return obj.isDerivedFrom("Mesh::Feature")
+
+
+def boundary_inputs(selection):
+    """Sketches, Draft wires, Part objects with edges, or picked edges of them."""
+    if not selection:
+        return None
+    items = []
+    for obj, subs in selection:
+        if kind(obj) is not None or not _has_edges(obj):
+            return None
+        edges = tuple(sub for sub in subs if sub.startswith("Edge"))
+        if subs and len(edges) != len(subs):
+            return None
+        items.append((obj, edges))
+    return items
+
+
+def patch_of(network):
+    """The Patch a CurveNetwork was built on (its link property)."""
+    for name in ("Patch", "Source", "Base"):
+        target = getattr(network, name, None)
+        if target is not None and kind(target) == "Patch":
+            return target
+    return None
+
+
+def form_finding_inputs(selection):
+    """A CurveNetwork (its patch from its link), or a Patch and a CurveNetwork."""
+    objects = [obj for obj, _ in selection]
+    kinds = [kind(obj) for obj in objects]
+    if kinds == ["CurveNetwork"]:
+        patch = patch_of(objects[0])
+        return (patch, objects[0]) if patch is not None else None
+    if sorted(kinds) == ["CurveNetwork", "Patch"]:
+        patch = objects[kinds.index("Patch")]
+        return (patch, objects[kinds.index("CurveNetwork")])
+    return None
+
+
+def remesh_source(selection):
+    """A Part face object, a mesh, or a form-finding result to remesh statically."""
+    objects = [obj for obj, _ in selection]
+    if len(objects) != 1:
+        return None
+    obj = objects[0]
+    if kind(obj) == "FormFinding" or (kind(obj) is None and (_is_mesh(obj) or _has_faces(obj))):
+        return obj
+    return None
+
+
+def surface_of(selection):
+    """A FormFinding or Remesh result to build a truss on."""
+    return single_of_kind(selection, *SURFACE_KINDS)

@@ -1,0 +1,46 @@
+"""The TrussWorkbench workbench: toolbar, menu and context menu of the Truss_* commands."""
+
+import FreeCADGui
+
+from .resources import icon_path
+
+# Order of the toolbar and menu: the parametric chain, then editing and output.
+CHAIN_COMMANDS = ["Truss_Boundary", "Truss_Patch", "Truss_Network", "Truss_FormFinding",
+                  "Truss_Remesh", "Truss_Truss"]
+EDIT_COMMANDS = ["Truss_Edit"]
+EXPORT_COMMANDS = ["Truss_ExportStep", "Truss_ExportCutList"]
+
+
+class TrussWorkbench(FreeCADGui.Workbench):
+    """Truss structures with members of equal length on minimal and free-form surfaces."""
+
+    MenuText = "Truss"
+    ToolTip = ("Truss structures with equal members: form finding by mean curvature flow, "
+               "length-oriented remeshing, struts, nodes, cut list and STEP")
+    Icon = icon_path("TrussWorkbench")
+
+    def Initialize(self):
+        from . import commands
+        commands.register_all()
+        self.appendToolbar("Truss", CHAIN_COMMANDS + ["Separator"] + EDIT_COMMANDS
+                           + ["Separator"] + EXPORT_COMMANDS)
+        self.appendMenu("&Truss", CHAIN_COMMANDS + ["Separator"] + EDIT_COMMANDS
+                        + ["Separator"] + EXPORT_COMMANDS)
+
+    def Activated(self):
+        from . import progress
+        progress.install()
+
+    def Deactivated(self):
+        pass
+
+    def ContextMenu(self, recipient):
+        if recipient == "Tree":
+            from . import commands
+            active = [name for name in CHAIN_COMMANDS + EDIT_COMMANDS + EXPORT_COMMANDS
+                      if commands.is_active(name)]
+            if active:
+                self.appendContextMenu("Truss", active)
+
+    def GetClassName(self):
+        return "Gui::PythonWorkbench"
