@@ -38,6 +38,7 @@ def build_report(*, name, units, V, F, edges, network, mode, target, group_toler
         SolverError: a non-finite number anywhere in the report.
     """
     V = np.asarray(V, dtype=np.float64)
+    _check_vertices(V, edges, name)
     warnings = list(warnings)
     families = []
     if network is not None and mode != "none":
@@ -60,6 +61,20 @@ def build_report(*, name, units, V, F, edges, network, mode, target, group_toler
         report.update(extra)
     check_finite(report)
     return report
+
+
+def _check_vertices(V, edges, name):
+    """A non-finite vertex or a collapsed member is a failed solve, not bad input."""
+    if not np.isfinite(V).all():
+        row = int(np.flatnonzero(~np.isfinite(V).all(axis=1))[0])
+        raise SolverError(f"{name}: vertex {row} is non-finite after the solve (a diverged run); "
+                          "lower flow.time_step or redistribution.omega")
+    E = np.asarray(edges, dtype=np.int64)
+    lengths = np.linalg.norm(V[E[:, 1]] - V[E[:, 0]], axis=1)
+    if len(lengths) and not lengths.min() > 0:
+        edge = int(np.argmin(lengths))
+        raise SolverError(f"{name}: member {edge} (vertices {E[edge].tolist()}) collapsed to zero "
+                          "length; the mesh folded: choose a length nearer the natural one")
 
 
 def missed_targets(families, mode, tolerance=LENGTH_TOLERANCE):
