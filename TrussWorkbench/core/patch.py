@@ -132,8 +132,13 @@ def annulus_patch(rings, divisions=(24, 6), initial="coons", spacing="arclength"
 MAKERS = {"grid": grid_patch, "diamond": diamond_patch, "annulus": annulus_patch}
 
 
-def refine_patch(maker_name, sides, divisions, refine, initial="coons", **options):
+def refine_patch(maker_name=None, sides=None, divisions=None, refine=1, initial="coons",
+                 pattern=None, topology=None, **options):
     """The same maker at ``refine`` times the divisions (the flow phase of the two-phase method).
+
+    Called as ``refine_patch("diamond", sides, (11, 6), 4, "coons")``; the keyword form
+    ``refine_patch(sides, pattern="diamond", divisions=..., refine=..., initial=...)`` (with an
+    unused ``topology``) is accepted too.
 
     Where a coarse vertex's (u, v) is a vertex of the refined patch, the two coincide exactly in
     uv and in their initial position (same formulas on the same floats): every vertex for grid and
@@ -141,6 +146,8 @@ def refine_patch(maker_name, sides, divisions, refine, initial="coons", **option
     when it is even (a coarse lattice point then falls on a refined diamond centre).  Use
     :func:`coarse_vertex_map` to find them.
     """
+    if not isinstance(maker_name, str):
+        maker_name, sides = pattern, maker_name if sides is None else sides
     if maker_name not in MAKERS:
         raise MeshError(f"patch: unknown pattern {maker_name!r}; use one of {sorted(MAKERS)}")
     refine = _positive_int(refine, "patch: refine")
