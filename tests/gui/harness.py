@@ -1,0 +1,57 @@
+"""Run a script inside the real FreeCAD GUI under Xvfb and read the JSON it writes.
+
+Each run gets a fresh HOME whose FreeCAD Mod folders link to this checkout exactly as
+tools/setup.sh links it, so the test sees this working tree and no user settings.  The script
+(tests/gui/scripts/*.py) writes its result to $TRUSS_GUI_RESULT and ends with os._exit(rc);
+a script that hangs (a modal dialog nobody closes) is killed by the timeout.
+"""
+
+import json
+import os
+import subprocess
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+SCRIPTS = os.path.join(HERE, "scripts")
+XVFB = ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
+
+
+def make_home(tmp_path):
+    home = tmp_path / "home"
+    for mod in (home / ".FreeCAD" / "Mod", home / ".local" / "share" / "FreeCAD" / "Mod"):
+        mod.mkdir(parents=True, exist_ok=True)
+        (mod / "TrussWorkbench").symlink_to(ROOT, target_is_directory=True)
+    return home
+
+
+def run_gui(script, tmp_path, timeout=90, env=None):
+    """Run ``scripts/<script>`` in ``freecad`` under Xvfb; return (returncode, result dict, log).
+
+    The result dict is the script's JSON, with ``out_dir`` for files the script wrote.
+    """
+    out_dir = tmp_path / "out"
+    out_dir.mkdir(exist_ok=True)
+    result_path = out_dir / "result.json"
+    run_env = dict(os.environ)
+    run_env.update({
+        "HOME": str(make_home(tmp_path)),
+        "QTWEBENGINE_DISABLE_SANDBOX": "1",
+        "TRUSS_GUI_RESULT": str(result_path),
+        "TRUSS_GUI_OUT": str(out_dir),
+        "TRUSS_REPO": ROOT,
+    })
+    run_env.pop("QT_QPA_PLATFORM", None)
+    run_env.update(env or {})
+    try:
+        completed = subprocess.run(XVFB + ["freecad", os.path.join(SCRIPTS, script)],
+                                   env=run_env, cwd=str(out_dir), stdout=subprocess.PIPE,
+                                   stderr=subprocess.STDOUT, timeout=timeout)
+    except subprocess.TimeoutExpired as expired:
+        log = (expired.stdout or b"").decode("utf-8", "replace")
+        raise AssertionError(f"{script} did not finish in {timeout} s (a dialog left open?)\n"
+                             f"{log[-3000:]}") from None
+    log = completed.stdout.decode("utf-8", "replace")
+    assert result_path.exists(), f"{script} wrote no result (rc {completed.returncode})\n{log[-3000:]}"
+    result = json.loads(result_path.read_text())
+    result["out_dir"] = str(out_dir)
+    return completed.returncode, result, log

@@ -1,0 +1,78 @@
+"""Shared by the GUI test scripts: result file, exit code, event pumping, dialog catching."""
+
+import json
+import os
+import sys
+import time
+import traceback
+
+REPO = os.environ["TRUSS_REPO"]
+OUT = os.environ["TRUSS_GUI_OUT"]
+
+
+def run(main):
+    """Call ``main(result)``; write the JSON result; exit 0 only if main returned normally."""
+    result = {}
+    rc = 1
+    try:
+        main(result)
+        rc = 0
+    except Exception:
+        result["error"] = traceback.format_exc()
+    finally:
+        with open(os.environ["TRUSS_GUI_RESULT"], "w") as stream:
+            json.dump(result, stream, indent=1, default=str)
+        sys.stdout.flush()
+        os._exit(rc)
+
+
+def pump(seconds=0.2):
+    """Let Qt process events (repaint, timers) for about ``seconds``."""
+    from PySide import QtGui
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        QtGui.QApplication.processEvents()
+        time.sleep(0.01)
+
+
+def report_text():
+    """Everything the Report view shows."""
+    import FreeCADGui
+    from PySide import QtGui
+    view = FreeCADGui.getMainWindow().findChild(QtGui.QTextEdit, "Report view")
+    return view.toPlainText() if view is not None else ""
+
+
+def console_text():
+    """Everything the Python console shows (the recorded commands)."""
+    import FreeCADGui
+    from PySide import QtGui
+    console = FreeCADGui.getMainWindow().findChild(QtGui.QPlainTextEdit, "Python console")
+    return console.toPlainText() if console is not None else ""
+
+
+class DialogCatcher:
+    """Closes modal dialogs opened while it is armed, recording their titles and texts.
+
+    A QTimer polls for QApplication.activeModalWidget() (a QMessageBox.exec_() blocks the
+    script, but timers still fire in its event loop).
+    """
+
+    def __init__(self, interval_ms=100):
+        from PySide import QtCore
+        self.seen = []
+        self.timer = QtCore.QTimer()
+        self.timer.setInterval(interval_ms)
+        self.timer.timeout.connect(self._close_modal)
+        self.timer.start()
+
+    def _close_modal(self):
+        from PySide import QtGui
+        widget = QtGui.QApplication.activeModalWidget()
+        if isinstance(widget, QtGui.QMessageBox):
+            self.seen.append({"title": widget.windowTitle(), "text": widget.text(),
+                              "name": widget.objectName()})
+            widget.done(0)
+
+    def stop(self):
+        self.timer.stop()
