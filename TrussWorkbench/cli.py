@@ -153,7 +153,7 @@ class Progress:
         self.started = time.perf_counter()
 
     def __call__(self, fraction, message):
-        if fraction + 1e-12 < self.next and fraction < 1.0:
+        if fraction + 1e-12 < self.next:
             return
         while self.next <= fraction + 1e-12:
             self.next += self.every

@@ -138,7 +138,6 @@ def solve_spec(spec, progress=None, cancel=None):
         TrussError subclasses for bad input or a failed solve; SolveCancelled.
     """
     if spec.flow.model == "static":
-        from .static_source import static_patch
         patch, reference = static_patch(spec)
         return _solve(spec, patch, reference, progress, cancel)
     sides = build_sides(spec.boundary)
@@ -191,8 +190,7 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     from .flow import solve_flow
     from .patch import refine_patch
     from .projection import ReferenceSurface
-    fine = refine_patch(sides, topology=spec.boundary.topology, pattern=spec.mesh.pattern,
-                        divisions=spec.mesh.divisions, refine=spec.flow.refine,
+    fine = refine_patch(spec.mesh.pattern, sides, spec.mesh.divisions, spec.flow.refine,
                         initial=spec.mesh.initial)
     started = time.perf_counter()
     fine_result = solve_flow(fine, None, flow_settings(spec, mode="none"),
@@ -204,8 +202,7 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     patch.mesh = start
     return _solve(spec, patch, reference, progress, cancel, phases=[fine_result],
                   model="static", span=(0.5, 1.0),
-                  seconds_before=time.perf_counter() - started - fine_result.seconds
-                  + fine_result.seconds, steps_before=fine_result.steps)
+                  seconds_before=time.perf_counter() - started, steps_before=fine_result.steps)
 
 
 def _coons_start(spec, sides, patch):
@@ -213,6 +210,87 @@ def _coons_start(spec, sides, patch):
         return patch.mesh.V
     return make_patch(sides, spec.boundary.topology, spec.mesh.pattern, spec.mesh.divisions,
                       "coons").mesh.V
+
+
+def static_patch(spec, surface_mesh=None):
+    """The truss patch on the static surface and the ReferenceSurface to project onto.
+
+    Args:
+        spec: a static Spec ([surface] bezier or file).
+        surface_mesh: (V, F) of the surface when the caller has it already (a STEP face
+            tessellated by FreeCAD, a mesh read by openmesh); otherwise a mesh file is read
+            through ``spec.surface.read_mesh()`` (outside the core, it needs openmesh).
+    """
+    from .projection import ReferenceSurface
+    surface = spec.surface
+    if surface.kind == "bezier":
+        from .bezier import bezier_patch
+        patch, (V_ref, F_ref) = bezier_patch(surface.bezier, spec.mesh.divisions,
+                                             pattern=spec.mesh.pattern, refine=surface.samples)
+        return patch, ReferenceSurface(V_ref, F_ref, name="surface.bezier")
+    if surface_mesh is None:
+        if surface.kind == "step":
+            raise SpecError(f"surface.file {surface.file!r} is a STEP face: it needs FreeCAD to "
+                            "tessellate; use `python3 -m TrussWorkbench run` instead of `solve`")
+        surface_mesh = surface.read_mesh()
+    V_ref, F_ref = surface_mesh
+    return mesh_patch(V_ref, F_ref, spec.mesh.pattern, spec.mesh.divisions,
+                      name=f"surface.file {surface.file!r}" if surface.file else "surface")
+
+
+def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
+    """A truss patch spanning a triangle mesh with one boundary loop.
+
+    The loop is split at its four sharpest corners into polyline sides (they run through the
+    mesh's own boundary vertices, so gliding boundary nodes stay on it); the Coons start is
+    projected onto the mesh.
+
+    Returns:
+        (Patch, ReferenceSurface).
+    """
+    from .boundary import polyline_side
+    from .mesh import SurfaceMesh
+    from .projection import ReferenceSurface
+    mesh = SurfaceMesh(V_ref, F_ref, name=name)
+    loops = mesh.boundary_loops()
+    if len(loops) != 1:
+        raise SpecError(f"{name}: a surface to remesh needs exactly one boundary loop (a disk), "
+                        f"it has {len(loops)}; cut it open or fill the holes")
+    loop = loops[0]
+    corners = np.sort(sharpest_corners(mesh.V[loop], 4))
+    sides = []
+    for k in range(4):
+        a, b = corners[k], corners[(k + 1) % 4]
+        ids = loop[a:b + 1] if b > a else np.concatenate([loop[a:], loop[:b + 1]])
+        sides.append(polyline_side(mesh.V[ids], name=f"{name} side {k + 1}"))
+    reference = ReferenceSurface(mesh.V, mesh.F, name=name)
+    patch = make_patch(sides, "disk", pattern, divisions, "coons")
+    inner = ~patch.mesh.boundary_mask
+    V = patch.mesh.V.copy()
+    V[inner] = reference.project(V[inner])[0]
+    patch.mesh = patch.mesh.with_vertices(V)
+    return patch, reference
+
+
+def sharpest_corners(P, count=4):
+    """Indices (count,) of the loop points P (k, 3) where the loop turns most, spread apart:
+    each next corner is the sharpest one at least k / (2 count) points from those taken."""
+    k = len(P)
+    if k < 2 * count:
+        raise SpecError(f"surface: the boundary loop has {k} vertices; at least {2 * count} are "
+                        "needed to split it into sides")
+    ahead = P[(np.arange(k) + 1) % k] - P
+    behind = P - P[np.arange(k) - 1]
+    cosine = np.einsum("ij,ij->i", ahead, behind) / np.maximum(
+        np.linalg.norm(ahead, axis=1) * np.linalg.norm(behind, axis=1), 1e-300)
+    turning = np.arccos(np.clip(cosine, -1.0, 1.0))
+    chosen, spacing = [], max(1, k // (2 * count))
+    for index in np.argsort(-turning, kind="stable"):
+        if all(min(abs(index - c), k - abs(index - c)) >= spacing for c in chosen):
+            chosen.append(int(index))
+            if len(chosen) == count:
+                break
+    return np.array(chosen, dtype=np.int64)
 
 
 def _phase_progress(progress, span, label):
