@@ -1,0 +1,229 @@
+"""The App-only scripting API: make_* factories for the parametric chain, and the exports.
+
+    import TrussWorkbench as tw
+    boundary = tw.make_boundary(doc, [sketch1, sketch2, wire3, (part, "Edge4")])
+    patch = tw.make_patch(boundary, divisions=(11, 6), pattern="diamond")
+    network = tw.make_network(patch, families=["diagonals", "antidiagonals", "boundary"])
+    surface = tw.make_form_finding(patch, network, mode="length", length=1000.0, omega=800,
+                                   time_step=6.25e-3, steps=800)
+    truss = tw.make_truss(surface, profile="tube", diameter=60, wall=4, node_diameter=150)
+    doc.recompute()          # the factories never recompute: solving may take a while
+    tw.export_step(truss, "truss.step"); tw.export_cutlist(truss, "cutlist.csv")
+
+Keywords follow the spec keys (DESIGN.md section 5); lengths are in mm.  A view provider is
+attached only when the GUI is up (TrussWorkbench.gui.view_providers.attach_view_provider).
+"""
+
+from .freecad_path import ensure_freecad
+
+FreeCAD = ensure_freecad()
+
+from .core.errors import TrussError  # noqa: E402
+
+
+def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tolerance=0.0,
+                  deflection=0.0, first_side=0, formula_scale=1.0, name="Boundary"):
+    """A Boundary from linked edges and formula sides.
+
+    Args:
+        doc: the document.
+        objects: items in any order and direction, each a document object (all its edges), a
+            pair (object, "Edge2") or (object, ["Edge1", "Edge3"]), a list of points [[x, y, z],
+            ...] (a polyline side, added to the document as a Part feature) or a formula dict
+            {"x": "...", "y": "...", "z": "...", "range": [t0, t1]}.
+        formulas: more formula dicts.
+        topology: "disk" (4 sides) or "annulus" (2 rings).
+        corners: for one closed loop, the 4 vertex indices to split it at (default: sharpest).
+        tolerance: largest gap between joined ends in mm (0: automatic).
+        deflection: sampling deflection of curved edges in mm (0: automatic).
+        first_side: which side is side 1 (default: the first item given).
+        formula_scale: mm per formula unit.
+    """
+    from .objects.boundary import Boundary
+    links, formula_list, first_formula = [], [], None
+    for position, item in enumerate(list(objects)):
+        if isinstance(item, dict):
+            if position == 0:
+                first_formula = len(formula_list)
+            formula_list.append(item)
+        elif _is_points(item):
+            links.append((_polyline_feature(doc, item, f"{name}Side"), []))
+        elif isinstance(item, (tuple, list)) and len(item) == 2:
+            target, subs = item
+            links.append((target, [subs] if isinstance(subs, str) else list(subs)))
+        elif hasattr(item, "Shape"):
+            links.append((item, []))
+        else:
+            raise TrussError(f"make_boundary: item {position + 1} ({item!r}) is not an object "
+                             "with edges, an (object, 'EdgeN') pair, a point list or a formula")
+    formula_list += list(formulas)
+    obj = doc.addObject("Part::FeaturePython", name)
+    Boundary(obj)
+    obj.Links = [(target, tuple(subs)) if subs else (target, "") for target, subs in links]
+    obj.FormulaX = [str(f["x"]) for f in formula_list]
+    obj.FormulaY = [str(f["y"]) for f in formula_list]
+    obj.FormulaZ = [str(f["z"]) for f in formula_list]
+    obj.FormulaRange = [float(v) for f in formula_list for v in f.get("range", (0.0, 1.0))]
+    obj.FormulaScale = float(formula_scale)
+    obj.Topology = topology
+    obj.Corners = [int(c) for c in corners]
+    obj.Tolerance = float(tolerance)
+    obj.Deflection = float(deflection)
+    if first_formula is not None and not first_side:
+        first_side = len(links) + first_formula   # each link one piece when formulas are mixed in
+    obj.FirstSide = int(first_side)
+    _attach(obj, "boundary")
+    return obj
+
+
+def make_patch(boundary, divisions=(10, 10), pattern="grid", initial="coons", name="Patch"):
+    """The structured patch of a Boundary: pattern grid | diamond | annulus, initial coons |
+    origin; divisions (n, m): n cells across (annulus: around), m along sides 1/3."""
+    from .objects.patch import Patch
+    obj = boundary.Document.addObject("Mesh::FeaturePython", name)
+    Patch(obj)
+    obj.Boundary = boundary
+    obj.Pattern = pattern
+    obj.DivisionsU, obj.DivisionsV = (int(d) for d in divisions)
+    obj.Initial = initial
+    _attach(obj, "patch")
+    return obj
+
+
+def make_network(patch, families=("diagonals", "antidiagonals", "boundary"), name="CurveNetwork"):
+    """The CurveNetwork of the named curve families of a Patch."""
+    from .objects.network import CurveNetwork
+    obj = patch.Document.addObject("Part::FeaturePython", name)
+    CurveNetwork(obj)
+    obj.Patch = patch
+    obj.Families = [str(f) for f in families]
+    _attach(obj, "network")
+    return obj
+
+
+def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
+                      time_step=6.25e-3, steps=800, tolerance=0.0, method="coupled",
+                      model="mean-curvature", refine=4, name="FormFinding"):
+    """The solver on a Patch (and CurveNetwork): mode none | uniform | length (length in mm),
+    model mean-curvature | static, method coupled | two-phase.  The default mode is length when
+    a length is given, uniform with a network, none without."""
+    from .objects.form_finding import FormFinding
+    if mode is None:
+        mode = "length" if length else ("uniform" if network is not None else "none")
+    if mode == "length" and not length:
+        raise TrussError("make_form_finding: mode length needs length= (the target member "
+                         "length in mm)")
+    obj = patch.Document.addObject("Mesh::FeaturePython", name)
+    FormFinding(obj)
+    obj.Patch, obj.Network = patch, network
+    obj.Model, obj.Method, obj.Refine = model, method, int(refine)
+    _set_solver(obj, mode, length, omega, time_step, steps, tolerance)
+    _attach(obj, "form_finding")
+    return obj
+
+
+def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode="uniform",
+                length=None, omega=100.0, time_step=6.25e-3, steps=200, tolerance=0.0,
+                reference_divisions=64, name="Remesh"):
+    """Static remeshing of an existing surface: ``source`` a Part object with one face, a pair
+    (object, "FaceN"), or a Mesh object."""
+    from .objects.remesh import Remesh
+    target, subs = (source if isinstance(source, (tuple, list)) else (source, None))
+    obj = target.Document.addObject("Mesh::FeaturePython", name)
+    Remesh(obj)
+    obj.Source = (target, [subs] if isinstance(subs, str) else list(subs)) if subs else target
+    obj.Pattern = pattern
+    obj.DivisionsU, obj.DivisionsV = (int(d) for d in divisions)
+    if families is None:
+        families = ["rows", "columns", "boundary"] if pattern == "grid" else \
+            ["diagonals", "antidiagonals", "boundary"]
+    obj.Families = [str(f) for f in families]
+    obj.ReferenceDivisions = int(reference_divisions)
+    if mode == "length" and not length:
+        raise TrussError("make_remesh: mode length needs length= (the target member length "
+                         "in mm)")
+    _set_solver(obj, mode, length, omega, time_step, steps, tolerance)
+    _attach(obj, "remesh")
+    return obj
+
+
+def make_truss(surface, profile="tube", diameter=20.0, wall=2.0, node_diameter=50.0,
+               group_tolerance=0.5, nodes=True, name="Truss"):
+    """Member and node solids on the edges and vertices of a FormFinding/Remesh/Mesh object."""
+    from .objects.truss import Truss
+    obj = surface.Document.addObject("Part::FeaturePython", name)
+    Truss(obj)
+    obj.Surface = surface
+    obj.Profile = profile
+    obj.Diameter, obj.Wall = float(diameter), float(wall)
+    obj.NodeDiameter, obj.GroupTolerance = float(node_diameter), float(group_tolerance)
+    obj.Nodes = bool(nodes)
+    _attach(obj, "truss")
+    return obj
+
+
+def export_step(truss, path, nodes=True):
+    """STEP of a Truss: one part per cut-list group and a named instance per member and node.
+
+    Returns:
+        dict {"path", "bytes", "seconds", "parts", "instances"}.
+    """
+    from .fabrication.step_export import export_step as write_step
+    from .objects.truss import fabrication_of
+    _check_valid(truss, "export_step")
+    return write_step(fabrication_of(truss), str(path), name=truss.Label, nodes=nodes)
+
+
+def export_cutlist(truss, path, decimals=6):
+    """The cut list of a Truss as CSV (columns group, length, count, min, max, total, members).
+
+    Returns:
+        the path written.
+    """
+    from .fabrication.schedules import write_cutlist_csv
+    from .objects.truss import fabrication_of
+    _check_valid(truss, "export_cutlist")
+    write_cutlist_csv(fabrication_of(truss), str(path), decimals=decimals)
+    return str(path)
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def _set_solver(obj, mode, length, omega, time_step, steps, tolerance):
+    obj.Mode = mode
+    obj.Length = float(length or 0.0)
+    obj.Omega = float(omega)
+    obj.TimeStep = float(time_step)
+    obj.Steps = int(steps)
+    obj.Tolerance = float(tolerance)
+
+
+def _check_valid(obj, what):
+    if not obj.isValid() or "Invalid" in obj.State:
+        raise TrussError(f"{what}: {obj.Label} is invalid ({getattr(obj, 'Status', '')}); fix "
+                         "it and recompute first")
+
+
+def _is_points(item):
+    if not isinstance(item, (list, tuple)) or len(item) < 2:
+        return False
+    try:
+        return all(len(p) == 3 and all(isinstance(float(c), float) for c in p) for p in item)
+    except (TypeError, ValueError):
+        return False
+
+
+def _polyline_feature(doc, points, name):
+    import Part
+    from . import geometry
+    feature = doc.addObject("Part::Feature", name)
+    feature.Shape = Part.makePolygon(geometry.vectors(points))
+    return feature
+
+
+def _attach(obj, kind):
+    """Give the object its view provider in the GUI (never imported without it)."""
+    if FreeCAD.GuiUp:
+        from .gui import view_providers
+        view_providers.attach_view_provider(obj, kind)

@@ -1,0 +1,133 @@
+"""What every TrussWorkbench document object shares: a declarative property table, stateless
+proxies, the Status contract and migrations on restore.
+
+A proxy keeps no state (``dumps`` returns None): everything lives in typed properties, because
+FreeCAD 0.20 saves an ``App::PropertyPythonObject`` holding a dict or list as ``null``.  The
+proxies' module paths are saved in .FCStd files: never rename a module or class without leaving
+an alias behind.
+"""
+
+import traceback
+from dataclasses import dataclass
+
+import FreeCAD
+
+from ..core.errors import SolveCancelled, TrussError
+
+RESULTS = "Results"
+
+
+@dataclass(frozen=True)
+class Prop:
+    """One row of a property table.
+
+    ``default``: the initial value; for ``App::PropertyEnumeration`` the list of choices (the
+    first is selected); for a ``...Constraint`` type the tuple (value, min, max, step).
+    Properties of the "Results" group are read-only in the property editor.
+    """
+
+    type: str
+    name: str
+    group: str
+    doc: str
+    default: object = None
+    hidden: bool = False
+    initial: object = None     # an enumeration's selected choice when not the first
+
+
+def add_properties(obj, table):
+    """Add the missing properties of ``table`` to ``obj`` (new objects and old files alike).
+
+    Returns:
+        the names that were added.
+    """
+    added = []
+    for prop in table:
+        if prop.name in obj.PropertiesList:
+            continue
+        obj.addProperty(prop.type, prop.name, prop.group, prop.doc)
+        if prop.default is not None:
+            setattr(obj, prop.name, prop.default)
+        if prop.initial is not None:
+            setattr(obj, prop.name, prop.initial)
+        added.append(prop.name)
+        if prop.hidden:
+            obj.setEditorMode(prop.name, 2)
+        elif prop.group == RESULTS:
+            obj.setEditorMode(prop.name, 1)
+    return added
+
+
+class BaseProxy:
+    """A stateless FeaturePython proxy: subclasses give ``Type``, ``properties()`` and
+    ``compute(obj) -> status``; ``execute`` turns any error into Status plus an exception (an
+    exception is what marks the object invalid: printing an error would leave it looking
+    valid)."""
+
+    Type = "TrussBase"
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        add_properties(obj, self.properties())
+        obj.Status = "Not computed yet: recompute the document"
+
+    def properties(self):
+        return [Prop("App::PropertyString", "Status", RESULTS,
+                     "The last recompute's outcome: OK with a summary, or the reason it failed")]
+
+    def execute(self, obj):
+        try:
+            status = self.compute(obj)
+        except SolveCancelled as cancelled:
+            obj.Status = f"Cancelled: {cancelled or 'by the user'}; the previous result is kept"
+            raise
+        except TrussError as error:
+            obj.Status = f"Error: {_one_line(error)}"
+            FreeCAD.Console.PrintError(f"{obj.Label}: {_one_line(error)}\n")
+            raise
+        except Exception as error:  # a bug, not bad input: keep the traceback in the report
+            obj.Status = f"Error: {type(error).__name__}: {_one_line(error)}"
+            FreeCAD.Console.PrintError(f"{obj.Label}: {traceback.format_exc()}\n")
+            raise
+        obj.Status = status or "OK"
+
+    def compute(self, obj):
+        raise NotImplementedError
+
+    def onDocumentRestored(self, obj):
+        """Migrations: properties added in later versions appear with their defaults."""
+        add_properties(obj, self.properties())
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+    # FreeCAD 0.20 calls __getstate__/__setstate__, 0.21.2 and later dumps/loads.
+    __getstate__ = dumps
+    __setstate__ = loads
+
+
+def _one_line(error):
+    return " ".join(str(error).split()) or type(error).__name__
+
+
+def require_link(obj, name, what):
+    """The object linked in property ``name``, or a TrussError saying what to link."""
+    target = getattr(obj, name, None)
+    if target is None:
+        raise TrussError(f"{obj.Label}: no {what} linked; set the {name} property")
+    if hasattr(target, "isValid") and not target.isValid():
+        raise TrussError(f"{obj.Label}: the linked {what} {target.Label} is invalid; fix it first "
+                         f"({getattr(target, 'Status', 'see its error')})")
+    return target
+
+
+def check_type(obj, target, proxy_types, what):
+    """Raise when ``target`` is not one of our objects of the given proxy Types."""
+    proxy = getattr(target, "Proxy", None)
+    if getattr(proxy, "Type", None) not in proxy_types:
+        raise TrussError(f"{obj.Label}: {target.Label} is not a {what}; link a "
+                         f"{' or '.join(proxy_types)} object")
+    return target

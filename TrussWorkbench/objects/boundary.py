@@ -1,0 +1,380 @@
+"""Boundary: linked edges and formula curves chained into the closed loop(s) of a patch.
+
+Each linked object (a Sketch, a Draft wire, a Part feature, or chosen sub-edges of one) gives
+its edges, sampled with ``edge.discretize`` at a fine deflection and joined end to end into
+pieces.  Four open pieces (or formula sides) are the four sides of a disk, chained in any order
+and direction by ``core.boundary.chain_sides``; any other set of pieces must join into one
+closed loop, which is split at four corners (the ``Corners`` the user lists, or the four
+sharpest turns).  An annulus takes two closed rings.
+
+The sampled sides are stored (``SidePoints``, doubles) so that everything downstream rebuilds
+the same core ``Side`` objects bit for bit, before and after a save: see ``boundary_sides``.
+"""
+
+import numpy as np
+
+from .. import geometry
+from ..core.boundary import (RELATIVE_TOLERANCE, chain_rings, chain_sides, formula_side,
+                             polyline_side)
+from ..core.errors import BoundaryError
+from .base import RESULTS, BaseProxy, Prop
+
+TYPE = "TrussBoundary"
+DEFLECTION_RATIO = 1e-5     # default sampling deflection, times the edges' bounding-box diagonal
+FORMULA_SAMPLES = 256       # points per formula side in the displayed wire
+
+
+class Boundary(BaseProxy):
+    Type = TYPE
+
+    def properties(self):
+        return super().properties() + [
+            Prop("App::PropertyLinkSubList", "Links", "Inputs",
+                 "Sketches, Draft wires, Part edges or sub-edges forming the boundary"),
+            Prop("App::PropertyStringList", "FormulaX", "Inputs",
+                 "x(t) of each formula side (plain arithmetic in t: + - * / ^, sin, cos, pi, ...)"),
+            Prop("App::PropertyStringList", "FormulaY", "Inputs", "y(t) of each formula side"),
+            Prop("App::PropertyStringList", "FormulaZ", "Inputs", "z(t) of each formula side"),
+            Prop("App::PropertyFloatList", "FormulaRange", "Inputs",
+                 "Parameter range of each formula side: start, end, start, end, ..."),
+            Prop("App::PropertyFloat", "FormulaScale", "Inputs",
+                 "Millimetres per formula unit (1000 when the formulas are in metres)", 1.0),
+            Prop("App::PropertyEnumeration", "Topology", "Inputs",
+                 "disk: one loop of four sides; annulus: two closed rings", ["disk", "annulus"]),
+            Prop("App::PropertyIntegerList", "Corners", "Inputs",
+                 "Corner vertices (0-based, in loop order, 0 = the first linked edge's start) "
+                 "where one closed loop is split into four sides; empty: the sharpest turns"),
+            Prop("App::PropertyInteger", "FirstSide", "Inputs",
+                 "Which side is side 1 (0-based: linked pieces first, then formula sides)", 0),
+            Prop("App::PropertyLength", "Tolerance", "Inputs",
+                 "Largest gap between joined ends; 0: 1e-6 of the boundary's size", 0.0),
+            Prop("App::PropertyLength", "Deflection", "Inputs",
+                 "Largest distance between an edge and its sampled polyline; 0: automatic", 0.0),
+            Prop("App::PropertyVectorList", "SidePoints", RESULTS,
+                 "Sampled points of the polyline sides, concatenated (document coordinates)"),
+            Prop("App::PropertyIntegerList", "SideOffsets", RESULTS,
+                 "Start of each polyline side in SidePoints, then the end"),
+            Prop("App::PropertyStringList", "SideKinds", RESULTS,
+                 "For each side in order: 'points k' (k-th polyline) or 'formula k'"),
+            Prop("App::PropertyStringList", "SideNames", RESULTS, "Where each side came from"),
+            Prop("App::PropertyInteger", "SideCount", RESULTS, "Number of sides (rings)"),
+            Prop("App::PropertyLength", "BoundaryLength", RESULTS, "Total length of the loop(s)"),
+            Prop("App::PropertyVectorList", "CornerPoints", RESULTS,
+                 "The corners between the sides, in loop order"),
+        ]
+
+    def compute(self, obj):
+        kinds, names, polylines = _gather_sides(obj)
+        sides = [_side(obj, kind, name, polylines) for kind, name in zip(kinds, names)]
+        points = np.concatenate(polylines) if polylines else None
+        tolerance = _tolerance(obj, points, sides)
+        if obj.Topology == "annulus":
+            chained = chain_rings(sides, tolerance=tolerance)
+        else:
+            chained = chain_sides(sides, tolerance=tolerance)
+        kinds, names, polylines = _loop_order(sides, kinds, names, chained)
+        obj.SidePoints = geometry.vectors(np.concatenate(polylines)) if polylines else []
+        obj.SideOffsets = np.concatenate([[0], np.cumsum([len(p) for p in polylines])]
+                                         ).astype(int).tolist() if polylines else []
+        obj.SideKinds, obj.SideNames = kinds, names
+        sides = boundary_sides(obj)
+        loops = [[side] for side in sides] if obj.Topology == "annulus" else [sides]
+        obj.SideCount = len(sides)
+        obj.BoundaryLength = float(sum(side.length for side in sides))
+        obj.CornerPoints = [] if obj.Topology == "annulus" else \
+            geometry.vectors([side.start for side in sides])
+        wires = []
+        for loop in loops:
+            points = np.concatenate([_display_points(side)[:-1] for side in loop])
+            wires.append(geometry.polyline_wire(points, closed=True))
+        obj.Shape = wires[0] if len(wires) == 1 else geometry.Part.makeCompound(wires)
+        what = "rings" if obj.Topology == "annulus" else "sides"
+        return f"OK: {len(sides)} {what}, length {obj.BoundaryLength.Value:.6g} mm"
+
+
+def boundary_sides(obj):
+    """The core Sides of a computed Boundary, chained: a disk's four sides in loop order, or an
+    annulus's two rings.  Rebuilt from the stored results, so identical after a reopen.
+
+    Raises:
+        BoundaryError: the boundary has not been computed, or its sides do not chain.
+    """
+    if not obj.SideKinds:
+        raise BoundaryError(f"{obj.Label}: the boundary has no sides yet; recompute it")
+    points = geometry.as_array(obj.SidePoints)
+    offsets = list(obj.SideOffsets)
+    polylines = [points[offsets[k]:offsets[k + 1]] for k in range(len(offsets) - 1)]
+    sides = [_side(obj, kind, name, polylines) for kind, name in zip(obj.SideKinds,
+                                                                       obj.SideNames)]
+    # The stored sides are in loop order with exactly shared ends: the default tolerance holds.
+    if obj.Topology == "annulus":
+        return chain_rings(sides)
+    return chain_sides(sides)
+
+
+def _side(obj, kind, name, polylines):
+    what, index, *flags = kind.split()
+    index = int(index)
+    side = polyline_side(polylines[index], name=name) if what == "points" else \
+        _formula(obj, index)
+    return side.reversed() if "reversed" in flags else side
+
+
+def _loop_order(sides, kinds, names, chained):
+    """Kinds, names and polylines of the chained sides, in loop order and direction, with the
+    polylines' ends snapped onto their neighbours' so that the loop closes exactly."""
+    by_name = {side.name: k for k, side in enumerate(sides)}
+    order, flipped = [], []
+    for side in chained:
+        k = by_name[side.name]
+        original = sides[k]
+        quarter = original.t0 + 0.25 * (original.t1 - original.t0)
+        order.append(k)
+        flipped.append(not np.allclose(side.evaluate([quarter]), original.evaluate([quarter]),
+                                       rtol=0, atol=1e-9 * max(original.size, 1e-300)))
+    new_kinds, new_polylines = [], []
+    for position, (k, reverse) in enumerate(zip(order, flipped)):
+        what, index = kinds[k].split()[:2]
+        if what == "points":
+            new_kinds.append(f"points {len(new_polylines)}")
+            new_polylines.append(np.array(chained[position]._points))
+        else:
+            new_kinds.append(f"formula {index}" + (" reversed" if reverse else ""))
+    _snap_ends(chained, new_kinds, new_polylines, rings=all(side.closed for side in chained))
+    return new_kinds, [names[k] for k in order], new_polylines
+
+
+def _snap_ends(chained, kinds, polylines, rings):
+    """Make each polyline side start where the previous side ends (a ring: where it starts)."""
+    count = len(chained)
+    which = {}
+    for position, kind in enumerate(kinds):
+        if kind.startswith("points"):
+            which[position] = int(kind.split()[1])
+    for position in range(count):
+        if rings:
+            if position in which:
+                polyline = polylines[which[position]]
+                polyline[-1] = polyline[0]
+            continue
+        after = (position + 1) % count
+        if position in which:
+            end = polylines[which[after]][0] if after in which else chained[after].start
+            polylines[which[position]][-1] = end
+        elif after in which:
+            polylines[which[after]][0] = chained[position].end
+
+
+def _formula(obj, index):
+    ranges = list(obj.FormulaRange)
+    name = f"formula {index + 1}"
+    if not (len(obj.FormulaX) == len(obj.FormulaY) == len(obj.FormulaZ)):
+        raise BoundaryError(f"{obj.Label}: FormulaX, FormulaY and FormulaZ must list the same "
+                            "number of formulas")
+    if len(ranges) < 2 * (index + 1):
+        raise BoundaryError(f"{obj.Label}: FormulaRange needs a start and an end for {name}")
+    side = formula_side(obj.FormulaX[index], obj.FormulaY[index], obj.FormulaZ[index],
+                        ranges[2 * index:2 * index + 2], name=name)
+    if obj.FormulaScale != 1.0:
+        side = side.scaled(obj.FormulaScale)
+    return side
+
+
+def _tolerance(obj, points, sides):
+    if obj.Tolerance.Value > 0:
+        return float(obj.Tolerance.Value)
+    samples = [side.start for side in sides] + [side.end for side in sides]
+    if points is not None:
+        samples += [points.min(axis=0), points.max(axis=0)]
+    samples = np.array(samples)
+    diagonal = float(np.linalg.norm(samples.max(axis=0) - samples.min(axis=0)))
+    return max(RELATIVE_TOLERANCE * diagonal, 1e-7)
+
+
+def _display_points(side):
+    """Points to draw a side: its own polyline points, or samples of a formula."""
+    fractions = np.linspace(0.0, 1.0, FORMULA_SAMPLES + 1)
+    points, _ = side.points_at_fractions(fractions)
+    table = getattr(side, "_points", None)
+    if side.name.startswith("formula") or table is None:
+        return points
+    return np.asarray(table)
+
+
+def _gather_sides(obj):
+    """Sample the links, join their edges into pieces and split them into sides.
+
+    Returns:
+        (kinds, names, polylines): SideKinds and SideNames as stored, and the (k,3) polylines.
+    """
+    formula_count = len(obj.FormulaX)
+    pieces = _linked_pieces(obj)
+    if not pieces and not formula_count:
+        raise BoundaryError(f"{obj.Label}: nothing to build the boundary from; link sketches, "
+                            "Draft wires or Part edges in Links, or add formula sides")
+    tolerance = _piece_tolerance(obj, pieces)
+    if obj.Topology == "annulus":
+        polylines, names = _rings(obj, pieces, tolerance)
+    else:
+        polylines, names = _disk_sides(obj, pieces, formula_count, tolerance)
+    entries = [(f"points {k}", name) for k, name in enumerate(names)]
+    entries += [(f"formula {k}", f"formula {k + 1}") for k in range(formula_count)]
+    first = obj.FirstSide
+    if not 0 <= first < len(entries):
+        raise BoundaryError(f"{obj.Label}: FirstSide {first} is not a side index; use 0 to "
+                            f"{len(entries) - 1}")
+    entries = [entries[first]] + entries[:first] + entries[first + 1:]
+    seen = {}
+    for position, (kind, name) in enumerate(entries):  # names identify sides after chaining
+        seen[name] = seen.get(name, 0) + 1
+        if seen[name] > 1:
+            entries[position] = (kind, f"{name} ({seen[name]})")
+    return [k for k, _ in entries], [n for _, n in entries], polylines
+
+
+def _linked_pieces(obj):
+    """(points, closed, label, breaks) per connected chain of each link's edges."""
+    entries = [(o, subs) for o, subs in obj.Links]
+    edge_lists = []
+    for linked, subelements in entries:
+        edges = geometry.linked_edges(linked, tuple(s for s in subelements if s))
+        if not edges:
+            raise BoundaryError(f"{obj.Label}: the linked {linked.Label} has no edges; link a "
+                                "sketch, wire or edge, or remove it from Links")
+        edge_lists.append((linked.Label, edges))
+    all_edges = [e for _, edges in edge_lists for e in edges]
+    if not all_edges:
+        return []
+    deflection = obj.Deflection.Value
+    if deflection <= 0:
+        box = all_edges[0].BoundBox
+        for edge in all_edges[1:]:
+            box.add(edge.BoundBox)
+        deflection = max(DEFLECTION_RATIO * box.DiagonalLength, 1e-6)
+    tolerance = obj.Tolerance.Value if obj.Tolerance.Value > 0 else None
+    pieces = []
+    for label, edges in edge_lists:
+        polylines = [geometry.edge_polyline(edge, deflection) for edge in edges]
+        size = _size(np.concatenate(polylines))
+        join = tolerance if tolerance is not None else max(RELATIVE_TOLERANCE * size, 1e-7)
+        for points, closed, parts, breaks in geometry.chain_polylines(polylines, join):
+            if closed:  # start a closed loop at the first edge's start, as Corners counts
+                order = [i for i, _ in parts]
+                points, breaks = _rotated(points, breaks, breaks[order.index(min(order))])
+            pieces.append((points, closed, label, breaks))
+    return pieces
+
+
+def _rotated(points, breaks, start):
+    """A closed loop (k,3) restarted at point ``start``, with its vertex indices shifted."""
+    return np.roll(points, -start, axis=0), sorted((b - start) % len(points) for b in breaks)
+
+
+def _size(points):
+    return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+
+
+def _piece_tolerance(obj, pieces):
+    if obj.Tolerance.Value > 0:
+        return float(obj.Tolerance.Value)
+    if not pieces:
+        return 1e-7
+    return max(RELATIVE_TOLERANCE * _size(np.concatenate([p for p, *_ in pieces])), 1e-7)
+
+
+def _disk_sides(obj, pieces, formula_count, tolerance):
+    closed_count = sum(1 for _, closed, *_ in pieces if closed)
+    if not obj.Corners and closed_count == 0 and len(pieces) + formula_count == 4:
+        return [p for p, *_ in pieces], [label for _, _, label, _ in pieces]
+    if formula_count:
+        raise BoundaryError(f"{obj.Label}: with formula sides the links must give the other "
+                            f"sides one piece each (4 in all), got {len(pieces)} linked pieces "
+                            f"and {formula_count} formulas")
+    loop, breaks, label = _one_loop(obj, pieces, tolerance)
+    if obj.Corners:
+        corners = sorted(set(int(c) for c in obj.Corners))
+        if len(corners) != 4 or not all(0 <= c < len(breaks) for c in corners):
+            raise BoundaryError(f"{obj.Label}: Corners must list 4 different vertex indices "
+                                f"between 0 and {len(breaks) - 1} (the loop's vertices), "
+                                f"got {list(obj.Corners)}")
+        corners = [breaks[c] for c in corners]
+    else:
+        corners = geometry.sharpest_corners(loop, 4)
+        if len(corners) < 4:
+            raise BoundaryError(f"{obj.Label}: the loop has fewer than 4 points to put corners "
+                                "on; link finer edges or list Corners")
+    polylines = geometry.split_loop(loop, corners)
+    return polylines, [f"{label} {k + 1}/4" for k in range(4)]
+
+
+def _one_loop(obj, pieces, tolerance):
+    """Join all pieces into one closed loop; an open result names the gap to close."""
+    if len(pieces) == 1 and pieces[0][1]:
+        points, _, label, breaks = pieces[0]
+        return points, breaks, label
+    open_pieces = [p for p in pieces if not p[1]]
+    if len(open_pieces) != len(pieces):
+        raise BoundaryError(f"{obj.Label}: a disk needs one closed loop, but the links give a "
+                            f"closed loop and other edges too ({len(pieces)} pieces); remove "
+                            "the extra edges or use topology annulus")
+    chains = geometry.chain_polylines([p for p, *_ in open_pieces], tolerance)
+    if len(chains) == 1 and chains[0][1]:
+        points, _, parts, chain_breaks = chains[0]
+        breaks = []
+        for (index, reversed_), offset in zip(parts, chain_breaks):
+            piece_points, _, _, piece_breaks = open_pieces[index]
+            last = len(piece_points) - 1
+            local = piece_breaks if not reversed_ else [0] + [last - b for b in piece_breaks[1:]]
+            breaks += [offset + b for b in local]
+        labels = "+".join(dict.fromkeys(open_pieces[i][2] for i, _ in parts))
+        first = chain_breaks[[i for i, _ in parts].index(0)]
+        points, breaks = _rotated(points, breaks, first)
+        return points, breaks, labels
+    raise BoundaryError(_gap_message(obj, chains, open_pieces, tolerance))
+
+
+def _gap_message(obj, chains, pieces, tolerance):
+    """The boundary is open: say where the widest-needed join is."""
+    points, _, parts, _ = chains[0]
+    end, start = points[-1], points[0]
+    if len(chains) == 1:
+        gap = float(np.linalg.norm(end - start))
+        where = "+".join(dict.fromkeys(pieces[i][2] for i, _ in parts))
+        return (f"{obj.Label}: the boundary is open: the ends of {where} at {_fmt(start)} and "
+                f"{_fmt(end)} are {gap:.6g} mm apart (tolerance {tolerance:.3g} mm); close the "
+                "gap or link the missing side")
+    best = None
+    for other, (q, _, other_parts, _) in enumerate(chains[1:], start=1):
+        for a in (start, end):
+            for b in (q[0], q[-1]):
+                gap = float(np.linalg.norm(a - b))
+                if best is None or gap < best[0]:
+                    best = (gap, a, b, other_parts)
+    gap, a, b, other_parts = best
+    first = "+".join(dict.fromkeys(pieces[i][2] for i, _ in parts))
+    second = "+".join(dict.fromkeys(pieces[i][2] for i, _ in other_parts))
+    return (f"{obj.Label}: the boundary is open: a gap of {gap:.6g} mm between {first} at "
+            f"{_fmt(a)} and {second} at {_fmt(b)} (tolerance {tolerance:.3g} mm); move the "
+            "ends together or raise Tolerance")
+
+
+def _rings(obj, pieces, tolerance):
+    formula_count = len(obj.FormulaX)
+    closed = [p for p in pieces if p[1]]
+    if len(closed) != len(pieces):
+        chains = geometry.chain_polylines([p for p, *_ in pieces], tolerance)
+        if not all(c[1] for c in chains):
+            raise BoundaryError(_gap_message(obj, [c for c in chains if not c[1]], pieces,
+                                             tolerance).replace("boundary is open", "ring is open"))
+        closed = [(c[0], True, "+".join(dict.fromkeys(pieces[i][2] for i, _ in c[2])), c[3])
+                  for c in chains]
+    if len(closed) + formula_count != 2:
+        raise BoundaryError(f"{obj.Label}: an annulus needs exactly 2 closed rings, the links "
+                            f"and formulas give {len(closed) + formula_count}")
+    polylines = [np.concatenate([p, p[:1]]) for p, *_ in closed]
+    return polylines, [label for _, _, label, _ in closed]
+
+
+def _fmt(point):
+    return "(" + ", ".join(f"{v:.6g}" for v in point) + ")"
+

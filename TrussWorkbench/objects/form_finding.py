@@ -1,0 +1,129 @@
+"""FormFinding: the solver run on a Patch and CurveNetwork; its Mesh is the evolved surface.
+
+Models: mean-curvature (the paper's flow with tangential redistribution) or static (the
+remeshing of section 5 onto the flow of a refined patch).  Methods: coupled (one run, the
+paper) or two-phase (the flow on the patch refined ``Refine`` times, then the truss patch
+remeshed statically onto that fine minimal surface).
+
+``execute`` fingerprints what the solver would read; when nothing changed (a Placement move,
+a recompute after reopening) the stored result stands and the solver does not run.  The GUI
+sets ``set_progress_handler`` and calls ``request_cancel``; a cancelled run leaves the previous
+result untouched.
+"""
+
+import time
+
+from ..core.errors import SolverError
+from ..core.pipeline import check_reachable_length
+from ..core.projection import ReferenceSurface
+from ..core.flow import FlowSettings
+from .base import RESULTS, BaseProxy, Prop, check_type, require_link
+from .network import TYPE as NETWORK_TYPE, build_network
+from .patch import TYPE as PATCH_TYPE, build_patch
+from . import solving
+from .solving import request_cancel, set_progress_handler  # noqa: F401  (the GUI's hooks)
+
+TYPE = "TrussFormFinding"
+MODELS = ["mean-curvature", "static"]
+METHODS = ["coupled", "two-phase"]
+
+
+class FormFinding(BaseProxy):
+    Type = TYPE
+
+    def properties(self):
+        return super().properties() + [
+            Prop("App::PropertyLink", "Patch", "Inputs", "The Patch to evolve"),
+            Prop("App::PropertyLink", "Network", "Inputs",
+                 "The CurveNetwork to redistribute along (none needed for mode none)"),
+            Prop("App::PropertyEnumeration", "Model", "Solver",
+                 "mean-curvature: the flow; static: remesh onto the refined flow's surface",
+                 MODELS),
+            Prop("App::PropertyEnumeration", "Method", "Solver",
+                 "coupled: flow and redistribution together (the paper); two-phase: flow on a "
+                 "refined patch, then static remeshing onto it", METHODS),
+            Prop("App::PropertyIntegerConstraint", "Refine", "Solver",
+                 "Refinement of the flow phase (two-phase, static)", (4, 1, 64, 1)),
+        ] + solving.solver_properties({"Mode": "length", "Omega": 800.0}) + \
+            solving.result_properties()
+
+    def compute(self, obj):
+        patch_obj = check_type(obj, require_link(obj, "Patch", "Patch"), (PATCH_TYPE,), "Patch")
+        settings = solving.settings_of(obj, "mean-curvature")
+        patch, network = _patch_and_network(obj, patch_obj, settings)
+        two_phase = obj.Method == "two-phase" or obj.Model == "static"
+        key = solving.patch_fingerprint(patch, network, settings, obj.Model, obj.Method,
+                                        int(obj.Refine) if two_phase else 0)
+        if solving.up_to_date(obj, key):
+            return obj.Status
+        if settings.mode == "length":
+            _check_length(obj, patch_obj, patch, network, settings)
+        if two_phase:
+            result, reference, extra = _two_phase(obj, patch_obj, patch, network, settings)
+        else:
+            result, reference = solving.run(obj, patch, network, settings), None
+            extra = {}
+        solving.write_results(obj, result, patch.mesh.F, network, settings, key,
+                              reference=reference, **extra)
+        return _summary(obj)
+
+
+def _patch_and_network(obj, patch_obj, settings):
+    network_obj = obj.Network
+    if network_obj is None:
+        if settings.mode != "none":
+            raise SolverError(f"{obj.Label}: mode {settings.mode} needs a CurveNetwork; link one "
+                              "in Network or set Mode to none")
+        return build_patch(patch_obj), None
+    check_type(obj, require_link(obj, "Network", "CurveNetwork"), (NETWORK_TYPE,),
+               "CurveNetwork")
+    if network_obj.Patch != patch_obj:
+        raise SolverError(f"{obj.Label}: the CurveNetwork {network_obj.Label} belongs to "
+                          f"another patch; link the network of {patch_obj.Label}")
+    patch, network = build_network(network_obj)
+    return patch, network
+
+
+def _check_length(obj, patch_obj, patch, network, settings):
+    start = patch if patch_obj.Initial == "coons" else build_patch(patch_obj, initial="coons")
+    try:
+        check_reachable_length(start, network, settings.length, "mm")
+    except SolverError:
+        raise
+    except ValueError as error:
+        raise SolverError(f"{obj.Label}: {error}".replace("redistribution.length", "Length")) \
+            from None
+
+
+def _two_phase(obj, patch_obj, patch, network, settings):
+    """Flow without redistribution on the refined patch, then the truss patch remeshed
+    statically onto it (its Coons start projected onto the fine surface first)."""
+    started = time.perf_counter()
+    fine = build_patch(patch_obj, refine=int(obj.Refine))
+    flow = FlowSettings(model="mean-curvature", time_step=settings.time_step,
+                        steps=settings.steps, tolerance=settings.tolerance, mode="none")
+    fine_result = solving.run(obj, fine, None, flow, span=(0.0, 0.5), label="flow")
+    reference = ReferenceSurface(fine_result.V, fine.mesh.F, name=f"{obj.Label} refined flow")
+    coons = patch if patch_obj.Initial == "coons" else build_patch(patch_obj, initial="coons")
+    patch.mesh = patch.mesh.with_vertices(reference.project(coons.mesh.V)[0])
+    if settings.mode == "none":
+        raise SolverError(f"{obj.Label}: the two-phase method remeshes along a network; set "
+                          "Mode to uniform or length")
+    static = FlowSettings(model="static", time_step=settings.time_step, steps=settings.steps,
+                          tolerance=settings.tolerance, mode=settings.mode, omega=settings.omega,
+                          length=settings.length)
+    result = solving.run(obj, patch, network, static, reference=reference, span=(0.5, 1.0),
+                         label="remesh")
+    extra = {"seconds": time.perf_counter() - started,
+             "steps": int(fine_result.steps) + int(result.steps),
+             "warnings": list(fine_result.warnings)}
+    return result, reference, extra
+
+
+def _summary(obj):
+    text = (f"OK: {obj.StepsTaken} steps in {obj.Seconds:.2f} s, area "
+            f"{obj.Area.Value:.6g} mm^2, members {obj.LengthsMin.Value:.6g}..."
+            f"{obj.LengthsMax.Value:.6g} mm")
+    if obj.Warnings:
+        text += f"; {len(obj.Warnings)} warning(s): {obj.Warnings[0]}"
+    return text

@@ -1,0 +1,117 @@
+"""Remesh: the static variant (paper section 5) for an existing surface.
+
+Source: a Part face with a rectangular parameter domain (BSpline, Bezier, or any face; the
+object's only face or a chosen Face sub-element) or a Mesh object.  A face is triangulated on a
+fine (u, v) grid as the reference surface; the truss patch is built on its parameter rectangle
+(sides: the four iso-parameter boundary curves) and starts at face.valueAt of its (u, v).  A mesh
+is its own reference; its boundary loop is split into four sides at the sharpest turns and the
+patch starts as their Coons patch projected onto the mesh.
+"""
+
+import numpy as np
+
+from ..core import patch as makers
+from ..core.boundary import chain_sides, polyline_side
+from ..core.errors import MeshError, TrussError
+from ..core.mesh import SurfaceMesh
+from ..core.network import network_from_patch
+from ..core.projection import ReferenceSurface
+from .. import geometry
+from .base import RESULTS, BaseProxy, Prop, require_link
+from . import solving
+
+TYPE = "TrussRemesh"
+SIDE_SAMPLES_PER_CELL = 4    # boundary polyline points per reference cell
+
+
+class Remesh(BaseProxy):
+    Type = TYPE
+
+    def properties(self):
+        return super().properties() + [
+            Prop("App::PropertyLinkSub", "Source", "Inputs",
+                 "The surface to remesh: a Part object (optionally one Face) or a Mesh"),
+            Prop("App::PropertyEnumeration", "Pattern", "Inputs",
+                 "grid: quads split by one diagonal; diamond: the checkerboard lattice",
+                 ["grid", "diamond"]),
+            Prop("App::PropertyIntegerConstraint", "DivisionsU", "Inputs",
+                 "Truss cells across (between sides 1 and 3)", (10, 1, 10000, 1)),
+            Prop("App::PropertyIntegerConstraint", "DivisionsV", "Inputs",
+                 "Truss cells along sides 1 and 3", (10, 1, 10000, 1)),
+            Prop("App::PropertyStringList", "Families", "Inputs",
+                 "Curve families to redistribute along (rows, columns, diagonals, "
+                 "antidiagonals, boundary)"),
+            Prop("App::PropertyIntegerConstraint", "ReferenceDivisions", "Inputs",
+                 "Cells per parameter direction of a face's reference triangulation",
+                 (64, 2, 4096, 8)),
+        ] + solving.solver_properties({"Mode": "uniform", "Omega": 100.0}) + \
+            solving.result_properties()
+
+    def compute(self, obj):
+        patch, reference, reference_key = build_remesh_patch(obj)
+        network = network_from_patch(patch, list(obj.Families), name=obj.Label)
+        settings = solving.settings_of(obj, "static")
+        key = solving.patch_fingerprint(patch, network, settings, reference_key)
+        if solving.up_to_date(obj, key):
+            return obj.Status
+        result = solving.run(obj, patch, network, settings, reference=reference, label="remesh")
+        solving.write_results(obj, result, patch.mesh.F, network, settings, key,
+                              reference=reference)
+        return (f"OK: {obj.StepsTaken} steps in {obj.Seconds:.2f} s, members "
+                f"{obj.LengthsMin.Value:.6g}...{obj.LengthsMax.Value:.6g} mm, max distance "
+                f"{obj.MaxDistance.Value:.3g} mm")
+
+
+def build_remesh_patch(obj):
+    """(core Patch with its start on the source, ReferenceSurface, reference fingerprint)."""
+    source = require_link(obj, "Source", "source surface")
+    divisions = (int(obj.DivisionsU), int(obj.DivisionsV))
+    maker = makers.MAKERS[obj.Pattern]
+    if hasattr(source, "Mesh") and not hasattr(source, "Shape"):
+        return _mesh_patch(obj, source, maker, divisions)
+    face = _source_face(obj, source)
+    cells = int(obj.ReferenceDivisions)
+    V, F, bounds = geometry.face_parameter_grid(face, cells, cells)
+    reference = ReferenceSurface(V, F, name=f"{obj.Label} reference")
+    sides = [polyline_side(points, name=f"face side {k + 1}") for k, points in
+             enumerate(geometry.face_rectangle_sides(face, bounds, SIDE_SAMPLES_PER_CELL * cells))]
+    patch = maker(chain_sides(sides), divisions, "coons")
+    inside = np.asarray(patch.vertex_side) == -1
+    start = np.array(patch.mesh.V)
+    # patch u runs from side 1 (face v = v0) to side 3: face (u, v) = (patch v, patch u)
+    start[inside] = geometry.face_points(face, bounds, np.asarray(patch.uv)[inside][:, ::-1])
+    patch.mesh = patch.mesh.with_vertices(start)
+    return patch, reference, solving.fingerprint(V, F)
+
+
+def _source_face(obj, source):
+    shape = getattr(source, "Shape", None)
+    if shape is None or shape.isNull():
+        raise TrussError(f"{obj.Label}: {source.Label} has no shape; link a face or a mesh")
+    subelements = [s for s in (obj.Source[1] if obj.Source else []) if s.startswith("Face")]
+    if subelements:
+        return shape.getElement(subelements[0])
+    if len(shape.Faces) != 1:
+        raise TrussError(f"{obj.Label}: {source.Label} has {len(shape.Faces)} faces; choose one "
+                         "(Source = (object, 'FaceN'))")
+    return shape.Faces[0]
+
+
+def _mesh_patch(obj, source, maker, divisions):
+    V, F = geometry.mesh_arrays(source.Mesh)
+    mesh = SurfaceMesh(V, F, name=source.Label)
+    loops = mesh.boundary_loops()
+    if len(loops) != 1:
+        raise MeshError(f"{obj.Label}: the mesh {source.Label} has {len(loops)} boundary loops; "
+                        "remeshing needs a disk (one boundary loop)")
+    loop = mesh.V[loops[0]]
+    corners = geometry.sharpest_corners(loop, 4)
+    sides = [polyline_side(points, name=f"mesh side {k + 1}")
+             for k, points in enumerate(geometry.split_loop(loop, corners))]
+    reference = ReferenceSurface(mesh.V, mesh.F, name=f"{obj.Label} reference")
+    patch = maker(chain_sides(sides), divisions, "coons")
+    inside = np.asarray(patch.vertex_side) == -1
+    start = np.array(patch.mesh.V)
+    start[inside] = reference.project(start[inside])[0]
+    patch.mesh = patch.mesh.with_vertices(start)
+    return patch, reference, solving.fingerprint(mesh.V, mesh.F)

@@ -1,0 +1,209 @@
+"""What FormFinding and Remesh share: the solver settings and result properties, the progress
+and cancel hooks, the input fingerprint that keeps a Placement change from rerunning the
+solver, and writing a FlowResult into properties.
+
+Results are stored exactly: the evolved vertices in a PropertyVectorList (doubles; the Mesh
+property keeps float32 points) and the faces in the Mesh property (indices are kept).
+"""
+
+import hashlib
+
+import numpy as np
+
+import FreeCAD
+
+from ..core.errors import SolveCancelled
+from ..core.flow import FlowSettings, FlowSolver
+from ..core.metrics import family_statistics, member_lengths
+from ..core.operators import total_area
+from .. import geometry
+from .base import RESULTS, Prop
+
+SOLVER_VERSION = "1"      # part of the fingerprint: bump when the solver's output changes
+MODES = ["none", "uniform", "length"]
+
+_handlers = {"progress": None}
+_cancel = {"requested": False}
+
+
+def set_progress_handler(handler):
+    """Install ``handler(obj, fraction, message)`` called about every 1 % of a solve (the GUI's
+    progress bar; it may process events so that a Cancel button can call request_cancel).
+    None restores the default: a Console message every 10 %."""
+    _handlers["progress"] = handler
+
+
+def request_cancel():
+    """Ask the running solve to stop; its object keeps its previous result."""
+    _cancel["requested"] = True
+
+
+def solver_properties(defaults):
+    """Solver-group properties shared by FormFinding and Remesh (``defaults`` by name)."""
+    return [
+        Prop("App::PropertyEnumeration", "Mode", "Solver",
+             "Tangential redistribution: none, uniform (eq. 6), length (eq. 7)",
+             MODES, initial=defaults.get("Mode", "none")),
+        Prop("App::PropertyFloatConstraint", "Omega", "Solver",
+             "Redistribution speed omega (dimensionless)",
+             (float(defaults.get("Omega", 0.0)), 0.0, 1e9, 10.0)),
+        Prop("App::PropertyFloatConstraint", "TimeStep", "Solver",
+             "Time step tau (dimensionless: geometry scaled to unit size)",
+             (float(defaults.get("TimeStep", 6.25e-3)), 1e-9, 1e3, 1e-3)),
+        Prop("App::PropertyIntegerConstraint", "Steps", "Solver", "Time steps at most",
+             (int(defaults.get("Steps", 800)), 0, 10 ** 7, 10)),
+        Prop("App::PropertyFloatConstraint", "Tolerance", "Solver",
+             "Stop when the relative change of area and of lengths per step is below it "
+             "(0: run all steps)", (float(defaults.get("Tolerance", 0.0)), 0.0, 1.0, 1e-6)),
+        Prop("App::PropertyLength", "Length", "Solver",
+             "Target member length (mode length)", float(defaults.get("Length", 0.0))),
+    ]
+
+
+def result_properties():
+    return [
+        Prop("App::PropertyVectorList", "Vertices", RESULTS,
+             "Evolved vertices, exact doubles in the object's own coordinates"),
+        Prop("App::PropertyArea", "Area", RESULTS, "Area of the evolved surface"),
+        Prop("App::PropertyInteger", "StepsTaken", RESULTS, "Time steps the solver took"),
+        Prop("App::PropertyFloat", "Seconds", RESULTS, "Solver time in seconds"),
+        Prop("App::PropertyBool", "Converged", RESULTS, "The tolerance stopped the solver"),
+        Prop("App::PropertyInteger", "Runs", RESULTS, "How many times the solver ran", 0),
+        Prop("App::PropertyStringList", "Warnings", RESULTS,
+             "What the run missed (lengths not reached, ...)"),
+        Prop("App::PropertyLength", "LengthsMin", RESULTS, "Shortest member (mesh edge)"),
+        Prop("App::PropertyLength", "LengthsMax", RESULTS, "Longest member"),
+        Prop("App::PropertyLength", "LengthsMean", RESULTS, "Mean member length"),
+        Prop("App::PropertyStringList", "FamilyNames", RESULTS, "Curve families, in order"),
+        Prop("App::PropertyIntegerList", "FamilyMembers", RESULTS,
+             "Members whose length the method sets, per family"),
+        Prop("App::PropertyFloatList", "FamilyMin", RESULTS, "Shortest of them (mm)"),
+        Prop("App::PropertyFloatList", "FamilyMax", RESULTS, "Longest of them (mm)"),
+        Prop("App::PropertyFloatList", "FamilyMean", RESULTS, "Their mean (mm)"),
+        Prop("App::PropertyFloatList", "FamilyMaxRelDev", RESULTS,
+             "Largest relative deviation from the target (or the curve's mean)"),
+        Prop("App::PropertyLength", "MaxDistance", RESULTS,
+             "Largest distance of a vertex from the reference surface (static, two-phase)"),
+        Prop("App::PropertyString", "InputHash", RESULTS,
+             "Fingerprint of the solver's inputs (unchanged: no rerun)", hidden=True),
+    ]
+
+
+def settings_of(obj, model):
+    mode = obj.Mode
+    return FlowSettings(model=model, time_step=float(obj.TimeStep), steps=int(obj.Steps),
+                        tolerance=float(obj.Tolerance), mode=mode,
+                        omega=float(obj.Omega) if mode != "none" else 0.0,
+                        length=float(obj.Length.Value) if mode == "length" else None)
+
+
+def fingerprint(*parts):
+    """sha256 of arrays, strings and numbers, in order."""
+    digest = hashlib.sha256(SOLVER_VERSION.encode())
+    for part in parts:
+        if isinstance(part, np.ndarray):
+            digest.update(str(part.dtype).encode() + str(part.shape).encode())
+            digest.update(np.ascontiguousarray(part).tobytes())
+        else:
+            digest.update(repr(part).encode())
+        digest.update(b"|")
+    return digest.hexdigest()
+
+
+def patch_fingerprint(patch, network, settings, *extra):
+    """Everything the solver reads of a patch: mesh, uv, sides (sampled), network, settings."""
+    fractions = np.linspace(0.0, 1.0, 65)
+    sides = [side.points_at_fractions(fractions)[0] for side in (patch.sides or [])]
+    parts = [patch.mesh.V, patch.mesh.F, np.asarray(patch.uv, dtype=np.float64)] + sides
+    if patch.side_parameter is not None:
+        parts.append(np.asarray(patch.side_parameter, dtype=np.float64))
+    if network is not None:
+        parts += [np.asarray(network.nodes), np.asarray(network.offsets),
+                  np.asarray(network.closed), np.asarray(network.side)]
+    parts.append(sorted(vars(settings).items()))
+    return fingerprint(*parts, *extra)
+
+
+def up_to_date(obj, key):
+    """True when the stored results were made from inputs with this fingerprint."""
+    return obj.InputHash == key and len(obj.Vertices) > 0
+
+
+def run(obj, patch_or_mesh, network, settings, reference=None, span=(0.0, 1.0), label="flow"):
+    """One FlowSolver run with the progress and cancel hooks -> FlowResult."""
+    if span[0] == 0.0:
+        _cancel["requested"] = False
+    solver = FlowSolver(patch_or_mesh, network, settings, reference=reference)
+    handler = _handlers["progress"] or _console_progress
+    low, high = span
+
+    def progress(step, steps, info=None):
+        fraction = low + (high - low) * step / max(steps, 1)
+        message = f"{label} step {step}/{steps}"
+        if info and "area" in info:
+            message += f", area {float(info['area']):.6g}"
+        handler(obj, fraction, message)
+
+    def cancel():
+        return _cancel["requested"]
+
+    try:
+        return solver.run(progress=progress, cancel=cancel)
+    except SolveCancelled:
+        _cancel["requested"] = False
+        raise
+
+
+_shown_tenths = {}
+
+
+def _console_progress(obj, fraction, message):
+    """The default handler: one Console line per tenth of the solve."""
+    tenth = int(10 * fraction + 1e-9)
+    if _shown_tenths.get(obj.Name) == tenth:
+        return
+    _shown_tenths[obj.Name] = tenth
+    FreeCAD.Console.PrintMessage(f"{obj.Label}: {100 * fraction:.0f} % ({message})\n")
+
+
+def write_results(obj, result, F, network, settings, key, reference=None, seconds=None,
+                  steps=None, warnings=()):
+    """Store a FlowResult: Vertices, Mesh, statistics, fingerprint; Runs counts up."""
+    V = np.asarray(result.V, dtype=np.float64)
+    F = np.asarray(F, dtype=np.int64)
+    obj.Vertices = geometry.vectors(V)
+    obj.Mesh = geometry.make_mesh(V, F, obj.Placement)
+    obj.Area = float(total_area(V, F))
+    obj.StepsTaken = int(result.steps if steps is None else steps)
+    obj.Seconds = float(result.seconds if seconds is None else seconds)
+    obj.Converged = bool(result.converged)
+    obj.Warnings = list(warnings) + list(result.warnings)
+    from ..core.mesh import SurfaceMesh
+    lengths = member_lengths(V, SurfaceMesh(V, F, validate=False).edges)
+    obj.LengthsMin, obj.LengthsMax = float(lengths.min()), float(lengths.max())
+    obj.LengthsMean = float(lengths.mean())
+    rows = family_statistics(network, V, settings.mode, settings.length) if network else []
+    obj.FamilyNames = [r["name"] for r in rows]
+    obj.FamilyMembers = [int(r["members"]) for r in rows]
+    obj.FamilyMin = [float(r["min"]) for r in rows]
+    obj.FamilyMax = [float(r["max"]) for r in rows]
+    obj.FamilyMean = [float(r["mean"]) for r in rows]
+    obj.FamilyMaxRelDev = [float(r["max_rel_dev"]) for r in rows]
+    obj.MaxDistance = float(reference.project(V)[2].max()) if reference is not None else 0.0
+    obj.InputHash = key
+    obj.Runs = obj.Runs + 1
+
+
+def vertices_and_faces(obj):
+    """(V (n,3) float64 exact, F (m,3) int64) of a FormFinding/Remesh result, in document
+    coordinates (its Placement applied); any other Mesh feature gives its float32 mesh."""
+    if "Vertices" in obj.PropertiesList and len(obj.Vertices):
+        V = geometry.as_array(obj.Vertices)
+        _, F = geometry.mesh_arrays(obj.Mesh)
+        matrix = obj.Placement.toMatrix()
+        if not matrix.isUnity():
+            A = np.array(matrix.A).reshape(4, 4)
+            V = V @ A[:3, :3].T + A[:3, 3]
+        return V, F
+    return geometry.mesh_arrays(obj.Mesh)
+
