@@ -15,7 +15,7 @@ from .expressions import compile_expression, evaluate_checked
 
 TABLE_SAMPLES = 4097          # arclength table of a formula side (odd: Richardson on pairs)
 RELATIVE_TOLERANCE = 1e-6     # default gap tolerance, times the loop's bounding-box diagonal
-CROSSING_SAMPLES = 128        # segments per side in the coarse crossing test
+CROSSING_SAMPLES = 64         # segments per side in the coarse crossing test
 
 
 class Side:

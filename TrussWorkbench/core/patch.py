@@ -250,9 +250,23 @@ def _side_points(side, fractions, spacing):
 
 
 def _nearest_arclength(side, point):
-    """Arclength along ``side`` of its table sample nearest ``point``."""
+    """Arclength along ``side`` of its point nearest ``point``: the nearest table sample,
+    refined by golden-section search between its neighbours."""
+    table = side._t_table
     nearest = int(np.argmin(np.linalg.norm(side._points - point, axis=1)))
-    return float(side._s_table[nearest]) % side.length
+    lo, hi = table[max(nearest - 1, 0)], table[min(nearest + 1, len(table) - 1)]
+    ratio = (np.sqrt(5.0) - 1.0) / 2.0
+
+    def distance(t):
+        return float(np.linalg.norm(side.evaluate([t])[0] - point))
+
+    for _ in range(60):
+        a, b = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
+        if distance(a) < distance(b):
+            hi = b
+        else:
+            lo = a
+    return float(side.arclength([0.5 * (lo + hi)])[0]) % side.length
 
 
 def _divisions(divisions, name, minimum):
