@@ -99,28 +99,57 @@ def flow_settings(spec, model=None, mode=None):
 
 
 def check_reachable_length(patch, network, target, units=""):
-    """Refuse a target length far outside the mesh's natural member length.
+    """Refuse a target length that the mesh cannot take.
 
-    The natural length is the median of the length-controlled members (inner segments of the
-    inner curves) on the Coons start.  Raises SpecError naming the band that can be reached.
+    Two tests on the Coons start: (a) every length-controlled curve must hold its inner
+    segments, (k - 2) target < the curve's length (eq. 31 leaves the two end segments to absorb
+    the rest, so they would need a negative length); (b) the target must lie within
+    REACHABLE_LENGTH_RATIO of the natural member length (the median of the controlled
+    segments): beyond it the end segments dwarf the members and the mesh folds.
+
+    Raises:
+        SpecError naming the curve or the band that can be reached.
     """
     from .metrics import curve_segments
     segments = curve_segments(network)
+    curve = segments["curve"]
+    V = patch.mesh.V
+    h = np.linalg.norm(V[segments["end"]] - V[segments["start"]], axis=1)
+    controlled_curve = ((np.asarray(network.side) < 0) & ~np.asarray(network.closed, dtype=bool))
     inner = ((segments["position"] >= 1) & (segments["position"] <= segments["count"] - 2)
-             & (np.asarray(network.side)[segments["curve"]] < 0)
-             & ~np.asarray(network.closed, dtype=bool)[segments["curve"]])
+             & controlled_curve[curve])
     if not inner.any():
         raise SpecError("redistribution.length: no curve of the chosen families has inner "
                         "segments whose length could be set; add inner families or use "
                         'mode = "uniform"')
-    V = patch.mesh.V
-    h = np.linalg.norm(V[segments["end"][inner]] - V[segments["start"][inner]], axis=1)
-    natural = float(np.median(h))
+    curve_count = len(network.offsets) - 1
+    curve_length = np.bincount(curve, weights=h, minlength=curve_count)
+    inner_count = np.bincount(curve[inner], minlength=curve_count)
+    too_long = np.flatnonzero(controlled_curve & (inner_count * target >= curve_length))
+    if too_long.size:
+        worst = int(too_long[np.argmax(inner_count[too_long])])
+        limit = float(np.min(curve_length[too_long] / inner_count[too_long]))
+        label = _curve_label(network, worst)
+        raise SpecError(f"redistribution.length = {target:g} {units} cannot be reached: curve "
+                        f"{label} is about {curve_length[worst]:.4g} {units} long and its "
+                        f"{inner_count[worst]} inner members alone would need "
+                        f"{inner_count[worst] * target:.4g}; choose a length below "
+                        f"{limit:.4g} or change mesh.divisions")
+    natural = float(np.median(h[inner]))
     low, high = (ratio * natural for ratio in REACHABLE_LENGTH_RATIO)
     if not low <= target <= high:
         raise SpecError(f"redistribution.length = {target:g} {units} cannot be reached on this "
                         f"mesh: its members are about {natural:.4g} {units} long; choose a "
                         f"length between {low:.4g} and {high:.4g} or change mesh.divisions")
+
+
+def _curve_label(network, index):
+    curves = getattr(network, "curves", None)
+    if not curves:
+        return f"#{index}"
+    family = curves[index].family
+    position = sum(1 for c in curves[:index] if c.family == family)
+    return f'"{family}[{position}]"'
 
 
 def solve_spec(spec, progress=None, cancel=None):

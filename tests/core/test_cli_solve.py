@@ -1,0 +1,221 @@
+"""`python3 -m TrussWorkbench solve`: the report file, exit codes, one-line errors, Ctrl-C, the
+units, and the paper's Example 2 (Table 4) through the whole pipeline."""
+
+import dataclasses
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from TrussWorkbench import cli
+from TrussWorkbench.core import pipeline
+from TrussWorkbench.core.errors import SpecError
+from TrussWorkbench.spec import load_spec
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+PYTHON = "/usr/bin/python3"
+
+# A saddle spanned by four polylines; `scale` multiplies every coordinate.
+SMALL = """\
+name = "{name}"
+units = "{units}"
+[boundary]
+[[boundary.sides]]
+points = [[0, 0, 0], [{s}, 0, {h}], [{d}, 0, 0]]
+[[boundary.sides]]
+points = [[{d}, 0, 0], [{d}, {s}, {mh}], [{d}, {d}, 0]]
+[[boundary.sides]]
+points = [[{d}, {d}, 0], [{s}, {d}, {h}], [0, {d}, 0]]
+[[boundary.sides]]
+points = [[0, {d}, 0], [0, {s}, {mh}], [0, 0, 0]]
+[mesh]
+divisions = [6, 6]
+pattern = "grid"
+[flow]
+steps = {steps}
+[redistribution]
+mode = "{mode}"
+omega = 200
+{length}families = ["rows", "columns", "boundary"]
+[truss]
+diameter = {diameter}
+wall = {wall}
+node_diameter = {node}
+group_tolerance = {tolerance}
+"""
+
+
+def small_spec(tmp_path, scale=1.0, units="m", name="small", steps=40, mode="uniform",
+               length=None):
+    text = SMALL.format(name=name, units=units, s=0.5 * scale, d=1.0 * scale, h=0.2 * scale,
+                        mh=-0.2 * scale, steps=steps, mode=mode,
+                        length="" if length is None else f"length = {length * scale!r}\n",
+                        diameter=0.008 * scale, wall=0.001 * scale, node=0.02 * scale,
+                        tolerance=0.0005 * scale)
+    path = tmp_path / f"{name}.toml"
+    path.write_text(text)
+    return str(path)
+
+
+def run_cli(*args, cwd=ROOT):
+    return subprocess.run([PYTHON, "-m", "TrussWorkbench", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=120)
+
+
+def all_numbers(value):
+    if isinstance(value, dict):
+        for item in value.values():
+            yield from all_numbers(item)
+    elif isinstance(value, list):
+        for item in value:
+            yield from all_numbers(item)
+    elif isinstance(value, (int, float)) and not isinstance(value, bool):
+        yield value
+
+
+def test_solve_writes_the_report(tmp_path):
+    spec = small_spec(tmp_path)
+    report_path = tmp_path / "out" / "small-report.json"
+    done = run_cli("solve", spec, "--report", str(report_path))
+    assert done.returncode == 0, done.stderr
+    report = json.loads(report_path.read_text())
+    assert set(report) >= {"mesh", "members", "families", "surface", "solver", "warnings",
+                           "units"}
+    assert report["mesh"] == {"vertices": 49, "faces": 72, "edges": 120}
+    assert set(report["members"]) >= {"count", "distinct_lengths", "equal_fraction", "groups"}
+    assert report["members"]["count"] == 120
+    assert sum(g["count"] for g in report["members"]["groups"]) == 120
+    assert {f["name"] for f in report["families"]} == {"rows", "columns", "boundary"}
+    for row in report["families"]:
+        assert set(row) == {"name", "members", "target", "min", "max", "mean", "max_rel_dev"}
+        assert row["target"] is None and row["min"] <= row["mean"] <= row["max"]
+    # rows and columns of a 6 x 6 grid: 5 inner curves of 6 members each
+    assert [f["members"] for f in report["families"] if f["name"] != "boundary"] == [30, 30]
+    assert set(report["surface"]) >= {"area", "max_abs_mean_curvature",
+                                      "max_distance_to_reference"}
+    assert report["solver"]["steps"] == 40 and report["units"] == "m"
+    assert all(math.isfinite(x) for x in all_numbers(report))
+    # progress: one stderr line per 10 %, the last at 100 %
+    lines = done.stderr.strip().splitlines()
+    assert 10 <= len(lines) <= 12 and "100 %" in lines[-1]
+    assert "equal members" in done.stdout
+
+
+def test_bad_spec_exits_2_with_one_line(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(open(small_spec(tmp_path)).read().replace("[6, 6]", "[0, 6]"))
+    done = run_cli("solve", str(path), "--report", str(tmp_path / "r.json"))
+    assert done.returncode == 2
+    assert done.stderr.splitlines() == [
+        "error: bad.toml: mesh.divisions must be two positive integers, got [0, 6]"]
+    assert not (tmp_path / "r.json").exists()
+    missing = run_cli("solve", str(tmp_path / "nothere.toml"))
+    assert missing.returncode == 2 and len(missing.stderr.splitlines()) == 1
+
+
+def test_unreachable_length_is_refused_before_the_solve(tmp_path):
+    example = os.path.join(ROOT, "examples", "example2.toml")
+    for length, words in ((0.2, 'curve "diagonals[6]"'), (0.01, "its members are about")):
+        path = tmp_path / f"example2-{length}.toml"
+        path.write_text(open(example).read().replace("length = 0.1\n", f"length = {length}\n"))
+        done = run_cli("solve", str(path), "--quiet")
+        assert done.returncode == 2, done.stderr
+        (line,) = done.stderr.splitlines()
+        assert line.startswith("error: redistribution.length = ") and "cannot be reached" in line
+        assert words in line
+
+
+def test_ctrl_c_exits_130_without_traceback():
+    example = os.path.join(ROOT, "examples", "example2.toml")
+    process = subprocess.Popen([PYTHON, "-m", "TrussWorkbench", "solve", example], cwd=ROOT,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = process.stderr.readline()          # the first progress line: the solve is running
+    assert "example2:" in first
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=30)
+    assert process.returncode == 130
+    assert "Traceback" not in err and err.strip().splitlines()[-1] == \
+        "error: interrupted (Ctrl-C); stopped"
+
+
+def test_internal_error_exits_1_with_a_short_message(tmp_path, monkeypatch, capsys):
+    spec = small_spec(tmp_path)
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("boom")
+    monkeypatch.setattr(pipeline, "solve_spec", broken)
+    assert cli.main(["solve", spec, "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert err.splitlines() == ["error: internal error: RuntimeError: boom (rerun with --debug "
+                                "for the traceback)"]
+    assert cli.main(["solve", spec, "--quiet", "--debug"]) == 1
+    assert "Traceback" in capsys.readouterr().err
+
+
+def test_mm_and_m_give_the_same_structure(tmp_path):
+    """The solver is scale invariant: the spec in mm is the spec in m times 1000."""
+    in_m = pipeline.solve_spec(load_spec(small_spec(tmp_path, 1.0, "m", "in-m", 30, "length",
+                                                    0.17)))
+    in_mm = pipeline.solve_spec(load_spec(small_spec(tmp_path, 1000.0, "mm", "in-mm", 30,
+                                                     "length", 0.17)))
+    np.testing.assert_allclose(in_mm.V, 1000.0 * in_m.V, rtol=1e-9, atol=1e-9 * 1000.0)
+    a, b = in_m.report, in_mm.report
+    assert b["units"] == "mm" and a["units"] == "m"
+    assert b["members"]["distinct_lengths"] == a["members"]["distinct_lengths"]
+    for ga, gb in zip(a["members"]["groups"], b["members"]["groups"]):
+        for key in ("length", "min", "max"):
+            assert gb[key] == pytest.approx(1000.0 * ga[key], rel=1e-9)
+    for fa, fb in zip(a["families"], b["families"]):
+        for key in ("min", "max", "mean"):
+            assert fb[key] == pytest.approx(1000.0 * fa[key], rel=1e-9)
+        assert fb["max_rel_dev"] == pytest.approx(fa["max_rel_dev"], rel=1e-6, abs=1e-12)
+    assert b["surface"]["area"] == pytest.approx(1e6 * a["surface"]["area"], rel=1e-9)
+    assert b["surface"]["max_abs_mean_curvature"] == pytest.approx(
+        a["surface"]["max_abs_mean_curvature"] / 1000.0, rel=1e-6)
+
+
+def test_example2_matches_table4():
+    """The paper's Example 2, structure 2: 438 members, 200 on the diagonal curves with the
+    prescribed length 0.1; Table 4: max 0.100124, min 0.099969, mean 0.100010."""
+    spec = load_spec(os.path.join(ROOT, "examples", "example2.toml"))
+    solution = pipeline.solve_spec(spec)
+    report = solution.report
+    assert report["mesh"] == {"vertices": 163, "faces": 276, "edges": 438}
+    rows = {row["name"]: row for row in report["families"]}
+    diagonal = [rows["diagonals"], rows["antidiagonals"]]
+    assert sum(row["members"] for row in diagonal) == 200
+    for row in diagonal:
+        assert row["target"] == 0.1
+        assert abs(row["mean"] - 0.100010) < 2e-5
+        # the paper's admissible tolerance (Example 1): about 1 % of the member length
+        assert row["max_rel_dev"] < 0.01
+        assert 0.099 < row["min"] <= row["max"] < 0.101
+    assert rows["boundary"]["target"] is None and rows["boundary"]["max_rel_dev"] < 1e-3
+    assert report["solver"]["steps"] == 800
+    assert report["members"]["count"] == 438
+
+
+def test_example1_and_bezier_specs_solve_briefly():
+    """The other examples go through the pipeline (few steps: only the wiring is checked)."""
+    one = load_spec(os.path.join(ROOT, "examples", "example1.toml"))
+    one = dataclasses.replace(one, flow=dataclasses.replace(one.flow, steps=20))
+    report = pipeline.solve_spec(one).report
+    assert report["mesh"]["vertices"] == 17 * 17 and report["solver"]["steps"] == 20
+    bezier = load_spec(os.path.join(ROOT, "examples", "bezier-remesh.toml"))
+    bezier = dataclasses.replace(bezier, flow=dataclasses.replace(bezier.flow, steps=20))
+    report = pipeline.solve_spec(bezier).report
+    assert report["model"] == "static" and report["surface"]["max_distance_to_reference"] < 1e-9
+
+
+def test_step_surface_needs_run(tmp_path):
+    (tmp_path / "shell.step").write_text("ISO-10303-21;\n")
+    path = tmp_path / "shell.toml"
+    path.write_text('[surface]\nfile = "shell.step"\n[mesh]\ndivisions = [4, 4]\n[flow]\n'
+                    'model = "static"\n[redistribution]\nmode = "uniform"\nomega = 100\n')
+    with pytest.raises(SpecError, match="use `python3 -m TrussWorkbench run`"):
+        pipeline.solve_spec(load_spec(str(path)))
