@@ -11,7 +11,7 @@
     tw.export_step(truss, "truss.step"); tw.export_cutlist(truss, "cutlist.csv")
 
 Keywords follow the spec keys (DESIGN.md section 5); lengths are in mm.  A view provider is
-attached only when the GUI is up (TrussWorkbench.gui.view_providers.attach_view_provider).
+attached only when the GUI is up (TrussWorkbench.gui.view_providers.attach).
 """
 
 from .freecad_path import ensure_freecad
@@ -223,7 +223,8 @@ def _polyline_feature(doc, points, name):
 
 
 def _attach(obj, kind):
-    """Give the object its view provider in the GUI (never imported without it)."""
+    """Give the object its view provider in the GUI (never imported without it); the GUI reads
+    the kind from the proxy's Type ("Truss" + kind)."""
     if FreeCAD.GuiUp:
         from .gui import view_providers
-        view_providers.attach_view_provider(obj, kind)
+        view_providers.attach(obj)
