@@ -12,7 +12,7 @@ node touch without a gap and the member never pokes out of the far side of the n
 ``cut_length = node_length - 2 * setback``.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -206,6 +206,24 @@ class Fabrication:
     def group_length_of_member(self):
         """(k,) the nominal length each member is cut to."""
         return np.array([g.length for g in self.groups])[self.group_of_member]
+
+    def scaled(self, factor):
+        """The same truss with every length times ``factor`` (e.g. 1000: m -> mm).
+
+        The groups keep their members (no regrouping, so round-off cannot move a member).
+        """
+        f = float(factor)
+        if not (np.isfinite(f) and f > 0):
+            raise TrussError(f"truss scale {factor} must be a positive number")
+        m, n = self.members, self.nodes
+        profile = Profile(self.profile.kind, self.profile.diameter * f, self.profile.wall * f)
+        members = replace(m, start=m.start * f, end=m.end * f, node_length=m.node_length * f,
+                          setback=m.setback * f, cut_length=m.cut_length * f)
+        groups = [replace(g, length=g.length * f, min=g.min * f, max=g.max * f,
+                          total=g.total * f) for g in self.groups]
+        return replace(self, profile=profile, node_diameter=self.node_diameter * f,
+                       tolerance=self.tolerance * f, members=members,
+                       nodes=replace(n, V=n.V * f), groups=groups)
 
 
 def fabricate(V, E, profile, node_diameter, tolerance):

@@ -76,8 +76,13 @@ def node_solids(fab):
             for p in np.asarray(fab.nodes.V)]
 
 
-def truss_shape(fab, nodes=True):
-    """Part.Compound of the member solids (by member id) followed by the node spheres."""
+def truss_shape(fab, nodes=True, scale=1.0):
+    """Part.Compound of the member solids (by member id) followed by the node spheres.
+
+    ``scale``: document units (mm) per unit of ``fab`` (1000 for a truss in m).
+    """
+    if scale != 1.0:
+        fab = fab.scaled(scale)
     solids = member_solids(fab)
     if nodes:
         solids += node_solids(fab)

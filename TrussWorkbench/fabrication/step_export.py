@@ -30,7 +30,7 @@ def _safe_name(name):
 
 
 def build_assembly(doc, fab, name="truss", nodes=True):
-    """Add the prototypes and links of ``fab`` to ``doc``.
+    """Add the prototypes and links of ``fab`` to ``doc`` (object names are the STEP names).
 
     Returns:
         (assembly App::Part, prototypes list, member links list, node links list)
@@ -41,7 +41,6 @@ def build_assembly(doc, fab, name="truss", nodes=True):
     for group, shape in zip(fab.groups, group_prototypes(fab)):
         feature = doc.addObject("Part::Feature", group.id)
         feature.Shape = shape
-        feature.Label = group.id
         prototypes.append(feature)
     origin, direction = fab.placements()
     member_links = []
@@ -49,33 +48,31 @@ def build_assembly(doc, fab, name="truss", nodes=True):
         link = doc.addObject("App::Link", member_label(member))
         link.LinkedObject = prototypes[g]
         link.Placement = member_placement(origin[member], direction[member])
-        link.Label = member_label(member)
         member_links.append(link)
     node_links = []
     if nodes:
         sphere = doc.addObject("Part::Feature", NODE_PART)
         sphere.Shape = node_prototype(fab.node_diameter)
-        sphere.Label = NODE_PART
         prototypes.append(sphere)
         for node, p in enumerate(np.asarray(fab.nodes.V)):
             link = doc.addObject("App::Link", node_label(node))
             link.LinkedObject = sphere
             link.Placement = FreeCAD.Placement(FreeCAD.Vector(*map(float, p)), FreeCAD.Rotation())
-            link.Label = node_label(node)
             node_links.append(link)
     assembly.Group = member_links + node_links
     # the prototypes stay outside the assembly: they are exported once, through the links
     return assembly, prototypes, member_links, node_links
 
 
-def export_step(fab, path, name="truss", nodes=True):
-    """Write ``fab`` to a STEP file at ``path`` (lengths taken as mm, FreeCAD's unit).
+def export_step(fab, path, name="truss", nodes=True, scale=1.0):
+    """Write ``fab`` to a STEP file at ``path`` (the file's unit is mm, FreeCAD's).
 
     Args:
         fab: members.Fabrication.
         path: the .step file to write (its folder must exist).
         name: the top assembly's name.
         nodes: also write the node spheres.
+        scale: mm per unit of ``fab`` (1000 for a truss in m, 1 for one in mm).
 
     Returns:
         dict: path, bytes, seconds, parts (group ids and "NODE"), instances (count).
@@ -88,11 +85,13 @@ def export_step(fab, path, name="truss", nodes=True):
     if not os.path.isdir(folder):
         raise TrussError(f"STEP export: folder {folder} does not exist; create it first")
     began = time.perf_counter()
+    if scale != 1.0:
+        fab = fab.scaled(scale)
     previous = FreeCAD.ActiveDocument.Name if FreeCAD.ActiveDocument else None
     doc = _temporary_document()
     try:
         assembly, prototypes, member_links, node_links = build_assembly(doc, fab, name, nodes)
-        doc.recompute()
+        # no recompute: links need none, the file is the same and 2000 members save 2 s
         if os.path.exists(path):
             os.remove(path)
         Import.export([assembly], path)

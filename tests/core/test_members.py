@@ -137,3 +137,19 @@ def test_node_csv_rows(tmp_path):
                        "90.0 45.0 45.0"]
     assert sum(int(r[4]) for r in rows[1:]) == 2 * 16
     assert [float(v) for v in rows[9][1:4]] == [2000.0, 2000.0, 0.0]
+
+
+def test_scaled_truss_equals_the_truss_of_scaled_input():
+    mesh = split_grid(3, 2, 1.0)                       # in m
+    in_m = fabricate(mesh.V, mesh.edges, Profile("tube", 0.04, 0.003), 0.1, 0.0005)
+    in_mm = fabricate(mesh.V * 1000, mesh.edges, TUBE, 100.0, 0.5)
+    scaled = in_m.scaled(1000.0)
+    assert scaled.profile == in_mm.profile
+    assert [g.members for g in scaled.groups] == [g.members for g in in_mm.groups]
+    np.testing.assert_allclose([g.length for g in scaled.groups],
+                               [g.length for g in in_mm.groups], rtol=1e-14)
+    np.testing.assert_allclose(scaled.members.cut_length, in_mm.members.cut_length, rtol=1e-14)
+    np.testing.assert_allclose(scaled.placements()[0], in_mm.placements()[0], rtol=1e-14,
+                               atol=1e-9)
+    assert scaled.members.setback == pytest.approx(in_mm.members.setback, rel=1e-14)
+    np.testing.assert_allclose(scaled.nodes.V, in_mm.nodes.V, rtol=1e-15)

@@ -109,3 +109,24 @@ def test_export_into_a_missing_folder_is_an_error(tmp_path):
     fab = fabricate(mesh.V, mesh.edges, Profile("rod", 24.0), NODE_DIAMETER, 1.0)
     with pytest.raises(TrussError, match="does not exist"):
         export_step(fab, tmp_path / "no" / "such.step")
+
+
+def test_all_outputs_of_a_truss_in_metres_with_the_step_in_mm(tmp_path):
+    from TrussWorkbench.fabrication.outputs import write_outputs
+    mesh = dome(3, 2, h=1.0, rise=0.6)                     # m
+    fab = fabricate(mesh.V, mesh.edges, Profile("rod", 0.024), 0.1, 0.002)
+    history = {"length_error": np.geomspace(1, 1e-5, 20), "area_change": np.geomspace(1, 1e-8, 20)}
+    written = write_outputs(fab, tmp_path, "dome", history=history, scale=1000.0)
+    for key in ("cutlist", "nodes", "png", "convergence"):
+        assert os.path.getsize(written[key]) > 0
+    assert os.path.basename(written["cutlist"]) == "dome-cutlist.csv"
+    assert os.path.basename(written["nodes"]) == "dome-nodes.csv"
+    summary = read_step_summary(written["step"]["path"])
+    members = len(fab.members.ids)
+    rods = [s for s in summary["solids"]
+            if all(f.Surface.__class__.__name__ != "Sphere" for f in s.Faces)]
+    assert len(rods) == members and len(summary["solids"]) == members + len(fab.nodes.ids)
+    volumes = sorted(s.Volume for s in rods)
+    expected = sorted(profile_volume(Profile("rod", 24.0), 1000.0 * fab.groups[g].length)
+                      for g in fab.group_of_member)
+    np.testing.assert_allclose(volumes, expected, rtol=1e-6)
