@@ -1,0 +1,315 @@
+"""OpenMesh bridge: mesh files (obj, off, ply, stl), half-edge checks and edge paths.
+
+The only module that imports ``openmesh``.  OpenMesh 1.2.1 segfaults on a face that repeats a
+vertex and silently drops non-manifold, duplicate and inconsistently oriented faces (and faces
+with out-of-range indices when reading), so faces are validated in numpy first
+(``core.mesh.validate_faces``) and face counts are compared after every build or read.
+``write_mesh`` returns nothing in OpenMesh: the written file is checked instead.
+"""
+
+import os
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import dijkstra
+
+from ..core.errors import MeshError
+from ..core.mesh import SurfaceMesh, validate_faces
+
+FORMATS = (".obj", ".off", ".ply", ".stl")
+
+
+def _openmesh():
+    try:
+        import openmesh
+    except ImportError:
+        raise MeshError("openmesh is not installed; run `bash tools/setup.sh` (or `make setup`)") \
+            from None
+    return openmesh
+
+
+def _format(path, name):
+    extension = os.path.splitext(str(path))[1].lower()
+    if extension not in FORMATS:
+        raise MeshError(f"{name}: unknown mesh format {extension or '(none)'!r}; use one of "
+                        f"{', '.join(FORMATS)}")
+    return extension
+
+
+def to_trimesh(V, F, name="mesh"):
+    """An ``openmesh.TriMesh`` of V (n, 3), F (m, 3), refusing faces OpenMesh would drop.
+
+    Raises:
+        MeshError: invalid faces (see validate_faces), or a face OpenMesh refused (for example
+            an edge used twice in the same direction: inconsistent orientation), naming it.
+    """
+    V = np.ascontiguousarray(V, dtype=np.float64)
+    F = validate_faces(F, len(V), name)
+    mesh = _openmesh().TriMesh(V, F)
+    if mesh.n_faces() != len(F):
+        built = mesh.face_vertex_indices()
+        first = _first_missing_face(F, built)
+        raise MeshError(f"{name}: OpenMesh refused face {first} {F[first].tolist()} "
+                        f"({len(F) - mesh.n_faces()} of {len(F)} faces dropped: a complex vertex "
+                        "or an inconsistently oriented edge); repair or reorient the mesh")
+    return mesh
+
+
+def _first_missing_face(F, built):
+    """Index of the first face of F that is not in the built face list (kept in order)."""
+    k = 0
+    for index, face in enumerate(F):
+        if k < len(built) and np.array_equal(np.sort(built[k]), np.sort(face)):
+            k += 1
+        else:
+            return index
+    return len(F) - 1
+
+
+def read_mesh(path, name=None):
+    """Read a triangle mesh file into a SurfaceMesh.
+
+    Polygons are triangulated by OpenMesh.  The number of faces read is compared with the number
+    the file declares (polygon count, and triangle count where the format gives polygon sizes).
+
+    Raises:
+        MeshError: a missing or empty file, an unknown format, no faces, or faces dropped by
+            OpenMesh (non-manifold, duplicate, degenerate, out of range).
+    """
+    path = os.fspath(path)
+    name = name or os.path.basename(path)
+    _format(path, name)
+    if not os.path.isfile(path) or os.path.getsize(path) == 0:
+        raise MeshError(f"{name}: no such mesh file (or it is empty): {path}")
+    mesh = _openmesh().read_trimesh(path)
+    faces = mesh.n_faces()
+    if faces == 0:
+        raise MeshError(f"{name}: no triangles could be read from {path}; check the file")
+    vertices, polygons, triangles = declared_counts(path)
+    expected = triangles if triangles is not None else polygons
+    if expected is not None and faces < expected:
+        raise MeshError(f"{name}: OpenMesh read {faces} of {expected} triangles; the others are "
+                        "non-manifold, duplicate, degenerate or refer to missing vertices: repair "
+                        "the mesh")
+    V = mesh.points()
+    # OpenMesh adds a face it cannot attach (a non-manifold edge, a duplicate) on fresh copies of
+    # its vertices, so a split-off face shows as extra vertices
+    if vertices is None:
+        split = len(V) - len(np.unique(V, axis=0))
+    else:
+        split = len(V) - vertices
+    if split > 0:
+        raise MeshError(f"{name}: {split} vertices had to be duplicated to read the faces: the "
+                        "mesh has non-manifold edges or duplicate faces; repair the mesh")
+    F = mesh.face_vertex_indices()
+    used = np.zeros(len(V), dtype=bool)
+    used[F.ravel()] = True
+    if not used.all():
+        # isolated vertices carry no surface; drop them and renumber
+        remap = np.cumsum(used) - 1
+        V, F = V[used], remap[F]
+    return SurfaceMesh(V, F, name)
+
+
+def write_mesh(mesh, path):
+    """Write a SurfaceMesh to .obj/.off/.ply/.stl and check the file was written.
+
+    OBJ, OFF and PLY are written here as text with 17 significant digits (OpenMesh's writers
+    keep 6 decimals); STL (single precision by format) is written by OpenMesh in binary.  The
+    faces go through OpenMesh either way, so a face it would refuse is an error.
+
+    Raises:
+        MeshError: an unknown format, invalid faces, or no (or an empty) file afterwards.
+    """
+    path = os.fspath(path)
+    name = getattr(mesh, "name", "mesh")
+    extension = _format(path, name)
+    trimesh = to_trimesh(mesh.V, mesh.F, name)
+    if os.path.exists(path):
+        os.remove(path)
+    try:
+        if extension == ".stl":
+            _openmesh().write_mesh(path, trimesh, binary=True)
+        else:
+            _write_text(mesh.V, mesh.F, path, extension)
+    except OSError as exc:
+        raise MeshError(f"{name}: cannot write {path} ({exc.strerror}); check the folder") \
+            from None
+    if not os.path.isfile(path) or os.path.getsize(path) == 0:
+        raise MeshError(f"{name}: writing {path} produced no file; check the folder exists and "
+                        "is writable")
+    return path
+
+
+def _write_text(V, F, path, extension):
+    vertex_lines = "\n".join(" ".join(f"{c:.17g}" for c in p) for p in V.tolist())
+    if extension == ".obj":
+        faces = "\n".join(f"f {a} {b} {c}" for a, b, c in (F + 1).tolist())
+        text = (f"# {len(V)} vertices, {len(F)} faces\n"
+                + "\n".join("v " + line for line in vertex_lines.splitlines()) + "\n"
+                + faces + "\n")
+    else:
+        faces = "\n".join(f"3 {a} {b} {c}" for a, b, c in F.tolist())
+        if extension == ".off":
+            header = f"OFF\n{len(V)} {len(F)} 0\n"
+        else:
+            header = ("ply\nformat ascii 1.0\n"
+                      f"element vertex {len(V)}\nproperty double x\nproperty double y\n"
+                      f"property double z\nelement face {len(F)}\n"
+                      "property list uchar int vertex_indices\nend_header\n")
+        text = header + vertex_lines + "\n" + faces + "\n"
+    with open(path, "w", encoding="ascii") as handle:
+        handle.write(text)
+
+
+def declared_counts(path):
+    """(vertices, polygons, triangles) a mesh file declares; any may be None where unknown.
+
+    triangles counts a k-gon as k - 2 (what triangulation makes); binary PLY gives no polygon
+    sizes; STL declares no shared vertices.
+    """
+    extension = os.path.splitext(path)[1].lower()
+    with open(path, "rb") as handle:
+        data = handle.read()
+    if extension == ".stl":
+        if len(data) >= 84:
+            count = int(np.frombuffer(data[80:84], dtype="<u4")[0])
+            if len(data) == 84 + 50 * count:
+                return None, count, count
+        count = data.lower().count(b"endfacet")
+        return None, count, count
+    text = data.decode("latin-1")
+    if extension == ".obj":
+        lines = text.splitlines()
+        sizes = [len(line.split()) - 1 for line in lines if line.startswith(("f ", "f\t"))]
+        vertices = sum(1 for line in lines if line.startswith(("v ", "v\t")))
+        return vertices, len(sizes), sum(max(k - 2, 0) for k in sizes)
+    if extension == ".off":
+        lines = [t for t in (line.split("#")[0].split() for line in text.splitlines()) if t]
+        header = lines[0]
+        counts, body = header[1:], 1
+        if len(counts) < 2:
+            counts, body = lines[1], 2
+        nv, nf = int(counts[0]), int(counts[1])
+        sizes = [int(t[0]) for t in lines[body + nv:body + nv + nf]]
+        return nv, nf, sum(max(k - 2, 0) for k in sizes)
+    end = text.find("end_header")
+    faces = vertices = None
+    for line in text[:end].splitlines():
+        words = line.split()
+        if words[:2] == ["element", "face"]:
+            faces = int(words[2])
+        if words[:2] == ["element", "vertex"]:
+            vertices = int(words[2])
+    if "format ascii" in text[:end] and faces is not None and vertices is not None:
+        body = [line.split() for line in text[end:].splitlines()[1:] if line.strip()]
+        sizes = [int(t[0]) for t in body[vertices:vertices + faces]]
+        return vertices, faces, sum(max(k - 2, 0) for k in sizes)
+    return vertices, faces, None
+
+
+def topology(mesh):
+    """Half-edge facts of a SurfaceMesh (through OpenMesh).
+
+    Returns:
+        dict: vertices, edges, faces, boundary_loops (int), boundary_loop_sizes (list),
+        euler (V - E + F), manifold (bool: every vertex has at most one boundary gap),
+        non_manifold_vertices (list of ids), isolated_vertices (list of ids).
+    """
+    trimesh = to_trimesh(mesh.V, mesh.F, mesh.name)
+    face_of = trimesh.halfedge_face_indices()
+    start = trimesh.halfedge_from_vertex_indices()
+    end = trimesh.halfedge_to_vertex_indices()
+    boundary = face_of < 0
+    gaps = np.bincount(start[boundary], minlength=trimesh.n_vertices())
+    incident = np.bincount(trimesh.face_vertex_indices().ravel(), minlength=trimesh.n_vertices())
+    non_manifold = np.flatnonzero(gaps > 1)
+    loops = _loops(start[boundary], end[boundary]) if not non_manifold.size else []
+    return {"vertices": trimesh.n_vertices(), "edges": trimesh.n_edges(),
+            "faces": trimesh.n_faces(), "boundary_loops": len(loops),
+            "boundary_loop_sizes": sorted(len(loop) for loop in loops),
+            "euler": trimesh.n_vertices() - trimesh.n_edges() + trimesh.n_faces(),
+            "manifold": not non_manifold.size, "non_manifold_vertices": non_manifold.tolist(),
+            "isolated_vertices": np.flatnonzero(incident == 0).tolist()}
+
+
+def _loops(start, end):
+    successor = dict(zip(start.tolist(), end.tolist()))
+    loops, seen = [], set()
+    for first in start.tolist():
+        if first in seen:
+            continue
+        loop, v = [], first
+        while v not in seen:
+            seen.add(v)
+            loop.append(v)
+            v = successor[v]
+        loops.append(loop)
+    return loops
+
+
+def require_surface(mesh, boundary_loops=None):
+    """Check an imported mesh is a manifold surface, optionally with a given number of boundary
+    loops (1 for a disk, 2 for an annulus).  Returns ``topology(mesh)``.
+
+    Raises:
+        MeshError: a non-manifold vertex, or the wrong number of boundary loops.
+    """
+    facts = topology(mesh)
+    if not facts["manifold"]:
+        vertex = facts["non_manifold_vertices"][0]
+        raise MeshError(f"{mesh.name}: vertex {vertex} is non-manifold (two surface sheets meet "
+                        "there); repair the mesh")
+    if boundary_loops is not None and facts["boundary_loops"] != boundary_loops:
+        raise MeshError(f"{mesh.name}: {facts['boundary_loops']} boundary loops, expected "
+                        f"{boundary_loops}; use a mesh of the required topology")
+    return facts
+
+
+def nearest_vertex(mesh, point):
+    """Id of the mesh vertex nearest a point (3,)."""
+    return int(np.argmin(np.linalg.norm(mesh.V - np.asarray(point, dtype=float), axis=1)))
+
+
+def trace_edge_path(mesh, start_vertex, end_vertex):
+    """The shortest edge path (by Euclidean edge length) between two vertices.
+
+    Returns:
+        (k,) int64 vertex ids from start_vertex to end_vertex, consecutive ids joined by mesh
+        edges (a Curve's vertices).
+
+    Raises:
+        MeshError: a vertex id out of range, or no path (different components).
+    """
+    n = mesh.vertex_count
+    for vertex in (start_vertex, end_vertex):
+        if not 0 <= int(vertex) < n:
+            raise MeshError(f"{mesh.name}: vertex {vertex} is outside 0..{n - 1}")
+    start_vertex, end_vertex = int(start_vertex), int(end_vertex)
+    if start_vertex == end_vertex:
+        return np.array([start_vertex], dtype=np.int64)
+    E = mesh.edges
+    lengths = np.linalg.norm(mesh.V[E[:, 0]] - mesh.V[E[:, 1]], axis=1)
+    # zero-length edges would vanish from a sparse matrix: give them a tiny positive weight
+    lengths = np.maximum(lengths, 1e-300)
+    graph = sp.coo_matrix((lengths, (E[:, 0], E[:, 1])), shape=(n, n)).tocsr()
+    distance, predecessor = dijkstra(graph, directed=False, indices=start_vertex,
+                                     return_predecessors=True)
+    if not np.isfinite(distance[end_vertex]):
+        raise MeshError(f"{mesh.name}: no edge path from vertex {start_vertex} to vertex "
+                        f"{end_vertex} (they are on different pieces of the mesh)")
+    path = [end_vertex]
+    while path[-1] != start_vertex:
+        path.append(int(predecessor[path[-1]]))
+    return np.array(path[::-1], dtype=np.int64)
+
+
+def trace_polyline(mesh, vertices):
+    """Edge path through a sequence of vertices (k >= 2,), joined end to end without repeats."""
+    vertices = [int(v) for v in vertices]
+    if len(vertices) < 2:
+        raise MeshError(f"{mesh.name}: tracing needs at least two vertices")
+    path = [vertices[0]]
+    for a, b in zip(vertices[:-1], vertices[1:]):
+        path.extend(trace_edge_path(mesh, a, b)[1:].tolist())
+    return np.array(path, dtype=np.int64)
