@@ -94,6 +94,13 @@ class SurfaceSpec:
             return "bezier"
         return "step" if self.file.lower().endswith(STEP_FILES) else "mesh"
 
+    def read_mesh(self):
+        """(V (n, 3) in the spec's units, F (m, 3)) of a mesh file, read through OpenMesh
+        (meshing/openmesh_adapter.py: the core itself never imports openmesh)."""
+        from .meshing.openmesh_adapter import read_mesh
+        mesh = read_mesh(self.file, name=f"surface.file {os.path.basename(self.file)!r}")
+        return mesh.V, mesh.F
+
 
 @dataclass(frozen=True)
 class FlowSpec:

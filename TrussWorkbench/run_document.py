@@ -1,0 +1,247 @@
+"""`run SPEC --out DIR`: the spec built as a real FreeCAD document through the make_* API (the
+objects the GUI makes), recomputed, saved and exported.
+
+Writes DIR/<name>.FCStd, <name>.step, <name>-cutlist.csv, <name>-nodes.csv, <name>.png,
+<name>-convergence.png and <name>-report.json.  The document is in mm (FreeCAD's unit); the
+report, cut list, node schedule and picture are in the spec's units.
+"""
+
+import contextlib
+import os
+import signal
+
+import numpy as np
+
+from .core.errors import SolveCancelled, SolverError, TrussError
+from .freecad_path import ensure_freecad
+
+
+def run_spec(spec, out, progress=None):
+    """Build, recompute, save and export the document of ``spec``.
+
+    Args:
+        spec: a Spec (spec.load_spec).
+        out: the output folder (created).
+        progress: optional callable(fraction, message).
+
+    Returns:
+        (files: dict label -> path, report: dict).
+
+    Raises:
+        TrussError: bad input or an object that failed (its Status); KeyboardInterrupt on Ctrl-C.
+    """
+    FreeCAD = ensure_freecad()
+    from . import make
+    from .objects import solving
+    os.makedirs(out, exist_ok=True)
+    doc = FreeCAD.newDocument(_document_name(spec.name))
+    try:
+        surface, network_obj = build_document(doc, spec)
+        truss = make.make_truss(surface, profile=spec.truss.profile,
+                                diameter=spec.truss.diameter * spec.mm_per_unit,
+                                wall=(spec.truss.wall or 0.0) * spec.mm_per_unit,
+                                node_diameter=spec.truss.node_diameter * spec.mm_per_unit,
+                                group_tolerance=spec.truss.group_tolerance * spec.mm_per_unit)
+        histories = []
+        with _interruptible() as interrupted, _hooks(solving, progress, histories):
+            doc.recompute()
+        if interrupted():
+            raise KeyboardInterrupt
+        _check_objects(doc)
+        files = write_files(doc, spec, out, surface, network_obj, truss, histories)
+        return files, files.pop("_report")
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
+def build_document(doc, spec):
+    """The parametric chain of ``spec`` in ``doc`` -> (solver object, CurveNetwork or None)."""
+    from . import make
+    k = spec.mm_per_unit
+    r = spec.redistribution
+    length = r.length * k if r.length else None
+    if spec.flow.model == "static":
+        source = _surface_source(doc, spec)
+        surface = make.make_remesh(
+            source, divisions=spec.mesh.divisions, pattern=spec.mesh.pattern,
+            families=list(r.families), mode=r.mode, length=length, omega=r.omega,
+            time_step=spec.flow.time_step, steps=spec.flow.steps, tolerance=spec.flow.tolerance,
+            reference_divisions=_reference_divisions(spec))
+        return surface, None
+    items = []
+    for side in spec.boundary.sides:
+        if side.kind == "polyline":
+            items.append([[c * k for c in p] for p in side.points])
+        else:
+            items.append({"x": side.x, "y": side.y, "z": side.z, "range": list(side.range)})
+    boundary = make.make_boundary(doc, items, topology=spec.boundary.topology,
+                                  tolerance=(spec.boundary.tolerance or 0.0) * k,
+                                  formula_scale=k)
+    patch = make.make_patch(boundary, divisions=spec.mesh.divisions, pattern=spec.mesh.pattern,
+                            initial=spec.mesh.initial)
+    network = None
+    if r.mode != "none":
+        network = make.make_network(patch, families=list(r.families))
+    surface = make.make_form_finding(
+        patch, network, mode=r.mode, length=length, omega=r.omega if r.mode != "none" else 0.0,
+        time_step=spec.flow.time_step, steps=spec.flow.steps, tolerance=spec.flow.tolerance,
+        method=spec.flow.method, model=spec.flow.model, refine=spec.flow.refine)
+    return surface, network
+
+
+def _reference_divisions(spec):
+    per_division = 2 if spec.mesh.pattern == "diamond" else 1
+    return int(max(16, min(512, spec.surface.samples * per_division * max(spec.mesh.divisions))))
+
+
+def _surface_source(doc, spec):
+    """The static surface as a document object: a Bezier face, a STEP face or a mesh."""
+    import Part
+    FreeCAD = ensure_freecad()
+    surface, k = spec.surface, spec.mm_per_unit
+    if surface.kind == "bezier":
+        net = np.asarray(surface.bezier, dtype=np.float64) * k
+        bezier = Part.BezierSurface()
+        bezier.increase(net.shape[0] - 1, net.shape[1] - 1)
+        for i in range(net.shape[0]):
+            for j in range(net.shape[1]):
+                bezier.setPole(i + 1, j + 1, FreeCAD.Vector(*net[i, j]))
+        feature = doc.addObject("Part::Feature", "BezierSurface")
+        feature.Shape = bezier.toShape()
+        return feature
+    if surface.kind == "step":
+        shape = Part.read(surface.file)          # STEP carries its own unit; FreeCAD gives mm
+        if len(shape.Faces) != 1:
+            raise TrussError(f"surface.file {surface.file!r} has {len(shape.Faces)} faces; "
+                             "export the one face to remesh")
+        feature = doc.addObject("Part::Feature", "SurfaceFace")
+        feature.Shape = shape.Faces[0]
+        return feature
+    import Mesh
+    V, F = surface.read_mesh()
+    from . import geometry
+    feature = doc.addObject("Mesh::Feature", "SurfaceMesh")
+    feature.Mesh = geometry.make_mesh(np.asarray(V) * k, F)
+    return feature
+
+
+def write_files(doc, spec, out, surface, network_obj, truss, histories):
+    """Save the document and write every output; returns label -> path (+ "_report")."""
+    from .core.report import build_report
+    from .fabrication.outputs import write_outputs
+    from .objects.solving import vertices_and_faces
+    from .objects.truss import fabrication_of
+    from .cli import report_json, _write_text
+    k = spec.mm_per_unit
+    base = os.path.join(out, spec.name)
+    files = {"document": base + ".FCStd"}
+    if os.path.exists(files["document"]):
+        os.remove(files["document"])
+    doc.saveAs(files["document"])
+    fab = fabrication_of(truss).scaled(1.0 / k)
+    history = _merged_history(histories)
+    written = write_outputs(fab, out, spec.name, history=history, step=True, scale=k)
+    files.update({"step": written["step"]["path"], "cutlist": written["cutlist"],
+                  "nodes": written["nodes"], "picture": written["png"]})
+    if written["convergence"]:
+        files["convergence"] = written["convergence"]
+    V_mm, F = vertices_and_faces(surface)
+    network = None
+    if network_obj is not None:
+        from .objects.network import build_network
+        network = build_network(network_obj)[1]
+    elif spec.redistribution.mode != "none" and spec.flow.model == "static":
+        from .objects.remesh import build_remesh_patch
+        from .core.network import network_from_patch
+        patch = build_remesh_patch(surface)[0]
+        network = network_from_patch(patch, list(spec.redistribution.families))
+    from .core.mesh import SurfaceMesh
+    mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
+    report = build_report(
+        name=spec.name, units=spec.units, V=mesh.V, F=mesh.F, edges=mesh.edges, network=network,
+        mode=spec.redistribution.mode, target=spec.redistribution.length,
+        group_tolerance=spec.truss.group_tolerance, steps=surface.StepsTaken,
+        seconds=surface.Seconds, warnings=list(surface.Warnings),
+        extra={"model": spec.flow.model, "method": spec.flow.method,
+               "converged": bool(surface.Converged),
+               "truss": {"members": int(truss.MemberCount), "nodes": int(truss.NodeCount),
+                         "groups": int(truss.GroupCount), "profile": spec.truss.profile,
+                         "setback": float(fab.members.setback),
+                         "step_bytes": int(written["step"]["bytes"])}})
+    report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
+    report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
+        spec.flow.method == "two-phase" else "none"
+    files["report"] = base + "-report.json"
+    report["files"] = {label: os.path.abspath(path) for label, path in files.items()}
+    _write_text(files["report"], report_json(report))
+    files = {label: os.path.abspath(path) for label, path in files.items()}
+    files["_report"] = report
+    return files
+
+
+def _check_objects(doc):
+    """Raise the first failed object's Status (objects raise in execute, recompute swallows)."""
+    for obj in doc.Objects:
+        status = getattr(obj, "Status", "")
+        if isinstance(status, str) and status.startswith("Cancelled"):
+            raise SolveCancelled(status)
+        if not obj.isValid() or "Invalid" in obj.State:
+            message = status[len("Error: "):] if status.startswith("Error: ") else status
+            raise SolverError(f"{obj.Label}: {message or 'failed to recompute'}")
+
+
+def _merged_history(histories):
+    """The solver histories of the recompute, concatenated (two-phase: flow, then remesh)."""
+    if not histories:
+        return None
+    keys = set.intersection(*(set(h) for h in histories))
+    merged = {key: np.concatenate([np.asarray(h[key], dtype=np.float64) for h in histories])
+              for key in keys}
+    return merged or None
+
+
+@contextlib.contextmanager
+def _hooks(solving, progress, histories):
+    """Progress to ``progress``; the FlowResult histories collected from objects.solving.run.
+
+    (The document stores no per-step history; wrapping the shared run function is the one place
+    that sees every FlowResult of the recompute.)"""
+    original = solving.run
+
+    def recording_run(*args, **kwargs):
+        result = original(*args, **kwargs)
+        histories.append(dict(result.history))
+        return result
+
+    solving.run = recording_run
+    if progress is not None:
+        solving.set_progress_handler(lambda obj, fraction, message:
+                                     progress(fraction, f"{obj.Label}: {message}"))
+    try:
+        yield
+    finally:
+        solving.run = original
+        solving.set_progress_handler(None)
+
+
+@contextlib.contextmanager
+def _interruptible():
+    """Ctrl-C during the recompute asks the solver to stop (FreeCAD would swallow a
+    KeyboardInterrupt raised inside an object's execute)."""
+    from .objects.solving import request_cancel
+    state = {"hit": False}
+
+    def handler(signum, frame):
+        state["hit"] = True
+        request_cancel()
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield lambda: state["hit"]
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _document_name(name):
+    cleaned = "".join(c if c.isalnum() else "_" for c in name)
+    return cleaned if cleaned[:1].isalpha() else f"T{cleaned}"
