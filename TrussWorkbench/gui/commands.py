@@ -18,7 +18,8 @@ from .selection import (boundary_inputs, form_finding_inputs, kind, ref, remesh_
 class TrussCommand:
     """One Truss_* command: resources, IsActive from the selection, Activated as a macro."""
 
-    def __init__(self, name, menu, tooltip, inputs, macro, icon=None, accel=None):
+    def __init__(self, name, menu, tooltip, inputs, macro, icon=None, accel=None,
+                 transaction=True):
         self.name = name
         self.menu = menu
         self.tooltip = tooltip
@@ -26,6 +27,7 @@ class TrussCommand:
         self.macro = macro        # inputs -> list of Python lines for doCommand
         self.icon = icon or name
         self.accel = accel
+        self.transaction = transaction    # False: the command does not change the document
 
     def GetResources(self):
         resources = {"Pixmap": icon_path(self.icon), "MenuText": self.menu,
@@ -54,23 +56,46 @@ def run_command(command, inputs):
     doc = FreeCAD.ActiveDocument
     if doc is None or not inputs:
         return []
+    lines = command.macro(inputs)
+    if not lines:           # a file dialog cancelled
+        return []
     before = {obj.Name for obj in doc.Objects}
-    doc.openTransaction(command.menu)
+    if command.transaction:
+        doc.openTransaction(command.menu)
     try:
         FreeCADGui.doCommand("import TrussWorkbench as tw")
-        for line in command.macro(inputs):
+        for line in lines:
             FreeCADGui.doCommand(line)
     except Exception as error:
-        doc.abortTransaction()
+        if command.transaction:
+            doc.abortTransaction()
         reporting.report_exception(command.name, error)
         return []
-    doc.commitTransaction()
+    if command.transaction:
+        doc.commitTransaction()
     created = [obj for obj in doc.Objects if obj.Name not in before]
-    reporting.report_new_objects(created, command.name)
+    failures = reporting.report_new_objects(created, command.name)
+    if not failures:
+        hide_inputs(created)
     if created:
         FreeCADGui.Selection.clearSelection()
         FreeCADGui.Selection.addSelection(created[-1])
     return created
+
+
+# A new result covers what it was made from: show the result, hide those inputs.
+HIDDEN_INPUTS = {"FormFinding": ("Patch", "Network"), "Remesh": ("Source",),
+                 "Truss": ("Surface",)}
+
+
+def hide_inputs(created):
+    for obj in created:
+        for name in HIDDEN_INPUTS.get(kind(obj), ()):
+            target = getattr(obj, name, None)
+            if isinstance(target, tuple):       # a PropertyLinkSub: (object, subelements)
+                target = target[0] if target else None
+            if target is not None and getattr(target, "ViewObject", None) is not None:
+                target.ViewObject.Visibility = False
 
 
 # --- macros: each returns the console lines of one command ---------------------------------
@@ -79,7 +104,7 @@ RECOMPUTE = "FreeCAD.ActiveDocument.recompute()"
 
 
 def _boundary_macro(items):
-    args = ", ".join(f"({ref(obj)}, {tuple(subs)!r})" if subs else ref(obj) for obj, subs in items)
+    args = ", ".join(f"({ref(obj)}, {list(subs)!r})" if subs else ref(obj) for obj, subs in items)
     return [f"tw.make_boundary(FreeCAD.ActiveDocument, [{args}])", RECOMPUTE]
 
 
@@ -88,7 +113,9 @@ def _patch_macro(boundary):
 
 
 def _network_macro(patch):
-    return [f"tw.make_network({ref(patch)})", RECOMPUTE]
+    from ..spec import DEFAULT_FAMILIES
+    families = list(DEFAULT_FAMILIES.get(patch.Pattern, patch.Families))
+    return [f"tw.make_network({ref(patch)}, families={families!r})", RECOMPUTE]
 
 
 def _form_finding_macro(pair):
@@ -161,15 +188,15 @@ COMMANDS = [
                  surface_of, _truss_macro),
     TrussCommand("Truss_Edit", "Edit parameters",
                  "Edit the parameters of the selected Truss object in a task panel",
-                 _edit_inputs, _edit_macro),
+                 _edit_inputs, _edit_macro, transaction=False),
     TrussCommand("Truss_ExportStep", "Export STEP",
                  "STEP file of the selected truss: one part per cut-list group, named instances",
                  _truss_of, _export_macro("export_step", ".step", "Export truss to STEP",
-                                          "STEP (*.step *.stp)")),
+                                          "STEP (*.step *.stp)"), transaction=False),
     TrussCommand("Truss_ExportCutList", "Export cut list",
                  "CSV cut list of the selected truss, members grouped by length",
                  _truss_of, _export_macro("export_cutlist", "-cutlist.csv", "Export cut list",
-                                          "CSV (*.csv)")),
+                                          "CSV (*.csv)"), transaction=False),
 ]
 
 REGISTRY = {command.name: command for command in COMMANDS}

@@ -1,90 +1,106 @@
-"""A progress dialog with a Cancel button while a solve runs in a recompute.
+"""A progress dialog with a Cancel button while a solve runs inside a recompute.
 
-The solver calls ``progress(step, steps, info)`` about every 1 % and polls ``cancel()`` every
-step (docs/contracts.md, Solver).  Both run in the GUI thread inside the recompute, so the dialog
-processes Qt events itself (throttled, so that polling costs nothing) to repaint and to see the
-Cancel click; a cancel makes the solver raise ``SolveCancelled``.
+The objects call ``handler(obj, fraction, message)`` about every 1 % of a solve
+(``objects.solving.set_progress_handler``).  It runs in the GUI thread inside the recompute, so
+the handler processes Qt events itself to repaint and to see the Cancel click; Cancel calls
+``objects.solving.request_cancel()``, the solver raises ``SolveCancelled`` at its next step and
+the object keeps its previous result.  The dialog closes when the solve reaches 100 %, on
+Cancel, or when the document's recompute ends (an error part way through), whichever is first.
 """
 
-import time
+import FreeCAD
 
-# Seconds between two event-processing passes while the solver polls ``cancel()``.
-EVENT_INTERVAL = 0.05
 # A solve shorter than this never shows the dialog (QProgressDialog's minimum duration, ms).
-MIN_DURATION_MS = 400
+MIN_DURATION_MS = 300
+SCALE = 1000            # the dialog's maximum: fractions in 0.1 % steps
 
 
 class SolveProgress:
-    """One solve's dialog: ``progress`` and ``cancel`` are the solver's callbacks.
+    """The dialog of the solve in progress; one at a time (a recompute solves serially)."""
 
-    Attributes ``last_step``, ``steps`` and ``was_cancelled`` are kept for tests and messages.
-    """
+    current = None      # the open SolveProgress, if any
 
-    def __init__(self, label, steps=100, parent=None):
+    def __init__(self, obj):
         from PySide import QtCore, QtGui
         import FreeCADGui
         self._QtGui = QtGui
-        self.steps = max(int(steps), 1)
-        self.last_step = 0
+        self.label = f"Solving {obj.Label}"
+        self.object_name = obj.Name
         self.was_cancelled = False
-        self._last_events = 0.0
-        self.dialog = QtGui.QProgressDialog(label, "Cancel", 0, self.steps,
-                                            parent or FreeCADGui.getMainWindow())
+        self.updates = 0
+        self.last_fraction = 0.0
+        self.dialog = QtGui.QProgressDialog(self.label, "Cancel", 0, SCALE,
+                                            FreeCADGui.getMainWindow())
         self.dialog.setObjectName("TrussSolveProgress")
         self.dialog.setWindowTitle("Truss solve")
         self.dialog.setWindowModality(QtCore.Qt.WindowModal)
         self.dialog.setMinimumDuration(MIN_DURATION_MS)
         self.dialog.setAutoClose(False)
         self.dialog.setAutoReset(False)
+        self.dialog.canceled.connect(self._on_cancel)
         self.dialog.setValue(0)
 
-    def progress(self, step, steps, info=None):
-        if steps and int(steps) != self.steps:
-            self.steps = max(int(steps), 1)
-            self.dialog.setMaximum(self.steps)
-        self.last_step = int(step)
-        self.dialog.setValue(min(self.last_step, self.steps))
-        if info:
-            text = ", ".join(f"{key} {value:.3g}" for key, value in info.items()
-                             if isinstance(value, (int, float)))
-            if text:
-                self.dialog.setLabelText(f"{self._label()}\nstep {step}/{steps}: {text}")
-        self._process_events(force=True)
+    def update(self, fraction, message):
+        self.updates += 1
+        self.last_fraction = float(fraction)
+        self.dialog.setLabelText(f"{self.label}\n{message}")
+        self.dialog.setValue(int(round(SCALE * min(max(fraction, 0.0), 1.0))))
+        self._QtGui.QApplication.processEvents()
 
-    def cancel(self):
-        self._process_events()
-        if self.dialog.wasCanceled():
-            self.was_cancelled = True
-        return self.was_cancelled
+    def _on_cancel(self):
+        from ..objects import solving
+        self.was_cancelled = True
+        solving.request_cancel()
+        FreeCAD.Console.PrintWarning(f"{self.label}: cancel requested\n")
 
     def close(self):
+        if SolveProgress.current is self:
+            SolveProgress.current = None
+        self.dialog.canceled.disconnect(self._on_cancel)
         self.dialog.reset()
         self.dialog.hide()
         self.dialog.deleteLater()
 
-    def _label(self):
-        return self.dialog.labelText().split("\n")[0]
 
-    def _process_events(self, force=False):
-        now = time.monotonic()
-        if force or now - self._last_events >= EVENT_INTERVAL:
-            self._last_events = now
-            self._QtGui.QApplication.processEvents()
+# The last dialog closed, kept for tests and for the command that started the solve.
+last = {"progress": None}
 
 
-def start_solve(label, steps):
-    """The factory the objects' progress hook calls when a solve starts in the GUI."""
-    return SolveProgress(label, steps)
+def handle_progress(obj, fraction, message):
+    """The objects' progress handler: opens, advances and closes the dialog."""
+    progress = SolveProgress.current
+    if progress is not None and progress.object_name != obj.Name:
+        close_current()
+        progress = None
+    if progress is None:
+        progress = SolveProgress.current = SolveProgress(obj)
+    progress.update(fraction, message)
+    if progress.was_cancelled or fraction >= 1.0:
+        close_current()
+
+
+def close_current():
+    progress = SolveProgress.current
+    if progress is not None:
+        last["progress"] = progress
+        progress.close()
+
+
+class _RecomputeObserver:
+    """Closes a dialog left open by a solve that raised part way through."""
+
+    def slotRecomputedDocument(self, doc):
+        close_current()
+
+
+_installed = {"observer": None}
 
 
 def install():
-    """Register ``start_solve`` with the form-finding objects (idempotent)."""
-    try:
-        from ..objects import form_finding
-    except ImportError:
-        return False
-    hook = getattr(form_finding, "set_progress_factory", None)
-    if hook is None:
-        return False
-    hook(start_solve)
+    """Route the objects' progress to the dialog (idempotent; GUI sessions only)."""
+    from ..objects import solving
+    solving.set_progress_handler(handle_progress)
+    if _installed["observer"] is None:
+        _installed["observer"] = _RecomputeObserver()
+        FreeCAD.addDocumentObserver(_installed["observer"])
     return True

@@ -17,11 +17,14 @@ def selected():
 
 
 def kind(obj):
-    """The Truss object type ("Boundary", ..., "Truss") or None for other objects."""
-    proxy = getattr(obj, "Proxy", None)
-    if proxy is None:
+    """The Truss object type ("Boundary", ..., "Truss") or None for other objects.
+
+    The proxies' ``Type`` is "Truss" + kind ("TrussBoundary", ..., "TrussTruss").
+    """
+    proxy_type = getattr(getattr(obj, "Proxy", None), "Type", None)
+    if not isinstance(proxy_type, str) or not proxy_type.startswith("Truss"):
         return None
-    name = getattr(proxy, "Type", None) or type(proxy).__name__
+    name = proxy_type[len("Truss"):]
     return name if name in TRUSS_KINDS else None
 
 
@@ -74,11 +77,8 @@ def boundary_inputs(selection):
 
 def patch_of(network):
     """The Patch a CurveNetwork was built on (its link property)."""
-    for name in ("Patch", "Source", "Base"):
-        target = getattr(network, name, None)
-        if target is not None and kind(target) == "Patch":
-            return target
-    return None
+    target = getattr(network, "Patch", None)
+    return target if target is not None and kind(target) == "Patch" else None
 
 
 def form_finding_inputs(selection):
@@ -100,7 +100,7 @@ def remesh_source(selection):
     if len(objects) != 1:
         return None
     obj = objects[0]
-    if kind(obj) == "FormFinding" or (kind(obj) is None and (_is_mesh(obj) or _has_faces(obj))):
+    if kind(obj) in SURFACE_KINDS or (kind(obj) is None and (_is_mesh(obj) or _has_faces(obj))):
         return obj
     return None
 

@@ -1,0 +1,153 @@
+"""Task panels that edit a Truss object's parameters (Resources/ui/*.ui, Qt Designer files).
+
+Each editable widget in a .ui file is named after the property it edits, so one panel class
+serves every object: a QComboBox edits an enumeration, a QSpinBox an integer, a QDoubleSpinBox
+a float or a length (in mm), a QListWidget of checkable items a list of curve families.
+
+The panel opens an undo transaction: Apply writes the properties and recomputes (the panel
+stays open), OK applies and commits, Cancel aborts the transaction, which restores the
+parameters and the previous result without solving again.
+"""
+
+import FreeCAD
+import FreeCADGui
+from PySide import QtCore, QtGui
+
+from .resources import ui_path
+from .selection import kind
+
+UI_FILES = {"Patch": "patch", "CurveNetwork": "network", "FormFinding": "form_finding",
+            "Remesh": "remesh", "Truss": "truss"}
+EDITABLE_KINDS = tuple(UI_FILES)
+
+
+def panel_for(obj):
+    """The task panel of ``obj``, or None for objects without parameters to edit."""
+    name = UI_FILES.get(kind(obj))
+    return ParameterPanel(obj, name) if name else None
+
+
+class ParameterPanel:
+    """A task panel bound to the properties its .ui file names."""
+
+    def __init__(self, obj, ui_name):
+        self.obj = obj
+        self.doc = obj.Document
+        self.form = FreeCADGui.PySideUic.loadUi(ui_path(ui_name))
+        self.form.setWindowIcon(QtGui.QIcon(obj.ViewObject.Proxy.getIcon()))
+        self.fields = {name: widget for name, widget in self._named_widgets()
+                       if name in obj.PropertiesList}
+        self.applied = 0
+        self.doc.openTransaction(f"Edit {obj.Label}")
+        self.load()
+
+    # --- FreeCAD task dialog protocol -----------------------------------------------------
+
+    def getStandardButtons(self):
+        return int(QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Apply
+                   | QtGui.QDialogButtonBox.Cancel)
+
+    def clicked(self, button):
+        if button == int(QtGui.QDialogButtonBox.Apply):
+            self.apply()
+
+    def accept(self):
+        self.apply()
+        self.doc.commitTransaction()
+        self._close()
+        return True
+
+    def reject(self):
+        self.doc.abortTransaction()
+        self.doc.recompute()
+        self._close()
+        return True
+
+    # --- binding ------------------------------------------------------------------------
+
+    def _named_widgets(self):
+        for widget in self.form.findChildren(QtGui.QWidget):
+            if isinstance(widget, (QtGui.QComboBox, QtGui.QSpinBox, QtGui.QDoubleSpinBox,
+                                   QtGui.QListWidget)):
+                yield widget.objectName(), widget
+
+    def load(self):
+        """Show the object's current values."""
+        for name, widget in self.fields.items():
+            value = getattr(self.obj, name)
+            if isinstance(widget, QtGui.QComboBox):
+                widget.clear()
+                widget.addItems(self.obj.getEnumerationsOfProperty(name))
+                widget.setCurrentIndex(widget.findText(str(value)))
+            elif isinstance(widget, QtGui.QListWidget):
+                widget.clear()
+                chosen = set(value)
+                for family in _choices_of(self.obj, name) or list(value):
+                    item = QtGui.QListWidgetItem(family, widget)
+                    item.setFlags(item.flags() | QtCore.Qt.ItemIsUserCheckable)
+                    item.setCheckState(QtCore.Qt.Checked if family in chosen
+                                       else QtCore.Qt.Unchecked)
+            elif isinstance(widget, QtGui.QSpinBox):
+                widget.setValue(int(value))
+            else:
+                widget.setValue(float(getattr(value, "Value", value)))
+        self.show_status()
+
+    def values(self):
+        """The widgets' values by property name (lengths in mm, as floats)."""
+        values = {}
+        for name, widget in self.fields.items():
+            if isinstance(widget, QtGui.QComboBox):
+                values[name] = widget.currentText()
+            elif isinstance(widget, QtGui.QListWidget):
+                values[name] = [widget.item(i).text() for i in range(widget.count())
+                                if widget.item(i).checkState() == QtCore.Qt.Checked]
+            else:
+                values[name] = widget.value()
+        return values
+
+    def changed(self):
+        """The properties whose widget value differs from the object's."""
+        changes = {}
+        for name, value in self.values().items():
+            current = getattr(self.obj, name)
+            current = getattr(current, "Value", current)
+            if isinstance(current, (list, tuple)):
+                different = list(current) != list(value)
+            elif isinstance(current, float):
+                different = abs(current - value) > 1e-12 * max(1.0, abs(current))
+            else:
+                different = str(current) != str(value)
+            if different:
+                changes[name] = value
+        return changes
+
+    def apply(self):
+        """Write the changed properties and recompute; errors go to the Report view."""
+        changes = self.changed()
+        for name, value in changes.items():
+            setattr(self.obj, name, value)
+        if changes or self.obj.isTouched() or not self.obj.isValid():
+            self.doc.recompute()
+        self.applied += 1
+        self.show_status()
+        if not self.obj.isValid():
+            FreeCAD.Console.PrintError(f"{self.obj.Label}: {getattr(self.obj, 'Status', '')}\n")
+        return changes
+
+    def show_status(self):
+        label = self.form.findChild(QtGui.QLabel, "status")
+        status = getattr(self.obj, "Status", "")
+        if label is not None and status:
+            label.setText(status)
+
+    def _close(self):
+        FreeCADGui.ActiveDocument.resetEdit()
+
+
+def _choices_of(obj, name):
+    """The families a CurveNetwork may use: those its Patch offers."""
+    if name != "Families":
+        return None
+    patch = getattr(obj, "Patch", None)
+    return list(getattr(patch, "Families", []) or []) or None

@@ -1,0 +1,221 @@
+"""View providers of the Truss objects: tree icons, colours, double-click editing.
+
+``attach(obj)`` is the hook the App-only factories call when FreeCAD.GuiUp (docs/contracts.md,
+FreeCAD objects).  The classes' module path is saved in .FCStd files: never rename one
+without an alias.  Proxies are stateless (dumps returns None).
+
+Colours: the curve network is drawn thick in orange over the grey-blue surfaces; the truss's
+members take their cut-list group's colour from ``fabrication.picture.group_colours``, the
+palette of the fabrication PNG, and the node spheres are dark grey.
+"""
+
+import FreeCAD
+import FreeCADGui
+
+from .resources import icon_path
+from .selection import kind
+
+SURFACE_COLOUR = (0.62, 0.74, 0.86)
+EVOLVED_COLOUR = (0.45, 0.62, 0.80)
+BOUNDARY_COLOUR = (0.13, 0.29, 0.53)
+NETWORK_COLOUR = (0.96, 0.47, 0.0)
+NODE_COLOUR = (0.33, 0.34, 0.33)
+NETWORK_LINE_WIDTH = 4.0
+BOUNDARY_LINE_WIDTH = 3.0
+
+
+class ViewProviderTruss:
+    """Shared behaviour: icon, double-click opens the parameter panel, inputs as children."""
+
+    icon = "TrussWorkbench"
+    children = ()          # link properties whose targets the tree shows under this object
+
+    def __init__(self, vobj):
+        vobj.Proxy = self
+        self.style(vobj)
+
+    def attach(self, vobj):
+        # Runs for new objects and for restored documents: the solve progress dialog is
+        # wanted whichever workbench is active.
+        self.Object = vobj.Object
+        from . import progress
+        progress.install()
+
+    def style(self, vobj):
+        """Colours and line widths of a new object (saved with the document afterwards)."""
+
+    def getIcon(self):
+        return icon_path(self.icon)
+
+    def claimChildren(self):
+        obj = getattr(self, "Object", None)
+        if obj is None:
+            return []
+        targets = []
+        for name in self.children:
+            target = getattr(obj, name, None) if name in obj.PropertiesList else None
+            if isinstance(target, tuple):       # a PropertyLinkSub: (object, subelements)
+                target = target[0] if target else None
+            if target is not None:
+                targets.append(target)
+        return targets
+
+    def doubleClicked(self, vobj):
+        from .task_panels import EDITABLE_KINDS
+        if kind(vobj.Object) not in EDITABLE_KINDS:
+            return False
+        FreeCADGui.ActiveDocument.setEdit(vobj.Object, 0)
+        return True
+
+    def setEdit(self, vobj, mode=0):
+        if mode != 0:
+            return None     # other modes (Transform, ...): FreeCAD's default handling
+        from .task_panels import panel_for
+        panel = panel_for(vobj.Object)
+        if panel is None:
+            return False
+        FreeCADGui.Control.showDialog(panel)
+        return True
+
+    def unsetEdit(self, vobj, mode=0):
+        if mode != 0:
+            return None
+        FreeCADGui.Control.closeDialog()
+        return True
+
+    def updateData(self, obj, prop):
+        pass
+
+    def onChanged(self, vobj, prop):
+        pass
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+    __getstate__ = dumps
+    __setstate__ = loads
+
+
+class ViewProviderBoundary(ViewProviderTruss):
+    icon = "Truss_Boundary"
+
+    def style(self, vobj):
+        _set(vobj, "LineColor", BOUNDARY_COLOUR)
+        _set(vobj, "LineWidth", BOUNDARY_LINE_WIDTH)
+        _set(vobj, "PointColor", NETWORK_COLOUR)
+
+
+class ViewProviderPatch(ViewProviderTruss):
+    icon = "Truss_Patch"
+    children = ("Boundary",)
+
+    def style(self, vobj):
+        _set(vobj, "ShapeColor", SURFACE_COLOUR)
+        _set(vobj, "DisplayMode", "Flat Lines")
+        _set(vobj, "Lighting", "Two side")
+
+
+class ViewProviderCurveNetwork(ViewProviderTruss):
+    icon = "Truss_Network"
+
+    def style(self, vobj):
+        _set(vobj, "LineColor", NETWORK_COLOUR)
+        _set(vobj, "LineWidth", NETWORK_LINE_WIDTH)
+        _set(vobj, "PointColor", NETWORK_COLOUR)
+        _set(vobj, "PointSize", NETWORK_LINE_WIDTH + 1.0)
+
+
+class ViewProviderFormFinding(ViewProviderTruss):
+    icon = "Truss_FormFinding"
+    children = ("Patch", "Network")
+
+    def style(self, vobj):
+        _set(vobj, "ShapeColor", EVOLVED_COLOUR)
+        _set(vobj, "DisplayMode", "Flat Lines")
+        _set(vobj, "Lighting", "Two side")
+
+
+class ViewProviderRemesh(ViewProviderFormFinding):
+    icon = "Truss_Remesh"
+    children = ("Source", "Network")
+
+
+class ViewProviderTrussStructure(ViewProviderTruss):
+    """Members coloured by cut-list group, nodes grey (the Truss Shape: members, then nodes)."""
+
+    icon = "Truss_Truss"
+    children = ("Surface",)
+
+    def style(self, vobj):
+        _set(vobj, "DisplayMode", "Shaded")
+
+    def updateData(self, obj, prop):
+        # Status is written last in execute, after Shape and the group results.
+        if prop == "Status" and str(obj.Status).startswith("OK"):
+            colour_by_group(obj)
+
+
+VIEW_PROVIDERS = {
+    "Boundary": ViewProviderBoundary,
+    "Patch": ViewProviderPatch,
+    "CurveNetwork": ViewProviderCurveNetwork,
+    "FormFinding": ViewProviderFormFinding,
+    "Remesh": ViewProviderRemesh,
+    "Truss": ViewProviderTrussStructure,
+}
+
+
+def attach(obj):
+    """Give a new Truss object its view provider (the factories call this when GuiUp)."""
+    cls = VIEW_PROVIDERS.get(kind(obj))
+    if cls is None or getattr(obj, "ViewObject", None) is None:
+        return None
+    return cls(obj.ViewObject)
+
+
+def _set(vobj, name, value):
+    if name in vobj.PropertiesList:
+        setattr(vobj, name, value)
+
+
+def member_face_colours(shape, group_of_member, colours, node_colour=NODE_COLOUR):
+    """Per-face colours of a Truss shape: member solids first (in member order), then nodes.
+
+    Args:
+        shape: the Truss Shape (compound of solids).
+        group_of_member: (k,) group index of every member.
+        colours: (g, 3 or 4) colours of the groups.
+
+    Returns:
+        list of (r, g, b) tuples, one per face of ``shape``.
+    """
+    solids = shape.Solids
+    members = len(group_of_member)
+    face_colours = []
+    for index, solid in enumerate(solids):
+        if index < members:
+            rgb = tuple(float(c) for c in colours[group_of_member[index]][:3])
+        else:
+            rgb = node_colour
+        face_colours.extend([rgb] * len(solid.Faces))
+    return face_colours
+
+
+def colour_by_group(obj):
+    """Colour the Truss's members by their cut-list group (the fabrication PNG's palette)."""
+    vobj = getattr(obj, "ViewObject", None)
+    if vobj is None or obj.Shape.isNull() or obj.MemberCount == 0:
+        return
+    from ..fabrication.picture import group_colours
+    from ..objects.truss import fabrication_of
+    fab = fabrication_of(obj)
+    colours = group_colours(len(fab.groups))
+    face_colours = member_face_colours(obj.Shape, fab.group_of_member, colours)
+    if len(face_colours) == len(obj.Shape.Faces):
+        vobj.DiffuseColor = face_colours
+    else:
+        FreeCAD.Console.PrintWarning(f"{obj.Label}: {len(obj.Shape.Faces)} faces but "
+                                     f"{len(face_colours)} colours; members left uncoloured\n")

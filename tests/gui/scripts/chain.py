@@ -1,0 +1,120 @@
+"""Every Truss_* command on a prepared selection, through FreeCADGui.runCommand as a click.
+
+A skew quadrilateral frame (a Part feature of four lines) -> Boundary -> Patch -> Network ->
+FormFinding -> Truss, a Remesh of the form-finding result, the two exports, undo, and a
+screenshot of the truss coloured by length group.
+"""
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.environ["TRUSS_REPO"], "tests", "gui", "scripts"))
+import gui_common  # noqa: E402
+
+CHAIN = [("Truss_Boundary", "Frame", "Boundary"), ("Truss_Patch", "Boundary", "Patch"),
+         ("Truss_Network", "Patch", "CurveNetwork"), ("Truss_FormFinding", "CurveNetwork",
+                                                      "FormFinding"),
+         ("Truss_Truss", "FormFinding", "Truss"), ("Truss_Remesh", "FormFinding", "Remesh")]
+
+
+def select(doc, name):
+    import FreeCADGui
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(doc.getObject(name))
+    gui_common.pump(0.05)
+
+
+def active_commands():
+    import FreeCADGui
+    return sorted(c for c in FreeCADGui.listCommands()
+                  if c.startswith("Truss_") and FreeCADGui.isCommandActive(c))
+
+
+def main(result):
+    import FreeCAD
+    import FreeCADGui
+    import Part
+
+    FreeCADGui.activateWorkbench("TrussWorkbench")
+    from TrussWorkbench.gui import commands, reporting
+    catcher = gui_common.DialogCatcher()
+    doc = FreeCAD.newDocument("Chain")
+    corners = [FreeCAD.Vector(*p) for p in
+               [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0), (0, 1000, 400), (0, 0, 0)]]
+    frame = doc.addObject("Part::Feature", "Frame")
+    frame.Shape = Part.makePolygon(corners)
+    doc.recompute()
+
+    steps = {}
+    for command, selection, made in CHAIN:
+        select(doc, selection)
+        active = active_commands()
+        names_before = {o.Name for o in doc.Objects}
+        FreeCADGui.runCommand(command)
+        gui_common.pump(0.1)
+        new = [o for o in doc.Objects if o.Name not in names_before]
+        steps[command] = {
+            "active": active,
+            "created": [(o.Name, o.TypeId, getattr(getattr(o, "Proxy", None), "Type", None),
+                         o.isValid(), getattr(o, "Status", "")) for o in new],
+            "view_provider": [type(o.ViewObject.Proxy).__name__ for o in new
+                              if getattr(o.ViewObject, "Proxy", None) is not None],
+            "icon": [o.ViewObject.Proxy.getIcon() for o in new
+                     if getattr(o.ViewObject, "Proxy", None) is not None],
+        }
+    result["steps"] = steps
+
+    truss = doc.getObject("Truss")
+    result["truss"] = {"members": truss.MemberCount, "nodes": truss.NodeCount,
+                       "groups": truss.GroupCount, "group_counts": list(truss.GroupCounts),
+                       "faces": len(truss.Shape.Faces), "solids": len(truss.Shape.Solids),
+                       "colours": [list(c) for c in truss.ViewObject.DiffuseColor]}
+    network = doc.getObject("CurveNetwork").ViewObject
+    result["network_style"] = {"colour": list(network.LineColor), "width": network.LineWidth}
+    form = doc.getObject("FormFinding")
+    result["form_finding"] = {"steps": form.StepsTaken, "area": form.Area.Value,
+                              "vertices": len(form.Vertices), "mode": form.Mode}
+
+    # Exports: the file dialog is replaced; the command records the export call.
+    out = gui_common.OUT
+    paths = {"Truss_ExportStep": os.path.join(out, "truss.step"),
+             "Truss_ExportCutList": os.path.join(out, "truss-cutlist.csv")}
+    for command, path in paths.items():
+        commands.ask_save_path = lambda title, name, filt, path=path: path
+        select(doc, "Truss")
+        FreeCADGui.runCommand(command)
+        gui_common.pump(0.1)
+    result["exports"] = {c: (os.path.getsize(p) if os.path.exists(p) else 0)
+                         for c, p in paths.items()}
+    with open(paths["Truss_ExportCutList"]) as stream:
+        result["cutlist_rows"] = [line.rstrip("\n") for line in stream]
+
+    # Undo: the last creation (Remesh) goes away, redo brings it back.
+    result["undo_names"] = doc.UndoNames[:3]
+    doc.undo()
+    result["after_undo"] = doc.getObject("Remesh") is not None
+    doc.redo()
+    result["after_redo"] = doc.getObject("Remesh") is not None
+
+    # Screenshot of the truss alone, from an axonometric direction, on white.
+    result["visible_before_screenshot"] = sorted(o.Name for o in doc.Objects
+                                                 if o.ViewObject.Visibility)
+    FreeCADGui.Selection.clearSelection()
+    for obj in doc.Objects:
+        obj.ViewObject.Visibility = obj.Name == "Truss"
+    view = FreeCADGui.ActiveDocument.ActiveView
+    view.viewIsometric()
+    view.fitAll()
+    gui_common.pump(0.3)
+    shot = os.path.join(out, "truss.png")
+    view.saveImage(shot, 1000, 800, "White")
+    result["screenshot"] = shot
+    from TrussWorkbench.fabrication.picture import group_colours
+    result["palette"] = [list(map(float, c[:3])) for c in group_colours(truss.GroupCount)]
+
+    result["console"] = gui_common.console_text()
+    result["report"] = gui_common.report_text()
+    result["dialogs"] = catcher.seen
+    catcher.stop()
+
+
+gui_common.run(main)
