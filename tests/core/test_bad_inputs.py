@@ -1,0 +1,243 @@
+"""Every row of docs/troubleshooting.md, run through the command line.
+
+A row names a spec in tests/data/bad_specs/, the exit code and pieces of the message a user sees
+(``…`` separates them).  ``solve`` runs in a subprocess exactly as a user would run it (progress
+on), so what is checked is what a user sees: exit code 2, exactly one ``error: ...`` line on
+stderr, the last one, holding every piece, no traceback and no report; or, for the rows with
+exit code 0, a report whose numbers are all finite and whose warnings hold the pieces.
+
+Also here (issue 5, item 2): nothing in the package calls eval/exec or unpickles.
+"""
+
+import io
+import json
+import os
+import re
+import subprocess
+import sys
+import tokenize
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+TABLE = os.path.join(ROOT, "docs", "troubleshooting.md")
+BAD_SPECS = os.path.join(ROOT, "tests", "data", "bad_specs")
+PYTHON = "/usr/bin/python3"
+TIMEOUT = 20.0          # seconds; a bad input must be refused long before this (a hang fails)
+PROGRESS_LINE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*: +\d+ % ")
+
+
+# --------------------------------------------------------------------------- the table
+
+
+def code_spans(text):
+    """Contents of the markdown code spans in ``text`` (single or double backticks)."""
+    spans = []
+    for match in re.finditer(r"(`+)(.+?)\1", text):
+        content = match.group(2)
+        if len(match.group(1)) > 1 and content.startswith(" ") and content.endswith(" "):
+            content = content[1:-1]
+        spans.append(content)
+    return spans
+
+
+def read_table(path=TABLE):
+    """Rows of every table in the troubleshooting page.
+
+    Returns:
+        list of dict: section, input, spec (file name), exit (int), pieces (list of str), fix.
+    """
+    rows, section = [], ""
+    with open(path, encoding="utf-8") as stream:
+        for line in stream:
+            if line.startswith("## "):
+                section = line[3:].strip()
+            if not line.startswith("|") or line.startswith("|---") or "| Bad input |" in line:
+                continue
+            cells = [cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
+            if len(cells) != 5:
+                raise AssertionError(f"troubleshooting.md: a row needs 5 cells: {line!r}")
+            bad_input, spec, exit_code, seen, fix = cells
+            pieces = [piece.strip() for span in code_spans(seen) for piece in span.split("…")]
+            rows.append({"section": section, "input": bad_input, "spec": code_spans(spec)[0],
+                         "exit": int(exit_code), "pieces": [p for p in pieces if p],
+                         "fix": fix})
+    return rows
+
+
+ROWS = read_table()
+
+
+def test_the_table_and_the_bad_specs_match():
+    listed = [row["spec"] for row in ROWS]
+    assert len(listed) == len(set(listed)), "a spec is listed twice in troubleshooting.md"
+    on_disk = sorted(f for f in os.listdir(BAD_SPECS) if f.endswith(".toml"))
+    assert sorted(listed) == on_disk
+    for row in ROWS:
+        assert row["pieces"], f"{row['spec']}: no message pieces in the table"
+        assert row["fix"], f"{row['spec']}: no fix in the table"
+        assert row["exit"] in (0, 2)
+
+
+# The issue's list of bad inputs: each must have at least one row (matched in the first column).
+ISSUE_CASES = {
+    "open boundary": r"open boundary", "gap": r"\bgap\b", "fewer sides": r"fewer than four",
+    "more sides": r"more than four", "crossing sides": r"sides that cross",
+    "zero divisions": r"zero divisions", "negative divisions": r"negative divisions",
+    "zero omega": r"zero omega", "negative omega": r"negative omega",
+    "zero length": r"zero target length", "negative length": r"negative target length",
+    "NaN coordinate": r"nan coordinate", "infinite coordinate": r"infinite coordinate",
+    "degenerate mesh": r"degenerate imported mesh", "non-manifold mesh": r"non-manifold",
+    "node on three curves": r"node on three curves", "unreachable length": r"cannot be reached",
+    "time step far too large": r"time step far too large", "not TOML": r"not toml",
+    "wrong value types": r"wrong type", "unknown keys": r"unknown key",
+    "unknown families": r"unknown family", "not arithmetic": r"python code|comparison",
+}
+
+
+@pytest.mark.parametrize("case", sorted(ISSUE_CASES))
+def test_every_case_of_the_issue_has_a_row(case):
+    pattern = re.compile(ISSUE_CASES[case], re.IGNORECASE)
+    assert any(pattern.search(row["input"]) for row in ROWS), case
+
+
+# --------------------------------------------------------------------------- the runs
+
+
+def run_solve(spec_file, folder):
+    """Run ``solve`` on a bad spec like a user (progress on); returns a result dict."""
+    report = os.path.join(folder, os.path.splitext(spec_file)[0] + "-report.json")
+    command = [PYTHON, "-m", "TrussWorkbench", "solve", os.path.join(BAD_SPECS, spec_file),
+               "--report", report]
+    try:
+        done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True,
+                              timeout=TIMEOUT)
+    except subprocess.TimeoutExpired as expired:
+        return {"timeout": True, "stderr": expired.stderr or "", "report": report}
+    return {"timeout": False, "code": done.returncode, "stdout": done.stdout,
+            "stderr": done.stderr, "report": report}
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    """All rows run at once, three at a time (each is mostly interpreter start-up)."""
+    folder = str(tmp_path_factory.mktemp("bad_inputs"))
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        futures = {row["spec"]: pool.submit(run_solve, row["spec"], folder) for row in ROWS}
+    return {spec: future.result() for spec, future in futures.items()}
+
+
+def _finite_json(path):
+    def refuse(constant):
+        raise AssertionError(f"{path}: non-finite number {constant} in the report")
+    with open(path, encoding="utf-8") as stream:
+        return json.load(stream, parse_constant=refuse)
+
+
+def check_error_output(result, pieces):
+    """The user-facing contract of a refused input; returns the error line."""
+    assert not result["timeout"], f"no answer within {TIMEOUT} s (a hang)"
+    stderr = result["stderr"]
+    assert "Traceback" not in stderr, stderr
+    assert result["code"] == 2, f"exit code {result['code']}: {stderr.strip()}"
+    lines = [line for line in stderr.splitlines() if line.strip()]
+    errors = [line for line in lines if line.startswith("error: ")]
+    assert len(errors) == 1, stderr
+    assert lines[-1] == errors[0], f"the error is not the last line: {stderr}"
+    others = [line for line in lines[:-1] if not PROGRESS_LINE.match(line)]
+    assert not others, f"stderr holds more than progress and the error: {others}"
+    for piece in pieces:
+        assert piece in errors[0], f"missing {piece!r} in: {errors[0]}"
+    assert not os.path.exists(result["report"]), "a report was written for a refused input"
+    return errors[0]
+
+
+@pytest.mark.parametrize("row", ROWS, ids=[row["spec"][:-5] for row in ROWS])
+def test_row(row, results):
+    result = results[row["spec"]]
+    if row["exit"] == 2:
+        check_error_output(result, row["pieces"])
+        return
+    assert not result["timeout"], f"no answer within {TIMEOUT} s (a hang)"
+    assert result["code"] == 0, result["stderr"]
+    assert "error:" not in result["stderr"] and "Traceback" not in result["stderr"]
+    report = _finite_json(result["report"])
+    warnings = " ".join(report["warnings"])
+    for piece in row["pieces"]:
+        assert piece in warnings, f"missing {piece!r} in the warnings: {report['warnings']}"
+
+
+def test_no_formula_is_executed(tmp_path):
+    """The spec that tries to run Python creates nothing (the formula is only parsed)."""
+    marker = "/tmp/truss_pwned"
+    if os.path.exists(marker):
+        os.remove(marker)
+    result = run_solve("expression_import.toml", str(tmp_path))
+    assert result["code"] == 2
+    assert not os.path.exists(marker)
+
+
+def test_the_error_line_is_the_whole_stderr_with_quiet(tmp_path):
+    """--quiet leaves exactly the one error line on stderr."""
+    done = subprocess.run([PYTHON, "-m", "TrussWorkbench", "solve",
+                           os.path.join(BAD_SPECS, "gap.toml"), "--quiet"], cwd=ROOT,
+                          capture_output=True, text=True, timeout=TIMEOUT)
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1 and done.stderr.startswith("error: boundary: ")
+    assert done.stdout == ""
+
+
+def test_a_missing_spec_file_is_one_line(tmp_path):
+    done = subprocess.run([PYTHON, "-m", "TrussWorkbench", "solve",
+                           str(tmp_path / "nothing.toml"), "--quiet"], cwd=ROOT,
+                          capture_output=True, text=True, timeout=TIMEOUT)
+    assert done.returncode == 2
+    assert done.stderr.startswith("error: ") and done.stderr.count("\n") == 1
+    assert "no such spec file" in done.stderr
+
+
+# --------------------------------------------------------------------------- nothing executed
+
+FORBIDDEN_NAMES = {"eval", "exec", "execfile", "__import__", "pickle", "cPickle", "marshal",
+                   "shelve", "dill", "cloudpickle"}
+
+
+def python_files():
+    files = [os.path.join(ROOT, name) for name in ("Init.py", "InitGui.py")
+             if os.path.isfile(os.path.join(ROOT, name))]
+    for folder, _, names in os.walk(os.path.join(ROOT, "TrussWorkbench")):
+        files += [os.path.join(folder, n) for n in names if n.endswith(".py")]
+    return sorted(files)
+
+
+def forbidden_uses(source):
+    """(line, name) of forbidden names used as code (not in strings or comments, not as an
+    attribute such as Qt's ``dialog.exec()``)."""
+    hits, previous = [], None
+    for token in tokenize.generate_tokens(io.StringIO(source).readline):
+        if token.type == tokenize.NAME and token.string in FORBIDDEN_NAMES:
+            if not (previous is not None and previous.type == tokenize.OP
+                    and previous.string == "."):
+                hits.append((token.start[0], token.string))
+        if token.type not in (tokenize.NL, tokenize.NEWLINE, tokenize.COMMENT,
+                              tokenize.INDENT, tokenize.DEDENT):
+            previous = token
+    return hits
+
+
+def test_the_checker_finds_what_it_looks_for():
+    source = ("import pickle\nx = eval('1')\nexec(code)\nq.exec()\n# eval(x)\n"
+              "s = 'exec(x)'\nf = __import__('os')\n")
+    assert forbidden_uses(source) == [(1, "pickle"), (2, "eval"), (3, "exec"), (7, "__import__")]
+
+
+def test_the_package_never_evaluates_or_unpickles():
+    files = python_files()
+    assert len(files) > 20, "the package was not found"
+    found = []
+    for path in files:
+        with open(path, encoding="utf-8") as stream:
+            for line, name in forbidden_uses(stream.read()):
+                found.append(f"{os.path.relpath(path, ROOT)}:{line}: {name}")
+    assert not found, "eval/exec/pickle in the package: " + "; ".join(found)
