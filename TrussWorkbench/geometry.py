@@ -204,21 +204,31 @@ def turning_angles(loop):
 def sharpest_corners(loop, count=4):
     """Indices of the ``count`` sharpest turns of a closed polyline, in loop order.
 
-    Candidates are taken sharpest first, skipping any within a sixth of the loop's length of a
-    corner already chosen (so a smooth loop still gets four spread corners).
+    When the ``count``-th sharpest turn is clearly sharper (1.5 times) than the next one, those
+    turns are the corners.  Otherwise the loop is smooth (a circle, say): corners are taken
+    sharpest first, each at least a sixth of the loop's length from the others, so that the
+    sides come out comparable.
     """
     angles = turning_angles(loop)
     segment = np.linalg.norm(np.roll(loop, -1, axis=0) - loop, axis=1)
     position = np.concatenate([[0.0], np.cumsum(segment)[:-1]])
     perimeter = segment.sum()
-    chosen = []
-    for index in np.argsort(-angles, kind="stable"):
-        gaps = np.abs(position[index] - position[chosen])
-        if not chosen or np.all(np.minimum(gaps, perimeter - gaps) > perimeter / 6):
-            chosen.append(int(index))
-        if len(chosen) == count:
-            break
-    return sorted(chosen)
+    order = np.argsort(-angles, kind="stable")
+
+    def pick(spacing):
+        chosen = []
+        for index in order:
+            gaps = np.abs(position[index] - position[chosen])
+            if not chosen or np.all(np.minimum(gaps, perimeter - gaps) > spacing):
+                chosen.append(int(index))
+            if len(chosen) == count:
+                break
+        return chosen
+
+    ranked = angles[order]
+    if len(ranked) <= count or ranked[count - 1] > 1.5 * ranked[count]:
+        return sorted(int(i) for i in order[:count])
+    return sorted(pick(perimeter / 6))
 
 
 def split_loop(loop, corners):
