@@ -1,0 +1,162 @@
+"""Two-phase form finding: the minimal surface first, then the truss remeshed onto it.
+
+Coupled flow and redistribution degrade with refinement at fixed omega and tau (DESIGN.md
+section 4).  Splitting the two concerns removes that coupling:
+
+1. mean curvature flow without redistribution on the patch refined ``refine`` times, until
+   the normal speed of every free vertex falls below a tolerance.  A discrete minimal surface
+   keeps sliding its vertices tangentially, so neither the displacement nor the area change
+   settles: measured on Example 2 refined 4 times, the relative area change per step levels
+   off at 7e-10 and the tangential speed at 6e-4, while the normal speed falls from 2.3 to
+   2e-6 (unit-size geometry, tau = 6.25e-3);
+2. the coarse truss patch, started at the fine surface's points of the same (u, v), remeshed
+   statically onto that fine surface (``ReferenceSurface`` of the fine result): the
+   redistribution of the settings (eq. 33 for mode "length") with projection after every
+   sub-step, boundary vertices gliding on their sides.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import SolveCancelled, SolverError
+from .flow import FlowResult, FlowSettings, FlowSolver
+from .network import network_from_patch
+from .operators import vertex_normals
+from .projection import ReferenceSurface
+
+FINE_TOLERANCE = 1e-5       # normal speed (unit-size geometry) that ends the fine flow
+FINE_STEPS = 2000           # at most
+
+
+@dataclass
+class TwoPhaseResult:
+    """FlowResult-like: ``V``, ``F``, ``steps``, ``seconds``, ``history``, ``warnings``,
+    ``converged`` describe the whole run (steps and seconds of both phases, the history and
+    convergence of the remeshing); the phases are kept for diagnostics."""
+
+    V: np.ndarray
+    F: np.ndarray
+    steps: int
+    seconds: float
+    history: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)
+    converged: bool = False
+    patch: object = None            # the coarse truss patch (its start on the fine surface)
+    network: object = None
+    fine_patch: object = None
+    fine_result: object = None      # FlowResult of the fine flow
+    remesh_result: object = None    # FlowResult of the static remeshing
+    reference: ReferenceSurface = None
+
+
+def fine_surface_points(fine_patch, fine_V, uv):
+    """(k, 3) points of the fine evolved surface at parameters uv (k, 2): each uv is located
+    in the fine patch's parameter triangulation and its barycentric weights applied to the
+    evolved positions fine_V (n_fine, 3)."""
+    fine_uv = np.column_stack([np.asarray(fine_patch.uv, dtype=np.float64),
+                               np.zeros(len(fine_patch.uv))])
+    F = fine_patch.mesh.F
+    domain = ReferenceSurface(fine_uv, F, name="fine parameter domain")
+    query = np.column_stack([np.asarray(uv, dtype=np.float64), np.zeros(len(uv))])
+    Q, faces, _ = domain.project(query)
+    bary = domain.barycentric(Q, faces)
+    return np.einsum("kc,kcd->kd", bary, fine_V[F[faces]])
+
+
+def minimal_surface_flow(patch, settings, tolerance, progress=None, cancel=None):
+    """Mean curvature flow (no redistribution) until the normal speed of every free vertex is
+    below ``tolerance`` (unit-size geometry) or ``settings.steps`` are done -> FlowResult
+    (history as FlowSolver's plus ``normal_speed``)."""
+    solver = FlowSolver(patch, None, settings)
+    free, tau, scale = solver.free_ids, solver.tau, solver.scale
+    steps = int(settings.steps)
+    every = max(1, steps // 100)
+    speeds, converged = [], False
+    started = time.perf_counter()
+    while solver.step_index < steps:
+        if cancel is not None and cancel():
+            raise SolveCancelled(f"solve cancelled at fine step {solver.step_index}")
+        before = solver.V
+        solver.step()
+        after = solver.V
+        normals = vertex_normals(before, solver.F)[free]
+        speed = np.abs(np.einsum("ij,ij->i", after[free] - before[free], normals)).max()
+        speeds.append(speed / (scale * tau) if free.size else 0.0)
+        if progress is not None and solver.step_index % every == 0:
+            progress(solver.step_index, steps, {"normal_speed": speeds[-1]})
+        if speeds[-1] < tolerance:
+            converged = True
+            break
+    history = {k: np.asarray(v) for k, v in solver.history.items()}
+    history["normal_speed"] = np.asarray(speeds)
+    return FlowResult(V=solver.V, F=solver.F.copy(), steps=solver.step_index,
+                      seconds=time.perf_counter() - started, history=history,
+                      warnings=list(solver.warnings), converged=converged)
+
+
+def two_phase_form_finding(make_patch, divisions, refine, families, settings,
+                           fine_tolerance=FINE_TOLERANCE, fine_steps=FINE_STEPS,
+                           progress=None, cancel=None):
+    """Minimal surface on a refined mesh, then the truss remeshed statically onto it.
+
+    Args:
+        make_patch: callable(divisions (n, m)) -> Patch (same sides and pattern at any size).
+        divisions: (n, m) of the truss patch.
+        refine: the fine patch has (refine n, refine m) divisions (>= 1).
+        families: the network's family names on the truss patch.
+        settings: FlowSettings of the truss phase (mode, omega, length, time_step, steps,
+            tolerance); its model is ignored (the remeshing is static).  The fine flow uses
+            the same time step with mode "none".
+        fine_tolerance: largest normal speed |dS/dt . N| of a free vertex (unit-size
+            geometry) that ends the fine flow.
+        fine_steps: most steps of the fine flow.
+        progress, cancel: as FlowSolver.run (called for both phases in turn).
+
+    Returns:
+        TwoPhaseResult.
+
+    Raises:
+        SolverError: refine < 1, or a redistribution mode "none" (nothing to remesh).
+    """
+    refine = int(refine)
+    if refine < 1:
+        raise SolverError(f"flow.refine {refine} must be an integer >= 1")
+    if settings.mode == "none":
+        raise SolverError("two-phase form finding with redistribution.mode 'none' is the "
+                          "plain flow; choose mode 'uniform' or 'length'")
+    n, m = (int(d) for d in divisions)
+    started = time.perf_counter()
+    fine_patch = make_patch((refine * n, refine * m))
+    fine_settings = FlowSettings(model="mean-curvature", time_step=settings.time_step,
+                                 steps=fine_steps, tolerance=fine_tolerance, mode="none",
+                                 reference_length=settings.reference_length)
+    fine_result = minimal_surface_flow(fine_patch, fine_settings, fine_tolerance, progress,
+                                       cancel)
+    reference = ReferenceSurface(fine_result.V, fine_patch.mesh.F,
+                                 name="refined minimal surface")
+
+    patch = make_patch((n, m))
+    interior = patch.vertex_side == -1
+    V = patch.mesh.V.copy()
+    V[interior] = fine_surface_points(fine_patch, fine_result.V, patch.uv[interior])
+    patch.mesh = patch.mesh.with_vertices(V)
+    network = network_from_patch(patch, families)
+    remesh_settings = FlowSettings(model="static", time_step=settings.time_step,
+                                   steps=settings.steps, tolerance=settings.tolerance,
+                                   mode=settings.mode, omega=settings.omega,
+                                   length=settings.length,
+                                   reference_length=settings.reference_length)
+    remesh_result = FlowSolver(patch, network, remesh_settings,
+                               reference=reference).run(progress, cancel)
+    warnings = list(fine_result.warnings) + list(remesh_result.warnings)
+    if not fine_result.converged:
+        warnings.append(f"the fine flow did not slow to a normal speed of {fine_tolerance:g} "
+                        f"in {fine_result.steps} steps; raise flow.steps")
+    return TwoPhaseResult(
+        V=remesh_result.V, F=remesh_result.F, steps=fine_result.steps + remesh_result.steps,
+        seconds=time.perf_counter() - started, history=remesh_result.history,
+        warnings=warnings, converged=remesh_result.converged, patch=patch, network=network,
+        fine_patch=fine_patch, fine_result=fine_result, remesh_result=remesh_result,
+        reference=reference)
