@@ -8,6 +8,7 @@ report, cut list, node schedule and picture are in the spec's units.
 
 import contextlib
 import os
+import re
 import signal
 
 import numpy as np
@@ -187,7 +188,16 @@ def _check_objects(doc):
             raise SolveCancelled(status)
         if not obj.isValid() or "Invalid" in obj.State:
             message = status[len("Error: "):] if status.startswith("Error: ") else status
+            bug = re.match(r"([A-Z]\w*(?:Error|Exception)): ", message)
+            if bug and bug.group(1) not in _INPUT_ERRORS:
+                # objects/base.py writes "Error: <Type>: ..." for exceptions that are not bad
+                # input: an internal error (exit 1), not the user's (exit 2)
+                raise RuntimeError(f"{obj.Label}: {message}")
             raise SolverError(f"{obj.Label}: {message or 'failed to recompute'}")
+
+
+_INPUT_ERRORS = {"TrussError", "ExpressionError", "BoundaryError", "MeshError", "NetworkError",
+                 "SpecError", "SolverError"}
 
 
 def _merged_history(histories):

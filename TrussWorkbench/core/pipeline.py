@@ -63,10 +63,34 @@ def build_sides(boundary):
         else:
             sides.append(formula_side(side.x, side.y, side.z, side.range, name=side.name))
     if boundary.topology == "annulus":
-        return chain_rings(sides)
+        return chain_rings(sides) if boundary.tolerance is None else \
+            [_snapped(side, side.start, side.start)
+             for side in chain_rings(sides, tolerance=boundary.tolerance)]
     if boundary.tolerance is None:
         return chain_sides(sides)
-    return chain_sides(sides, tolerance=boundary.tolerance)
+    return snap_loop(chain_sides(sides, tolerance=boundary.tolerance))
+
+
+def snap_loop(sides):
+    """Close the gaps (within the spec's tolerance) of a chained loop: each joint moves to the
+    midpoint of the two ends, each side blended linearly in its parameter towards its new ends,
+    so that the patch makers' exact chaining accepts the loop."""
+    joints = [0.5 * (sides[k - 1].end + sides[k].start) for k in range(len(sides))]
+    return [_snapped(side, joints[k], joints[(k + 1) % len(sides)])
+            for k, side in enumerate(sides)]
+
+
+def _snapped(side, start, end):
+    from .boundary import Side
+    shift0, shift1 = start - side.start, end - side.end
+    if not (shift0.any() or shift1.any()):
+        return side
+    t0, t1, evaluate = side.t0, side.t1, side.evaluate
+
+    def function(t):
+        w = ((np.asarray(t, dtype=np.float64) - t0) / (t1 - t0))[:, None]
+        return evaluate(t) + (1.0 - w) * shift0 + w * shift1
+    return Side(function, t0, t1, name=side.name)
 
 
 def make_patch(sides, topology, pattern, divisions, initial):

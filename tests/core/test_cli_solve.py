@@ -14,7 +14,7 @@ import pytest
 
 from TrussWorkbench import cli
 from TrussWorkbench.core import pipeline
-from TrussWorkbench.core.errors import SpecError
+from TrussWorkbench.core.errors import BoundaryError, SpecError
 from TrussWorkbench.spec import load_spec
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -219,3 +219,21 @@ def test_step_surface_needs_run(tmp_path):
                     'model = "static"\n[redistribution]\nmode = "uniform"\nomega = 100\n')
     with pytest.raises(SpecError, match="use `python3 -m TrussWorkbench run`"):
         pipeline.solve_spec(load_spec(str(path)))
+
+
+def test_boundary_tolerance_closes_small_gaps(tmp_path):
+    """A 1e-4 gap between sides 1 and 4: an error naming both ends by default, closed (the
+    joint at the midpoint) with boundary.tolerance = 1e-3."""
+    text = open(os.path.join(ROOT, "examples", "example2.toml")).read() \
+        .replace('y = "1"\n', 'y = "1.0001"\n').replace("steps = 800", "steps = 5")
+    strict = tmp_path / "strict.toml"
+    strict.write_text(text)
+    with pytest.raises(BoundaryError) as info:
+        pipeline.solve_spec(load_spec(str(strict)))
+    assert "are 0.0001 apart" in str(info.value) and "side 1" in str(info.value)
+    loose = tmp_path / "loose.toml"
+    loose.write_text(text.replace("[boundary]\n", "[boundary]\ntolerance = 0.001\n"))
+    solution = pipeline.solve_spec(load_spec(str(loose)))
+    corner = solution.patch.sides[0].end
+    np.testing.assert_allclose(corner, [0.0, 1.00005, 0.0], atol=1e-12)
+    np.testing.assert_allclose(solution.patch.sides[1].start, corner, atol=1e-15)
