@@ -16,7 +16,7 @@ from scipy.sparse.linalg import splu
 
 from .errors import SolverError
 
-DENSE_LIMIT = 400
+DENSE_LIMIT = 200
 CG_RTOL = 1e-12      # relative residual per column
 CG_MAXITER = 2000
 
@@ -74,7 +74,8 @@ class SPDSolver:
     def _solve_dense(self, data, B):
         A = np.zeros(self.n * self.n)
         A[self._flat] = data
-        factor, info = lapack.dpotrf(A.reshape(self.n, self.n), lower=0)
+        # A is symmetric, so the transposed view is the same matrix in Fortran order
+        factor, info = lapack.dpotrf(A.reshape(self.n, self.n).T, lower=0, overwrite_a=1)
         if info != 0:
             raise SolverError("linear solve: the system matrix is not positive definite "
                               "(a triangle flipped or collapsed); use a smaller time step")

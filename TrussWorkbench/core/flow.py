@@ -1,0 +1,419 @@
+"""The solver: semi-implicit mean curvature flow with tangential redistribution (paper eq. 13-30),
+or the static remeshing of section 5 (beta = 0, projection after every step).
+
+Per step n (geometry scaled to unit size, see ``_normalisation``):
+1. cotangent weights W and lumped areas M from S^(n-1); v = Delta S = -L S / M on free vertices;
+2. the tangential motion S~ = S^(n-1) + tau v_T, done as k = ceil(omega tau / SUBSTEP_LIMIT)
+   explicit sub-steps of tau / k (v_T recomputed from the moved points each time): the explicit
+   update is stable only up to omega tau of about 1.2-1.9, and the paper's settings have 5;
+   boundary vertices glide in their side's arc length and are put back exactly on the side;
+3. (mean-curvature) (M/tau + L) S^n = M/tau S~ on the free vertices, the boundary at S~ --
+   for k = 1 this is the paper's eq. 13-15, 30 exactly;
+   (static) S^n = S~ with the free vertices projected onto the reference after every sub-step.
+A step whose tangential motion flips or collapses a triangle is redone with twice the sub-steps
+(twice more at most), then SolverError.  The paper's S = 0 start (all interior vertices at one
+point, cotangent weights 0/0) takes its first FLAT_STEPS steps with the parameter-domain
+Laplacian and no redistribution.
+"""
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from .errors import SolveCancelled, SolverError
+from .linsolve import SPDSolver
+from .mesh import SurfaceMesh
+from .operators import cross
+from .redistribution import CurveSweep, SideGlide
+
+SUBSTEP_LIMIT = 1.0     # omega * tau per explicit tangential sub-step (measured stable: 1.2)
+FLAT_STEPS = 10         # steps with the parameter-domain Laplacian after an S = 0 start
+COLLAPSE = 1e-10        # a face smaller than this fraction of its initial area has collapsed
+MODELS = ("mean-curvature", "static")
+MODES = ("none", "uniform", "length")
+
+
+@dataclass
+class FlowSettings:
+    model: str = "mean-curvature"   # "mean-curvature" | "static"
+    time_step: float = 6.25e-3      # dimensionless (geometry scaled to unit size)
+    steps: int = 800
+    tolerance: float = 0.0
+    mode: str = "none"              # "none" | "uniform" | "length"
+    omega: float = 0.0
+    length: float = None            # target member length in the caller's units
+    reference_length: float = None  # caller length that becomes 1; None: largest extent
+    #                                 of the boundary's bounding box (all vertices if closed)
+
+
+@dataclass
+class FlowResult:
+    V: np.ndarray
+    F: np.ndarray
+    steps: int
+    seconds: float
+    history: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)
+    converged: bool = False
+
+
+def _check_settings(s, network):
+    if s.model not in MODELS:
+        raise SolverError(f"flow.model '{s.model}' is unknown; use one of {', '.join(MODELS)}")
+    if s.mode not in MODES:
+        raise SolverError(f"redistribution.mode '{s.mode}' is unknown; use one of "
+                          f"{', '.join(MODES)}")
+    if not (s.time_step > 0 and math.isfinite(s.time_step)):
+        raise SolverError(f"flow.time_step {s.time_step} must be a positive number")
+    if int(s.steps) < 0:
+        raise SolverError(f"flow.steps {s.steps} must be zero or more")
+    if s.mode != "none":
+        if network is None:
+            raise SolverError(f"redistribution.mode '{s.mode}' needs a curve network; "
+                              "choose families or set mode = 'none'")
+        if not (s.omega >= 0 and math.isfinite(s.omega)):
+            raise SolverError(f"redistribution.omega {s.omega} must be zero or positive")
+    if s.mode == "length" and not (s.length is not None and s.length > 0):
+        raise SolverError("redistribution.length must be a positive length in mode 'length'")
+    if s.model == "static" and s.mode == "none":
+        raise SolverError("flow.model 'static' with redistribution.mode 'none' does nothing; "
+                          "choose mode 'uniform' or 'length'")
+
+
+def _normalisation(V, boundary, reference_length):
+    """(center (3,), scale) mapping the caller's geometry to unit size: X = (V - center) / scale."""
+    anchor = V[boundary] if boundary.any() else V
+    low, high = anchor.min(axis=0), anchor.max(axis=0)
+    center = 0.5 * (low + high)
+    scale = float(reference_length) if reference_length else float((high - low).max())
+    if not scale > 0:
+        raise SolverError("mesh: the boundary has zero extent; give a real boundary curve")
+    return center, scale
+
+
+class FlowSolver:
+    """Precomputes once; ``step()`` advances one time step; ``run()`` does all of them.
+
+    Args:
+        patch_or_mesh: a Patch (boundary vertices may glide on its sides) or a SurfaceMesh
+            (boundary vertices fixed).
+        network: CurveNetwork / flat arrays / list of Curve, or None for mode "none".
+        settings: FlowSettings.
+        reference: ReferenceSurface for model "static" (``project(P) -> (Q, faces, dist)``).
+    """
+
+    def __init__(self, patch_or_mesh, network=None, settings=None, reference=None):
+        self.settings = s = settings or FlowSettings()
+        _check_settings(s, network)
+        patch = None if isinstance(patch_or_mesh, SurfaceMesh) else patch_or_mesh
+        mesh = patch_or_mesh if patch is None else patch.mesh
+        if s.model == "static" and reference is None:
+            raise SolverError("flow.model 'static' needs the reference surface to project on")
+        self.patch, self.mesh, self.reference = patch, mesh, reference
+        F = self.F = mesh.F
+        n = mesh.vertex_count
+        boundary = mesh.boundary_mask
+        self.center, self.scale = _normalisation(mesh.V, boundary, s.reference_length)
+        self.X = (mesh.V - self.center) / self.scale
+        self.tau = float(s.time_step)
+        self.sweep = None
+        if s.mode != "none":
+            target = None if s.length is None else s.length / self.scale
+            self.sweep = CurveSweep(network, n, s.mode, s.omega, target)
+        sides = list(getattr(patch, "sides", None) or [])
+        self.glide = None
+        if self.sweep is not None and sides and patch.side_parameter is not None:
+            self.glide = SideGlide(self.sweep, sides, patch, self.center, self.scale)
+            if self.glide.count == 0:
+                self.glide = None
+        self.free = ~boundary
+        self.free_ids = np.flatnonzero(self.free)
+        self.fixed_ids = np.flatnonzero(boundary)
+        self._build_assembly(n)
+        self._state = None
+        double_area = self._face_state(self.X)[1]
+        self.flat_weights = None
+        if s.model == "mean-curvature" and not (double_area > COLLAPSE * max(
+                double_area.mean(), 1e-300)).all():
+            uv = getattr(patch, "uv", None)
+            if uv is None:
+                raise SolverError(f"mesh '{mesh.name}': degenerate triangles at the start and "
+                                  "no parameter domain; start from a Coons patch")
+            uv3 = np.column_stack([np.asarray(uv, dtype=float), np.zeros(n)])
+            edges, uv_area = self._face_state(uv3)[:2]
+            self.flat_weights = self._weights(edges, uv_area)
+            # collapse threshold: the parameter-domain areas at the boundary's size
+            double_area = uv_area / uv_area.sum() * 2 * self._boundary_area_estimate()
+        self.initial_face_area = double_area
+        self.step_index = 0
+        self.history = {k: [] for k in ("area", "area_change", "length_error",
+                                        "length_change", "substeps")}
+        self.warnings = []
+        self._area = 0.5 * float(self._face_state(self.X)[1].sum())
+        self._h = self.sweep.segment_lengths(self.X) if self.sweep is not None else None
+        if self.sweep is not None:
+            self.free_map = self.sweep.vertex_map[self.free_ids]
+
+    # -- setup ---------------------------------------------------------------------------
+    def _build_assembly(self, n):
+        """Index maps from the 12 m per-face stiffness entries to the free block (csr)."""
+        F = self.F
+        m = len(F)
+        i = np.concatenate([F[:, 1], F[:, 2], F[:, 0]])
+        j = np.concatenate([F[:, 2], F[:, 0], F[:, 1]])
+        self.edge_i, self.edge_j = i, j
+        local = -np.ones(n, dtype=np.int64)
+        local[self.free_ids] = np.arange(len(self.free_ids))
+        rows = np.concatenate([i, j, i, j])
+        cols = np.concatenate([j, i, i, j])
+        src = np.tile(np.arange(3 * m), 4)
+        sgn = np.repeat([-1.0, -1.0, 1.0, 1.0], 3 * m)
+        keep = (local[rows] >= 0) & (local[cols] >= 0)
+        r, c = local[rows[keep]], local[cols[keep]]
+        self.entry_src, self.entry_sgn = src[keep], sgn[keep]
+        nf = len(self.free_ids)
+        diag = np.arange(nf)
+        r_all, c_all = np.concatenate([r, diag]), np.concatenate([c, diag])
+        pattern = sp.coo_matrix((np.ones(len(r_all)), (r_all, c_all)), shape=(nf, nf)).tocsr()
+        pattern.sort_indices()
+        keys = np.repeat(np.arange(nf), np.diff(pattern.indptr)) * nf + pattern.indices
+        self.entry_pos = np.searchsorted(keys, r * nf + c)
+        self.diag_pos = np.searchsorted(keys, diag * nf + diag)
+        self.nnz = len(keys)
+        self.solver = SPDSolver(pattern.indptr, pattern.indices) if nf else None
+        # edges between a free vertex (row) and a fixed one: - L_fb X_b = sum_e w_e X_b
+        edge = np.arange(3 * m)
+        ends = [(i, j), (j, i)]
+        fb = [(edge[(local[a] >= 0) & (local[b] < 0)], a, b) for a, b in ends]
+        self.fb_src = np.concatenate([e for e, _, _ in fb])
+        self.fb_vertex = np.concatenate([b[e] for e, _, b in fb])
+        fb_row = np.concatenate([local[a[e]] for e, a, _ in fb])
+        self.fb_map = sp.csr_matrix((np.ones(len(fb_row)), (fb_row, np.arange(len(fb_row)))),
+                                    shape=(nf, len(fb_row)))
+        if len(fb_row) == 0:
+            self.fb_src = None
+        # (L X) = D @ (w * (X_i - X_j)) with D the signed edge incidence (n, 3m)
+        self.incidence = sp.csr_matrix((np.concatenate([np.ones(3 * m), -np.ones(3 * m)]),
+                                        (np.concatenate([i, j]), np.concatenate([edge, edge]))),
+                                       shape=(n, 3 * m))
+        # vertex-face incidence (n, m): lumped areas and eq. 21 normals are sums over it
+        self._vf = sp.csr_matrix((np.ones(3 * m), (F.T.ravel(), np.tile(np.arange(m), 3))),
+                                 shape=(n, m))
+
+    def _boundary_area_estimate(self):
+        b = self.X[self.mesh.boundary_mask]
+        if len(b) < 3:
+            return 1.0
+        extent = np.sort(b.max(axis=0) - b.min(axis=0))
+        return float(extent[-1] * extent[-2])
+
+    # -- one step ------------------------------------------------------------------------
+    def _face_state(self, X):
+        """(edge vectors e0, e1, e2, doubled areas (m,), unit normals (m, 3)) of positions X."""
+        F = self.F
+        a, b, c = X[F[:, 0]], X[F[:, 1]], X[F[:, 2]]
+        e0, e1, e2 = c - b, a - c, b - a
+        C = cross(e1, e2)
+        A2 = np.sqrt(np.einsum("ij,ij->i", C, C))
+        N = C / np.where(A2 > 0, A2, 1.0)[:, None]
+        return (e0, e1, e2), A2, N
+
+    @staticmethod
+    def _weights(edges, A2):
+        """(3m,) half-cotangent weights of the edges (F1,F2), (F2,F0), (F0,F1) stacked."""
+        e0, e1, e2 = edges
+        dots = np.concatenate([np.einsum("ij,ij->i", e1, e2), np.einsum("ij,ij->i", e2, e0),
+                               np.einsum("ij,ij->i", e0, e1)])
+        area = np.tile(A2, 3)
+        return np.where(area > 0, -0.5 * dots / np.where(area > 0, area, 1.0), 0.0)
+
+    def step(self):
+        """One time step (the module docstring lists what it does)."""
+        s, X = self.settings, self.X
+        if self._state is None:
+            self._state = self._face_state(X)
+        edges, A2, N = self._state
+        flat = self.flat_weights is not None and self.step_index < FLAT_STEPS
+        w = self.flat_weights if flat else self._weights(edges, A2)
+        M = self._vf @ (A2 / 6.0)
+        DS = None
+        if s.model == "mean-curvature":
+            LX = self.incidence @ (w[:, None] * (X[self.edge_i] - X[self.edge_j]))
+            DS = np.zeros_like(X)
+            Mf = M[self.free_ids]
+            ok = Mf > 0
+            DS[self.free_ids[ok]] = -LX[self.free_ids[ok]] / Mf[ok, None]
+        Xt, substeps, state = X, 0, None
+        if self.sweep is not None and not flat:
+            Xt, substeps, state = self._tangential(X, N, DS)
+        if s.model == "mean-curvature":
+            X_new, state = self._implicit(Xt, w, M), None
+        else:
+            X_new = Xt
+        self._after_step(X, X_new, substeps, state)
+
+    def _implicit(self, Xt, w, M):
+        if self.solver is None:
+            return Xt.copy()
+        data = np.bincount(self.entry_pos, weights=w[self.entry_src] * self.entry_sgn,
+                           minlength=self.nnz)
+        Mf = M[self.free_ids]
+        data[self.diag_pos] += Mf / self.tau
+        rhs = Mf[:, None] / self.tau * Xt[self.free_ids]
+        if self.fb_src is not None:
+            # the known boundary values go to the right-hand side: - L_fb X_b = sum w X_b
+            rhs += self.fb_map @ (w[self.fb_src][:, None] * Xt[self.fb_vertex])
+        X_new = Xt.copy()
+        X_new[self.free_ids] = self.solver.solve(data, rhs)
+        return X_new
+
+    def _tangential(self, X, N, DS):
+        s = self.settings
+        k = max(1, math.ceil(s.omega * self.tau / SUBSTEP_LIMIT - 1e-12))
+        for attempt in range(3):
+            Xt = self._substeps(X, N, DS, k)
+            state = self._face_state(Xt)
+            bad = (np.einsum("ij,ij->i", state[2], N) <= 0) | \
+                (state[1] <= COLLAPSE * self.initial_face_area)
+            if not bad.any():
+                if attempt:
+                    self.warnings.append(f"step {self.step_index + 1}: the tangential motion "
+                                         f"flipped a triangle; redone with {k} sub-steps")
+                return Xt, k, state
+            k *= 2
+        face = int(np.flatnonzero(bad)[0])
+        raise SolverError(f"step {self.step_index + 1}: the redistribution flips triangle "
+                          f"{face}; lower redistribution.omega or flow.time_step, or choose "
+                          "a reachable length")
+
+    def _substeps(self, X, N, DS, k):
+        dt = self.tau / k
+        Xt = X.copy()
+        glide, sweep, free = self.glide, self.sweep, self.free_ids
+        beta_mid = None
+        if DS is not None:
+            beta_mid = sweep.beta_segments(X, self._vertex_normals(N), DS)
+        arclength = glide.start() if glide is not None else None
+        for _ in range(k):
+            alpha, T = sweep.alpha(Xt, beta_mid=beta_mid)
+            Xt[free] += dt * (self.free_map @ (alpha[:, None] * T))
+            if self.reference is not None:
+                Q = self.reference.project(Xt[free] * self.scale + self.center)[0]
+                Xt[free] = (np.asarray(Q) - self.center) / self.scale
+            if glide is not None:
+                arclength = glide.advance(arclength, alpha, dt)
+                Xt[glide.vertices] = glide.points(arclength)
+        if glide is not None:
+            glide.commit(arclength)
+        return Xt
+
+    def _vertex_normals(self, N):
+        """(n, 3) eq. 21 from unit face normals N (m, 3)."""
+        summed = self._vf @ N
+        norm = np.sqrt(np.einsum("ij,ij->i", summed, summed))[:, None]
+        return np.divide(summed, norm, out=np.zeros_like(summed), where=norm > 0)
+
+    def _after_step(self, X, X_new, substeps, state):
+        if not np.isfinite(X_new).all():
+            raise SolverError(f"step {self.step_index + 1}: the solution became NaN; "
+                              "lower flow.time_step")
+        previous = self._state[2]
+        state = state or self._face_state(X_new)
+        self._state = state
+        flat_before = self.flat_weights is not None and self.step_index < FLAT_STEPS
+        if not flat_before:
+            flipped = np.einsum("ij,ij->i", state[2], previous) <= 0
+            if flipped.any():
+                face = int(np.flatnonzero(flipped)[0])
+                raise SolverError(f"step {self.step_index + 1}: triangle {face} flipped; "
+                                  "lower flow.time_step or redistribution.omega")
+        self.X = X_new
+        self.step_index += 1
+        area = 0.5 * float(state[1].sum())
+        change = abs(area - self._area) / max(area, 1e-300)
+        self._area = area
+        h_change, error = 0.0, 0.0
+        if self.sweep is not None:
+            h = self.sweep.segment_lengths(X_new)
+            h_change = float(np.max(np.abs(h - self._h)) / h.mean())
+            self._h = h
+            error = self._length_error(h)
+        hist = self.history
+        hist["area"].append(area * self.scale ** 2)
+        hist["area_change"].append(change)
+        hist["length_change"].append(h_change)
+        hist["length_error"].append(error)
+        hist["substeps"].append(substeps)
+
+    def _length_error(self, h):
+        """Max relative deviation: from the target (prescribed inner segments) or from the
+        curve's mean (uniform curves); raises when a prescribed length is unreachable."""
+        sw = self.sweep
+        error = 0.0
+        if sw.target is not None and sw.seg_inner_prescribed.any():
+            inner = h[sw.seg_inner_prescribed]
+            error = float(np.max(np.abs(inner - sw.target)) / sw.target)
+            ends = h[sw.seg_first | sw.seg_last]
+            curve_of = sw.seg_curve[sw.seg_first | sw.seg_last]
+            short = ends < 0.1 * sw.target
+            if short.any() and self.step_index > FLAT_STEPS:
+                name = sw.curve_name(int(curve_of[np.argmax(short)]))
+                raise SolverError(
+                    f"curve {name}: the prescribed length {self.settings.length:g} cannot be "
+                    f"reached (its end segments shrink to zero); choose a shorter length")
+        if sw.seg_uniform.any():
+            mean = np.add.reduceat(h, sw.first_seg_of_curve) / sw.seg_count
+            dev = np.abs(h - mean[sw.seg_curve]) / mean[sw.seg_curve]
+            error = max(error, float(dev[sw.seg_uniform].max()))
+        return error
+
+    # -- the whole run ---------------------------------------------------------------------
+    def run(self, progress=None, cancel=None):
+        """All steps (or until the tolerance is met) -> FlowResult."""
+        s = self.settings
+        steps = int(s.steps)
+        every = max(1, steps // 100)
+        converged = False
+        start = time.perf_counter()
+        while self.step_index < steps:
+            if cancel is not None and cancel():
+                raise SolveCancelled(f"solve cancelled at step {self.step_index}")
+            self.step()
+            n = self.step_index
+            if progress is not None and (n % every == 0 or n == steps):
+                progress(n, steps, {"area": self.history["area"][-1],
+                                    "length_error": self.history["length_error"][-1]})
+            if s.tolerance > 0 and n > FLAT_STEPS + 1 and \
+                    self.history["area_change"][-1] < s.tolerance and \
+                    self.history["length_change"][-1] < s.tolerance:
+                converged = True
+                break
+        self.snap_to_sides()
+        seconds = time.perf_counter() - start
+        if s.mode == "length" and self.history["length_error"] and \
+                self.history["length_error"][-1] > 0.01:
+            self.warnings.append(f"prescribed length {s.length:g} reached only within "
+                                 f"{100 * self.history['length_error'][-1]:.2f} %")
+        return FlowResult(V=self.V, F=self.F.copy(), steps=self.step_index, seconds=seconds,
+                          history={k: np.asarray(v) for k, v in self.history.items()},
+                          warnings=list(self.warnings), converged=converged)
+
+    def snap_to_sides(self):
+        """Put the gliding boundary vertices exactly on their sides (inside the steps they
+        follow a fine arc-length table of each side, within ~1e-8 of the size)."""
+        if self.glide is not None:
+            self.X[self.glide.vertices] = self.glide.points(self.glide.s, exact=True)
+
+    @property
+    def V(self):
+        """(n, 3) the current positions in the caller's units."""
+        return self.X * self.scale + self.center
+
+
+def solve_flow(patch_or_mesh, network=None, settings=None, reference=None, progress=None,
+               cancel=None):
+    """One-shot: FlowSolver(...).run(progress, cancel) -> FlowResult."""
+    return FlowSolver(patch_or_mesh, network, settings, reference).run(progress, cancel)

@@ -1,0 +1,316 @@
+"""Tangential redistribution along all curves of a network at once (paper eq. 8, 17-29, 31-33).
+
+All curves are concatenated into flat arrays (``nodes``, ``offsets``); a curve's segments are
+numbered in the same order, so the recursion for alpha_w (eq. 28/29) is one ``np.cumsum`` over
+all segments minus each curve's value at its start, and the per-curve sums of eq. 24/25 are one
+``np.add.reduceat``.
+
+The formulas as implemented (DESIGN.md section 4, checked here):
+- beta~ = beta_1 k_1 + beta_2 k_2 is built from v = +Delta_S S = H N (the paper's I_j is
+  written with S_i - S_ip, i.e. -Delta S).
+- The recursion uses h_(j-1), the segment *behind* node j: alpha_j - alpha_(j-1) is the rate at
+  which segment j-1 grows, so omega (target - h_(j-1)) relaxes that segment (the printed h_j
+  diverges).  The beta~ term is integrated over the same segment by the trapezoid rule, the
+  rule of eq. 25, so that on an open uniform curve alpha returns to 0 at the far end exactly.
+- Averaged tangents (eq. 18) and normals (eq. 21) are normalised; eq. 20 is
+  (t_j - t_(j-1)) / ((h_j + h_(j-1)) / 2) with unit segment tangents t.
+- Closed curves pin alpha = 0 at their first node (it fixes the free rotation).
+- mode "length" (eq. 29/31): the first segment relaxes towards the last one (eq. 31), the inner
+  segments h_1..h_(np-2) towards the target; boundary curves and closed curves keep the uniform
+  rule (a boundary side's length is fixed, so only uniform spacing is reachable there).
+- Static surfaces (eq. 32/33): pass DS = None, then beta~ = 0.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+
+from .errors import NetworkError
+from .operators import cross
+
+
+class FlatCurves:
+    """The contract's flat arrays built from a list of ``Curve`` (used before or instead of
+    ``CurveNetwork``): ``nodes`` (N,), ``offsets`` (c+1,), ``closed`` (c,), ``side`` (c,),
+    ``names`` (c,)."""
+
+    def __init__(self, curves):
+        if not curves:
+            raise NetworkError("curve network: no curves; choose at least one family")
+        self.nodes = np.concatenate([np.asarray(c.vertices, dtype=np.int64) for c in curves])
+        counts = np.array([len(c.vertices) for c in curves], dtype=np.int64)
+        self.offsets = np.concatenate([[0], np.cumsum(counts)])
+        self.closed = np.array([bool(c.closed) for c in curves])
+        self.side = np.array([int(c.side) for c in curves], dtype=np.int64)
+        self.names = [f"{c.family}[{k}]" for k, c in enumerate(curves)]
+
+
+def as_flat(network):
+    """Accept a CurveNetwork (flat arrays) or a list of Curves."""
+    if isinstance(network, (list, tuple)):
+        return FlatCurves(list(network))
+    return network
+
+
+class CurveSweep:
+    """Precomputed index arrays for evaluating alpha_w and v_T on all curves at once.
+
+    Args:
+        network: flat arrays (``nodes``, ``offsets``, ``closed``, ``side``) or a list of Curve.
+        vertex_count: n, the number of mesh vertices.
+        mode: "uniform" (eq. 28 / 32) or "length" (eq. 29, 31 / 33).
+        omega: redistribution speed.
+        target: prescribed segment length (mode "length"), in the solver's units.
+    """
+
+    def __init__(self, network, vertex_count, mode, omega, target=None):
+        net = as_flat(network)
+        self.names = list(getattr(net, "names", [])) or None
+        nodes = np.asarray(net.nodes, dtype=np.int64)
+        offsets = np.asarray(net.offsets, dtype=np.int64)
+        closed = np.asarray(net.closed, dtype=bool)
+        side = np.asarray(net.side, dtype=np.int64)
+        count = np.diff(offsets)
+        if (count < 2).any():
+            k = int(np.flatnonzero(count < 2)[0])
+            raise NetworkError(f"curve {self.curve_name(k)}: fewer than two vertices; "
+                               "remove it from the network")
+        c = len(count)
+        self.nodes, self.offsets, self.closed, self.side = nodes, offsets, closed, side
+        self.vertex_count = vertex_count
+        self.mode, self.omega = mode, float(omega)
+        self.target = None if target is None else float(target)
+        curve_of_node = np.repeat(np.arange(c), count)
+        position = np.arange(len(nodes)) - offsets[curve_of_node]
+        k_of_node = count[curve_of_node]
+        seg_count = count - 1 + closed
+        seg_offsets = np.concatenate([[0], np.cumsum(seg_count)])
+        self.seg_offsets = seg_offsets
+        seg_curve = np.repeat(np.arange(c), seg_count)
+        seg_pos = np.arange(seg_offsets[-1]) - seg_offsets[seg_curve]
+        self.seg_a = offsets[seg_curve] + seg_pos
+        self.seg_b = offsets[seg_curve] + (seg_pos + 1) % count[seg_curve]
+        self.seg_curve, self.seg_count = seg_curve, seg_count
+        self.seg_va, self.seg_vb = nodes[self.seg_a], nodes[self.seg_b]
+        is_closed = closed[curve_of_node]
+        last = position == k_of_node - 1
+        first = position == 0
+        self.next_seg = np.where(last & ~is_closed, -1, seg_offsets[curve_of_node] + position)
+        self.prev_seg = np.where(first, np.where(is_closed, seg_offsets[curve_of_node]
+                                                 + k_of_node - 1, -1),
+                                 seg_offsets[curve_of_node] + position - 1)
+        self.open_first = first & ~is_closed
+        self.open_last = last & ~is_closed
+        self.inner = ~(self.open_first | self.open_last)
+        # eq. 28/29 recursion: alpha at node p = sum of the increments of segments 0..p-1
+        self.alpha_hi = seg_offsets[curve_of_node] + position
+        self.alpha_lo = seg_offsets[curve_of_node]
+        prescribed = (mode == "length") & ~closed & (side < 0)
+        self.prescribed = prescribed
+        self.uniform_curve = ~prescribed
+        seg_prescribed = prescribed[seg_curve]
+        self.seg_first = seg_prescribed & (seg_pos == 0)
+        self.seg_last = seg_prescribed & (seg_pos == seg_count[seg_curve] - 1)
+        self.seg_inner_prescribed = seg_prescribed & ~self.seg_first & ~self.seg_last
+        self.seg_uniform = ~seg_prescribed
+        self.first_seg_of_curve = seg_offsets[:-1]
+        self.last_seg_of_curve = seg_offsets[1:] - 1
+        # eq. 31: a prescribed curve's first segment relaxes towards its last (and, for the
+        # node after the last inner one, the last towards the first)
+        pair = prescribed & (seg_count > 1)
+        self._first = self.first_seg_of_curve[pair]
+        self._last = self.last_seg_of_curve[pair]
+        # uniform open curves end with alpha = 0 (alpha(0) = alpha(L) = 0, eq. 6)
+        self.zero_alpha = self.open_last & ~prescribed[curve_of_node]
+        self.curve_of_node = curve_of_node
+        self.on_side = side[curve_of_node] >= 0
+        self._build_vertex_map()
+
+    def curve_name(self, k):
+        return self.names[k] if self.names else str(k)
+
+    def _build_vertex_map(self):
+        """Sparse (n, N) averaging of curve velocities per vertex (eq. 8)."""
+        n, nodes = self.vertex_count, self.nodes
+        on_side_vertex = np.zeros(n, dtype=bool)
+        on_side_vertex[nodes[self.on_side]] = True
+        # a boundary vertex takes its boundary curve's velocity alone
+        use = ~on_side_vertex[nodes] | self.on_side
+        per_vertex = np.bincount(nodes[use], minlength=n).astype(float)
+        weight = np.where(use, 1.0 / np.maximum(per_vertex[nodes], 1.0), 0.0)
+        self.vertex_map = sp.csr_matrix((weight, (nodes, np.arange(len(nodes)))),
+                                        shape=(n, len(nodes)))
+        self.on_side_vertex = on_side_vertex
+
+    def segment_lengths(self, S):
+        """(segments,) h for positions S (n, 3)."""
+        D = S[self.seg_vb] - S[self.seg_va]
+        return np.sqrt(np.einsum("ij,ij->i", D, D))
+
+    def _geometry(self, S):
+        P = None
+        D = S[self.seg_vb] - S[self.seg_va]
+        h = np.sqrt(np.einsum("ij,ij->i", D, D))
+        if not (h > 0).all():
+            s = int(np.flatnonzero(~(h > 0))[0])
+            raise NetworkError(f"curve {self.curve_name(int(self.seg_curve[s]))}: two "
+                               "consecutive vertices coincide (the mesh folded)")
+        t_ext = np.empty((len(h) + 1, 3))
+        t_ext[:-1] = D / h[:, None]
+        t_ext[-1] = 0.0
+        T = t_ext[self.prev_seg] + t_ext[self.next_seg]
+        T /= np.sqrt(np.einsum("ij,ij->i", T, T))[:, None]
+        return P, h, t_ext, T
+
+    def beta_segments(self, S, normals, DS):
+        """(segments,) the mean of beta~ over each segment (trapezoid of the node values).
+
+        beta~ changes with the surface's shape, not with the tangential sliding, so the flow
+        evaluates it once per time step and keeps it over the tangential sub-steps.
+        """
+        P, h, t_ext, T = self._geometry(S)
+        beta = self._beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
+        return 0.5 * (beta[self.seg_a] + beta[self.seg_b])
+
+    def alpha(self, S, normals=None, DS=None, beta_mid=None):
+        """alpha_w (N,) and the unit node tangents T (N, 3) for positions S (n, 3).
+
+        Args:
+            S: (n, 3) vertex positions.
+            normals: (n, 3) unit vertex normals (needed only with DS).
+            DS: (n, 3) the flow velocity Delta_S S (zero on fixed vertices), or None (static).
+            beta_mid: (segments,) precomputed ``beta_segments`` (instead of normals and DS).
+        """
+        P, h, t_ext, T = self._geometry(S)
+        if beta_mid is None and DS is not None:
+            beta = self._beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
+            beta_mid = 0.5 * (beta[self.seg_a] + beta[self.seg_b])
+        return self._alpha_from(h, beta_mid), T
+
+    def _alpha_from(self, h, beta_mid):
+        total = np.add.reduceat(h, self.first_seg_of_curve)
+        curve = self.seg_curve
+        goal = total[curve] / self.seg_count[curve]
+        if self.target is not None:
+            goal[self.seg_inner_prescribed] = self.target
+            goal[self._first] = h[self._last]
+            goal[self._last] = h[self._first]
+        inc = self.omega * (goal - h)
+        if beta_mid is not None:
+            beta_seg = h * beta_mid
+            inc += beta_seg
+            # eq. 28: minus h_j times the curve's mean beta~ (eq. 25), uniform curves only
+            mean = np.add.reduceat(beta_seg, self.first_seg_of_curve) / total
+            inc -= h * (mean * self.uniform_curve)[curve]
+        csum = np.concatenate([[0.0], np.cumsum(inc)])
+        alpha = csum[self.alpha_hi] - csum[self.alpha_lo]
+        alpha[self.zero_alpha] = 0.0
+        return alpha
+
+    def _beta_tilde(self, P, t_ext, T, h, N1, V):
+        """(N,) beta_1 k_1 + beta_2 k_2 (eq. 20-23, 26) at every node."""
+        h_ext = np.concatenate([h, [0.0]])
+        t_prev, t_next = t_ext[self.prev_seg], t_ext[self.next_seg]
+        h_prev, h_next = h_ext[self.prev_seg], h_ext[self.next_seg]
+        kappa = np.empty_like(T)
+        inner = self.inner
+        kappa[inner] = (t_next[inner] - t_prev[inner]) / \
+            (0.5 * (h_prev[inner] + h_next[inner]))[:, None]
+        f, l = self.open_first, self.open_last
+        idx_f, idx_l = np.flatnonzero(f), np.flatnonzero(l)
+        kappa[idx_f] = (T[idx_f + 1] - t_next[idx_f]) / h_next[idx_f, None]
+        kappa[idx_l] = (t_prev[idx_l] - T[idx_l - 1]) / h_prev[idx_l, None]
+        N2 = cross(T, N1)
+        beta1 = np.einsum("ij,ij->i", V, N1)
+        beta2 = np.einsum("ij,ij->i", V, N2)
+        k1 = np.einsum("ij,ij->i", kappa, N1)
+        k2 = np.einsum("ij,ij->i", kappa, N2)
+        return beta1 * k1 + beta2 * k2
+
+    def velocity(self, alpha, T):
+        """(n, 3) v_T per vertex by eq. 8 (vertices on no curve get 0)."""
+        return self.vertex_map @ (alpha[:, None] * T)
+
+
+class SideGlide:
+    """Boundary vertices that glide along their boundary side (paper: v_T on the boundary is
+    tangent to it), driven by the alpha of the network curve lying on that side.
+
+    A vertex is kept as its arc length s along its side (solver units).  Inside the sub-steps
+    points come from a fine arc-length table of each side (linear interpolation, error ~1e-8
+    of the size); after the last sub-step they are evaluated exactly on the side, so a
+    boundary vertex never leaves its curve.  Corners (vertex_side == -2) stay fixed.
+
+    Args:
+        sweep: CurveSweep of the network.
+        sides: list of Side (``evaluate``, ``arclength``, ``parameter_at``, ``length``).
+        patch: the Patch (``vertex_side``, ``side_parameter``).
+        center, scale: the solver's normalisation X = (V - center) / scale.
+    """
+
+    TABLE = 4097
+
+    def __init__(self, sweep, sides, patch, center, scale):
+        self.sides, self.center, self.scale = sides, center, scale
+        vertex_side = np.asarray(patch.vertex_side)
+        t_side = np.asarray(patch.side_parameter, dtype=float)
+        nodes = sweep.nodes
+        node_side = sweep.side[sweep.curve_of_node]
+        use = (node_side >= 0) & (vertex_side[nodes] >= 0) & (vertex_side[nodes] == node_side)
+        self.node = np.flatnonzero(use)
+        self.vertices = nodes[self.node]
+        self.count = len(self.vertices)
+        self.side_of = vertex_side[self.vertices]
+        sign = np.ones(len(sweep.side))
+        for c in np.flatnonzero(sweep.side >= 0):
+            t = t_side[nodes[sweep.offsets[c]:sweep.offsets[c + 1]]]
+            d = np.diff(t[np.isfinite(t)])
+            sign[c] = -1.0 if np.sum(np.sign(d)) < 0 else 1.0
+        self.sign = sign[sweep.curve_of_node[self.node]]
+        self.length = np.array([float(side.length) for side in sides]) / scale
+        self.closed = np.array([bool(getattr(side, "closed", False)) for side in sides])
+        s = np.empty(self.count)
+        K = self.TABLE
+        tables = []
+        for k, side in enumerate(sides):
+            mine = self.side_of == k
+            if mine.any():
+                s[mine] = np.asarray(side.arclength(t_side[self.vertices[mine]])) / scale
+            arc = np.linspace(0.0, float(side.length), K)
+            tables.append((np.asarray(side.evaluate(side.parameter_at(arc))) - center) / scale)
+        self.s = s
+        self.table = np.concatenate(tables)
+        self.inverse_step = ((K - 1) / self.length)[self.side_of]
+        self.base = (K * np.arange(len(sides)))[self.side_of]
+        self.vertex_length = self.length[self.side_of]
+        self.vertex_closed = self.closed[self.side_of]
+
+    def start(self):
+        return self.s.copy()
+
+    def commit(self, s):
+        self.s = s
+
+    def advance(self, s, alpha, dt):
+        """New arc lengths after dt with the curve speeds alpha (N,)."""
+        s = s + dt * alpha[self.node] * self.sign
+        length = self.vertex_length
+        if self.vertex_closed.any():
+            return np.where(self.vertex_closed, np.mod(s, length),
+                            np.minimum(np.maximum(s, 0.0), length))
+        return np.minimum(np.maximum(s, 0.0), length)
+
+    def points(self, s, exact=False):
+        """(count, 3) positions in solver units for arc lengths s."""
+        if not exact:
+            g = s * self.inverse_step
+            i = np.minimum(g.astype(np.int64), self.TABLE - 2)
+            f = (g - i)[:, None]
+            lower = self.table[self.base + i]
+            return lower + f * (self.table[self.base + i + 1] - lower)
+        P = np.empty((self.count, 3))
+        for k, side in enumerate(self.sides):
+            mine = self.side_of == k
+            if mine.any():
+                t = side.parameter_at(s[mine] * self.scale)
+                P[mine] = (np.asarray(side.evaluate(t)) - self.center) / self.scale
+        return P
