@@ -175,7 +175,8 @@ def write_results(obj, result, F, network, settings, key, reference=None, second
     obj.Mesh = geometry.make_mesh(V, F, obj.Placement)
     obj.Area = float(total_area(V, F))
     obj.StepsTaken = int(result.steps if steps is None else steps)
-    obj.Seconds = float(result.seconds if seconds is None else seconds)
+    # A PropertyFloat is saved with 15 digits: microseconds keep the value exact on reopen.
+    obj.Seconds = round(float(result.seconds if seconds is None else seconds), 6)
     obj.Converged = bool(result.converged)
     obj.Warnings = list(warnings) + list(result.warnings)
     from ..core.mesh import SurfaceMesh

@@ -26,9 +26,11 @@ _names = itertools.count()
 
 @pytest.fixture
 def doc():
-    document = FreeCAD.newDocument(f"trusstest{next(_names)}")
+    name = f"trusstest{next(_names)}"
+    document = FreeCAD.newDocument(name)
     yield document
-    FreeCAD.closeDocument(document.Name)
+    if name in FreeCAD.listDocuments():
+        FreeCAD.closeDocument(name)
 
 
 def vector(p):
