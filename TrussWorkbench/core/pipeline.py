@@ -6,7 +6,6 @@ object is duck-typed (``TrussWorkbench.spec.Spec``): the core never imports outs
 Shapes follow the core: V (n, 3) float64, F (m, 3) int64, edges (e, 2) int64.
 """
 
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -201,68 +200,69 @@ def solve_spec(spec, progress=None, cancel=None):
     return _solve(spec, patch, None, progress, cancel)
 
 
-def _solve(spec, patch, reference, progress, cancel, phases=(), model=None, span=(0.0, 1.0),
-           seconds_before=0.0, steps_before=0):
+def _solve(spec, patch, reference, progress, cancel):
     from .flow import FlowSolver
     network = build_network(patch, spec.redistribution)
-    if spec.redistribution.mode == "length":
-        start = patch
-        if spec.mesh.initial == "origin" and patch.sides:
-            start = make_patch(patch.sides, patch.topology, spec.mesh.pattern,
-                               spec.mesh.divisions, "coons")
-        check_reachable_length(start, network, spec.redistribution.length, spec.units)
-    settings = flow_settings(spec, model=model)
+    _check_length(spec, patch, network)
+    settings = flow_settings(spec)
     solver = FlowSolver(patch, network, settings, reference=reference)
-    result = solver.run(progress=_phase_progress(progress, span, "flow" if model is None
-                                                 else model), cancel=cancel)
+    result = solver.run(progress=_phase_progress(progress, "remesh" if reference else "flow"),
+                        cancel=cancel)
+    return _solution(spec, patch, network, result, reference, settings.model, progress)
+
+
+def _solve_two_phase(spec, sides, patch, progress, cancel):
+    """Minimal surface on the patch refined ``flow.refine`` times, then the truss patch
+    remeshed statically onto it (core/two_phase.py; DESIGN.md section 4)."""
+    from .two_phase import two_phase_form_finding
+    network = build_network(patch, spec.redistribution)
+    _check_length(spec, patch, network)
+
+    def maker(divisions):
+        return make_patch(sides, spec.boundary.topology, spec.mesh.pattern, divisions,
+                          spec.mesh.initial)
+    result = two_phase_form_finding(maker, spec.mesh.divisions, spec.flow.refine,
+                                    list(spec.redistribution.families), flow_settings(spec),
+                                    progress=_two_phase_progress(progress), cancel=cancel)
+    solution = _solution(spec, result.patch, result.network, result, result.reference,
+                         "static", progress)
+    solution.phases = [result.fine_result]
+    solution.report["phases"] = [
+        {"name": "fine flow", "steps": int(result.fine_result.steps),
+         "seconds": float(result.fine_result.seconds),
+         "converged": bool(result.fine_result.converged),
+         "vertices": int(result.fine_patch.mesh.vertex_count)},
+        {"name": "remesh", "steps": int(result.remesh_result.steps),
+         "seconds": float(result.remesh_result.seconds),
+         "converged": bool(result.remesh_result.converged)}]
+    return solution
+
+
+def _check_length(spec, patch, network):
+    if spec.redistribution.mode != "length":
+        return
+    start = patch
+    if spec.mesh.initial == "origin" and patch.sides:
+        start = make_patch(patch.sides, patch.topology, spec.mesh.pattern, spec.mesh.divisions,
+                           "coons")
+    check_reachable_length(start, network, spec.redistribution.length, spec.units)
+
+
+def _solution(spec, patch, network, result, reference, model, progress):
+    from .report import build_report
     if not np.isfinite(result.V).all():
         raise SolverError(f"{spec.name}: the solver diverged (non-finite vertices); lower "
                           "flow.time_step or redistribution.omega")
-    extra = {"model": settings.model, "method": spec.flow.method,
-             "converged": bool(result.converged)}
-    for earlier in phases:
-        extra.setdefault("phases", []).append({"steps": int(earlier.steps),
-                                               "seconds": float(earlier.seconds)})
-    from .report import build_report
     mesh = patch.mesh
     report = build_report(
         name=spec.name, units=spec.units, V=result.V, F=mesh.F, edges=mesh.edges,
         network=network, mode=spec.redistribution.mode, target=spec.redistribution.length,
-        group_tolerance=spec.truss.group_tolerance, steps=steps_before + result.steps,
-        seconds=seconds_before + result.seconds, reference=reference,
-        warnings=[w for earlier in phases for w in earlier.warnings] + list(result.warnings),
-        extra=extra)
+        group_tolerance=spec.truss.group_tolerance, steps=result.steps, seconds=result.seconds,
+        reference=reference, warnings=list(result.warnings),
+        extra={"model": model, "method": spec.flow.method, "converged": bool(result.converged)})
     if progress is not None:
-        progress(span[1], "done")
-    return Solution(spec, patch, network, result, report, reference, list(phases))
-
-
-def _solve_two_phase(spec, sides, patch, progress, cancel):
-    """Flow on a mesh refined ``flow.refine`` times, then the truss mesh remeshed statically
-    onto that fine minimal surface (DESIGN.md section 4: equal members to round-off)."""
-    from .flow import solve_flow
-    from .patch import refine_patch
-    from .projection import ReferenceSurface
-    fine = refine_patch(spec.mesh.pattern, sides, spec.mesh.divisions, spec.flow.refine,
-                        initial=spec.mesh.initial)
-    started = time.perf_counter()
-    fine_result = solve_flow(fine, None, flow_settings(spec, mode="none"),
-                             progress=_phase_progress(progress, (0.0, 0.5), "flow"),
-                             cancel=cancel)
-    reference = ReferenceSurface(fine_result.V, fine.mesh.F, name="refined minimal surface")
-    # The truss mesh starts on the fine surface: its Coons start projected onto it.
-    start = patch.mesh.with_vertices(reference.project(_coons_start(spec, sides, patch))[0])
-    patch.mesh = start
-    return _solve(spec, patch, reference, progress, cancel, phases=[fine_result],
-                  model="static", span=(0.5, 1.0),
-                  seconds_before=time.perf_counter() - started, steps_before=fine_result.steps)
-
-
-def _coons_start(spec, sides, patch):
-    if spec.mesh.initial == "coons":
-        return patch.mesh.V
-    return make_patch(sides, spec.boundary.topology, spec.mesh.pattern, spec.mesh.divisions,
-                      "coons").mesh.V
+        progress(1.0, "done")
+    return Solution(spec, patch, network, result, report, reference)
 
 
 def static_patch(spec, surface_mesh=None):
@@ -346,7 +346,7 @@ def sharpest_corners(P, count=4):
     return np.array(chosen, dtype=np.int64)
 
 
-def _phase_progress(progress, span, label):
+def _phase_progress(progress, label, span=(0.0, 1.0)):
     """Map the solver's progress(step, steps, info) to progress(fraction, message)."""
     if progress is None:
         return None
@@ -360,6 +360,22 @@ def _phase_progress(progress, span, label):
                      if isinstance(v, (int, float, np.floating)) and k != "step"]
             details = ", ".join(shown[:3])
         progress(fraction, f"{label} step {step}/{steps}" + (f" ({details})" if details else ""))
+    return report
+
+
+def _two_phase_progress(progress):
+    """The two phases report in turn, each from step 1: the first half is the fine flow."""
+    if progress is None:
+        return None
+    phases = [_phase_progress(progress, "fine flow", (0.0, 0.5)),
+              _phase_progress(progress, "remesh", (0.5, 1.0))]
+    state = {"phase": 0, "last": 0}
+
+    def report(step, steps, info=None):
+        if step < state["last"]:
+            state["phase"] = 1
+        state["last"] = step
+        phases[state["phase"]](step, steps, info)
     return report
 
 
