@@ -237,3 +237,21 @@ def test_boundary_tolerance_closes_small_gaps(tmp_path):
     corner = solution.patch.sides[0].end
     np.testing.assert_allclose(corner, [0.0, 1.00005, 0.0], atol=1e-12)
     np.testing.assert_allclose(solution.patch.sides[1].start, corner, atol=1e-15)
+
+
+def test_two_phase_makes_the_diagonal_members_equal_to_round_off(tmp_path):
+    """DESIGN.md section 4: the flow first (refined twice), then the static remeshing onto it,
+    gives the 200 diagonal members of Example 2 equal to round-off (coupled: about 0.1 %)."""
+    text = open(os.path.join(ROOT, "examples", "example2.toml")).read() \
+        .replace('method = "coupled"', 'method = "two-phase"\nrefine = 2') \
+        .replace("steps = 800", "steps = 200")
+    path = tmp_path / "two-phase.toml"
+    path.write_text(text)
+    report = pipeline.solve_spec(load_spec(str(path))).report
+    rows = {row["name"]: row for row in report["families"]}
+    for name in ("diagonals", "antidiagonals"):
+        assert rows[name]["members"] == 100 and rows[name]["max_rel_dev"] < 1e-9
+    fine, remesh = report["phases"]
+    assert fine["converged"] and fine["vertices"] > 163 and remesh["steps"] == 200
+    assert report["solver"]["steps"] == fine["steps"] + remesh["steps"]
+    assert report["surface"]["max_distance_to_reference"] < 1e-3
