@@ -82,8 +82,11 @@ class BaseProxy:
             obj.Status = f"Cancelled: {cancelled or 'by the user'}; the previous result is kept"
             raise
         except TrussError as error:
-            obj.Status = f"Error: {_one_line(error)}"
-            FreeCAD.Console.PrintError(f"{obj.Label}: {_one_line(error)}\n")
+            message = _one_line(error)
+            if not message.startswith(obj.Label):
+                message = f"{obj.Label}: {message}"
+            obj.Status = f"Error: {message}"
+            FreeCAD.Console.PrintError(message + "\n")
             raise
         except Exception as error:  # a bug, not bad input: keep the traceback in the report
             obj.Status = f"Error: {type(error).__name__}: {_one_line(error)}"

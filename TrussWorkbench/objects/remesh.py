@@ -17,7 +17,7 @@ from ..core.mesh import SurfaceMesh
 from ..core.network import network_from_patch
 from ..core.projection import ReferenceSurface
 from .. import geometry
-from .base import RESULTS, BaseProxy, Prop, require_link
+from .base import BaseProxy, Prop
 from . import solving
 
 TYPE = "TrussRemesh"
@@ -64,7 +64,9 @@ class Remesh(BaseProxy):
 
 def build_remesh_patch(obj):
     """(core Patch with its start on the source, ReferenceSurface, reference fingerprint)."""
-    source = require_link(obj, "Source", "source surface")
+    if not obj.Source:
+        raise TrussError(f"{obj.Label}: no source surface linked; set the Source property")
+    source = obj.Source[0]
     divisions = (int(obj.DivisionsU), int(obj.DivisionsV))
     maker = makers.MAKERS[obj.Pattern]
     if hasattr(source, "Mesh") and not hasattr(source, "Shape"):

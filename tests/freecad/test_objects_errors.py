@@ -1,0 +1,151 @@
+"""Bad input makes the object invalid with a Status that says what is wrong, and never crashes
+FreeCAD (the crash-prone cases run in a child process whose exit code is checked)."""
+
+import textwrap
+
+import TrussWorkbench as tw
+
+SQUARE = [(0, 0, 0), (10, 0, 0), (10, 10, 0), (0, 10, 0)]
+
+
+def assert_invalid(obj, *words):
+    assert not obj.isValid(), obj.Status
+    assert "Invalid" in obj.State
+    assert obj.Status.startswith("Error: "), obj.Status
+    for word in words:
+        assert word in obj.Status, (word, obj.Status)
+    assert "\n" not in obj.Status
+
+
+def test_open_boundary_names_the_ends_and_the_gap(doc, build):
+    three = [build.line_sketch(doc, a, b, f"Side{k}") for k, (a, b) in
+             enumerate(zip(SQUARE, SQUARE[1:]))]          # the fourth side is missing
+    doc.recompute()
+    boundary = tw.make_boundary(doc, three)
+    doc.recompute()
+    assert_invalid(boundary, "boundary is open", "10 mm apart", "(0, 10, 0)", "(0, 0, 0)",
+                   "link the missing side")
+
+
+def test_sketch_with_a_gap(doc, build):
+    sketch = build.polygon_sketch(doc, [p[:2] for p in SQUARE], "Gappy", gap=0.25)
+    doc.recompute()
+    boundary = tw.make_boundary(doc, [sketch])
+    doc.recompute()
+    assert_invalid(boundary, "open", "0.25 mm apart", "Gappy", "close the gap")
+
+
+def test_four_sides_with_a_gap_between_two(doc, build):
+    corners = SQUARE
+    sides = [build.line_sketch(doc, corners[0], corners[1], "A"),
+             build.line_sketch(doc, corners[1], corners[2], "B"),
+             build.line_sketch(doc, (10, 10, 0.5), corners[3], "C"),   # starts 0.5 mm above B's end
+             build.line_sketch(doc, corners[3], corners[0], "D")]
+    doc.recompute()
+    boundary = tw.make_boundary(doc, sides)
+    patch = tw.make_patch(boundary, divisions=(3, 3))
+    doc.recompute()
+    assert_invalid(boundary, "apart", "side 2 (B)", "(10, 10, 0)")
+    # the patch downstream is not computed from an invalid boundary
+    assert not patch.Status.startswith("OK")
+
+
+def test_missing_links(doc, build):
+    empty = tw.make_boundary(doc, [], name="Empty")
+    orphan = doc.addObject("Mesh::FeaturePython", "Orphan")
+    from TrussWorkbench.objects.patch import Patch
+    Patch(orphan)
+    doc.recompute()
+    assert_invalid(empty, "nothing to build the boundary from", "Links")
+    assert_invalid(orphan, "no Boundary linked", "set the Boundary property")
+
+
+def test_deleting_a_linked_sketch_opens_the_boundary(doc, build):
+    sides = [build.line_sketch(doc, a, b, f"L{k}") for k, (a, b) in
+             enumerate(zip(SQUARE, SQUARE[1:] + SQUARE[:1]))]
+    doc.recompute()
+    boundary = tw.make_boundary(doc, sides)
+    doc.recompute()
+    assert boundary.isValid()
+    doc.removeObject(sides[2].Name)
+    doc.recompute()
+    assert_invalid(boundary, "boundary is open", "10 mm apart")
+
+
+def test_mode_length_without_a_network_and_a_wrong_link(doc, build):
+    sketch = build.polygon_sketch(doc, [p[:2] for p in SQUARE], "Square")
+    doc.recompute()
+    boundary = tw.make_boundary(doc, [sketch])
+    patch = tw.make_patch(boundary, divisions=(3, 3))
+    solver = tw.make_form_finding(patch, None, mode="length", length=3.0, steps=5)
+    wrong = tw.make_form_finding(boundary and patch, None, mode="none", steps=5, name="Wrong")
+    doc.recompute()
+    assert_invalid(solver, "mode length needs a CurveNetwork", "Network")
+    assert wrong.isValid()
+    wrong.Patch = boundary
+    doc.recompute()
+    assert_invalid(wrong, "is not a Patch")
+
+
+CRASH_PRONE = textwrap.dedent('''
+    import sys
+    from TrussWorkbench.freecad_path import ensure_freecad
+    FreeCAD = ensure_freecad()
+    import Mesh, Part
+    import TrussWorkbench as tw
+
+    def show(obj):
+        print(obj.Name, obj.isValid(), obj.Status)
+
+    doc = FreeCAD.newDocument("crash")
+    # 1. all four corners on one line: the Coons start has zero-area triangles
+    line = doc.addObject("Part::Feature", "Collinear")
+    pts = [(0, 0, 0), (10, 0, 0), (20, 0, 0), (30, 0, 0)]
+    line.Shape = Part.makeCompound([Part.makePolygon([FreeCAD.Vector(*a), FreeCAD.Vector(*b)])
+                                    for a, b in zip(pts, pts[1:] + pts[:1])])
+    b1 = tw.make_boundary(doc, [(line, ["Edge1", "Edge2", "Edge3", "Edge4"])], name="Flat")
+    p1 = tw.make_patch(b1, divisions=(3, 3), name="FlatPatch")
+    f1 = tw.make_form_finding(p1, None, mode="none", steps=5, name="FlatFlow")
+    # 2. node spheres thinner than the members
+    sq = doc.addObject("Part::Feature", "Square")
+    c = [(0, 0, 0), (10, 0, 0), (10, 10, 3), (0, 10, 0)]
+    sq.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in c + c[:1]])
+    b2 = tw.make_boundary(doc, [sq], name="Square")
+    p2 = tw.make_patch(b2, divisions=(3, 3), name="SquarePatch")
+    f2 = tw.make_form_finding(p2, None, mode="none", steps=5, name="SquareFlow")
+    t2 = tw.make_truss(f2, profile="rod", diameter=2.0, node_diameter=1.0, name="ThinNodes")
+    # 3. a Remesh of a mesh with a repeated-vertex face
+    bad = doc.addObject("Mesh::Feature", "BadMesh")
+    v = [FreeCAD.Vector(*p) for p in [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)]]
+    bad.Mesh = Mesh.Mesh((v, [(0, 1, 2), (0, 2, 3), (1, 1, 2)]))
+    r3 = tw.make_remesh(bad, divisions=(2, 2), steps=3, name="BadRemesh")
+    # 4. a divisions count the pattern cannot take, and a recompute after deleting an input
+    p4 = tw.make_patch(b2, divisions=(3, 3), pattern="annulus", name="WrongPattern")
+    doc.recompute()
+    doc.removeObject(p2.Name)
+    doc.recompute()
+    for obj in (b1, p1, f1, t2, r3, p4, f2):
+        show(obj)
+    sys.stdout.flush()
+''')
+
+
+def test_crash_prone_cases_fail_cleanly_in_a_child_process(build):
+    result = build.run_python(CRASH_PRONE)
+    assert result.returncode == 0, result.stderr[-2000:]
+    lines = {line.split()[0]: line for line in result.stdout.splitlines() if line.strip()
+             and line.split()[0] in ("Flat", "FlatPatch", "FlatFlow", "ThinNodes", "BadRemesh",
+                                     "WrongPattern", "SquareFlow")}
+    assert len(lines) == 7, result.stdout
+    expected = {"Flat": ["Flat: boundary:", "cross", "simple loop"],
+                "ThinNodes": ["node_diameter 1.0 must be larger", "member diameter 2.0"],
+                "BadRemesh": ["BadRemesh:", "4 sides"],
+                "WrongPattern": ["annulus does not fit the disk boundary"],
+                "SquareFlow": ["no Patch linked", "set the Patch property"]}
+    for name, words in expected.items():
+        assert " False Error: " in lines[name], lines[name]
+        for word in words:
+            assert word in lines[name], lines[name]
+    # objects downstream of an invalid one are not computed (FreeCAD skips them)
+    for name in ("FlatPatch", "FlatFlow"):
+        assert "OK" not in lines[name], lines[name]
