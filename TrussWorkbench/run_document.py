@@ -101,7 +101,9 @@ def _surface_source(doc, spec):
     FreeCAD = ensure_freecad()
     surface, k = spec.surface, spec.mm_per_unit
     if surface.kind == "bezier":
-        net = np.asarray(surface.bezier, dtype=np.float64) * k
+        # Remesh maps a face's (u, v) to the patch's (v, u), core/bezier.py takes the spec's
+        # rows as u: the face gets the transposed net so that both read divisions alike.
+        net = np.asarray(surface.bezier, dtype=np.float64).transpose(1, 0, 2) * k
         bezier = Part.BezierSurface()
         bezier.increase(net.shape[0] - 1, net.shape[1] - 1)
         for i in range(net.shape[0]):

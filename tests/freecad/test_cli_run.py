@@ -1,0 +1,164 @@
+"""`python3 -m TrussWorkbench run SPEC --out DIR`: every file written, the document reopens with
+every object valid, and the document's result is the core's `solve` result."""
+
+import csv
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+from TrussWorkbench.freecad_path import ensure_freecad
+
+FreeCAD = ensure_freecad()
+
+from TrussWorkbench.core.pipeline import solve_spec  # noqa: E402
+from TrussWorkbench.spec import load_spec  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+PYTHON = "/usr/bin/python3"
+
+SADDLE = """\
+name = "saddle"
+units = "m"
+[boundary]
+[[boundary.sides]]
+x = "t"
+y = "0"
+z = "0.2*sin(pi*t)"
+range = [0, 1]
+[[boundary.sides]]
+points = [[1, 0, 0], [1, 0.5, -0.2], [1, 1, 0]]
+[[boundary.sides]]
+x = "1 - t"
+y = "1"
+z = "0.2*sin(pi*t)"
+range = [0, 1]
+[[boundary.sides]]
+points = [[0, 1, 0], [0, 0.5, -0.2], [0, 0, 0]]
+[mesh]
+divisions = [6, 6]
+pattern = "grid"
+[flow]
+steps = 40
+[redistribution]
+mode = "uniform"
+omega = 200
+families = ["rows", "columns", "boundary"]
+[truss]
+diameter = 0.01
+wall = 0.002
+node_diameter = 0.03
+group_tolerance = 0.001
+"""
+
+FILES = ("saddle.FCStd", "saddle.step", "saddle-cutlist.csv", "saddle-nodes.csv",
+         "saddle-report.json", "saddle.png", "saddle-convergence.png")
+
+
+def run_cli(*args):
+    return subprocess.run([PYTHON, "-m", "TrussWorkbench", *args], cwd=ROOT,
+                          capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def saddle_run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("run")
+    spec_path = folder / "saddle.toml"
+    spec_path.write_text(SADDLE)
+    out = folder / "out"
+    done = run_cli("run", str(spec_path), "--out", str(out))
+    return spec_path, out, done
+
+
+def test_run_writes_every_file(saddle_run):
+    _, out, done = saddle_run
+    assert done.returncode == 0, done.stderr
+    for name in FILES:
+        path = out / name
+        assert path.is_file() and path.stat().st_size > 0, name
+    with open(out / "saddle.png", "rb") as stream:
+        assert stream.read(8) == b"\x89PNG\r\n\x1a\n"
+    report = json.loads((out / "saddle-report.json").read_text())
+    assert report["mesh"] == {"vertices": 49, "faces": 72, "edges": 120}
+    assert report["units"] == "m" and report["truss"]["members"] == 120
+    assert report["truss"]["nodes"] == 49
+    with open(out / "saddle-cutlist.csv", newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    assert sum(int(r["count"]) for r in rows) == 120
+    assert len(rows) == report["truss"]["groups"]
+    with open(out / "saddle-nodes.csv", newline="") as stream:
+        assert len(list(csv.DictReader(stream))) == 49
+    assert "saddle:" in done.stderr and "100 %" in done.stderr.splitlines()[-1]
+    assert str(out / "saddle.FCStd") in done.stdout
+
+
+def test_document_reopens_valid_and_matches_the_core(saddle_run):
+    spec_path, out, done = saddle_run
+    assert done.returncode == 0, done.stderr
+    doc = FreeCAD.openDocument(str(out / "saddle.FCStd"))
+    try:
+        kinds = {getattr(getattr(o, "Proxy", None), "Type", None): o for o in doc.Objects}
+        assert {"TrussBoundary", "TrussPatch", "TrussCurveNetwork", "TrussFormFinding",
+                "TrussTruss"} <= set(kinds)
+        form = kinds["TrussFormFinding"]
+        assert form.Runs == 1 and form.StepsTaken == 40
+        doc.recompute()
+        for obj in doc.Objects:
+            assert obj.isValid(), (obj.Label, getattr(obj, "Status", ""))
+        assert form.Runs == 1                  # same inputs after the reopen: no second solve
+        assert kinds["TrussTruss"].MemberCount == 120
+        V_document = np.array([[v.x, v.y, v.z] for v in form.Vertices]) / 1000.0
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    solution = solve_spec(load_spec(str(spec_path)))
+    np.testing.assert_allclose(V_document, solution.V, rtol=0, atol=1e-9)
+    report = json.loads((out / "saddle-report.json").read_text())
+    for a, b in zip(report["families"], solution.report["families"]):
+        assert a["name"] == b["name"] and a["members"] == b["members"]
+        assert a["mean"] == pytest.approx(b["mean"], rel=1e-9)
+
+
+def test_step_has_one_instance_per_member_and_node(saddle_run):
+    _, out, done = saddle_run
+    assert done.returncode == 0, done.stderr
+    from TrussWorkbench.fabrication.step_export import read_step_summary
+    summary = read_step_summary(str(out / "saddle.step"))
+    names = summary["instances"]
+    assert sum(1 for n in names if n.startswith("M")) == 120
+    assert sum(1 for n in names if n.startswith("N")) == 49
+
+
+def test_run_bad_spec_exits_2(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(SADDLE.replace('pattern = "grid"', 'pattern = "hexagon"'))
+    done = run_cli("run", str(path), "--out", str(tmp_path / "out"))
+    assert done.returncode == 2
+    assert done.stderr.splitlines() == [
+        "error: bad.toml: mesh.pattern must be one of grid, diamond; got 'hexagon'"]
+    assert not (tmp_path / "out").exists()
+
+
+def test_run_static_bezier_matches_solve(tmp_path):
+    """The Bezier net as a Part face remeshed by the Remesh object gives the core's result
+    (core/bezier.py) up to the two reference triangulations."""
+    text = open(os.path.join(ROOT, "examples", "bezier-remesh.toml")).read()
+    text = text.replace("steps = 150", "steps = 30").replace("[16, 8]", "[8, 4]") \
+        .replace("length = 0.13", "length = 0.26").replace('name = "bezier-remesh"',
+                                                           'name = "shell"')
+    path = tmp_path / "shell.toml"
+    path.write_text(text)
+    done = run_cli("run", str(path), "--out", str(tmp_path / "out"), "--quiet")
+    assert done.returncode == 0, done.stderr
+    report = json.loads((tmp_path / "out" / "shell-report.json").read_text())
+    assert report["model"] == "static" and report["mesh"]["vertices"] == 45
+    # the nodes stay on the 2 m x 1 m shell: within 1 mm of its reference triangulation
+    assert report["surface"]["max_distance_to_reference"] < 1e-3
+    core = solve_spec(load_spec(str(path))).report
+    for a, b in zip(report["families"], core["families"]):
+        assert (a["name"], a["members"]) == (b["name"], b["members"])
+        assert a["mean"] == pytest.approx(b["mean"], rel=1e-3)
+        if a["target"] is not None:
+            assert a["max_rel_dev"] < 1e-9 and a["mean"] == pytest.approx(0.26, rel=1e-9)
+    assert report["surface"]["area"] == pytest.approx(core["surface"]["area"], rel=1e-3)
