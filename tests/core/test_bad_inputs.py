@@ -241,3 +241,20 @@ def test_the_package_never_evaluates_or_unpickles():
             for line, name in forbidden_uses(stream.read()):
                 found.append(f"{os.path.relpath(path, ROOT)}:{line}: {name}")
     assert not found, "eval/exec/pickle in the package: " + "; ".join(found)
+
+
+# --------------------------------------------------------------------------- valid inputs
+
+
+def test_the_papers_start_is_accepted_on_the_diamond_lattice():
+    """Example 2 with the paper's own initial condition (S = 0, ``initial = "origin"``) is a
+    valid spec: its diagonal curves must not be refused for "parallel tangents" measured on the
+    collapsed start, where every inner vertex sits at the origin."""
+    from TrussWorkbench.core.pipeline import solve_spec
+    from TrussWorkbench.spec import load_spec
+    import dataclasses
+    spec = load_spec(os.path.join(ROOT, "examples", "example2.toml"))
+    spec = dataclasses.replace(spec, mesh=dataclasses.replace(spec.mesh, initial="origin"),
+                               flow=dataclasses.replace(spec.flow, steps=15))
+    solution = solve_spec(spec)
+    assert solution.report["mesh"] == {"vertices": 163, "faces": 276, "edges": 438}

@@ -1,0 +1,494 @@
+"""Fuzzing the parser and the solver with hypothesis (issue 5, item 3).
+
+Random formulas go through the safe evaluator; random spec documents (valid ones on small meshes
+and broken ones: wrong keys, types, values, mangled TOML) go through ``load_spec`` and, when
+accepted, ``solve_spec``.  A case passes when it either works or raises a ``TrussError`` (the
+one-line error a user sees); it fails on any other exception, on a hang (a per-case time limit,
+SIGALRM), on a stray Python warning (it would reach the user's stderr), or on a non-finite number
+in a report.
+
+    /usr/bin/python3 benchmarks/fuzz.py [--cases 10000] [--timeout 3] [--seed 5]
+
+prints the counts per outcome and the first inputs of every failure kind; exit code 1 when any
+case failed.  tests/core/test_fuzz_sample.py runs a small derandomized sample of the same
+strategies.
+"""
+
+import argparse
+import json
+import math
+import os
+import signal
+import sys
+import tempfile
+import time
+import traceback
+import warnings
+from collections import Counter, defaultdict
+
+import numpy as np
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if ROOT not in sys.path:
+    sys.path.insert(0, ROOT)
+
+from TrussWorkbench.core import expressions  # noqa: E402
+from TrussWorkbench.core.errors import TrussError  # noqa: E402
+
+# --------------------------------------------------------------------------- formulas
+
+FUNCTIONS = sorted(expressions.FUNCTIONS)
+NUMBERS = st.one_of(st.integers(-1000, 1000).map(str),
+                    st.floats(-1e6, 1e6, allow_nan=False).map(lambda x: f"{x:.6g}"),
+                    st.sampled_from(["0", "1", "2", "0.5", "1e-300", "1e300", "1e308", "100",
+                                     "101", "-100", "1e5", "0.0", "3.0e2"]))
+ATOMS = st.one_of(st.just("t"), st.just("pi"), st.just("e"), NUMBERS)
+
+
+def _combine(children):
+    binary = st.tuples(children, st.sampled_from(["+", "-", "*", "/", "^", "**"]),
+                       children).map(lambda p: f"({p[0]} {p[1]} {p[2]})")
+    unary = st.tuples(st.sampled_from(["-", "+"]), children).map(lambda p: f"{p[0]}{p[1]}")
+    call = st.tuples(st.sampled_from(FUNCTIONS), children).map(lambda p: f"{p[0]}({p[1]})")
+    return st.one_of(binary, unary, call)
+
+
+ARITHMETIC = st.recursive(ATOMS, _combine, max_leaves=12)
+# Fragments that are not arithmetic in t: names, calls, attributes, literals of other types.
+HOSTILE = st.sampled_from([
+    "__import__('os').system('true')", "t.real", "t[0]", "(lambda: 1)()", "[t]", "{t: 1}",
+    "t if t else 1", "t < 1", "t and 1", "not t", "x", "os", "open('/etc/passwd')",
+    "sin(t, t)", "sin()", "sin(t=1)", "sin(*[t])", "f'{t}'", "'text'", "b'x'", "None", "True",
+    "1j", "t @ t", "t // 2", "t % 2", "t << 2", "~t", "(t := 1)", "...", "eval('1')",
+    "().__class__", "t ^ 1e9", "10**400", "t**-1000", "9" * 400, "(" * 200 + "t" + ")" * 200,
+    "sin" + "(sin" * 150 + "(t" + "))" * 75 + ")" * 76, "t;1", "t\n1", "#", "", "   ",
+    "1e999", "nan", "inf", "-" * 1000 + "t", "+".join(["t"] * 400), "\x00", "t\u00a0+1",
+])
+EXPRESSION_TEXT = st.one_of(
+    ARITHMETIC,
+    st.tuples(ARITHMETIC, st.sampled_from(["+", "*", "-", " ", ""]), HOSTILE).map("".join),
+    HOSTILE,
+    st.text(alphabet="t0123456789.+-*/^()episncoqrxabl_ ,'[]", max_size=40),
+    st.text(max_size=20),
+)
+
+
+def check_expression(text):
+    """Compile and evaluate one formula; returns the outcome name (raises on a real failure)."""
+    try:
+        function = expressions.compile_expression(text, name="fuzz")
+    except TrussError:
+        return "expression refused"
+    t = np.linspace(-2.0, 2.0, 33)
+    values = function(t)
+    if values.shape != t.shape or values.dtype != np.float64:
+        raise AssertionError(f"compiled formula gave shape {values.shape} {values.dtype}")
+    try:
+        checked = expressions.evaluate_checked(function, t, name="fuzz")
+    except TrussError:
+        return "expression not finite on [-2, 2]"
+    if not np.isfinite(checked).all():
+        raise AssertionError("evaluate_checked returned a non-finite value")
+    return "expression ok"
+
+
+# --------------------------------------------------------------------------- spec documents
+
+def _float(low, high):
+    return st.floats(low, high, allow_nan=False, allow_infinity=False)
+
+
+@st.composite
+def disk_sides(draw):
+    """Four sides of a perturbed quadrilateral, as formulas or polylines, shuffled and
+    reversed (chain_sides must sort them out)."""
+    scale = draw(st.sampled_from([1e-3, 1.0, 10.0, 1000.0]))
+    corners = np.array([[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 0]], dtype=float)
+    corners[:, :2] += np.array(draw(st.lists(_float(-0.2, 0.2), min_size=8, max_size=8))
+                               ).reshape(4, 2)
+    corners[:, 2] = draw(st.lists(_float(-0.5, 0.5), min_size=4, max_size=4))
+    corners *= scale
+    sides = []
+    for k in range(4):
+        a, b = corners[k], corners[(k + 1) % 4]
+        if draw(st.booleans()):
+            a, b = b, a
+        if draw(st.integers(0, 3)) == 0:
+            middle = 0.5 * (a + b) + np.array([0, 0, draw(_float(-0.3, 0.3)) * scale])
+            sides.append({"points": [a.tolist(), middle.tolist(), b.tolist()]})
+            continue
+        bump = draw(_float(-0.3, 0.3)) * scale
+        side = {axis: f"{a[i]:.9g} + ({b[i] - a[i]:.9g})*t" for i, axis in enumerate("xyz")}
+        side["z"] += f" + {bump:.6g}*sin(pi*t)"
+        side["range"] = [0, 1]
+        sides.append(side)
+    rest = sides[1:]
+    order = draw(st.permutations(range(3)))
+    return scale, [sides[0]] + [rest[i] for i in order]
+
+
+@st.composite
+def annulus_sides(draw):
+    r1 = draw(_float(0.2, 1.0))
+    r2 = r1 + draw(_float(0.2, 1.0))
+    height = draw(_float(-1.0, 1.0))
+    rings = [{"x": f"{r1:.6g}*cos(2*pi*t)", "y": f"{r1:.6g}*sin(2*pi*t)", "z": "0",
+              "range": [0, 1]},
+             {"x": f"{r2:.6g}*cos(2*pi*t)", "y": f"{r2:.6g}*sin(2*pi*t)", "z": f"{height:.6g}",
+              "range": [0, 1]}]
+    return r2, rings
+
+
+FAMILIES = {"grid": ["rows", "columns", "diagonals", "boundary"],
+            "diamond": ["diagonals", "antidiagonals", "boundary"],
+            "annulus": ["rings", "meridians", "boundary"]}
+
+
+@st.composite
+def valid_specs(draw):
+    """A spec that should solve in well under a second: a small mesh, a few steps."""
+    static = draw(st.integers(0, 5)) == 0
+    spec = {"name": draw(st.sampled_from(["fuzz", "a-b_c.1", "X"])),
+            "units": draw(st.sampled_from(["mm", "cm", "m"]))}
+    if static:
+        rows = draw(st.integers(2, 4))
+        cols = draw(st.integers(2, 4))
+        heights = draw(st.lists(_float(-0.4, 0.4), min_size=rows * cols,
+                                max_size=rows * cols))
+        spec["surface"] = {"bezier": [[[i / (rows - 1), j / (cols - 1), heights[i * cols + j]]
+                                       for j in range(cols)] for i in range(rows)],
+                           "samples": draw(st.integers(1, 4))}
+        topology, scale = "disk", 1.0
+    else:
+        topology = draw(st.sampled_from(["disk", "disk", "disk", "annulus"]))
+        scale, sides = draw(disk_sides() if topology == "disk" else annulus_sides())
+        spec["boundary"] = {"topology": topology, "sides": sides}
+    pattern = "annulus" if topology == "annulus" else draw(st.sampled_from(["grid", "diamond"]))
+    low = 3 if topology == "annulus" else 1
+    spec["mesh"] = {"divisions": [draw(st.integers(low, 8)), draw(st.integers(1, 6))],
+                    "pattern": pattern}
+    if not static:
+        spec["mesh"]["initial"] = draw(st.sampled_from(["coons", "coons", "origin"]))
+    flow = {"model": "static" if static else "mean-curvature",
+            "time_step": draw(st.sampled_from([1e-4, 1e-3, 6.25e-3, 0.02, 0.1])),
+            "steps": draw(st.integers(1, 12)),
+            "tolerance": draw(st.sampled_from([0.0, 0.0, 1e-3, 0.1]))}
+    if not static and topology == "disk" and draw(st.integers(0, 5)) == 0:
+        flow.update(method="two-phase", refine=2)
+    spec["flow"] = flow
+    modes = ["uniform", "length"] if static else ["none", "uniform", "length"]
+    mode = draw(st.sampled_from(modes))
+    redistribution = {"mode": mode}
+    if mode != "none":
+        redistribution["omega"] = draw(st.sampled_from([1.0, 50.0, 100.0, 800.0, 1500.0]))
+        allowed = FAMILIES[pattern]
+        chosen = draw(st.lists(st.sampled_from(allowed), min_size=1, max_size=len(allowed),
+                               unique=True))
+        redistribution["families"] = chosen
+        if mode == "length":
+            spacing = scale / max(spec["mesh"]["divisions"])
+            redistribution["length"] = float(f"{spacing * draw(_float(0.3, 3.0)):.6g}")
+    spec["redistribution"] = redistribution
+    return spec
+
+
+JUNK = st.one_of(
+    st.sampled_from([0, -1, 1, 2, 3, 2.5, -0.0, 1e308, -1e308, 10 ** 7, 2 ** 63 - 1,
+                     float("nan"), float("inf"), float("-inf"), True, False, "", "text",
+                     "1e9", [], [1], [0, 0], [[0, 0, 0]], {}, {"a": 1}, 1e-300, 5e-324]),
+    st.integers(), st.floats(), st.text(max_size=12),
+    st.lists(st.integers(-3, 3), max_size=4), EXPRESSION_TEXT)
+
+
+def _paths(document, prefix=()):
+    """Every (path, value) in a nested dict/list document."""
+    found = []
+    if isinstance(document, dict):
+        items = document.items()
+    elif isinstance(document, list):
+        items = enumerate(document)
+    else:
+        return found
+    for key, value in items:
+        found.append((prefix + (key,), value))
+        found.extend(_paths(value, prefix + (key,)))
+    return found
+
+
+def _set(document, path, value):
+    target = document
+    for key in path[:-1]:
+        target = target[key]
+    if value is _DELETE:
+        del target[path[-1]]
+    else:
+        target[path[-1]] = value
+
+
+_DELETE = object()
+
+
+@st.composite
+def broken_specs(draw):
+    """A valid spec with one to three things broken: a value replaced by junk, a key deleted or
+    misspelt, an unknown key added."""
+    spec = draw(valid_specs())
+    for _ in range(draw(st.integers(1, 3))):
+        paths = _paths(spec)
+        if not paths:
+            break
+        path, _ = draw(st.sampled_from(paths))
+        action = draw(st.sampled_from(["junk", "junk", "junk", "delete", "rename", "add"]))
+        try:
+            if action == "junk":
+                _set(spec, path, draw(JUNK))
+            elif action == "delete":
+                _set(spec, path, _DELETE)
+            elif action == "rename" and isinstance(path[-1], str):
+                value = _get(spec, path)
+                _set(spec, path, _DELETE)
+                _set(spec, path[:-1] + (path[-1][:-1] or "k",), value)
+            elif action == "add":
+                container = _get(spec, path[:-1]) if len(path) > 1 else spec
+                if isinstance(container, dict):
+                    container[draw(st.sampled_from(["extra", "omega", "Mesh", "steps",
+                                                    "divisions", "side"]))] = draw(JUNK)
+        except (KeyError, IndexError, TypeError):
+            pass
+    return spec
+
+
+def _get(document, path):
+    for key in path:
+        document = document[key]
+    return document
+
+
+# ------------------------------------------------------------------ a small TOML writer
+
+def toml_value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, list):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{json.dumps(str(k))} = {toml_value(v)}"
+                               for k, v in value.items()) + "}"
+    raise TypeError(type(value))
+
+
+def _is_table_array(value):
+    return isinstance(value, list) and value and all(isinstance(v, dict) for v in value)
+
+
+def to_toml(document, prefix=""):
+    """TOML text of a nested dict (tables, arrays of tables, inline values)."""
+    lines, tables = [], []
+    for key, value in document.items():
+        name = json.dumps(str(key)) if not str(key).replace("_", "a").replace("-", "a"
+                                                                               ).isalnum() \
+            else str(key)
+        full = f"{prefix}.{name}" if prefix else name
+        if isinstance(value, dict) and value:
+            tables.append((full, value, False))
+        elif _is_table_array(value):
+            tables.append((full, value, True))
+        else:
+            lines.append(f"{name} = {toml_value(value)}")
+    text = "\n".join(lines) + ("\n" if lines else "")
+    for full, value, is_array in tables:
+        if is_array:
+            for item in value:
+                text += f"\n[[{full}]]\n" + to_toml(item, full)
+        else:
+            text += f"\n[{full}]\n" + to_toml(value, full)
+    return text
+
+
+@st.composite
+def mangled_text(draw):
+    """TOML text of a spec with characters deleted, inserted or the file cut short."""
+    text = to_toml(draw(valid_specs()))
+    for _ in range(draw(st.integers(1, 3))):
+        if not text:
+            break
+        where = draw(st.integers(0, len(text) - 1))
+        action = draw(st.sampled_from(["delete", "insert", "cut"]))
+        if action == "delete":
+            text = text[:where] + text[where + draw(st.integers(1, 8)):]
+        elif action == "insert":
+            text = text[:where] + draw(st.text(alphabet="[]=\"'{},.#\n 0a-", min_size=1,
+                                               max_size=4)) + text[where:]
+        else:
+            text = text[:where]
+    return text
+
+
+SPEC_TEXT = st.one_of(valid_specs().map(to_toml), valid_specs().map(to_toml),
+                      broken_specs().map(to_toml), broken_specs().map(to_toml), mangled_text(),
+                      st.binary(max_size=40).map(lambda b: b.decode("latin-1")))
+
+
+# --------------------------------------------------------------------------- running a case
+
+class CaseTimeout(BaseException):
+    """Raised by SIGALRM inside a case that ran too long (BaseException: no except catches it)."""
+
+
+def _alarm(signum, frame):
+    raise CaseTimeout()
+
+
+def check_spec(text, folder):
+    """Load and, if valid, solve one spec text; returns the outcome name."""
+    from TrussWorkbench.cli import report_json
+    from TrussWorkbench.core.pipeline import solve_spec
+    from TrussWorkbench.spec import load_spec
+    path = os.path.join(folder, "fuzz.toml")
+    with open(path, "w", encoding="utf-8", errors="surrogatepass") as stream:
+        stream.write(text)
+    try:
+        spec = load_spec(path)
+    except TrussError:
+        return "spec refused"
+    try:
+        solution = solve_spec(spec)
+    except TrussError as error:
+        if "non-finite" in str(error) and "report" in str(error):
+            raise AssertionError(f"non-finite number caught by the report check: {error}")
+        return "solve refused"
+    if not np.isfinite(solution.V).all():
+        raise AssertionError("non-finite vertex in a finished solve")
+    report_json(solution.report)  # allow_nan=False and the finite check
+    return "solved with warnings" if solution.report["warnings"] else "solved"
+
+
+def run_case(kind, payload, folder, timeout):
+    """(outcome, detail) of one case; outcome names a failure kind when it failed."""
+    previous = signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, timeout)
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            if kind == "expression":
+                outcome = check_expression(payload)
+            else:
+                outcome = check_spec(payload, folder)
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        if caught:
+            w = caught[0]
+            return "FAIL stray warning", f"{w.category.__name__}: {w.message} " \
+                f"({os.path.relpath(w.filename, ROOT)}:{w.lineno})"
+        return outcome, ""
+    except CaseTimeout:
+        return "FAIL hang", f"no result within {timeout:g} s"
+    except AssertionError as error:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        return "FAIL non-finite or wrong result", str(error)
+    except Exception as error:  # the point: any exception but TrussError is a failure
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        frames = traceback.extract_tb(error.__traceback__)
+        where = next((f"{os.path.relpath(f.filename, ROOT)}:{f.lineno} {f.name}"
+                      for f in reversed(frames) if ROOT in f.filename), "?")
+        return "FAIL uncaught exception", f"{type(error).__name__}: {error} at {where}"
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+class Tally:
+    """Counts per outcome and the first few inputs of each failure."""
+
+    def __init__(self, keep=3):
+        self.counts, self.examples, self.keep = Counter(), defaultdict(list), keep
+        self.details = Counter()
+
+    def add(self, kind, payload, outcome, detail):
+        self.counts[(kind, outcome)] += 1
+        if outcome.startswith("FAIL"):
+            self.details[(outcome, detail[:160])] += 1
+            if len(self.examples[(outcome, detail[:160])]) < self.keep:
+                self.examples[(outcome, detail[:160])].append(payload)
+
+    @property
+    def failures(self):
+        return sum(n for (kind, outcome), n in self.counts.items() if outcome.startswith("FAIL"))
+
+    def table(self):
+        rows = [f"{'kind':<11} {'outcome':<34} {'cases':>7}"]
+        for (kind, outcome), n in sorted(self.counts.items()):
+            rows.append(f"{kind:<11} {outcome:<34} {n:>7}")
+        rows.append(f"{'total':<46} {sum(self.counts.values()):>7}")
+        return "\n".join(rows)
+
+    def failure_report(self):
+        rows = []
+        for (outcome, detail), n in self.details.most_common():
+            rows.append(f"{n:>6} x {outcome}: {detail}")
+            for example in self.examples[(outcome, detail)][:1]:
+                shown = example if len(example) < 1500 else example[:1500] + " ..."
+                rows.append("         first input:\n" + "\n".join(
+                    "           " + line for line in shown.splitlines()))
+        return "\n".join(rows)
+
+
+def fuzz(cases, timeout, seed=None, derandomize=False, tally=None):
+    """Run ``cases`` expression cases and ``cases`` spec cases; returns the Tally."""
+    tally = tally or Tally()
+    folder = tempfile.mkdtemp(prefix="truss-fuzz-")
+    options = dict(max_examples=cases, deadline=None, database=None, phases=[Phase.generate],
+                   suppress_health_check=list(HealthCheck), derandomize=derandomize)
+
+    @settings(**options)
+    @given(EXPRESSION_TEXT)
+    def expression_cases(text):
+        tally.add("expression", text, *run_case("expression", text, folder, timeout))
+
+    @settings(**options)
+    @given(SPEC_TEXT)
+    def spec_cases(text):
+        tally.add("spec", text, *run_case("spec", text, folder, timeout))
+
+    for function in (expression_cases, spec_cases):
+        if seed is not None and not derandomize:
+            function = __import__("hypothesis").seed(seed)(function)
+        function()
+    return tally
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=10000,
+                        help="total cases, half formulas and half spec documents")
+    parser.add_argument("--timeout", type=float, default=3.0, help="seconds per case")
+    parser.add_argument("--seed", type=int, default=5)
+    args = parser.parse_args(argv)
+    started = time.perf_counter()
+    tally = fuzz(args.cases // 2, args.timeout, seed=args.seed)
+    seconds = time.perf_counter() - started
+    print(tally.table())
+    print(f"{sum(tally.counts.values())} cases in {seconds:.1f} s "
+          f"({1000 * seconds / max(sum(tally.counts.values()), 1):.1f} ms per case), "
+          f"timeout {args.timeout:g} s per case, seed {args.seed}")
+    if tally.failures:
+        print(f"\n{tally.failures} failing cases:")
+        print(tally.failure_report())
+        return 1
+    print("no failures: every case worked or gave a TrussError")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
