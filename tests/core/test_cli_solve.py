@@ -200,16 +200,25 @@ def test_example2_matches_table4():
     assert report["members"]["count"] == 438
 
 
-def test_example1_and_bezier_specs_solve_briefly():
-    """The other examples go through the pipeline (few steps: only the wiring is checked)."""
-    one = load_spec(os.path.join(ROOT, "examples", "example1.toml"))
-    one = dataclasses.replace(one, flow=dataclasses.replace(one.flow, steps=20))
-    report = pipeline.solve_spec(one).report
-    assert report["mesh"]["vertices"] == 17 * 17 and report["solver"]["steps"] == 20
+def test_example1_members_uniform_within_the_papers_tolerance():
+    """Example 1: from S = 0, 800 steps, omega 800, uniform redistribution (eq. 6): the paper
+    reports every curve's members equal up to about 1 % of the member length."""
+    report = pipeline.solve_spec(load_spec(os.path.join(ROOT, "examples",
+                                                        "example1.toml"))).report
+    assert report["mesh"]["vertices"] == 17 * 17 and report["solver"]["steps"] == 800
+    rows = {row["name"]: row for row in report["families"]}
+    assert rows["rows"]["members"] == rows["columns"]["members"] == 15 * 16
+    for row in rows.values():
+        assert row["target"] is None and row["max_rel_dev"] < 0.01
+    assert report["warnings"] == []
+
+
+def test_bezier_spec_solves_briefly():
     bezier = load_spec(os.path.join(ROOT, "examples", "bezier-remesh.toml"))
     bezier = dataclasses.replace(bezier, flow=dataclasses.replace(bezier.flow, steps=20))
     report = pipeline.solve_spec(bezier).report
     assert report["model"] == "static" and report["surface"]["max_distance_to_reference"] < 1e-9
+    assert report["mesh"]["vertices"] == 17 * 9
 
 
 def test_step_surface_needs_run(tmp_path):
