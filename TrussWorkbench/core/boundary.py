@@ -15,6 +15,7 @@ from .expressions import compile_expression, evaluate_checked
 
 TABLE_SAMPLES = 4097          # arclength table of a formula side (odd: Richardson on pairs)
 RELATIVE_TOLERANCE = 1e-6     # default gap tolerance, times the loop's bounding-box diagonal
+MAX_COORDINATE = 1e100         # beyond this, squared distances overflow
 CROSSING_SAMPLES = 64         # segments per side in the coarse crossing test
 
 
@@ -41,15 +42,18 @@ class Side:
         if table is None:
             t_table = np.linspace(t0, t1, samples)
             t_table[-1] = t1
-            points = self._raw(t_table)
-            if not np.isfinite(points).all():
-                row = int(np.flatnonzero(~np.isfinite(points).all(axis=1))[0])
-                raise BoundaryError(f"{name}: the curve is not finite at t = {t_table[row]:.6g}; "
-                                    "change the formula or its range")
+        else:
+            t_table = np.asarray(table[0], dtype=np.float64)
+        points = self._raw(t_table)
+        if not np.isfinite(points).all():
+            row = int(np.flatnonzero(~np.isfinite(points).all(axis=1))[0])
+            raise BoundaryError(f"{name}: the curve is not finite at t = {t_table[row]:.6g}; "
+                                "change the formula or its range")
+        _check_magnitude(points, name)
+        if table is None:
             s_table = _arclength_table(points)
         else:
-            t_table, s_table = (np.asarray(a, dtype=np.float64) for a in table)
-            points = self._raw(t_table)
+            s_table = np.asarray(table[1], dtype=np.float64)
         self._t_table, self._s_table, self._points = t_table, s_table, points
         self.length = float(s_table[-1])
         if not self.length > 0.0:
@@ -129,6 +133,14 @@ class Side:
         return f"<Side {self.name!r} t in [{self.t0:g}, {self.t1:g}], length {self.length:.6g}>"
 
 
+def _check_magnitude(points, name):
+    largest = float(np.abs(points).max()) if len(points) else 0.0
+    if largest > MAX_COORDINATE:
+        raise BoundaryError(f"{name}: coordinates up to {largest:.3g} are too large for double "
+                            f"precision arithmetic; use units that keep them below "
+                            f"{MAX_COORDINATE:.0e}")
+
+
 def _arclength_table(points):
     """(K,) cumulative arclength of a smooth curve sampled at equal parameter steps.
 
@@ -186,6 +198,7 @@ def polyline_side(points, name="side"):
         raise BoundaryError(f"{name}: points must be at least two [x, y, z], got shape {P.shape}")
     if not np.isfinite(P).all():
         raise BoundaryError(f"{name}: a point is NaN or infinite")
+    _check_magnitude(P, name)
     steps = np.linalg.norm(np.diff(P, axis=0), axis=1)
     scale = max(float(np.linalg.norm(P.max(axis=0) - P.min(axis=0))), 1e-300)
     keep = np.concatenate([[True], steps > 1e-12 * scale])

@@ -7,7 +7,10 @@ with out-of-range indices when reading), so faces are validated in numpy first
 ``write_mesh`` returns nothing in OpenMesh: the written file is checked instead.
 """
 
+import contextlib
 import os
+import sys
+import tempfile
 
 import numpy as np
 import scipy.sparse as sp
@@ -36,6 +39,24 @@ def _format(path, name):
     return extension
 
 
+@contextlib.contextmanager
+def _captured_stderr(lines):
+    """Collect what OpenMesh's C++ code prints on file descriptor 2 into ``lines`` (so that a
+    command line shows one error line, ours, not OpenMesh's warnings)."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            lines.extend(line for line in sink.read().decode("utf-8", "replace").splitlines()
+                         if line.strip())
+
+
 def to_trimesh(V, F, name="mesh"):
     """An ``openmesh.TriMesh`` of V (n, 3), F (m, 3), refusing faces OpenMesh would drop.
 
@@ -45,7 +66,9 @@ def to_trimesh(V, F, name="mesh"):
     """
     V = np.ascontiguousarray(V, dtype=np.float64)
     F = validate_faces(F, len(V), name)
-    mesh = _openmesh().TriMesh(V, F)
+    openmesh, said = _openmesh(), []
+    with _captured_stderr(said):
+        mesh = openmesh.TriMesh(V, F)
     if mesh.n_faces() != len(F):
         built = mesh.face_vertex_indices()
         first = _first_missing_face(F, built)
@@ -69,46 +92,129 @@ def _first_missing_face(F, built):
 def read_mesh(path, name=None):
     """Read a triangle mesh file into a SurfaceMesh.
 
-    Polygons are triangulated by OpenMesh.  The number of faces read is compared with the number
-    the file declares (polygon count, and triangle count where the format gives polygon sizes).
+    Text files (OBJ, OFF, ASCII PLY) are parsed here in double precision, polygons split into
+    fans, and checked (finite vertices, validate_faces) before OpenMesh builds its half-edge
+    mesh from them, which must keep every face.  Binary PLY and STL are read by OpenMesh (single
+    precision) and its face and vertex counts compared with what the file declares.  Vertices
+    used by no face are dropped.
 
     Raises:
-        MeshError: a missing or empty file, an unknown format, no faces, or faces dropped by
-            OpenMesh (non-manifold, duplicate, degenerate, out of range).
+        MeshError: a missing or empty file, an unknown format, a line that does not parse, no
+            faces, a NaN vertex, a degenerate, duplicate or non-manifold face, or faces OpenMesh
+            dropped or split off.
     """
     path = os.fspath(path)
     name = name or os.path.basename(path)
-    _format(path, name)
+    extension = _format(path, name)
     if not os.path.isfile(path) or os.path.getsize(path) == 0:
         raise MeshError(f"{name}: no such mesh file (or it is empty): {path}")
-    mesh = _openmesh().read_trimesh(path)
-    faces = mesh.n_faces()
-    if faces == 0:
-        raise MeshError(f"{name}: no triangles could be read from {path}; check the file")
-    vertices, polygons, triangles = declared_counts(path)
-    expected = triangles if triangles is not None else polygons
-    if expected is not None and faces < expected:
-        raise MeshError(f"{name}: OpenMesh read {faces} of {expected} triangles; the others are "
-                        "non-manifold, duplicate, degenerate or refer to missing vertices: repair "
-                        "the mesh")
-    V = mesh.points()
-    # OpenMesh adds a face it cannot attach (a non-manifold edge, a duplicate) on fresh copies of
-    # its vertices, so a split-off face shows as extra vertices
-    if vertices is None:
-        split = len(V) - len(np.unique(V, axis=0))
+    parsed = _parse_text(path, extension, name)
+    if parsed is not None:
+        V, F = parsed
+        if len(F) == 0:
+            raise MeshError(f"{name}: no triangles in {path}; check the file")
+        SurfaceMesh(V, F, name)                  # NaN vertices, bad faces: named errors
+        to_trimesh(V, F, name)                   # faces OpenMesh would refuse
     else:
-        split = len(V) - vertices
-    if split > 0:
-        raise MeshError(f"{name}: {split} vertices had to be duplicated to read the faces: the "
-                        "mesh has non-manifold edges or duplicate faces; repair the mesh")
-    F = mesh.face_vertex_indices()
+        V, F = _read_with_openmesh(path, name)
     used = np.zeros(len(V), dtype=bool)
     used[F.ravel()] = True
     if not used.all():
-        # isolated vertices carry no surface; drop them and renumber
         remap = np.cumsum(used) - 1
         V, F = V[used], remap[F]
     return SurfaceMesh(V, F, name)
+
+
+def _read_with_openmesh(path, name):
+    said = []
+    with _captured_stderr(said):
+        mesh = _openmesh().read_trimesh(path)
+    reason = f" (OpenMesh: {said[0]})" if said else ""
+    faces = mesh.n_faces()
+    if faces == 0:
+        raise MeshError(f"{name}: no triangles could be read from {path}{reason}; check the file")
+    vertices, polygons, triangles = declared_counts(path)
+    expected = triangles if triangles is not None else polygons
+    if expected is not None and faces < expected:
+        raise MeshError(f"{name}: OpenMesh read {faces} of {expected} triangles{reason}; the "
+                        "others are non-manifold, duplicate, degenerate or refer to missing "
+                        "vertices: repair the mesh")
+    V = mesh.points()
+    # OpenMesh adds a face it cannot attach (a non-manifold edge, a duplicate) on fresh copies of
+    # its vertices, so a split-off face shows as extra vertices
+    split = len(V) - (len(np.unique(V, axis=0)) if vertices is None else vertices)
+    if split > 0:
+        raise MeshError(f"{name}: {split} vertices had to be duplicated to read the faces{reason}:"
+                        " the mesh has non-manifold edges or duplicate faces; repair the mesh")
+    return V, mesh.face_vertex_indices().astype(np.int64)
+
+
+def _parse_text(path, extension, name):
+    """(V (n, 3), F (m, 3)) of an OBJ, OFF or ASCII PLY file; None for binary formats."""
+    if extension == ".stl":
+        return None
+    with open(path, "rb") as handle:
+        data = handle.read()
+    if extension == ".ply" and b"format ascii" not in data[:data.find(b"end_header")]:
+        return None
+    lines = data.decode("latin-1").splitlines()
+    number = 0
+    try:
+        if extension == ".obj":
+            vertices, faces = [], []
+            for number, line in enumerate(lines, 1):
+                words = line.split()
+                if not words:
+                    continue
+                if words[0] == "v":
+                    vertices.append([float(w) for w in words[1:4]])
+                elif words[0] == "f":
+                    ids = [int(w.split("/")[0]) for w in words[1:]]
+                    faces.append([i - 1 if i > 0 else len(vertices) + i for i in ids])
+        elif extension == ".off":
+            body = [(n, l.split("#")[0].split()) for n, l in enumerate(lines, 1)]
+            body = [(n, w) for n, w in body if w]
+            number, header = body[0]
+            counts, first = header[1:], 1
+            if len(counts) < 2:
+                (number, counts), first = body[1], 2
+            nv, nf = int(counts[0]), int(counts[1])
+            vertices = [[float(x) for x in w[:3]] for number, w in body[first:first + nv]]
+            faces = [[int(x) for x in w[1:1 + int(w[0])]]
+                     for number, w in body[first + nv:first + nv + nf]]
+        else:
+            vertices, faces = _parse_ply(lines)
+    except (ValueError, IndexError):
+        raise MeshError(f"{name}: line {number} of {path} does not parse as {extension[1:]}; "
+                        "check the file") from None
+    V = np.array(vertices, dtype=np.float64).reshape(-1, 3) if vertices else np.zeros((0, 3))
+    short = [k for k, face in enumerate(faces) if len(face) < 3]
+    if short:
+        raise MeshError(f"{name}: face {short[0]} has fewer than three vertices; remove it")
+    fans = [[face[0], face[k], face[k + 1]] for face in faces for k in range(1, len(face) - 1)]
+    return V, np.array(fans, dtype=np.int64).reshape(-1, 3)
+
+
+def _parse_ply(lines):
+    end = next(k for k, line in enumerate(lines) if line.strip() == "end_header")
+    elements, properties = [], {}
+    for line in lines[:end]:
+        words = line.split()
+        if words[:1] == ["element"]:
+            elements.append((words[1], int(words[2])))
+            properties[words[1]] = []
+        elif words[:1] == ["property"] and elements:
+            properties[elements[-1][0]].append(words[-1])
+    rows = [line.split() for line in lines[end + 1:] if line.strip()]
+    vertices, faces, at = [], [], 0
+    for element, count in elements:
+        block, at = rows[at:at + count], at + count
+        if element == "vertex":
+            axes = [properties["vertex"].index(axis) for axis in "xyz"]
+            vertices = [[float(row[a]) for a in axes] for row in block]
+        elif element == "face":
+            faces = [[int(x) for x in row[1:1 + int(row[0])]] for row in block]
+    return vertices, faces
 
 
 def write_mesh(mesh, path):

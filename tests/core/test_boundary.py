@@ -90,6 +90,11 @@ def test_formula_side_errors():
         formula_side("1", "2", "3", (0, 1), "s")
     with pytest.raises(ExpressionError, match="the name 'u'"):
         formula_side("u", "0", "0", (0, 1), "s")
+    # finite, but squared distances would overflow
+    with pytest.raises(BoundaryError, match="side 2: coordinates up to 1e\\+200 are too large"):
+        formula_side("1e200*t", "0", "0", (0, 1), "side 2")
+    with pytest.raises(BoundaryError, match="too large"):
+        polyline_side([[0, 0, 0], [0, 0, -1e101]], "side 3")
 
 
 def test_chain_in_given_order_keeps_side_one():

@@ -58,18 +58,48 @@ def write(tmp_path, filename, text):
     return path
 
 
-def test_reading_refuses_what_openmesh_would_drop_or_split(tmp_path):
+def test_text_files_are_checked_in_numpy_before_openmesh(tmp_path):
     head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
     cases = {
-        # an edge on three faces: OpenMesh adds the third on duplicated vertices
-        "nonmanifold.obj": (head + "f 1 2 3\nf 2 1 4\nf 1 2 5\n", "duplicated"),
-        "duplicate.obj": (head + "f 1 2 3\nf 1 2 3\n", "duplicated"),
-        "range.obj": (head + "f 1 2 3\nf 1 2 9\n", "read 1 of 2 triangles"),
-        "repeat.obj": (head + "f 1 2 3\nf 1 2 2\n", "read 1 of 2 triangles"),
+        "nonmanifold.obj": (head + "f 1 2 3\nf 2 1 4\nf 1 2 5\n", "non-manifold"),
+        "duplicate.obj": (head + "f 1 2 3\nf 1 2 3\n", r"face 0 \[0, 1, 2\] appears twice"),
+        "range.obj": (head + "f 1 2 3\nf 1 2 9\n", "face 1 refers to a vertex outside 0..4"),
+        "repeat.obj": (head + "f 1 2 3\nf 1 2 2\n", r"face 1 \[0, 1, 1\] repeats a vertex"),
+        "flipped.obj": (head + "f 1 2 3\nf 1 2 4\n", r"OpenMesh refused face 1 \[0, 1, 3\]"),
+        "nan.obj": ("v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n", "vertex 1 has a NaN"),
+        "garbage.obj": ("v 0 zero 0\n", "line 1 of .* does not parse as obj"),
+        "nan.off": ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 nan 0\n3 0 1 2\n", "vertex 2 has a NaN"),
+        "repeat.ply": ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                       "property float y\nproperty float z\nelement face 1\n"
+                       "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n"
+                       "0 1 0\n3 0 1 1\n", "repeats a vertex"),
     }
     for filename, (text, message) in cases.items():
         with pytest.raises(MeshError, match=message):
             read_mesh(write(tmp_path, filename, text))
+
+
+def binary_stl(path, triangles):
+    record = np.dtype([("normal", "<f4", 3), ("points", "<f4", (3, 3)), ("attribute", "<u2")])
+    data = np.zeros(len(triangles), dtype=record)
+    data["points"] = triangles
+    with open(path, "wb") as handle:
+        handle.write(b"\0" * 80 + np.uint32(len(triangles)).tobytes() + data.tobytes())
+    return path
+
+
+def test_binary_files_openmesh_drops_or_splits_are_caught(tmp_path, capfd):
+    a, b, c, d, e = [0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]
+    good = binary_stl(tmp_path / "good.stl", [[a, b, c], [b, a, d]])
+    assert declared_counts(str(good)) == (None, 2, 2)
+    mesh = read_mesh(good)
+    assert (mesh.vertex_count, mesh.face_count) == (4, 2)
+    with pytest.raises(MeshError, match="vertices had to be duplicated"):
+        read_mesh(binary_stl(tmp_path / "fin.stl", [[a, b, c], [b, a, d], [a, b, e]]))
+    with pytest.raises(MeshError, match="read 1 of 2 triangles"):
+        read_mesh(binary_stl(tmp_path / "sliver.stl", [[a, b, c], [a, b, b]]))
+    # OpenMesh's own complaints are captured into our message, not printed
+    assert capfd.readouterr().err == ""
 
 
 def test_polygons_are_triangulated_and_isolated_vertices_dropped(tmp_path):
