@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from .errors import SolveCancelled, SolverError
+from .errors import NetworkError, SolveCancelled, SolverError
 from .linsolve import SPDSolver
 from .mesh import SurfaceMesh
 from .operators import cross
@@ -31,6 +31,7 @@ from .redistribution import CurveSweep, SideGlide
 
 SUBSTEP_LIMIT = 1.0     # omega * tau per explicit tangential sub-step (measured stable: 1.2)
 FLAT_STEPS = 10         # steps with the parameter-domain Laplacian after an S = 0 start
+MAX_MOVE = 0.25        # a sub-step moves a node by at most this fraction of its segments
 COLLAPSE = 1e-10        # a face smaller than this fraction of its initial area has collapsed
 MODELS = ("mean-curvature", "static")
 MODES = ("none", "uniform", "length")
@@ -130,10 +131,14 @@ class FlowSolver:
             if self.glide.count == 0:
                 self.glide = None
         self.free = ~boundary
+        self.pinned = boundary.copy()
+        if self.glide is not None:
+            self.pinned[self.glide.vertices] = False
         self.free_ids = np.flatnonzero(self.free)
         self.fixed_ids = np.flatnonzero(boundary)
         self._build_assembly(n)
         self._state = None
+        self._reachable_checked = False
         double_area = self._face_state(self.X)[1]
         self.flat_weights = None
         if s.model == "mean-curvature" and not (double_area > COLLAPSE * max(
@@ -248,6 +253,8 @@ class FlowSolver:
             DS[self.free_ids[ok]] = -LX[self.free_ids[ok]] / Mf[ok, None]
         Xt, substeps, state = X, 0, None
         if self.sweep is not None and not flat:
+            if not self._reachable_checked:
+                self._check_reachable(X)
             Xt, substeps, state = self._tangential(X, N, DS)
         if s.model == "mean-curvature":
             X_new, state = self._implicit(Xt, w, M), None
@@ -274,20 +281,50 @@ class FlowSolver:
         s = self.settings
         k = max(1, math.ceil(s.omega * self.tau / SUBSTEP_LIMIT - 1e-12))
         for attempt in range(3):
-            Xt = self._substeps(X, N, DS, k)
+            try:
+                Xt, arclength = self._substeps(X, N, DS, k)
+            except NetworkError:          # two curve nodes met: the mesh folded
+                bad = np.ones(len(self.F), dtype=bool)
+                k *= 2
+                continue
             state = self._face_state(Xt)
             bad = (np.einsum("ij,ij->i", state[2], N) <= 0) | \
                 (state[1] <= COLLAPSE * self.initial_face_area)
             if not bad.any():
+                if self.glide is not None:
+                    self.glide.commit(arclength)
                 if attempt:
                     self.warnings.append(f"step {self.step_index + 1}: the tangential motion "
                                          f"flipped a triangle; redone with {k} sub-steps")
                 return Xt, k, state
             k *= 2
         face = int(np.flatnonzero(bad)[0])
+        advice = "lower redistribution.omega or flow.time_step"
+        sw = self.sweep
+        if sw.target is not None and sw.seg_inner_prescribed.any():
+            natural = sw.segment_lengths(X)[sw.seg_inner_prescribed].mean() * self.scale
+            advice = (f"the prescribed length {self.settings.length:g} is too far from the "
+                      f"members' current mean {natural:.4g}; choose a length nearer to it")
         raise SolverError(f"step {self.step_index + 1}: the redistribution flips triangle "
-                          f"{face}; lower redistribution.omega or flow.time_step, or choose "
-                          "a reachable length")
+                          f"{face}; {advice}")
+
+    def _check_reachable(self, X):
+        """A prescribed curve whose inner members alone are longer than the whole curve
+        cannot be reached: its end segments would have to vanish (report, do not fold)."""
+        self._reachable_checked = True
+        sw = self.sweep
+        if sw.target is None or not sw.prescribed.any():
+            return
+        total = np.add.reduceat(sw.segment_lengths(X), sw.first_seg_of_curve)
+        need = (sw.seg_count - 2) * sw.target
+        short = sw.prescribed & (sw.seg_count > 2) & (need >= total)
+        if short.any():
+            c = int(np.flatnonzero(short)[0])
+            raise SolverError(
+                f"curve {sw.curve_name(c)}: the prescribed length {self.settings.length:g} "
+                f"cannot be reached: its {sw.seg_count[c] - 2} inner members would need "
+                f"{need[c] * self.scale:.4g} but the curve is {total[c] * self.scale:.4g} "
+                "long; choose a shorter length")
 
     def _substeps(self, X, N, DS, k):
         dt = self.tau / k
@@ -298,7 +335,7 @@ class FlowSolver:
             beta_mid = sweep.beta_segments(X, self._vertex_normals(N), DS)
         arclength = glide.start() if glide is not None else None
         for _ in range(k):
-            alpha, T = sweep.alpha(Xt, beta_mid=beta_mid)
+            alpha, T = sweep.alpha(Xt, beta_mid=beta_mid, max_move=MAX_MOVE / dt)
             Xt[free] += dt * (self.free_map @ (alpha[:, None] * T))
             if self.reference is not None:
                 Q = self.reference.project(Xt[free] * self.scale + self.center)[0]
@@ -306,9 +343,7 @@ class FlowSolver:
             if glide is not None:
                 arclength = glide.advance(arclength, alpha, dt)
                 Xt[glide.vertices] = glide.points(arclength)
-        if glide is not None:
-            glide.commit(arclength)
-        return Xt
+        return Xt, arclength
 
     def _vertex_normals(self, N):
         """(n, 3) eq. 21 from unit face normals N (m, 3)."""
@@ -409,8 +444,10 @@ class FlowSolver:
 
     @property
     def V(self):
-        """(n, 3) the current positions in the caller's units."""
-        return self.X * self.scale + self.center
+        """(n, 3) the current positions in the caller's units (fixed vertices bit-exact)."""
+        V = self.X * self.scale + self.center
+        V[self.pinned] = self.mesh.V[self.pinned]
+        return V
 
 
 def solve_flow(patch_or_mesh, network=None, settings=None, reference=None, progress=None,

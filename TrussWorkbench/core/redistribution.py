@@ -171,7 +171,7 @@ class CurveSweep:
         beta = self._beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
         return 0.5 * (beta[self.seg_a] + beta[self.seg_b])
 
-    def alpha(self, S, normals=None, DS=None, beta_mid=None):
+    def alpha(self, S, normals=None, DS=None, beta_mid=None, max_move=None):
         """alpha_w (N,) and the unit node tangents T (N, 3) for positions S (n, 3).
 
         Args:
@@ -179,12 +179,20 @@ class CurveSweep:
             normals: (n, 3) unit vertex normals (needed only with DS).
             DS: (n, 3) the flow velocity Delta_S S (zero on fixed vertices), or None (static).
             beta_mid: (segments,) precomputed ``beta_segments`` (instead of normals and DS).
+            max_move: if given, |alpha| is capped at max_move times the shorter segment at
+                each node, so that a large initial mismatch (a prescribed length far from the
+                natural one) is worked off over several steps instead of folding the mesh.
         """
         P, h, t_ext, T = self._geometry(S)
         if beta_mid is None and DS is not None:
             beta = self._beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
             beta_mid = 0.5 * (beta[self.seg_a] + beta[self.seg_b])
-        return self._alpha_from(h, beta_mid), T
+        alpha = self._alpha_from(h, beta_mid)
+        if max_move is not None:
+            h_ext = np.concatenate([h, [np.inf]])
+            cap = max_move * np.minimum(h_ext[self.prev_seg], h_ext[self.next_seg])
+            alpha = np.clip(alpha, -cap, cap)
+        return alpha, T
 
     def _alpha_from(self, h, beta_mid):
         total = np.add.reduceat(h, self.first_seg_of_curve)

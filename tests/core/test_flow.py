@@ -1,0 +1,134 @@
+"""FlowSolver behaviour: boundaries, stability at the paper's printed settings, detection of
+folds and unreachable lengths, progress/cancel, tolerance stop, settings checks."""
+
+import numpy as np
+import pytest
+
+from TrussWorkbench.core import flow
+from TrussWorkbench.core.boundary import chain_sides, formula_side
+from TrussWorkbench.core.errors import SolveCancelled, SolverError
+from TrussWorkbench.core.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.network import network_from_patch
+from TrussWorkbench.core.operators import total_area
+from TrussWorkbench.core.patch import diamond_patch, grid_patch
+
+EXAMPLE2 = [("0.05*(2*t-1)^2-0.05", "t", "0.25*sin(pi*t)"), ("t", "0", "0"),
+            ("1-0.05*(2*t-1)^2+0.05", "t", "0.25*sin(pi*t)"), ("t", "1", "0")]
+EXAMPLE1 = [("0.1*(2*t-1)^2-0.1", "t", "0.05*sin(2*pi*t)+0.1*pi*t"), ("t", "0", "0"),
+            ("1", "t", "0.3*sin(pi*t)"), ("t", "1", "0.1*pi-0.1*pi*t")]
+DIAGONALS = ["diagonals", "antidiagonals", "boundary"]
+
+
+def sides(formulas):
+    return chain_sides([formula_side(x, y, z, (0, 1), f"gamma_{k + 1}")
+                        for k, (x, y, z) in enumerate(formulas)])
+
+
+def example2(initial="coons"):
+    patch = diamond_patch(sides(EXAMPLE2), (11, 6), initial=initial)
+    return patch, network_from_patch(patch, DIAGONALS)
+
+
+def test_fixed_boundary_area_decreases_and_tolerance_stops():
+    patch = grid_patch(sides(EXAMPLE1), (8, 8))
+    V0 = patch.mesh.V.copy()
+    solver = FlowSolver(patch, None, FlowSettings(time_step=6.25e-3, steps=800,
+                                                  tolerance=2e-6))
+    result = solver.run()
+    boundary = patch.mesh.boundary_mask
+    np.testing.assert_array_equal(result.V[boundary], V0[boundary])
+    area = result.history["area"]
+    assert np.all(np.diff(area) <= 1e-12)          # the flow decreases area
+    assert result.converged and 20 < result.steps < 800
+    assert result.history["area_change"][-1] < 2e-6
+    assert area[-1] == pytest.approx(total_area(result.V, result.F), rel=1e-12)
+
+
+def test_gliding_boundary_stays_on_its_sides_and_corners_stay():
+    patch, network = example2()
+    V0 = patch.mesh.V.copy()
+    result = FlowSolver(patch, network, FlowSettings(
+        steps=60, mode="length", omega=800.0, length=0.1)).run()
+    V, side = result.V, patch.vertex_side
+    moved = np.linalg.norm(V - V0, axis=1)
+    assert moved[side >= 0].max() > 1e-3             # boundary vertices did glide
+    np.testing.assert_array_equal(V[side == -2], V0[side == -2])
+    # the sides' own equations, independent of the solver's side tables
+    # chained loop order: gamma_1, gamma_4, gamma_3, gamma_2 (patch.py's side numbering)
+    by_formula = {3: lambda P: np.abs(P[:, [1, 2]]).max(),                    # (t, 0, 0)
+                  1: lambda P: np.abs(P[:, [1, 2]] - [1.0, 0.0]).max(),       # (t, 1, 0)
+                  0: lambda P: np.abs(np.column_stack([
+                      P[:, 0] - (0.05 * (2 * P[:, 1] - 1) ** 2 - 0.05),
+                      P[:, 2] - 0.25 * np.sin(np.pi * P[:, 1])])).max(),
+                  2: lambda P: np.abs(np.column_stack([
+                      P[:, 0] - (1 - 0.05 * (2 * P[:, 1] - 1) ** 2 + 0.05),
+                      P[:, 2] - 0.25 * np.sin(np.pi * P[:, 1])])).max()}
+    for k, residual in by_formula.items():
+        on = side == k
+        assert on.sum() >= 5
+        assert residual(V[on]) < 1e-9, f"side {k + 1} left its curve"
+
+
+def test_printed_flow_settings_run_without_divergence():
+    # omega = 800, tau = 6.25e-3 (omega tau = 5) diverges with one explicit tangential update;
+    # the sub-steps (ceil(omega tau / SUBSTEP_LIMIT)) make it converge
+    patch, network = example2()
+    result = FlowSolver(patch, network, FlowSettings(
+        steps=200, mode="length", omega=800.0, length=0.1)).run()
+    assert set(result.history["substeps"][10:]) == {5}
+    errors = result.history["length_error"]
+    assert np.isfinite(result.V).all()
+    assert errors[-1] < 0.01 and errors[-1] <= errors[20]
+    assert not result.warnings
+
+
+def test_one_explicit_update_at_printed_settings_is_caught(monkeypatch):
+    monkeypatch.setattr(flow, "SUBSTEP_LIMIT", 1e9)     # a single explicit update per step
+    monkeypatch.setattr(flow, "MAX_MOVE", 1e9)          # and no cap on the motion
+    patch, network = example2()
+    solver = FlowSolver(patch, network, FlowSettings(steps=100, mode="uniform", omega=800.0))
+    with pytest.raises(SolverError, match="flips triangle"):
+        solver.run()
+
+
+def test_unreachable_length_is_reported_not_folded():
+    patch, network = example2()
+    solver = FlowSolver(patch, network, FlowSettings(mode="length", omega=800.0, length=0.3))
+    with pytest.raises(SolverError, match="cannot be reached"):
+        solver.run()
+    assert np.isfinite(solver.V).all()
+
+
+def test_progress_about_every_percent_and_cancel():
+    patch, network = example2()
+    calls = []
+    FlowSolver(patch, network, FlowSettings(steps=200, mode="uniform", omega=100.0)).run(
+        progress=lambda step, steps, info: calls.append((step, steps, info)))
+    assert len(calls) == 100 and calls[-1][:2] == (200, 200)
+    assert {"area", "length_error"} <= set(calls[0][2])
+    polls = []
+
+    def cancel():
+        polls.append(1)
+        return len(polls) > 5
+
+    solver = FlowSolver(patch, network, FlowSettings(steps=200, mode="uniform", omega=100.0))
+    with pytest.raises(SolveCancelled):
+        solver.run(cancel=cancel)
+    assert solver.step_index == 5
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"model": "heat"}, "flow.model"), ({"mode": "equal"}, "redistribution.mode"),
+    ({"time_step": 0.0}, "time_step"), ({"mode": "length", "omega": 10.0}, "length"),
+    ({"model": "static"}, "static")])
+def test_bad_settings_are_named(changes, message):
+    patch, network = example2()
+    with pytest.raises(SolverError, match=message):
+        FlowSolver(patch, network, FlowSettings(**changes))
+
+
+def test_redistribution_needs_a_network():
+    patch, _ = example2()
+    with pytest.raises(SolverError, match="curve network"):
+        FlowSolver(patch, None, FlowSettings(mode="uniform", omega=10.0))
