@@ -162,3 +162,21 @@ def test_run_static_bezier_matches_solve(tmp_path):
         if a["target"] is not None:
             assert a["max_rel_dev"] < 1e-9 and a["mean"] == pytest.approx(0.26, rel=1e-9)
     assert report["surface"]["area"] == pytest.approx(core["surface"]["area"], rel=1e-3)
+
+
+def test_run_ctrl_c_exits_130(tmp_path):
+    """Ctrl-C inside doc.recompute (FreeCAD would swallow a KeyboardInterrupt raised in an
+    object's execute): the solver is asked to stop, exit 130, no traceback, no document."""
+    import signal
+    out = tmp_path / "out"
+    process = subprocess.Popen([PYTHON, "-m", "TrussWorkbench", "run",
+                                os.path.join(ROOT, "examples", "example2.toml"), "--out",
+                                str(out)], cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    assert "FormFinding: flow step" in process.stderr.readline()
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130
+    assert "Traceback" not in err
+    assert err.strip().splitlines()[-1] == "error: interrupted (Ctrl-C); stopped"
+    assert not (out / "example2.FCStd").exists()
