@@ -11,15 +11,11 @@ sets ``set_progress_handler`` and calls ``request_cancel``; a cancelled run leav
 result untouched.
 """
 
-import time
-
 from ..core.errors import SolverError
 from ..core.pipeline import check_reachable_length
-from ..core.projection import ReferenceSurface
-from ..core.flow import FlowSettings
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .network import TYPE as NETWORK_TYPE, build_network
-from .patch import TYPE as PATCH_TYPE, build_patch
+from .patch import TYPE as PATCH_TYPE, build_patch, divisions, patch_maker
 from . import solving
 from .solving import request_cancel, set_progress_handler  # noqa: F401  (the GUI's hooks)
 
@@ -60,6 +56,7 @@ class FormFinding(BaseProxy):
             _check_length(obj, patch_obj, patch, network, settings)
         if two_phase:
             result, reference, extra = _two_phase(obj, patch_obj, patch, network, settings)
+            patch = result.patch
         else:
             result, reference = solving.run(obj, patch, network, settings), None
             extra = {}
@@ -96,28 +93,15 @@ def _check_length(obj, patch_obj, patch, network, settings):
 
 
 def _two_phase(obj, patch_obj, patch, network, settings):
-    """Flow without redistribution on the refined patch, then the truss patch remeshed
-    statically onto it (its Coons start projected onto the fine surface first)."""
-    started = time.perf_counter()
-    fine = build_patch(patch_obj, refine=int(obj.Refine))
-    flow = FlowSettings(model="mean-curvature", time_step=settings.time_step,
-                        steps=settings.steps, tolerance=settings.tolerance, mode="none")
-    fine_result = solving.run(obj, fine, None, flow, span=(0.0, 0.5), label="flow")
-    reference = ReferenceSurface(fine_result.V, fine.mesh.F, name=f"{obj.Label} refined flow")
-    coons = patch if patch_obj.Initial == "coons" else build_patch(patch_obj, initial="coons")
-    patch.mesh = patch.mesh.with_vertices(reference.project(coons.mesh.V)[0])
+    """core.two_phase: the minimal surface on the patch refined ``Refine`` times, then the truss
+    patch remeshed statically onto it (the same call as ``python3 -m TrussWorkbench solve``)."""
     if settings.mode == "none":
         raise SolverError(f"{obj.Label}: the two-phase method remeshes along a network; set "
                           "Mode to uniform or length")
-    static = FlowSettings(model="static", time_step=settings.time_step, steps=settings.steps,
-                          tolerance=settings.tolerance, mode=settings.mode, omega=settings.omega,
-                          length=settings.length)
-    result = solving.run(obj, patch, network, static, reference=reference, span=(0.5, 1.0),
-                         label="remesh")
-    extra = {"seconds": time.perf_counter() - started,
-             "steps": int(fine_result.steps) + int(result.steps),
-             "warnings": list(fine_result.warnings)}
-    return result, reference, extra
+    result = solving.run_two_phase(obj, patch_maker(patch_obj), divisions(patch_obj),
+                                   int(obj.Refine), list(obj.Network.Families), settings)
+    extra = {"warnings": []}
+    return result, result.reference, extra
 
 
 def _summary(obj):

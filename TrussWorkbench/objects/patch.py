@@ -53,6 +53,14 @@ def divisions(obj):
     return (int(obj.DivisionsU), int(obj.DivisionsV))
 
 
+def patch_maker(obj):
+    """callable(divisions) -> core Patch with this object's boundary, pattern and initial."""
+    boundary = check_type(obj, require_link(obj, "Boundary", "Boundary"), (BOUNDARY_TYPE,),
+                          "Boundary")
+    sides, pattern, initial = boundary_sides(boundary), obj.Pattern, obj.Initial
+    return lambda cells: makers.MAKERS[pattern](sides, tuple(cells), initial)
+
+
 def build_patch(obj, refine=1, initial=None):
     """The core Patch of a Patch object (``refine`` times the divisions for two-phase runs).
 

@@ -129,11 +129,32 @@ def up_to_date(obj, key):
     return obj.InputHash == key and len(obj.Vertices) > 0
 
 
-def run(obj, patch_or_mesh, network, settings, reference=None, span=(0.0, 1.0), label="flow"):
+def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
     """One FlowSolver run with the progress and cancel hooks -> FlowResult."""
+    progress, cancel = hooks(obj, label)
+    solver = FlowSolver(patch_or_mesh, network, settings, reference=reference)
+    return _cancellable(lambda: solver.run(progress=progress, cancel=cancel))
+
+
+def run_two_phase(obj, make_patch, divisions, refine, families, settings):
+    """core.two_phase.two_phase_form_finding with the hooks: the fine flow reports the first
+    half of the progress, the remeshing the second -> TwoPhaseResult."""
+    from ..core.two_phase import two_phase_form_finding
+    fine, _ = hooks(obj, "fine flow", span=(0.0, 0.5))
+    remesh, cancel = hooks(obj, "remesh", span=(0.5, 1.0))
+
+    def progress(step, steps, info=None):
+        (fine if info and "normal_speed" in info else remesh)(step, steps, info)
+
+    return _cancellable(lambda: two_phase_form_finding(
+        make_patch, divisions, refine, families, settings, progress=progress, cancel=cancel))
+
+
+def hooks(obj, label, span=(0.0, 1.0)):
+    """(progress(step, steps, info), cancel()) for a solver, routed to the handler; a new
+    solve forgets an old cancel request."""
     if span[0] == 0.0:
         _cancel["requested"] = False
-    solver = FlowSolver(patch_or_mesh, network, settings, reference=reference)
     handler = _handlers["progress"] or _console_progress
     low, high = span
 
@@ -147,8 +168,12 @@ def run(obj, patch_or_mesh, network, settings, reference=None, span=(0.0, 1.0), 
     def cancel():
         return _cancel["requested"]
 
+    return progress, cancel
+
+
+def _cancellable(solve):
     try:
-        return solver.run(progress=progress, cancel=cancel)
+        return solve()
     except SolveCancelled:
         _cancel["requested"] = False
         raise

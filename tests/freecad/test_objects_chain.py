@@ -165,3 +165,24 @@ def test_annulus_between_two_circles(doc):
     assert boundary.SideCount == 2
     assert abs(boundary.BoundaryLength.Value - 2 * np.pi * 140.0) < 1e-3 * 2 * np.pi * 140
     assert (patch.VertexCount, patch.FaceCount) == (16 * 4, 2 * 16 * 3)
+
+
+def test_two_phase_matches_the_core_two_phase_bit_for_bit(doc, build):
+    from TrussWorkbench.core.two_phase import two_phase_form_finding
+    boundary = tw.make_boundary(doc, build.EXAMPLE2, formula_scale=1000.0)
+    patch = tw.make_patch(boundary, divisions=(3, 2), pattern="diamond")
+    families = ["diagonals", "antidiagonals", "boundary"]
+    network = tw.make_network(patch, families=families)
+    surface = tw.make_form_finding(patch, network, mode="uniform", omega=100, steps=20,
+                                   method="two-phase", refine=2)
+    doc.recompute()
+    assert_valid(boundary, patch, network, surface)
+    sides = chain_sides([formula_side(s["x"], s["y"], s["z"], s["range"], f"formula {k + 1}")
+                         .scaled(1000.0) for k, s in enumerate(build.EXAMPLE2)])
+    result = two_phase_form_finding(lambda cells: diamond_patch(sides, cells, "coons"), (3, 2),
+                                    2, families, FlowSettings(steps=20, mode="uniform",
+                                                              omega=100.0))
+    assert np.array_equal(as_array(surface.Vertices), result.V)
+    assert surface.StepsTaken == result.steps and surface.StepsTaken > 20
+    # every inner vertex lies on the refined minimal surface it was projected onto
+    assert surface.MaxDistance.Value < 1.0
