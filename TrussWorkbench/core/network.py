@@ -49,6 +49,8 @@ class CurveNetwork:
         mesh: the SurfaceMesh they lie on (its positions are the initial ones for the tangent
             test).
         name: what to call the network in messages.
+        positions: (n, 3) positions for the tangent test instead of ``mesh.V`` (the parameter
+            domain, when the initial mesh is degenerate such as the paper's S = 0).
 
     Raises:
         NetworkError: no curves, a curve with fewer than two vertices (three if closed), a vertex
@@ -57,7 +59,7 @@ class CurveNetwork:
             parallel tangents (|cos| > 0.999).
     """
 
-    def __init__(self, curves, mesh, name="network"):
+    def __init__(self, curves, mesh, name="network", positions=None):
         curves = list(curves)
         if not curves:
             raise NetworkError(f"{name}: no curves; choose at least one family")
@@ -76,7 +78,7 @@ class CurveNetwork:
         self._link_nodes(counts)
         self._check_edges()
         self._assign_vertices(n)
-        self._check_tangents()
+        self._check_tangents(mesh.V if positions is None else np.asarray(positions, float))
 
     @property
     def curve_count(self):
@@ -152,7 +154,7 @@ class CurveNetwork:
         T = _unit(ahead) + _unit(behind)
         return _unit(T)
 
-    def _check_tangents(self):
+    def _check_tangents(self, V):
         both = np.flatnonzero((self.vertex_nodes >= 0).all(axis=1))
         if not both.size:
             return
@@ -160,7 +162,7 @@ class CurveNetwork:
         # two curve ends meeting (a corner) are not a crossing
         through = (self.next_node[a] >= 0) & (self.prev_node[a] >= 0) \
             | (self.next_node[b] >= 0) & (self.prev_node[b] >= 0)
-        T = self.node_tangents(self.mesh.V)
+        T = self.node_tangents(V)
         cosine = np.abs(np.einsum("ij,ij->i", T[a], T[b]))
         bad = np.flatnonzero(through & (cosine > PARALLEL_COSINE))
         if bad.size:
@@ -197,7 +199,13 @@ def network_from_patch(patch, families, name="network"):
     if not curves:
         raise NetworkError(f"{name}: the families {', '.join(families)} hold no curves; "
                            "increase mesh.divisions or choose other families")
-    return CurveNetwork(curves, patch.mesh, name)
+    positions = None
+    V = patch.mesh.V
+    E = patch.mesh.edges
+    if patch.topology == "disk" and (np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1) == 0).any():
+        # the paper's S = 0 start has no tangents: test crossings in the parameter domain
+        positions = np.column_stack([patch.uv, np.zeros(len(patch.uv))])
+    return CurveNetwork(curves, patch.mesh, name, positions)
 
 
 def _curve_names(curves):

@@ -161,3 +161,17 @@ def test_annulus_network():
     driven = (network.vertex_nodes >= 0).sum(axis=1)
     assert (driven[patch.vertex_side == -1] == 2).all()
     assert (driven[patch.vertex_side >= 0] == 1).all()
+
+
+def test_origin_start_checks_tangents_in_the_parameter_domain():
+    square = [polyline_side(p) for p in ([[0, 0, 0], [0, 1, 0]], [[0, 1, 0], [1, 1, 0]],
+                                         [[1, 1, 0], [1, 0, 0]], [[1, 0, 0], [0, 0, 0]])]
+    patch = grid_patch(square, (4, 4), initial="origin")
+    inner = patch.vertex_side == -1
+    assert (patch.mesh.V[inner] == 0).all()      # every interior segment has zero length
+    row = patch.families["rows"][1].vertices
+    patch.families["copy"] = [Curve(row[1:4], False, "copy")]
+    with pytest.raises(NetworkError, match=r"rows\[1\] and copy\[0\] cross at vertex \d+ with "
+                                           "parallel tangents"):
+        network_from_patch(patch, ["rows", "copy"])
+    network_from_patch(patch, ["rows", "columns", "boundary"])
