@@ -2,11 +2,15 @@
 
 The flow solves (M/tau + L) X = B every step with a fixed sparsity pattern and new values.
 Measured on this machine (2 cores): a 100 x 100 system costs 0.8 ms with ``splu`` and 0.14 ms
-with a dense LAPACK Cholesky (``dpotrf``/``dpotrs``), so small systems go dense.  Large systems
-use CHOLMOD when scikit-sparse is importable (it reuses the symbolic analysis of the fixed
-pattern), otherwise conjugate gradients warm-started from the previous solution with a Jacobi
-preconditioner (faster than ``splu`` from about 8k unknowns, DESIGN.md section 4), falling
-back to ``splu`` if CG does not converge.
+with a dense LAPACK Cholesky (``dpotrf``/``dpotrs``) when the machine is idle, but the dense
+path goes through the multithreaded OpenBLAS and took 7 ms per solve when the cores were
+shared (Example 2: 5.5 s of 800 steps), while a block Jacobi-preconditioned CG over the three
+coordinates, warm-started from the previous step, needs no BLAS threads and costs about the
+same CPU time (M / tau dominates, so it converges in 10-20 iterations).  So ``auto`` picks
+CHOLMOD when scikit-sparse is importable (it reuses the symbolic analysis of the fixed
+pattern), otherwise CG (faster than ``splu`` from small sizes up to 8k unknowns and beyond,
+DESIGN.md section 4), falling back to ``splu`` if CG does not converge.  "dense" and "splu"
+remain selectable.
 """
 
 import numpy as np
@@ -16,7 +20,7 @@ from scipy.sparse.linalg import splu
 
 from .errors import SolverError
 
-DENSE_LIMIT = 200
+DENSE_LIMIT = 0      # "auto" never picks dense: see the module docstring
 CG_RTOL = 1e-12      # relative residual per column
 CG_MAXITER = 2000
 
@@ -39,7 +43,7 @@ class SPDSolver:
         self.indices = np.asarray(indices, dtype=np.int64)
         self.n = len(self.indptr) - 1
         if method == "auto":
-            if self.n <= DENSE_LIMIT:
+            if self.n < DENSE_LIMIT:
                 method = "dense"
             elif _cholmod_analyze is not None:
                 method = "cholmod"
