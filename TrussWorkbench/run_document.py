@@ -50,6 +50,8 @@ def run_spec(spec, out, progress=None):
             raise KeyboardInterrupt
         _check_objects(doc)
         files = write_files(doc, spec, out, surface, network_obj, truss, histories)
+        if progress is not None:
+            progress(1.0, "document saved, files written")
         return files, files.pop("_report")
     finally:
         FreeCAD.closeDocument(doc.Name)
@@ -214,25 +216,31 @@ def _merged_history(histories):
 
 @contextlib.contextmanager
 def _hooks(solving, progress, histories):
-    """Progress to ``progress``; the FlowResult histories collected from objects.solving.run.
+    """Progress to ``progress``; the solver histories collected from objects.solving.
 
-    (The document stores no per-step history; wrapping the shared run function is the one place
-    that sees every FlowResult of the recompute.)"""
-    original = solving.run
+    (The document stores no per-step history; ``run`` and ``run_two_phase`` of objects.solving
+    are the one place that sees every result of the recompute, so they are wrapped for its
+    duration.  A two-phase result's history is the remeshing's.)"""
+    originals = {name: getattr(solving, name) for name in ("run", "run_two_phase")
+                 if hasattr(solving, name)}
 
-    def recording_run(*args, **kwargs):
-        result = original(*args, **kwargs)
-        histories.append(dict(result.history))
-        return result
+    def recording(function):
+        def wrapper(*args, **kwargs):
+            result = function(*args, **kwargs)
+            histories.append(dict(result.history))
+            return result
+        return wrapper
 
-    solving.run = recording_run
+    for name, function in originals.items():
+        setattr(solving, name, recording(function))
     if progress is not None:
         solving.set_progress_handler(lambda obj, fraction, message:
                                      progress(fraction, f"{obj.Label}: {message}"))
     try:
         yield
     finally:
-        solving.run = original
+        for name, function in originals.items():
+            setattr(solving, name, function)
         solving.set_progress_handler(None)
 
 

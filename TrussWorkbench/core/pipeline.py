@@ -364,18 +364,15 @@ def _phase_progress(progress, label, span=(0.0, 1.0)):
 
 
 def _two_phase_progress(progress):
-    """The two phases report in turn, each from step 1: the first half is the fine flow."""
+    """The two phases report in turn: the fine flow (its info has "normal_speed") is the first
+    half of the progress, the remeshing the second."""
     if progress is None:
         return None
-    phases = [_phase_progress(progress, "fine flow", (0.0, 0.5)),
-              _phase_progress(progress, "remesh", (0.5, 1.0))]
-    state = {"phase": 0, "last": 0}
+    fine = _phase_progress(progress, "fine flow", (0.0, 0.5))
+    remesh = _phase_progress(progress, "remesh", (0.5, 1.0))
 
     def report(step, steps, info=None):
-        if step < state["last"]:
-            state["phase"] = 1
-        state["last"] = step
-        phases[state["phase"]](step, steps, info)
+        (fine if info and "normal_speed" in info else remesh)(step, steps, info)
     return report
 
 
