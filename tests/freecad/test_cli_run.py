@@ -180,3 +180,24 @@ def test_run_ctrl_c_exits_130(tmp_path):
     assert "Traceback" not in err
     assert err.strip().splitlines()[-1] == "error: interrupted (Ctrl-C); stopped"
     assert not (out / "example2.FCStd").exists()
+
+
+def test_demo_is_example2_at_10_m(tmp_path):
+    """`make demo`: Example 2 scaled by 10 with 1 m members, every file written, the 200
+    diagonal members at 1 m (two-phase: to round-off), the summary printed."""
+    out = tmp_path / "demo"
+    done = run_cli("demo", "--out", str(out), "--quiet")
+    assert done.returncode == 0, done.stderr
+    for suffix in (".FCStd", ".step", "-cutlist.csv", "-nodes.csv", "-report.json", ".png",
+                   "-convergence.png"):
+        assert (out / f"demo{suffix}").is_file(), suffix
+    report = json.loads((out / "demo-report.json").read_text())
+    assert report["units"] == "m" and report["members"]["count"] == 438
+    rows = {row["name"]: row for row in report["families"]}
+    assert rows["diagonals"]["members"] + rows["antidiagonals"]["members"] == 200
+    for name in ("diagonals", "antidiagonals"):
+        assert abs(rows[name]["min"] - 1.0) < 1e-9 and abs(rows[name]["max"] - 1.0) < 1e-9
+    # 10 x Example 2's area (1.147 in the unit example, Coons start 1.1695): 100 x
+    assert 114.0 < report["surface"]["area"] < 115.5
+    assert "equal members:" in done.stdout and str(out / "demo.FCStd") in done.stdout
+    assert "diagonals" in done.stdout and "target" in done.stdout
