@@ -15,6 +15,8 @@ import os
 import sys
 import time
 
+from .core.errors import TrussError
+
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 HERE = os.path.dirname(os.path.abspath(__file__))
 EXAMPLES = os.path.join(os.path.dirname(HERE), "examples")
@@ -28,7 +30,7 @@ def main(argv=None):
     if args.command is None:
         parser.print_help(sys.stderr)
         return EXIT_INPUT
-    from .core.errors import SolveCancelled, TrussError
+    from .core.errors import SolveCancelled
     try:
         return args.handler(args)
     except TrussError as error:
@@ -98,6 +100,7 @@ def cmd_solve(args):
 def cmd_run(args):
     from .spec import load_spec
     spec = load_spec(args.spec)
+    _require_freecad()
     from . import run_document
     files, report = run_document.run_spec(spec, args.out,
                                           progress=None if args.quiet else Progress(spec.name))
@@ -133,7 +136,23 @@ def cmd_demo(args):
 
 
 def _make_api_available():
-    return os.path.isfile(os.path.join(HERE, "make.py"))
+    """The document builder (make.py) and FreeCAD itself; without them demo runs the core."""
+    if not os.path.isfile(os.path.join(HERE, "make.py")):
+        return False
+    try:
+        _require_freecad()
+    except TrussError:
+        return False
+    return True
+
+
+def _require_freecad():
+    from .freecad_path import ensure_freecad
+    try:
+        ensure_freecad()
+    except ImportError as error:
+        raise TrussError(f"`run` builds a FreeCAD document and needs FreeCAD: {error}; "
+                         "`solve` runs the core alone") from None
 
 
 def _span_text(spec):

@@ -264,3 +264,14 @@ def test_two_phase_makes_the_diagonal_members_equal_to_round_off(tmp_path):
     assert fine["converged"] and fine["vertices"] > 163 and remesh["steps"] == 200
     assert report["solver"]["steps"] == fine["steps"] + remesh["steps"]
     assert report["surface"]["max_distance_to_reference"] < 1e-3
+
+
+def test_solve_imports_neither_freecad_nor_openmesh(tmp_path):
+    spec = small_spec(tmp_path, steps=3)
+    code = ("import sys; from TrussWorkbench import cli; "
+            f"rc = cli.main(['solve', {spec!r}, '--quiet', '--report', {str(tmp_path / 'r.json')!r}]); "
+            "bad = [m for m in ('FreeCAD', 'Part', 'openmesh', 'PySide') if m in sys.modules]; "
+            "print(rc, bad)")
+    done = subprocess.run([PYTHON, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                          timeout=60)
+    assert done.stdout.strip().splitlines()[-1] == "0 []", done.stderr
