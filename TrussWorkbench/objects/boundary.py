@@ -17,6 +17,7 @@ from .. import geometry
 from ..core.boundary import (RELATIVE_TOLERANCE, chain_rings, chain_sides, formula_side,
                              polyline_side)
 from ..core.errors import BoundaryError
+from ..core.pipeline import _snapped, snap_loop
 from .base import RESULTS, BaseProxy, Prop
 
 TYPE = "TrussBoundary"
@@ -66,8 +67,7 @@ class Boundary(BaseProxy):
     def compute(self, obj):
         kinds, names, polylines = _gather_sides(obj)
         sides = [_side(obj, kind, name, polylines) for kind, name in zip(kinds, names)]
-        points = np.concatenate(polylines) if polylines else None
-        tolerance = _tolerance(obj, points, sides)
+        tolerance = _tolerance(obj)
         if obj.Topology == "annulus":
             chained = chain_rings(sides, tolerance=tolerance)
         else:
@@ -106,10 +106,15 @@ def boundary_sides(obj):
     polylines = [points[offsets[k]:offsets[k + 1]] for k in range(len(offsets) - 1)]
     sides = [_side(obj, kind, name, polylines) for kind, name in zip(obj.SideKinds,
                                                                        obj.SideNames)]
-    # The stored sides are in loop order with exactly shared ends: the default tolerance holds.
+    # Stored in loop order.  With a Tolerance, gaps are closed exactly as the headless pipeline
+    # does (joints at the midpoints) so that the patch makers' exact chaining holds and `run`
+    # and `solve` see the same sides; without one the core's default tolerance applies.
+    tolerance = _tolerance(obj)
     if obj.Topology == "annulus":
-        return chain_rings(sides)
-    return chain_sides(sides)
+        rings = chain_rings(sides, tolerance=tolerance)
+        return rings if tolerance is None else [_snapped(s, s.start, s.start) for s in rings]
+    loop = chain_sides(sides, tolerance=tolerance)
+    return loop if tolerance is None else snap_loop(loop)
 
 
 def _side(obj, kind, name, polylines):
@@ -121,48 +126,23 @@ def _side(obj, kind, name, polylines):
 
 
 def _loop_order(sides, kinds, names, chained):
-    """Kinds, names and polylines of the chained sides, in loop order and direction, with the
-    polylines' ends snapped onto their neighbours' so that the loop closes exactly."""
+    """Kinds, names and polylines of the chained sides, in loop order and direction."""
     by_name = {side.name: k for k, side in enumerate(sides)}
-    order, flipped = [], []
+    new_kinds, new_names, new_polylines = [], [], []
     for side in chained:
         k = by_name[side.name]
         original = sides[k]
         quarter = original.t0 + 0.25 * (original.t1 - original.t0)
-        order.append(k)
-        flipped.append(not np.allclose(side.evaluate([quarter]), original.evaluate([quarter]),
-                                       rtol=0, atol=1e-9 * max(original.size, 1e-300)))
-    new_kinds, new_polylines = [], []
-    for position, (k, reverse) in enumerate(zip(order, flipped)):
+        flipped = not np.allclose(side.evaluate([quarter]), original.evaluate([quarter]),
+                                  rtol=0, atol=1e-9 * max(original.size, 1e-300))
         what, index = kinds[k].split()[:2]
         if what == "points":
             new_kinds.append(f"points {len(new_polylines)}")
-            new_polylines.append(np.array(chained[position]._points))
+            new_polylines.append(np.array(side._points))
         else:
-            new_kinds.append(f"formula {index}" + (" reversed" if reverse else ""))
-    _snap_ends(chained, new_kinds, new_polylines, rings=all(side.closed for side in chained))
-    return new_kinds, [names[k] for k in order], new_polylines
-
-
-def _snap_ends(chained, kinds, polylines, rings):
-    """Make each polyline side start where the previous side ends (a ring: where it starts)."""
-    count = len(chained)
-    which = {}
-    for position, kind in enumerate(kinds):
-        if kind.startswith("points"):
-            which[position] = int(kind.split()[1])
-    for position in range(count):
-        if rings:
-            if position in which:
-                polyline = polylines[which[position]]
-                polyline[-1] = polyline[0]
-            continue
-        after = (position + 1) % count
-        if position in which:
-            end = polylines[which[after]][0] if after in which else chained[after].start
-            polylines[which[position]][-1] = end
-        elif after in which:
-            polylines[which[after]][0] = chained[position].end
+            new_kinds.append(f"formula {index}" + (" reversed" if flipped else ""))
+        new_names.append(names[k])
+    return new_kinds, new_names, new_polylines
 
 
 def _formula(obj, index):
@@ -180,15 +160,9 @@ def _formula(obj, index):
     return side
 
 
-def _tolerance(obj, points, sides):
-    if obj.Tolerance.Value > 0:
-        return float(obj.Tolerance.Value)
-    samples = [side.start for side in sides] + [side.end for side in sides]
-    if points is not None:
-        samples += [points.min(axis=0), points.max(axis=0)]
-    samples = np.array(samples)
-    diagonal = float(np.linalg.norm(samples.max(axis=0) - samples.min(axis=0)))
-    return max(RELATIVE_TOLERANCE * diagonal, 1e-7)
+def _tolerance(obj):
+    """The user's Tolerance, or None: the core's default (1e-6 of the loop's size)."""
+    return float(obj.Tolerance.Value) if obj.Tolerance.Value > 0 else None
 
 
 def _display_points(side):

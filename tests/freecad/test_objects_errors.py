@@ -3,6 +3,8 @@ FreeCAD (the crash-prone cases run in a child process whose exit code is checked
 
 import textwrap
 
+import numpy as np
+
 import TrussWorkbench as tw
 
 SQUARE = [(0, 0, 0), (10, 0, 0), (10, 10, 0), (0, 10, 0)]
@@ -39,7 +41,7 @@ def test_four_sides_with_a_gap_between_two(doc, build):
     corners = SQUARE
     sides = [build.line_sketch(doc, corners[0], corners[1], "A"),
              build.line_sketch(doc, corners[1], corners[2], "B"),
-             build.line_sketch(doc, (10, 10, 0.5), corners[3], "C"),   # starts 0.5 mm above B's end
+             build.line_sketch(doc, (10, 10, 0.05), corners[3], "C"),  # 0.05 mm above B's end
              build.line_sketch(doc, corners[3], corners[0], "D")]
     doc.recompute()
     boundary = tw.make_boundary(doc, sides)
@@ -48,6 +50,14 @@ def test_four_sides_with_a_gap_between_two(doc, build):
     assert_invalid(boundary, "apart", "side 2 (B)", "(10, 10, 0)")
     # the patch downstream is not computed from an invalid boundary
     assert not patch.Status.startswith("OK")
+    # the fix the message offers: a Tolerance wider than the gap joins the ends at their midpoint
+    boundary.Tolerance = 0.06
+    doc.recompute()
+    assert boundary.isValid() and patch.isValid(), (boundary.Status, patch.Status)
+    from TrussWorkbench.objects.boundary import boundary_sides
+    loop = boundary_sides(boundary)
+    assert np.allclose(loop[1].end, (10, 10, 0.025)) and \
+        np.allclose(loop[2].start, (10, 10, 0.025))
 
 
 def test_missing_links(doc, build):
