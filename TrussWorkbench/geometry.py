@@ -202,33 +202,24 @@ def turning_angles(loop):
 
 
 def sharpest_corners(loop, count=4):
-    """Indices of the ``count`` sharpest turns of a closed polyline, in loop order.
+    """Indices of ``count`` corners of a closed polyline (k, 3), in loop order.
 
     When the ``count``-th sharpest turn is clearly sharper (1.5 times) than the next one, those
-    turns are the corners.  Otherwise the loop is smooth (a circle, say): corners are taken
-    sharpest first, each at least a sixth of the loop's length from the others, so that the
-    sides come out comparable.
+    turns are the corners.  Otherwise the loop is smooth (a circle, say): the corners divide
+    it into ``count`` arcs of equal length, starting at its sharpest turn.
     """
     angles = turning_angles(loop)
-    segment = np.linalg.norm(np.roll(loop, -1, axis=0) - loop, axis=1)
-    position = np.concatenate([[0.0], np.cumsum(segment)[:-1]])
-    perimeter = segment.sum()
     order = np.argsort(-angles, kind="stable")
-
-    def pick(spacing):
-        chosen = []
-        for index in order:
-            gaps = np.abs(position[index] - position[chosen])
-            if not chosen or np.all(np.minimum(gaps, perimeter - gaps) > spacing):
-                chosen.append(int(index))
-            if len(chosen) == count:
-                break
-        return chosen
-
     ranked = angles[order]
     if len(ranked) <= count or ranked[count - 1] > 1.5 * ranked[count]:
         return sorted(int(i) for i in order[:count])
-    return sorted(pick(perimeter / 6))
+    start = int(order[0])
+    rolled = np.roll(loop, -start, axis=0)
+    segment = np.linalg.norm(np.roll(rolled, -1, axis=0) - rolled, axis=1)
+    position = np.concatenate([[0.0], np.cumsum(segment)[:-1]])
+    targets = segment.sum() * np.arange(count) / count
+    picks = np.unique(np.argmin(np.abs(position[None, :] - targets[:, None]), axis=1))
+    return sorted(int((start + p) % len(loop)) for p in picks)
 
 
 def split_loop(loop, corners):

@@ -13,7 +13,7 @@ result untouched.
 
 from ..core.errors import SolverError
 from ..core.pipeline import check_reachable_length
-from .base import RESULTS, BaseProxy, Prop, check_type, require_link
+from .base import BaseProxy, Prop, check_type, require_link
 from .network import TYPE as NETWORK_TYPE, build_network
 from .patch import TYPE as PATCH_TYPE, build_patch, divisions, patch_maker
 from . import solving

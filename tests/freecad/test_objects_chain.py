@@ -186,3 +186,24 @@ def test_two_phase_matches_the_core_two_phase_bit_for_bit(doc, build):
     assert surface.StepsTaken == result.steps and surface.StepsTaken > 20
     # every inner vertex lies on the refined minimal surface it was projected onto
     assert surface.MaxDistance.Value < 1.0
+
+
+def test_one_smooth_closed_edge_is_cut_into_four_equal_arcs(doc):
+    import Part
+    circle = doc.addObject("Part::Feature", "Circle")
+    circle.Shape = Part.Wire([Part.makeCircle(50.0)])
+    doc.recompute()
+    boundary = tw.make_boundary(doc, [circle], deflection=0.01)
+    patch = tw.make_patch(boundary, divisions=(4, 4))
+    doc.recompute()
+    assert_valid(boundary, patch)
+    points, offsets = as_array(boundary.SidePoints), list(boundary.SideOffsets)
+    lengths = [np.linalg.norm(np.diff(points[a:b], axis=0), axis=1).sum()
+               for a, b in zip(offsets, offsets[1:])]
+    # a quarter of the circle each, to one sampling segment (corners sit on sample points;
+    # deflection 0.01 mm on radius 50 mm gives chords of sqrt(8 * 50 * 0.01) = 2 mm)
+    chord = np.linalg.norm(np.diff(points, axis=0), axis=1).max()
+    assert chord < 2.01
+    np.testing.assert_allclose(lengths, 0.5 * np.pi * 50.0, atol=chord)
+    np.testing.assert_allclose(np.linalg.norm(as_array(boundary.CornerPoints), axis=1), 50.0,
+                               atol=1e-9)
