@@ -122,7 +122,6 @@ def _surface_source(doc, spec):
         feature = doc.addObject("Part::Feature", "SurfaceFace")
         feature.Shape = shape.Faces[0]
         return feature
-    import Mesh
     V, F = surface.read_mesh()
     from . import geometry
     feature = doc.addObject("Mesh::Feature", "SurfaceMesh")

@@ -10,11 +10,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import SolverError, SpecError, TrussError
+from .errors import SolverError, SpecError
 
-# Outside this band of the natural member length a prescribed length folds the mesh or leaves
-# the end segments of every curve absorbing the difference (measured on Example 2, see
-# tests/core/test_cli_solve.py): refuse it before spending the solve.
+# Outside this band of the natural member length (the median inner member of the Coons start)
+# a prescribed length folds the mesh: measured on Example 2 (natural 0.107), 0.065 ran and
+# 0.06 folded at step 2.  Long targets meet the stricter inner-members test first (0.126).
 REACHABLE_LENGTH_RATIO = (0.5, 2.0)
 
 
@@ -377,4 +377,4 @@ def _two_phase_progress(progress):
 
 
 __all__ = ["Solution", "solve_spec", "build_sides", "make_patch", "build_network",
-           "flow_settings", "check_reachable_length", "TrussError"]
+           "flow_settings", "check_reachable_length", "static_patch", "mesh_patch"]
