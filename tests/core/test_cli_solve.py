@@ -253,7 +253,7 @@ def test_two_phase_makes_the_diagonal_members_equal_to_round_off(tmp_path):
     gives the 200 diagonal members of Example 2 equal to round-off (coupled: about 0.1 %)."""
     text = open(os.path.join(ROOT, "examples", "example2.toml")).read() \
         .replace('method = "coupled"', 'method = "two-phase"\nrefine = 2') \
-        .replace("steps = 800", "steps = 200")
+        .replace("steps = 800", "steps = 200\ntolerance = 1e-12")
     path = tmp_path / "two-phase.toml"
     path.write_text(text)
     report = pipeline.solve_spec(load_spec(str(path))).report
@@ -261,7 +261,10 @@ def test_two_phase_makes_the_diagonal_members_equal_to_round_off(tmp_path):
     for name in ("diagonals", "antidiagonals"):
         assert rows[name]["members"] == 100 and rows[name]["max_rel_dev"] < 1e-9
     fine, remesh = report["phases"]
-    assert fine["converged"] and fine["vertices"] > 163 and remesh["steps"] == 200
+    # both phases stop on their tolerances: the fine flow on its normal speed, the remeshing
+    # once lengths and area change by less than 1e-12 per step
+    assert fine["converged"] and fine["vertices"] > 163
+    assert remesh["converged"] and remesh["steps"] < 200
     assert report["solver"]["steps"] == fine["steps"] + remesh["steps"]
     assert report["surface"]["max_distance_to_reference"] < 1e-3
 
