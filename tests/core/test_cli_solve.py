@@ -278,3 +278,40 @@ def test_solve_imports_neither_freecad_nor_openmesh(tmp_path):
     done = subprocess.run([PYTHON, "-c", code], cwd=ROOT, capture_output=True, text=True,
                           timeout=60)
     assert done.stdout.strip().splitlines()[-1] == "0 []", done.stderr
+
+
+def write_bump_obj(path, n=12):
+    """A unit square, z = 0.2 sin(pi x) sin(pi y), as an (n x n x 2)-triangle OBJ."""
+    u, v = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1), indexing="ij")
+    V = np.column_stack([u.ravel(), v.ravel(), (0.2 * np.sin(np.pi * u) *
+                                                np.sin(np.pi * v)).ravel()])
+    ids = np.arange((n + 1) ** 2).reshape(n + 1, n + 1)
+    a, b, c, d = ids[:-1, :-1].ravel(), ids[1:, :-1].ravel(), ids[1:, 1:].ravel(), \
+        ids[:-1, 1:].ravel()
+    F = np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
+    with open(path, "w") as stream:
+        stream.writelines(f"v {x:.12f} {y:.12f} {z:.12f}\n" for x, y, z in V)
+        stream.writelines(f"f {i + 1} {j + 1} {k + 1}\n" for i, j, k in F)
+
+
+def test_static_remeshing_of_a_mesh_file(tmp_path):
+    """A triangle mesh file as the static surface: split at its four corners into sides (the
+    straight edges of the unit square), remeshed uniformly, every node on the mesh."""
+    write_bump_obj(tmp_path / "bump.obj")
+    path = tmp_path / "bump.toml"
+    path.write_text('name = "bump"\nunits = "m"\n[surface]\nfile = "bump.obj"\n[mesh]\n'
+                    'divisions = [6, 6]\n[flow]\nmodel = "static"\ntime_step = 3.125e-3\n'
+                    'steps = 50\n[redistribution]\nmode = "uniform"\nomega = 800\n')
+    done = run_cli("solve", str(path), "--quiet", "--report", str(tmp_path / "r.json"))
+    assert done.returncode == 0, done.stderr
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["mesh"] == {"vertices": 49, "faces": 72, "edges": 120}
+    rows = {row["name"]: row for row in report["families"]}
+    # the four sides are the square's straight edges: 24 boundary members of exactly 1/6
+    assert rows["boundary"]["members"] == 24
+    assert rows["boundary"]["min"] == pytest.approx(1 / 6, rel=1e-12)
+    assert rows["boundary"]["max"] == pytest.approx(1 / 6, rel=1e-12)
+    for name in ("rows", "columns"):
+        assert rows[name]["members"] == 30 and rows[name]["max_rel_dev"] < 1e-9
+    assert report["surface"]["max_distance_to_reference"] < 1e-12
+    assert report["surface"]["reference"] == "projection"

@@ -3,6 +3,7 @@ every object valid, and the document's result is the core's `solve` result."""
 
 import csv
 import json
+import math
 import os
 import subprocess
 
@@ -201,3 +202,29 @@ def test_demo_is_example2_at_10_m(tmp_path):
     assert 114.0 < report["surface"]["area"] < 115.5
     assert "equal members:" in done.stdout and str(out / "demo.FCStd") in done.stdout
     assert "diagonals" in done.stdout and "target" in done.stdout
+
+
+def test_run_remeshes_a_step_face(tmp_path):
+    """surface.file = a STEP face: `solve` refuses it (it needs FreeCAD), `run` remeshes it.
+    The face is a flat 1000 x 800 mm rectangle: uniform remeshing of an 8 x 4 grid gives
+    members of exactly 100 and 250 mm and their diagonals."""
+    import Part
+    face = Part.makePlane(1000.0, 800.0)
+    face.exportStep(str(tmp_path / "plate.step"))
+    path = tmp_path / "plate.toml"
+    path.write_text('name = "plate"\nunits = "mm"\n[surface]\nfile = "plate.step"\n[mesh]\n'
+                    'divisions = [8, 4]\n[flow]\nmodel = "static"\ntime_step = 3.125e-3\n'
+                    'steps = 20\n[redistribution]\nmode = "uniform"\nomega = 800\n')
+    refused = run_cli("solve", str(path), "--quiet")
+    assert refused.returncode == 2 and "use `python3 -m TrussWorkbench run`" in refused.stderr
+    done = run_cli("run", str(path), "--out", str(tmp_path / "out"), "--quiet")
+    assert done.returncode == 0, done.stderr
+    report = json.loads((tmp_path / "out" / "plate-report.json").read_text())
+    assert report["mesh"]["vertices"] == 45 and report["surface"]["area"] == \
+        pytest.approx(800000.0, rel=1e-9)
+    # 8 divisions along the face's 800 mm side, 4 along its 1000 mm side, one diagonal each
+    groups = [(g["length"], g["count"]) for g in report["members"]["groups"]]
+    expected = [(100.0, 8 * 5), (250.0, 4 * 9), (math.hypot(100.0, 250.0), 8 * 4)]
+    assert len(groups) == 3
+    for (length, count), (want, want_count) in zip(groups, expected):
+        assert length == pytest.approx(want, rel=1e-9) and count == want_count
