@@ -21,12 +21,22 @@ def status_message(obj):
         fc_status = ""
     for text in (status, fc_status):
         if text and text.lower() not in ("", "valid", "ok", "touched"):
-            return str(text)
+            return _without_prefixes(str(text), obj.Label)
     return "recompute failed (see the Report view)"
 
 
+def _without_prefixes(message, label):
+    """"Error: Boundary001: the boundary is open" -> "the boundary is open" (the caller names
+    the object once)."""
+    if message.startswith("Error: "):
+        message = message[len("Error: "):]
+    if message.startswith(label + ": "):
+        message = message[len(label) + 2:]
+    return message
+
+
 def is_cancel(message):
-    return "cancel" in message.lower()
+    return message.startswith("Cancelled")
 
 
 def failed_objects(objects):

@@ -127,7 +127,7 @@ class ParameterPanel:
         changes = self.changed()
         for name, value in changes.items():
             setattr(self.obj, name, value)
-        if changes or self.obj.isTouched() or not self.obj.isValid():
+        if changes or "Touched" in self.obj.State or not self.obj.isValid():
             self.doc.recompute()
         self.applied += 1
         self.show_status()
@@ -146,8 +146,13 @@ class ParameterPanel:
 
 
 def _choices_of(obj, name):
-    """The families a CurveNetwork may use: those its Patch offers."""
+    """The families a CurveNetwork may use (those its Patch offers) or a Remesh (those of its
+    pattern), then any chosen one not among them."""
     if name != "Families":
         return None
-    patch = getattr(obj, "Patch", None)
-    return list(getattr(patch, "Families", []) or []) or None
+    if kind(obj) == "Remesh":
+        from ..spec import FAMILIES
+        offered = list(FAMILIES.get(obj.Pattern, ()))
+    else:
+        offered = list(getattr(getattr(obj, "Patch", None), "Families", []) or [])
+    return offered + [family for family in obj.Families if family not in offered] or None

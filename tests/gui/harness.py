@@ -8,6 +8,7 @@ a script that hangs (a modal dialog nobody closes) is killed by the timeout.
 
 import json
 import os
+import signal
 import subprocess
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -42,16 +43,22 @@ def run_gui(script, tmp_path, timeout=90, env=None):
     })
     run_env.pop("QT_QPA_PLATFORM", None)
     run_env.update(env or {})
+    # A session of its own, so that a timeout kills xvfb-run, Xvfb and freecad together.
+    process = subprocess.Popen(XVFB + ["freecad", os.path.join(SCRIPTS, script)], env=run_env,
+                               cwd=str(out_dir), stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, start_new_session=True)
     try:
-        completed = subprocess.run(XVFB + ["freecad", os.path.join(SCRIPTS, script)],
-                                   env=run_env, cwd=str(out_dir), stdout=subprocess.PIPE,
-                                   stderr=subprocess.STDOUT, timeout=timeout)
-    except subprocess.TimeoutExpired as expired:
-        log = (expired.stdout or b"").decode("utf-8", "replace")
+        output, _ = process.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        output, _ = process.communicate()
+        log = output.decode("utf-8", "replace")
+        partial = result_path.with_name(result_path.name + ".partial")
+        progress = partial.read_text()[-3000:] if partial.exists() else "no checkpoint"
         raise AssertionError(f"{script} did not finish in {timeout} s (a dialog left open?)\n"
-                             f"{log[-3000:]}") from None
-    log = completed.stdout.decode("utf-8", "replace")
-    assert result_path.exists(), f"{script} wrote no result (rc {completed.returncode})\n{log[-3000:]}"
+                             f"last checkpoint: {progress}\n{log[-2000:]}") from None
+    log = output.decode("utf-8", "replace")
+    assert result_path.exists(), f"{script} wrote no result (rc {process.returncode})\n{log[-3000:]}"
     result = json.loads(result_path.read_text())
     result["out_dir"] = str(out_dir)
-    return completed.returncode, result, log
+    return process.returncode, result, log

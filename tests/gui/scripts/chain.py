@@ -103,11 +103,20 @@ def main(result):
         obj.ViewObject.Visibility = obj.Name == "Truss"
     view = FreeCADGui.ActiveDocument.ActiveView
     view.viewIsometric()
+    view.setViewDirection((0.35, 0.55, -0.75))
     view.fitAll()
     gui_common.pump(0.3)
     shot = os.path.join(out, "truss.png")
     view.saveImage(shot, 1000, 800, "White")
     result["screenshot"] = shot
+    # The same view without lighting ("No shading" draw style): every pixel of a member is
+    # exactly its group's colour, so the colours can be counted.
+    FreeCADGui.runCommand("Std_DrawStyle", 4)
+    gui_common.pump(0.3)
+    flat = os.path.join(out, "truss_flat.png")
+    view.saveImage(flat, 1000, 800, "White")
+    FreeCADGui.runCommand("Std_DrawStyle", 0)
+    result["flat_screenshot"] = flat
     from TrussWorkbench.fabrication.picture import group_colours
     result["palette"] = [list(map(float, c[:3])) for c in group_colours(truss.GroupCount)]
 

@@ -26,6 +26,13 @@ def run(main):
         os._exit(rc)
 
 
+def checkpoint(result, phase):
+    """Record how far the script got (the harness shows it when the script hangs)."""
+    result.setdefault("phases", []).append(phase)
+    with open(os.environ["TRUSS_GUI_RESULT"] + ".partial", "w") as stream:
+        json.dump(result, stream, indent=1, default=str)
+
+
 def pump(seconds=0.2):
     """Let Qt process events (repaint, timers) for about ``seconds``."""
     from PySide import QtGui

@@ -1,0 +1,184 @@
+"""Task panels (double-click, Apply, Cancel, OK), the solve progress dialog with Cancel, and
+errors: a dialog after a command, only the Report view after a later recompute."""
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.environ["TRUSS_REPO"], "tests", "gui", "scripts"))
+import gui_common  # noqa: E402
+
+
+def find(widget_class, name):
+    """The visible widget of that class and name (closed dialogs may linger until deleted)."""
+    import FreeCADGui
+    for widget in FreeCADGui.getMainWindow().findChildren(widget_class, name):
+        if widget.isVisible():
+            return widget
+    return None
+
+
+def click_task_button(which):
+    """Click Apply/OK/Cancel of the open task dialog, as a user would."""
+    import FreeCADGui
+    from PySide import QtGui
+    for box in FreeCADGui.getMainWindow().findChildren(QtGui.QDialogButtonBox):
+        button = box.button(which)
+        if button is not None and button.isVisible():
+            button.click()
+            gui_common.pump(0.1)
+            return True
+    return False
+
+
+def main(result):
+    import FreeCAD
+    import FreeCADGui
+    import Part
+    from PySide import QtCore, QtGui
+    import TrussWorkbench as tw
+
+    FreeCADGui.activateWorkbench("TrussWorkbench")
+    catcher = gui_common.DialogCatcher()
+    doc = FreeCAD.newDocument("Panels")
+    frame = doc.addObject("Part::Feature", "Frame")
+    frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in
+                                    [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0),
+                                     (0, 1000, 400), (0, 0, 0)]])
+    boundary = tw.make_boundary(doc, [frame])
+    patch = tw.make_patch(boundary, divisions=(6, 6))
+    network = tw.make_network(patch, families=["rows", "columns", "boundary"])
+    form = tw.make_form_finding(patch, network, steps=60)
+    truss = tw.make_truss(form)
+    doc.recompute()
+    result["valid"] = {o.Name: o.isValid() for o in doc.Objects}
+
+    gui_common.checkpoint(result, "chain built")
+    # --- FormFinding panel by double-click: Apply changes Steps and reruns, Cancel restores.
+    runs_before = form.Runs
+    form.ViewObject.doubleClicked()
+    gui_common.pump(0.2)
+    panel = find(QtGui.QWidget, "TrussFormFindingPanel")
+    result["form_panel_open"] = panel is not None and panel.isVisible()
+    result["form_panel_loaded"] = {"Steps": panel.findChild(QtGui.QSpinBox, "Steps").value(),
+                                   "Mode": panel.findChild(QtGui.QComboBox, "Mode").currentText(),
+                                   "TimeStep": panel.findChild(QtGui.QDoubleSpinBox,
+                                                               "TimeStep").value()}
+    panel.findChild(QtGui.QSpinBox, "Steps").setValue(90)
+    click_task_button(QtGui.QDialogButtonBox.Apply)
+    result["after_apply"] = {"Steps": form.Steps, "StepsTaken": form.StepsTaken,
+                             "runs": form.Runs - runs_before, "valid": form.isValid(),
+                             "panel_open": bool(FreeCADGui.Control.activeDialog())}
+    panel.findChild(QtGui.QDoubleSpinBox, "Omega").setValue(123.0)
+    click_task_button(QtGui.QDialogButtonBox.Cancel)
+    result["after_cancel"] = {"Steps": form.Steps, "StepsTaken": form.StepsTaken,
+                              "Omega": form.Omega, "runs": form.Runs - runs_before,
+                              "valid": form.isValid(),
+                              "panel_open": bool(FreeCADGui.Control.activeDialog())}
+
+    gui_common.checkpoint(result, "form panel done")
+
+    # --- Patch and network panels: loaded from the objects; Apply then Cancel on the patch.
+    patch.ViewObject.doubleClicked()
+    gui_common.pump(0.2)
+    panel = find(QtGui.QWidget, "TrussPatchPanel")
+    result["patch_panel_loaded"] = {
+        "Pattern": panel.findChild(QtGui.QComboBox, "Pattern").currentText(),
+        "Patterns": [panel.findChild(QtGui.QComboBox, "Pattern").itemText(i)
+                     for i in range(panel.findChild(QtGui.QComboBox, "Pattern").count())],
+        "DivisionsU": panel.findChild(QtGui.QSpinBox, "DivisionsU").value()}
+    panel.findChild(QtGui.QSpinBox, "DivisionsU").setValue(7)
+    click_task_button(QtGui.QDialogButtonBox.Apply)
+    result["patch_after_apply"] = {"VertexCount": patch.VertexCount,
+                                   "form_vertices": len(form.Vertices)}
+    click_task_button(QtGui.QDialogButtonBox.Cancel)
+    result["patch_after_cancel"] = {"DivisionsU": patch.DivisionsU,
+                                    "VertexCount": patch.VertexCount,
+                                    "form_vertices": len(form.Vertices),
+                                    "valid": [patch.isValid(), form.isValid(), truss.isValid()]}
+    network.ViewObject.doubleClicked()
+    gui_common.pump(0.2)
+    panel = find(QtGui.QWidget, "TrussNetworkPanel")
+    families = panel.findChild(QtGui.QListWidget, "Families")
+    result["network_panel_loaded"] = {
+        families.item(i).text(): families.item(i).checkState() == QtCore.Qt.Checked
+        for i in range(families.count())}
+    click_task_button(QtGui.QDialogButtonBox.Cancel)
+    result["network_panel_closed"] = not FreeCADGui.Control.activeDialog()
+    gui_common.checkpoint(result, "patch and network panels done")
+    # --- Truss panel through the Truss_Edit command: OK writes, recomputes, closes.
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(truss)
+    gui_common.pump(0.05)
+    result["edit_active"] = FreeCADGui.isCommandActive("Truss_Edit")
+    FreeCADGui.runCommand("Truss_Edit")
+    gui_common.pump(0.2)
+    panel = find(QtGui.QWidget, "TrussTrussPanel")
+    result["truss_panel_open"] = panel is not None and panel.isVisible()
+    diameter = panel.findChild(QtGui.QDoubleSpinBox, "Diameter")
+    result["truss_panel_loaded"] = {"Diameter": diameter.value(),
+                                    "Profile": panel.findChild(QtGui.QComboBox,
+                                                               "Profile").currentText()}
+    diameter.setValue(30.0)
+    panel.findChild(QtGui.QComboBox, "Profile").setCurrentIndex(
+        panel.findChild(QtGui.QComboBox, "Profile").findText("rod"))
+    click_task_button(QtGui.QDialogButtonBox.Ok)
+    result["after_ok"] = {"Diameter": truss.Diameter.Value, "Profile": truss.Profile,
+                          "valid": truss.isValid(), "touched": "Touched" in truss.State,
+                          "panel_open": bool(FreeCADGui.Control.activeDialog()),
+                          "undo": doc.UndoNames[:1]}
+
+    gui_common.checkpoint(result, "truss panel done")
+    # --- Progress: a long solve, cancelled from the dialog's Cancel button.
+    seen = {}
+
+    def press_cancel():
+        dialog = find(QtGui.QProgressDialog, "TrussSolveProgress")
+        if dialog is None:
+            QtCore.QTimer.singleShot(100, press_cancel)
+            return
+        seen.update(visible=True, value=dialog.value(), maximum=dialog.maximum(),
+                    label=dialog.labelText(), modal=dialog.isModal())
+        for button in dialog.findChildren(QtGui.QPushButton):
+            if button.text().replace("&", "") == "Cancel":
+                button.click()
+                seen["clicked"] = True
+
+    steps_taken = form.StepsTaken
+    form.Steps = 20000
+    QtCore.QTimer.singleShot(100, press_cancel)
+    dialogs_before = len(catcher.seen)
+    doc.recompute()
+    gui_common.pump(0.2)
+    result["progress"] = seen
+    result["after_solve_cancel"] = {"Status": form.Status, "StepsTaken": form.StepsTaken,
+                                    "StepsTaken_before": steps_taken, "valid": form.isValid(),
+                                    "dialog_left_open": bool(
+                                        find(QtGui.QProgressDialog, "TrussSolveProgress")),
+                                    "error_dialogs": len(catcher.seen) - dialogs_before}
+
+    gui_common.checkpoint(result, "progress done")
+    # --- Errors: a later recompute failure reaches the Report view only ...
+    form.Steps = 60
+    form.Mode = "length"
+    form.Length = 0.0
+    doc.recompute()
+    gui_common.pump(0.1)
+    result["later_error"] = {"valid": form.isValid(), "Status": form.Status,
+                             "error_dialogs": len(catcher.seen) - dialogs_before}
+    gui_common.checkpoint(result, "later error done")
+    # ... and a command whose new object fails shows one dialog (an open line is no loop).
+    line = doc.addObject("Part::Feature", "Line")
+    line.Shape = Part.makeLine(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(100, 0, 0))
+    doc.recompute()
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(line)
+    gui_common.pump(0.05)
+    FreeCADGui.runCommand("Truss_Boundary")
+    gui_common.pump(0.3)
+    result["command_error_dialogs"] = catcher.seen[dialogs_before:]
+    bad = [o for o in doc.Objects if o.Name.startswith("Boundary") and o.Name != "Boundary"]
+    result["bad_boundary"] = [(o.Name, o.isValid(), o.Status) for o in bad]
+    result["report"] = gui_common.report_text()
+    catcher.stop()
+
+
+gui_common.run(main)

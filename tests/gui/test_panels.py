@@ -1,0 +1,74 @@
+"""Task panels, the solve progress dialog and error reporting in the real GUI
+(scripts/panels.py)."""
+
+import pytest
+
+from harness import run_gui
+
+
+@pytest.fixture(scope="module")
+def panels(tmp_path_factory):
+    rc, result, log = run_gui("panels.py", tmp_path_factory.mktemp("panels"), timeout=120)
+    assert rc == 0, result.get("error", log[-2000:])
+    return result
+
+
+def test_double_click_opens_the_solver_panel_apply_writes_and_cancel_restores(panels):
+    assert all(panels["valid"].values()), panels["valid"]
+    assert panels["form_panel_open"]
+    assert panels["form_panel_loaded"] == {"Steps": 60, "Mode": "uniform", "TimeStep": 0.00625}
+    # Apply: the property changes, the solver reruns once for 90 steps, the panel stays.
+    assert panels["after_apply"] == {"Steps": 90, "StepsTaken": 90, "runs": 1, "valid": True,
+                                     "panel_open": True}
+    # Cancel (after Apply and another edit): parameters and result are those from before the
+    # panel opened, without another solver run, and the panel is closed.
+    assert panels["after_cancel"] == {"Steps": 60, "StepsTaken": 60, "Omega": 800.0, "runs": 0,
+                                      "valid": True, "panel_open": False}
+
+
+def test_patch_and_network_panels(panels):
+    assert panels["patch_panel_loaded"] == {"Pattern": "grid",
+                                            "Patterns": ["grid", "diamond", "annulus"],
+                                            "DivisionsU": 6}
+    # 7 x 6 cells: 8 x 7 vertices, and the form finding downstream follows.
+    assert panels["patch_after_apply"] == {"VertexCount": 56, "form_vertices": 56}
+    assert panels["patch_after_cancel"] == {"DivisionsU": 6, "VertexCount": 49,
+                                            "form_vertices": 49, "valid": [True, True, True]}
+    # The grid offers rows, columns, diagonals and boundary; the network uses three of them.
+    assert panels["network_panel_loaded"] == {"boundary": True, "columns": True,
+                                              "diagonals": False, "rows": True}
+    assert panels["network_panel_closed"]
+
+
+def test_edit_command_opens_the_truss_panel_and_ok_recomputes(panels):
+    assert panels["edit_active"] and panels["truss_panel_open"]
+    assert panels["truss_panel_loaded"] == {"Diameter": 20.0, "Profile": "tube"}
+    assert panels["after_ok"] == {"Diameter": 30.0, "Profile": "rod", "valid": True,
+                                  "touched": False, "panel_open": False, "undo": ["Edit Truss"]}
+
+
+def test_progress_dialog_cancel_stops_the_solve_and_keeps_the_result(panels):
+    seen = panels["progress"]
+    assert seen["visible"] and seen["modal"] and seen["clicked"]
+    assert seen["maximum"] == 1000 and 0 < seen["value"] < 1000
+    assert seen["label"].startswith("Solving FormFinding\nflow step ")
+    after = panels["after_solve_cancel"]
+    assert after["Status"].startswith("Cancelled")
+    assert after["StepsTaken"] == after["StepsTaken_before"] == 60
+    assert not after["dialog_left_open"]
+    assert after["error_dialogs"] == 0            # a cancel the user asked for: no dialog
+
+
+def test_errors_dialog_only_for_a_new_object_report_view_always(panels):
+    later = panels["later_error"]
+    assert not later["valid"] and later["Status"].startswith("Error: ")
+    assert later["error_dialogs"] == 0
+    [dialog] = panels["command_error_dialogs"]
+    assert dialog["name"] == "TrussErrorDialog" and dialog["title"] == "Truss_Boundary"
+    assert "the boundary is open" in dialog["text"]
+    [(name, valid, status)] = panels["bad_boundary"]
+    assert not valid and "the boundary is open" in status
+    report = panels["report"]
+    assert "Truss_Boundary: " + name in report
+    assert "cannot be reached on this mesh" in report       # the later error, Report view only
+    assert "cancel requested" in report
