@@ -5,9 +5,28 @@ naming the file, the key and the fix (``SpecError``).  Lengths stay in the spec'
 core is scale invariant and the FreeCAD path converts with ``Spec.mm_per_unit``.  Formulas are
 only parsed by ``core/expressions.py`` (an ast whitelist), never evaluated as Python.
 
+Keys (defaults in brackets; examples/*.toml use them all):
+
+    name [file stem], description, units = mm | cm | m [mm]
+    [boundary]  topology = disk | annulus [disk], tolerance [core default, 1e-6 x size]
+                [[boundary.sides]]: x, y, z (formulas in t), range = [t0, t1]; or
+                points = [[x, y, z], ...]; name.  A disk has 4 sides, an annulus 2 rings.
+    [surface]   (flow.model = static, instead of [boundary]) bezier = rows of [x, y, z]
+                control points, or file = *.obj|off|ply|stl (a mesh, read by OpenMesh) or
+                *.step|stp (a face; `run` only: STEP carries its own unit); samples [4]
+    [mesh]      divisions = [n, m] (required), pattern = grid | diamond (annulus: annulus)
+                [grid], initial = coons | origin [coons]
+    [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
+                (two-phase only), time_step [6.25e-3], steps [800], tolerance [0]
+    [redistribution]  mode = none | uniform | length [none], omega (required unless none),
+                length (mode length only), families [the pattern's non-crossing ones]
+    [truss]     profile = tube | rod, diameter [20 mm], wall [2 mm, tube only],
+                node_diameter [50 mm, at least diameter], group_tolerance [0.5 mm]
+
 Limits worth knowing: ``flow.time_step`` is dimensionless (geometry scaled to unit size) and
 must be at most 1 (the paper uses 6.25e-3; anything near 1 jumps straight to the limit state and
-larger values are an input mistake).  ``mesh.divisions`` are at most 2000 each.
+larger values are an input mistake).  ``mesh.divisions`` are at most 2000 each.  A target
+length the mesh cannot take is refused by the pipeline (core/pipeline.check_reachable_length).
 """
 
 import math
