@@ -1,0 +1,82 @@
+"""Per-step cost of the coupled flow against mesh size: Example 2's lattice refined 2, 4, 8,
+16 and 32 times (588 to 136k vertices), redistribution in mode length with the paper's omega
+and tau (target 0.1 / refine), and the exponent p of a fit time ~ n^p.  The time of each step
+is split into the linear solve (the SPDSolver calls) and everything else (assembly,
+tangential sub-steps, checks)."""
+
+import sys
+import time
+
+import numpy as np
+
+import common
+from TrussWorkbench.core.errors import SolverError
+from TrussWorkbench.core.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.network import network_from_patch
+
+REFINES = (2, 4, 8, 16, 32)
+
+
+def measure(refine, steps):
+    started = time.perf_counter()
+    patch = common.example2_patch(refine)
+    network = network_from_patch(patch, common.EXAMPLE2_FAMILIES)
+    settings = FlowSettings(time_step=common.TIME_STEP, steps=steps + 1, mode="length",
+                            omega=common.OMEGA, length=common.TARGET / refine)
+    solver = FlowSolver(patch, network, settings)
+    setup = time.perf_counter() - started
+    solve_time = [0.0]
+    if solver.solver is not None:
+        inner = solver.solver.solve
+
+        def timed_solve(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return inner(*args, **kwargs)
+            finally:
+                solve_time[0] += time.perf_counter() - t0
+        solver.solver.solve = timed_solve
+    solver.step()                               # first step: caches, symbolic analysis
+    solve_time[0] = 0.0
+    times, cpu, note = [], [], ""
+    for _ in range(steps):
+        t0, c0 = time.perf_counter(), time.process_time()
+        try:
+            solver.step()
+        except SolverError as error:
+            note = f"stopped: {error}"
+            break
+        times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    per_step = float(np.median(times)) if times else float("nan")
+    cpu_step = float(np.median(cpu)) if cpu else float("nan")
+    solve_share = solve_time[0] / max(sum(times), 1e-300)
+    method = solver.solver.method if solver.solver is not None else "none"
+    return patch.mesh.vertex_count, setup, per_step, cpu_step, solve_share, method, note
+
+
+def main(refines=REFINES):
+    print(f"# per-step cost, Example 2 lattice, mode length ({common.machine()})")
+    rows, sizes, costs = [], [], []
+    for refine in refines:
+        steps = 10 if refine <= 8 else (4 if refine <= 16 else 3)
+        n, setup, per_step, cpu_step, share, method, note = measure(refine, steps)
+        sizes.append(n)
+        costs.append(per_step)
+        rows.append([refine, n, f"{setup:.2f}", f"{1e3 * per_step:.1f}",
+                     f"{1e3 * cpu_step:.1f}", f"{100 * share:.0f} %", method, note])
+    common.table(["refine", "vertices", "setup s", "ms per step (wall)", "ms per step (cpu)",
+                  "linear solve", "solver", "note"], rows)
+    ok = np.isfinite(costs)
+    if ok.sum() >= 2:
+        p = np.polyfit(np.log(np.array(sizes)[ok]), np.log(np.array(costs)[ok]), 1)[0]
+        print(f"fitted exponent p (time ~ n^p) over {ok.sum()} sizes: {p:.2f}")
+        big = np.array(sizes)[ok][-2:], np.array(costs)[ok][-2:]
+        if len(big[0]) == 2:
+            q = np.log(big[1][1] / big[1][0]) / np.log(big[0][1] / big[0][0])
+            print(f"exponent between the two largest sizes: {q:.2f}")
+    return sizes, costs
+
+
+if __name__ == "__main__":
+    main(tuple(int(a) for a in sys.argv[1:]) or REFINES)

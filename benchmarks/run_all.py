@@ -1,0 +1,36 @@
+"""All benchmarks in one go (about 10 minutes on 2 cores): Example 2's 800 steps against the
+straightforward peer with a profile, the per-step scaling to 136k vertices, the linear
+solvers and the cotangent assembly against libigl.  Prints Markdown tables; asserts nothing
+about time.  Usage: /usr/bin/python3 benchmarks/run_all.py [--quick]"""
+
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import bench_cotangent  # noqa: E402
+import bench_linear_solvers  # noqa: E402
+import bench_scaling  # noqa: E402
+import bench_solver  # noqa: E402
+import common  # noqa: E402
+
+
+def main(quick=False):
+    started = time.perf_counter()
+    print(f"# TrussWorkbench benchmarks ({common.machine()})\n")
+    # the peer takes ~50 ms per step of cpu: 100 of its steps give its rate
+    bench_solver.main(steps=common.STEPS, peer_steps=20 if quick else 100)
+    print()
+    bench_solver.profile(steps=100 if quick else 200)
+    print()
+    bench_scaling.main((2, 4, 8) if quick else bench_scaling.REFINES)
+    print()
+    bench_linear_solvers.main((8,) if quick else (8, 32))
+    print()
+    bench_cotangent.main((8,) if quick else (8, 32))
+    print(f"\nall benchmarks: {time.perf_counter() - started:.0f} s")
+
+
+if __name__ == "__main__":
+    main(quick="--quick" in sys.argv)
