@@ -36,6 +36,10 @@ def main(argv=None):
     except TrussError as error:
         _error(_one_line(error))
         return EXIT_INPUT
+    except OSError as error:            # an output path that cannot be written
+        where = f"{error.filename}: " if getattr(error, "filename", None) else ""
+        _error(f"{where}{error.strerror or _one_line(error)}; choose a writable path")
+        return EXIT_INPUT
     except (KeyboardInterrupt, SolveCancelled):
         _error("interrupted (Ctrl-C); stopped")
         return EXIT_INTERRUPTED

@@ -310,6 +310,11 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail('mesh.initial = "origin" is for mean-curvature flow; a static surface starts '
                  'on itself: remove mesh.initial')
     redistribution = _redistribution(top.table_of("redistribution") or {}, where, mesh.pattern)
+    if redistribution.mode == "none" and (flow.method == "two-phase" or flow.model == "static"):
+        what = 'flow.method = "two-phase"' if flow.method == "two-phase" else \
+            'flow.model = "static"'
+        top.fail(f'{what} remeshes along curves: set redistribution.mode = "uniform" or '
+                 '"length" (mode "none" would leave the mesh as it is)')
     truss = _truss(top.table_of("truss") or {}, where, UNITS[units])
     return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
                 truss=truss, boundary=boundary, surface=surface, path=path,

@@ -274,6 +274,10 @@ def test_structural_errors(tmp_path):
         error_of(tmp_path, none_with_omega)
     rod_with_wall = edited("[truss]\n", '[truss]\nprofile = "rod"\n')
     assert 'truss.wall is only used with profile = "tube"' in error_of(tmp_path, rod_with_wall)
+    two_phase_without_mode = BASE.replace('mode = "length"\nomega = 800\nlength = 0.1\n', "") \
+        .replace("[flow]\n", '[flow]\nmethod = "two-phase"\n')
+    assert 'flow.method = "two-phase" remeshes along curves' in \
+        error_of(tmp_path, two_phase_without_mode)
     static_without_surface = edited("[flow]\n", '[flow]\nmodel = "static"\n')
     assert "needs a [surface] table" in error_of(tmp_path, static_without_surface)
     surface_with_flow = BASE + '[surface]\nbezier = [[[0,0,0],[1,0,0]],[[0,1,0],[1,1,0]]]\n'
