@@ -17,6 +17,8 @@ omega 800, 800 steps of tau 6.25e-3) -> Truss (tubes) -> STEP and cut list.
 Environment (FreeCADCmd passes no arguments to a script):
     TRUSS_OUT    output folder (default: out/example2_freecad in the checkout)
     TRUSS_STEPS  time steps (default 800; the tests use a few)
+    TRUSS_METHOD coupled (default, the paper) or two-phase (flow on a 4x refined patch, then
+                 the truss remeshed onto it: members equal to round-off, slower)
 Exit code: 0 on success, 1 with a one-line reason on failure.  ``freecadcmd script.py`` exits 0
 even when the script raises, so the script ends with os._exit.
 """
@@ -69,7 +71,7 @@ def line_sketch(doc, name, y):
     return sketch
 
 
-def build(doc, steps):
+def build(doc, steps, method="coupled"):
     import TrussWorkbench as tw
     sides = [curved_side(doc, "Gamma1", gamma_1), line_sketch(doc, "Gamma2", 0.0),
              curved_side(doc, "Gamma3", gamma_3), line_sketch(doc, "Gamma4", SPAN)]
@@ -78,7 +80,7 @@ def build(doc, steps):
     patch = tw.make_patch(boundary, divisions=(11, 6), pattern="diamond", initial="coons")
     network = tw.make_network(patch, families=["diagonals", "antidiagonals", "boundary"])
     surface = tw.make_form_finding(patch, network, mode="length", length=0.1 * SPAN, omega=800,
-                                   time_step=6.25e-3, steps=steps)
+                                   time_step=6.25e-3, steps=steps, method=method, refine=4)
     truss = tw.make_truss(surface, profile="tube", diameter=80.0, wall=10.0,
                           node_diameter=200.0, group_tolerance=5.0)
     return [boundary, patch, network, surface, truss]
@@ -93,7 +95,7 @@ def main():
     os.makedirs(out, exist_ok=True)
     doc = FreeCAD.newDocument("example2")
     started = time.perf_counter()
-    chain = build(doc, steps)
+    chain = build(doc, steps, os.environ.get("TRUSS_METHOD", "coupled"))
     doc.recompute()
     for obj in chain:
         if not obj.isValid():
@@ -106,6 +108,7 @@ def main():
     families = ", ".join(f"{n} {lo:.1f}..{hi:.1f} mm" for n, lo, hi in
                          zip(surface.FamilyNames, surface.FamilyMin, surface.FamilyMax))
     print(f"members {truss.MemberCount}, groups {truss.GroupCount}; {families}")
+    print("paper, Table 4 structure 2 (x 10 000 mm): 999.69..1001.24 mm, mean 1000.10 mm")
     print(f"wrote {out}/example2.FCStd, {step['path']} ({step['bytes']} bytes), {cutlist} "
           f"in {time.perf_counter() - started:.1f} s")
     FreeCAD.closeDocument(doc.Name)
