@@ -116,6 +116,13 @@ def test_bad_spec_exits_2_with_one_line(tmp_path):
     assert not (tmp_path / "r.json").exists()
     missing = run_cli("solve", str(tmp_path / "nothere.toml"))
     assert missing.returncode == 2 and len(missing.stderr.splitlines()) == 1
+    blocked = tmp_path / "file"
+    blocked.write_text("not a folder")
+    unwritable = run_cli("solve", small_spec(tmp_path, steps=2), "--quiet", "--report",
+                         str(blocked / "r.json"))
+    assert unwritable.returncode == 2
+    assert unwritable.stderr.splitlines() == [
+        f"error: {blocked}: File exists; choose a writable path"]
 
 
 def test_unreachable_length_is_refused_before_the_solve(tmp_path):
