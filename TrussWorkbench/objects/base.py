@@ -16,6 +16,16 @@ from ..core.errors import SolveCancelled, TrussError
 
 RESULTS = "Results"
 
+# The core names spec keys in its messages; an object's Status names its properties instead.
+SPEC_KEYS_AS_PROPERTIES = (
+    ("redistribution.length", "Length"), ("redistribution.omega", "Omega"),
+    ("redistribution.mode", "Mode"), ("redistribution.families", "Families"),
+    ("flow.time_step", "TimeStep"), ("flow.steps", "Steps"), ("flow.tolerance", "Tolerance"),
+    ("flow.model", "Model"), ("flow.method", "Method"), ("flow.refine", "Refine"),
+    ("mesh.divisions", "DivisionsU/DivisionsV"), ("mesh.pattern", "Pattern"),
+    ("mesh.initial", "Initial"), ("boundary.tolerance", "Tolerance"),
+)
+
 
 @dataclass(frozen=True)
 class Prop:
@@ -83,6 +93,8 @@ class BaseProxy:
             raise
         except TrussError as error:
             message = _one_line(error)
+            for key, name in SPEC_KEYS_AS_PROPERTIES:
+                message = message.replace(key, name)
             if not message.startswith(obj.Label):
                 message = f"{obj.Label}: {message}"
             obj.Status = f"Error: {message}"

@@ -53,6 +53,9 @@ class FormFinding(BaseProxy):
         if solving.up_to_date(obj, key):
             return obj.Status
         if settings.mode == "length":
+            if not settings.length > 0:
+                raise SolverError(f"{obj.Label}: mode length needs a positive Length (the "
+                                  "target member length)")
             _check_length(obj, patch_obj, patch, network, settings)
         if two_phase:
             result, reference, extra = _two_phase(obj, patch_obj, patch, network, settings)
@@ -83,13 +86,7 @@ def _patch_and_network(obj, patch_obj, settings):
 
 def _check_length(obj, patch_obj, patch, network, settings):
     start = patch if patch_obj.Initial == "coons" else build_patch(patch_obj, initial="coons")
-    try:
-        check_reachable_length(start, network, settings.length, "mm")
-    except SolverError:
-        raise
-    except ValueError as error:
-        raise SolverError(f"{obj.Label}: {error}".replace("redistribution.length", "Length")) \
-            from None
+    check_reachable_length(start, network, settings.length, "mm")
 
 
 def _two_phase(obj, patch_obj, patch, network, settings):

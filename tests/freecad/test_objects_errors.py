@@ -97,6 +97,23 @@ def test_mode_length_without_a_network_and_a_wrong_link(doc, build):
     assert_invalid(wrong, "is not a Patch")
 
 
+def test_unreachable_and_missing_target_lengths_name_the_property(doc, build):
+    sketch = build.polygon_sketch(doc, [p[:2] for p in SQUARE], "Square")
+    doc.recompute()
+    boundary = tw.make_boundary(doc, [sketch])
+    patch = tw.make_patch(boundary, divisions=(4, 4))
+    network = tw.make_network(patch, families=["rows", "columns"])
+    far = tw.make_form_finding(patch, network, mode="length", length=50.0, steps=5, name="Far")
+    zero = tw.make_form_finding(patch, network, mode="length", length=2.5, steps=5, name="Zero")
+    zero.Length = 0.0
+    doc.recompute()
+    # a row of the 10 mm square has 4 members, 2 of them inner: they cannot be 50 mm each
+    assert_invalid(far, "Length = 50 mm cannot be reached", "about 10 mm long",
+                   "change DivisionsU/DivisionsV")
+    assert "redistribution.length" not in far.Status
+    assert_invalid(zero, "mode length needs a positive Length")
+
+
 CRASH_PRONE = textwrap.dedent('''
     import sys
     from TrussWorkbench.freecad_path import ensure_freecad
