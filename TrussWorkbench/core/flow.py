@@ -24,7 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .errors import NetworkError, SolveCancelled, SolverError
-from .linsolve import SPDSolver
+from .linsolve import SPDSolver, spmm
 from .mesh import SurfaceMesh
 from .operators import cross
 from .redistribution import CurveSweep, SideGlide
@@ -160,7 +160,7 @@ class FlowSolver:
         self._area = 0.5 * float(self._face_state(self.X)[1].sum())
         self._h = self.sweep.segment_lengths(self.X) if self.sweep is not None else None
         if self.sweep is not None:
-            self.free_map = self.sweep.vertex_map[self.free_ids]
+            self.free_map = self.sweep.velocity_map(self.free_ids)
 
     # -- setup ---------------------------------------------------------------------------
     def _build_assembly(self, n):
@@ -243,24 +243,60 @@ class FlowSolver:
         edges, A2, N = self._state
         flat = self.flat_weights is not None and self.step_index < FLAT_STEPS
         w = self.flat_weights if flat else self._weights(edges, A2)
-        M = self._vf @ (A2 / 6.0)
+        M = spmm(self._vf, A2 / 6.0)
         DS = None
         if s.model == "mean-curvature":
-            LX = self.incidence @ (w[:, None] * (X[self.edge_i] - X[self.edge_j]))
+            LX = spmm(self.incidence, w[:, None] * (X[self.edge_i] - X[self.edge_j]))
             DS = np.zeros_like(X)
             Mf = M[self.free_ids]
             ok = Mf > 0
             DS[self.free_ids[ok]] = -LX[self.free_ids[ok]] / Mf[ok, None]
-        Xt, substeps, state = X, 0, None
-        if self.sweep is not None and not flat:
-            if not self._reachable_checked:
-                self._check_reachable(X)
-            Xt, substeps, state = self._tangential(X, N, DS)
-        if s.model == "mean-curvature":
-            X_new, state = self._implicit(Xt, w, M), None
-        else:
-            X_new = Xt
-        self._after_step(X, X_new, substeps, state)
+        if self.sweep is None or flat:
+            X_new = self._implicit(X, w, M) if DS is not None else X.copy()
+            state = self._face_state(X_new)
+            if not flat and self._bad_faces(state, N).any():
+                face = int(np.flatnonzero(self._bad_faces(state, N))[0])
+                raise SolverError(f"step {self.step_index + 1}: triangle {face} flipped or "
+                                  "collapsed; lower flow.time_step")
+            self._after_step(X_new, 0, state)
+            return
+        if not self._reachable_checked:
+            self._check_reachable(X)
+        k = max(1, math.ceil(s.omega * self.tau / SUBSTEP_LIMIT - 1e-12))
+        for attempt in range(3):
+            # a step whose motion flips or collapses a triangle is redone with more sub-steps
+            try:
+                Xt, arclength = self._substeps(X, N, DS, k)
+            except NetworkError:          # two curve nodes met: the mesh folded
+                k *= 2
+                continue
+            X_new = self._implicit(Xt, w, M) if DS is not None else Xt
+            state = self._face_state(X_new)
+            bad = self._bad_faces(state, N)
+            if not bad.any():
+                if self.glide is not None:
+                    self.glide.commit(arclength)
+                if attempt:
+                    self.warnings.append(f"step {self.step_index + 1}: the tangential motion "
+                                         f"flipped a triangle; redone with {k} sub-steps")
+                self._after_step(X_new, k, state)
+                return
+            k *= 2
+        raise SolverError(f"step {self.step_index + 1}: the redistribution flips or collapses "
+                          f"triangles; {self._fold_advice(X)}")
+
+    def _bad_faces(self, state, previous_normals):
+        """(m,) faces whose normal turned by more than 90 degrees or whose area collapsed."""
+        return (np.einsum("ij,ij->i", state[2], previous_normals) <= 0) | \
+            (state[1] <= COLLAPSE * self.initial_face_area)
+
+    def _fold_advice(self, X):
+        sw = self.sweep
+        if sw.target is not None and sw.seg_inner_prescribed.any():
+            natural = sw.segment_lengths(X)[sw.seg_inner_prescribed].mean() * self.scale
+            return (f"the prescribed length {self.settings.length:g} is too far from the "
+                    f"members' current mean {natural:.4g}; choose a length nearer to it")
+        return "lower redistribution.omega or flow.time_step"
 
     def _implicit(self, Xt, w, M):
         if self.solver is None:
@@ -272,41 +308,10 @@ class FlowSolver:
         rhs = Mf[:, None] / self.tau * Xt[self.free_ids]
         if self.fb_src is not None:
             # the known boundary values go to the right-hand side: - L_fb X_b = sum w X_b
-            rhs += self.fb_map @ (w[self.fb_src][:, None] * Xt[self.fb_vertex])
+            rhs += spmm(self.fb_map, w[self.fb_src][:, None] * Xt[self.fb_vertex])
         X_new = Xt.copy()
         X_new[self.free_ids] = self.solver.solve(data, rhs)
         return X_new
-
-    def _tangential(self, X, N, DS):
-        s = self.settings
-        k = max(1, math.ceil(s.omega * self.tau / SUBSTEP_LIMIT - 1e-12))
-        for attempt in range(3):
-            try:
-                Xt, arclength = self._substeps(X, N, DS, k)
-            except NetworkError:          # two curve nodes met: the mesh folded
-                bad = np.ones(len(self.F), dtype=bool)
-                k *= 2
-                continue
-            state = self._face_state(Xt)
-            bad = (np.einsum("ij,ij->i", state[2], N) <= 0) | \
-                (state[1] <= COLLAPSE * self.initial_face_area)
-            if not bad.any():
-                if self.glide is not None:
-                    self.glide.commit(arclength)
-                if attempt:
-                    self.warnings.append(f"step {self.step_index + 1}: the tangential motion "
-                                         f"flipped a triangle; redone with {k} sub-steps")
-                return Xt, k, state
-            k *= 2
-        face = int(np.flatnonzero(bad)[0])
-        advice = "lower redistribution.omega or flow.time_step"
-        sw = self.sweep
-        if sw.target is not None and sw.seg_inner_prescribed.any():
-            natural = sw.segment_lengths(X)[sw.seg_inner_prescribed].mean() * self.scale
-            advice = (f"the prescribed length {self.settings.length:g} is too far from the "
-                      f"members' current mean {natural:.4g}; choose a length nearer to it")
-        raise SolverError(f"step {self.step_index + 1}: the redistribution flips triangle "
-                          f"{face}; {advice}")
 
     def _check_reachable(self, X):
         """A prescribed curve whose inner members alone are longer than the whole curve
@@ -336,7 +341,7 @@ class FlowSolver:
         arclength = glide.start() if glide is not None else None
         for _ in range(k):
             alpha, T = sweep.alpha(Xt, beta_mid=beta_mid, max_move=MAX_MOVE / dt)
-            Xt[free] += dt * (self.free_map @ (alpha[:, None] * T))
+            Xt[free] += dt * sweep.gather_velocity(alpha, T, self.free_map)
             if self.reference is not None:
                 Q = self.reference.project(Xt[free] * self.scale + self.center)[0]
                 Xt[free] = (np.asarray(Q) - self.center) / self.scale
@@ -347,24 +352,15 @@ class FlowSolver:
 
     def _vertex_normals(self, N):
         """(n, 3) eq. 21 from unit face normals N (m, 3)."""
-        summed = self._vf @ N
+        summed = spmm(self._vf, N)
         norm = np.sqrt(np.einsum("ij,ij->i", summed, summed))[:, None]
         return np.divide(summed, norm, out=np.zeros_like(summed), where=norm > 0)
 
-    def _after_step(self, X, X_new, substeps, state):
+    def _after_step(self, X_new, substeps, state):
         if not np.isfinite(X_new).all():
             raise SolverError(f"step {self.step_index + 1}: the solution became NaN; "
                               "lower flow.time_step")
-        previous = self._state[2]
-        state = state or self._face_state(X_new)
         self._state = state
-        flat_before = self.flat_weights is not None and self.step_index < FLAT_STEPS
-        if not flat_before:
-            flipped = np.einsum("ij,ij->i", state[2], previous) <= 0
-            if flipped.any():
-                face = int(np.flatnonzero(flipped)[0])
-                raise SolverError(f"step {self.step_index + 1}: triangle {face} flipped; "
-                                  "lower flow.time_step or redistribution.omega")
         self.X = X_new
         self.step_index += 1
         area = 0.5 * float(state[1].sum())

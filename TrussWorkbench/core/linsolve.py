@@ -30,6 +30,15 @@ except Exception:  # pragma: no cover - depends on the machine
     _cholmod_analyze = None
 
 
+def spmm(A, X):
+    """A @ X for a csr matrix without scipy's operator dispatch (about 30 us per call, which
+    is most of the cost for the small products of a time step)."""
+    try:
+        return A._mul_multivector(X) if X.ndim == 2 else A._mul_vector(X)
+    except AttributeError:  # pragma: no cover - other scipy versions
+        return A @ X
+
+
 class SPDSolver:
     """Solves A X = B for SPD matrices sharing one csr pattern.
 
@@ -60,8 +69,14 @@ class SPDSolver:
             self._flat = rows * self.n + self.indices
 
     def matrix(self, data):
-        """The csr matrix for values `data` in the fixed pattern."""
-        return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+        """The csr matrix for values `data` in the fixed pattern (one object, data replaced:
+        building a csr_matrix checks its format, 0.3 ms at this size)."""
+        if getattr(self, "_matrix", None) is None:
+            self._matrix = sp.csr_matrix((np.array(data, dtype=np.float64), self.indices,
+                                          self.indptr), shape=(self.n, self.n))
+        else:
+            self._matrix.data[:] = data
+        return self._matrix
 
     def solve(self, data, B):
         """X (n, k) with A(data) X = B (n, k)."""
@@ -106,7 +121,7 @@ class SPDSolver:
         inverse = (1.0 / diagonal)[:, None]
         X = self._previous.copy() if self._previous is not None and \
             self._previous.shape == B.shape else np.zeros_like(B)
-        R = B - A @ X
+        R = B - spmm(A, X)
         goal = CG_RTOL * np.linalg.norm(B, axis=0) + 1e-300
         Z = inverse * R
         D = Z.copy()
@@ -114,7 +129,7 @@ class SPDSolver:
         for _ in range(CG_MAXITER):
             if (np.linalg.norm(R, axis=0) <= goal).all():
                 return X
-            AD = A @ D
+            AD = spmm(A, D)
             step = rz / np.maximum(np.einsum("ij,ij->j", D, AD), 1e-300)
             X += step * D
             R -= step * AD

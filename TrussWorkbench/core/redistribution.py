@@ -91,6 +91,7 @@ class CurveSweep:
         self.seg_b = offsets[seg_curve] + (seg_pos + 1) % count[seg_curve]
         self.seg_curve, self.seg_count = seg_curve, seg_count
         self.seg_va, self.seg_vb = nodes[self.seg_a], nodes[self.seg_b]
+        self._t_ext = np.zeros((len(self.seg_a) + 1, 3))     # last row: "no segment"
         is_closed = closed[curve_of_node]
         last = position == k_of_node - 1
         first = position == 0
@@ -139,7 +140,24 @@ class CurveSweep:
         weight = np.where(use, 1.0 / np.maximum(per_vertex[nodes], 1.0), 0.0)
         self.vertex_map = sp.csr_matrix((weight, (nodes, np.arange(len(nodes)))),
                                         shape=(n, len(nodes)))
+        self.node_weight = weight
         self.on_side_vertex = on_side_vertex
+
+    def velocity_map(self, vertex_ids):
+        """Index arrays for ``gather_velocity``: v_T (eq. 8) on the given vertices only."""
+        local = -np.ones(self.vertex_count, dtype=np.int64)
+        local[vertex_ids] = np.arange(len(vertex_ids))
+        sel = np.flatnonzero((local[self.nodes] >= 0) & (self.node_weight > 0))
+        rows3 = (3 * local[self.nodes[sel]][:, None] + np.arange(3)).ravel()
+        return sel, rows3, self.node_weight[sel], 3 * len(vertex_ids)
+
+    @staticmethod
+    def gather_velocity(alpha, T, vmap):
+        """(k, 3) v_T on the vertices of ``velocity_map`` (one bincount instead of a sparse
+        product)."""
+        sel, rows3, weight, size = vmap
+        W = (alpha[sel] * weight)[:, None] * T[sel]
+        return np.bincount(rows3, W.ravel(), size).reshape(-1, 3)
 
     def segment_lengths(self, S):
         """(segments,) h for positions S (n, 3)."""
@@ -150,14 +168,14 @@ class CurveSweep:
         P = None
         D = S[self.seg_vb] - S[self.seg_va]
         h = np.sqrt(np.einsum("ij,ij->i", D, D))
-        if not (h > 0).all():
+        if not h.min() > 0:
             s = int(np.flatnonzero(~(h > 0))[0])
             raise NetworkError(f"curve {self.curve_name(int(self.seg_curve[s]))}: two "
                                "consecutive vertices coincide (the mesh folded)")
-        t_ext = np.empty((len(h) + 1, 3))
-        t_ext[:-1] = D / h[:, None]
-        t_ext[-1] = 0.0
-        T = t_ext[self.prev_seg] + t_ext[self.next_seg]
+        t_ext = self._t_ext
+        np.divide(D, h[:, None], out=t_ext[:-1])
+        T = t_ext[self.prev_seg]
+        T += t_ext[self.next_seg]
         T /= np.sqrt(np.einsum("ij,ij->i", T, T))[:, None]
         return P, h, t_ext, T
 
@@ -191,7 +209,7 @@ class CurveSweep:
         if max_move is not None:
             h_ext = np.concatenate([h, [np.inf]])
             cap = max_move * np.minimum(h_ext[self.prev_seg], h_ext[self.next_seg])
-            alpha = np.clip(alpha, -cap, cap)
+            alpha = np.minimum(np.maximum(alpha, -cap), cap)
         return alpha, T
 
     def _alpha_from(self, h, beta_mid):

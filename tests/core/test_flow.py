@@ -82,13 +82,26 @@ def test_printed_flow_settings_run_without_divergence():
     assert not result.warnings
 
 
-def test_one_explicit_update_at_printed_settings_is_caught(monkeypatch):
+def test_one_explicit_update_at_printed_settings_flips_and_is_recovered(monkeypatch):
     monkeypatch.setattr(flow, "SUBSTEP_LIMIT", 1e9)     # a single explicit update per step
     monkeypatch.setattr(flow, "MAX_MOVE", 1e9)          # and no cap on the motion
     patch, network = example2()
-    solver = FlowSolver(patch, network, FlowSettings(steps=100, mode="uniform", omega=800.0))
-    with pytest.raises(SolverError, match="flips triangle"):
+    result = FlowSolver(patch, network, FlowSettings(steps=40, mode="uniform",
+                                                     omega=800.0)).run()
+    # omega tau = 5 in one update flips triangles: the step is redone with 2, then 4 sub-steps
+    assert result.warnings and all("flipped a triangle" in w for w in result.warnings)
+    assert set(result.history["substeps"]) <= {1, 2, 4} and 4 in result.history["substeps"]
+    assert np.isfinite(result.V).all()
+
+
+def test_a_fold_that_cannot_be_recovered_raises(monkeypatch):
+    monkeypatch.setattr(flow, "SUBSTEP_LIMIT", 1e9)
+    monkeypatch.setattr(flow, "MAX_MOVE", 1e9)
+    patch, network = example2()
+    solver = FlowSolver(patch, network, FlowSettings(steps=40, mode="uniform", omega=1e5))
+    with pytest.raises(SolverError, match="flips or collapses"):
         solver.run()
+    assert solver.step_index == 0 and np.isfinite(solver.V).all()
 
 
 def test_unreachable_length_is_reported_not_folded():
