@@ -233,24 +233,32 @@ class CurveSweep:
         return alpha
 
     def _beta_tilde(self, P, t_ext, T, h, N1, V):
-        """(N,) beta_1 k_1 + beta_2 k_2 (eq. 20-23, 26) at every node."""
+        """(N,) beta_1 k_1 + beta_2 k_2 (eq. 20-23, 26) at every node.
+
+        kappa_j = (A_j - B_j) / d_j from one pool of tangents [segment t; node T]: inner nodes
+        (t_j - t_(j-1)) / ((h_j + h_(j-1)) / 2) (eq. 20), first node (T_1 - t_0) / h_0, last
+        (t_last - T_(np-1)) / h_last; the index arrays are built once (``_kappa_indices``).
+        """
+        if not hasattr(self, "_kappa_a"):
+            self._kappa_indices()
+        pool = np.concatenate([t_ext, T])
         h_ext = np.concatenate([h, [0.0]])
-        t_prev, t_next = t_ext[self.prev_seg], t_ext[self.next_seg]
-        h_prev, h_next = h_ext[self.prev_seg], h_ext[self.next_seg]
-        kappa = np.empty_like(T)
-        inner = self.inner
-        kappa[inner] = (t_next[inner] - t_prev[inner]) / \
-            (0.5 * (h_prev[inner] + h_next[inner]))[:, None]
-        f, l = self.open_first, self.open_last
-        idx_f, idx_l = np.flatnonzero(f), np.flatnonzero(l)
-        kappa[idx_f] = (T[idx_f + 1] - t_next[idx_f]) / h_next[idx_f, None]
-        kappa[idx_l] = (t_prev[idx_l] - T[idx_l - 1]) / h_prev[idx_l, None]
+        d = self._kappa_cp * h_ext[self.prev_seg] + self._kappa_cn * h_ext[self.next_seg]
+        kappa = (pool[self._kappa_a] - pool[self._kappa_b]) / d[:, None]
         N2 = cross(T, N1)
-        beta1 = np.einsum("ij,ij->i", V, N1)
-        beta2 = np.einsum("ij,ij->i", V, N2)
-        k1 = np.einsum("ij,ij->i", kappa, N1)
-        k2 = np.einsum("ij,ij->i", kappa, N2)
-        return beta1 * k1 + beta2 * k2
+        return np.einsum("ij,ij->i", V, N1) * np.einsum("ij,ij->i", kappa, N1) + \
+            np.einsum("ij,ij->i", V, N2) * np.einsum("ij,ij->i", kappa, N2)
+
+    def _kappa_indices(self):
+        offset = len(self.seg_a) + 1             # node tangents follow the segment tangents
+        node = np.arange(len(self.nodes))
+        first, last = self.open_first, self.open_last
+        self._kappa_a = np.where(first, offset + node + 1, np.where(
+            last, self.prev_seg, self.next_seg))
+        self._kappa_b = np.where(first, self.next_seg, np.where(
+            last, offset + node - 1, self.prev_seg))
+        self._kappa_cp = np.where(first, 0.0, np.where(last, 1.0, 0.5))
+        self._kappa_cn = np.where(first, 1.0, np.where(last, 0.0, 0.5))
 
     def velocity(self, alpha, T):
         """(n, 3) v_T per vertex by eq. 8 (vertices on no curve get 0)."""
