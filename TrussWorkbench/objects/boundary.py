@@ -121,7 +121,7 @@ def _side(obj, kind, name, polylines):
     what, index, *flags = kind.split()
     index = int(index)
     side = polyline_side(polylines[index], name=name) if what == "points" else \
-        _formula(obj, index)
+        _formula(obj, index, name)
     return side.reversed() if "reversed" in flags else side
 
 
@@ -145,9 +145,8 @@ def _loop_order(sides, kinds, names, chained):
     return new_kinds, new_names, new_polylines
 
 
-def _formula(obj, index):
+def _formula(obj, index, name):
     ranges = list(obj.FormulaRange)
-    name = f"formula {index + 1}"
     if not (len(obj.FormulaX) == len(obj.FormulaY) == len(obj.FormulaZ)):
         raise BoundaryError(f"{obj.Label}: FormulaX, FormulaY and FormulaZ must list the same "
                             "number of formulas")
