@@ -118,6 +118,8 @@ def test_save_reopen_keeps_inputs_and_results_and_recomputes_identically(doc, bu
             for key in before:
                 assert after[key] == before[key], (obj_name, key)
         surface = reopened.getObject(surface_name)
+        assert "ReadOnly" in surface.getEditorMode("Vertices")
+        assert "Hidden" in surface.getEditorMode("InputHash")
         assert np.array_equal(mesh_arrays(surface.Mesh)[1], faces)
         assert len(reopened.getObject(truss_name).Shape.Solids) == solids
         V = as_array(surface.Vertices)
@@ -163,3 +165,28 @@ def test_progress_handler_and_cancel_keep_the_previous_result(doc, build):
         assert surface.isValid() and surface.StepsTaken == 60 and surface.Runs == runs + 1
     finally:
         form_finding.set_progress_handler(None)
+
+
+def test_property_groups_read_only_results_and_stateless_proxies(doc, build):
+    *_, boundary, patch, network, surface, truss = make_chain(doc, build, steps=3)
+    for obj in (boundary, patch, network, surface, truss):
+        groups = {name: obj.getGroupOfProperty(name) for name in obj.PropertiesList}
+        ours = {n: g for n, g in groups.items() if g in ("Inputs", "Solver", "Results")}
+        assert "Status" in ours and ours["Status"] == "Results"
+        for name, group in ours.items():
+            mode = obj.getEditorMode(name)
+            if group == "Results":
+                assert "ReadOnly" in mode or "Hidden" in mode, (obj.Name, name, mode)
+            else:
+                assert "ReadOnly" not in mode, (obj.Name, name, mode)
+        # no data in Python objects: the proxy is the only PropertyPythonObject, and stateless
+        python = [n for n in obj.PropertiesList if obj.getTypeIdOfProperty(n) ==
+                  "App::PropertyPythonObject"]
+        assert python == ["Proxy"]
+        assert obj.Proxy.dumps() is None and obj.Proxy.__getstate__() is None
+        assert obj.Proxy.loads(None) is None
+    assert surface.getTypeIdOfProperty("Length") == "App::PropertyLength"
+    assert surface.getTypeIdOfProperty("Vertices") == "App::PropertyVectorList"
+    assert set(surface.getEnumerationsOfProperty("Mode")) == {"none", "uniform", "length"}
+    assert surface.getGroupOfProperty("Omega") == "Solver"
+    assert patch.getGroupOfProperty("DivisionsU") == "Inputs"
