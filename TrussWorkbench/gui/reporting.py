@@ -85,4 +85,4 @@ def show_error_dialog(title, message):
     box = QtGui.QMessageBox(QtGui.QMessageBox.Critical, title, message,
                             QtGui.QMessageBox.Ok, FreeCADGui.getMainWindow())
     box.setObjectName("TrussErrorDialog")
-    box.exec_()
+    (getattr(box, "exec", None) or box.exec_)()

@@ -153,9 +153,12 @@ class ViewProviderTrussStructure(ViewProviderTruss):
         _set(vobj, "DisplayMode", "Shaded")
 
     def updateData(self, obj, prop):
-        # Status is written last in execute, after Shape and the group results.
-        if prop == "Status" and str(obj.Status).startswith("OK"):
+        # Python's updateData runs before the C++ view rebuilds the new Shape, which draws it
+        # in ShapeColor: set the colours now (the property) and again once the event loop
+        # runs (the drawing).  Undo restores a Shape through here too.
+        if prop == "Shape":
             colour_by_group(obj)
+            _later(lambda: colour_by_group(obj))
 
 
 VIEW_PROVIDERS = {
@@ -174,6 +177,17 @@ def attach(obj):
     if cls is None or getattr(obj, "ViewObject", None) is None:
         return None
     return cls(obj.ViewObject)
+
+
+def _later(function):
+    from PySide import QtCore
+
+    def guarded():
+        try:
+            function()
+        except (ReferenceError, RuntimeError):      # the object was deleted meanwhile
+            pass
+    QtCore.QTimer.singleShot(0, guarded)
 
 
 def _set(vobj, name, value):
@@ -207,7 +221,7 @@ def member_face_colours(shape, group_of_member, colours, node_colour=NODE_COLOUR
 def colour_by_group(obj):
     """Colour the Truss's members by their cut-list group (the fabrication PNG's palette)."""
     vobj = getattr(obj, "ViewObject", None)
-    if vobj is None or obj.Shape.isNull() or obj.MemberCount == 0:
+    if vobj is None or obj.Shape.isNull() or not obj.Shape.Solids:
         return
     from ..fabrication.picture import group_colours
     from ..objects.truss import fabrication_of

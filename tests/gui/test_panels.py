@@ -70,5 +70,16 @@ def test_errors_dialog_only_for_a_new_object_report_view_always(panels):
     assert not valid and "the boundary is open" in status
     report = panels["report"]
     assert "Truss_Boundary: " + name in report
-    assert "cannot be reached on this mesh" in report       # the later error, Report view only
+    assert later["Status"][len("Error: "):] in report      # the later error, Report view only
     assert "cancel requested" in report
+
+
+def test_reopened_document_keeps_view_providers_colours_and_editing(panels):
+    reopened = panels["reopened"]
+    assert reopened["view_providers"] == {
+        "Boundary": "ViewProviderBoundary", "Patch": "ViewProviderPatch",
+        "CurveNetwork": "ViewProviderCurveNetwork", "FormFinding": "ViewProviderFormFinding",
+        "Truss": "ViewProviderTrussStructure", "Boundary001": "ViewProviderBoundary"}
+    assert reopened["truss_colours"] == reopened["truss_faces"]
+    assert reopened["distinct_colours"] == reopened["group_count"] + 1     # groups and nodes
+    assert reopened["panel_open"]

@@ -28,3 +28,7 @@ def test_workbench_activates_with_toolbar_menu_and_commands(tmp_path):
     for icon in icons:
         assert os.path.isfile(icon), icon
         assert xml.dom.minidom.parse(icon).documentElement.tagName == "svg"
+    # Qt renders each icon: neither empty nor a filled square.
+    coverage = result["icon_coverage"]
+    assert sorted(coverage) == sorted(os.path.basename(i) for i in icons)
+    assert all(0.08 < share < 0.9 for share in coverage.values()), coverage

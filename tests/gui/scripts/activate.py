@@ -39,6 +39,21 @@ def main(result):
     for action in window.menuBar().actions():
         if action.text() == "&Truss":
             result["menu_actions"] = [a.text() for a in action.menu().actions()]
+    # Every icon through Qt's SVG renderer: a contact sheet and the share of opaque pixels.
+    icons = [result["workbench_icon"]] + [r["Pixmap"] for r in result["resources"].values()]
+    size = 64
+    sheet = QtGui.QImage(size * len(icons), size, QtGui.QImage.Format_ARGB32)
+    sheet.fill(QtGui.QColor(255, 255, 255))
+    painter = QtGui.QPainter(sheet)
+    result["icon_coverage"] = {}
+    for index, icon_file in enumerate(icons):
+        image = QtGui.QIcon(icon_file).pixmap(size, size).toImage()
+        opaque = sum(1 for y in range(size) for x in range(size)
+                     if image.pixelColor(x, y).alpha() > 0) if not image.isNull() else 0
+        result["icon_coverage"][os.path.basename(icon_file)] = opaque / float(size * size)
+        painter.drawImage(index * size, 0, image)
+    painter.end()
+    sheet.save(os.path.join(gui_common.OUT, "icons.png"))
     path = os.path.join(gui_common.OUT, "window.png")
     window.grab().save(path)
     result["window_png"] = path

@@ -177,6 +177,27 @@ def main(result):
     result["command_error_dialogs"] = catcher.seen[dialogs_before:]
     bad = [o for o in doc.Objects if o.Name.startswith("Boundary") and o.Name != "Boundary"]
     result["bad_boundary"] = [(o.Name, o.isValid(), o.Status) for o in bad]
+    gui_common.checkpoint(result, "command error done")
+
+    # --- Save and reopen: view providers come back from their saved module path, with the
+    # group colours, and double-click still opens the panel.
+    path = os.path.join(gui_common.OUT, "panels.FCStd")
+    doc.saveAs(path)
+    FreeCAD.closeDocument(doc.Name)
+    gui_common.pump(0.1)
+    doc = FreeCAD.openDocument(path)
+    gui_common.pump(0.3)
+    truss = doc.getObject("Truss")
+    result["reopened"] = {
+        "view_providers": {o.Name: type(o.ViewObject.Proxy).__name__ for o in doc.Objects
+                           if getattr(o.ViewObject, "Proxy", None) is not None},
+        "truss_colours": len(truss.ViewObject.DiffuseColor), "truss_faces": len(truss.Shape.Faces),
+        "distinct_colours": len({tuple(c) for c in truss.ViewObject.DiffuseColor}),
+        "group_count": truss.GroupCount}
+    doc.getObject("FormFinding").ViewObject.doubleClicked()
+    gui_common.pump(0.2)
+    result["reopened"]["panel_open"] = find(QtGui.QWidget, "TrussFormFindingPanel") is not None
+    click_task_button(QtGui.QDialogButtonBox.Cancel)
     result["report"] = gui_common.report_text()
     catcher.stop()
 
