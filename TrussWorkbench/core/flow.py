@@ -30,6 +30,7 @@ from .operators import cross
 from .redistribution import CurveSweep, SideGlide
 
 SUBSTEP_LIMIT = 1.0     # omega * tau per explicit tangential sub-step (measured stable: 1.2)
+MAX_SUBSTEPS = 1000     # more per step means omega * tau is a typo, not a setting
 FLAT_STEPS = 10         # steps with the parameter-domain Laplacian after an S = 0 start
 MAX_MOVE = 0.25        # a sub-step moves a node by at most this fraction of its segments
 COLLAPSE = 1e-10        # a face smaller than this fraction of its initial area has collapsed
@@ -77,6 +78,12 @@ def _check_settings(s, network):
                               "choose families or set mode = 'none'")
         if not (s.omega >= 0 and math.isfinite(s.omega)):
             raise SolverError(f"redistribution.omega {s.omega} must be zero or positive")
+        substeps = math.ceil(s.omega * s.time_step / SUBSTEP_LIMIT)
+        if substeps > MAX_SUBSTEPS:
+            raise SolverError(
+                f"redistribution.omega * flow.time_step = {s.omega * s.time_step:.4g} needs "
+                f"{substeps} tangential sub-steps per step (at most {MAX_SUBSTEPS}); lower "
+                "redistribution.omega or flow.time_step (the paper: omega 800, tau 6.25e-3)")
     if s.mode == "length" and not (s.length is not None and s.length > 0):
         raise SolverError("redistribution.length must be a positive length in mode 'length'")
     if s.model == "static" and s.mode == "none":

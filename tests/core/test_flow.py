@@ -134,7 +134,8 @@ def test_progress_about_every_percent_and_cancel():
 @pytest.mark.parametrize("changes, message", [
     ({"model": "heat"}, "flow.model"), ({"mode": "equal"}, "redistribution.mode"),
     ({"time_step": 0.0}, "time_step"), ({"mode": "length", "omega": 10.0}, "length"),
-    ({"model": "static"}, "static")])
+    ({"model": "static"}, "static"),
+    ({"mode": "uniform", "omega": 1e9}, r"omega \* flow.time_step = 6.25e\+06 needs")])
 def test_bad_settings_are_named(changes, message):
     patch, network = example2()
     with pytest.raises(SolverError, match=message):
