@@ -287,7 +287,7 @@ def chain_sides(sides, tolerance=None, count=4):
             f"boundary: the loop does not close: the end of {labels[order[-1]]} at "
             f"{_point(ordered[-1].end)} and the start of {labels[0]} at {_point(ordered[0].start)} "
             f"are {gap:.6g} apart (tolerance {tolerance:.3g}); move these ends together")
-    _check_crossings([ordered], [[labels[k] for k in order]], tolerance)
+    _check_crossings([ordered], [[labels[k] for k in order]])
     return ordered
 
 
@@ -321,7 +321,7 @@ def chain_rings(sides, tolerance=None):
                                 "undefined; give a ring that goes around once")
         areas.append(area)
     ordered = [sides[0], sides[1] if np.dot(areas[0], areas[1]) >= 0 else sides[1].reversed()]
-    _check_crossings([[ordered[0]], [ordered[1]]], [[labels[0]], [labels[1]]], tolerance)
+    _check_crossings([[ordered[0]], [ordered[1]]], [[labels[0]], [labels[1]]])
     return ordered
 
 
@@ -334,7 +334,7 @@ def _tolerance(sides, tolerance):
     return tolerance
 
 
-def _check_crossings(loops, labels, tolerance):
+def _check_crossings(loops, labels):
     """Refuse loops whose sides cross or touch (a coarse test on CROSSING_SAMPLES chords/side).
 
     Args:
@@ -359,7 +359,9 @@ def _check_crossings(loops, labels, tolerance):
     adjacent = (successor[i] == j) | (successor[j] == i)
     i, j = i[~adjacent], j[~adjacent]
     distance = _segment_distances(A[i], B[i], A[j], B[j])
-    threshold = max(tolerance, 1e-12 * _loop_size([s for loop in loops for s in loop]))
+    # Not the gap tolerance: chords two apart are only side/CROSSING_SAMPLES apart, so a
+    # generous gap tolerance would report a straight side as crossing itself.
+    threshold = 1e-9 * _loop_size([s for loop in loops for s in loop])
     hits = np.flatnonzero(distance <= threshold)
     if hits.size:
         hit = hits[np.argmin(distance[hits])]

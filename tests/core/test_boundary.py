@@ -190,3 +190,10 @@ def test_custom_side_from_a_function():
     side = Side(lambda t: np.stack([t, t * t, 0 * t], axis=-1), 0.0, 2.0, "parabola")
     exact = math.sqrt(17) + math.asinh(4) / 4      # integral of sqrt(1 + 4t^2) over [0, 2]
     assert side.length == pytest.approx(exact, rel=1e-12)
+
+
+def test_generous_gap_tolerance_does_not_make_a_straight_side_cross_itself():
+    # chords two apart on a 10-long side are 10/64 apart: a 1.0 gap tolerance once flagged them
+    square = [[0, 0, 0], [10, 0, 0], [10, 10, 0], [0, 10, 0], [0, 0, 0]]
+    sides = [polyline_side(square[k:k + 2], f"s{k}") for k in range(4)]
+    assert len(chain_sides(sides, tolerance=1.0)) == 4
