@@ -195,6 +195,16 @@ def _set(vobj, name, value):
         setattr(vobj, name, value)
 
 
+def opaque_alpha():
+    """The 4th DiffuseColor component of an opaque face: FreeCAD up to 0.21 stores a
+    transparency there (0 = opaque), 1.0 and later an alpha (1 = opaque)."""
+    try:
+        version = (int(FreeCAD.Version()[0]), int(FreeCAD.Version()[1]))
+    except (ValueError, IndexError):
+        return 1.0
+    return 1.0 if version >= (1, 0) else 0.0
+
+
 def member_face_colours(shape, group_of_member, colours, node_colour=NODE_COLOUR):
     """Per-face colours of a Truss shape: member solids first (in member order), then nodes.
 
@@ -204,17 +214,16 @@ def member_face_colours(shape, group_of_member, colours, node_colour=NODE_COLOUR
         colours: (g, 3 or 4) colours of the groups.
 
     Returns:
-        list of (r, g, b) tuples, one per face of ``shape``.
+        list of (r, g, b, a) tuples (opaque), one per face of ``shape``.
     """
-    solids = shape.Solids
+    alpha = opaque_alpha()
+    group_rgba = [tuple(float(c) for c in colour[:3]) + (alpha,) for colour in colours]
+    node_rgba = tuple(node_colour) + (alpha,)
     members = len(group_of_member)
     face_colours = []
-    for index, solid in enumerate(solids):
-        if index < members:
-            rgb = tuple(float(c) for c in colours[group_of_member[index]][:3])
-        else:
-            rgb = node_colour
-        face_colours.extend([rgb] * len(solid.Faces))
+    for index, solid in enumerate(shape.Solids):
+        rgba = group_rgba[group_of_member[index]] if index < members else node_rgba
+        face_colours.extend([rgba] * len(solid.Faces))
     return face_colours
 
 

@@ -89,6 +89,13 @@ def test_console_records_the_make_calls_and_undo_reverts(chain):
     assert chain["after_undo"] is False and chain["after_redo"] is True
 
 
+def test_remesh_panel_loads_its_parameters(chain):
+    assert chain["remesh_panel"] == {
+        "Pattern": "grid", "DivisionsU": 10, "Mode": "uniform",
+        "Families": {"rows": True, "columns": True, "diagonals": False, "boundary": True}}
+    assert chain["remesh_panel_closed"]
+
+
 def test_exports_write_files(chain):
     assert chain["exports"]["Truss_ExportStep"] > 10000
     assert chain["cutlist_rows"][0] == "group,length,count,min,max,total,members"

@@ -88,6 +88,23 @@ def main(result):
     with open(paths["Truss_ExportCutList"]) as stream:
         result["cutlist_rows"] = [line.rstrip("\n") for line in stream]
 
+    # The remeshing panel, from the Edit command: pattern, divisions and families loaded.
+    from PySide import QtCore, QtGui
+    select(doc, "Remesh")
+    FreeCADGui.runCommand("Truss_Edit")
+    gui_common.pump(0.2)
+    panel = [w for w in FreeCADGui.getMainWindow().findChildren(QtGui.QWidget, "TrussRemeshPanel")
+             if w.isVisible()][0]
+    families = panel.findChild(QtGui.QListWidget, "Families")
+    result["remesh_panel"] = {
+        "Pattern": panel.findChild(QtGui.QComboBox, "Pattern").currentText(),
+        "DivisionsU": panel.findChild(QtGui.QSpinBox, "DivisionsU").value(),
+        "Mode": panel.findChild(QtGui.QComboBox, "Mode").currentText(),
+        "Families": {families.item(i).text(): families.item(i).checkState() == QtCore.Qt.Checked
+                     for i in range(families.count())}}
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    result["remesh_panel_closed"] = not FreeCADGui.Control.activeDialog()
+
     # Undo: the last creation (Remesh) goes away, redo brings it back.
     result["undo_names"] = doc.UndoNames[:3]
     doc.undo()

@@ -42,6 +42,19 @@ def pump(seconds=0.2):
         time.sleep(0.01)
 
 
+def click_task_button(which):
+    """Click Apply/OK/Cancel of the open task dialog, as a user would."""
+    import FreeCADGui
+    from PySide import QtGui
+    for box in FreeCADGui.getMainWindow().findChildren(QtGui.QDialogButtonBox):
+        button = box.button(which)
+        if button is not None and button.isVisible():
+            button.click()
+            pump(0.1)
+            return True
+    return False
+
+
 def report_text():
     """Everything the Report view shows."""
     import FreeCADGui

@@ -16,19 +16,6 @@ def find(widget_class, name):
     return None
 
 
-def click_task_button(which):
-    """Click Apply/OK/Cancel of the open task dialog, as a user would."""
-    import FreeCADGui
-    from PySide import QtGui
-    for box in FreeCADGui.getMainWindow().findChildren(QtGui.QDialogButtonBox):
-        button = box.button(which)
-        if button is not None and button.isVisible():
-            button.click()
-            gui_common.pump(0.1)
-            return True
-    return False
-
-
 def main(result):
     import FreeCAD
     import FreeCADGui
@@ -63,12 +50,12 @@ def main(result):
                                    "TimeStep": panel.findChild(QtGui.QDoubleSpinBox,
                                                                "TimeStep").value()}
     panel.findChild(QtGui.QSpinBox, "Steps").setValue(90)
-    click_task_button(QtGui.QDialogButtonBox.Apply)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Apply)
     result["after_apply"] = {"Steps": form.Steps, "StepsTaken": form.StepsTaken,
                              "runs": form.Runs - runs_before, "valid": form.isValid(),
                              "panel_open": bool(FreeCADGui.Control.activeDialog())}
     panel.findChild(QtGui.QDoubleSpinBox, "Omega").setValue(123.0)
-    click_task_button(QtGui.QDialogButtonBox.Cancel)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
     result["after_cancel"] = {"Steps": form.Steps, "StepsTaken": form.StepsTaken,
                               "Omega": form.Omega, "runs": form.Runs - runs_before,
                               "valid": form.isValid(),
@@ -86,10 +73,10 @@ def main(result):
                      for i in range(panel.findChild(QtGui.QComboBox, "Pattern").count())],
         "DivisionsU": panel.findChild(QtGui.QSpinBox, "DivisionsU").value()}
     panel.findChild(QtGui.QSpinBox, "DivisionsU").setValue(7)
-    click_task_button(QtGui.QDialogButtonBox.Apply)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Apply)
     result["patch_after_apply"] = {"VertexCount": patch.VertexCount,
                                    "form_vertices": len(form.Vertices)}
-    click_task_button(QtGui.QDialogButtonBox.Cancel)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
     result["patch_after_cancel"] = {"DivisionsU": patch.DivisionsU,
                                     "VertexCount": patch.VertexCount,
                                     "form_vertices": len(form.Vertices),
@@ -101,7 +88,7 @@ def main(result):
     result["network_panel_loaded"] = {
         families.item(i).text(): families.item(i).checkState() == QtCore.Qt.Checked
         for i in range(families.count())}
-    click_task_button(QtGui.QDialogButtonBox.Cancel)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
     result["network_panel_closed"] = not FreeCADGui.Control.activeDialog()
     gui_common.checkpoint(result, "patch and network panels done")
     # --- Truss panel through the Truss_Edit command: OK writes, recomputes, closes.
@@ -120,7 +107,7 @@ def main(result):
     diameter.setValue(30.0)
     panel.findChild(QtGui.QComboBox, "Profile").setCurrentIndex(
         panel.findChild(QtGui.QComboBox, "Profile").findText("rod"))
-    click_task_button(QtGui.QDialogButtonBox.Ok)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Ok)
     result["after_ok"] = {"Diameter": truss.Diameter.Value, "Profile": truss.Profile,
                           "valid": truss.isValid(), "touched": "Touched" in truss.State,
                           "panel_open": bool(FreeCADGui.Control.activeDialog()),
@@ -197,7 +184,7 @@ def main(result):
     doc.getObject("FormFinding").ViewObject.doubleClicked()
     gui_common.pump(0.2)
     result["reopened"]["panel_open"] = find(QtGui.QWidget, "TrussFormFindingPanel") is not None
-    click_task_button(QtGui.QDialogButtonBox.Cancel)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
     result["report"] = gui_common.report_text()
     catcher.stop()
 
