@@ -87,7 +87,13 @@ def close_current():
 
 
 class _RecomputeObserver:
-    """Closes a dialog left open by a solve that raised part way through."""
+    """Closes a dialog left open by a solve that stopped early (a tolerance reached, an
+    error part way through), whether the document or the object alone was recomputed."""
+
+    def slotRecomputedObject(self, obj):
+        progress = SolveProgress.current
+        if progress is not None and getattr(obj, "Name", None) == progress.object_name:
+            close_current()
 
     def slotRecomputedDocument(self, doc):
         close_current()

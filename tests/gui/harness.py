@@ -58,7 +58,8 @@ def run_gui(script, tmp_path, timeout=90, env=None):
         raise AssertionError(f"{script} did not finish in {timeout} s (a dialog left open?)\n"
                              f"last checkpoint: {progress}\n{log[-2000:]}") from None
     log = output.decode("utf-8", "replace")
-    assert result_path.exists(), f"{script} wrote no result (rc {process.returncode})\n{log[-3000:]}"
+    assert result_path.exists(), \
+        f"{script} wrote no result (rc {process.returncode})\n{log[-3000:]}"
     result = json.loads(result_path.read_text())
     result["out_dir"] = str(out_dir)
     return process.returncode, result, log

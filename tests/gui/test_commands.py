@@ -73,7 +73,8 @@ def test_chain_numbers_against_hand_counts(chain):
 
 def test_console_records_the_make_calls_and_undo_reverts(chain):
     console = chain["console"]
-    for call in ["tw.make_boundary(FreeCAD.ActiveDocument, [FreeCAD.ActiveDocument.getObject('Frame')])",
+    for call in ["tw.make_boundary(FreeCAD.ActiveDocument, "
+                 "[FreeCAD.ActiveDocument.getObject('Frame')])",
                  "tw.make_patch(FreeCAD.ActiveDocument.getObject('Boundary'))",
                  "tw.make_network(FreeCAD.ActiveDocument.getObject('Patch'), "
                  "families=['rows', 'columns', 'boundary'])",

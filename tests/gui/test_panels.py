@@ -74,6 +74,14 @@ def test_errors_dialog_only_for_a_new_object_report_view_always(panels):
     assert "cancel requested" in report
 
 
+def test_a_command_that_raises_shows_its_message(panels):
+    export = panels["export_error"]
+    assert export["truss_valid"] is False and export["file"] is False
+    [dialog] = export["dialogs"]
+    assert dialog["title"] == "Truss_ExportStep"
+    assert dialog["text"].startswith("export_step: Truss is invalid")
+
+
 def test_reopened_document_keeps_view_providers_colours_and_editing(panels):
     reopened = panels["reopened"]
     assert reopened["view_providers"] == {

@@ -35,7 +35,7 @@ def main(result):
     import Part
 
     FreeCADGui.activateWorkbench("TrussWorkbench")
-    from TrussWorkbench.gui import commands, reporting
+    from TrussWorkbench.gui import commands
     catcher = gui_common.DialogCatcher()
     doc = FreeCAD.newDocument("Chain")
     corners = [FreeCAD.Vector(*p) for p in

@@ -114,6 +114,24 @@ def main(result):
                           "undo": doc.UndoNames[:1]}
 
     gui_common.checkpoint(result, "truss panel done")
+    # --- A command whose call raises (export of an invalid truss: a tube wall of half the
+    # diameter) shows its message in a dialog, and writes no file.
+    truss.Profile, truss.Wall = "tube", 15.0
+    doc.recompute()
+    from TrussWorkbench.gui import commands
+    step_path = os.path.join(gui_common.OUT, "invalid.step")
+    commands.ask_save_path = lambda title, name, file_filter: step_path
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(doc.getObject("Truss"))
+    gui_common.pump(0.05)
+    before = len(catcher.seen)
+    FreeCADGui.runCommand("Truss_ExportStep")
+    gui_common.pump(0.3)
+    result["export_error"] = {"truss_valid": doc.getObject("Truss").isValid(),
+                              "dialogs": catcher.seen[before:],
+                              "file": os.path.exists(step_path)}
+    truss.Profile, truss.Wall = "rod", 2.0
+    doc.recompute()
     # --- Progress: a long solve, cancelled from the dialog's Cancel button.
     seen = {}
 
