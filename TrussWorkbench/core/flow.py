@@ -145,6 +145,7 @@ class FlowSolver:
         self.fixed_ids = np.flatnonzero(boundary)
         self._build_assembly(n)
         self._state = None
+        self._correction = None
         self._reachable_checked = False
         double_area = self._face_state(self.X)[1]
         self.flat_weights = None
@@ -316,8 +317,12 @@ class FlowSolver:
         if self.fb_src is not None:
             # the known boundary values go to the right-hand side: - L_fb X_b = sum w X_b
             rhs += spmm(self.fb_map, w[self.fb_src][:, None] * Xt[self.fb_vertex])
+        # the implicit correction S^n - S~ changes slowly from step to step: start CG from it
+        start = Xt[self.free_ids]
+        guess = start + self._correction if self._correction is not None else None
         X_new = Xt.copy()
-        X_new[self.free_ids] = self.solver.solve(data, rhs)
+        X_new[self.free_ids] = solution = self.solver.solve(data, rhs, guess)
+        self._correction = solution - start
         return X_new
 
     def _check_reachable(self, X):

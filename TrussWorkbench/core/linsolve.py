@@ -78,11 +78,13 @@ class SPDSolver:
             self._matrix.data[:] = data
         return self._matrix
 
-    def solve(self, data, B):
-        """X (n, k) with A(data) X = B (n, k)."""
+    def solve(self, data, B, guess=None):
+        """X (n, k) with A(data) X = B (n, k); `guess` (n, k) starts an iterative method
+        (default: the previous solution)."""
         B = np.asarray(B, dtype=np.float64)
         if self.n == 0:
             return np.zeros_like(B)
+        self._guess = guess
         X = getattr(self, "_solve_" + self.method)(data, B)
         if not np.isfinite(X).all():
             raise SolverError("linear solve produced NaN: the mesh degenerated; "
@@ -119,15 +121,17 @@ class SPDSolver:
             raise SolverError("linear solve: a non-positive diagonal entry (a collapsed "
                               "triangle); use a smaller time step")
         inverse = (1.0 / diagonal)[:, None]
-        X = self._previous.copy() if self._previous is not None and \
-            self._previous.shape == B.shape else np.zeros_like(B)
+        start = self._guess if self._guess is not None else self._previous
+        X = np.array(start, dtype=np.float64) if start is not None and \
+            start.shape == B.shape else np.zeros_like(B)
         R = B - spmm(A, X)
         goal = CG_RTOL * np.linalg.norm(B, axis=0) + 1e-300
         Z = inverse * R
         D = Z.copy()
         rz = np.einsum("ij,ij->j", R, Z)
-        for _ in range(CG_MAXITER):
+        for iteration in range(CG_MAXITER):
             if (np.linalg.norm(R, axis=0) <= goal).all():
+                self.iterations = iteration
                 return X
             AD = spmm(A, D)
             step = rz / np.maximum(np.einsum("ij,ij->j", D, AD), 1e-300)
