@@ -42,18 +42,28 @@ def code_spans(text):
     return spans
 
 
+SPEC_TABLE_HEADER = "| Bad input | Spec | Exit | What you see | Fix |"
+
+
 def read_table(path=TABLE):
     """Rows of every table in the troubleshooting page.
 
     Returns:
         list of dict: section, input, spec (file name), exit (int), pieces (list of str), fix.
     """
-    rows, section = [], ""
+    rows, section, header = [], "", ""
     with open(path, encoding="utf-8") as stream:
         for line in stream:
             if line.startswith("## "):
                 section = line[3:].strip()
-            if not line.startswith("|") or line.startswith("|---") or "| Bad input |" in line:
+            if not line.startswith("|"):
+                header = ""
+                continue
+            if not header:
+                header = line.strip()
+                continue
+            # only the tables of spec inputs; the FreeCAD table has other columns
+            if line.startswith("|---") or not header.startswith(SPEC_TABLE_HEADER):
                 continue
             cells = [cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
             if len(cells) != 5:
