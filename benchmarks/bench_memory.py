@@ -4,7 +4,7 @@ the saved size of a FreeCAD document with 1e4 members.
     /usr/bin/python3 benchmarks/bench_memory.py [--vertices 100000] [--steps 3] [--members 10000]
 
 Each measurement runs in its own child process so that its peak resident set size
-(``resource.getrusage(RUSAGE_CHILDREN).ru_maxrss``) is its own; the solve also reports
+(``resource.getrusage(RUSAGE_SELF).ru_maxrss`` at its end) is its own; the solve also reports
 tracemalloc's peak of Python and numpy allocations.  Prints a Markdown table; asserts nothing.
 """
 
@@ -12,7 +12,6 @@ import argparse
 import json
 import math
 import os
-import resource
 import subprocess
 import sys
 import textwrap
@@ -75,15 +74,14 @@ print("RESULT " + json.dumps({{
 
 
 def run_child(code, timeout=3600):
-    """Run ``code`` in a fresh interpreter -> (parsed RESULT dict, peak RSS bytes of the child)."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    """Run ``code`` in a fresh interpreter -> the RESULT dict it prints (with its own peak
+    RSS, ``maxrss``, from RUSAGE_SELF: RUSAGE_CHILDREN would be the largest child so far)."""
     done = subprocess.run([PYTHON, "-c", code], cwd=ROOT, capture_output=True, text=True,
                           timeout=timeout)
     if done.returncode != 0:
         raise SystemExit(f"child failed ({done.returncode}):\n{done.stderr[-3000:]}")
     line = next(l for l in done.stdout.splitlines() if l.startswith("RESULT "))
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return json.loads(line[7:]), max(peak, before) * 1024
+    return json.loads(line[7:])
 
 
 def measure_solve(vertices, steps, folder):
@@ -91,12 +89,11 @@ def measure_solve(vertices, steps, folder):
     spec = os.path.join(folder, f"memory-{divisions}.toml")
     with open(spec, "w", encoding="utf-8") as stream:
         stream.write(square_spec(divisions, steps))
-    result, _ = run_child(SOLVE_CHILD.format(root=ROOT, spec=spec))
-    return result
+    return run_child(SOLVE_CHILD.format(root=ROOT, spec=spec))
 
 
 DOCUMENT_CHILD = """
-import json, os, sys, time, zipfile
+import json, os, resource, sys, time, zipfile
 sys.path.insert(0, {root!r})
 from TrussWorkbench.freecad_path import ensure_freecad
 FreeCAD = ensure_freecad()
@@ -131,7 +128,8 @@ print("RESULT " + json.dumps({{
     "members": doc.getObject("Truss").MemberCount,
     "nodes": doc.getObject("Truss").NodeCount, "groups": doc.getObject("Truss").GroupCount,
     "bytes": os.path.getsize(path), "parts": parts[:6], "invalid": bad,
-    "recompute_seconds": recompute, "save_seconds": save, "reopen_seconds": reopen}}))
+    "recompute_seconds": recompute, "save_seconds": save, "reopen_seconds": reopen,
+    "maxrss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}}))
 sys.stdout.flush()
 os._exit(0)
 """
@@ -153,8 +151,7 @@ def grid_for_members(members):
 def measure_document(members, folder):
     n, m, _ = grid_for_members(members)
     path = os.path.join(folder, f"members-{members}.FCStd")
-    result, peak = run_child(DOCUMENT_CHILD.format(root=ROOT, n=n, m=m, path=path))
-    result["maxrss"] = peak
+    result = run_child(DOCUMENT_CHILD.format(root=ROOT, n=n, m=m, path=path))
     result["divisions"] = [n, m]
     return result
 
