@@ -146,3 +146,23 @@ def test_redistribution_needs_a_network():
     patch, _ = example2()
     with pytest.raises(SolverError, match="curve network"):
         FlowSolver(patch, None, FlowSettings(mode="uniform", omega=10.0))
+
+
+@pytest.mark.parametrize("method", ["dense", "cg", "splu", "auto"])
+def test_linear_solver_methods_agree(method):
+    from TrussWorkbench.core.linsolve import SPDSolver
+    from TrussWorkbench.core.operators import barycentric_areas, cotangent_laplacian
+    from TrussWorkbench.core.sphere import sphere_patch
+    mesh = sphere_patch(1).mesh
+    A = (cotangent_laplacian(mesh.V, mesh.F)
+         + np.diag(barycentric_areas(mesh.V, mesh.F) / 0.01)).astype(float)
+    import scipy.sparse as sp
+    A = sp.csr_matrix(A)
+    A.sort_indices()
+    B = np.random.default_rng(0).normal(size=(A.shape[0], 3))
+    solver = SPDSolver(A.indptr, A.indices, method)
+    X = solver.solve(A.data, B)
+    np.testing.assert_allclose(A @ X, B, atol=1e-10)
+    # the same pattern with new values (the flow's case), warm-started
+    X2 = solver.solve(2 * A.data, B, guess=X)
+    np.testing.assert_allclose(X2, X / 2, atol=1e-10)
