@@ -4,6 +4,8 @@ and tau (target 0.1 / refine), and the exponent p of a fit time ~ n^p.  The time
 is split into the linear solve (the SPDSolver calls) and everything else (assembly,
 tangential sub-steps, checks)."""
 
+import cProfile
+import pstats
 import sys
 import time
 
@@ -78,5 +80,32 @@ def main(refines=REFINES):
     return sizes, costs
 
 
+def profile(refine=32, steps=2, top=14):
+    """Where one step's time goes at ``refine`` (TrussWorkbench functions by cumulative time)."""
+    patch = common.example2_patch(refine)
+    network = network_from_patch(patch, common.EXAMPLE2_FAMILIES)
+    settings = FlowSettings(time_step=common.TIME_STEP, steps=steps + 1, mode="length",
+                            omega=common.OMEGA, length=common.TARGET / refine)
+    solver = FlowSolver(patch, network, settings)
+    solver.step()
+    profiler = cProfile.Profile()
+    profiler.enable()
+    for _ in range(steps):
+        solver.step()
+    profiler.disable()
+    rows = []
+    for (path, _, name), (calls, _, own, cumulative, _) in pstats.Stats(profiler).stats.items():
+        if "TrussWorkbench" in path or name in ("splu", "cholesky", "cg"):
+            rows.append((cumulative, own, calls, f"{path.split('TrussWorkbench/')[-1]}:{name}"))
+    rows.sort(reverse=True)
+    print(f"# profile of {steps} steps at {patch.mesh.vertex_count} vertices (cProfile)")
+    common.table(["function", "calls", "cumulative ms per step", "own ms per step"],
+                 [[name, calls, f"{1e3 * cum / steps:.1f}", f"{1e3 * own / steps:.1f}"]
+                  for cum, own, calls, name in rows[:top]])
+
+
 if __name__ == "__main__":
-    main(tuple(int(a) for a in sys.argv[1:]) or REFINES)
+    arguments = [a for a in sys.argv[1:] if a != "--profile"]
+    main(tuple(int(a) for a in arguments) or REFINES)
+    if "--profile" in sys.argv:
+        profile(max(tuple(int(a) for a in arguments) or REFINES))

@@ -75,7 +75,7 @@ def closest_points_on_triangles(P, A, B, C):
         # Only a degenerate triangle (denominator 0) whose regions all failed by round-off can
         # get here: take the best of its three edges.
         rest = ~done
-        Q_rest, bary_rest = _closest_on_edges(P[rest], A[rest], B[rest], C[rest])
+        _, bary_rest = _closest_on_edges(P[rest], A[rest], B[rest], C[rest])
         v[rest], w[rest] = bary_rest[:, 1], bary_rest[:, 2]
     u = 1.0 - v - w
     Q = A + v[..., None] * ab + w[..., None] * ac
