@@ -120,6 +120,8 @@ def _network_macro(patch):
 
 def _form_finding_macro(pair):
     patch, network = pair
+    if network is None:
+        return [f"tw.make_form_finding({ref(patch)})", RECOMPUTE]
     return [f"tw.make_form_finding({ref(patch)}, {ref(network)})", RECOMPUTE]
 
 
@@ -179,7 +181,8 @@ COMMANDS = [
                  lambda s: single_of_kind(s, "Patch"), _network_macro),
     TrussCommand("Truss_FormFinding", "Form finding",
                  "Mean curvature flow with length-oriented redistribution on the selected "
-                 "curve network (and patch)", form_finding_inputs, _form_finding_macro),
+                 "curve network (and patch); a patch alone: the flow without redistribution",
+                 form_finding_inputs, _form_finding_macro),
     TrussCommand("Truss_Remesh", "Static remeshing",
                  "Length-oriented remeshing of the selected face, mesh or form-finding result, "
                  "projected onto it", remesh_source, _remesh_macro),

@@ -82,9 +82,12 @@ def patch_of(network):
 
 
 def form_finding_inputs(selection):
-    """A CurveNetwork (its patch from its link), or a Patch and a CurveNetwork."""
+    """A CurveNetwork (its patch from its link), a Patch and a CurveNetwork, or a Patch alone
+    (the plain mean curvature flow, no redistribution)."""
     objects = [obj for obj, _ in selection]
     kinds = [kind(obj) for obj in objects]
+    if kinds == ["Patch"]:
+        return (objects[0], None)
     if kinds == ["CurveNetwork"]:
         patch = patch_of(objects[0])
         return (patch, objects[0]) if patch is not None else None

@@ -41,10 +41,12 @@ def test_each_command_is_active_only_on_its_input_and_makes_a_valid_object(chain
         assert step["view_provider"] == [view_provider]
         assert os.path.isfile(step["icon"][0])
     # What is active follows the selection: a sketch-like frame only offers the boundary, a
-    # patch only the network (and editing), a form-finding result the truss and remeshing.
+    # patch the network or the plain flow (and editing), a form-finding result the truss and
+    # remeshing.
     assert chain["steps"]["Truss_Boundary"]["active"] == ["Truss_Boundary"]
     assert chain["steps"]["Truss_Patch"]["active"] == ["Truss_Patch"]
-    assert chain["steps"]["Truss_Network"]["active"] == ["Truss_Edit", "Truss_Network"]
+    assert chain["steps"]["Truss_Network"]["active"] == ["Truss_Edit", "Truss_FormFinding",
+                                                         "Truss_Network"]
     assert chain["steps"]["Truss_FormFinding"]["active"] == ["Truss_Edit", "Truss_FormFinding"]
     assert chain["steps"]["Truss_Truss"]["active"] == ["Truss_Edit", "Truss_Remesh", "Truss_Truss"]
     assert chain["dialogs"] == []
@@ -134,3 +136,17 @@ def test_screenshot_shows_every_length_group_colour(chain):
     drawn = 1.0 - background_fraction(flat)
     lines = colour_counts(flat, [(25 / 255, 25 / 255, 25 / 255)])[0]
     assert (groups.sum() + nodes + lines) / (drawn * flat.shape[0] * flat.shape[1]) > 0.99
+
+
+def test_network_drawn_highlighted_over_its_patch_and_surface_drawn(chain):
+    styles = chain["style_colours"]
+    NETWORK_COLOUR, SURFACE_COLOUR, EVOLVED_COLOUR = (
+        styles["NETWORK_COLOUR"], styles["SURFACE_COLOUR"], styles["EVOLVED_COLOUR"])
+    assert NETWORK_COLOUR == pytest.approx(chain["network_style"]["colour"][:3], abs=1e-6)
+    network = read_rgb8(chain["network_flat.png"])
+    orange, patch = colour_counts(network, [NETWORK_COLOUR, SURFACE_COLOUR])
+    assert orange > 5000 and patch > 20000, (orange, patch)
+    surface = read_rgb8(chain["surface_flat.png"])
+    [evolved] = colour_counts(surface, [EVOLVED_COLOUR])
+    assert evolved > 50000
+    assert colour_counts(surface, [NETWORK_COLOUR])[0] == 0

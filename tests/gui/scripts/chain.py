@@ -132,8 +132,20 @@ def main(result):
     gui_common.pump(0.3)
     flat = os.path.join(out, "truss_flat.png")
     view.saveImage(flat, 1000, 800, "White")
-    FreeCADGui.runCommand("Std_DrawStyle", 0)
     result["flat_screenshot"] = flat
+    # The curve network over its patch, and the evolved surface, in the same flat style.
+    from TrussWorkbench.gui import view_providers
+    result["style_colours"] = {name: getattr(view_providers, name) for name in
+                               ("NETWORK_COLOUR", "SURFACE_COLOUR", "EVOLVED_COLOUR")}
+    for names, picture in ((("Patch", "CurveNetwork"), "network_flat.png"),
+                           (("FormFinding",), "surface_flat.png")):
+        for obj in doc.Objects:
+            obj.ViewObject.Visibility = obj.Name in names
+        view.fitAll()
+        gui_common.pump(0.3)
+        view.saveImage(os.path.join(out, picture), 1000, 800, "White")
+        result[picture] = os.path.join(out, picture)
+    FreeCADGui.runCommand("Std_DrawStyle", 0)
     from TrussWorkbench.fabrication.picture import group_colours
     result["palette"] = [list(map(float, c[:3])) for c in group_colours(truss.GroupCount)]
 
