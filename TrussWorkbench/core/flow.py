@@ -24,7 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .errors import NetworkError, SolveCancelled, SolverError
-from .linsolve import SPDSolver, spmm
+from .linsolve import FreeBlockSystem, spmm
 from .mesh import SurfaceMesh
 from .operators import cross
 from .redistribution import CurveSweep, SideGlide
@@ -145,7 +145,6 @@ class FlowSolver:
         self.fixed_ids = np.flatnonzero(boundary)
         self._build_assembly(n)
         self._state = None
-        self._correction = None
         self._reachable_checked = False
         double_area = self._face_state(self.X)[1]
         self.flat_weights = None
@@ -172,46 +171,9 @@ class FlowSolver:
 
     # -- setup ---------------------------------------------------------------------------
     def _build_assembly(self, n):
-        """Index maps from the 12 m per-face stiffness entries to the free block (csr)."""
-        F = self.F
-        m = len(F)
-        i = np.concatenate([F[:, 1], F[:, 2], F[:, 0]])
-        j = np.concatenate([F[:, 2], F[:, 0], F[:, 1]])
-        self.edge_i, self.edge_j = i, j
-        local = -np.ones(n, dtype=np.int64)
-        local[self.free_ids] = np.arange(len(self.free_ids))
-        rows = np.concatenate([i, j, i, j])
-        cols = np.concatenate([j, i, i, j])
-        src = np.tile(np.arange(3 * m), 4)
-        sgn = np.repeat([-1.0, -1.0, 1.0, 1.0], 3 * m)
-        keep = (local[rows] >= 0) & (local[cols] >= 0)
-        r, c = local[rows[keep]], local[cols[keep]]
-        self.entry_src, self.entry_sgn = src[keep], sgn[keep]
-        nf = len(self.free_ids)
-        diag = np.arange(nf)
-        r_all, c_all = np.concatenate([r, diag]), np.concatenate([c, diag])
-        pattern = sp.coo_matrix((np.ones(len(r_all)), (r_all, c_all)), shape=(nf, nf)).tocsr()
-        pattern.sort_indices()
-        keys = np.repeat(np.arange(nf), np.diff(pattern.indptr)) * nf + pattern.indices
-        self.entry_pos = np.searchsorted(keys, r * nf + c)
-        self.diag_pos = np.searchsorted(keys, diag * nf + diag)
-        self.nnz = len(keys)
-        self.solver = SPDSolver(pattern.indptr, pattern.indices) if nf else None
-        # edges between a free vertex (row) and a fixed one: - L_fb X_b = sum_e w_e X_b
-        edge = np.arange(3 * m)
-        ends = [(i, j), (j, i)]
-        fb = [(edge[(local[a] >= 0) & (local[b] < 0)], a, b) for a, b in ends]
-        self.fb_src = np.concatenate([e for e, _, _ in fb])
-        self.fb_vertex = np.concatenate([b[e] for e, _, b in fb])
-        fb_row = np.concatenate([local[a[e]] for e, a, _ in fb])
-        self.fb_map = sp.csr_matrix((np.ones(len(fb_row)), (fb_row, np.arange(len(fb_row)))),
-                                    shape=(nf, len(fb_row)))
-        if len(fb_row) == 0:
-            self.fb_src = None
-        # (L X) = D @ (w * (X_i - X_j)) with D the signed edge incidence (n, 3m)
-        self.incidence = sp.csr_matrix((np.concatenate([np.ones(3 * m), -np.ones(3 * m)]),
-                                        (np.concatenate([i, j]), np.concatenate([edge, edge]))),
-                                       shape=(n, 3 * m))
+        F, m = self.F, len(self.F)
+        self.system = FreeBlockSystem(F, n, self.free_ids)
+        self.solver = self.system.solver
         # vertex-face incidence (n, m): lumped areas and eq. 21 normals are sums over it
         self._vf = sp.csr_matrix((np.ones(3 * m), (F.T.ravel(), np.tile(np.arange(m), 3))),
                                  shape=(n, m))
@@ -254,7 +216,7 @@ class FlowSolver:
         M = spmm(self._vf, A2 / 6.0)
         DS = None
         if s.model == "mean-curvature":
-            LX = spmm(self.incidence, w[:, None] * (X[self.edge_i] - X[self.edge_j]))
+            LX = self.system.laplacian_times(w, X)
             DS = np.zeros_like(X)
             Mf = M[self.free_ids]
             ok = Mf > 0
@@ -307,23 +269,7 @@ class FlowSolver:
         return "lower redistribution.omega or flow.time_step"
 
     def _implicit(self, Xt, w, M):
-        if self.solver is None:
-            return Xt.copy()
-        data = np.bincount(self.entry_pos, weights=w[self.entry_src] * self.entry_sgn,
-                           minlength=self.nnz)
-        Mf = M[self.free_ids]
-        data[self.diag_pos] += Mf / self.tau
-        rhs = Mf[:, None] / self.tau * Xt[self.free_ids]
-        if self.fb_src is not None:
-            # the known boundary values go to the right-hand side: - L_fb X_b = sum w X_b
-            rhs += spmm(self.fb_map, w[self.fb_src][:, None] * Xt[self.fb_vertex])
-        # the implicit correction S^n - S~ changes slowly from step to step: start CG from it
-        start = Xt[self.free_ids]
-        guess = start + self._correction if self._correction is not None else None
-        X_new = Xt.copy()
-        X_new[self.free_ids] = solution = self.solver.solve(data, rhs, guess)
-        self._correction = solution - start
-        return X_new
+        return self.system.solve(w, M, self.tau, Xt)
 
     def _check_reachable(self, X):
         """A prescribed curve whose inner members alone are longer than the whole curve

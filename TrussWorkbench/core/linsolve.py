@@ -142,3 +142,81 @@ class SPDSolver:
             D = Z + (rz_new / np.maximum(rz, 1e-300)) * D
             rz = rz_new
         return self._solve_splu(data, B)
+
+
+class FreeBlockSystem:
+    """The flow's linear system on the free vertices of a fixed triangulation:
+    (M/tau + L_ff) X_f = M_f/tau B_f - L_fb B_b, with L the cotangent stiffness.
+
+    Index maps from the 12 m per-face stiffness entries (the weights w (3m,) of the edges
+    (F1,F2), (F2,F0), (F0,F1) stacked) to the csr data of the free block are built once, so a
+    step assembles with one ``np.bincount``.
+
+    Args:
+        F: (m, 3) faces; n: vertex count; free_ids: (f,) the unknown vertices.
+    """
+
+    def __init__(self, F, n, free_ids):
+        m = len(F)
+        self.free_ids = free_ids
+        i = np.concatenate([F[:, 1], F[:, 2], F[:, 0]])
+        j = np.concatenate([F[:, 2], F[:, 0], F[:, 1]])
+        self.edge_i, self.edge_j = i, j
+        local = -np.ones(n, dtype=np.int64)
+        local[free_ids] = np.arange(len(free_ids))
+        rows = np.concatenate([i, j, i, j])
+        cols = np.concatenate([j, i, i, j])
+        src = np.tile(np.arange(3 * m), 4)
+        sgn = np.repeat([-1.0, -1.0, 1.0, 1.0], 3 * m)
+        keep = (local[rows] >= 0) & (local[cols] >= 0)
+        r, c = local[rows[keep]], local[cols[keep]]
+        self.entry_src, self.entry_sgn = src[keep], sgn[keep]
+        nf = len(free_ids)
+        diag = np.arange(nf)
+        r_all, c_all = np.concatenate([r, diag]), np.concatenate([c, diag])
+        pattern = sp.coo_matrix((np.ones(len(r_all)), (r_all, c_all)), shape=(nf, nf)).tocsr()
+        pattern.sort_indices()
+        keys = np.repeat(np.arange(nf), np.diff(pattern.indptr)) * nf + pattern.indices
+        self.entry_pos = np.searchsorted(keys, r * nf + c)
+        self.diag_pos = np.searchsorted(keys, diag * nf + diag)
+        self.nnz = len(keys)
+        self.solver = SPDSolver(pattern.indptr, pattern.indices) if nf else None
+        # edges between a free vertex (row) and a fixed one: - L_fb X_b = sum_e w_e X_b
+        edge = np.arange(3 * m)
+        fb = [(edge[(local[a] >= 0) & (local[b] < 0)], a, b) for a, b in ((i, j), (j, i))]
+        self.fb_src = np.concatenate([e for e, _, _ in fb])
+        self.fb_vertex = np.concatenate([b[e] for e, _, b in fb])
+        fb_row = np.concatenate([local[a[e]] for e, a, _ in fb])
+        self.fb_map = sp.csr_matrix((np.ones(len(fb_row)), (fb_row, np.arange(len(fb_row)))),
+                                    shape=(nf, len(fb_row)))
+        if len(fb_row) == 0:
+            self.fb_src = None
+        # (L X) = D @ (w * (X_i - X_j)) with D the signed edge incidence (n, 3m)
+        self.incidence = sp.csr_matrix((np.concatenate([np.ones(3 * m), -np.ones(3 * m)]),
+                                        (np.concatenate([i, j]), np.concatenate([edge, edge]))),
+                                       shape=(n, 3 * m))
+        self._correction = None
+
+    def laplacian_times(self, w, X):
+        """(n, 3) L X for edge weights w (3m,)."""
+        return spmm(self.incidence, w[:, None] * (X[self.edge_i] - X[self.edge_j]))
+
+    def solve(self, w, M, tau, B):
+        """(n, 3): B with its free rows replaced by the solution (fixed rows kept)."""
+        if self.solver is None:
+            return B.copy()
+        data = np.bincount(self.entry_pos, weights=w[self.entry_src] * self.entry_sgn,
+                           minlength=self.nnz)
+        free = self.free_ids
+        Mf = M[free]
+        data[self.diag_pos] += Mf / tau
+        rhs = Mf[:, None] / tau * B[free]
+        if self.fb_src is not None:
+            rhs += spmm(self.fb_map, w[self.fb_src][:, None] * B[self.fb_vertex])
+        # the implicit correction S^n - S~ changes slowly from step to step: start CG from it
+        start = B[free]
+        guess = start + self._correction if self._correction is not None else None
+        X = B.copy()
+        X[free] = solution = self.solver.solve(data, rhs, guess)
+        self._correction = solution - start
+        return X
