@@ -13,7 +13,7 @@ the reference surface.
 import numpy as np
 from scipy.special import comb
 
-from .boundary import polyline_side
+from .boundary import Side, polyline_side
 from .errors import SpecError
 from .lattices import diamond_lattice, grid_lattice
 from .mesh import SurfaceMesh
@@ -126,7 +126,17 @@ def grid_faces(a, b):
 LATTICES = {"grid": (grid_lattice, 1), "diamond": (diamond_lattice, 2)}
 
 
-def bezier_patch(surface, divisions, pattern="grid", refine=8, name="bezier"):
+def exact_sides(surface, name="bezier"):
+    """The four boundary Bezier curves as exact ``Side`` objects in the patch's loop order:
+    side 0 is S(0, t), side 1 S(t, 1), side 2 S(1, 1 - t), side 3 S(1 - t, 0), t in [0, 1]."""
+    maps = [lambda t: surface.evaluate(0.0 * t, t), lambda t: surface.evaluate(t, 0.0 * t + 1.0),
+            lambda t: surface.evaluate(0.0 * t + 1.0, 1.0 - t),
+            lambda t: surface.evaluate(1.0 - t, 0.0 * t)]
+    return [Side(function, 0.0, 1.0, f"{name} side {k + 1}") for k, function in enumerate(maps)]
+
+
+def bezier_patch(surface, divisions, pattern="grid", refine=8, name="bezier",
+                 sides="reference"):
     """The truss patch of a Bezier surface and its reference triangulation.
 
     The truss uses the shared lattices (core/lattices.py, the conventions of core/patch.py:
@@ -135,13 +145,16 @@ def bezier_patch(surface, divisions, pattern="grid", refine=8, name="bezier"):
     parameter step divides the lattice's ``refine`` times, so every truss vertex is a
     reference vertex.  The four sides are the polylines of the reference boundary vertices
     (points of the exact boundary Bezier curves): a boundary vertex gliding on its side stays
-    on the reference triangulation.
+    on the reference triangulation.  ``sides="exact"`` uses the boundary Bezier curves
+    themselves instead (exact in their parameter; then a boundary vertex lies on the true
+    surface but up to the reference's chord error off its triangulation).
 
     Args:
         surface: BezierSurface (or the control net as rows of points).
         divisions: (n, m) lattice divisions along u and v (as grid_patch / diamond_patch).
         pattern: "grid" | "diamond".
         refine: reference steps per lattice step (>= 1).
+        sides: "reference" (polylines of the reference boundary) | "exact".
 
     Returns:
         (Patch, (V_ref (N, 3), F_ref (M, 3))).
@@ -164,9 +177,16 @@ def bezier_patch(surface, divisions, pattern="grid", refine=8, name="bezier"):
     along_v, along_u = np.arange(B + 1), np.arange(A + 1)
     ref_loop = [ref_index(0, along_v), ref_index(along_u, B),
                 ref_index(A, along_v[::-1]), ref_index(along_u[::-1], 0)]
-    sides, knots = [], []
+    if sides not in ("reference", "exact"):
+        raise SpecError(f"{name}: sides {sides!r} is unknown; use 'reference' or 'exact'")
+    exact = sides == "exact"
+    side_list, knots = ([], []) if not exact else (exact_sides(surface, name), [])
     for k, ids in enumerate(ref_loop):
-        sides.append(polyline_side(V_ref[ids], f"{name} side {k + 1}"))
+        if exact:
+            # the exact side's parameter at reference step q along the side is q / steps
+            knots.append(np.linspace(0.0, 1.0, len(ids)))
+            continue
+        side_list.append(polyline_side(V_ref[ids], f"{name} side {k + 1}"))
         s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(V_ref[ids], axis=0),
                                                             axis=1))])
         knots.append(s / s[-1])
@@ -192,7 +212,7 @@ def bezier_patch(surface, divisions, pattern="grid", refine=8, name="bezier"):
     side_parameter[corners] = 0.0
     vertex_side[corners] = -2
     mesh = SurfaceMesh(V, F, name=name)
-    patch = Patch(mesh=mesh, uv=uv, families=families, sides=sides,
+    patch = Patch(mesh=mesh, uv=uv, families=families, sides=side_list,
                   side_parameter=side_parameter, vertex_side=vertex_side, topology="disk",
                   pattern=pattern)
     return patch, (V_ref, F_ref)

@@ -103,6 +103,24 @@ def test_truss_patch_lies_on_its_reference_and_sides(pattern, families):
     assert network.curve_count == sum(len(patch.families[f]) for f in families)
 
 
+def test_exact_sides_are_the_boundary_bezier_curves():
+    net = random_net(seed=4)
+    surface = BezierSurface(net)
+    patch, _ = bezier_patch(surface, (6, 4), "grid", refine=2, sides="exact")
+    t = np.linspace(0, 1, 9)
+    # side 0 is u = 0 (the first row of the net) with v rising; side 3 is v = 0 run backwards
+    np.testing.assert_allclose(patch.sides[0].evaluate(t), bernstein(4, t) @ net[0], atol=1e-14)
+    np.testing.assert_allclose(patch.sides[3].evaluate(t), bernstein(8, 1 - t) @ net[:, 0],
+                               atol=1e-14)
+    V = patch.mesh.V
+    for k, side in enumerate(patch.sides):
+        mine = np.flatnonzero(patch.vertex_side == k)
+        np.testing.assert_allclose(side.evaluate(patch.side_parameter[mine]), V[mine],
+                                   atol=1e-14)
+    with pytest.raises(SpecError, match="sides"):
+        bezier_patch(surface, (6, 4), sides="smooth")
+
+
 def test_bad_control_nets_are_spec_errors():
     with pytest.raises(SpecError, match="rows of"):
         BezierSurface([[[0, 0, 0], [1, 0, 0]], [[0, 1, 0]]])
