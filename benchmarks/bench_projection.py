@@ -3,7 +3,6 @@ queries near and off a Bezier roof triangulated at 8k to 131k faces, against a b
 over all triangles (same exact kernel, no k-d tree) on the smallest size; and the cost of a
 static remeshing step (paper section 5, 5 sub-steps each with a projection)."""
 
-import sys
 
 import numpy as np
 

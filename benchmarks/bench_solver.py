@@ -4,7 +4,6 @@ redistribution node by node in Python).  Also checks that both give the same mes
 the 200 inner members against the paper's Table 4."""
 
 import cProfile
-import io
 import pstats
 import sys
 import time
@@ -14,7 +13,6 @@ import numpy as np
 import common
 from straightforward import StraightforwardSolver
 from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.linsolve import SPDSolver
 from TrussWorkbench.core.metrics import family_statistics
 from TrussWorkbench.core.network import network_from_patch
 
