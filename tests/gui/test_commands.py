@@ -8,8 +8,8 @@ import os
 import numpy as np
 import pytest
 
-from harness import run_gui
-from images import background_fraction, colour_counts, read_rgb8
+from gui_harness import run_gui
+from gui_images import background_fraction, colour_counts, read_rgb8
 
 FRAME_SIDE = math.hypot(1000.0, 400.0)        # each of the four frame lines (mm)
 SETBACK = math.sqrt(25.0 ** 2 - 10.0 ** 2)    # node sphere 50 mm, tube 20 mm (make_truss defaults)

@@ -3,7 +3,7 @@
 
 import pytest
 
-from harness import run_gui
+from gui_harness import run_gui
 
 
 @pytest.fixture(scope="module")

@@ -3,7 +3,7 @@
 import os
 import xml.dom.minidom
 
-from harness import ROOT, run_gui
+from gui_harness import ROOT, run_gui
 
 EXPECTED_COMMANDS = ["Truss_Boundary", "Truss_Edit", "Truss_ExportCutList", "Truss_ExportStep",
                      "Truss_FormFinding", "Truss_Network", "Truss_Patch", "Truss_Remesh",
