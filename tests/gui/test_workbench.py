@@ -3,6 +3,8 @@
 import os
 import xml.dom.minidom
 
+import pytest
+
 from gui_harness import ROOT, run_gui
 
 EXPECTED_COMMANDS = ["Truss_Boundary", "Truss_Edit", "Truss_ExportCutList", "Truss_ExportStep",
@@ -10,9 +12,15 @@ EXPECTED_COMMANDS = ["Truss_Boundary", "Truss_Edit", "Truss_ExportCutList", "Tru
                      "Truss_Truss"]
 
 
-def test_workbench_activates_with_toolbar_menu_and_commands(tmp_path):
-    rc, result, log = run_gui("activate.py", tmp_path, timeout=60)
+@pytest.fixture(scope="module")
+def activated(tmp_path_factory):
+    rc, result, log = run_gui("activate.py", tmp_path_factory.mktemp("activate"), timeout=60)
     assert rc == 0, result.get("error", log[-2000:])
+    return result
+
+
+def test_workbench_activates_with_toolbar_menu_and_commands(activated):
+    result = activated
     assert result["listed"] and result["active"] == "TrussWorkbench"
     # The GUI imported this checkout's package (through the Mod link), not another copy.
     assert result["package_file"] == os.path.join(ROOT, "TrussWorkbench", "__init__.py")
@@ -32,3 +40,13 @@ def test_workbench_activates_with_toolbar_menu_and_commands(tmp_path):
     coverage = result["icon_coverage"]
     assert sorted(coverage) == sorted(os.path.basename(i) for i in icons)
     assert all(0.08 < share < 0.9 for share in coverage.values()), coverage
+
+
+def test_boundary_from_picked_edges(activated):
+    result = activated
+    assert result["active_on_vertex"] is False and result["active_on_edges"] is True
+    picked = result["picked_boundary"]
+    # the square's four sides, not the diagonal: 4 x 100 mm
+    assert picked["valid"] and picked["sides"] == 4
+    assert abs(picked["length"] - 400.0) < 1e-9
+    assert picked["links"] == [["Edge1", "Edge2", "Edge3", "Edge4"]]

@@ -31,6 +31,31 @@ def main(result):
     gui_common.pump(0.2)
     result["active_without_selection"] = [c for c in commands if FreeCADGui.isCommandActive(c)]
 
+    # Picked edges: the four frame edges of a shape that also has a diagonal make a boundary
+    # of those four only; a picked face or vertex is not a boundary input.
+    import Part
+    doc = FreeCAD.ActiveDocument
+    corners = [FreeCAD.Vector(*p) for p in [(0, 0, 0), (100, 0, 0), (100, 100, 0), (0, 100, 0)]]
+    edges = [Part.makeLine(corners[i], corners[(i + 1) % 4]) for i in range(4)]
+    shape = doc.addObject("Part::Feature", "FrameWithDiagonal")
+    shape.Shape = Part.Compound(edges + [Part.makeLine(corners[0], corners[2])])
+    doc.recompute()
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(shape, "Vertex1")
+    gui_common.pump(0.05)
+    result["active_on_vertex"] = FreeCADGui.isCommandActive("Truss_Boundary")
+    FreeCADGui.Selection.clearSelection()
+    for name in ("Edge1", "Edge2", "Edge3", "Edge4"):
+        FreeCADGui.Selection.addSelection(shape, name)
+    gui_common.pump(0.05)
+    result["active_on_edges"] = FreeCADGui.isCommandActive("Truss_Boundary")
+    FreeCADGui.runCommand("Truss_Boundary")
+    gui_common.pump(0.1)
+    boundary = doc.getObject("Boundary")
+    result["picked_boundary"] = {"valid": boundary.isValid(), "sides": boundary.SideCount,
+                                 "length": boundary.BoundaryLength.Value,
+                                 "links": [list(subs) for _, subs in boundary.Links]}
+
     window = FreeCADGui.getMainWindow()
     toolbar = window.findChild(QtGui.QToolBar, "Truss")
     result["toolbar_visible"] = bool(toolbar and toolbar.isVisible())
