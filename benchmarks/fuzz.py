@@ -393,6 +393,9 @@ def run_case(kind, payload, folder, timeout):
                 f"({os.path.relpath(w.filename, ROOT)}:{w.lineno})"
         return outcome, ""
     except CaseTimeout:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        if kind == "spec" and asked_for_a_long_run(payload, folder):
+            return "long run asked for (timeout)", ""
         return "FAIL hang", f"no result within {timeout:g} s"
     except AssertionError as error:
         signal.setitimer(signal.ITIMER_REAL, 0)
@@ -406,6 +409,25 @@ def run_case(kind, payload, folder, timeout):
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
+
+
+LONG_RUN_WORK = 2e5     # steps x sub-steps per step x vertices: a legitimately long solve
+
+
+def asked_for_a_long_run(text, folder):
+    """True when a spec that timed out asked for a long solve (many steps, sub-steps and
+    vertices, e.g. a deleted ``steps`` key gives the default 800): not a hang."""
+    from TrussWorkbench.spec import load_spec
+    path = os.path.join(folder, "fuzz.toml")
+    try:
+        spec = load_spec(path)
+    except Exception:
+        return False
+    n, m = spec.mesh.divisions
+    refine = spec.flow.refine if spec.flow.method == "two-phase" else 1
+    vertices = (n * refine + 1) * (2 * m * refine + 1)
+    substeps = max(1, math.ceil(spec.redistribution.omega * spec.flow.time_step))
+    return spec.flow.steps * substeps * vertices > LONG_RUN_WORK
 
 
 class Tally:

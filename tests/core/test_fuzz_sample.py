@@ -102,7 +102,8 @@ def test_a_report_with_nan_is_a_failure(monkeypatch, tmp_path):
     assert outcome == "FAIL non-finite or wrong result", (outcome, detail)
 
 
-@pytest.mark.parametrize("text", ["t^1e9", "(" * 300 + "t" + ")" * 300, "9" * 5000,
+@pytest.mark.parametrize("text", ["t^1e9", "(" * 300 + "t" + ")" * 300, "9" * 5000, "9" * 400,
+                                  "9" * 400 + "*t", "t^" + "9" * 320,
                                   "__import__('os')", "\x00", "10**400", "1e999"])
 def test_hostile_formulas_are_refused_quickly(text, tmp_path):
     outcome, detail = fuzz.run_case("expression", text, str(tmp_path), 5.0)
