@@ -102,9 +102,14 @@ def test_a_report_with_nan_is_a_failure(monkeypatch, tmp_path):
     assert outcome == "FAIL non-finite or wrong result", (outcome, detail)
 
 
-@pytest.mark.parametrize("text", ["t^1e9", "(" * 300 + "t" + ")" * 300, "9" * 5000, "9" * 400,
-                                  "9" * 400 + "*t", "t^" + "9" * 320,
-                                  "__import__('os')", "\x00", "10**400", "1e999"])
+HOSTILE_FORMULAS = {"huge-exponent": "t^1e9", "deep": "(" * 300 + "t" + ")" * 300,
+                    "too-long": "9" * 5000, "400-digits": "9" * 400,
+                    "400-digits-times-t": "9" * 400 + "*t", "320-digit-exponent": "t^" + "9" * 320,
+                    "import": "__import__('os')", "nul": "\x00", "10**400": "10**400",
+                    "1e999": "1e999"}
+
+
+@pytest.mark.parametrize("text", list(HOSTILE_FORMULAS.values()), ids=list(HOSTILE_FORMULAS))
 def test_hostile_formulas_are_refused_quickly(text, tmp_path):
     outcome, detail = fuzz.run_case("expression", text, str(tmp_path), 5.0)
     assert outcome in ("expression refused", "expression not finite on [-2, 2]"), detail
