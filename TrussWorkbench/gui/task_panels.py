@@ -40,6 +40,8 @@ class ParameterPanel:
         self.applied = 0
         self.doc.openTransaction(f"Edit {obj.Label}")
         self.load()
+        if kind(obj) == "Remesh" and {"Pattern", "Families"} <= set(self.fields):
+            self.fields["Pattern"].currentIndexChanged.connect(self._pattern_changed)
 
     # --- FreeCAD task dialog protocol -----------------------------------------------------
 
@@ -80,18 +82,19 @@ class ParameterPanel:
                 widget.addItems(self.obj.getEnumerationsOfProperty(name))
                 widget.setCurrentIndex(widget.findText(str(value)))
             elif isinstance(widget, QtGui.QListWidget):
-                widget.clear()
-                chosen = set(value)
-                for family in _choices_of(self.obj, name) or list(value):
-                    item = QtGui.QListWidgetItem(family, widget)
-                    item.setFlags(item.flags() | QtCore.Qt.ItemIsUserCheckable)
-                    item.setCheckState(QtCore.Qt.Checked if family in chosen
-                                       else QtCore.Qt.Unchecked)
+                _fill_checklist(widget, _choices_of(self.obj, name) or list(value), value)
             elif isinstance(widget, QtGui.QSpinBox):
                 widget.setValue(int(value))
             else:
                 widget.setValue(float(getattr(value, "Value", value)))
         self.show_status()
+
+    def _pattern_changed(self, _index):
+        """A Remesh's families follow its pattern: offer the new pattern's, check its default."""
+        from ..spec import DEFAULT_FAMILIES, FAMILIES
+        pattern = self.fields["Pattern"].currentText()
+        _fill_checklist(self.fields["Families"], FAMILIES.get(pattern, ()),
+                        DEFAULT_FAMILIES.get(pattern, ()))
 
     def values(self):
         """The widgets' values by property name (lengths in mm, as floats)."""
@@ -143,6 +146,15 @@ class ParameterPanel:
 
     def _close(self):
         FreeCADGui.ActiveDocument.resetEdit()
+
+
+def _fill_checklist(widget, choices, chosen):
+    widget.clear()
+    chosen = set(chosen)
+    for choice in choices:
+        item = QtGui.QListWidgetItem(choice, widget)
+        item.setFlags(item.flags() | QtCore.Qt.ItemIsUserCheckable)
+        item.setCheckState(QtCore.Qt.Checked if choice in chosen else QtCore.Qt.Unchecked)
 
 
 def _choices_of(obj, name):

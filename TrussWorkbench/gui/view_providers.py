@@ -70,11 +70,14 @@ class ViewProviderTruss:
     def setEdit(self, vobj, mode=0):
         if mode != 0:
             return None     # other modes (Transform, ...): FreeCAD's default handling
-        from .task_panels import panel_for
-        panel = panel_for(vobj.Object)
-        if panel is None:
+        from .task_panels import EDITABLE_KINDS, panel_for
+        if kind(vobj.Object) not in EDITABLE_KINDS:
             return False
-        FreeCADGui.Control.showDialog(panel)
+        if FreeCADGui.Control.activeDialog():
+            FreeCAD.Console.PrintWarning(f"{vobj.Object.Label}: another task panel is open; "
+                                         "close it (OK or Cancel) first\n")
+            return False
+        FreeCADGui.Control.showDialog(panel_for(vobj.Object))
         return True
 
     def unsetEdit(self, vobj, mode=0):

@@ -96,6 +96,9 @@ def test_remesh_panel_loads_its_parameters(chain):
     assert chain["remesh_panel"] == {
         "Pattern": "grid", "DivisionsU": 10, "Mode": "uniform",
         "Families": {"rows": True, "columns": True, "diagonals": False, "boundary": True}}
+    # choosing the diamond pattern offers its families, its default ones checked
+    assert chain["remesh_panel_diamond"] == {"diagonals": True, "antidiagonals": True,
+                                             "boundary": True}
     assert chain["remesh_panel_closed"]
 
 

@@ -102,6 +102,11 @@ def main(result):
         "Mode": panel.findChild(QtGui.QComboBox, "Mode").currentText(),
         "Families": {families.item(i).text(): families.item(i).checkState() == QtCore.Qt.Checked
                      for i in range(families.count())}}
+    pattern = panel.findChild(QtGui.QComboBox, "Pattern")
+    pattern.setCurrentIndex(pattern.findText("diamond"))
+    result["remesh_panel_diamond"] = {
+        families.item(i).text(): families.item(i).checkState() == QtCore.Qt.Checked
+        for i in range(families.count())}
     gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
     result["remesh_panel_closed"] = not FreeCADGui.Control.activeDialog()
 
