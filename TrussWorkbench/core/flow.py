@@ -141,6 +141,7 @@ class FlowSolver:
         self.pinned = boundary.copy()
         if self.glide is not None:
             self.pinned[self.glide.vertices] = False
+        self.moving = ~self.pinned
         self.free_ids = np.flatnonzero(self.free)
         self.fixed_ids = np.flatnonzero(boundary)
         self._build_assembly(n)
@@ -290,22 +291,34 @@ class FlowSolver:
                 "long; choose a shorter length")
 
     def _substeps(self, X, N, DS, k):
+        """S~ = S + tau v_T in k explicit sub-steps of the segment lengths (frozen tangents,
+        ``CurveSweep.rate_model``): each sub-step costs one alpha recursion and one sparse
+        product; the points move once, by the sum of the sub-steps' velocities."""
         dt = self.tau / k
-        Xt = X.copy()
         glide, sweep, free = self.glide, self.sweep, self.free_ids
-        beta_mid = None
-        if DS is not None:
-            beta_mid = sweep.beta_segments(X, self._vertex_normals(N), DS)
-        arclength = glide.start() if glide is not None else None
+        normals = self._vertex_normals(N) if DS is not None else None
+        h, T, rate, beta_mid = sweep.rate_model(X, self.moving, normals, DS)
+        # beta~ describes the surface's motion, not the sliding: kept over the sub-steps
+        beta_inc = sweep.beta_increments(h, beta_mid)
+        h_ext = np.concatenate([h, [np.inf]])
+        cap = MAX_MOVE / dt * np.minimum(h_ext[sweep.prev_seg], h_ext[sweep.next_seg])
+        total = np.zeros(len(T))
         for _ in range(k):
-            alpha, T = sweep.alpha(Xt, beta_mid=beta_mid, max_move=MAX_MOVE / dt)
-            Xt[free] += dt * sweep.gather_velocity(alpha, T, self.free_map)
-            if self.reference is not None:
-                Q = self.reference.project(Xt[free] * self.scale + self.center)[0]
-                Xt[free] = (np.asarray(Q) - self.center) / self.scale
-            if glide is not None:
-                arclength = glide.advance(arclength, alpha, dt)
-                Xt[glide.vertices] = glide.points(arclength)
+            alpha = sweep._alpha_from(h, beta_inc=beta_inc)
+            alpha = np.minimum(np.maximum(alpha, -cap), cap)
+            total += alpha
+            h = h + dt * spmm(rate, alpha)
+            if not h.min() > 0:
+                raise NetworkError("the sub-steps close a segment")
+        Xt = X.copy()
+        Xt[free] += dt * sweep.gather_velocity(total, T, self.free_map)
+        if self.reference is not None:
+            Q = self.reference.project(Xt[free] * self.scale + self.center)[0]
+            Xt[free] = (np.asarray(Q) - self.center) / self.scale
+        arclength = None
+        if glide is not None:
+            arclength = glide.advance(glide.start(), total, dt)
+            Xt[glide.vertices] = glide.points(arclength)
         return Xt, arclength
 
     def _vertex_normals(self, N):
@@ -382,10 +395,11 @@ class FlowSolver:
                 break
         self.snap_to_sides()
         seconds = time.perf_counter() - start
-        if s.mode == "length" and self.history["length_error"] and \
-                self.history["length_error"][-1] > 0.01:
-            self.warnings.append(f"prescribed length {s.length:g} reached only within "
-                                 f"{100 * self.history['length_error'][-1]:.2f} %")
+        error = self.history["length_error"][-1] if self.history["length_error"] else 0.0
+        if s.mode != "none" and error > 0.01:
+            what = f"prescribed length {s.length:g}" if s.mode == "length" else \
+                "equal segments on every curve"
+            self.warnings.append(f"{what} reached only within {100 * error:.2f} %")
         return FlowResult(V=self.V, F=self.F.copy(), steps=self.step_index, seconds=seconds,
                           history={k: np.asarray(v) for k, v in self.history.items()},
                           warnings=list(self.warnings), converged=converged)

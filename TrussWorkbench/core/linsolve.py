@@ -125,12 +125,12 @@ class SPDSolver:
         X = np.array(start, dtype=np.float64) if start is not None and \
             start.shape == B.shape else np.zeros_like(B)
         R = B - spmm(A, X)
-        goal = CG_RTOL * np.linalg.norm(B, axis=0) + 1e-300
+        goal = (CG_RTOL ** 2) * np.einsum("ij,ij->j", B, B) + 1e-300
         Z = inverse * R
         D = Z.copy()
         rz = np.einsum("ij,ij->j", R, Z)
         for iteration in range(CG_MAXITER):
-            if (np.linalg.norm(R, axis=0) <= goal).all():
+            if (np.einsum("ij,ij->j", R, R) <= goal).all():
                 self.iterations = iteration
                 return X
             AD = spmm(A, D)

@@ -90,6 +90,7 @@ class CurveSweep:
         self.seg_a = offsets[seg_curve] + seg_pos
         self.seg_b = offsets[seg_curve] + (seg_pos + 1) % count[seg_curve]
         self.seg_curve, self.seg_count = seg_curve, seg_count
+        self._inverse_count = 1.0 / seg_count
         self.seg_va, self.seg_vb = nodes[self.seg_a], nodes[self.seg_b]
         self._t_ext = np.zeros((len(self.seg_a) + 1, 3))     # last row: "no segment"
         is_closed = closed[curve_of_node]
@@ -150,6 +151,42 @@ class CurveSweep:
         sel = np.flatnonzero((local[self.nodes] >= 0) & (self.node_weight > 0))
         rows3 = (3 * local[self.nodes[sel]][:, None] + np.arange(3)).ravel()
         return sel, rows3, self.node_weight[sel], 3 * len(vertex_ids)
+
+    def rate_model(self, S, moving, normals=None, DS=None):
+        """Frozen-geometry model of one time step: (h (S,), T (N, 3), R, beta_mid (S,) or
+        None), beta_mid as ``beta_segments`` when the flow velocity DS is given.
+
+        With the node tangents T held fixed, the vertices move by dt * v_T (eq. 8) and the
+        segments change at dh/dt = R @ alpha, R (S, N) sparse with
+        R[s, node] = (W[b, node] - W[a, node]) (t_s . T_node), W the per-vertex weights of
+        eq. 8 restricted to the moving vertices (`moving`, (n,) bool).  The sub-steps then
+        iterate on h alone, which is exact to first order in the step.
+        """
+        if getattr(self, "_rate_moving", None) is None or \
+                not np.array_equal(self._rate_moving, moving):
+            W = self.vertex_map.multiply(moving[:, None].astype(float)).tocsr()
+            S_count = len(self.seg_a)
+            rows = np.arange(S_count)
+            D = sp.csr_matrix((np.concatenate([np.ones(S_count), -np.ones(S_count)]),
+                               (np.concatenate([rows, rows]),
+                                np.concatenate([self.seg_vb, self.seg_va]))),
+                              shape=(S_count, self.vertex_count))
+            E = (D @ W).tocsr()
+            E.sort_indices()
+            self._rate = E
+            self._rate_coef = E.data.copy()
+            self._rate_row = np.repeat(np.arange(S_count), np.diff(E.indptr))
+            self._rate_col = E.indices.copy()
+            self._rate_moving = moving.copy()
+        P, h, t_ext, T = self._geometry(S)
+        beta_mid = None
+        if DS is not None:
+            beta = self._beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
+            beta_mid = 0.5 * (beta[self.seg_a] + beta[self.seg_b])
+        t = t_ext[:-1]
+        self._rate.data[:] = self._rate_coef * np.einsum(
+            "ij,ij->i", t[self._rate_row], T[self._rate_col])
+        return h, T, self._rate, beta_mid
 
     @staticmethod
     def gather_velocity(alpha, T, vmap):
@@ -212,21 +249,32 @@ class CurveSweep:
             alpha = np.minimum(np.maximum(alpha, -cap), cap)
         return alpha, T
 
-    def _alpha_from(self, h, beta_mid):
+    def beta_increments(self, h, beta_mid):
+        """(S,) the beta~ part of the recursion increments: h_j beta~_j minus, on uniform
+        curves, h_j times the curve's mean beta~ (eq. 25, 28); zeros if beta_mid is None."""
+        if beta_mid is None:
+            return None
+        beta_seg = h * beta_mid
         total = np.add.reduceat(h, self.first_seg_of_curve)
-        curve = self.seg_curve
-        goal = total[curve] / self.seg_count[curve]
+        mean = np.add.reduceat(beta_seg, self.first_seg_of_curve) / total
+        return beta_seg - h * (mean * self.uniform_curve)[self.seg_curve]
+
+    def _alpha_from(self, h, beta_mid=None, beta_inc=None):
+        """alpha (N,) from segment lengths h (S,): the recursion as one cumulative sum.
+
+        beta_inc (from ``beta_increments``) may be given instead of beta_mid (the flow keeps
+        it over the sub-steps of one time step)."""
+        total = np.add.reduceat(h, self.first_seg_of_curve)
+        goal = (total * self._inverse_count)[self.seg_curve]
         if self.target is not None:
             goal[self.seg_inner_prescribed] = self.target
             goal[self._first] = h[self._last]
             goal[self._last] = h[self._first]
         inc = self.omega * (goal - h)
-        if beta_mid is not None:
-            beta_seg = h * beta_mid
-            inc += beta_seg
-            # eq. 28: minus h_j times the curve's mean beta~ (eq. 25), uniform curves only
-            mean = np.add.reduceat(beta_seg, self.first_seg_of_curve) / total
-            inc -= h * (mean * self.uniform_curve)[curve]
+        if beta_inc is None and beta_mid is not None:
+            beta_inc = self.beta_increments(h, beta_mid)
+        if beta_inc is not None:
+            inc += beta_inc
         csum = np.concatenate([[0.0], np.cumsum(inc)])
         alpha = csum[self.alpha_hi] - csum[self.alpha_lo]
         alpha[self.zero_alpha] = 0.0

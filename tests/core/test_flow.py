@@ -82,16 +82,22 @@ def test_printed_flow_settings_run_without_divergence():
     assert not result.warnings
 
 
-def test_one_explicit_update_at_printed_settings_flips_and_is_recovered(monkeypatch):
+def test_one_explicit_update_at_printed_settings_fails_and_says_so(monkeypatch):
     monkeypatch.setattr(flow, "SUBSTEP_LIMIT", 1e9)     # a single explicit update per step
-    monkeypatch.setattr(flow, "MAX_MOVE", 1e9)          # and no cap on the motion
     patch, network = example2()
-    result = FlowSolver(patch, network, FlowSettings(steps=40, mode="uniform",
+    result = FlowSolver(patch, network, FlowSettings(steps=100, mode="uniform",
                                                      omega=800.0)).run()
-    # omega tau = 5 in one update flips triangles: the step is redone with 2, then 4 sub-steps
-    assert result.warnings and all("flipped a triangle" in w for w in result.warnings)
-    assert set(result.history["substeps"]) <= {1, 2, 4} and 4 in result.history["substeps"]
-    assert np.isfinite(result.V).all()
+    # omega tau = 5 in one update oscillates (the motion cap keeps it from folding) ...
+    assert set(result.history["substeps"]) == {1}
+    assert result.history["length_error"][-1] > 0.1
+    assert any("reached only within" in w for w in result.warnings)
+    # ... and without the cap it folds at once: detected, redone with 2 and 4 sub-steps, then
+    # reported
+    monkeypatch.setattr(flow, "MAX_MOVE", 1e9)
+    solver = FlowSolver(patch, network, FlowSettings(steps=100, mode="uniform", omega=800.0))
+    with pytest.raises(SolverError, match="flips or collapses"):
+        solver.run()
+    assert solver.step_index < 5 and np.isfinite(solver.V).all()
 
 
 def test_a_fold_that_cannot_be_recovered_raises(monkeypatch):
