@@ -61,6 +61,8 @@ def _parser():
     solve = commands.add_parser("solve", help="run the core on a spec and write the report")
     solve.add_argument("spec", help="spec file (TOML)")
     solve.add_argument("--report", help="where to write the report JSON (default: stdout)")
+    solve.add_argument("--out", help="also write the cut list, node schedule and pictures "
+                       "(no FreeCAD needed) into this folder")
     _common(solve)
     solve.set_defaults(handler=cmd_solve)
 
@@ -92,13 +94,37 @@ def cmd_solve(args):
     spec = load_spec(args.spec)
     solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
     text = report_json(solution.report)
+    files = write_core_outputs(solution, args.out) if args.out else {}
+    if args.out and not args.report:
+        args.report = os.path.join(args.out, f"{spec.name}-report.json")
     if args.report:
         _write_text(args.report, text)
         print(summary(solution.report))
-        print(f"report: {os.path.abspath(args.report)}")
+        files["report"] = os.path.abspath(args.report)
+        for label, path in files.items():
+            print(f"{label}: {path}")
     else:
         print(text)
     return EXIT_OK
+
+
+def write_core_outputs(solution, out):
+    """Cut list, node schedule, structure picture and convergence plot of a core solve, in the
+    spec's units (the FreeCAD-free part of what `run` writes)."""
+    from .fabrication.members import Profile, fabricate
+    from .fabrication.outputs import write_outputs
+    truss = solution.spec.truss
+    profile = Profile(kind=truss.profile, diameter=truss.diameter,
+                      wall=truss.wall if truss.profile == "tube" else 0.0)
+    fab = fabricate(solution.V, solution.edges, profile, truss.node_diameter,
+                    truss.group_tolerance)
+    os.makedirs(out, exist_ok=True)
+    written = write_outputs(fab, out, solution.spec.name, history=solution.result.history,
+                            step=False)
+    labels = {"cutlist": "cutlist", "nodes": "nodes", "png": "picture",
+              "convergence": "convergence"}
+    return {labels[key]: os.path.abspath(path) for key, path in written.items()
+            if key in labels and path}
 
 
 def cmd_run(args):

@@ -279,12 +279,15 @@ def test_two_phase_makes_the_diagonal_members_equal_to_round_off(tmp_path):
 def test_solve_imports_neither_freecad_nor_openmesh(tmp_path):
     spec = small_spec(tmp_path, steps=3)
     code = ("import sys; from TrussWorkbench import cli; "
-            f"rc = cli.main(['solve', {spec!r}, '--quiet', '--report', {str(tmp_path / 'r.json')!r}]); "
+            f"rc = cli.main(['solve', {spec!r}, '--quiet', '--out', {str(tmp_path / 'out')!r}]); "
             "bad = [m for m in ('FreeCAD', 'Part', 'openmesh', 'PySide') if m in sys.modules]; "
             "print(rc, bad)")
     done = subprocess.run([PYTHON, "-c", code], cwd=ROOT, capture_output=True, text=True,
                           timeout=60)
     assert done.stdout.strip().splitlines()[-1] == "0 []", done.stderr
+    # --out writes the FreeCAD-free outputs of `run` next to the report
+    for suffix in ("-report.json", "-cutlist.csv", "-nodes.csv", ".png", "-convergence.png"):
+        assert (tmp_path / "out" / f"small{suffix}").is_file(), suffix
 
 
 def write_bump_obj(path, n=12):

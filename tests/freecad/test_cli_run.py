@@ -121,6 +121,23 @@ def test_document_reopens_valid_and_matches_the_core(saddle_run):
         assert a["mean"] == pytest.approx(b["mean"], rel=1e-9)
 
 
+def test_solve_out_writes_the_same_cut_list(saddle_run, tmp_path):
+    """`solve --out` (no FreeCAD) and `run` give the same cut list for the same spec."""
+    spec_path, out, done = saddle_run
+    assert done.returncode == 0, done.stderr
+    solved = run_cli("solve", str(spec_path), "--quiet", "--out", str(tmp_path / "solve"))
+    assert solved.returncode == 0, solved.stderr
+
+    def rows(path):
+        with open(path, newline="") as stream:
+            return list(csv.DictReader(stream))
+    a, b = rows(out / "saddle-cutlist.csv"), rows(tmp_path / "solve" / "saddle-cutlist.csv")
+    assert [(r["group"], r["count"], r["members"]) for r in a] == \
+        [(r["group"], r["count"], r["members"]) for r in b]
+    for x, y in zip(a, b):
+        assert float(x["length"]) == pytest.approx(float(y["length"]), abs=2e-6)
+
+
 def test_step_has_one_instance_per_member_and_node(saddle_run):
     _, out, done = saddle_run
     assert done.returncode == 0, done.stderr
