@@ -1,6 +1,7 @@
 """The headless commands (DESIGN.md section 5).
 
     /usr/bin/python3 -m TrussWorkbench solve SPEC.toml --report REPORT.json   (core only)
+    /usr/bin/python3 -m TrussWorkbench solve SPEC.toml --out DIR    (+ cut list, schedules, PNG)
     /usr/bin/python3 -m TrussWorkbench run SPEC.toml --out DIR                (FreeCAD document)
     /usr/bin/python3 -m TrussWorkbench demo [--out DIR]                       (Example 2, 10 m)
 
