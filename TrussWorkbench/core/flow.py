@@ -3,17 +3,24 @@ or the static remeshing of section 5 (beta = 0, projection after every step).
 
 Per step n (geometry scaled to unit size, see ``_normalisation``):
 1. cotangent weights W and lumped areas M from S^(n-1); v = Delta S = -L S / M on free vertices;
-2. the tangential motion S~ = S^(n-1) + tau v_T, done as k = ceil(omega tau / SUBSTEP_LIMIT)
-   explicit sub-steps of tau / k (v_T recomputed from the moved points each time): the explicit
-   update is stable only up to omega tau of about 1.2-1.9, and the paper's settings have 5;
-   boundary vertices glide in their side's arc length and are put back exactly on the side;
+2. the tangential motion S~ = S^(n-1) + tau v_T.  The explicit update is stable only up to
+   omega tau of about 1.2 (static) to 1.9 (flow) and the paper's settings have 5 (omega 800,
+   tau 6.25e-3) and 4.7 (1500, 3.125e-3), so it is done in k = ceil(omega tau / SUBSTEP_LIMIT)
+   sub-steps of tau / k.  The sub-steps iterate on the segment lengths with the step's tangents
+   frozen (``CurveSweep.rate_model``: dh/dt = R alpha, exact to first order), and the points
+   move once by the sum of their velocities: one alpha recursion and one sparse product per
+   sub-step.  Measured on Example 2 (flow): SUBSTEP_LIMIT 2.5 oscillates (no convergence),
+   1.67 and 1.0 converge to the same state; 1.0 keeps a margin for the static model.  A node
+   moves by at most MAX_MOVE of its segments per sub-step, so a far-off start is worked off
+   over several steps instead of folding.  Boundary vertices glide in their side's arc length;
 3. (mean-curvature) (M/tau + L) S^n = M/tau S~ on the free vertices, the boundary at S~ --
    for k = 1 this is the paper's eq. 13-15, 30 exactly;
-   (static) S^n = S~ with the free vertices projected onto the reference after every sub-step.
-A step whose tangential motion flips or collapses a triangle is redone with twice the sub-steps
-(twice more at most), then SolverError.  The paper's S = 0 start (all interior vertices at one
-point, cotangent weights 0/0) takes its first FLAT_STEPS steps with the parameter-domain
-Laplacian and no redistribution.
+   (static) S^n = S~ with the free vertices projected onto the reference.
+A step that flips (normal turned by more than 90 degrees) or collapses a triangle is redone
+with twice the sub-steps (twice more at most), then SolverError.  The paper's S = 0 start (all
+interior vertices at one point, cotangent weights 0/0) takes its first FLAT_STEPS steps with the
+parameter-domain Laplacian and no redistribution.  A prescribed length whose inner members
+alone exceed their curve is refused before the first redistribution step.
 """
 
 import math
