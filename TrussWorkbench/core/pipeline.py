@@ -225,7 +225,7 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
                                     list(spec.redistribution.families), flow_settings(spec),
                                     progress=_two_phase_progress(progress), cancel=cancel)
     solution = _solution(spec, result.patch, result.network, result, result.reference,
-                         "static", progress)
+                         spec.flow.model, progress)
     solution.phases = [result.fine_result]
     solution.report["phases"] = [
         {"name": "fine flow", "steps": int(result.fine_result.steps),
