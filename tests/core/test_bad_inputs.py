@@ -178,6 +178,91 @@ def test_row(row, results):
         assert piece in warnings, f"missing {piece!r} in the warnings: {report['warnings']}"
 
 
+def loads(spec_file):
+    """True when the spec passes load_spec (its error, if any, comes from a later stage)."""
+    from TrussWorkbench.core.errors import TrussError
+    from TrussWorkbench.spec import load_spec
+    try:
+        load_spec(os.path.join(BAD_SPECS, spec_file))
+    except TrussError:
+        return False
+    except Exception:   # a crash of the spec check itself: test_row reports it
+        return False
+    return True
+
+
+LATER_ROWS = [row for row in ROWS if loads(row["spec"])]
+
+
+RUN_DRIVER = """
+import json, os, sys, tempfile
+sys.path.insert(0, {root!r})
+from TrussWorkbench import cli
+results = {{}}
+for spec, out in {jobs!r}:
+    with tempfile.TemporaryFile(mode="w+") as capture:
+        sys.stderr.flush()
+        saved = os.dup(2)
+        os.dup2(capture.fileno(), 2)          # C++ writes to fd 2 are caught too
+        try:
+            code = cli.main(["run", spec, "--out", out])
+        except BaseException as error:        # cli.main must not raise
+            code = "raised " + type(error).__name__ + ": " + str(error)
+        finally:
+            sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+        capture.seek(0)
+        results[spec] = {{"code": code, "stderr": capture.read()}}
+print("RESULTS " + json.dumps(results))
+sys.stdout.flush()
+os._exit(0)
+"""
+
+
+@pytest.fixture(scope="module")
+def run_results(tmp_path_factory):
+    """``run`` (the FreeCAD document) on every later row, in one child process that calls the
+    CLI's main once per spec (FreeCAD starts once; stderr is captured at the file descriptor)."""
+    folder = str(tmp_path_factory.mktemp("bad_inputs_run"))
+    jobs = [(os.path.join(BAD_SPECS, row["spec"]), os.path.join(folder, row["spec"][:-5]))
+            for row in LATER_ROWS]
+    done = subprocess.run([PYTHON, "-c", RUN_DRIVER.format(root=ROOT, jobs=jobs)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=40 * len(jobs))
+    assert done.returncode == 0, f"the run driver crashed ({done.returncode}): {done.stderr}"
+    line = next(l for l in done.stdout.splitlines() if l.startswith("RESULTS "))
+    results = {}
+    for spec, out in jobs:
+        result = json.loads(line[8:])[spec]
+        reports = [f for f in os.listdir(out) if f.endswith("-report.json")] \
+            if os.path.isdir(out) else []
+        results[os.path.basename(spec)] = dict(
+            result, timeout=False, out=out,
+            report=os.path.join(out, reports[0]) if reports else os.path.join(out, "none"))
+    return results
+
+
+def test_the_later_stages_have_rows():
+    """Rows that get past the spec check reach the boundary, network, mesh and solver."""
+    assert len(LATER_ROWS) >= 10, [row["spec"] for row in LATER_ROWS]
+
+
+@pytest.mark.parametrize("row", LATER_ROWS, ids=[row["spec"][:-5] for row in LATER_ROWS])
+def test_row_through_run(row, run_results):
+    """The same contract from ``run`` (FreeCAD objects; lengths there are in mm, so only the
+    contract is checked, not the pieces): exit 2, one error line, no traceback, no outputs."""
+    result = run_results[row["spec"]]
+    if row["exit"] == 2:
+        line = check_error_output(result, [])
+        assert "internal error" not in line, line
+        written = os.listdir(result["out"]) if os.path.isdir(result["out"]) else []
+        assert not [f for f in written if f.endswith((".FCStd", ".step", ".csv"))], written
+    else:
+        assert not result["timeout"] and result["code"] == 0, result["stderr"]
+        assert "Traceback" not in result["stderr"]
+        assert _finite_json(result["report"])["warnings"]
+
+
 def test_no_formula_is_executed(tmp_path):
     """The spec that tries to run Python creates nothing (the formula is only parsed)."""
     marker = "/tmp/truss_pwned"
