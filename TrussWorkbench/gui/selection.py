@@ -40,20 +40,22 @@ def single_of_kind(selection, *kinds):
     return None
 
 
-def _has_edges(obj):
+def _count(obj, element):
+    """How many Edge/Face elements the object's shape has (IsActive runs on every GUI refresh:
+    countElement avoids building a Python object per element)."""
     shape = getattr(obj, "Shape", None)
     try:
-        return shape is not None and not shape.isNull() and len(shape.Edges) > 0
+        return 0 if shape is None or shape.isNull() else int(shape.countElement(element))
     except Exception:
-        return False
+        return 0
+
+
+def _has_edges(obj):
+    return _count(obj, "Edge") > 0
 
 
 def _has_faces(obj):
-    shape = getattr(obj, "Shape", None)
-    try:
-        return shape is not None and not shape.isNull() and len(shape.Faces) > 0
-    except Exception:
-        return False
+    return _count(obj, "Face") > 0
 
 
 def _is_mesh(obj):

@@ -154,6 +154,15 @@ def main(result):
     from TrussWorkbench.fabrication.picture import group_colours
     result["palette"] = [list(map(float, c[:3])) for c in group_colours(truss.GroupCount)]
 
+    # The whole window (tree with the Truss icons, toolbar), the truss selected.
+    for obj in doc.Objects:
+        obj.ViewObject.Visibility = obj.Name in ("Truss", "Boundary")
+    select(doc, "Truss")
+    gui_common.pump(0.3)
+    window_shot = os.path.join(out, "window.png")
+    FreeCADGui.getMainWindow().grab().save(window_shot)
+    result["window_png"] = window_shot
+
     result["console"] = gui_common.console_text()
     result["report"] = gui_common.report_text()
     result["dialogs"] = catcher.seen
