@@ -104,11 +104,17 @@ class SPDSolver:
         return X
 
     def _solve_cholmod(self, data, B):  # pragma: no cover - needs scikit-sparse
-        A = self.matrix(data).tocsc()
+        # A is symmetric: its csr arrays are its csc arrays; keep one csc object and only
+        # replace its values (a csr -> csc conversion per step cost a third of the step)
+        if getattr(self, "_csc", None) is None:
+            self._csc = sp.csc_matrix((np.array(data, dtype=np.float64), self.indices,
+                                       self.indptr), shape=(self.n, self.n))
+        else:
+            self._csc.data[:] = data
         if self._symbolic is None:
-            self._symbolic = _cholmod_analyze(A)
-        factor = self._symbolic.cholesky(A)
-        return factor(B)
+            self._symbolic = _cholmod_analyze(self._csc)
+        self._symbolic.cholesky_inplace(self._csc)
+        return self._symbolic(B)
 
     def _solve_splu(self, data, B):
         return splu(self.matrix(data).tocsc()).solve(B)
