@@ -419,9 +419,12 @@ class FlowSolver:
 
     @property
     def V(self):
-        """(n, 3) the current positions in the caller's units (fixed vertices bit-exact)."""
+        """(n, 3) the current positions in the caller's units (fixed vertices bit-exact,
+        gliding ones evaluated on their sides)."""
         V = self.X * self.scale + self.center
         V[self.pinned] = self.mesh.V[self.pinned]
+        if self.glide is not None and self.step_index:
+            V[self.glide.vertices] = self.glide.points(self.glide.s, exact=True, caller=True)
         return V
 
 

@@ -381,8 +381,9 @@ class SideGlide:
                             np.minimum(np.maximum(s, 0.0), length))
         return np.minimum(np.maximum(s, 0.0), length)
 
-    def points(self, s, exact=False):
-        """(count, 3) positions in solver units for arc lengths s."""
+    def points(self, s, exact=False, caller=False):
+        """(count, 3) positions in solver units for arc lengths s (exact: evaluated on the
+        sides; caller: exact and in the caller's units)."""
         if not exact:
             g = s * self.inverse_step
             i = np.minimum(g.astype(np.int64), self.TABLE - 2)
@@ -394,5 +395,5 @@ class SideGlide:
             mine = self.side_of == k
             if mine.any():
                 t = side.parameter_at(s[mine] * self.scale)
-                P[mine] = (np.asarray(side.evaluate(t)) - self.center) / self.scale
-        return P
+                P[mine] = np.asarray(side.evaluate(t))
+        return P if caller else (P - self.center) / self.scale
