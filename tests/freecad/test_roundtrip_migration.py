@@ -259,13 +259,24 @@ def test_a_legacy_document_opens_migrates_and_recomputes(tmp_path):
                    if hasattr(o, "Status") and not o.isValid()]
         assert invalid == []
         assert solver.Runs == 1     # no fingerprint in the old file: the solver ran once more
-        assert geometry.as_array(solver.Vertices).tobytes() == stored.tobytes()
+        migrated = geometry.as_array(solver.Vertices).copy()
         truss = doc.getObject("Truss")
         assert truss.MemberCount == 438 and truss.Status.startswith("OK")
-        path = tw.export_cutlist(truss, str(tmp_path / "legacy-cutlist.csv"))
-        assert os.path.getsize(path) > 0
+        migrated_cutlist = fingerprints(doc, str(tmp_path))["cutlist"]
     finally:
         FreeCAD.closeDocument(doc.Name)
+    # the stored result came from the solver of its day: the same shape (1e-3 of the 1 m span:
+    # the solver may have been improved since), not necessarily the same bits
+    assert np.abs(migrated - stored).max() < 1.0, np.abs(migrated - stored).max()
+    # the migrated chain is exactly the chain built today with the same inputs
+    fresh = FreeCAD.newDocument("fresh")
+    try:
+        example2_chain(fresh)
+        assert geometry.as_array(fresh.getObject("FormFinding").Vertices).tobytes() == \
+            migrated.tobytes()
+        assert fingerprints(fresh, str(tmp_path))["cutlist"] == migrated_cutlist
+    finally:
+        FreeCAD.closeDocument(fresh.Name)
 
 
 if __name__ == "__main__":
