@@ -94,9 +94,11 @@ def profile(refine=32, steps=2, top=14):
         solver.step()
     profiler.disable()
     rows = []
-    for (path, _, name), (calls, _, own, cumulative, _) in pstats.Stats(profiler).stats.items():
+    for (path, line, name), (calls, _, own, cumulative, _) in \
+            pstats.Stats(profiler).stats.items():
         if "TrussWorkbench" in path or name in ("splu", "cholesky", "cg"):
-            rows.append((cumulative, own, calls, f"{path.split('TrussWorkbench/')[-1]}:{name}"))
+            rows.append((cumulative, own, calls,
+                         f"{path.split('TrussWorkbench/')[-1]}:{line} {name}"))
     rows.sort(reverse=True)
     print(f"# profile of {steps} steps at {patch.mesh.vertex_count} vertices (cProfile)")
     common.table(["function", "calls", "cumulative ms per step", "own ms per step"],

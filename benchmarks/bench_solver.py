@@ -76,7 +76,8 @@ def profile(steps=200, top=14):
     rows = []
     for (path, line, name), (calls, _, own, cumulative, _) in stats.stats.items():
         if "TrussWorkbench" in path:
-            rows.append((cumulative, own, calls, f"{path.split('TrussWorkbench/')[-1]}:{name}"))
+            rows.append((cumulative, own, calls,
+                         f"{path.split('TrussWorkbench/')[-1]}:{line} {name}"))
     rows.sort(reverse=True)
     print(f"# profile of {steps} Example 2 steps (cProfile, total own time {total:.2f} s)")
     common.table(["function", "calls", "cumulative s", "own s", "cumulative per step ms"],
