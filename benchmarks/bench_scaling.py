@@ -59,24 +59,27 @@ def measure(refine, steps):
 
 def main(refines=REFINES):
     print(f"# per-step cost, Example 2 lattice, mode length ({common.machine()})")
-    rows, sizes, costs = [], [], []
+    rows, sizes, costs, cpu_costs = [], [], [], []
     for refine in refines:
         steps = 10 if refine <= 8 else (4 if refine <= 16 else 3)
         n, setup, per_step, cpu_step, share, method, note = measure(refine, steps)
         sizes.append(n)
         costs.append(per_step)
+        cpu_costs.append(cpu_step)
         rows.append([refine, n, f"{setup:.2f}", f"{1e3 * per_step:.1f}",
                      f"{1e3 * cpu_step:.1f}", f"{100 * share:.0f} %", method, note])
     common.table(["refine", "vertices", "setup s", "ms per step (wall)", "ms per step (cpu)",
                   "linear solve", "solver", "note"], rows)
-    ok = np.isfinite(costs)
-    if ok.sum() >= 2:
-        p = np.polyfit(np.log(np.array(sizes)[ok]), np.log(np.array(costs)[ok]), 1)[0]
-        print(f"fitted exponent p (time ~ n^p) over {ok.sum()} sizes: {p:.2f}")
-        big = np.array(sizes)[ok][-2:], np.array(costs)[ok][-2:]
-        if len(big[0]) == 2:
-            q = np.log(big[1][1] / big[1][0]) / np.log(big[0][1] / big[0][0])
-            print(f"exponent between the two largest sizes: {q:.2f}")
+    for label, values in (("wall", costs), ("cpu", cpu_costs)):
+        values = np.array(values)
+        ok = np.isfinite(values)
+        if ok.sum() < 2:
+            continue
+        n = np.array(sizes)[ok]
+        p = np.polyfit(np.log(n), np.log(values[ok]), 1)[0]
+        q = np.log(values[ok][-1] / values[ok][-2]) / np.log(n[-1] / n[-2])
+        print(f"fitted exponent p (time ~ n^p, {label} time) over {ok.sum()} sizes: {p:.2f}; "
+              f"between the two largest sizes: {q:.2f}")
     return sizes, costs
 
 
