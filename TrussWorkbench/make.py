@@ -90,9 +90,14 @@ def make_patch(boundary, divisions=(10, 10), pattern="grid", initial="coons", na
     return obj
 
 
-def make_network(patch, families=("diagonals", "antidiagonals", "boundary"), name="CurveNetwork"):
-    """The CurveNetwork of the named curve families of a Patch."""
+def make_network(patch, families=None, name="CurveNetwork"):
+    """The CurveNetwork of the named curve families of a Patch; by default the families the
+    spec uses for the patch's pattern (grid: rows, columns, boundary; diamond: diagonals,
+    antidiagonals, boundary; annulus: rings, meridians)."""
     from .objects.network import CurveNetwork
+    from .spec import DEFAULT_FAMILIES
+    if families is None:
+        families = DEFAULT_FAMILIES.get(patch.Pattern, ("boundary",))
     obj = patch.Document.addObject("Part::FeaturePython", name)
     CurveNetwork(obj)
     obj.Patch = patch

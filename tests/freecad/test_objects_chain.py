@@ -207,3 +207,18 @@ def test_one_smooth_closed_edge_is_cut_into_four_equal_arcs(doc):
     np.testing.assert_allclose(lengths, 0.5 * np.pi * 50.0, atol=chord)
     np.testing.assert_allclose(np.linalg.norm(as_array(boundary.CornerPoints), axis=1), 50.0,
                                atol=1e-9)
+
+
+def test_network_defaults_to_the_families_of_the_patch_pattern(doc, build):
+    A, B, C, D = (0, 0, 0), (10, 0, 0), (10, 10, 4), (0, 10, 0)
+    sketches = [build.line_sketch(doc, P, Q, f"S{k}") for k, (P, Q) in
+                enumerate([(A, B), (B, C), (C, D), (D, A)])]
+    doc.recompute()
+    boundary = tw.make_boundary(doc, sketches)
+    grid = tw.make_patch(boundary, divisions=(4, 3), pattern="grid")
+    diamond = tw.make_patch(boundary, divisions=(4, 3), pattern="diamond", name="Diamond")
+    grid_network, diamond_network = tw.make_network(grid), tw.make_network(diamond)
+    doc.recompute()
+    assert_valid(grid_network, diamond_network)
+    assert list(grid_network.Families) == ["rows", "columns", "boundary"]
+    assert list(diamond_network.Families) == ["diagonals", "antidiagonals", "boundary"]
