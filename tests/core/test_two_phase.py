@@ -32,8 +32,8 @@ def make_patch(divisions):
 
 @pytest.fixture(scope="module")
 def fine_reference():
-    """An independent, finer minimal surface: the flow on the lattice refined 6 times."""
-    fine = make_patch((66, 36))
+    """An independent, finer minimal surface: the flow on the lattice refined 8 times."""
+    fine = make_patch((88, 48))
     result = minimal_surface_flow(fine, FlowSettings(time_step=6.25e-3, steps=400), 1e-5)
     assert result.converged
     return ReferenceSurface(result.V, fine.mesh.F)
