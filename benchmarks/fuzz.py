@@ -424,10 +424,14 @@ def asked_for_a_long_run(text, folder):
     except Exception:
         return False
     n, m = spec.mesh.divisions
-    refine = spec.flow.refine if spec.flow.method == "two-phase" else 1
-    vertices = (n * refine + 1) * (2 * m * refine + 1)
+    vertices = (n + 1) * (2 * m + 1)
     substeps = max(1, math.ceil(spec.redistribution.omega * spec.flow.time_step))
-    return spec.flow.steps * substeps * vertices > LONG_RUN_WORK
+    work = spec.flow.steps * substeps * vertices
+    if spec.flow.method == "two-phase":
+        # the fine flow runs up to core.two_phase.FINE_STEPS steps on refine^2 the vertices
+        from TrussWorkbench.core.two_phase import FINE_STEPS
+        work += FINE_STEPS * vertices * spec.flow.refine ** 2
+    return work > LONG_RUN_WORK
 
 
 class Tally:

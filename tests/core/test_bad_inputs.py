@@ -353,3 +353,62 @@ def test_the_papers_start_is_accepted_on_the_diamond_lattice():
                                flow=dataclasses.replace(spec.flow, steps=15))
     solution = solve_spec(spec)
     assert solution.report["mesh"] == {"vertices": 163, "faces": 276, "edges": 438}
+
+
+TWO_PHASE = """
+name = "two-phase"
+units = "m"
+[boundary]
+topology = "disk"
+[[boundary.sides]]
+points = [[0, 1, 0], [0, 0.5, -0.25], [0, 0, -0.5]]
+[[boundary.sides]]
+x = "t"
+y = "1"
+z = "0"
+range = [0, 1]
+[[boundary.sides]]
+x = "1"
+y = "1 - t"
+z = "0.1*sin(pi*t)"
+range = [0, 1]
+[[boundary.sides]]
+x = "1 - t"
+y = "0"
+z = "-0.5*t"
+range = [0, 1]
+[mesh]
+divisions = [3, 5]
+pattern = "diamond"
+[flow]
+method = "two-phase"
+refine = 2
+time_step = 0.02
+steps = 11
+[redistribution]
+mode = "uniform"
+omega = 50
+families = ["diagonals", "antidiagonals"]
+"""
+
+
+def test_a_warning_names_a_key_that_helps():
+    """When the two-phase method's fine flow does not settle, the warning's advice must be a
+    key that changes it: the fine flow takes at most core.two_phase.FINE_STEPS steps whatever
+    flow.steps is, so "raise flow.steps" cannot help."""
+    import dataclasses
+    import tomllib
+    from TrussWorkbench.core.pipeline import solve_spec
+    from TrussWorkbench.spec import parse_spec
+    spec = parse_spec(tomllib.loads(TWO_PHASE))
+    first = solve_spec(spec)
+    unsettled = [w for w in first.report["warnings"] if "fine flow" in w]
+    if not unsettled:
+        return   # nothing to advise on
+    more_steps = dataclasses.replace(spec, flow=dataclasses.replace(spec.flow, steps=50))
+    second = solve_spec(more_steps)
+    fine_steps = [s["steps"] for s in (first.report.get("phases") or [])[:1]] + \
+        [s["steps"] for s in (second.report.get("phases") or [])[:1]]
+    if "raise flow.steps" in unsettled[0]:
+        assert len(set(fine_steps)) == 2, \
+            f"raising flow.steps left the fine flow at {fine_steps} steps: {unsettled[0]}"
