@@ -94,12 +94,28 @@ def test_ctrl_c_stops_solve_during_heavy_substeps(tmp_path):
     check_interrupted(code, stderr, latency, "solve, 40 sub-steps per step")
 
 
-def test_ctrl_c_stops_run_and_writes_no_document(tmp_path):
+def folder_bytes(folder):
+    """{file name: sha256} of a folder's files."""
+    import hashlib
+    found = {}
+    for name in sorted(os.listdir(folder)):
+        with open(os.path.join(folder, name), "rb") as stream:
+            found[name] = hashlib.sha256(stream.read()).hexdigest()
+    return found
+
+
+def test_ctrl_c_during_run_leaves_the_previous_outputs_as_they_were(tmp_path):
+    """A finished run's document and exports, then the same spec run again (longer) and
+    interrupted: exit 130, and the folder holds exactly the earlier files, byte for byte."""
     out = tmp_path / "out"
+    short = long_spec(str(tmp_path), steps=5)
+    done = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run", short, "--out", str(out),
+                           "--quiet"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    before = folder_bytes(out)
+    assert "example2.FCStd" in before and "example2-cutlist.csv" in before
     code, stderr, latency = interrupt_mid_solve(
         [PYTHON, "-m", "TrussWorkbench", "run", long_spec(str(tmp_path)), "--out", str(out)],
         wait_for="step")
     check_interrupted(code, stderr, latency, "run (FreeCAD document)")
-    written = sorted(os.listdir(out)) if out.exists() else []
-    assert not [name for name in written if name.endswith((".FCStd", ".step", ".csv", ".json"))], \
-        written
+    assert folder_bytes(out) == before
