@@ -39,6 +39,25 @@ if ! "$PY" -c "import openmesh" 2>/dev/null; then
   "$PY" -c "import openmesh" || { echo "setup: openmesh does not import after install" >&2; exit 1; }
 fi
 
+# CHOLMOD (scikit-sparse 0.4.12; 0.5 does not build against Debian's SuiteSparse) is an optional
+# accelerator of the linear solve: the solver falls back to scipy alone when it is missing, so
+# a failed build only warns.
+if ! "$PY" -c "import sksparse.cholmod" 2>/dev/null; then
+  if ! dpkg-query -W -f='${Status}' libsuitesparse-dev 2>/dev/null | grep -q "install ok installed"; then
+    DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq libsuitesparse-dev >/dev/null 2>&1 || true
+  fi
+  wheel=$(ls "$cache"/wheels/scikit_sparse-0.4.12-*.whl 2>/dev/null | head -n 1 || true)
+  if [ -z "$wheel" ]; then
+    echo "setup: building the scikit-sparse 0.4.12 wheel (CHOLMOD, about a minute, cached)"
+    "$PY" -m pip wheel -q --no-deps -w "$cache/wheels" "scikit-sparse==0.4.12" >/dev/null 2>&1 || true
+    wheel=$(ls "$cache"/wheels/scikit_sparse-0.4.12-*.whl 2>/dev/null | head -n 1 || true)
+  fi
+  if [ -n "$wheel" ]; then
+    "${sudo_cmd[@]}" "$PY" -m pip install -q --no-deps --break-system-packages --root-user-action=ignore "$wheel" || true
+  fi
+  "$PY" -c "import sksparse.cholmod" 2>/dev/null || echo "setup: warning: CHOLMOD unavailable, the solver uses scipy alone"
+fi
+
 # FreeCAD 0.20 reads ~/.FreeCAD/Mod, 0.21 and later ~/.local/share/FreeCAD/Mod.
 for mod in "$HOME/.FreeCAD/Mod" "$HOME/.local/share/FreeCAD/Mod"; do
   mkdir -p "$mod"
