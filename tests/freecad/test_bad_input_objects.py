@@ -172,8 +172,14 @@ CHILD_PRELUDE = textwrap.dedent("""
     FreeCAD = ensure_freecad()
     import Mesh
     import TrussWorkbench as tw
+    from TrussWorkbench.core.errors import TrussError
     doc = FreeCAD.newDocument("child")
-    nan = float("nan")
+    nan, inf = float("nan"), float("inf")
+    def refused(error):   # make_* refusing the input outright is as good as an invalid object
+        print("INVALID")
+        print("STATUS Error: " + " ".join(str(error).split()))
+        sys.stdout.flush()
+        os._exit(0)
     def report(obj):
         print("VALID" if obj.isValid() else "INVALID")
         print("STATUS " + obj.Status)
@@ -185,10 +191,36 @@ SUBPROCESS_CASES = {
     "nan_point": ("""
         sides = [[[0, 0, 0], [0, 1000, 0]], [[0, 1000, 0], [500, 1000, nan], [1000, 1000, 0]],
                  [[1000, 1000, 0], [1000, 0, 0]], [[1000, 0, 0], [0, 0, 0]]]
-        boundary = tw.make_boundary(doc, sides)
+        try:
+            boundary = tw.make_boundary(doc, sides)
+        except TrussError as error:
+            refused(error)
         doc.recompute()
         report(boundary)
         """, ["NaN"]),
+    # Part.makePolygon drops an infinite point without a word: the boundary must not be
+    # built silently without it
+    "inf_point": ("""
+        sides = [[[0, 0, 0], [0, 1000, 0]], [[0, 1000, 0], [500, 1000, inf], [1000, 1000, 0]],
+                 [[1000, 1000, 0], [1000, 0, 0]], [[1000, 0, 0], [0, 0, 0]]]
+        try:
+            boundary = tw.make_boundary(doc, sides)
+        except TrussError as error:
+            refused(error)
+        doc.recompute()
+        report(boundary)
+        """, ["inf"]),
+    # a polyline side whose points coincide: OCC's makePolygon raises an OCCError
+    "zero_length_side": ("""
+        sides = [[[0, 0, 0], [0, 1000, 0]], [[0, 1000, 0], [1000, 1000, 0]],
+                 [[1000, 1000, 0], [1000, 0, 0]], [[1000, 0, 0], [1000, 0, 0]]]
+        try:
+            boundary = tw.make_boundary(doc, sides)
+        except TrussError as error:
+            refused(error)
+        doc.recompute()
+        report(boundary)
+        """, ["side 4"]),
     "nan_mesh": ("""
         V = [[0, 0, 0], [1000, 0, 0], [1000, 1000, nan], [0, 1000, 0]]
         mesh = Mesh.Mesh([[FreeCAD.Vector(*V[i]) for i in f] for f in [[0, 1, 2], [0, 2, 3]]])
@@ -231,6 +263,9 @@ def test_crash_prone_bad_input_in_a_child_process(case, build):
         done = build.run_python(CHILD_PRELUDE + textwrap.dedent(code), timeout=CHILD_TIMEOUT)
     except Exception as error:  # subprocess.TimeoutExpired: FreeCAD hung on the input
         pytest.fail(f"{case}: FreeCAD gave no answer within {CHILD_TIMEOUT:g} s ({error})")
+    if done.returncode != 0 and "Traceback" in done.stderr:
+        last = done.stderr.strip().splitlines()[-1]
+        pytest.fail(f"{case}: a non-TrussError escaped to the script: {last}")
     assert done.returncode == 0, f"FreeCAD crashed (exit {done.returncode}): {done.stderr[-800:]}"
     lines = done.stdout.splitlines()
     assert "INVALID" in lines, done.stdout + done.stderr
