@@ -101,3 +101,30 @@ def test_the_comparison_sees_a_one_ulp_change(reports):
     group = changed["members"]["groups"][0]
     group["length"] = float(np.nextafter(group["length"], np.inf))
     assert without_timings(changed) != without_timings(reports["example2", 0])
+
+
+def run_report(spec, out, hash_seed):
+    environment = dict(os.environ, PYTHONHASHSEED=str(hash_seed))
+    done = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run", spec, "--quiet", "--out", out],
+                          cwd=ROOT, env=environment, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    with open(os.path.join(out, "example2-report.json"), encoding="utf-8") as stream:
+        report = json.load(stream)
+    with open(os.path.join(out, "example2-cutlist.csv"), "rb") as stream:
+        cutlist = stream.read()
+    return report, cutlist
+
+
+def test_two_runs_of_the_document_give_identical_reports_and_cut_lists(tmp_path):
+    """``run`` (the FreeCAD document) twice: the same report but for timings, the same cut list
+    byte for byte."""
+    spec = short_spec(str(tmp_path), "example2")
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        jobs = [pool.submit(run_report, spec, str(tmp_path / f"out{k}"), seed)
+                for k, seed in enumerate((3, 777))]
+    (first, first_csv), (second, second_csv) = (job.result() for job in jobs)
+    assert first["members"]["count"] == 438
+    # the report lists where its files went: the two output folders differ by design
+    assert set(first.pop("files")) == set(second.pop("files"))
+    assert without_timings(first) == without_timings(second)
+    assert first_csv == second_csv and len(first_csv) > 1000
