@@ -10,9 +10,9 @@ Per step n (geometry scaled to unit size, see ``_normalisation``):
    frozen (``CurveSweep.rate_model``: dh/dt = R alpha, exact to first order), and the points
    move once by the sum of their velocities: one alpha recursion and one sparse product per
    sub-step.  Measured on Example 2 (flow): SUBSTEP_LIMIT 2.5 oscillates (no convergence),
-   1.67 and 1.0 converge to the same state; 1.0 keeps a margin for the static model.  A node
-   moves by at most MAX_MOVE of its segments per sub-step, so a far-off start is worked off
-   over several steps instead of folding.  Boundary vertices glide in their side's arc length;
+   1.67 and 1.0 converge to the same state; 1.0 keeps a margin for the static model.  A vertex
+   moves by at most MAX_MOVE of its smallest triangle altitude per step, so a far-off start is
+   worked off over several steps instead of folding.  Boundary vertices glide in their side's arc length;
 3. (mean-curvature) (M/tau + L) S^n = M/tau S~ on the free vertices, the boundary at S~ --
    for k = 1 this is the paper's eq. 13-15, 30 exactly;
    (static) S^n = S~ with the free vertices projected onto the reference.
@@ -38,8 +38,9 @@ from .redistribution import CurveSweep, SideGlide
 
 SUBSTEP_LIMIT = 1.0     # omega * tau per explicit tangential sub-step (measured stable: 1.2)
 MAX_SUBSTEPS = 1000     # more per step means omega * tau is a typo, not a setting
+RECOVERY_STEPS = 20     # steps that keep the sub-steps of a recovery
 FLAT_STEPS = 10         # steps with the parameter-domain Laplacian after an S = 0 start
-MAX_MOVE = 0.25        # a sub-step moves a node by at most this fraction of its segments
+MAX_MOVE = 0.25         # a step moves a vertex by at most this fraction of its altitudes
 COLLAPSE = 1e-10        # a face smaller than this fraction of its initial area has collapsed
 MODELS = ("mean-curvature", "static")
 MODES = ("none", "uniform", "length")
@@ -153,6 +154,8 @@ class FlowSolver:
         self.fixed_ids = np.flatnonzero(boundary)
         self._build_assembly(n)
         self._state = None
+        self._recovery = (1, 0)           # (sub-step factor, until step)
+        self._recovered = []              # (step, sub-steps) of the redone steps
         self._reachable_checked = False
         double_area = self._face_state(self.X)[1]
         self.flat_weights = None
@@ -182,6 +185,9 @@ class FlowSolver:
         F, m = self.F, len(self.F)
         self.system = FreeBlockSystem(F, n, self.free_ids)
         self.solver = self.system.solver
+        # corners grouped by vertex (corner k of face f is entry k m + f): per-vertex minima
+        self._corner_order = np.argsort(F.T.ravel(), kind="stable")
+        self._corner_starts = np.searchsorted(F.T.ravel()[self._corner_order], np.arange(n))
         # vertex-face incidence (n, m): lumped areas and eq. 21 normals are sums over it
         self._vf = sp.csr_matrix((np.ones(3 * m), (F.T.ravel(), np.tile(np.arange(m), 3))),
                                  shape=(n, m))
@@ -240,12 +246,15 @@ class FlowSolver:
             return
         if not self._reachable_checked:
             self._check_reachable(X)
-        k = max(1, math.ceil(s.omega * self.tau / SUBSTEP_LIMIT - 1e-12))
+        base = max(1, math.ceil(s.omega * self.tau / SUBSTEP_LIMIT - 1e-12))
+        # after a recovery the doubled sub-steps are kept for RECOVERY_STEPS steps
+        factor = self._recovery[0] if self._recovery[1] > self.step_index else 1
+        k = base * factor
         for attempt in range(3):
             # a step whose motion flips or collapses a triangle is redone with more sub-steps
             try:
                 Xt, arclength = self._substeps(X, N, DS, k)
-            except NetworkError:          # two curve nodes met: the mesh folded
+            except NetworkError:          # the sub-steps closed a segment
                 k *= 2
                 continue
             X_new = self._implicit(Xt, w, M) if DS is not None else Xt
@@ -254,9 +263,9 @@ class FlowSolver:
             if not bad.any():
                 if self.glide is not None:
                     self.glide.commit(arclength)
-                if attempt:
-                    self.warnings.append(f"step {self.step_index + 1}: the tangential motion "
-                                         f"flipped a triangle; redone with {k} sub-steps")
+                if k > base * factor:
+                    self._recovery = (k // base, self.step_index + 1 + RECOVERY_STEPS)
+                    self._recovered.append((self.step_index + 1, k))
                 self._after_step(X_new, k, state)
                 return
             k *= 2
@@ -307,16 +316,17 @@ class FlowSolver:
         h, T, rate, beta_mid = sweep.rate_model(X, self.moving, normals, DS)
         # beta~ describes the surface's motion, not the sliding: kept over the sub-steps
         beta_inc = sweep.beta_increments(h, beta_mid)
-        h_ext = np.concatenate([h, [np.inf]])
-        cap = MAX_MOVE / dt * np.minimum(h_ext[sweep.prev_seg], h_ext[sweep.next_seg])
         total = np.zeros(len(T))
         for _ in range(k):
             alpha = sweep._alpha_from(h, beta_inc=beta_inc)
-            alpha = np.minimum(np.maximum(alpha, -cap), cap)
             total += alpha
             h = h + dt * spmm(rate, alpha)
             if not h.min() > 0:
                 raise NetworkError("the sub-steps close a segment")
+        # a vertex moves by at most MAX_MOVE of its smallest triangle altitude per step: three
+        # corners moving so cannot turn a (flat) triangle over
+        cap = MAX_MOVE / dt * self._altitudes()[sweep.nodes]
+        total = np.minimum(np.maximum(total, -cap), cap)
         Xt = X.copy()
         Xt[free] += dt * sweep.gather_velocity(total, T, self.free_map)
         if self.reference is not None:
@@ -327,6 +337,13 @@ class FlowSolver:
             arclength = glide.advance(glide.start(), total, dt)
             Xt[glide.vertices] = glide.points(arclength)
         return Xt, arclength
+
+    def _altitudes(self):
+        """(n,) the smallest altitude of the triangles at each vertex (current state)."""
+        edges, A2, _ = self._state
+        length = np.sqrt(np.concatenate([np.einsum("ij,ij->i", e, e) for e in edges]))
+        altitude = np.tile(A2, 3) / np.maximum(length, 1e-300)      # corner k: A2 / |e_k|
+        return np.minimum.reduceat(altitude[self._corner_order], self._corner_starts)
 
     def _vertex_normals(self, N):
         """(n, 3) eq. 21 from unit face normals N (m, 3)."""
@@ -402,6 +419,11 @@ class FlowSolver:
                 break
         self.snap_to_sides()
         seconds = time.perf_counter() - start
+        if self._recovered:
+            first, most = self._recovered[0][0], max(k for _, k in self._recovered)
+            self.warnings.append(
+                f"the tangential motion flipped triangles in {len(self._recovered)} step(s) "
+                f"(first at step {first}); they were redone with up to {most} sub-steps")
         error = self.history["length_error"][-1] if self.history["length_error"] else 0.0
         if s.mode != "none" and error > 0.01:
             what = f"prescribed length {s.length:g}" if s.mode == "length" else \

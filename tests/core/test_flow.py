@@ -87,10 +87,12 @@ def test_one_explicit_update_at_printed_settings_fails_and_says_so(monkeypatch):
     patch, network = example2()
     result = FlowSolver(patch, network, FlowSettings(steps=100, mode="uniform",
                                                      omega=800.0)).run()
-    # omega tau = 5 in one update oscillates (the motion cap keeps it from folding) ...
-    assert set(result.history["substeps"]) == {1}
-    assert result.history["length_error"][-1] > 0.1
+    # omega tau = 5 in one update oscillates and folds: the folds are detected, those steps
+    # redone with 2 and 4 sub-steps, and the run says that it did and that it missed
+    assert 4 in result.history["substeps"] and 1 in result.history["substeps"]
+    assert any("flipped triangles" in w for w in result.warnings)
     assert any("reached only within" in w for w in result.warnings)
+    assert np.isfinite(result.V).all()
     # ... and without the cap it folds at once: detected, redone with 2 and 4 sub-steps, then
     # reported
     monkeypatch.setattr(flow, "MAX_MOVE", 1e9)
@@ -172,3 +174,41 @@ def test_linear_solver_methods_agree(method):
     # the same pattern with new values (the flow's case), warm-started
     X2 = solver.solve(2 * A.data, B, guess=X)
     np.testing.assert_allclose(X2, X / 2, atol=1e-10)
+
+
+def test_static_model_at_printed_settings_on_a_cylinder():
+    """Section 5: omega = 1500, tau = 3.125e-3, 150 steps, projection after every step.  A
+    quarter cylinder x^2 + y^2 = 1 drawn with boundary nodes at equal *parameter* of
+    non-uniformly parametrised sides: the static remeshing makes every row and column uniform
+    and keeps every vertex on the cylinder (the reference's chordal error is 7.5e-5)."""
+    from TrussWorkbench.core.projection import ReferenceSurface
+    phi, z = np.meshgrid(np.linspace(0, np.pi / 2, 129), np.linspace(0, 1, 33), indexing="ij")
+    V_ref = np.column_stack([np.cos(phi).ravel(), np.sin(phi).ravel(), z.ravel()])
+    ids = np.arange(V_ref.shape[0]).reshape(phi.shape)
+    a, b, c, d = ids[:-1, :-1].ravel(), ids[1:, :-1].ravel(), ids[1:, 1:].ravel(), \
+        ids[:-1, 1:].ravel()
+    F_ref = np.vstack([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
+    quarter = "0.5*pi*t^2"        # non-uniform in arc length
+    formulas = [("1", "0", "t^3"), (f"cos({quarter})", f"sin({quarter})", "1"),
+                ("0", "1", "1-t^2"), (f"cos(0.5*pi*(1-t)^2)", f"sin(0.5*pi*(1-t)^2)", "0")]
+    patch = grid_patch(sides(formulas), (8, 6), spacing="parameter")
+    network = network_from_patch(patch, ["rows", "columns", "boundary"])
+    settings = FlowSettings(model="static", time_step=3.125e-3, steps=150, mode="uniform",
+                            omega=1500.0)
+    solver = FlowSolver(patch, network, settings, reference=ReferenceSurface(V_ref, F_ref))
+    before = solver.sweep.segment_lengths(patch.mesh.V)
+    result = solver.run()
+    sweep = solver.sweep
+    h = sweep.segment_lengths(result.V)
+    mean = np.add.reduceat(h, sweep.first_seg_of_curve) / sweep.seg_count
+    deviation = np.abs(h / mean[sweep.seg_curve] - 1)
+    spread_before = np.abs(before / (np.add.reduceat(before, sweep.first_seg_of_curve)
+                                     / sweep.seg_count)[sweep.seg_curve] - 1).max()
+    assert spread_before > 0.3 and deviation.max() < 2e-3
+    # ceil(1500 * 3.125e-3) = 5 sub-steps; the far-off start folds once in the first step,
+    # which is redone with 10 (kept for 20 steps), and the result says so
+    assert set(result.history["substeps"]) == {5, 10}
+    assert result.warnings == ["the tangential motion flipped triangles in 1 step(s) (first "
+                               "at step 1); they were redone with up to 10 sub-steps"]
+    radius = np.linalg.norm(result.V[:, :2], axis=1)
+    assert np.abs(radius - 1).max() < 1e-4
