@@ -5,12 +5,12 @@ Measured on this machine (2 cores): a 100 x 100 system costs 0.8 ms with ``splu`
 with a dense LAPACK Cholesky (``dpotrf``/``dpotrs``) when the machine is idle, but the dense
 path goes through the multithreaded OpenBLAS and took 7 ms per solve when the cores were
 shared (Example 2: 5.5 s of 800 steps), while a block Jacobi-preconditioned CG over the three
-coordinates, warm-started from the previous step, needs no BLAS threads and costs about the
-same CPU time (M / tau dominates, so it converges in 10-20 iterations).  So ``auto`` picks
-CHOLMOD when scikit-sparse is importable (it reuses the symbolic analysis of the fixed
-pattern), otherwise CG (faster than ``splu`` from small sizes up to 8k unknowns and beyond,
-DESIGN.md section 4), falling back to ``splu`` if CG does not converge.  "dense" and "splu"
-remain selectable.
+coordinates needs no BLAS threads and costs about the same CPU time: started from the
+previous step's implicit correction (``FreeBlockSystem``) it needs 3.4 iterations on average
+on Example 2.  So ``auto`` picks CHOLMOD when scikit-sparse is importable (one csc object, its
+symbolic analysis reused: 0.1 ms per solve on Example 2), otherwise CG (faster than ``splu``
+from small sizes up to 8k unknowns and beyond, DESIGN.md section 4), falling back to ``splu``
+if CG does not converge.  "dense" and "splu" remain selectable.
 """
 
 import numpy as np
