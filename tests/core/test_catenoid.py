@@ -53,3 +53,28 @@ def test_catenoid_area_second_order():
     waist = np.abs(result.V[:, 2]) < 1e-9
     assert waist.sum() == 32
     np.testing.assert_allclose(np.linalg.norm(result.V[waist, :2], axis=1), c, rtol=3e-3)
+
+
+def test_annulus_rings_glide_around_and_become_uniform():
+    """Closed boundary rings glide in their arc length (modulo the ring's length): ring 2 is
+    parametrised as t^2, so its vertices start bunched; uniform redistribution (eq. 6) on the
+    rings, meridians and both boundary rings evens every curve out, and the ring vertices stay
+    on their circles."""
+    from TrussWorkbench.core.network import network_from_patch
+    rings = [formula_side("cos(2*pi*t)", "sin(2*pi*t)", "-0.5", (0, 1), "ring 1"),
+             formula_side("1.3*cos(2*pi*t^2)", "1.3*sin(2*pi*t^2)", "0.5", (0, 1), "ring 2")]
+    patch = annulus_patch(rings, (24, 6), spacing="parameter")
+    network = network_from_patch(patch, ["rings", "meridians", "boundary"])
+    solver = FlowSolver(patch, network, FlowSettings(steps=400, mode="uniform", omega=800.0))
+    result = solver.run()
+    sweep = solver.sweep
+    h = sweep.segment_lengths(result.V)
+    mean = np.add.reduceat(h, sweep.first_seg_of_curve) / sweep.seg_count
+    assert np.abs(h / mean[sweep.seg_curve] - 1).max() < 2e-3
+    before = sweep.segment_lengths(patch.mesh.V)[sweep.side[sweep.seg_curve] == 1]
+    assert before.max() / before.min() > 5                     # ring 2 started bunched
+    for side, radius, z in ((0, 1.0, -0.5), (1, 1.3, 0.5)):
+        on = patch.vertex_side == side
+        np.testing.assert_allclose(np.linalg.norm(result.V[on, :2], axis=1), radius,
+                                   atol=1e-12)
+        np.testing.assert_allclose(result.V[on, 2], z, atol=1e-12)
