@@ -33,7 +33,7 @@ import scipy.sparse as sp
 from .errors import NetworkError, SolveCancelled, SolverError
 from .linsolve import FreeBlockSystem, spmm
 from .mesh import SurfaceMesh
-from .operators import cross
+from .operators import cotangent_weights_from, face_geometry
 from .redistribution import CurveSweep, SideGlide
 
 SUBSTEP_LIMIT = 1.0     # omega * tau per explicit tangential sub-step (measured stable: 1.2)
@@ -201,23 +201,11 @@ class FlowSolver:
 
     # -- one step ------------------------------------------------------------------------
     def _face_state(self, X):
-        """(edge vectors e0, e1, e2, doubled areas (m,), unit normals (m, 3)) of positions X."""
-        F = self.F
-        a, b, c = X[F[:, 0]], X[F[:, 1]], X[F[:, 2]]
-        e0, e1, e2 = c - b, a - c, b - a
-        C = cross(e1, e2)
-        A2 = np.sqrt(np.einsum("ij,ij->i", C, C))
-        N = C / np.where(A2 > 0, A2, 1.0)[:, None]
-        return (e0, e1, e2), A2, N
+        return face_geometry(X, self.F)
 
     @staticmethod
     def _weights(edges, A2):
-        """(3m,) half-cotangent weights of the edges (F1,F2), (F2,F0), (F0,F1) stacked."""
-        e0, e1, e2 = edges
-        dots = np.concatenate([np.einsum("ij,ij->i", e1, e2), np.einsum("ij,ij->i", e2, e0),
-                               np.einsum("ij,ij->i", e0, e1)])
-        area = np.tile(A2, 3)
-        return np.where(area > 0, -0.5 * dots / np.where(area > 0, area, 1.0), 0.0)
+        return cotangent_weights_from(edges, A2)
 
     def step(self):
         """One time step (the module docstring lists what it does)."""
@@ -375,25 +363,14 @@ class FlowSolver:
         hist["substeps"].append(substeps)
 
     def _length_error(self, h):
-        """Max relative deviation: from the target (prescribed inner segments) or from the
-        curve's mean (uniform curves); raises when a prescribed length is unreachable."""
-        sw = self.sweep
-        error = 0.0
-        if sw.target is not None and sw.seg_inner_prescribed.any():
-            inner = h[sw.seg_inner_prescribed]
-            error = float(np.max(np.abs(inner - sw.target)) / sw.target)
-            ends = h[sw.seg_first | sw.seg_last]
-            curve_of = sw.seg_curve[sw.seg_first | sw.seg_last]
-            short = ends < 0.1 * sw.target
-            if short.any() and self.step_index > FLAT_STEPS:
-                name = sw.curve_name(int(curve_of[np.argmax(short)]))
-                raise SolverError(
-                    f"curve {name}: the prescribed length {self.settings.length:g} cannot be "
-                    f"reached (its end segments shrink to zero); choose a shorter length")
-        if sw.seg_uniform.any():
-            mean = np.add.reduceat(h, sw.first_seg_of_curve) / sw.seg_count
-            dev = np.abs(h - mean[sw.seg_curve]) / mean[sw.seg_curve]
-            error = max(error, float(dev[sw.seg_uniform].max()))
+        """Max relative length deviation (CurveSweep.length_error); raises when the end
+        segments of a prescribed curve shrink towards zero (an unreachable length)."""
+        error, short = self.sweep.length_error(h)
+        if short is not None and self.step_index > FLAT_STEPS:
+            raise SolverError(
+                f"curve {self.sweep.curve_name(short)}: the prescribed length "
+                f"{self.settings.length:g} cannot be reached (its end segments shrink to "
+                "zero); choose a shorter length")
         return error
 
     # -- the whole run ---------------------------------------------------------------------

@@ -120,3 +120,24 @@ def mean_curvature_vector(V, F):
     M = barycentric_areas(V, F)
     out = -(L @ V)
     return np.divide(out, M[:, None], out=np.zeros_like(out), where=M[:, None] > 0)
+
+
+def face_geometry(V, F):
+    """((e0, e1, e2) edge vectors opposite each corner (m, 3), doubled areas (m,), unit face
+    normals (m, 3)): what a flow step needs of its faces, from one cross product."""
+    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    e0, e1, e2 = c - b, a - c, b - a
+    C = cross(e1, e2)
+    A2 = np.sqrt(np.einsum("ij,ij->i", C, C))
+    N = C / np.where(A2 > 0, A2, 1.0)[:, None]
+    return (e0, e1, e2), A2, N
+
+
+def cotangent_weights_from(edges, A2):
+    """(3m,) half-cotangent weights of the edges (F1,F2), (F2,F0), (F0,F1) stacked, from
+    ``face_geometry``'s edge vectors and doubled areas (0 on degenerate faces)."""
+    e0, e1, e2 = edges
+    dots = np.concatenate([np.einsum("ij,ij->i", e1, e2), np.einsum("ij,ij->i", e2, e0),
+                           np.einsum("ij,ij->i", e0, e1)])
+    area = np.tile(A2, 3)
+    return np.where(area > 0, -0.5 * dots / np.where(area > 0, area, 1.0), 0.0)

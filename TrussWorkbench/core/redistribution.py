@@ -188,6 +188,24 @@ class CurveSweep:
             "ij,ij->i", t[self._rate_row], T[self._rate_col])
         return h, T, self._rate, beta_mid
 
+    def length_error(self, h):
+        """(max relative deviation, short curve or None) for segment lengths h: from the
+        target on prescribed inner segments, from the curve's mean on uniform curves; `short`
+        is a prescribed curve whose end segments fell below a tenth of the target."""
+        error, short = 0.0, None
+        if self.target is not None and self.seg_inner_prescribed.any():
+            error = float(np.max(np.abs(h[self.seg_inner_prescribed] - self.target))
+                          / self.target)
+            ends = self.seg_first | self.seg_last
+            small = h[ends] < 0.1 * self.target
+            if small.any():
+                short = int(self.seg_curve[ends][np.argmax(small)])
+        if self.seg_uniform.any():
+            mean = np.add.reduceat(h, self.first_seg_of_curve) / self.seg_count
+            dev = np.abs(h - mean[self.seg_curve]) / mean[self.seg_curve]
+            error = max(error, float(dev[self.seg_uniform].max()))
+        return error, short
+
     @staticmethod
     def gather_velocity(alpha, T, vmap):
         """(k, 3) v_T on the vertices of ``velocity_map`` (one bincount instead of a sparse
