@@ -70,3 +70,18 @@ def test_table4_lengths(target, initial):
     assert np.isfinite(result.V).all()
     # a run that misses the length by more than 1 % says so
     assert bool(result.warnings) == (deviation > 0.01)
+
+
+def test_faster_redistribution_tightens_the_spread():
+    """Ten times the paper's omega (8000: 50 sub-steps of the segment lengths per step) brings
+    the worst case, 0.105, within 6e-3 (measured 5.10e-3; 0.1: 4.14e-3, 0.088: 4.05e-3): the
+    spread is what the tangential part of the discrete Laplacian leaves against omega."""
+    patch = diamond_patch(sides(), (11, 6))
+    network = network_from_patch(patch, FAMILIES)
+    solver = FlowSolver(patch, network, FlowSettings(
+        time_step=6.25e-3, steps=800, mode="length", omega=8000.0, length=0.105))
+    result = solver.run()
+    h = solver.sweep.segment_lengths(result.V)[solver.sweep.seg_inner_prescribed]
+    assert set(result.history["substeps"][10:]) == {50}
+    assert abs(h.mean() - 0.105) < 5e-5
+    assert np.abs(h - 0.105).max() / 0.105 < 6e-3
