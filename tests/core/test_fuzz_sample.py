@@ -106,7 +106,7 @@ HOSTILE_FORMULAS = {"huge-exponent": "t^1e9", "deep": "(" * 300 + "t" + ")" * 30
                     "too-long": "9" * 5000, "400-digits": "9" * 400,
                     "400-digits-times-t": "9" * 400 + "*t", "320-digit-exponent": "t^" + "9" * 320,
                     "import": "__import__('os')", "nul": "\x00", "10**400": "10**400",
-                    "1e999": "1e999"}
+                    "1e999": "1e999", "python-warning": "+100not t"}
 
 
 @pytest.mark.parametrize("text", list(HOSTILE_FORMULAS.values()), ids=list(HOSTILE_FORMULAS))
