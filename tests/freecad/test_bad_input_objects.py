@@ -115,6 +115,12 @@ CASES = {
                                       setattr(c.solver, "Length", 5000.0)),
                            "solver", ["5000 mm cannot be reached"]),
     # one step only: without the check each step is ceil(omega * 50) = 5000 sub-steps
+    # accepted by the pre-check, then the solver stops midway (end segments shrink to zero)
+    "solver_fails_midway": (lambda c: (setattr(c.solver, "Mode", "length"),
+                                       setattr(c.solver, "Omega", 800.0),
+                                       setattr(c.solver, "Steps", 300),
+                                       setattr(c.solver, "Length", 265.0)),
+                            "solver", ["265", "cannot be reached"]),
     "huge_time_step": (lambda c: (setattr(c.solver, "Steps", 1),
                                   setattr(c.solver, "TimeStep", 50.0)), "solver", ["TimeStep"]),
     "negative_diameter": (lambda c: setattr(c.truss, "Diameter", -20.0),
@@ -146,8 +152,7 @@ def test_bad_input_makes_the_object_invalid(case, doc):
     assert_invalid(target, *words)
     # what comes after the object at fault keeps its last good result
     if culprit in ("boundary", "patch", "network", "solver"):
-        assert np.array_equal(geometry.as_array(chain.solver.Vertices), vertices) or \
-            culprit == "solver" and len(chain.solver.Vertices) == len(vertices)
+        assert geometry.as_array(chain.solver.Vertices).tobytes() == vertices.tobytes()
     if culprit != "truss":
         assert chain.truss.Status == before[chain.truss.Name]
     assert chain.solver.Status.startswith("OK") or culprit == "solver"
