@@ -336,9 +336,73 @@ def mangled_text(draw):
     return text
 
 
+MESH_MARKER = "\n# ---- fuzz.obj ----\n"
+
+
+@st.composite
+def mesh_specs(draw):
+    """A static remeshing spec of an OBJ file: a height field grid, sometimes broken (faces
+    dropped, duplicated, degenerate, out of range, non-manifold, reversed; NaN coordinates;
+    junk lines).  The payload is the spec's TOML, MESH_MARKER and the OBJ text."""
+    k = draw(st.integers(2, 8))
+    heights = draw(st.lists(_float(-0.3, 0.3), min_size=(k + 1) ** 2, max_size=(k + 1) ** 2))
+    vertices = [[i / k, j / k, heights[i * (k + 1) + j]] for i in range(k + 1)
+                for j in range(k + 1)]
+    faces = []
+    for i in range(k):
+        for j in range(k):
+            a, b = i * (k + 1) + j, (i + 1) * (k + 1) + j
+            faces += [[a, b, b + 1], [a, b + 1, a + 1]]
+    vertex_lines = [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in vertices]
+    face_lines = [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in faces]
+    for _ in range(draw(st.integers(0, 2))):
+        action = draw(st.sampled_from(["drop", "duplicate", "repeat", "range", "nonmanifold",
+                                       "reverse", "nan", "junk", "quad", "drop vertex"]))
+        f = draw(st.integers(0, len(face_lines) - 1)) if face_lines else 0
+        if action == "drop" and face_lines:
+            del face_lines[f]
+        elif action == "duplicate" and face_lines:
+            face_lines.append(face_lines[f])
+        elif action == "repeat" and face_lines:
+            a = face_lines[f].split()[1]
+            face_lines.append(f"f {a} {a} {face_lines[f].split()[2]}")
+        elif action == "range":
+            face_lines.append(f"f 1 2 {len(vertex_lines) + draw(st.integers(1, 5))}")
+        elif action == "nonmanifold" and face_lines:
+            vertex_lines.append("v 0.5 0.5 1")
+            _, a, b, _ = face_lines[f].split()
+            face_lines.append(f"f {a} {b} {len(vertex_lines)}")
+        elif action == "reverse" and face_lines:
+            _, a, b, c = face_lines[f].split()
+            face_lines[f] = f"f {a} {c} {b}"
+        elif action == "nan":
+            v = draw(st.integers(0, len(vertex_lines) - 1))
+            vertex_lines[v] = "v " + draw(st.sampled_from(["nan 0 0", "0 inf 0", "1e309 0 0"]))
+        elif action == "junk":
+            face_lines.insert(f, draw(st.sampled_from(["f", "f 1", "vt 0 0", "x y z", "f a b c",
+                                                       "v 1 2", "f 0 1 2", "f -1 -2 -3"])))
+        elif action == "quad":
+            face_lines.append("f 1 2 3 4")
+        elif action == "drop vertex" and vertex_lines:
+            del vertex_lines[draw(st.integers(0, len(vertex_lines) - 1))]
+    pattern = draw(st.sampled_from(["grid", "diamond"]))
+    mode = draw(st.sampled_from(["uniform", "length"]))
+    divisions = [draw(st.integers(1, 6)), draw(st.integers(1, 6))]
+    spec = {"name": "mesh", "units": "m", "surface": {"file": "fuzz.obj"},
+            "mesh": {"divisions": divisions, "pattern": pattern},
+            "flow": {"model": "static", "steps": draw(st.integers(1, 10)),
+                     "time_step": draw(st.sampled_from([1e-3, 6.25e-3, 0.02]))},
+            "redistribution": {"mode": mode, "omega": draw(st.sampled_from([50.0, 100.0, 800.0])),
+                               "families": draw(st.lists(st.sampled_from(FAMILIES[pattern]),
+                                                         min_size=1, unique=True))}}
+    if mode == "length":
+        spec["redistribution"]["length"] = float(f"{draw(_float(0.3, 2.0)) / max(divisions):.6g}")
+    return to_toml(spec) + MESH_MARKER + "\n".join(vertex_lines + face_lines) + "\n"
+
+
 SPEC_TEXT = st.one_of(valid_specs().map(to_toml), valid_specs().map(to_toml),
                       broken_specs().map(to_toml), broken_specs().map(to_toml), mangled_text(),
-                      st.binary(max_size=40).map(lambda b: b.decode("latin-1")))
+                      mesh_specs(), st.binary(max_size=40).map(lambda b: b.decode("latin-1")))
 
 
 # --------------------------------------------------------------------------- running a case
@@ -357,8 +421,12 @@ def check_spec(text, folder):
     from TrussWorkbench.core.pipeline import solve_spec
     from TrussWorkbench.spec import load_spec
     path = os.path.join(folder, "fuzz.toml")
+    text, _, mesh = text.partition(MESH_MARKER)
     with open(path, "w", encoding="utf-8", errors="surrogatepass") as stream:
         stream.write(text)
+    if mesh:
+        with open(os.path.join(folder, "fuzz.obj"), "w", encoding="utf-8") as stream:
+            stream.write(mesh)
     try:
         spec = load_spec(path)
     except TrussError:
@@ -375,8 +443,38 @@ def check_spec(text, folder):
     return "solved with warnings" if solution.report["warnings"] else "solved"
 
 
+class StderrCapture:
+    """Catch what a case writes to file descriptor 2 (Python and C++ alike: OpenMesh and
+    OpenCASCADE print there), which a user would see on the terminal."""
+
+    def __enter__(self):
+        sys.stderr.flush()
+        self.file = tempfile.TemporaryFile(mode="w+b")
+        self.saved = os.dup(2)
+        os.dup2(self.file.fileno(), 2)
+        return self
+
+    def __exit__(self, *exc):
+        sys.stderr.flush()
+        os.dup2(self.saved, 2)
+        os.close(self.saved)
+        self.file.seek(0)
+        self.text = self.file.read().decode("utf-8", "replace")
+        self.file.close()
+        return False
+
+
 def run_case(kind, payload, folder, timeout):
     """(outcome, detail) of one case; outcome names a failure kind when it failed."""
+    capture = StderrCapture()
+    with capture:
+        outcome, detail = _run_case(kind, payload, folder, timeout)
+    if capture.text.strip() and not outcome.startswith("FAIL"):
+        return "FAIL stray output on stderr", capture.text.strip().splitlines()[0][:150]
+    return outcome, detail
+
+
+def _run_case(kind, payload, folder, timeout):
     previous = signal.signal(signal.SIGALRM, _alarm)
     signal.setitimer(signal.ITIMER_REAL, timeout)
     try:
