@@ -26,7 +26,7 @@ SAMPLE = dict(max_examples=60, deadline=None, database=None, derandomize=True,
 
 def test_the_sample_has_no_failures():
     started = time.perf_counter()
-    tally = fuzz.fuzz(cases=120, timeout=5.0, derandomize=True)
+    tally = fuzz.fuzz(cases=200, timeout=5.0, derandomize=True)
     seconds = time.perf_counter() - started
     print(tally.table())
     print(f"{sum(tally.counts.values())} cases in {seconds:.1f} s")
@@ -76,6 +76,13 @@ def test_the_harness_reports_each_kind_of_failure(monkeypatch, tmp_path):
         return "expression ok"
     monkeypatch.setattr(fuzz, "check_expression", noisy)
     assert fuzz.run_case("expression", "t", folder, 5.0)[0] == "FAIL stray warning"
+
+    def c_library_prints(text):   # what OpenMesh does: write straight to file descriptor 2
+        os.write(2, b"PolyMeshT::add_face: complex edge\n")
+        return "expression ok"
+    monkeypatch.setattr(fuzz, "check_expression", c_library_prints)
+    outcome, detail = fuzz.run_case("expression", "t", folder, 5.0)
+    assert outcome == "FAIL stray output on stderr" and "complex edge" in detail
 
 
 def test_a_report_with_nan_is_a_failure(monkeypatch, tmp_path):
