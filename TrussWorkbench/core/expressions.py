@@ -146,7 +146,7 @@ def _literal_value(node):
         sign = -sign if isinstance(node.op, ast.USub) else sign
         node = node.operand
     if isinstance(node, ast.Constant) and _is_number(node.value):
-        return sign * float(node.value)
+        return sign * _as_float(node.value)
     return None
 
 
@@ -154,14 +154,22 @@ def _is_number(value):
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+def _as_float(value):
+    """A literal as a float; inf for an integer literal beyond float range (10**309 and up)."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf
+
+
 def _build(node, name, shown):
     """Turn an accepted node into a function of t; refuse anything else."""
     if isinstance(node, ast.Constant):
         if not _is_number(node.value):
             _refuse(name, shown, f"the constant {node.value!r}")
-        value = float(node.value)
+        value = _as_float(node.value)
         if not math.isfinite(value):
-            _refuse(name, shown, f"the number {node.value!r}")
+            _refuse(name, shown, "a number beyond the floating-point range")
         return lambda t: value
     if isinstance(node, ast.Name):
         if node.id == VARIABLE:
