@@ -70,10 +70,10 @@ def example2_chain(doc, steps=40):
     return boundary, patch, network, solver, truss
 
 
-def fingerprints(doc, folder):
+def fingerprints(doc, folder, solver_name="FormFinding"):
     """sha256 of the solver's exact vertices, of its Mesh (points and facets) and the bytes of
     the cut list CSV of the Truss."""
-    solver, truss = doc.getObject("FormFinding"), doc.getObject("Truss")
+    solver, truss = doc.getObject(solver_name), doc.getObject("Truss")
     vertices = geometry.as_array(solver.Vertices)
     points, facets = solver.Mesh.Topology
     mesh = np.array([[p.x, p.y, p.z] for p in points], dtype=np.float64).tobytes() + \
@@ -87,7 +87,7 @@ def fingerprints(doc, folder):
             "groups": [float(x) for x in truss.GroupLengths], "count": len(vertices)}
 
 
-def reopen_in_a_child(path, folder, build, force_rerun=True):
+def reopen_in_a_child(path, folder, build, force_rerun=True, solver_name="FormFinding"):
     """Open ``path`` in a fresh process, recompute (rerunning the solver when asked) and return
     the fingerprints and the solver's Runs."""
     code = textwrap.dedent(f"""
@@ -95,14 +95,14 @@ def reopen_in_a_child(path, folder, build, force_rerun=True):
         sys.path.insert(0, {os.path.join(ROOT, 'tests', 'freecad')!r})
         from test_roundtrip_migration import FreeCAD, fingerprints
         doc = FreeCAD.openDocument({path!r})
-        solver = doc.getObject("FormFinding")
+        solver = doc.getObject({solver_name!r})
         runs = solver.Runs
         if {force_rerun!r}:
             solver.InputHash = ""
         doc.recompute()
         bad = [o.Name + ": " + o.Status for o in doc.Objects
                if hasattr(o, "Status") and not o.isValid()]
-        out = fingerprints(doc, {folder!r})
+        out = fingerprints(doc, {folder!r}, {solver_name!r})
         out.update(runs_before=runs, runs_after=solver.Runs, invalid=bad)
         print("RESULT " + json.dumps(out))
         sys.stdout.flush()
@@ -127,6 +127,33 @@ def test_save_reopen_recompute_is_bit_identical(doc, tmp_path, build):
     for key in ("vertices", "mesh", "cutlist", "groups", "count"):
         assert after[key] == before[key], key
     assert before["count"] == 163
+
+
+def test_a_static_remeshing_document_from_run_round_trips(tmp_path, build):
+    """The document ``run`` writes for the Bezier example (a Remesh): reopened in a fresh
+    process with the solver forced to rerun, it gives the same bits as saved."""
+    import subprocess
+    with open(os.path.join(ROOT, "examples", "bezier-remesh.toml"), encoding="utf-8") as stream:
+        text = re.sub(r"(?m)^steps = \d+", "steps = 20", stream.read())
+    spec = tmp_path / "bezier.toml"
+    spec.write_text(text, encoding="utf-8")
+    out = tmp_path / "out"
+    done = subprocess.run(["/usr/bin/python3", "-m", "TrussWorkbench", "run", str(spec),
+                           "--out", str(out), "--quiet"], cwd=ROOT, capture_output=True,
+                          text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    path = str(next(out.glob("*.FCStd")))
+    doc = FreeCAD.openDocument(path)
+    try:
+        saved = fingerprints(doc, str(tmp_path), "Remesh")
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    child = tmp_path / "child"
+    child.mkdir()
+    after = reopen_in_a_child(path, str(child), build, solver_name="Remesh")
+    assert after["invalid"] == [] and after["runs_after"] == after["runs_before"] + 1
+    for key in ("vertices", "mesh", "cutlist", "groups", "count"):
+        assert after[key] == saved[key], key
 
 
 def test_reopen_without_changes_does_not_rerun_the_solver(doc, tmp_path, build):
