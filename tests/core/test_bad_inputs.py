@@ -159,7 +159,8 @@ def check_error_output(result, pieces):
     assert not others, f"stderr holds more than progress and the error: {others}"
     for piece in pieces:
         assert piece in errors[0], f"missing {piece!r} in: {errors[0]}"
-    assert not re.search(r"\d{25}", errors[0]), f"an unreadable number in: {errors[0][:300]}"
+    unquoted = re.sub(r"'[^']*'|\"[^\"]*\"", "", errors[0])    # the user's own text may be long
+    assert not re.search(r"\d{25}", unquoted), f"an unreadable number in: {errors[0][:300]}"
     assert not os.path.exists(result["report"]), "a report was written for a refused input"
     return errors[0]
 
