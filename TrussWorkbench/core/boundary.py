@@ -259,7 +259,12 @@ def chain_sides(sides, tolerance=None, count=4):
     labels = [_label(k, side) for k, side in enumerate(sides)]
     tolerance = _tolerance(sides, tolerance)
     for label, side in zip(labels, sides):
-        if np.linalg.norm(side.end - side.start) <= tolerance:
+        ends_apart = float(np.linalg.norm(side.end - side.start))
+        if ends_apart <= tolerance and ends_apart > 1e-9 * side.size:
+            raise BoundaryError(f"boundary: the gap tolerance {tolerance:.4g} is larger than "
+                                f"{label}, whose ends are {ends_apart:.4g} apart; lower the "
+                                "tolerance far below the side lengths")
+        if ends_apart <= tolerance:
             raise BoundaryError(f"boundary: {label} is closed (its ends meet); a disk needs open "
                                 "sides, use topology = \"annulus\" for rings")
     ordered, order = [sides[0]], [0]

@@ -10,6 +10,7 @@ Shapes: a compiled expression maps ``t`` (k,) float64 to (k,) float64.
 
 import ast
 import math
+import warnings
 
 import numpy as np
 
@@ -65,8 +66,11 @@ def compile_expression(text, name="expression"):
     # '^' is power here; Python would read it as xor with a lower precedence than '*'.
     source = text.replace("^", "**")
     try:
-        tree = ast.parse(source.strip(), mode="eval")
-    except (SyntaxError, ValueError, RecursionError, MemoryError) as exc:
+        with warnings.catch_warnings():
+            # "100not t" parses with a SyntaxWarning on stderr: refuse it like any bad syntax
+            warnings.simplefilter("error", SyntaxWarning)
+            tree = ast.parse(source.strip(), mode="eval")
+    except (SyntaxError, SyntaxWarning, ValueError, RecursionError, MemoryError) as exc:
         reason = getattr(exc, "msg", None) or type(exc).__name__
         raise ExpressionError(f"{name} {shown}: not a valid formula ({reason}); "
                               f"use {_ALLOWED}") from None

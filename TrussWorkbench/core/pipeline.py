@@ -148,7 +148,10 @@ def check_reachable_length(patch, network, target, units=""):
     curve_count = len(network.offsets) - 1
     curve_length = np.bincount(curve, weights=h, minlength=curve_count)
     inner_count = np.bincount(curve[inner], minlength=curve_count)
-    too_long = np.flatnonzero(controlled_curve & (inner_count * target >= curve_length))
+    # target >= length / count rather than count * target >= length: no overflow at 1e308
+    with np.errstate(divide="ignore"):
+        per_member = curve_length / inner_count
+    too_long = np.flatnonzero(controlled_curve & (inner_count > 0) & (target >= per_member))
     if too_long.size:
         worst = int(too_long[np.argmax(inner_count[too_long])])
         limit = float(np.min(curve_length[too_long] / inner_count[too_long]))
@@ -156,7 +159,7 @@ def check_reachable_length(patch, network, target, units=""):
         raise SpecError(f"redistribution.length = {target:g} {units} cannot be reached: curve "
                         f"{label} is about {curve_length[worst]:.4g} {units} long and its "
                         f"{inner_count[worst]} inner members alone would need "
-                        f"{inner_count[worst] * target:.4g}; choose a length below "
+                        f"{float(inner_count[worst]) * target:.4g}; choose a length below "
                         f"{limit:.4g} or change mesh.divisions")
     natural = float(np.median(h[inner]))
     low, high = (ratio * natural for ratio in REACHABLE_LENGTH_RATIO)

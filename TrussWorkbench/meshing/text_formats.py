@@ -75,7 +75,7 @@ def parse_text(path, extension, name):
                 if not words:
                     continue
                 if words[0] == "v":
-                    vertices.append([float(w) for w in words[1:4]])
+                    vertices.append(_xyz(words[1:]))
                 elif words[0] == "f":
                     ids = [int(w.split("/")[0]) for w in words[1:]]
                     faces.append([i - 1 if i > 0 else len(vertices) + i for i in ids])
@@ -87,7 +87,7 @@ def parse_text(path, extension, name):
             if len(counts) < 2:
                 (number, counts), first = body[1], 2
             nv, nf = int(counts[0]), int(counts[1])
-            vertices = [[float(x) for x in w[:3]] for number, w in body[first:first + nv]]
+            vertices = [_xyz(w) for number, w in body[first:first + nv]]
             faces = [[int(x) for x in w[1:1 + int(w[0])]]
                      for number, w in body[first + nv:first + nv + nf]]
         else:
@@ -101,6 +101,13 @@ def parse_text(path, extension, name):
         raise MeshError(f"{name}: face {short[0]} has fewer than three vertices; remove it")
     fans = [[face[0], face[k], face[k + 1]] for face in faces for k in range(1, len(face) - 1)]
     return V, np.array(fans, dtype=np.int64).reshape(-1, 3)
+
+
+def _xyz(words):
+    """x, y, z of a vertex line; ValueError (reported with the line) when fewer are given."""
+    if len(words) < 3:
+        raise ValueError("a vertex needs x, y and z")
+    return [float(w) for w in words[:3]]
 
 
 def _parse_ply(lines):
