@@ -18,6 +18,7 @@ strategies (benchmarks/fuzz_strategies.py).
 import argparse
 import math
 import os
+import re
 import signal
 import sys
 import tempfile
@@ -201,9 +202,10 @@ class Tally:
     def add(self, kind, payload, outcome, detail):
         self.counts[(kind, outcome)] += 1
         if outcome.startswith("FAIL"):
-            self.details[(outcome, detail[:160])] += 1
-            if len(self.examples[(outcome, detail[:160])]) < self.keep:
-                self.examples[(outcome, detail[:160])].append(payload)
+            key = (outcome, re.sub(r"\d+", "#", detail)[:160])   # one row per kind of failure
+            self.details[key] += 1
+            if len(self.examples[key]) < self.keep:
+                self.examples[key].append(payload)
 
     @property
     def failures(self):
