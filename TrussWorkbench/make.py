@@ -47,7 +47,7 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
                 first_formula = len(formula_list)
             formula_list.append(item)
         elif _is_points(item):
-            links.append((_polyline_feature(doc, item, f"{name}Side"), []))
+            links.append((_polyline_feature(doc, item, f"{name}Side", f"side {position + 1}"), []))
         elif isinstance(item, (tuple, list)) and len(item) == 2:
             target, subs = item
             links.append((target, [subs] if isinstance(subs, str) else list(subs)))
@@ -219,9 +219,11 @@ def _is_points(item):
         return False
 
 
-def _polyline_feature(doc, points, name):
+def _polyline_feature(doc, points, name, label):
     import Part
     from . import geometry
+    from .core.boundary import polyline_side
+    polyline_side(points, label)   # the core's checks (coincident points, NaN) before OCC's
     feature = doc.addObject("Part::Feature", name)
     feature.Shape = Part.makePolygon(geometry.vectors(points))
     return feature
