@@ -12,7 +12,7 @@ import numpy as np
 
 import FreeCAD
 
-from ..core.errors import SolveCancelled
+from ..core.errors import SolveCancelled, TrussError
 from ..core.flow import FlowSettings, FlowSolver
 from ..core.metrics import family_statistics, member_lengths
 from ..core.operators import total_area
@@ -91,6 +91,10 @@ def result_properties():
 
 def settings_of(obj, model):
     mode = obj.Mode
+    if mode != "none" and not float(obj.Omega) > 0:
+        # the spec refuses omega <= 0 too: with omega 0 nothing is redistributed, silently
+        raise TrussError(f"{obj.Label}: Omega must be positive for Mode {mode} (the paper "
+                         "uses 800); raise Omega or set Mode to none")
     return FlowSettings(model=model, time_step=float(obj.TimeStep), steps=int(obj.Steps),
                         tolerance=float(obj.Tolerance), mode=mode,
                         omega=float(obj.Omega) if mode != "none" else 0.0,
