@@ -111,7 +111,7 @@ def two_phase_form_finding(make_patch, divisions, refine, families, settings,
             the same time step with mode "none".
         fine_tolerance: largest normal speed |dS/dt . N| of a free vertex (unit-size
             geometry) that ends the fine flow.
-        fine_steps: most steps of the fine flow.
+        fine_steps: most steps of the fine flow (raised to settings.steps when that is more).
         progress, cancel: as FlowSolver.run (called for both phases in turn).
 
     Returns:
@@ -130,7 +130,8 @@ def two_phase_form_finding(make_patch, divisions, refine, families, settings,
     started = time.perf_counter()
     fine_patch = make_patch((refine * n, refine * m))
     fine_settings = FlowSettings(model="mean-curvature", time_step=settings.time_step,
-                                 steps=fine_steps, tolerance=fine_tolerance, mode="none",
+                                 steps=max(int(fine_steps), int(settings.steps)),
+                                 tolerance=fine_tolerance, mode="none",
                                  reference_length=settings.reference_length)
     fine_result = minimal_surface_flow(fine_patch, fine_settings, fine_tolerance, progress,
                                        cancel)
@@ -153,7 +154,8 @@ def two_phase_form_finding(make_patch, divisions, refine, families, settings,
     warnings = list(fine_result.warnings) + list(remesh_result.warnings)
     if not fine_result.converged:
         warnings.append(f"the fine flow did not slow to a normal speed of {fine_tolerance:g} "
-                        f"in {fine_result.steps} steps; raise flow.steps")
+                        f"in {fine_result.steps} steps; raise flow.time_step, or flow.steps "
+                        f"above {fine_result.steps}")
     return TwoPhaseResult(
         V=remesh_result.V, F=remesh_result.F, steps=fine_result.steps + remesh_result.steps,
         seconds=time.perf_counter() - started, history=remesh_result.history,
