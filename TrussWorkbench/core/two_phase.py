@@ -16,7 +16,7 @@ section 4).  Splitting the two concerns removes that coupling:
 """
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -31,18 +31,11 @@ FINE_STEPS = 2000           # at most
 
 
 @dataclass
-class TwoPhaseResult:
-    """FlowResult-like: ``V``, ``F``, ``steps``, ``seconds``, ``history``, ``warnings``,
+class TwoPhaseResult(FlowResult):
+    """A FlowResult whose ``V``, ``F``, ``steps``, ``seconds``, ``history``, ``warnings``,
     ``converged`` describe the whole run (steps and seconds of both phases, the history and
     convergence of the remeshing); the phases are kept for diagnostics."""
 
-    V: np.ndarray
-    F: np.ndarray
-    steps: int
-    seconds: float
-    history: dict = field(default_factory=dict)
-    warnings: list = field(default_factory=list)
-    converged: bool = False
     patch: object = None            # the coarse truss patch (its start on the fine surface)
     network: object = None
     fine_patch: object = None
