@@ -3,19 +3,21 @@ or the static remeshing of section 5 (beta = 0, projection after every step).
 
 Per step n (geometry scaled to unit size, see ``_normalisation``):
 1. cotangent weights W and lumped areas M from S^(n-1); v = Delta S = -L S / M on free vertices;
-2. the tangential motion S~ = S^(n-1) + tau v_T.  The explicit update is stable only up to
-   omega tau of about 1.2 (static) to 1.9 (flow) and the paper's settings have 5 (omega 800,
-   tau 6.25e-3) and 4.7 (1500, 3.125e-3), so it is done in k = ceil(omega tau / SUBSTEP_LIMIT)
-   sub-steps of tau / k.  The sub-steps iterate on the segment lengths with the step's tangents
-   frozen (``CurveSweep.rate_model``: dh/dt = R alpha, exact to first order), and the points
-   move once by the sum of their velocities: one alpha recursion and one sparse product per
-   sub-step.  Measured on Example 2 (flow): SUBSTEP_LIMIT 2.5 oscillates (no convergence),
-   1.67 and 1.0 converge to the same state; 1.0 keeps a margin for the static model.  A vertex
-   moves by at most MAX_MOVE of its smallest triangle altitude per step, so a far-off start is
-   worked off over several steps instead of folding.  Boundary vertices glide in their side's arc length;
-3. (mean-curvature) (M/tau + L) S^n = M/tau S~ on the free vertices, the boundary at S~ --
-   for k = 1 this is the paper's eq. 13-15, 30 exactly;
-   (static) S^n = S~ with the free vertices projected onto the reference.
+2. the explicit tangential update is stable only up to omega tau of about 1.2 (static) to 1.6
+   (flow) and the paper's settings have 5 (omega 800, tau 6.25e-3) and 4.7 (1500, 3.125e-3), so
+   a step is done in k = ceil(omega tau / SUBSTEP_LIMIT) sub-steps of dt = tau / k:
+   (mean-curvature) k sub-steps of the paper's eq. 13-15, 30 itself,
+   (M/dt + L) S_(j+1) = M/dt S_j + M v_T(S_j) on the free vertices, the boundary vertices at
+   S_j + dt v_T, with L and M of S^(n-1) factorised once (``_coupled_substeps``).  Its steady
+   state L S = M v_T(S) does not depend on dt, so omega keeps its meaning; k = 1 is eq. 13
+   exactly (it oscillates at the printed settings, tests/core/test_flow.py), k = 3 diverges
+   on Example 2, k = 4 and 5 reach the same state; SUBSTEP_LIMIT 1.0 keeps a margin.
+   (static) the sub-steps iterate on the segment lengths with the step's tangents frozen
+   (``CurveSweep.rate_model``: dh/dt = R alpha, exact to first order), the points move once
+   by the sum of their velocities and are projected onto the reference.
+   A vertex moves by at most MAX_MOVE of its smallest triangle altitude per (sub-)step, so a
+   far-off start is worked off over several steps instead of folding.  Boundary vertices
+   glide in their side's arc length.
 A step that flips (normal turned by more than 90 degrees) or collapses a triangle is redone
 with twice the sub-steps (twice more at most), then SolverError.  The paper's S = 0 start (all
 interior vertices at one point, cotangent weights 0/0) takes its first FLAT_STEPS steps with the
@@ -78,6 +80,10 @@ def _check_settings(s, network):
                           f"{', '.join(MODES)}")
     if not (s.time_step > 0 and math.isfinite(s.time_step)):
         raise SolverError(f"flow.time_step {s.time_step} must be a positive number")
+    if not math.isfinite(1e3 / s.time_step):
+        # M / tau overflows in the linear system (and tau / k in the sub-steps)
+        raise SolverError(f"flow.time_step {s.time_step:g} is too small to compute with; use "
+                          "a time step like the paper's 6.25e-3 (it is dimensionless)")
     if int(s.steps) < 0:
         raise SolverError(f"flow.steps {s.steps} must be zero or more")
     if s.mode != "none":
@@ -90,7 +96,7 @@ def _check_settings(s, network):
         if substeps > MAX_SUBSTEPS:
             raise SolverError(
                 f"redistribution.omega * flow.time_step = {s.omega * s.time_step:.4g} needs "
-                f"{substeps} tangential sub-steps per step (at most {MAX_SUBSTEPS}); lower "
+                f"{substeps:.3g} tangential sub-steps per step (at most {MAX_SUBSTEPS}); lower "
                 "redistribution.omega or flow.time_step (the paper: omega 800, tau 6.25e-3)")
     if s.mode == "length" and not (s.length is not None and s.length > 0):
         raise SolverError("redistribution.length must be a positive length in mode 'length'")
@@ -241,11 +247,13 @@ class FlowSolver:
         for attempt in range(3):
             # a step whose motion flips or collapses a triangle is redone with more sub-steps
             try:
-                Xt, arclength = self._substeps(X, N, DS, k)
+                if DS is not None:
+                    X_new, arclength = self._coupled_substeps(X, N, DS, k, w, M)
+                else:
+                    X_new, arclength = self._substeps(X, N, DS, k)
             except NetworkError:          # the sub-steps closed a segment
                 k *= 2
                 continue
-            X_new = self._implicit(Xt, w, M) if DS is not None else Xt
             state = self._face_state(X_new)
             bad = self._bad_faces(state, N)
             if not bad.any():
@@ -293,6 +301,50 @@ class FlowSolver:
                 f"cannot be reached: its {sw.seg_count[c] - 2} inner members would need "
                 f"{need[c] * self.scale:.4g} but the curve is {total[c] * self.scale:.4g} "
                 "long; choose a shorter length")
+
+    def _coupled_substeps(self, X, N, DS, k, w, M):
+        """(mean-curvature) eq. 13 in k sub-steps of dt = tau / k, the operator frozen at
+        S^(n-1) (one factorisation):  (M/dt + L) S_(j+1) = M/dt S_j + M v_T(S_j)  (eq. 14-16,
+        30).  alpha_w (eq. 29, 31) is evaluated from the current sub-step's segment lengths; the
+        tangents (eq. 18) and beta~ (eq. 20-26) are those of S^(n-1), like the operator: at a
+        steady state they are the same, so the steady state is still L S = M v_T(S).
+
+        Why whole sub-steps of eq. 13 and not sub-steps of the tangential motion alone: the
+        steady state of eq. 13 is L S = M v_T(S) whatever the time step, i.e. omega (target - h)
+        balances the tangential part of the discrete Laplacian with the paper's omega.  Letting
+        the segment lengths relax over the sub-steps first (omega dt = 1: they reach the target
+        inside the step) and applying the Laplacian once afterwards caps the relaxation rate
+        near 1/tau (160) instead of omega (800) and leaves a wider spread.  Example 2, max
+        relative deviation of the 200 members for 0.105 / 0.1 / 0.088 (the paper's units,
+        extra nodes on gamma_2/gamma_4): 1.5e-3 / 2.1e-3 / 6.6e-3 that way, 6.9e-4 / 9.2e-4 /
+        2.4e-3 here (Table 4: 7.5e-4 / 1.2e-3 / 3.0e-3; tests/core/test_example2.py).
+        dt omega <= SUBSTEP_LIMIT (1); 1.67 diverges.
+        """
+        dt = self.tau / k
+        glide, sweep, free = self.glide, self.sweep, self.free_ids
+        solve = self.system.factorize(w, M, dt)
+        normals = self._vertex_normals(N)
+        P, h, t_ext, T = sweep._geometry(X)
+        beta = sweep._beta_tilde(P, t_ext, T, h, normals[sweep.nodes], DS[sweep.nodes])
+        # beta~ describes the surface's motion, not the sliding: kept over the sub-steps
+        beta_inc = sweep.beta_increments(h, 0.5 * (beta[sweep.seg_a] + beta[sweep.seg_b]))
+        cap = MAX_MOVE / dt * self._altitudes()[sweep.nodes]
+        arclength = glide.start() if glide is not None else None
+        Xj = X.copy()
+        for j in range(k):
+            if j:
+                h = sweep.segment_lengths(Xj)
+                if not h.min() > 0:
+                    raise NetworkError("the sub-steps close a segment")
+            alpha = sweep._alpha_from(h, beta_inc=beta_inc)
+            # a sub-step moves a vertex by at most MAX_MOVE of its smallest altitude
+            np.clip(alpha, -cap, cap, out=alpha)
+            Xj[free] += dt * sweep.gather_velocity(alpha, T, self.free_map)
+            if glide is not None:
+                arclength = glide.advance(arclength, alpha, dt)
+                Xj[glide.vertices] = glide.points(arclength)
+            Xj = solve(Xj)
+        return Xj, arclength
 
     def _substeps(self, X, N, DS, k):
         """S~ = S + tau v_T in k explicit sub-steps of the segment lengths (frozen tangents,

@@ -92,6 +92,36 @@ class SPDSolver:
         self._previous = X
         return X
 
+    def factorize(self, data):
+        """A solve(B) -> X for A(data), factorised once: several right-hand sides in turn
+        (the flow's tangential sub-steps share one matrix)."""
+        if self.n == 0:
+            return np.zeros_like
+        if self.method == "dense":
+            A = np.zeros(self.n * self.n)
+            A[self._flat] = data
+            factor, info = lapack.dpotrf(A.reshape(self.n, self.n).T, lower=0, overwrite_a=1)
+            if info != 0:
+                raise SolverError("linear solve: the system matrix is not positive definite "
+                                  "(a triangle flipped or collapsed); use a smaller time step")
+            solve = lambda B: lapack.dpotrs(factor, B, lower=0)[0]  # noqa: E731
+        elif self.method == "cholmod":  # pragma: no cover - needs scikit-sparse
+            self._solve_cholmod(data, np.zeros((self.n, 1)))
+            solve = self._symbolic
+        elif self.method == "splu":
+            solve = splu(self.matrix(data).tocsc()).solve
+        else:
+            return lambda B: self.solve(data, B)
+
+        def checked(B):
+            X = solve(np.asarray(B, dtype=np.float64))
+            if not np.isfinite(X).all():
+                raise SolverError("linear solve produced NaN: the mesh degenerated; "
+                                  "use a smaller time step")
+            self._previous = X
+            return X
+        return checked
+
     def _solve_dense(self, data, B):
         A = np.zeros(self.n * self.n)
         A[self._flat] = data
@@ -206,6 +236,27 @@ class FreeBlockSystem:
     def laplacian_times(self, w, X):
         """(n, 3) L X for edge weights w (3m,)."""
         return spmm(self.incidence, w[:, None] * (X[self.edge_i] - X[self.edge_j]))
+
+    def factorize(self, w, M, tau):
+        """solve(B) -> B like ``solve(w, M, tau, B)`` but in place (B's free rows replaced, its
+        fixed rows kept), the matrix factorised once for several B (the flow's sub-steps)."""
+        if self.solver is None:
+            return lambda B: B
+        data = np.bincount(self.entry_pos, weights=w[self.entry_src] * self.entry_sgn,
+                           minlength=self.nnz)
+        free = self.free_ids
+        mass = (M[free] / tau)[:, None]
+        data[self.diag_pos] += mass[:, 0]
+        factor = self.solver.factorize(data)
+        w_fb = w[self.fb_src][:, None] if self.fb_src is not None else None
+
+        def solve(B):
+            rhs = mass * B[free]
+            if w_fb is not None:
+                rhs += spmm(self.fb_map, w_fb * B[self.fb_vertex])
+            B[free] = factor(rhs)
+            return B
+        return solve
 
     def solve(self, w, M, tau, B):
         """(n, 3): B with its free rows replaced by the solution (fixed rows kept)."""

@@ -87,19 +87,22 @@ def test_one_explicit_update_at_printed_settings_fails_and_says_so(monkeypatch):
     patch, network = example2()
     result = FlowSolver(patch, network, FlowSettings(steps=100, mode="uniform",
                                                      omega=800.0)).run()
-    # omega tau = 5 in one update oscillates and folds: the folds are detected, those steps
-    # redone with 2 and 4 sub-steps, and the run says that it did and that it missed
+    # omega tau = 5 in one update (the paper's eq. 13 as printed) oscillates: the motion cap
+    # keeps the triangles from folding, the segments never settle (measured 24 %), and the
+    # run says that it missed
+    assert set(result.history["substeps"]) == {1}
+    assert result.history["length_error"][-10:].min() > 0.1
+    assert any("reached only within" in w for w in result.warnings)
+    assert np.isfinite(result.V).all()
+    # ... and without the cap it folds: detected, those steps redone with 2 and 4 sub-steps,
+    # and the run says that it did and that it missed (measured 4.3 %)
+    monkeypatch.setattr(flow, "MAX_MOVE", 1e9)
+    result = FlowSolver(patch, network, FlowSettings(steps=100, mode="uniform",
+                                                     omega=800.0)).run()
     assert 4 in result.history["substeps"] and 1 in result.history["substeps"]
     assert any("flipped triangles" in w for w in result.warnings)
     assert any("reached only within" in w for w in result.warnings)
     assert np.isfinite(result.V).all()
-    # ... and without the cap it folds at once: detected, redone with 2 and 4 sub-steps, then
-    # reported
-    monkeypatch.setattr(flow, "MAX_MOVE", 1e9)
-    solver = FlowSolver(patch, network, FlowSettings(steps=100, mode="uniform", omega=800.0))
-    with pytest.raises(SolverError, match="flips or collapses"):
-        solver.run()
-    assert solver.step_index < 5 and np.isfinite(solver.V).all()
 
 
 def test_a_fold_that_cannot_be_recovered_raises(monkeypatch):
