@@ -58,7 +58,7 @@ def _float(low, high):
 def disk_sides(draw):
     """Four sides of a perturbed quadrilateral, as formulas or polylines, shuffled and
     reversed (chain_sides must sort them out)."""
-    scale = draw(st.sampled_from([1e-3, 1.0, 10.0, 1000.0]))
+    scale = draw(st.sampled_from([1e-3, 1.0, 10.0, 1000.0, 1.0, 1e-99, 1e-50, 1e50, 1e99]))
     corners = np.array([[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 0]], dtype=float)
     corners[:, :2] += np.array(draw(st.lists(_float(-0.2, 0.2), min_size=8, max_size=8))
                                ).reshape(4, 2)
@@ -214,6 +214,23 @@ def broken_specs(draw):
     return spec
 
 
+EXTREMES = [5e-324, 1e-300, 1e-150, 1e-99, 1e-12, 1e12, 1e99, 1e150, 1e300, 1.7e308]
+
+
+@st.composite
+def extreme_specs(draw):
+    """A valid spec with one number pushed to an extreme of double precision (same sign)."""
+    spec = draw(valid_specs())
+    numbers = [(path, value) for path, value in _paths(spec)
+               if isinstance(value, float) or (isinstance(value, int)
+                                               and not isinstance(value, bool))]
+    if numbers:
+        path, value = draw(st.sampled_from(numbers))
+        extreme = draw(st.sampled_from(EXTREMES))
+        _set(spec, path, -extreme if value < 0 else extreme)
+    return spec
+
+
 def _get(document, path):
     for key in path:
         document = document[key]
@@ -356,4 +373,5 @@ def mesh_specs(draw):
 
 SPEC_TEXT = st.one_of(valid_specs().map(to_toml), valid_specs().map(to_toml),
                       broken_specs().map(to_toml), broken_specs().map(to_toml), mangled_text(),
+                      extreme_specs().map(to_toml),
                       mesh_specs(), st.binary(max_size=40).map(lambda b: b.decode("latin-1")))
