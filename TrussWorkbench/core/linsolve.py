@@ -23,6 +23,7 @@ from .errors import SolverError
 DENSE_LIMIT = 0      # "auto" never picks dense: see the module docstring
 CG_RTOL = 1e-12      # relative residual per column
 CG_MAXITER = 2000
+FACTOR_LIMIT = 10000  # ``factorize`` with method "cg": an LU up to this many unknowns
 
 try:  # optional, never installed by us
     from sksparse.cholmod import analyze as _cholmod_analyze  # type: ignore
@@ -108,7 +109,9 @@ class SPDSolver:
         elif self.method == "cholmod":  # pragma: no cover - needs scikit-sparse
             self._solve_cholmod(data, np.zeros((self.n, 1)))
             solve = self._symbolic
-        elif self.method == "splu":
+        elif self.method == "splu" or self.n <= FACTOR_LIMIT:
+            # several right-hand sides: one LU beats one warm CG per right-hand side up to
+            # ~10k unknowns (Example 2 without CHOLMOD, 5 sub-steps: 2.3 s instead of 2.6 s)
             solve = splu(self.matrix(data).tocsc()).solve
         else:
             return lambda B: self.solve(data, B)

@@ -215,3 +215,26 @@ def test_static_model_at_printed_settings_on_a_cylinder():
                                "at step 1); they were redone with up to 10 sub-steps"]
     radius = np.linalg.norm(result.V[:, :2], axis=1)
     assert np.abs(radius - 1).max() < 1e-4
+
+
+@pytest.mark.parametrize("method, lu_limit", [("dense", 0), ("splu", 0), ("cg", 10000),
+                                              ("cg", 0)])
+def test_factorised_solve_matches_the_one_shot_solve(method, lu_limit, monkeypatch):
+    """FreeBlockSystem.factorize (one factorisation for the sub-steps) against solve()."""
+    from TrussWorkbench.core import linsolve
+    monkeypatch.setattr(linsolve, "FACTOR_LIMIT", lu_limit)
+    from TrussWorkbench.core.operators import cotangent_weights_from, face_geometry
+    patch, _ = example2()
+    mesh = patch.mesh
+    free = np.flatnonzero(~mesh.boundary_mask)
+    system = linsolve.FreeBlockSystem(mesh.F, mesh.vertex_count, free)
+    system.solver = linsolve.SPDSolver(system.solver.indptr, system.solver.indices, method)
+    edges, A2, _ = face_geometry(mesh.V, mesh.F)
+    w = cotangent_weights_from(edges, A2)
+    M = np.bincount(mesh.F.ravel(), np.repeat(A2 / 6.0, 3), mesh.vertex_count)
+    solve = system.factorize(w, M, 1e-3)
+    for shift in (0.0, 0.01):
+        B = mesh.V + shift
+        expected = system.solve(w, M, 1e-3, B)
+        assert np.abs(solve(B.copy()) - expected).max() < 1e-9
+        assert np.abs(expected[free] - B[free]).max() > 1e-6    # the solve did something
