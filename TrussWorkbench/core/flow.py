@@ -329,6 +329,7 @@ class FlowSolver:
         # beta~ describes the surface's motion, not the sliding: kept over the sub-steps
         beta_inc = sweep.beta_increments(h, 0.5 * (beta[sweep.seg_a] + beta[sweep.seg_b]))
         cap = MAX_MOVE / dt * self._altitudes()[sweep.nodes]
+        low = -cap
         arclength = glide.start() if glide is not None else None
         Xj = X.copy()
         for j in range(k):
@@ -338,7 +339,7 @@ class FlowSolver:
                     raise NetworkError("the sub-steps close a segment")
             alpha = sweep._alpha_from(h, beta_inc=beta_inc)
             # a sub-step moves a vertex by at most MAX_MOVE of its smallest altitude
-            np.clip(alpha, -cap, cap, out=alpha)
+            np.minimum(np.maximum(alpha, low, out=alpha), cap, out=alpha)
             Xj[free] += dt * sweep.gather_velocity(alpha, T, self.free_map)
             if glide is not None:
                 arclength = glide.advance(arclength, alpha, dt)

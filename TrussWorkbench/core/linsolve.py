@@ -117,7 +117,7 @@ class SPDSolver:
             return lambda B: self.solve(data, B)
 
         def checked(B):
-            X = solve(np.asarray(B, dtype=np.float64))
+            X = solve(B)
             if not np.isfinite(X).all():
                 raise SolverError("linear solve produced NaN: the mesh degenerated; "
                                   "use a smaller time step")
