@@ -238,21 +238,22 @@ def test_step_surface_needs_run(tmp_path):
 
 
 def test_boundary_tolerance_closes_small_gaps(tmp_path):
-    """A 1e-4 gap between sides 1 and 4: an error naming both ends by default, closed (the
-    joint at the midpoint) with boundary.tolerance = 1e-3."""
+    """gamma_4 (side 3 of examples/example2.toml) moved 1e-4 off its neighbours: an error
+    naming the ends by default, closed (the joint at the midpoint) with tolerance = 1e-3."""
     text = open(os.path.join(ROOT, "examples", "example2.toml")).read() \
         .replace('y = "1"\n', 'y = "1.0001"\n').replace("steps = 800", "steps = 5")
     strict = tmp_path / "strict.toml"
     strict.write_text(text)
     with pytest.raises(BoundaryError) as info:
         pipeline.solve_spec(load_spec(str(strict)))
-    assert "are 0.0001 apart" in str(info.value) and "side 1" in str(info.value)
+    assert "are 0.0001 apart" in str(info.value) and "side 3" in str(info.value)
     loose = tmp_path / "loose.toml"
     loose.write_text(text.replace("[boundary]\n", "[boundary]\ntolerance = 0.001\n"))
     solution = pipeline.solve_spec(load_spec(str(loose)))
-    corner = solution.patch.sides[0].end
+    # side 3 (gamma_4, reversed in the loop) ends where side 4 (gamma_1) starts
+    corner = solution.patch.sides[2].end
     np.testing.assert_allclose(corner, [0.0, 1.00005, 0.0], atol=1e-12)
-    np.testing.assert_allclose(solution.patch.sides[1].start, corner, atol=1e-15)
+    np.testing.assert_allclose(solution.patch.sides[3].start, corner, atol=1e-15)
 
 
 def test_two_phase_makes_the_diagonal_members_equal_to_round_off(tmp_path):

@@ -107,7 +107,9 @@ def test_example2_has_the_papers_settings():
     assert spec.redistribution.families == ("diagonals", "antidiagonals", "boundary")
     sides = spec.boundary.sides
     assert [s.kind for s in sides] == ["formula"] * 4
-    assert sides[0].z == "0.25*sin(pi*t)" and sides[0].range == (0.0, 1.0)
+    # side 1 is gamma_2 (the extra nodes on the straight sides), gamma_1 comes last
+    assert (sides[0].x, sides[0].y, sides[0].z) == ("t", "0", "0")
+    assert sides[3].z == "0.25*sin(pi*t)" and sides[3].range == (0.0, 1.0)
     lengths = {load_spec(os.path.join(EXAMPLES, f"example2-{tag}.toml")).redistribution.length
                for tag in ("0105", "0088")}
     assert lengths == {0.105, 0.088}
@@ -125,8 +127,8 @@ def test_example1_and_bezier_and_demo_settings():
         (1500.0, 3.125e-3, 150)
     demo = load_spec(os.path.join(EXAMPLES, "demo.toml"))
     assert demo.units == "m" and demo.redistribution.length == 1.0
-    # Every length of Example 2 scaled by 10: gamma_3 of the demo is 10 x gamma_3 of Example 2.
-    assert demo.boundary.sides[2].x == "10 - 0.5*(2*t-1)^2 + 0.5"
+    # Every length of Example 2 scaled by 10: gamma_3 (side 2) of the demo is 10 x gamma_3 of Example 2.
+    assert demo.boundary.sides[1].x == "10 - 0.5*(2*t-1)^2 + 0.5"
 
 
 def test_defaults_and_polyline_sides(tmp_path):
