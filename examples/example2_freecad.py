@@ -73,8 +73,10 @@ def line_sketch(doc, name, y):
 
 def build(doc, steps, method="coupled"):
     import TrussWorkbench as tw
-    sides = [curved_side(doc, "Gamma1", gamma_1), line_sketch(doc, "Gamma2", 0.0),
-             curved_side(doc, "Gamma3", gamma_3), line_sketch(doc, "Gamma4", SPAN)]
+    # gamma_2 first: the lattice's extra nodes then lie on the straight sides, the reading of
+    # the paper that reproduces its Table 4 (examples/example2.toml says more)
+    sides = [line_sketch(doc, "Gamma2", 0.0), curved_side(doc, "Gamma3", gamma_3),
+             line_sketch(doc, "Gamma4", SPAN), curved_side(doc, "Gamma1", gamma_1)]
     doc.recompute()
     boundary = tw.make_boundary(doc, sides)
     patch = tw.make_patch(boundary, divisions=(11, 6), pattern="diamond", initial="coons")
