@@ -24,11 +24,13 @@ TIME_STEP, OMEGA, STEPS, TARGET = 6.25e-3, 800.0, 800, 0.1
 
 
 def example2_sides():
+    """gamma_2 first, as examples/example2.toml: the lattice's extra nodes on the straight
+    sides (the reading of the paper that reproduces Table 4)."""
     return chain_sides([
-        formula_side("0.05*(2*t-1)^2 - 0.05", "t", "0.25*sin(pi*t)", name="gamma_1"),
         formula_side("t", "0", "0", name="gamma_2"),
         formula_side("1 - 0.05*(2*t-1)^2 + 0.05", "t", "0.25*sin(pi*t)", name="gamma_3"),
-        formula_side("t", "1", "0", name="gamma_4")])
+        formula_side("t", "1", "0", name="gamma_4"),
+        formula_side("0.05*(2*t-1)^2 - 0.05", "t", "0.25*sin(pi*t)", name="gamma_1")])
 
 
 def example2_patch(refine=1, sides=None):

@@ -158,7 +158,12 @@ class StraightforwardSolver:
         M = lumped_areas(X, F)
         DS = np.zeros_like(X)
         DS[self.free] = -(L @ X)[self.free] / M[self.free, None]
+        # eq. 13 in k sub-steps of tau/k, the operator from S^(n-1) (as core/flow.py)
         dt = self.tau / self.substeps
+        A = (sp.diags(M / dt) + L).tocsr()
+        A_free = A[self.free]
+        lu = splu(A_free[:, self.free].tocsc())
+        A_fixed = A_free[:, self.fixed]
         Xt = X.copy()
         for _ in range(self.substeps):
             vT, alphas = self.tangential_velocity(Xt, DS)
@@ -169,13 +174,9 @@ class StraightforwardSolver:
                 state[4] = s
                 Xt[vertices] = (side.evaluate(side.parameter_at(s * self.scale))
                                 - self.center) / self.scale
-        A = (sp.diags(M / self.tau) + L).tocsr()
-        A_ff = A[self.free][:, self.free]
-        rhs = M[self.free, None] / self.tau * Xt[self.free] - A[self.free][:, self.fixed] @ \
-            Xt[self.fixed]
-        X_new = Xt.copy()
-        X_new[self.free] = splu(A_ff.tocsc()).solve(rhs)
-        self.X = X_new
+            rhs = M[self.free, None] / dt * Xt[self.free] - A_fixed @ Xt[self.fixed]
+            Xt[self.free] = lu.solve(rhs)
+        self.X = Xt
 
     def run(self, steps):
         started = time.perf_counter()
