@@ -55,6 +55,7 @@ MESH_FILES = (".obj", ".off", ".ply", ".stl")
 STEP_FILES = (".step", ".stp")
 MAX_DIVISIONS = 2000
 MAX_TIME_STEP = 1.0
+MIN_TIME_STEP = 1e-9
 # Truss defaults are physical sizes (mm), converted to the spec's units.
 TRUSS_DEFAULTS_MM = {"diameter": 20.0, "wall": 2.0, "node_diameter": 50.0, "group_tolerance": 0.5}
 
@@ -332,6 +333,9 @@ def _flow(table, where):
         r.fail('flow.refine is only used with flow.method = "two-phase"; remove it')
     refine = r.integer("refine", 4, minimum=2, maximum=16)
     time_step = r.number("time_step", 6.25e-3, positive=True)
+    if time_step < MIN_TIME_STEP:   # the FreeCAD TimeStep property's floor: run and solve agree
+        r.fail(f"flow.time_step must be at least {MIN_TIME_STEP:g}, got {time_step!r}; the "
+               "paper uses 6.25e-3 (it is dimensionless)")
     if time_step > MAX_TIME_STEP:
         r.fail(f"flow.time_step is dimensionless (geometry scaled to unit size) and must be at "
                f"most {MAX_TIME_STEP}, got {time_step!r}; the paper uses 6.25e-3")

@@ -13,7 +13,7 @@ the reference surface.
 import numpy as np
 from scipy.special import comb
 
-from .boundary import Side, polyline_side
+from .boundary import MAX_COORDINATE, Side, polyline_side
 from .errors import SpecError
 from .lattices import diamond_lattice, grid_lattice
 from .mesh import SurfaceMesh
@@ -41,6 +41,11 @@ def control_net(rows, name="surface.bezier"):
                         f"{net.shape[0]} x {net.shape[1]}")
     if not np.isfinite(net).all():
         raise SpecError(f"{name}: a control point has a NaN or infinite coordinate")
+    largest = float(np.abs(net).max())
+    if largest > MAX_COORDINATE:
+        raise SpecError(f"{name}: control points up to {largest:.3g} are too large for double "
+                        f"precision arithmetic; use units that keep them below "
+                        f"{MAX_COORDINATE:.0e}")
     return net
 
 

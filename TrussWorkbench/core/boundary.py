@@ -15,7 +15,8 @@ from .expressions import compile_expression, evaluate_checked
 
 TABLE_SAMPLES = 4097          # arclength table of a formula side (odd: Richardson on pairs)
 RELATIVE_TOLERANCE = 1e-6     # default gap tolerance, times the loop's bounding-box diagonal
-MAX_COORDINATE = 1e100         # beyond this, squared distances overflow
+MAX_COORDINATE = 1e75          # beyond this, fourth powers (segment distances, areas) overflow
+MIN_EXTENT = 1e-60            # below this, areas and curvatures underflow to 0
 CROSSING_SAMPLES = 64         # segments per side in the coarse crossing test
 
 
@@ -139,6 +140,11 @@ def _check_magnitude(points, name):
         raise BoundaryError(f"{name}: coordinates up to {largest:.3g} are too large for double "
                             f"precision arithmetic; use units that keep them below "
                             f"{MAX_COORDINATE:.0e}")
+    extent = float(np.ptp(points, axis=0).max()) if len(points) else 0.0
+    if 0.0 < extent < MIN_EXTENT:
+        raise BoundaryError(f"{name}: it spans only {extent:.3g}, too small for double "
+                            f"precision arithmetic; use units that make it larger than "
+                            f"{MIN_EXTENT:.0e}")
 
 
 def _arclength_table(points):
