@@ -95,6 +95,10 @@ class BaseProxy:
             message = _one_line(error)
             for key, name in SPEC_KEYS_AS_PROPERTIES:
                 message = message.replace(key, name)
+            # the core names its layer ("boundary: ..."); the label says it better
+            kind = type(self).__name__.lower()
+            if message.lower().startswith(kind + ": "):
+                message = message[len(kind) + 2:]
             if not message.startswith(obj.Label):
                 message = f"{obj.Label}: {message}"
             obj.Status = f"Error: {message}"

@@ -164,7 +164,9 @@ def test_crash_prone_cases_fail_cleanly_in_a_child_process(build):
              and line.split()[0] in ("Flat", "FlatPatch", "FlatFlow", "ThinNodes", "BadRemesh",
                                      "WrongPattern", "SquareFlow")}
     assert len(lines) == 7, result.stdout
-    expected = {"Flat": ["Flat: boundary:", "cross", "simple loop"],
+    # the label replaces the core's "boundary:" prefix (no "Flat: boundary: ...")
+    assert ": boundary:" not in lines["Flat"], lines["Flat"]
+    expected = {"Flat": ["Flat: ", "cross", "simple loop"],
                 "ThinNodes": ["node_diameter 1.0 must be larger", "member diameter 2.0"],
                 "BadRemesh": ["BadRemesh:", "4 sides"],
                 "WrongPattern": ["annulus does not fit the disk boundary"],
