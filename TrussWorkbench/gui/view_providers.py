@@ -12,6 +12,7 @@ palette of the fabrication PNG, and the node spheres are dark grey.
 import FreeCAD
 import FreeCADGui
 
+from ..objects.base import Stateless
 from .resources import icon_path
 from .selection import kind
 
@@ -24,7 +25,7 @@ NETWORK_LINE_WIDTH = 4.0
 BOUNDARY_LINE_WIDTH = 3.0
 
 
-class ViewProviderTruss:
+class ViewProviderTruss(Stateless):
     """Shared behaviour: icon, double-click opens the parameter panel, inputs as children."""
 
     icon = "TrussWorkbench"
@@ -91,15 +92,6 @@ class ViewProviderTruss:
 
     def onChanged(self, vobj, prop):
         pass
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
 
 
 class ViewProviderBoundary(ViewProviderTruss):

@@ -68,7 +68,21 @@ def add_properties(obj, table):
     return added
 
 
-class BaseProxy:
+class Stateless:
+    """Saves nothing: every proxy (App and view) keeps its state in properties."""
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+    # FreeCAD 0.20 calls __getstate__/__setstate__, 0.21.2 and later dumps/loads.
+    __getstate__ = dumps
+    __setstate__ = loads
+
+
+class BaseProxy(Stateless):
     """A stateless FeaturePython proxy: subclasses give ``Type``, ``properties()`` and
     ``compute(obj) -> status``; ``execute`` turns any error into Status plus an exception (an
     exception is what marks the object invalid: printing an error would leave it looking
@@ -116,16 +130,6 @@ class BaseProxy:
     def onDocumentRestored(self, obj):
         """Migrations: properties added in later versions appear with their defaults."""
         add_properties(obj, self.properties())
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
-
-    # FreeCAD 0.20 calls __getstate__/__setstate__, 0.21.2 and later dumps/loads.
-    __getstate__ = dumps
-    __setstate__ = loads
 
 
 def _one_line(error):
