@@ -245,3 +245,32 @@ def test_run_remeshes_a_step_face(tmp_path):
     assert len(groups) == 3
     for (length, count), (want, want_count) in zip(groups, expected):
         assert length == pytest.approx(want, rel=1e-9) and count == want_count
+
+
+@pytest.mark.parametrize("example", ["example1", "example2", "example2-0105", "example2-0088",
+                                     "bezier-remesh", "demo"])
+def test_run_on_every_shipped_example_writes_every_file_and_reopens_valid(example, tmp_path):
+    # the shipped spec with fewer steps (the full solves are covered in tests/core)
+    text = open(os.path.join(ROOT, "examples", f"{example}.toml")).read()
+    text = text.replace("steps = 800", "steps = 30").replace("steps = 150", "steps = 30")
+    spec_path = tmp_path / f"{example}.toml"
+    spec_path.write_text(text)
+    name = load_spec(str(spec_path)).name
+    out = tmp_path / "out"
+    done = run_cli("run", str(spec_path), "--out", str(out))
+    assert done.returncode == 0, done.stderr[-2000:]
+    for suffix in (".FCStd", ".step", "-cutlist.csv", "-nodes.csv", "-report.json", ".png",
+                   "-convergence.png"):
+        path = out / f"{name}{suffix}"
+        assert path.is_file() and path.stat().st_size > 0, path.name
+    report = json.loads((out / f"{name}-report.json").read_text())
+    with open(out / f"{name}-cutlist.csv", newline="") as stream:
+        counts = [int(row["count"]) for row in csv.DictReader(stream)]
+    assert sum(counts) == report["members"]["count"] == report["mesh"]["edges"]
+    doc = FreeCAD.openDocument(str(out / f"{name}.FCStd"))
+    try:
+        doc.recompute()
+        invalid = [(o.Label, getattr(o, "Status", "")) for o in doc.Objects if not o.isValid()]
+        assert not invalid, invalid
+    finally:
+        FreeCAD.closeDocument(doc.Name)
