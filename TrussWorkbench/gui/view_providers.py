@@ -103,14 +103,19 @@ class ViewProviderBoundary(ViewProviderTruss):
         _set(vobj, "PointColor", NETWORK_COLOUR)
 
 
+def _surface_style(vobj, colour):
+    """A triangle mesh shown flat with its edges, lit on both sides (patches, solver results)."""
+    _set(vobj, "ShapeColor", colour)
+    _set(vobj, "DisplayMode", "Flat Lines")
+    _set(vobj, "Lighting", "Two side")
+
+
 class ViewProviderPatch(ViewProviderTruss):
     icon = "Truss_Patch"
     children = ("Boundary",)
 
     def style(self, vobj):
-        _set(vobj, "ShapeColor", SURFACE_COLOUR)
-        _set(vobj, "DisplayMode", "Flat Lines")
-        _set(vobj, "Lighting", "Two side")
+        _surface_style(vobj, SURFACE_COLOUR)
 
 
 class ViewProviderCurveNetwork(ViewProviderTruss):
@@ -128,9 +133,7 @@ class ViewProviderFormFinding(ViewProviderTruss):
     children = ("Patch", "Network")
 
     def style(self, vobj):
-        _set(vobj, "ShapeColor", EVOLVED_COLOUR)
-        _set(vobj, "DisplayMode", "Flat Lines")
-        _set(vobj, "Lighting", "Two side")
+        _surface_style(vobj, EVOLVED_COLOUR)
 
 
 class ViewProviderRemesh(ViewProviderFormFinding):
