@@ -36,7 +36,7 @@ from .errors import NetworkError, SolveCancelled, SolverError
 from .linsolve import FreeBlockSystem, spmm
 from .mesh import SurfaceMesh
 from .operators import cotangent_weights_from, face_geometry
-from .redistribution import CurveSweep, SideGlide
+from .redistribution import CurveSweep, SideGlide, segment_lengths
 
 SUBSTEP_LIMIT = 1.0     # omega * tau per explicit tangential sub-step (measured stable: 1.2)
 MAX_SUBSTEPS = 1000     # more per step means omega * tau is a typo, not a setting
@@ -185,6 +185,10 @@ class FlowSolver:
         self._h = self.sweep.segment_lengths(self.X) if self.sweep is not None else None
         if self.sweep is not None:
             self.free_map = self.sweep.velocity_map(self.free_ids)
+            rank = self.system.rank
+            self._segment_rows = (rank[self.sweep.seg_va], rank[self.sweep.seg_vb])
+            if self.glide is not None:
+                self._glide_rows = rank[self.glide.vertices]
 
     # -- setup ---------------------------------------------------------------------------
     def _build_assembly(self, n):
@@ -222,15 +226,18 @@ class FlowSolver:
         flat = self.flat_weights is not None and self.step_index < FLAT_STEPS
         w = self.flat_weights if flat else self._weights(edges, A2)
         M = spmm(self._vf, A2 / 6.0)
-        DS = None
+        DS = Xp = stiffness = None
         if s.model == "mean-curvature":
-            LX = self.system.laplacian_times(w, X)
             DS = np.zeros_like(X)
-            Mf = M[self.free_ids]
-            ok = Mf > 0
-            DS[self.free_ids[ok]] = -LX[self.free_ids[ok]] / Mf[ok, None]
+            Xp = X.take(self.system.order, axis=0)    # free vertices first (FreeBlockSystem)
+            if self.free_ids.size:
+                stiffness = self.system.stiffness(w)
+                LX = self.system.free_laplacian_times(w, stiffness, Xp)
+                Mf = M[self.free_ids]
+                ok = Mf > 0
+                DS[self.free_ids[ok]] = -LX[ok] / Mf[ok, None]
         if self.sweep is None or flat:
-            X_new = self._implicit(X, w, M) if DS is not None else X.copy()
+            X_new = self._implicit(X, w, M, stiffness) if DS is not None else X.copy()
             state = self._face_state(X_new)
             if not flat and self._bad_faces(state, N).any():
                 face = int(np.flatnonzero(self._bad_faces(state, N))[0])
@@ -248,7 +255,8 @@ class FlowSolver:
             # a step whose motion flips or collapses a triangle is redone with more sub-steps
             try:
                 if DS is not None:
-                    X_new, arclength = self._coupled_substeps(X, N, DS, k, w, M)
+                    X_new, arclength = self._coupled_substeps(
+                        X, Xp, N, DS, k, w, M, stiffness)
                 else:
                     X_new, arclength = self._substeps(X, N, DS, k)
             except NetworkError:          # the sub-steps closed a segment
@@ -281,8 +289,8 @@ class FlowSolver:
                     f"members' current mean {natural:.4g}; choose a length nearer to it")
         return "lower redistribution.omega or flow.time_step"
 
-    def _implicit(self, Xt, w, M):
-        return self.system.solve(w, M, self.tau, Xt)
+    def _implicit(self, Xt, w, M, stiffness=None):
+        return self.system.solve(w, M, self.tau, Xt, stiffness)
 
     def _check_reachable(self, X):
         """A prescribed curve whose inner members alone are longer than the whole curve
@@ -302,7 +310,7 @@ class FlowSolver:
                 f"{need[c] * self.scale:.4g} but the curve is {total[c] * self.scale:.4g} "
                 "long; choose a shorter length")
 
-    def _coupled_substeps(self, X, N, DS, k, w, M):
+    def _coupled_substeps(self, X, Xp, N, DS, k, w, M, stiffness):
         """(mean-curvature) eq. 13 in k sub-steps of dt = tau / k, the operator frozen at
         S^(n-1) (one factorisation):  (M/dt + L) S_(j+1) = M/dt S_j + M v_T(S_j)  (eq. 14-16,
         30).  alpha_w (eq. 29, 31) is evaluated from the current sub-step's segment lengths; the
@@ -321,8 +329,9 @@ class FlowSolver:
         dt omega <= SUBSTEP_LIMIT (1); 1.67 diverges.
         """
         dt = self.tau / k
-        glide, sweep, free = self.glide, self.sweep, self.free_ids
-        solve = self.system.factorize(w, M, dt)
+        glide, sweep, system = self.glide, self.sweep, self.system
+        nf = len(self.free_ids)
+        solve = system.factorize(w, M, dt, stiffness)
         normals = self._vertex_normals(N)
         P, h, t_ext, T = sweep._geometry(X)
         beta = sweep._beta_tilde(P, t_ext, T, h, normals[sweep.nodes], DS[sweep.nodes])
@@ -331,21 +340,23 @@ class FlowSolver:
         cap = MAX_MOVE / dt * self._altitudes()[sweep.nodes]
         low = -cap
         arclength = glide.start() if glide is not None else None
-        Xj = X.copy()
+        velocity = self.free_map.set(T, dt)
+        va, vb = self._segment_rows
+        Xj = Xp.copy()
         for j in range(k):
             if j:
-                h = sweep.segment_lengths(Xj)
+                h = segment_lengths(Xj, va, vb)
                 if not h.min() > 0:
                     raise NetworkError("the sub-steps close a segment")
             alpha = sweep._alpha_from(h, beta_inc=beta_inc)
             # a sub-step moves a vertex by at most MAX_MOVE of its smallest altitude
             np.minimum(np.maximum(alpha, low, out=alpha), cap, out=alpha)
-            Xj[free] += dt * sweep.gather_velocity(alpha, T, self.free_map)
+            Xj[:nf] += velocity(alpha)
             if glide is not None:
                 arclength = glide.advance(arclength, alpha, dt)
-                Xj[glide.vertices] = glide.points(arclength)
+                Xj[self._glide_rows] = glide.points(arclength)
             Xj = solve(Xj)
-        return Xj, arclength
+        return Xj.take(system.rank, axis=0), arclength
 
     def _substeps(self, X, N, DS, k):
         """S~ = S + tau v_T in k explicit sub-steps of the segment lengths (frozen tangents,
@@ -369,7 +380,7 @@ class FlowSolver:
         cap = MAX_MOVE / dt * self._altitudes()[sweep.nodes]
         total = np.minimum(np.maximum(total, -cap), cap)
         Xt = X.copy()
-        Xt[free] += dt * sweep.gather_velocity(total, T, self.free_map)
+        Xt[free] += self.free_map.set(T, dt)(total)
         if self.reference is not None:
             Q = self.reference.project(Xt[free] * self.scale + self.center)[0]
             Xt[free] = (np.asarray(Q) - self.center) / self.scale

@@ -107,8 +107,7 @@ class SPDSolver:
                                   "(a triangle flipped or collapsed); use a smaller time step")
             solve = lambda B: lapack.dpotrs(factor, B, lower=0)[0]  # noqa: E731
         elif self.method == "cholmod":  # pragma: no cover - needs scikit-sparse
-            self._solve_cholmod(data, np.zeros((self.n, 1)))
-            solve = self._symbolic
+            solve = self._factor_cholmod(data)
         elif self.method == "splu" or self.n <= FACTOR_LIMIT:
             # several right-hand sides: one LU beats one warm CG per right-hand side up to
             # ~10k unknowns (Example 2 without CHOLMOD, 5 sub-steps: 2.3 s instead of 2.6 s)
@@ -137,6 +136,9 @@ class SPDSolver:
         return X
 
     def _solve_cholmod(self, data, B):  # pragma: no cover - needs scikit-sparse
+        return self._factor_cholmod(data)(B)
+
+    def _factor_cholmod(self, data):  # pragma: no cover - needs scikit-sparse
         # A is symmetric: its csr arrays are its csc arrays; keep one csc object and only
         # replace its values (a csr -> csc conversion per step cost a third of the step)
         if getattr(self, "_csc", None) is None:
@@ -146,8 +148,13 @@ class SPDSolver:
             self._csc.data[:] = data
         if self._symbolic is None:
             self._symbolic = _cholmod_analyze(self._csc)
-        self._symbolic.cholesky_inplace(self._csc)
-        return self._symbolic(B)
+        try:
+            self._symbolic.cholesky_inplace(self._csc)
+        except Exception as error:     # CholmodNotPositiveDefiniteError and kin
+            raise SolverError("linear solve: the system matrix is not positive definite (a "
+                              "triangle flipped or collapsed); use a smaller time step") \
+                from error
+        return self._symbolic
 
     def _solve_splu(self, data, B):
         return splu(self.matrix(data).tocsc()).solve(B)
@@ -189,7 +196,7 @@ class FreeBlockSystem:
 
     Index maps from the 12 m per-face stiffness entries (the weights w (3m,) of the edges
     (F1,F2), (F2,F0), (F0,F1) stacked) to the csr data of the free block are built once, so a
-    step assembles with one ``np.bincount``.
+    step assembles with one sparse product (``stiffness``).
 
     Args:
         F: (m, 3) faces; n: vertex count; free_ids: (f,) the unknown vertices.
@@ -200,7 +207,6 @@ class FreeBlockSystem:
         self.free_ids = free_ids
         i = np.concatenate([F[:, 1], F[:, 2], F[:, 0]])
         j = np.concatenate([F[:, 2], F[:, 0], F[:, 1]])
-        self.edge_i, self.edge_j = i, j
         local = -np.ones(n, dtype=np.int64)
         local[free_ids] = np.arange(len(free_ids))
         rows = np.concatenate([i, j, i, j])
@@ -219,6 +225,10 @@ class FreeBlockSystem:
         self.entry_pos = np.searchsorted(keys, r * nf + c)
         self.diag_pos = np.searchsorted(keys, diag * nf + diag)
         self.nnz = len(keys)
+        # (nnz, 3m): +-1 where an edge weight enters an entry (a product, 6x faster than a
+        # bincount at 136k vertices)
+        self._assembly = sp.csr_matrix((self.entry_sgn, (self.entry_pos, self.entry_src)),
+                                       shape=(self.nnz, 3 * m))
         self.solver = SPDSolver(pattern.indptr, pattern.indices) if nf else None
         # edges between a free vertex (row) and a fixed one: - L_fb X_b = sum_e w_e X_b
         edge = np.arange(3 * m)
@@ -230,43 +240,65 @@ class FreeBlockSystem:
                                     shape=(nf, len(fb_row)))
         if len(fb_row) == 0:
             self.fb_src = None
-        # (L X) = D @ (w * (X_i - X_j)) with D the signed edge incidence (n, 3m)
-        self.incidence = sp.csr_matrix((np.concatenate([np.ones(3 * m), -np.ones(3 * m)]),
-                                        (np.concatenate([i, j]), np.concatenate([edge, edge]))),
-                                       shape=(n, 3 * m))
+        # the sub-steps keep positions in this order, free vertices first (slices, not
+        # index arrays, for the unknowns): Xp = X[order], X = Xp[rank]
+        self.order = np.concatenate([free_ids, np.flatnonzero(local < 0)])
+        self.rank = np.empty(n, dtype=np.int64)
+        self.rank[self.order] = np.arange(n)
+        self.fb_rows = self.rank[self.fb_vertex] if self.fb_src is not None else None
         self._correction = None
 
-    def laplacian_times(self, w, X):
-        """(n, 3) L X for edge weights w (3m,)."""
-        return spmm(self.incidence, w[:, None] * (X[self.edge_i] - X[self.edge_j]))
+    def stiffness(self, w):
+        """(nnz,) the values of L_ff (the free block of the stiffness) for edge weights w."""
+        return spmm(self._assembly, w)
 
-    def factorize(self, w, M, tau):
-        """solve(B) -> B like ``solve(w, M, tau, B)`` but in place (B's free rows replaced, its
-        fixed rows kept), the matrix factorised once for several B (the flow's sub-steps)."""
+    def free_laplacian_times(self, w, stiffness, Xp):
+        """(f, 3) the free rows of L X, Xp (n, 3) in ``order`` (free vertices first):
+        L_ff X_f + L_fb X_b with the L_ff values ``stiffness`` (one product, no edge loop)."""
+        nf = len(self.free_ids)
+        LX = spmm(self._stiffness_matrix(stiffness), Xp[:nf])
+        if self.fb_src is not None:
+            LX -= spmm(self.fb_map, w[self.fb_src][:, None] * Xp.take(self.fb_rows, axis=0))
+        return LX
+
+    def _stiffness_matrix(self, data):
+        if getattr(self, "_L", None) is None:
+            solver = self.solver
+            self._L = sp.csr_matrix((data, solver.indices, solver.indptr),
+                                    shape=(solver.n, solver.n))
+        else:
+            self._L.data = data
+        return self._L
+
+    def factorize(self, w, M, tau, stiffness=None):
+        """solve(Bp) -> Bp for positions Bp (n, 3) in ``order`` (free vertices first): its
+        free rows replaced by the solution of the system, in place, the matrix factorised
+        once for several Bp (the flow's sub-steps).  `stiffness`: ``stiffness(w)`` if known."""
         if self.solver is None:
             return lambda B: B
-        data = np.bincount(self.entry_pos, weights=w[self.entry_src] * self.entry_sgn,
-                           minlength=self.nnz)
+        data = self.stiffness(w) if stiffness is None else stiffness.copy()
         free = self.free_ids
+        nf = len(free)
         mass = (M[free] / tau)[:, None]
         data[self.diag_pos] += mass[:, 0]
         factor = self.solver.factorize(data)
         w_fb = w[self.fb_src][:, None] if self.fb_src is not None else None
+        fb_rows = self.fb_rows
 
-        def solve(B):
-            rhs = mass * B[free]
+        def solve(Bp):
+            rhs = mass * Bp[:nf]
             if w_fb is not None:
-                rhs += spmm(self.fb_map, w_fb * B[self.fb_vertex])
-            B[free] = factor(rhs)
-            return B
+                rhs += spmm(self.fb_map, w_fb * Bp.take(fb_rows, axis=0))
+            Bp[:nf] = factor(rhs)
+            return Bp
         return solve
 
-    def solve(self, w, M, tau, B):
-        """(n, 3): B with its free rows replaced by the solution (fixed rows kept)."""
+    def solve(self, w, M, tau, B, stiffness=None):
+        """(n, 3): B with its free rows replaced by the solution (fixed rows kept);
+        `stiffness`: ``stiffness(w)`` if known."""
         if self.solver is None:
             return B.copy()
-        data = np.bincount(self.entry_pos, weights=w[self.entry_src] * self.entry_sgn,
-                           minlength=self.nnz)
+        data = self.stiffness(w) if stiffness is None else stiffness.copy()
         free = self.free_ids
         Mf = M[free]
         data[self.diag_pos] += Mf / tau

@@ -125,7 +125,7 @@ def mean_curvature_vector(V, F):
 def face_geometry(V, F):
     """((e0, e1, e2) edge vectors opposite each corner (m, 3), doubled areas (m,), unit face
     normals (m, 3)): what a flow step needs of its faces, from one cross product."""
-    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    a, b, c = (V.take(F[:, k], axis=0) for k in range(3))
     e0, e1, e2 = c - b, a - c, b - a
     C = cross(e1, e2)
     A2 = np.sqrt(np.einsum("ij,ij->i", C, C))

@@ -25,6 +25,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .errors import NetworkError
+from .linsolve import spmm
 from .operators import cross
 
 
@@ -42,6 +43,14 @@ class FlatCurves:
         self.closed = np.array([bool(c.closed) for c in curves])
         self.side = np.array([int(c.side) for c in curves], dtype=np.int64)
         self.names = [f"{c.family}[{k}]" for k, c in enumerate(curves)]
+
+
+def segment_lengths(S, a, b):
+    """(s,) |S[b] - S[a]| for positions S (n, 3) and end rows a, b (s,)."""
+    # take(axis=0) is 2.5x faster than S[index] for (n, 3) rows
+    D = S.take(b, axis=0)
+    D -= S.take(a, axis=0)
+    return np.sqrt(np.einsum("ij,ij->i", D, D))
 
 
 def as_flat(network):
@@ -126,6 +135,25 @@ class CurveSweep:
         self.curve_of_node = curve_of_node
         self.on_side = side[curve_of_node] >= 0
         self._build_vertex_map()
+        self._build_recursion_indices(c)
+
+    def _build_recursion_indices(self, c):
+        """Index arrays that make ``_alpha_from`` a handful of whole-array calls.
+
+        The goal of each segment is one entry of [h (S,); curve means (c,); target]: a uniform
+        curve's mean, the target on prescribed inner segments, the partner end segment on a
+        prescribed curve's first and last (eq. 31).  A uniform open curve's last node reads
+        its alpha as csum[lo] - csum[lo] = 0 (alpha(L) = 0, eq. 6)."""
+        S = len(self.seg_a)
+        goal_index = S + self.seg_curve
+        goal_index[self.seg_inner_prescribed] = S + c
+        goal_index[self._first] = self._last
+        goal_index[self._last] = self._first
+        self._goal_index = goal_index
+        self._goal_pool = np.empty(S + c + 1)
+        self._goal_pool[-1] = self.target if self.target is not None else 0.0
+        self._csum = np.zeros(S + 1)
+        self._alpha_hi = np.where(self.zero_alpha, self.alpha_lo, self.alpha_hi)
 
     def curve_name(self, k):
         return self.names[k] if self.names else str(k)
@@ -145,12 +173,12 @@ class CurveSweep:
         self.on_side_vertex = on_side_vertex
 
     def velocity_map(self, vertex_ids):
-        """Index arrays for ``gather_velocity``: v_T (eq. 8) on the given vertices only."""
+        """A ``VelocityGather``: v_T (eq. 8) on the given vertices only."""
         local = -np.ones(self.vertex_count, dtype=np.int64)
         local[vertex_ids] = np.arange(len(vertex_ids))
         sel = np.flatnonzero((local[self.nodes] >= 0) & (self.node_weight > 0))
-        rows3 = (3 * local[self.nodes[sel]][:, None] + np.arange(3)).ravel()
-        return sel, rows3, self.node_weight[sel], 3 * len(vertex_ids)
+        return VelocityGather(sel, local[self.nodes[sel]], self.node_weight[sel],
+                              len(vertex_ids), len(self.nodes))
 
     def rate_model(self, S, moving, normals=None, DS=None):
         """Frozen-geometry model of one time step: (h (S,), T (N, 3), R, beta_mid (S,) or
@@ -206,22 +234,14 @@ class CurveSweep:
             error = max(error, float(dev[self.seg_uniform].max()))
         return error, short
 
-    @staticmethod
-    def gather_velocity(alpha, T, vmap):
-        """(k, 3) v_T on the vertices of ``velocity_map`` (one bincount instead of a sparse
-        product)."""
-        sel, rows3, weight, size = vmap
-        W = (alpha[sel] * weight)[:, None] * T[sel]
-        return np.bincount(rows3, W.ravel(), size).reshape(-1, 3)
-
     def segment_lengths(self, S):
         """(segments,) h for positions S (n, 3)."""
-        D = S[self.seg_vb] - S[self.seg_va]
-        return np.sqrt(np.einsum("ij,ij->i", D, D))
+        return segment_lengths(S, self.seg_va, self.seg_vb)
 
     def _geometry(self, S):
         P = None
-        D = S[self.seg_vb] - S[self.seg_va]
+        D = S.take(self.seg_vb, axis=0)
+        D -= S.take(self.seg_va, axis=0)
         h = np.sqrt(np.einsum("ij,ij->i", D, D))
         if not h.min() > 0:
             s = int(np.flatnonzero(~(h > 0))[0])
@@ -229,8 +249,8 @@ class CurveSweep:
                                "consecutive vertices coincide (the mesh folded)")
         t_ext = self._t_ext
         np.divide(D, h[:, None], out=t_ext[:-1])
-        T = t_ext[self.prev_seg]
-        T += t_ext[self.next_seg]
+        T = t_ext.take(self.prev_seg, axis=0)
+        T += t_ext.take(self.next_seg, axis=0)
         T /= np.sqrt(np.einsum("ij,ij->i", T, T))[:, None]
         return P, h, t_ext, T
 
@@ -282,20 +302,22 @@ class CurveSweep:
 
         beta_inc (from ``beta_increments``) may be given instead of beta_mid (the flow keeps
         it over the sub-steps of one time step)."""
-        total = np.add.reduceat(h, self.first_seg_of_curve)
-        goal = (total * self._inverse_count)[self.seg_curve]
-        if self.target is not None:
-            goal[self.seg_inner_prescribed] = self.target
-            goal[self._first] = h[self._last]
-            goal[self._last] = h[self._first]
-        inc = self.omega * (goal - h)
+        S = len(h)
+        pool = self._goal_pool
+        pool[:S] = h
+        np.multiply(np.add.reduceat(h, self.first_seg_of_curve), self._inverse_count,
+                    out=pool[S:-1])
+        inc = pool.take(self._goal_index)
+        inc -= h
+        inc *= self.omega
         if beta_inc is None and beta_mid is not None:
             beta_inc = self.beta_increments(h, beta_mid)
         if beta_inc is not None:
             inc += beta_inc
-        csum = np.concatenate([[0.0], np.cumsum(inc)])
-        alpha = csum[self.alpha_hi] - csum[self.alpha_lo]
-        alpha[self.zero_alpha] = 0.0
+        csum = self._csum
+        np.cumsum(inc, out=csum[1:])
+        alpha = csum.take(self._alpha_hi)
+        alpha -= csum.take(self.alpha_lo)
         return alpha
 
     def _beta_tilde(self, P, t_ext, T, h, N1, V):
@@ -309,8 +331,11 @@ class CurveSweep:
             self._kappa_indices()
         pool = np.concatenate([t_ext, T])
         h_ext = np.concatenate([h, [0.0]])
-        d = self._kappa_cp * h_ext[self.prev_seg] + self._kappa_cn * h_ext[self.next_seg]
-        kappa = (pool[self._kappa_a] - pool[self._kappa_b]) / d[:, None]
+        d = self._kappa_cp * h_ext.take(self.prev_seg)
+        d += self._kappa_cn * h_ext.take(self.next_seg)
+        kappa = pool.take(self._kappa_a, axis=0)
+        kappa -= pool.take(self._kappa_b, axis=0)
+        kappa /= d[:, None]
         N2 = cross(T, N1)
         return np.einsum("ij,ij->i", V, N1) * np.einsum("ij,ij->i", kappa, N1) + \
             np.einsum("ij,ij->i", V, N2) * np.einsum("ij,ij->i", kappa, N2)
@@ -329,6 +354,36 @@ class CurveSweep:
     def velocity(self, alpha, T):
         """(n, 3) v_T per vertex by eq. 8 (vertices on no curve get 0)."""
         return self.vertex_map @ (alpha[:, None] * T)
+
+
+class VelocityGather:
+    """v_T (eq. 8) on k vertices from the node speeds alpha (N,): a csr matrix (3k, N) whose
+    values (node weight x tangent component x scale) are set once per step (``set``), so a
+    sub-step costs one sparse product.
+
+    Args:
+        sel: (q,) the nodes that move these vertices; rows: (q,) their vertex in 0..k-1;
+        weight: (q,) their eq. 8 weights; count: k; nodes: N.
+    """
+
+    def __init__(self, sel, rows, weight, count, nodes):
+        self.sel, self.weight, self.count = sel, weight, count
+        row3 = (3 * rows[:, None] + np.arange(3)).ravel()
+        col3 = np.repeat(sel, 3)
+        self._order = np.lexsort((col3, row3))          # csr order: by row, then column
+        indptr = np.concatenate([[0], np.cumsum(np.bincount(row3, minlength=3 * count))])
+        self.matrix = sp.csr_matrix((np.zeros(len(row3)), col3[self._order], indptr),
+                                    shape=(3 * count, nodes))
+
+    def set(self, T, scale=1.0):
+        """Tangents T (N, 3) of this step; the result is multiplied by `scale`."""
+        values = (self.weight * scale)[:, None] * T.take(self.sel, axis=0)
+        self.matrix.data[:] = values.ravel()[self._order]
+        return self
+
+    def __call__(self, alpha):
+        """(k, 3) v_T for node speeds alpha (N,)."""
+        return spmm(self.matrix, alpha).reshape(-1, 3)
 
 
 class SideGlide:

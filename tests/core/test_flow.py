@@ -236,5 +236,29 @@ def test_factorised_solve_matches_the_one_shot_solve(method, lu_limit, monkeypat
     for shift in (0.0, 0.01):
         B = mesh.V + shift
         expected = system.solve(w, M, 1e-3, B)
-        assert np.abs(solve(B.copy()) - expected).max() < 1e-9
+        # factorize works on positions in system.order (free vertices first)
+        solved = solve(B[system.order])[system.rank]
+        assert np.abs(solved - expected).max() < 1e-9
         assert np.abs(expected[free] - B[free]).max() > 1e-6    # the solve did something
+
+
+def test_free_laplacian_equals_the_cotangent_laplacian_on_free_rows():
+    """FreeBlockSystem's assembled free block (plus the free-to-fixed edges) against the
+    independent coo assembly of operators.cotangent_laplacian, on the curved Example 2 mesh
+    moved off its plane."""
+    from TrussWorkbench.core.linsolve import FreeBlockSystem
+    from TrussWorkbench.core.operators import (cotangent_laplacian, cotangent_weights_from,
+                                               face_geometry)
+    patch, _ = example2()
+    mesh = patch.mesh
+    V = mesh.V + 0.01 * np.sin(7.0 * mesh.V[:, [1, 2, 0]])
+    free = np.flatnonzero(~mesh.boundary_mask)
+    system = FreeBlockSystem(mesh.F, mesh.vertex_count, free)
+    edges, A2, _ = face_geometry(V, mesh.F)
+    w = cotangent_weights_from(edges, A2)
+    LX = system.free_laplacian_times(w, system.stiffness(w), V[system.order])
+    expected = (cotangent_laplacian(V, mesh.F) @ V)[free]
+    assert np.abs(expected).max() > 1e-3                 # curved: L V is not zero
+    assert np.abs(LX - expected).max() < 1e-13
+    assert np.array_equal(system.order[system.rank], np.arange(mesh.vertex_count))
+    assert np.array_equal(system.order[:len(free)], free)
