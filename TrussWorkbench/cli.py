@@ -89,9 +89,23 @@ def _common(parser):
 # --------------------------------------------------------------------------- commands
 
 
+def check_outputs(args):
+    """Refuse output paths that cannot be written before any work (a long solve must not end
+    in an error about its report file)."""
+    report = getattr(args, "report", None)
+    if report and os.path.isdir(report):
+        raise TrussError(f"--report {report} is a folder; give a file name such as "
+                         f"{os.path.join(report, 'report.json')}")
+    out = getattr(args, "out", None)
+    if out and os.path.exists(out) and not os.path.isdir(out):
+        raise TrussError(f"--out {out} is a file, not a folder; give a folder name (it is "
+                         "created if missing)")
+
+
 def cmd_solve(args):
     from .core.pipeline import solve_spec
     from .spec import load_spec
+    check_outputs(args)
     spec = load_spec(args.spec)
     solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
     text = report_json(solution.report)
@@ -130,6 +144,7 @@ def write_core_outputs(solution, out):
 
 def cmd_run(args):
     from .spec import load_spec
+    check_outputs(args)
     spec = load_spec(args.spec)
     _require_freecad()
     from . import run_document
@@ -143,6 +158,7 @@ def cmd_run(args):
 
 def cmd_demo(args):
     from .spec import load_spec
+    check_outputs(args)
     spec = load_spec(args.spec)
     progress = None if args.quiet else Progress(spec.name)
     if _make_api_available():

@@ -84,6 +84,29 @@ def main(refines=(8, 32), repeat=3):
                          f"{residual(A, X, b):.1e}"])
     common.table(["refine", "unknowns", "method", "ms per solve, 3 rhs (wall)", "(cpu)",
                   "relative residual"], rows)
+    if cholmod_analyze is not None:
+        floor(refines, repeat)
+
+
+def floor(refines, repeat, substeps=5):
+    """What one step of the printed settings costs in linear algebra alone: one CHOLMOD
+    numeric factorisation and `substeps` solves (ceil(omega tau) = 5 sub-steps of eq. 13 share
+    the factor), measured apart from the rest of the step."""
+    print(f"\n# linear algebra of one step: CHOLMOD factorisation + {substeps} solves "
+          f"({common.machine()})")
+    rows = []
+    for refine in refines:
+        (A0, _), (A, b) = systems(refine)
+        csc = A.tocsc()
+        symbolic = cholmod_analyze(A0.tocsc())
+        factor_wall = common.timed(symbolic.cholesky_inplace, csc, repeat=repeat)[0]
+        solve_wall = common.timed(symbolic, b, repeat=repeat)[0]
+        total = factor_wall + substeps * solve_wall
+        rows.append([refine, A.shape[0], f"{symbolic.L().nnz / 1e6:.2f}",
+                     f"{1e3 * factor_wall:.1f}", f"{1e3 * solve_wall:.1f}",
+                     f"{1e3 * total:.1f}"])
+    common.table(["refine", "unknowns", "nnz(L) millions", "factorisation ms",
+                  "one solve, 3 rhs, ms", f"factorisation + {substeps} solves ms"], rows)
 
 
 if __name__ == "__main__":

@@ -1,8 +1,8 @@
 """Per-step cost of the coupled flow against mesh size: Example 2's lattice refined 2, 4, 8,
 16 and 32 times (588 to 136k vertices), redistribution in mode length with the paper's omega
 and tau (target 0.1 / refine), and the exponent p of a fit time ~ n^p.  The time of each step
-is split into the linear solve (the SPDSolver calls) and everything else (assembly,
-tangential sub-steps, checks)."""
+is split into the linear algebra (the SPDSolver factorisation and solves) and everything else
+(assembly, tangential sub-steps, checks)."""
 
 import cProfile
 import pstats
@@ -29,15 +29,20 @@ def measure(refine, steps):
     setup = time.perf_counter() - started
     solve_time = [0.0]
     if solver.solver is not None:
-        inner = solver.solver.solve
+        # the sub-steps factorise once per step (SPDSolver.factorize) and solve several times
+        # with the returned function: time both
+        inner = solver.solver.factorize
 
-        def timed_solve(*args, **kwargs):
-            t0 = time.perf_counter()
-            try:
-                return inner(*args, **kwargs)
-            finally:
-                solve_time[0] += time.perf_counter() - t0
-        solver.solver.solve = timed_solve
+        def timed(function):
+            def call(*args, **kwargs):
+                t0 = time.perf_counter()
+                try:
+                    return function(*args, **kwargs)
+                finally:
+                    solve_time[0] += time.perf_counter() - t0
+            return call
+        solver.solver.factorize = lambda *args: timed(timed(inner)(*args))
+        solver.solver.solve = timed(solver.solver.solve)
     solver.step()                               # first step: caches, symbolic analysis
     solve_time[0] = 0.0
     times, cpu, note = [], [], ""
@@ -69,7 +74,7 @@ def main(refines=REFINES):
         rows.append([refine, n, f"{setup:.2f}", f"{1e3 * per_step:.1f}",
                      f"{1e3 * cpu_step:.1f}", f"{100 * share:.0f} %", method, note])
     common.table(["refine", "vertices", "setup s", "ms per step (wall)", "ms per step (cpu)",
-                  "linear solve", "solver", "note"], rows)
+                  "linear algebra", "solver", "note"], rows)
     for label, values in (("wall", costs), ("cpu", cpu_costs)):
         values = np.array(values)
         ok = np.isfinite(values)

@@ -125,6 +125,29 @@ def test_bad_spec_exits_2_with_one_line(tmp_path):
         f"error: {blocked}: File exists; choose a writable path"]
 
 
+def test_output_paths_are_checked_before_the_solve(tmp_path):
+    """A folder given as --report or a file as --out stops at once (exit 2, one line naming
+    the path and the fix), before a solve that would then fail to write."""
+    spec = small_spec(tmp_path, steps=400)
+    folder = tmp_path / "reports"
+    folder.mkdir()
+    done = run_cli("solve", spec, "--quiet", "--report", str(folder))
+    assert done.returncode == 2
+    assert done.stderr.splitlines() == [
+        f"error: --report {folder} is a folder; give a file name such as "
+        f"{folder / 'report.json'}"]
+    assert list(folder.iterdir()) == []
+    a_file = tmp_path / "taken"
+    a_file.write_text("keep me")
+    for command in ("solve", "run"):
+        done = run_cli(command, spec, "--quiet", "--out", str(a_file))
+        assert done.returncode == 2, done.stderr
+        assert done.stderr.splitlines() == [
+            f"error: --out {a_file} is a file, not a folder; give a folder name (it is "
+            "created if missing)"]
+    assert a_file.read_text() == "keep me"
+
+
 def test_unreachable_length_is_refused_before_the_solve(tmp_path):
     example = os.path.join(ROOT, "examples", "example2.toml")
     for length, words in ((0.2, 'curve "diagonals[6]"'), (0.01, "its members are about")):
