@@ -99,13 +99,7 @@ class SPDSolver:
         if self.n == 0:
             return np.zeros_like
         if self.method == "dense":
-            A = np.zeros(self.n * self.n)
-            A[self._flat] = data
-            factor, info = lapack.dpotrf(A.reshape(self.n, self.n).T, lower=0, overwrite_a=1)
-            if info != 0:
-                raise SolverError("linear solve: the system matrix is not positive definite "
-                                  "(a triangle flipped or collapsed); use a smaller time step")
-            solve = lambda B: lapack.dpotrs(factor, B, lower=0)[0]  # noqa: E731
+            solve = self._factor_dense(data)
         elif self.method == "cholmod":  # pragma: no cover - needs scikit-sparse
             solve = self._factor_cholmod(data)
         elif self.method == "splu" or self.n <= FACTOR_LIMIT:
@@ -125,6 +119,9 @@ class SPDSolver:
         return checked
 
     def _solve_dense(self, data, B):
+        return self._factor_dense(data)(B)
+
+    def _factor_dense(self, data):
         A = np.zeros(self.n * self.n)
         A[self._flat] = data
         # A is symmetric, so the transposed view is the same matrix in Fortran order
@@ -132,8 +129,7 @@ class SPDSolver:
         if info != 0:
             raise SolverError("linear solve: the system matrix is not positive definite "
                               "(a triangle flipped or collapsed); use a smaller time step")
-        X, info = lapack.dpotrs(factor, B, lower=0)
-        return X
+        return lambda B: lapack.dpotrs(factor, B, lower=0)[0]
 
     def _solve_cholmod(self, data, B):  # pragma: no cover - needs scikit-sparse
         return self._factor_cholmod(data)(B)
