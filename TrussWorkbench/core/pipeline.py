@@ -6,6 +6,7 @@ object is duck-typed (``TrussWorkbench.spec.Spec``): the core never imports outs
 Shapes follow the core: V (n, 3) float64, F (m, 3) int64, edges (e, 2) int64.
 """
 
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -291,7 +292,8 @@ def static_patch(spec, surface_mesh=None):
         surface_mesh = surface.read_mesh()
     V_ref, F_ref = surface_mesh
     return mesh_patch(V_ref, F_ref, spec.mesh.pattern, spec.mesh.divisions,
-                      name=f"surface.file {surface.file!r}" if surface.file else "surface")
+                      name=f"surface.file {os.path.basename(surface.file)!r}" if surface.file
+                      else "surface")
 
 
 def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
@@ -305,6 +307,7 @@ def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
         (Patch, ReferenceSurface).
     """
     from .boundary import polyline_side
+    from .loops import sharpest_corners, split_loop
     from .mesh import SurfaceMesh
     from .projection import ReferenceSurface
     mesh = SurfaceMesh(V_ref, F_ref, name=name)
@@ -312,13 +315,10 @@ def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
     if len(loops) != 1:
         raise SpecError(f"{name}: a surface to remesh needs exactly one boundary loop (a disk), "
                         f"it has {len(loops)}; cut it open or fill the holes")
-    loop = loops[0]
-    corners = np.sort(sharpest_corners(mesh.V[loop], 4))
-    sides = []
-    for k in range(4):
-        a, b = corners[k], corners[(k + 1) % 4]
-        ids = loop[a:b + 1] if b > a else np.concatenate([loop[a:], loop[:b + 1]])
-        sides.append(polyline_side(mesh.V[ids], name=f"{name} side {k + 1}"))
+    loop = mesh.V[loops[0]]
+    corners = sharpest_corners(loop, 4, name)
+    sides = [polyline_side(points, name=f"{name} side {k + 1}")
+             for k, points in enumerate(split_loop(loop, corners))]
     reference = ReferenceSurface(mesh.V, mesh.F, name=name)
     patch = make_patch(sides, "disk", pattern, divisions, "coons")
     inner = ~patch.mesh.boundary_mask
@@ -326,27 +326,6 @@ def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
     V[inner] = reference.project(V[inner])[0]
     patch.mesh = patch.mesh.with_vertices(V)
     return patch, reference
-
-
-def sharpest_corners(P, count=4):
-    """Indices (count,) of the loop points P (k, 3) where the loop turns most, spread apart:
-    each next corner is the sharpest one at least k / (2 count) points from those taken."""
-    k = len(P)
-    if k < 2 * count:
-        raise SpecError(f"surface: the boundary loop has {k} vertices; at least {2 * count} are "
-                        "needed to split it into sides")
-    ahead = P[(np.arange(k) + 1) % k] - P
-    behind = P - P[np.arange(k) - 1]
-    cosine = np.einsum("ij,ij->i", ahead, behind) / np.maximum(
-        np.linalg.norm(ahead, axis=1) * np.linalg.norm(behind, axis=1), 1e-300)
-    turning = np.arccos(np.clip(cosine, -1.0, 1.0))
-    chosen, spacing = [], max(1, k // (2 * count))
-    for index in np.argsort(-turning, kind="stable"):
-        if all(min(abs(index - c), k - abs(index - c)) >= spacing for c in chosen):
-            chosen.append(int(index))
-            if len(chosen) == count:
-                break
-    return np.array(chosen, dtype=np.int64)
 
 
 def _phase_progress(progress, label, span=(0.0, 1.0)):

@@ -17,6 +17,7 @@ from .. import geometry
 from ..core.boundary import (RELATIVE_TOLERANCE, chain_rings, chain_sides, formula_side,
                              polyline_side)
 from ..core.errors import BoundaryError
+from ..core.loops import sharpest_corners, split_loop
 from ..core.pipeline import _snapped, snap_loop
 from .base import RESULTS, BaseProxy, Prop
 
@@ -272,11 +273,11 @@ def _disk_sides(obj, pieces, formula_count, tolerance):
                                 f"got {list(obj.Corners)}")
         corners = [breaks[c] for c in corners]
     else:
-        corners = geometry.sharpest_corners(loop, 4)
+        corners = sharpest_corners(loop, 4)
         if len(corners) < 4:
             raise BoundaryError(f"{obj.Label}: the loop has fewer than 4 points to put corners "
                                 "on; link finer edges or list Corners")
-    polylines = geometry.split_loop(loop, corners)
+    polylines = split_loop(loop, corners)
     return polylines, [f"{label} {k + 1}/4" for k in range(4)]
 
 

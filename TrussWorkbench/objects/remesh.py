@@ -13,6 +13,7 @@ import numpy as np
 from ..core import patch as makers
 from ..core.boundary import chain_sides, polyline_side
 from ..core.errors import MeshError, TrussError
+from ..core.loops import sharpest_corners, split_loop
 from ..core.mesh import SurfaceMesh
 from ..core.network import network_from_patch
 from ..core.projection import ReferenceSurface
@@ -107,9 +108,9 @@ def _mesh_patch(obj, source, maker, divisions):
         raise MeshError(f"{obj.Label}: the mesh {source.Label} has {len(loops)} boundary loops; "
                         "remeshing needs a disk (one boundary loop)")
     loop = mesh.V[loops[0]]
-    corners = geometry.sharpest_corners(loop, 4)
+    corners = sharpest_corners(loop, 4, name=f"{obj.Label}: the mesh {source.Label}")
     sides = [polyline_side(points, name=f"mesh side {k + 1}")
-             for k, points in enumerate(geometry.split_loop(loop, corners))]
+             for k, points in enumerate(split_loop(loop, corners))]
     reference = ReferenceSurface(mesh.V, mesh.F, name=f"{obj.Label} reference")
     patch = maker(chain_sides(sides), divisions, "coons")
     inside = np.asarray(patch.vertex_side) == -1

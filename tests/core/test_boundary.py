@@ -197,3 +197,19 @@ def test_generous_gap_tolerance_does_not_make_a_straight_side_cross_itself():
     square = [[0, 0, 0], [10, 0, 0], [10, 10, 0], [0, 10, 0], [0, 0, 0]]
     sides = [polyline_side(square[k:k + 2], f"s{k}") for k in range(4)]
     assert len(chain_sides(sides, tolerance=1.0)) == 4
+
+
+def test_loop_corners_sharp_smooth_and_too_few():
+    """core/loops.py: a square's four corners; a 36-gon with one vertex pushed out is cut into
+    four equal arcs from that spike; three points cannot make four sides."""
+    from TrussWorkbench.core.loops import sharpest_corners, split_loop
+    square = np.array([[0, 0, 0], [0.5, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
+    assert sharpest_corners(square, 4) == [0, 2, 3, 4]
+    assert [len(p) for p in split_loop(square, [0, 2, 3, 4])] == [3, 2, 2, 2]
+    angle = 2 * np.pi * np.arange(36) / 36
+    circle = np.column_stack([np.cos(angle), np.sin(angle), np.zeros(36)])
+    circle[5] *= 1.2
+    assert sharpest_corners(circle, 4) == [5, 14, 23, 32]
+    with pytest.raises(BoundaryError, match="dome: the boundary loop has 3 vertices; 4 sides "
+                                            "need at least 4"):
+        sharpest_corners(square[:3], 4, name="dome")

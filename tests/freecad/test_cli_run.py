@@ -182,6 +182,52 @@ def test_run_static_bezier_matches_solve(tmp_path):
     assert report["surface"]["area"] == pytest.approx(core["surface"]["area"], rel=1e-3)
 
 
+def write_round_mesh(path, rings=6, spokes=40):
+    """A dome over a circle whose outline has one spike (vertex 0 pushed out by 15 %): a smooth
+    loop, so the corners must come from the equal-arc rule, started at the spike."""
+    V, F = [[0.0, 0.0, 0.3]], []
+    for r in range(1, rings + 1):
+        radius = r / rings
+        for k in range(spokes):
+            angle = 2 * math.pi * k / spokes
+            bulge = 1.15 if (r == rings and k == 0) else 1.0
+            V.append([bulge * radius * math.cos(angle), bulge * radius * math.sin(angle),
+                      0.3 * (1 - radius ** 2)])
+    ring = lambda r, k: 1 + (r - 1) * spokes + k % spokes  # noqa: E731
+    for k in range(spokes):
+        F.append([0, ring(1, k), ring(1, k + 1)])
+        for r in range(1, rings):
+            a, b, c, d = ring(r, k), ring(r + 1, k), ring(r + 1, k + 1), ring(r, k + 1)
+            F += [[a, b, c], [a, c, d]]
+    with open(path, "w") as stream:
+        stream.writelines(f"v {x:.12f} {y:.12f} {z:.12f}\n" for x, y, z in V)
+        stream.writelines(f"f {i + 1} {j + 1} {k + 1}\n" for i, j, k in F)
+
+
+def test_run_and_solve_cut_a_mesh_outline_at_the_same_corners(tmp_path):
+    """One corner rule (core/loops.py) for `solve` and for the Remesh object of `run`: on a
+    smooth outline both split it into the same four equal arcs, so the boundary members and
+    the inner curves come out the same (to 1e-6: the document works in mm)."""
+    write_round_mesh(tmp_path / "dome.obj")
+    path = tmp_path / "dome.toml"
+    path.write_text('name = "dome"\nunits = "m"\n[surface]\nfile = "dome.obj"\n[mesh]\n'
+                    'divisions = [6, 6]\n[flow]\nmodel = "static"\ntime_step = 3.125e-3\n'
+                    'steps = 30\n[redistribution]\nmode = "uniform"\nomega = 800\n')
+    done = run_cli("run", str(path), "--out", str(tmp_path / "out"), "--quiet")
+    assert done.returncode == 0, done.stderr
+    document = json.loads((tmp_path / "out" / "dome-report.json").read_text())
+    core = solve_spec(load_spec(str(path))).report
+    rows = {row["name"]: row for row in document["families"]}
+    # four equal arcs of the outline (length ~ 2 pi + the spike): 24 boundary members, equal
+    # within each side
+    assert rows["boundary"]["members"] == 24
+    assert rows["boundary"]["max"] / rows["boundary"]["min"] < 1.2
+    for a, b in zip(document["families"], core["families"]):
+        assert (a["name"], a["members"]) == (b["name"], b["members"])
+        for key in ("min", "max", "mean"):
+            assert a[key] == pytest.approx(b[key], rel=1e-6), (a["name"], key)
+
+
 def test_run_ctrl_c_exits_130(tmp_path):
     """Ctrl-C inside doc.recompute (FreeCAD would swallow a KeyboardInterrupt raised in an
     object's execute): the solver is asked to stop, exit 130, no traceback, no document."""
