@@ -87,6 +87,25 @@ def group_lengths(lengths, tolerance, ids=None):
     return groups
 
 
+COARSE_GROUPING = 0.05   # a tolerance above this fraction of the median length hides real spread
+
+
+def coarse_grouping(lengths, tolerance, key="truss.group_tolerance", units=""):
+    """A warning (str) when the group tolerance is a large part of the members' length (a model
+    drawn in the wrong unit, say): members that differ by up to that much would be cut to one
+    length.  None otherwise.  `key` names the setting, `units` follows the numbers."""
+    lengths = np.asarray(lengths, dtype=np.float64)
+    if not len(lengths) or not tolerance > 0:
+        return None
+    median = float(np.median(lengths))
+    if not tolerance > COARSE_GROUPING * median:
+        return None
+    unit = f" {units}" if units else ""
+    return (f"{key} {tolerance:g}{unit} is {100 * tolerance / median:.0f} % of the median "
+            f"member length {median:.4g}{unit}: members differing by that much share a "
+            f"cut-list group; lower {key}")
+
+
 def _group_bounds(sorted_lengths, tolerance):
     """(g+1,) start offsets of the groups in ``sorted_lengths`` (one step per group)."""
     bounds, start, count = [0], 0, len(sorted_lengths)

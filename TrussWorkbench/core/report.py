@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from . import metrics
+from .cutlist import coarse_grouping
 from .errors import SolverError
 
 # The paper's admissible tolerance for equal members (Example 1: "about 1 % of the truss length").
@@ -56,6 +57,9 @@ def build_report(*, name, units, V, F, edges, network, mode, target, group_toler
         "units": units,
     }
     report["members"]["group_tolerance"] = float(group_tolerance)
+    coarse = coarse_grouping(metrics.member_lengths(V, edges), group_tolerance, units=units)
+    if coarse:
+        warnings.append(coarse)
     report["surface"]["reference"] = "none" if reference is None else "projection"
     if extra:
         report.update(extra)

@@ -7,6 +7,7 @@ The cut list and STEP come from the same ``fabrication_of`` (make.export_step/ex
 
 import numpy as np
 
+from ..core.cutlist import coarse_grouping
 from ..core.errors import TrussError
 from ..core.mesh import SurfaceMesh
 from .base import RESULTS, BaseProxy, Prop, require_link
@@ -49,8 +50,11 @@ class Truss(BaseProxy):
         obj.GroupCount = len(fab.groups)
         obj.GroupLengths = [float(g.length) for g in fab.groups]
         obj.GroupCounts = [int(g.count) for g in fab.groups]
-        return (f"OK: {obj.MemberCount} members in {obj.GroupCount} length groups, "
-                f"{obj.NodeCount} nodes")
+        status = (f"OK: {obj.MemberCount} members in {obj.GroupCount} length groups, "
+                  f"{obj.NodeCount} nodes")
+        coarse = coarse_grouping(fab.members.cut_length, fab.tolerance, key="GroupTolerance",
+                                 units="mm")
+        return f"{status}; warning: {coarse}" if coarse else status
 
 
 def surface_arrays(obj):

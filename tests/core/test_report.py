@@ -57,6 +57,18 @@ def test_solver_warnings_pass_through_and_extra_keys():
     assert r["warnings"] == ["a triangle flipped and was recovered"] and r["model"] == "static"
 
 
+def test_a_group_tolerance_near_the_member_length_is_a_warning():
+    """Members of 1 and sqrt 2 (median 1): a tolerance of 0.5 would put them in one group
+    (50 % of the median); 0.05 is the edge (5 %, no warning), 0.0501 warns."""
+    r = report(group_tolerance=0.5)
+    assert r["members"]["distinct_lengths"] == 1
+    assert r["warnings"] == [
+        "truss.group_tolerance 0.5 cm is 50 % of the median member length 1 cm: members "
+        "differing by that much share a cut-list group; lower truss.group_tolerance"]
+    assert report(group_tolerance=0.05)["warnings"] == []
+    assert len(report(group_tolerance=0.0501)["warnings"]) == 1
+
+
 def test_a_nan_anywhere_is_a_solver_error():
     bad = V.copy()
     bad[4, 2] = np.nan

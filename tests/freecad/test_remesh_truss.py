@@ -110,6 +110,18 @@ def test_truss_solids_groups_and_exports(doc, build, tmp_path):
     members = 12 * np.pi * 2.0 ** 2 * cuts[0] + 4 * np.pi * 2.0 ** 2 * cuts[1]
     nodes = 9 * 4.0 / 3.0 * np.pi * 5.0 ** 3
     assert abs(rod.Shape.Volume - (members + nodes)) < 1e-6 * (members + nodes)
+    assert rod.Status == "OK: 16 members in 2 length groups, 9 nodes"
+    # a tolerance of a tenth of the cut lengths would hide a 10 % spread: said in the Status
+    rod.GroupTolerance = 5.0
+    doc.recompute()
+    assert rod.isValid() and rod.GroupCount == 2
+    median = float(np.median([cuts[0]] * 12 + [cuts[1]] * 4))
+    assert rod.Status == (
+        "OK: 16 members in 2 length groups, 9 nodes; warning: GroupTolerance 5 mm is "
+        f"{100 * 5.0 / median:.0f} % of the median member length {median:.4g} mm: members "
+        "differing by that much share a cut-list group; lower GroupTolerance")
+    rod.GroupTolerance = 0.1
+    doc.recompute()
     ring = np.pi * (2.0 ** 2 - 1.0 ** 2)
     assert len(tube.Shape.Solids) == 16
     assert abs(tube.Shape.Volume - ring * (12 * cuts[0] + 4 * cuts[1])) < 1e-6 * tube.Shape.Volume
