@@ -19,6 +19,7 @@ from .freecad_path import ensure_freecad
 FreeCAD = ensure_freecad()
 
 from .core.errors import TrussError  # noqa: E402
+from .objects.base import set_inputs  # noqa: E402
 
 
 def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tolerance=0.0,
@@ -40,20 +41,23 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
         formula_scale: mm per formula unit.
     """
     from .objects.boundary import Boundary
-    links, formula_list, first_formula = [], [], None
+    links, formula_list, first_formula, made = [], [], None, []
     for position, item in enumerate(list(objects)):
         if isinstance(item, dict):
             if position == 0:
                 first_formula = len(formula_list)
             formula_list.append(item)
         elif _is_points(item):
-            links.append((_polyline_feature(doc, item, f"{name}Side", f"side {position + 1}"), []))
+            made.append(_polyline_feature(doc, item, f"{name}Side", f"side {position + 1}"))
+            links.append((made[-1], []))
         elif isinstance(item, (tuple, list)) and len(item) == 2:
             target, subs = item
             links.append((target, [subs] if isinstance(subs, str) else list(subs)))
         elif hasattr(item, "Shape"):
             links.append((item, []))
         else:
+            for feature in made:
+                doc.removeObject(feature.Name)
             raise TrussError(f"make_boundary: item {position + 1} ({item!r}) is not an object "
                              "with edges, an (object, 'EdgeN') pair, a point list or a formula")
     formula_list += list(formulas)
@@ -64,14 +68,18 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
     obj.FormulaY = [str(f["y"]) for f in formula_list]
     obj.FormulaZ = [str(f["z"]) for f in formula_list]
     obj.FormulaRange = [float(v) for f in formula_list for v in f.get("range", (0.0, 1.0))]
-    obj.FormulaScale = float(formula_scale)
-    obj.Topology = topology
-    obj.Corners = [int(c) for c in corners]
-    obj.Tolerance = float(tolerance)
-    obj.Deflection = float(deflection)
     if first_formula is not None and not first_side:
         first_side = len(links) + first_formula   # each link one piece when formulas are mixed in
-    obj.FirstSide = int(first_side)
+    try:
+        set_inputs(obj, "make_boundary", [
+            ("FormulaScale", "formula_scale", formula_scale), ("Topology", "topology", topology),
+            ("Tolerance", "tolerance", tolerance), ("Deflection", "deflection", deflection),
+            ("FirstSide", "first_side", first_side)])
+    except TrussError:
+        for feature in made:          # the polyline sides made for it above
+            doc.removeObject(feature.Name)
+        raise
+    obj.Corners = [int(c) for c in corners]
     _attach(obj, "boundary")
     return obj
 
@@ -80,12 +88,13 @@ def make_patch(boundary, divisions=(10, 10), pattern="grid", initial="coons", na
     """The structured patch of a Boundary: pattern grid | diamond | annulus, initial coons |
     origin; divisions (n, m): n cells across (annulus: around), m along sides 1/3."""
     from .objects.patch import Patch
+    divisions = _pair(divisions, "make_patch")
     obj = boundary.Document.addObject("Mesh::FeaturePython", name)
     Patch(obj)
     obj.Boundary = boundary
-    obj.Pattern = pattern
-    obj.DivisionsU, obj.DivisionsV = (int(d) for d in divisions)
-    obj.Initial = initial
+    set_inputs(obj, "make_patch", [
+        ("Pattern", "pattern", pattern), ("DivisionsU", "divisions[0]", divisions[0]),
+        ("DivisionsV", "divisions[1]", divisions[1]), ("Initial", "initial", initial)])
     _attach(obj, "patch")
     return obj
 
@@ -121,8 +130,9 @@ def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
     obj = patch.Document.addObject("Mesh::FeaturePython", name)
     FormFinding(obj)
     obj.Patch, obj.Network = patch, network
-    obj.Model, obj.Method, obj.Refine = model, method, int(refine)
-    _set_solver(obj, mode, length, omega, time_step, steps, tolerance)
+    set_inputs(obj, "make_form_finding", [
+        ("Model", "model", model), ("Method", "method", method), ("Refine", "refine", refine)]
+        + _solver_inputs(mode, length, omega, time_step, steps, tolerance))
     _attach(obj, "form_finding")
     return obj
 
@@ -134,20 +144,22 @@ def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode=
     (object, "FaceN"), or a Mesh object."""
     from .objects.remesh import Remesh
     target, subs = (source if isinstance(source, (tuple, list)) else (source, None))
+    divisions = _pair(divisions, "make_remesh")
+    if mode == "length" and not length:
+        raise TrussError("make_remesh: mode length needs length= (the target member length "
+                         "in mm)")
     obj = target.Document.addObject("Mesh::FeaturePython", name)
     Remesh(obj)
     obj.Source = (target, [subs] if isinstance(subs, str) else list(subs)) if subs else target
-    obj.Pattern = pattern
-    obj.DivisionsU, obj.DivisionsV = (int(d) for d in divisions)
     if families is None:
         families = ["rows", "columns", "boundary"] if pattern == "grid" else \
             ["diagonals", "antidiagonals", "boundary"]
     obj.Families = [str(f) for f in families]
-    obj.ReferenceDivisions = int(reference_divisions)
-    if mode == "length" and not length:
-        raise TrussError("make_remesh: mode length needs length= (the target member length "
-                         "in mm)")
-    _set_solver(obj, mode, length, omega, time_step, steps, tolerance)
+    set_inputs(obj, "make_remesh", [
+        ("Pattern", "pattern", pattern), ("DivisionsU", "divisions[0]", divisions[0]),
+        ("DivisionsV", "divisions[1]", divisions[1]),
+        ("ReferenceDivisions", "reference_divisions", reference_divisions)]
+        + _solver_inputs(mode, length, omega, time_step, steps, tolerance))
     _attach(obj, "remesh")
     return obj
 
@@ -159,9 +171,10 @@ def make_truss(surface, profile="tube", diameter=20.0, wall=2.0, node_diameter=5
     obj = surface.Document.addObject("Part::FeaturePython", name)
     Truss(obj)
     obj.Surface = surface
-    obj.Profile = profile
-    obj.Diameter, obj.Wall = float(diameter), float(wall)
-    obj.NodeDiameter, obj.GroupTolerance = float(node_diameter), float(group_tolerance)
+    set_inputs(obj, "make_truss", [
+        ("Profile", "profile", profile), ("Diameter", "diameter", diameter),
+        ("Wall", "wall", wall), ("NodeDiameter", "node_diameter", node_diameter),
+        ("GroupTolerance", "group_tolerance", group_tolerance)])
     obj.Nodes = bool(nodes)
     _attach(obj, "truss")
     return obj
@@ -195,13 +208,20 @@ def export_cutlist(truss, path, decimals=6):
 # --------------------------------------------------------------------------- helpers
 
 
-def _set_solver(obj, mode, length, omega, time_step, steps, tolerance):
-    obj.Mode = mode
-    obj.Length = float(length or 0.0)
-    obj.Omega = float(omega)
-    obj.TimeStep = float(time_step)
-    obj.Steps = int(steps)
-    obj.Tolerance = float(tolerance)
+def _solver_inputs(mode, length, omega, time_step, steps, tolerance):
+    """The solver's rows for ``set_inputs`` (FormFinding and Remesh share them)."""
+    return [("Mode", "mode", mode), ("Length", "length", length or 0.0), ("Omega", "omega", omega),
+            ("TimeStep", "time_step", time_step), ("Steps", "steps", steps),
+            ("Tolerance", "tolerance", tolerance)]
+
+
+def _pair(divisions, caller):
+    try:
+        n, m = divisions
+    except (TypeError, ValueError):
+        raise TrussError(f"{caller}: divisions = {divisions!r} must be two whole numbers "
+                         "(n, m)") from None
+    return n, m
 
 
 def _check_valid(obj, what):

@@ -7,6 +7,8 @@ proxies' module paths are saved in .FCStd files: never rename a module or class 
 an alias behind.
 """
 
+import math
+import numbers
 import traceback
 from dataclasses import dataclass
 
@@ -66,6 +68,49 @@ def add_properties(obj, table):
         elif prop.group == RESULTS:
             obj.setEditorMode(prop.name, 1)
     return added
+
+
+def check_input(prop, value, where):
+    """Refuse a value that FreeCAD would clamp or round without a word (a constraint's range,
+    a whole number, a length below zero, a choice not offered).  `where` names the argument
+    in the message ("make_patch: divisions[0]").
+
+    Raises:
+        TrussError: the value, what it must be, and where it came from.
+    """
+    kind = prop.type
+    real = isinstance(value, numbers.Real) and not isinstance(value, bool)
+    if kind == "App::PropertyEnumeration":
+        if value not in prop.default:
+            raise TrussError(f"{where} = {value!r} must be one of {', '.join(prop.default)}")
+        return
+    if not kind.endswith(("Constraint", "PropertyLength", "PropertyInteger", "PropertyFloat")):
+        return
+    integer = "Integer" in kind
+    if not real or not math.isfinite(value) or (integer and value != int(value)):
+        what = "a whole number" if integer else "a finite number"
+        raise TrussError(f"{where} = {value!r} must be {what}")
+    if kind.endswith("Constraint"):
+        low, high = prop.default[1], prop.default[2]
+        if not low <= value <= high:
+            raise TrussError(f"{where} = {value!r} must be from {low:g} to {high:g}")
+    elif kind.endswith("PropertyLength") and value < 0:
+        raise TrussError(f"{where} = {value!r} must be a length of zero or more (mm)")
+
+
+def set_inputs(obj, caller, values):
+    """Check every (property, argument, value) of ``values`` against the object's property
+    table, then assign them all; a bad one removes the new object from its document (no
+    half-made object is left behind) and raises the TrussError of ``check_input``."""
+    table = {prop.name: prop for prop in obj.Proxy.properties()}
+    try:
+        for name, argument, value in values:
+            check_input(table[name], value, f"{caller}: {argument}")
+    except TrussError:
+        obj.Document.removeObject(obj.Name)
+        raise
+    for name, _, value in values:
+        setattr(obj, name, int(value) if "Integer" in table[name].type else value)
 
 
 class Stateless:

@@ -178,3 +178,52 @@ def test_crash_prone_cases_fail_cleanly_in_a_child_process(build):
     # objects downstream of an invalid one are not computed (FreeCAD skips them)
     for name in ("FlatPatch", "FlatFlow"):
         assert "OK" not in lines[name], lines[name]
+
+
+def test_make_functions_refuse_values_freecad_would_clamp(doc):
+    """Without the check FreeCAD clamps or rounds a constrained property without a word:
+    divisions 0 became a 1-cell grid, TimeStep 0 became 1e-9, Steps -5 became 0, Omega -1
+    became 0 -- each with Status OK.  Now each is an error naming the argument, and no
+    half-made object stays in the document."""
+    import pytest
+    from TrussWorkbench.core.errors import TrussError
+    sides = [[list(a), list(b)] for a, b in zip(SQUARE, SQUARE[1:] + SQUARE[:1])]
+    boundary = tw.make_boundary(doc, sides)
+    patch = tw.make_patch(boundary, divisions=(4, 4))
+    cases = [
+        (lambda: tw.make_patch(boundary, divisions=(0, 4)),
+         "make_patch: divisions[0] = 0 must be from 1 to 10000"),
+        (lambda: tw.make_patch(boundary, divisions=(2.5, 4)),
+         "make_patch: divisions[0] = 2.5 must be a whole number"),
+        (lambda: tw.make_patch(boundary, divisions=4),
+         "make_patch: divisions = 4 must be two whole numbers (n, m)"),
+        (lambda: tw.make_patch(boundary, pattern="hexagon"),
+         "make_patch: pattern = 'hexagon' must be one of grid, diamond, annulus"),
+        (lambda: tw.make_form_finding(patch, None, mode="none", steps=-5),
+         "make_form_finding: steps = -5 must be from 0 to 1e+07"),
+        (lambda: tw.make_form_finding(patch, None, mode="none", time_step=0),
+         "make_form_finding: time_step = 0 must be from 1e-09 to 1000"),
+        (lambda: tw.make_form_finding(patch, None, mode="none", omega=-1),
+         "make_form_finding: omega = -1 must be from 0 to 1e+09"),
+        (lambda: tw.make_form_finding(patch, None, mode="length", length=-100.0),
+         "make_form_finding: length = -100.0 must be a length of zero or more (mm)"),
+        (lambda: tw.make_form_finding(patch, None, mode="none", time_step=float("nan")),
+         "make_form_finding: time_step = nan must be a finite number"),
+        (lambda: tw.make_truss(patch, diameter=-20.0),
+         "make_truss: diameter = -20.0 must be a length of zero or more (mm)"),
+        (lambda: tw.make_truss(patch, profile="square"),
+         "make_truss: profile = 'square' must be one of tube, rod"),
+        (lambda: tw.make_boundary(doc, sides, topology="torus"),
+         "make_boundary: topology = 'torus' must be one of disk, annulus"),
+        (lambda: tw.make_boundary(doc, sides + [42]),
+         "make_boundary: item 5 (42) is not an object with edges, an (object, 'EdgeN') pair, "
+         "a point list or a formula"),
+    ]
+    names = sorted(o.Name for o in doc.Objects)
+    for call, message in cases:
+        with pytest.raises(TrussError) as raised:
+            call()
+        assert str(raised.value) == message
+        assert sorted(o.Name for o in doc.Objects) == names, message
+    doc.recompute()
+    assert patch.isValid() and patch.DivisionsU == 4
