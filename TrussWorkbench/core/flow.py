@@ -226,18 +226,10 @@ class FlowSolver:
         flat = self.flat_weights is not None and self.step_index < FLAT_STEPS
         w = self.flat_weights if flat else self._weights(edges, A2)
         M = spmm(self._vf, A2 / 6.0)
-        DS = Xp = stiffness = None
-        if s.model == "mean-curvature":
-            DS = np.zeros_like(X)
-            Xp = X.take(self.system.order, axis=0)    # free vertices first (FreeBlockSystem)
-            if self.free_ids.size:
-                stiffness = self.system.stiffness(w)
-                LX = self.system.free_laplacian_times(w, stiffness, Xp)
-                Mf = M[self.free_ids]
-                ok = Mf > 0
-                DS[self.free_ids[ok]] = -LX[ok] / Mf[ok, None]
+        flowing = s.model == "mean-curvature"
+        stiffness = self.system.stiffness(w) if flowing and self.free_ids.size else None
         if self.sweep is None or flat:
-            X_new = self._implicit(X, w, M, stiffness) if DS is not None else X.copy()
+            X_new = self._implicit(X, w, M, stiffness) if flowing else X.copy()
             state = self._face_state(X_new)
             if not flat and self._bad_faces(state, N).any():
                 face = int(np.flatnonzero(self._bad_faces(state, N))[0])
@@ -245,6 +237,15 @@ class FlowSolver:
                                   "collapsed; lower flow.time_step")
             self._after_step(X_new, 0, state)
             return
+        DS = Xp = None
+        if flowing:
+            DS = np.zeros_like(X)
+            Xp = X.take(self.system.order, axis=0)    # free vertices first (FreeBlockSystem)
+            if stiffness is not None:
+                LX = self.system.free_laplacian_times(w, stiffness, Xp)
+                Mf = M[self.free_ids]
+                ok = Mf > 0
+                DS[self.free_ids[ok]] = -LX[ok] / Mf[ok, None]
         if not self._reachable_checked:
             self._check_reachable(X)
         base = max(1, math.ceil(s.omega * self.tau / SUBSTEP_LIMIT - 1e-12))

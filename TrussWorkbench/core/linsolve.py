@@ -226,6 +226,9 @@ class FreeBlockSystem:
         self._assembly = sp.csr_matrix((self.entry_sgn, (self.entry_pos, self.entry_src)),
                                        shape=(self.nnz, 3 * m))
         self.solver = SPDSolver(pattern.indptr, pattern.indices) if nf else None
+        # L_ff in the same pattern, its values replaced per step (free_laplacian_times)
+        self._L = sp.csr_matrix((np.zeros(self.nnz), pattern.indices, pattern.indptr),
+                                shape=(nf, nf))
         # edges between a free vertex (row) and a fixed one: - L_fb X_b = sum_e w_e X_b
         edge = np.arange(3 * m)
         fb = [(edge[(local[a] >= 0) & (local[b] < 0)], a, b) for a, b in ((i, j), (j, i))]
@@ -252,19 +255,11 @@ class FreeBlockSystem:
         """(f, 3) the free rows of L X, Xp (n, 3) in ``order`` (free vertices first):
         L_ff X_f + L_fb X_b with the L_ff values ``stiffness`` (one product, no edge loop)."""
         nf = len(self.free_ids)
-        LX = spmm(self._stiffness_matrix(stiffness), Xp[:nf])
+        self._L.data = stiffness
+        LX = spmm(self._L, Xp[:nf])
         if self.fb_src is not None:
             LX -= spmm(self.fb_map, w[self.fb_src][:, None] * Xp.take(self.fb_rows, axis=0))
         return LX
-
-    def _stiffness_matrix(self, data):
-        if getattr(self, "_L", None) is None:
-            solver = self.solver
-            self._L = sp.csr_matrix((data, solver.indices, solver.indptr),
-                                    shape=(solver.n, solver.n))
-        else:
-            self._L.data = data
-        return self._L
 
     def factorize(self, w, M, tau, stiffness=None):
         """solve(Bp) -> Bp for positions Bp (n, 3) in ``order`` (free vertices first): its
