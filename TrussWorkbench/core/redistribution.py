@@ -45,11 +45,17 @@ class FlatCurves:
         self.names = [f"{c.family}[{k}]" for k, c in enumerate(curves)]
 
 
-def segment_lengths(S, a, b):
-    """(s,) |S[b] - S[a]| for positions S (n, 3) and end rows a, b (s,)."""
+def segment_vectors(S, a, b):
+    """(s, 3) S[b] - S[a] for positions S (n, 3) and end rows a, b (s,)."""
     # take(axis=0) is 2.5x faster than S[index] for (n, 3) rows
     D = S.take(b, axis=0)
     D -= S.take(a, axis=0)
+    return D
+
+
+def segment_lengths(S, a, b):
+    """(s,) |S[b] - S[a]| for positions S (n, 3) and end rows a, b (s,)."""
+    D = segment_vectors(S, a, b)
     return np.sqrt(np.einsum("ij,ij->i", D, D))
 
 
@@ -240,8 +246,7 @@ class CurveSweep:
 
     def _geometry(self, S):
         P = None
-        D = S.take(self.seg_vb, axis=0)
-        D -= S.take(self.seg_va, axis=0)
+        D = segment_vectors(S, self.seg_va, self.seg_vb)
         h = np.sqrt(np.einsum("ij,ij->i", D, D))
         if not h.min() > 0:
             s = int(np.flatnonzero(~(h > 0))[0])
