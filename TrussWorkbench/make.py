@@ -42,6 +42,10 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
     """
     from .objects.boundary import Boundary
     links, formula_list, first_formula, made = [], [], None, []
+
+    def discard():            # the polyline sides made below, when the boundary is refused
+        for feature in made:
+            doc.removeObject(feature.Name)
     for position, item in enumerate(list(objects)):
         if isinstance(item, dict):
             if position == 0:
@@ -56,8 +60,7 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
         elif hasattr(item, "Shape"):
             links.append((item, []))
         else:
-            for feature in made:
-                doc.removeObject(feature.Name)
+            discard()
             raise TrussError(f"make_boundary: item {position + 1} ({item!r}) is not an object "
                              "with edges, an (object, 'EdgeN') pair, a point list or a formula")
     formula_list += list(formulas)
@@ -76,8 +79,7 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
             ("Tolerance", "tolerance", tolerance), ("Deflection", "deflection", deflection),
             ("FirstSide", "first_side", first_side)])
     except TrussError:
-        for feature in made:          # the polyline sides made for it above
-            doc.removeObject(feature.Name)
+        discard()
         raise
     obj.Corners = [int(c) for c in corners]
     _attach(obj, "boundary")
