@@ -17,6 +17,7 @@ from ..core.flow import FlowSettings, FlowSolver
 from ..core.metrics import family_statistics, member_lengths
 from ..core.operators import total_area
 from .. import geometry
+from ..spec import MAX_TIME_STEP
 from .base import RESULTS, Prop
 
 SOLVER_VERSION = "1"      # part of the fingerprint: bump when the solver's output changes
@@ -91,6 +92,11 @@ def result_properties():
 
 def settings_of(obj, model):
     mode = obj.Mode
+    if float(obj.TimeStep) > MAX_TIME_STEP:
+        # the spec's limit: the property itself would take up to 1000
+        raise TrussError(f"{obj.Label}: TimeStep {float(obj.TimeStep):g} is dimensionless "
+                         f"(geometry scaled to unit size) and must be at most {MAX_TIME_STEP:g}; "
+                         "the paper uses 6.25e-3")
     if mode != "none" and not float(obj.Omega) > 0:
         # the spec refuses omega <= 0 too: with omega 0 nothing is redistributed, silently
         raise TrussError(f"{obj.Label}: Omega must be positive for Mode {mode} (the paper "

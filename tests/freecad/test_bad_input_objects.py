@@ -122,7 +122,8 @@ CASES = {
                                        setattr(c.solver, "Length", 265.0)),
                             "solver", ["265", "cannot be reached"]),
     "huge_time_step": (lambda c: (setattr(c.solver, "Steps", 1),
-                                  setattr(c.solver, "TimeStep", 50.0)), "solver", ["TimeStep"]),
+                                  setattr(c.solver, "TimeStep", 50.0)), "solver",
+                       ["TimeStep 50 is dimensionless", "must be at most 1;"]),
     "negative_diameter": (lambda c: setattr(c.truss, "Diameter", -20.0),
                           "truss", ["diameter", "positive"]),
 }
