@@ -42,6 +42,9 @@ def sharpest_corners(loop, count=4, name=None):
     position = np.concatenate([[0.0], np.cumsum(segment)[:-1]])
     targets = segment.sum() * np.arange(count) / count
     picks = np.unique(np.argmin(np.abs(position[None, :] - targets[:, None]), axis=1))
+    if len(picks) < count:
+        # a few long edges: two arc ends fell on one vertex; the sharpest turns are distinct
+        return sorted(int(i) for i in order[:count])
     return sorted(int((start + p) % len(loop)) for p in picks)
 
 

@@ -201,7 +201,8 @@ def test_generous_gap_tolerance_does_not_make_a_straight_side_cross_itself():
 
 def test_loop_corners_sharp_smooth_and_too_few():
     """core/loops.py: a square's four corners; a 36-gon with one vertex pushed out is cut into
-    four equal arcs from that spike; three points cannot make four sides."""
+    four equal arcs from that spike; an arc whose equal arcs collide falls back to the sharpest
+    turns; three points cannot make four sides."""
     from TrussWorkbench.core.loops import sharpest_corners, split_loop
     square = np.array([[0, 0, 0], [0.5, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
     assert sharpest_corners(square, 4) == [0, 2, 3, 4]
@@ -210,6 +211,11 @@ def test_loop_corners_sharp_smooth_and_too_few():
     circle = np.column_stack([np.cos(angle), np.sin(angle), np.zeros(36)])
     circle[5] *= 1.2
     assert sharpest_corners(circle, 4) == [5, 14, 23, 32]
+    # a 40 degree arc closed by its chord: two equal-arc ends fall on one vertex (picks 0, 2,
+    # 4), so the four sharpest turns are taken instead (both chord ends first)
+    arc = np.radians([0, 10, 20, 30, 40])
+    fan = np.column_stack([np.cos(arc), np.sin(arc), np.zeros(5)])
+    assert sharpest_corners(fan, 4) == [0, 1, 2, 4]
     with pytest.raises(BoundaryError, match="dome: the boundary loop has 3 vertices; 4 sides "
                                             "need at least 4"):
         sharpest_corners(square[:3], 4, name="dome")
