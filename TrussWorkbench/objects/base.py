@@ -103,6 +103,8 @@ def set_inputs(obj, caller, values):
     table, then assign them all; a bad one removes the new object from its document (no
     half-made object is left behind) and raises the TrussError of ``check_input``."""
     table = {prop.name: prop for prop in obj.Proxy.properties()}
+    # a FreeCAD Quantity ("20 mm") counts by its value in mm, as the property would take it
+    values = [(name, argument, getattr(value, "Value", value)) for name, argument, value in values]
     try:
         for name, argument, value in values:
             check_input(table[name], value, f"{caller}: {argument}")

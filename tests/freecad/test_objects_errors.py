@@ -3,6 +3,7 @@ FreeCAD (the crash-prone cases run in a child process whose exit code is checked
 
 import textwrap
 
+import FreeCAD
 import numpy as np
 
 import TrussWorkbench as tw
@@ -227,3 +228,6 @@ def test_make_functions_refuse_values_freecad_would_clamp(doc):
         assert sorted(o.Name for o in doc.Objects) == names, message
     doc.recompute()
     assert patch.isValid() and patch.DivisionsU == 4
+    # a Quantity is taken by its value in mm, as the property itself would take it
+    truss = tw.make_truss(patch, diameter=FreeCAD.Units.Quantity("2 cm"))
+    assert truss.Diameter.Value == 20.0
