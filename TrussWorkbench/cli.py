@@ -245,8 +245,9 @@ def summary(report):
              f"(tolerance {members.get('group_tolerance', 0):g} {units})"]
     if largest:
         lines.append(f"  equal members: {largest['count']} of {members['count']} "
-                     f"({100 * members['equal_fraction']:.2f} %), length {largest['length']:.6g} "
-                     f"{units}, spread {largest['max'] - largest['min']:.3g} {units} "
+                     f"({100 * members['equal_fraction']:.2f} %), node-to-node length "
+                     f"{largest['length']:.6g} {units}, spread "
+                     f"{largest['max'] - largest['min']:.3g} {units} "
                      f"({largest['min']:.6g}..{largest['max']:.6g})")
     solver = report["solver"]
     lines.append(f"  solver: {solver['steps']} steps in {solver['seconds']:.2f} s "
