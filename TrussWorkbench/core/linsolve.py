@@ -105,7 +105,7 @@ class SPDSolver:
         elif self.method == "splu" or self.n <= FACTOR_LIMIT:
             # several right-hand sides: one LU beats one warm CG per right-hand side up to
             # ~10k unknowns (Example 2 without CHOLMOD, 5 sub-steps: 2.3 s instead of 2.6 s)
-            solve = splu(self.matrix(data).tocsc()).solve
+            solve = self._lu(data).solve
         else:
             return lambda B: self.solve(data, B)
 
@@ -153,7 +153,13 @@ class SPDSolver:
         return self._symbolic
 
     def _solve_splu(self, data, B):
-        return splu(self.matrix(data).tocsc()).solve(B)
+        return self._lu(data).solve(B)
+
+    def _lu(self, data):
+        # A is symmetric: a symmetric ordering on A + A^T and the diagonal as pivots, 1.4x
+        # faster than the default COLAMD at 115 and at 8312 unknowns (24 vs 34 ms)
+        return splu(self.matrix(data).tocsc(), permc_spec="MMD_AT_PLUS_A",
+                    options=dict(SymmetricMode=True))
 
     def _solve_cg(self, data, B):
         """Jacobi-preconditioned CG on all columns at once, warm-started."""
