@@ -104,7 +104,7 @@ class SPDSolver:
             solve = self._factor_cholmod(data)
         elif self.method == "splu" or self.n <= FACTOR_LIMIT:
             # several right-hand sides: one LU beats one warm CG per right-hand side up to
-            # ~10k unknowns (Example 2 without CHOLMOD, 5 sub-steps: 2.3 s instead of 2.6 s)
+            # ~10k unknowns (Example 2 without CHOLMOD, 5 sub-steps: 0.98 s instead of 1.16 s)
             solve = self._lu(data).solve
         else:
             return lambda B: self.solve(data, B)
