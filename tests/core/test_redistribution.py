@@ -62,6 +62,24 @@ def test_velocity_average_at_crossing_and_boundary_rule():
     np.testing.assert_allclose(v[1], [0.0, OMEGA, 0.0], atol=1e-12)
 
 
+def test_velocity_gather_on_some_vertices_is_eq8():
+    """VelocityGather (the flow's one csr product per sub-step) on a subset of vertices against
+    the hand value of the plus sign (vertex 1: the mean of the two curves' speeds) scaled by
+    dt, and against CurveSweep.velocity on the rest."""
+    S = np.array([[0.0, 0, 0], [1.0, 0, 0], [3.0, 0, 0], [1.0, -1, 0], [1.0, 3, 0]])
+    sweep = CurveSweep([Curve(np.array([0, 1, 2])), Curve(np.array([3, 1, 4]))], 5,
+                       "uniform", OMEGA)
+    alpha, T = sweep.alpha(S)
+    gather = sweep.velocity_map(np.array([4, 1]))      # any order: rows follow the ids given
+    np.testing.assert_allclose(gather.set(T, 0.1)(alpha),
+                               [[0.0, 0.0, 0.0], [0.025 * OMEGA, 0.05 * OMEGA, 0.0]], atol=1e-12)
+    rng = np.random.default_rng(3)
+    alpha, T = rng.normal(size=alpha.shape), rng.normal(size=T.shape)
+    ids = np.array([0, 1, 3])
+    np.testing.assert_allclose(sweep.velocity_map(ids).set(T)(alpha),
+                               sweep.velocity(alpha, T)[ids], atol=1e-14)
+
+
 def test_beta_tilde_sign_from_plus_delta_s():
     # a circle of radius rho moving inward at speed c (v = Delta S points inward on a
     # shrinking sphere): its length falls at 2 pi c, so by eq. 5 beta~ = +c / rho
