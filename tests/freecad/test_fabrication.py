@@ -9,23 +9,12 @@ from TrussWorkbench.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 
-from TrussWorkbench.core.mesh import SurfaceMesh  # noqa: E402
 from TrussWorkbench.fabrication import Profile, fabricate  # noqa: E402
 from TrussWorkbench.fabrication import picture, schedules, solids  # noqa: E402
+from domes import dome  # noqa: E402  (tests/freecad/domes.py)
 
 TUBE = Profile("tube", 40.0, 3.0)
 ROD = Profile("rod", 24.0)
-
-
-def dome(n=5, m=4, h=1000.0, rise=600.0):
-    """A grid of h squares split by diagonals, lifted to a dome: many distinct lengths."""
-    i, j = np.meshgrid(np.arange(n + 1), np.arange(m + 1), indexing="xy")
-    u, v = i.ravel() / n, j.ravel() / m
-    V = np.c_[i.ravel() * h, j.ravel() * h, rise * np.sin(np.pi * u) * np.sin(np.pi * v)]
-    k = lambda a, b: b * (n + 1) + a  # noqa: E731
-    F = [f for a in range(n) for b in range(m)
-         for f in ([k(a, b), k(a + 1, b), k(a + 1, b + 1)], [k(a, b), k(a + 1, b + 1), k(a, b + 1)])]
-    return SurfaceMesh(V, np.array(F))
 
 
 @pytest.fixture(scope="module")

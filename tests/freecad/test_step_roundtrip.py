@@ -12,22 +12,11 @@ from TrussWorkbench.freecad_path import ensure_freecad
 FreeCAD = ensure_freecad()
 
 from TrussWorkbench.core.errors import TrussError  # noqa: E402
-from TrussWorkbench.core.mesh import SurfaceMesh  # noqa: E402
 from TrussWorkbench.fabrication import Profile, fabricate  # noqa: E402
 from TrussWorkbench.fabrication.step_export import export_step, read_step_summary  # noqa: E402
+from domes import dome  # noqa: E402  (tests/freecad/domes.py)
 
 NODE_DIAMETER = 100.0
-
-
-def dome(n, m, h=1000.0, rise=600.0):
-    """A grid of h squares split by diagonals, lifted to a dome: many distinct lengths."""
-    i, j = np.meshgrid(np.arange(n + 1), np.arange(m + 1), indexing="xy")
-    u, v = i.ravel() / n, j.ravel() / m
-    V = np.c_[i.ravel() * h, j.ravel() * h, rise * np.sin(np.pi * u) * np.sin(np.pi * v)]
-    k = lambda a, b: b * (n + 1) + a  # noqa: E731
-    F = [f for a in range(n) for b in range(m)
-         for f in ([k(a, b), k(a + 1, b), k(a + 1, b + 1)], [k(a, b), k(a + 1, b + 1), k(a, b + 1)])]
-    return SurfaceMesh(V, np.array(F))
 
 
 @pytest.fixture(scope="module", params=[Profile("tube", 40.0, 3.0), Profile("rod", 24.0)],
