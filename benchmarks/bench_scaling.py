@@ -13,19 +13,13 @@ import numpy as np
 
 import common
 from TrussWorkbench.core.errors import SolverError
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.network import network_from_patch
 
 REFINES = (2, 4, 8, 16, 32)
 
 
 def measure(refine, steps):
     started = time.perf_counter()
-    patch = common.example2_patch(refine)
-    network = network_from_patch(patch, common.EXAMPLE2_FAMILIES)
-    settings = FlowSettings(time_step=common.TIME_STEP, steps=steps + 1, mode="length",
-                            omega=common.OMEGA, length=common.TARGET / refine)
-    solver = FlowSolver(patch, network, settings)
+    patch, _, solver = common.example2_solver(refine, steps + 1)
     setup = time.perf_counter() - started
     solve_time = [0.0]
     if solver.solver is not None:
@@ -90,11 +84,7 @@ def main(refines=REFINES):
 
 def profile(refine=32, steps=2, top=14):
     """Where one step's time goes at ``refine`` (TrussWorkbench functions by cumulative time)."""
-    patch = common.example2_patch(refine)
-    network = network_from_patch(patch, common.EXAMPLE2_FAMILIES)
-    settings = FlowSettings(time_step=common.TIME_STEP, steps=steps + 1, mode="length",
-                            omega=common.OMEGA, length=common.TARGET / refine)
-    solver = FlowSolver(patch, network, settings)
+    patch, _, solver = common.example2_solver(refine, steps + 1)
     solver.step()
     profiler = cProfile.Profile()
     profiler.enable()

@@ -12,19 +12,13 @@ import numpy as np
 
 import common
 from straightforward import StraightforwardSolver
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
 from TrussWorkbench.core.metrics import family_statistics
-from TrussWorkbench.core.network import network_from_patch
 
 
 def main(steps=common.STEPS, peer_steps=None):
     print(f"# Example 2, {steps} steps, tau {common.TIME_STEP}, omega {common.OMEGA}, "
           f"length {common.TARGET} ({common.machine()})")
-    patch = common.example2_patch()
-    network = network_from_patch(patch, common.EXAMPLE2_FAMILIES)
-    settings = FlowSettings(time_step=common.TIME_STEP, steps=steps, mode="length",
-                            omega=common.OMEGA, length=common.TARGET)
-    solver = FlowSolver(patch, network, settings)
+    _, network, solver = common.example2_solver(steps=steps)
     cpu = time.process_time()
     result = solver.run()
     cpu = time.process_time() - cpu
@@ -62,11 +56,7 @@ def main(steps=common.STEPS, peer_steps=None):
 
 def profile(steps=200, top=14):
     """Where the solver's time goes on Example 2: the TrussWorkbench functions by own time."""
-    patch = common.example2_patch()
-    network = network_from_patch(patch, common.EXAMPLE2_FAMILIES)
-    settings = FlowSettings(time_step=common.TIME_STEP, steps=steps, mode="length",
-                            omega=common.OMEGA, length=common.TARGET)
-    solver = FlowSolver(patch, network, settings)
+    _, _, solver = common.example2_solver(steps=steps)
     profiler = cProfile.Profile()
     profiler.enable()
     solver.run()

@@ -16,6 +16,8 @@ if ROOT not in sys.path:
 import numpy as np  # noqa: E402
 
 from TrussWorkbench.core.boundary import chain_sides, formula_side  # noqa: E402
+from TrussWorkbench.core.flow import FlowSettings, FlowSolver  # noqa: E402
+from TrussWorkbench.core.network import network_from_patch  # noqa: E402
 from TrussWorkbench.core.patch import diamond_patch  # noqa: E402
 
 EXAMPLE2_FAMILIES = ["diagonals", "antidiagonals", "boundary"]
@@ -37,6 +39,16 @@ def example2_patch(refine=1, sides=None):
     """The 11 x 6 diamond lattice refined ``refine`` times (163, 588, 2230, 8682, 34k, 136k
     vertices for refine 1, 2, 4, 8, 16, 32)."""
     return diamond_patch(sides or example2_sides(), (11 * refine, 6 * refine))
+
+
+def example2_solver(refine=1, steps=STEPS):
+    """(patch, network, FlowSolver) of Example 2 refined ``refine`` times at the paper's
+    settings, the target length scaled with the lattice (0.1 / refine)."""
+    patch = example2_patch(refine)
+    network = network_from_patch(patch, EXAMPLE2_FAMILIES)
+    settings = FlowSettings(time_step=TIME_STEP, steps=steps, mode="length", omega=OMEGA,
+                            length=TARGET / refine)
+    return patch, network, FlowSolver(patch, network, settings)
 
 
 def timed(function, *args, repeat=1, **kwargs):
