@@ -192,41 +192,33 @@ CHILD_PRELUDE = textwrap.dedent("""
         print("STATUS " + obj.Status)
         sys.stdout.flush()
         os._exit(0)
+    def report_boundary(sides):   # make_boundary refuses, or the recomputed object reports
+        try:
+            boundary = tw.make_boundary(doc, sides)
+        except TrussError as error:
+            refused(error)
+        doc.recompute()
+        report(boundary)
 """)
 
 SUBPROCESS_CASES = {
     "nan_point": ("""
         sides = [[[0, 0, 0], [0, 1000, 0]], [[0, 1000, 0], [500, 1000, nan], [1000, 1000, 0]],
                  [[1000, 1000, 0], [1000, 0, 0]], [[1000, 0, 0], [0, 0, 0]]]
-        try:
-            boundary = tw.make_boundary(doc, sides)
-        except TrussError as error:
-            refused(error)
-        doc.recompute()
-        report(boundary)
+        report_boundary(sides)
         """, ["NaN"]),
     # Part.makePolygon drops an infinite point without a word: the boundary must not be
     # built silently without it
     "inf_point": ("""
         sides = [[[0, 0, 0], [0, 1000, 0]], [[0, 1000, 0], [500, 1000, inf], [1000, 1000, 0]],
                  [[1000, 1000, 0], [1000, 0, 0]], [[1000, 0, 0], [0, 0, 0]]]
-        try:
-            boundary = tw.make_boundary(doc, sides)
-        except TrussError as error:
-            refused(error)
-        doc.recompute()
-        report(boundary)
+        report_boundary(sides)
         """, ["inf"]),
     # a polyline side whose points coincide: OCC's makePolygon raises an OCCError
     "zero_length_side": ("""
         sides = [[[0, 0, 0], [0, 1000, 0]], [[0, 1000, 0], [1000, 1000, 0]],
                  [[1000, 1000, 0], [1000, 0, 0]], [[1000, 0, 0], [1000, 0, 0]]]
-        try:
-            boundary = tw.make_boundary(doc, sides)
-        except TrussError as error:
-            refused(error)
-        doc.recompute()
-        report(boundary)
+        report_boundary(sides)
         """, ["side 4"]),
     "nan_mesh": ("""
         V = [[0, 0, 0], [1000, 0, 0], [1000, 1000, nan], [0, 1000, 0]]
