@@ -19,12 +19,28 @@ def turning_angles(loop):
     return np.arccos(np.clip(np.einsum("ij,ij->i", ahead, behind), -1.0, 1.0))
 
 
+# Turns closer than this (radians) are equal: rounding differs between CPUs by ~1e-15, so a
+# ranking by the raw angles would pick different corners on different machines.
+EQUAL_TURN = 1e-9
+
+
+def rank_turns(angles):
+    """(k,) indices of the turns, sharpest first; equal turns (within EQUAL_TURN of the next
+    sharper one) in ascending index order, so that the ranking does not depend on rounding."""
+    by_angle = np.argsort(-angles, kind="stable")
+    ranked = angles[by_angle]
+    # a new tier starts wherever the next turn is clearly smaller than the one before it
+    tier = np.concatenate([[0], np.cumsum(ranked[:-1] - ranked[1:] > EQUAL_TURN)])
+    return by_angle[np.lexsort((by_angle, tier))]
+
+
 def sharpest_corners(loop, count=4, name=None):
     """Indices of ``count`` corners of a closed polyline (k, 3), in loop order.
 
     When the ``count``-th sharpest turn is clearly sharper (1.5 times) than the next one, those
     turns are the corners.  Otherwise the loop is smooth (a circle, say): the corners divide
-    it into ``count`` arcs of equal length, starting at its sharpest turn.  With `name` (the
+    it into ``count`` arcs of equal length, starting at its sharpest turn.  Equal turns rank by
+    index (``rank_turns``), so every machine picks the same corners.  With `name` (the
     owner of the loop) a loop of fewer than ``count`` points is a BoundaryError; without it
     the caller gets the corners there are.
     """
@@ -32,7 +48,7 @@ def sharpest_corners(loop, count=4, name=None):
         raise BoundaryError(f"{name}: the boundary loop has {len(loop)} vertices; {count} "
                             f"sides need at least {count}; use a finer mesh")
     angles = turning_angles(loop)
-    order = np.argsort(-angles, kind="stable")
+    order = rank_turns(angles)
     ranked = angles[order]
     if len(ranked) <= count or ranked[count - 1] > 1.5 * ranked[count]:
         return sorted(int(i) for i in order[:count])

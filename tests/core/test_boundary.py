@@ -199,6 +199,19 @@ def test_generous_gap_tolerance_does_not_make_a_straight_side_cross_itself():
     assert len(chain_sides(sides, tolerance=1.0)) == 4
 
 
+def test_equal_turns_rank_by_index_whatever_the_rounding():
+    """The tie rule, not the rounding: the same fan turned about the z axis (which changes every
+    angle's last bits) and equal turns perturbed by 1e-13 rank the same way everywhere."""
+    from TrussWorkbench.core.loops import rank_turns, sharpest_corners
+    assert list(rank_turns(np.array([0.1, 0.3, 0.1, 0.3 + 1e-13, 0.1 - 1e-13, 0.2]))) == \
+        [1, 3, 5, 0, 2, 4]
+    assert list(rank_turns(np.array([0.3, 0.2, 0.1]))) == [0, 1, 2]
+    arc = np.radians([0, 10, 20, 30, 40])
+    for turn in np.linspace(0.0, 2 * np.pi, 97):
+        fan = np.column_stack([np.cos(arc + turn), np.sin(arc + turn), np.zeros(5)])
+        assert sharpest_corners(fan, 4) == [0, 1, 2, 4], turn
+
+
 def test_loop_corners_sharp_smooth_and_too_few():
     """core/loops.py: a square's four corners; a 36-gon with one vertex pushed out is cut into
     four equal arcs from that spike; an arc whose equal arcs collide falls back to the sharpest
@@ -212,7 +225,8 @@ def test_loop_corners_sharp_smooth_and_too_few():
     circle[5] *= 1.2
     assert sharpest_corners(circle, 4) == [5, 14, 23, 32]
     # a 40 degree arc closed by its chord: two equal-arc ends fall on one vertex (picks 0, 2,
-    # 4), so the four sharpest turns are taken instead (both chord ends first)
+    # 4), so the four sharpest turns are taken instead: both chord ends, then of the three
+    # equal 10 degree turns at 1, 2, 3 the two of lowest index
     arc = np.radians([0, 10, 20, 30, 40])
     fan = np.column_stack([np.cos(arc), np.sin(arc), np.zeros(5)])
     assert sharpest_corners(fan, 4) == [0, 1, 2, 4]
