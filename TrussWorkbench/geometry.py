@@ -132,7 +132,7 @@ def polyline_wire(points, closed=False):
 
 def polylines_compound(polylines):
     """A Part.Compound of wires, one per (points (k,3), closed) pair."""
-    return Part.makeCompound([polyline_wire(p, c) for p, c in polylines if len(p) >= 2])
+    return Part.Compound([polyline_wire(p, c) for p, c in polylines if len(p) >= 2])
 
 
 # --------------------------------------------------------------------------- pure helpers

@@ -86,4 +86,4 @@ def truss_shape(fab, nodes=True, scale=1.0):
     solids = member_solids(fab)
     if nodes:
         solids += node_solids(fab)
-    return Part.makeCompound(solids)
+    return Part.Compound(solids)

@@ -88,7 +88,7 @@ class Boundary(BaseProxy):
         for loop in loops:
             points = np.concatenate([_display_points(side)[:-1] for side in loop])
             wires.append(geometry.polyline_wire(points, closed=True))
-        obj.Shape = wires[0] if len(wires) == 1 else geometry.Part.makeCompound(wires)
+        obj.Shape = wires[0] if len(wires) == 1 else geometry.Part.Compound(wires)
         what = "rings" if obj.Topology == "annulus" else "sides"
         return f"OK: {len(sides)} {what}, length {obj.BoundaryLength.Value:.6g} mm"
 

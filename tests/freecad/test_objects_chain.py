@@ -104,7 +104,7 @@ def test_chain_from_part_edges_and_sub_edges(doc, build):
     features = [build.edge_feature(doc, sides[0], "G1"), build.edge_feature(doc, sides[2][::-1], "G3"),
                 build.edge_feature(doc, sides[1][::-1], "G2"), build.edge_feature(doc, sides[3], "G4")]
     compound = doc.addObject("Part::Feature", "AllSides")
-    compound.Shape = Part.makeCompound([Part.makePolygon([build.vector(p) for p in s])
+    compound.Shape = Part.Compound([Part.makePolygon([build.vector(p) for p in s])
                                         for s in sides])
     doc.recompute()
     separate = tw.make_boundary(doc, features)

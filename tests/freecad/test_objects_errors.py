@@ -129,7 +129,7 @@ CRASH_PRONE = textwrap.dedent('''
     # 1. all four corners on one line: the Coons start has zero-area triangles
     line = doc.addObject("Part::Feature", "Collinear")
     pts = [(0, 0, 0), (10, 0, 0), (20, 0, 0), (30, 0, 0)]
-    line.Shape = Part.makeCompound([Part.makePolygon([FreeCAD.Vector(*a), FreeCAD.Vector(*b)])
+    line.Shape = Part.Compound([Part.makePolygon([FreeCAD.Vector(*a), FreeCAD.Vector(*b)])
                                     for a, b in zip(pts, pts[1:] + pts[:1])])
     b1 = tw.make_boundary(doc, [(line, ["Edge1", "Edge2", "Edge3", "Edge4"])], name="Flat")
     p1 = tw.make_patch(b1, divisions=(3, 3), name="FlatPatch")
