@@ -1,6 +1,6 @@
 PY := /usr/bin/python3
 
-.PHONY: setup test test-core test-freecad test-gui demo bench
+.PHONY: setup test test-core test-freecad test-gui test-freecad1 freecad1-shell demo bench
 
 setup:
 	@bash tools/setup.sh
@@ -16,6 +16,13 @@ test-freecad: setup
 
 test-gui: setup
 	$(PY) -m pytest -q -p no:cacheprovider tests/gui
+
+# The whole suite again inside a cached Debian 13 root with FreeCAD 1.0 (tools/freecad1-lane.sh).
+test-freecad1:
+	@bash tools/freecad1-lane.sh test
+
+freecad1-shell:
+	@bash tools/freecad1-lane.sh shell
 
 demo: setup
 	$(PY) -m TrussWorkbench demo

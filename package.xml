@@ -4,8 +4,8 @@
   <description>Truss structures with equal-length members on minimal and free-form surfaces:
     mean curvature flow with length-oriented tangential redistribution (Mikula, Remesikova,
     Novysedlak), strut and node solids, cut lists and STEP export.</description>
-  <version>0.1.0</version>
-  <date>2026-12-13</date>
+  <version>0.2.0</version>
+  <date>2026-12-16</date>
   <maintainer email="maintainers@users.noreply.github.com">TrussWorkbench maintainers</maintainer>
   <license file="LICENSE">LGPL-2.1-or-later</license>
   <icon>Resources/icons/TrussWorkbench.svg</icon>
@@ -13,10 +13,18 @@
   <tag>minimal surface</tag>
   <tag>remeshing</tag>
   <tag>gridshell</tag>
+  <!-- No public remote is configured in this repository yet: these addresses are where the
+       Addon Manager will look once it is published there. -->
+  <url type="repository" branch="main">https://github.com/TrussWorkbench/TrussWorkbench</url>
+  <url type="bugtracker">https://github.com/TrussWorkbench/TrussWorkbench/issues</url>
+  <url type="readme">https://github.com/TrussWorkbench/TrussWorkbench/blob/main/README.md</url>
   <freecadmin>0.20</freecadmin>
+  <!-- tomllib (spec files) is in the standard library from Python 3.11 on -->
+  <pythonmin>3.11</pythonmin>
   <depend type="python">numpy</depend>
   <depend type="python">scipy</depend>
-  <depend type="python">openmesh</depend>
+  <!-- optional: without it the workbench reads and checks meshes with numpy alone -->
+  <depend optional="true" type="python">openmesh</depend>
   <content>
     <workbench>
       <name>TrussWorkbench</name>

@@ -5,7 +5,7 @@ other ``make_*`` functions, ``tw.export_step``, ``tw.export_cutlist``).  They ar
 use so that the pure core and ``python3 -m TrussWorkbench solve`` work without FreeCAD.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 _API = ("make_boundary", "make_patch", "make_network", "make_form_finding", "make_remesh",
         "make_truss", "export_step", "export_cutlist")

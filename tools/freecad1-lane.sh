@@ -19,6 +19,7 @@ cache="${TRUSS_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trussworkbench}"
 root="${TRUSS_FREECAD1_ROOT:-$cache/freecad1-root}"
 suite=trixie
 inside=/work/checkout
+host_ca=/etc/truss-host-ca.crt
 # What `make setup` needs inside besides what it installs itself: the OpenMesh wheel build needs
 # setuptools and wheel, which trixie's python3-pip no longer pulls in.
 packages=(ca-certificates make git python3-setuptools python3-wheel freecad-python3 freecad
@@ -69,11 +70,10 @@ mount_into_root() {
 }
 
 copy_host_settings() {
-  # pip inside trusts the same CA bundle and uses the same index settings as the host.
-  local cert
-  for cert in /etc/ssl/certs/ca-certificates.crt ${PIP_CERT:-}; do
-    [ -f "$cert" ] && mkdir -p "$root$(dirname "$cert")" && cp -f "$cert" "$root$cert"
-  done
+  # pip inside trusts the host's CA bundle (kept apart from the root's own, which its
+  # ca-certificates package rewrites) and uses the host's index settings.
+  local cert="${PIP_CERT:-/etc/ssl/certs/ca-certificates.crt}"
+  [ -f "$cert" ] && cp -f "$cert" "$root$host_ca"
   if [ -f /etc/pip.conf ]; then cp -f /etc/pip.conf "$root/etc/pip.conf"; fi
   if [ -d /etc/xdg/pip ]; then mkdir -p "$root/etc/xdg" && cp -rf /etc/xdg/pip "$root/etc/xdg/"; fi
   cp -f /etc/resolv.conf "$root/etc/resolv.conf" 2>/dev/null || true
@@ -83,7 +83,8 @@ in_root() {
   # A clean environment inside: the host's PATH and Python variables do not apply there.
   local keep=()
   local name
-  for name in CI PIP_CERT PIP_DEFAULT_TIMEOUT PIP_DISABLE_PIP_VERSION_CHECK \
+  [ -f "$root$host_ca" ] && keep+=("PIP_CERT=$host_ca" "SSL_CERT_FILE=$host_ca" "REQUESTS_CA_BUNDLE=$host_ca")
+  for name in CI PIP_DEFAULT_TIMEOUT PIP_DISABLE_PIP_VERSION_CHECK \
               PIP_INDEX_URL PIP_EXTRA_INDEX_URL HTTP_PROXY HTTPS_PROXY http_proxy https_proxy; do
     [ -n "${!name:-}" ] && keep+=("$name=${!name}")
   done
@@ -130,6 +131,7 @@ build_root() {
     in_root apt-get clean
     echo "$wanted" > "$root/.truss-packages-ok"
   fi
+  copy_host_settings
 }
 
 command="${1:-test}"

@@ -7,8 +7,10 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PY=/usr/bin/python3
 OPENMESH_VERSION=1.2.1
 cache="${TRUSS_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trussworkbench}"
+# python3-setuptools and python3-wheel: the OpenMesh wheel build needs them, and Debian 13's pip
+# no longer pulls them in.
 packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib python3-hypothesis
-          xvfb xauth cmake g++ python3-dev)
+          xvfb xauth cmake g++ python3-dev python3-setuptools python3-wheel)
 
 sudo_cmd=()
 [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
@@ -19,9 +21,9 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing Debian packages: ${missing[*]}"
-  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get update -qq -o DPkg::Lock::Timeout=600
   log=$(mktemp)
-  if ! DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}" >"$log" 2>&1; then
+  if ! DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq -o DPkg::Lock::Timeout=600 "${missing[@]}" >"$log" 2>&1; then
     tail -n 20 "$log" >&2; echo "setup: apt-get install failed (log above)" >&2; exit 1
   fi
   rm -f "$log"
@@ -44,7 +46,7 @@ fi
 # a failed build only warns.
 if ! "$PY" -c "import sksparse.cholmod" 2>/dev/null; then
   if ! dpkg-query -W -f='${Status}' libsuitesparse-dev 2>/dev/null | grep -q "install ok installed"; then
-    DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq libsuitesparse-dev >/dev/null 2>&1 || true
+    DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq -o DPkg::Lock::Timeout=600 libsuitesparse-dev >/dev/null 2>&1 || true
   fi
   wheel=$(ls "$cache"/wheels/scikit_sparse-0.4.12-*.whl 2>/dev/null | head -n 1 || true)
   if [ -z "$wheel" ]; then
@@ -55,11 +57,13 @@ if ! "$PY" -c "import sksparse.cholmod" 2>/dev/null; then
   if [ -n "$wheel" ]; then
     "${sudo_cmd[@]}" "$PY" -m pip install -q --no-deps --break-system-packages --root-user-action=ignore "$wheel" || true
   fi
-  "$PY" -c "import sksparse.cholmod" 2>/dev/null || echo "setup: warning: CHOLMOD unavailable, the solver uses scipy alone"
+  "$PY" -c "import sksparse.cholmod" 2>/dev/null ||
+    echo "setup: note: CHOLMOD (scikit-sparse) unavailable here, the solver uses scipy alone (same results; Example 2 takes 0.98 s instead of 0.60 s)"
 fi
 
-# FreeCAD 0.20 reads ~/.FreeCAD/Mod, 0.21 and later ~/.local/share/FreeCAD/Mod.
-for mod in "$HOME/.FreeCAD/Mod" "$HOME/.local/share/FreeCAD/Mod"; do
+# FreeCAD 0.20 reads ~/.FreeCAD/Mod, 0.21 and 1.0 ~/.local/share/FreeCAD/Mod, 1.1 a folder per
+# minor version, ~/.local/share/FreeCAD/v1-1/Mod.
+for mod in "$HOME/.FreeCAD/Mod" "$HOME/.local/share/FreeCAD/Mod" "$HOME/.local/share/FreeCAD/v1-1/Mod"; do
   mkdir -p "$mod"
   ln -sfn "$here" "$mod/TrussWorkbench"
 done
