@@ -8,7 +8,7 @@
 #   bash tools/freecad1-lane.sh run CMD..  # any command inside, in the checkout
 #
 # The root lives in $TRUSS_CACHE/freecad1-root (default ~/.cache/trussworkbench): about 5
-# minutes and 1.6 GB the first time, seconds after.  The Debian mirror is the one the machine's
+# minutes and 2.6 GB the first time, seconds after.  The Debian mirror is the one the machine's
 # own apt sources name (read at run time, never written into the repository); the host's CA
 # bundle and pip settings are copied in so that pip works inside as it does outside.  proc, dev
 # and the checkout are mounted for the run and unmounted by a trap, whatever happens.
@@ -59,10 +59,13 @@ mount_into_root() {
     "${sudo_cmd[@]}" mount -t proc proc "$root/proc"; mounted+=("$root/proc")
   fi
   if ! mountpoint -q "$root/dev"; then
+    # rslave: unmounting the copy must never propagate to the host's /dev (shared mounts)
     "${sudo_cmd[@]}" mount --rbind /dev "$root/dev"; mounted+=("$root/dev")
+    "${sudo_cmd[@]}" mount --make-rslave "$root/dev"
   fi
   if ! mountpoint -q "$root/sys"; then
     "${sudo_cmd[@]}" mount --rbind /sys "$root/sys"; mounted+=("$root/sys")
+    "${sudo_cmd[@]}" mount --make-rslave "$root/sys"
   fi
   if ! mountpoint -q "$root$inside"; then
     "${sudo_cmd[@]}" mount --bind "$here" "$root$inside"; mounted+=("$root$inside")
@@ -136,6 +139,10 @@ build_root() {
 
 command="${1:-test}"
 [ $# -gt 0 ] && shift
+# One lane at a time: a second run would share, then unmount, the first one's mounts.
+mkdir -p "$(dirname "$root")"
+exec 9>"$root.lock"
+flock -w 3600 9 || { log "another lane run holds $root.lock"; exit 1; }
 build_root
 mount_into_root
 case "$command" in
