@@ -105,7 +105,7 @@ class ViewProviderBoundary(ViewProviderTruss):
 
 def _surface_style(vobj, colour):
     """A triangle mesh shown flat with its edges, lit on both sides (patches, solver results)."""
-    _set(vobj, "ShapeColor", colour)
+    set_face_colours(vobj, [colour])
     _set(vobj, "DisplayMode", "Flat Lines")
     _set(vobj, "Lighting", "Two side")
 
@@ -152,7 +152,7 @@ class ViewProviderTrussStructure(ViewProviderTruss):
 
     def updateData(self, obj, prop):
         # Python's updateData runs before the C++ view rebuilds the new Shape, which draws it
-        # in ShapeColor: set the colours now (the property) and again once the event loop
+        # in one colour: set the colours now (the property) and again once the event loop
         # runs (the drawing).  Undo restores a Shape through here too.
         if prop == "Shape":
             colour_by_group(obj)
@@ -193,14 +193,35 @@ def _set(vobj, name, value):
         setattr(vobj, name, value)
 
 
-def opaque_alpha():
-    """The 4th DiffuseColor component of an opaque face: FreeCAD up to 0.21 stores a
-    transparency there (0 = opaque), 1.0 and later an alpha (1 = opaque)."""
-    try:
-        version = (int(FreeCAD.Version()[0]), int(FreeCAD.Version()[1]))
-    except (ValueError, IndexError):
-        return 1.0
-    return 1.0 if version >= (1, 0) else 0.0
+def set_face_colours(vobj, colours):
+    """Give a view object opaque colours: one (r, g, b) for the whole shape, or one per face.
+
+    FreeCAD 1.0 and later keep colours in ShapeAppearance (a list of materials) and no longer
+    list ShapeColor; their DiffuseColor still reads the 4th component as a transparency in
+    1.0.0 (1 draws nothing) but as an alpha in later versions.  A material states both
+    colour and transparency, so it means the same everywhere.  0.20 has only ShapeColor and
+    DiffuseColor, whose 4th component is a transparency.
+    """
+    rgbs = [tuple(float(c) for c in colour[:3]) for colour in colours]
+    if "ShapeAppearance" in vobj.PropertiesList:
+        materials = []
+        for rgb in rgbs:
+            material = FreeCAD.Material()
+            material.DiffuseColor = rgb
+            material.Transparency = 0.0
+            materials.append(material)
+        vobj.ShapeAppearance = materials
+    elif len(rgbs) == 1 and "ShapeColor" in vobj.PropertiesList:
+        vobj.ShapeColor = rgbs[0]
+    elif "DiffuseColor" in vobj.PropertiesList:
+        vobj.DiffuseColor = [rgb + (0.0,) for rgb in rgbs]
+
+
+def face_colours(vobj):
+    """(k, 3) the per-face colours a view object shows (as set_face_colours gave them)."""
+    if "ShapeAppearance" in vobj.PropertiesList:
+        return [tuple(m.DiffuseColor[:3]) for m in vobj.ShapeAppearance]
+    return [tuple(c[:3]) for c in vobj.DiffuseColor]
 
 
 def member_face_colours(shape, group_of_member, colours, node_colour=NODE_COLOUR):
@@ -212,17 +233,16 @@ def member_face_colours(shape, group_of_member, colours, node_colour=NODE_COLOUR
         colours: (g, 3 or 4) colours of the groups.
 
     Returns:
-        list of (r, g, b, a) tuples (opaque), one per face of ``shape``.
+        list of (r, g, b) tuples, one per face of ``shape``.
     """
-    alpha = opaque_alpha()
-    group_rgba = [tuple(float(c) for c in colour[:3]) + (alpha,) for colour in colours]
-    node_rgba = tuple(node_colour) + (alpha,)
+    group_rgb = [tuple(float(c) for c in colour[:3]) for colour in colours]
+    node_rgb = tuple(float(c) for c in node_colour[:3])
     members = len(group_of_member)
-    face_colours = []
+    colours_of_faces = []
     for index, solid in enumerate(shape.Solids):
-        rgba = group_rgba[group_of_member[index]] if index < members else node_rgba
-        face_colours.extend([rgba] * len(solid.Faces))
-    return face_colours
+        rgb = group_rgb[group_of_member[index]] if index < members else node_rgb
+        colours_of_faces.extend([rgb] * len(solid.Faces))
+    return colours_of_faces
 
 
 def colour_by_group(obj):
@@ -234,9 +254,10 @@ def colour_by_group(obj):
     from ..objects.truss import fabrication_of
     fab = fabrication_of(obj)
     colours = group_colours(len(fab.groups))
-    face_colours = member_face_colours(obj.Shape, fab.group_of_member, colours)
-    if len(face_colours) == len(obj.Shape.Faces):
-        vobj.DiffuseColor = face_colours
+    colours_of_faces = member_face_colours(obj.Shape, fab.group_of_member, colours)
+    if len(colours_of_faces) == len(obj.Shape.Faces):
+        set_face_colours(vobj, colours_of_faces)
     else:
         FreeCAD.Console.PrintWarning(f"{obj.Label}: {len(obj.Shape.Faces)} faces but "
-                                     f"{len(face_colours)} colours; members left uncoloured\n")
+                                     f"{len(colours_of_faces)} colours; members left "
+                                     "uncoloured\n")

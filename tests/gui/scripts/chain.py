@@ -64,10 +64,11 @@ def main(result):
     result["steps"] = steps
 
     truss = doc.getObject("Truss")
+    from TrussWorkbench.gui.view_providers import face_colours
     result["truss"] = {"members": truss.MemberCount, "nodes": truss.NodeCount,
                        "groups": truss.GroupCount, "group_counts": list(truss.GroupCounts),
                        "faces": len(truss.Shape.Faces), "solids": len(truss.Shape.Solids),
-                       "colours": [list(c) for c in truss.ViewObject.DiffuseColor]}
+                       "colours": [list(c) for c in face_colours(truss.ViewObject)]}
     network = doc.getObject("CurveNetwork").ViewObject
     result["network_style"] = {"colour": list(network.LineColor), "width": network.LineWidth}
     form = doc.getObject("FormFinding")

@@ -193,11 +193,13 @@ def main(result):
     doc = FreeCAD.openDocument(path)
     gui_common.pump(0.3)
     truss = doc.getObject("Truss")
+    from TrussWorkbench.gui.view_providers import face_colours
+    shown = face_colours(truss.ViewObject)
     result["reopened"] = {
         "view_providers": {o.Name: type(o.ViewObject.Proxy).__name__ for o in doc.Objects
                            if getattr(o.ViewObject, "Proxy", None) is not None},
-        "truss_colours": len(truss.ViewObject.DiffuseColor), "truss_faces": len(truss.Shape.Faces),
-        "distinct_colours": len({tuple(c) for c in truss.ViewObject.DiffuseColor}),
+        "truss_colours": len(shown), "truss_faces": len(truss.Shape.Faces),
+        "distinct_colours": len(set(shown)),
         "group_count": truss.GroupCount}
     doc.getObject("FormFinding").ViewObject.doubleClicked()
     gui_common.pump(0.2)
