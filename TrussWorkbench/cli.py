@@ -108,6 +108,7 @@ def cmd_solve(args):
     check_outputs(args)
     spec = load_spec(args.spec)
     solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
+    _warn(solution.report)
     text = report_json(solution.report)
     files = write_core_outputs(solution, args.out) if args.out else {}
     if args.out and not args.report:
@@ -150,6 +151,7 @@ def cmd_run(args):
     from . import run_document
     files, report = run_document.run_spec(spec, args.out,
                                           progress=None if args.quiet else Progress(spec.name))
+    _warn(report)
     print(summary(report))
     for label, path in files.items():
         print(f"{label}: {path}")
@@ -281,6 +283,12 @@ def _write_text(path, text):
 def _one_line(error):
     text = " ".join(str(error).split())
     return text or type(error).__name__
+
+
+def _warn(report):
+    """Each warning of a finished run on stderr too (the report on stdout may be JSON)."""
+    for warning in report.get("warnings") or []:
+        print(f"warning: {warning}", file=sys.stderr, flush=True)
 
 
 def _error(message):

@@ -66,7 +66,7 @@ FORMULA_KEYS = ("x", "y", "z", "range", "name")
 POLYLINE_KEYS = ("points", "name")
 MESH_KEYS = ("divisions", "pattern", "initial")
 SURFACE_KEYS = ("bezier", "file", "samples")
-FLOW_KEYS = ("model", "method", "refine", "time_step", "steps", "tolerance")
+FLOW_KEYS = ("model", "method", "refine", "time_step", "steps", "tolerance", "minimal_surface")
 REDISTRIBUTION_KEYS = ("mode", "omega", "length", "families")
 TRUSS_KEYS = ("profile", "diameter", "wall", "node_diameter", "group_tolerance")
 
@@ -130,6 +130,7 @@ class FlowSpec:
     time_step: float
     steps: int
     tolerance: float
+    minimal_surface: str = "newton"   # newton | flow: how mode none / two-phase find it
 
 
 @dataclass(frozen=True)
@@ -341,7 +342,8 @@ def _flow(table, where):
                f"most {MAX_TIME_STEP}, got {time_step!r}; the paper uses 6.25e-3")
     steps = r.integer("steps", 800, maximum=1_000_000)
     tolerance = r.number("tolerance", 0.0, minimum=0.0, maximum=0.5)
-    return FlowSpec(model, method, refine, time_step, steps, tolerance)
+    minimal_surface = r.choice("minimal_surface", ("newton", "flow"), "newton")
+    return FlowSpec(model, method, refine, time_step, steps, tolerance, minimal_surface)
 
 
 def _boundary(table, where):

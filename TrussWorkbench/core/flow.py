@@ -46,6 +46,7 @@ MAX_MOVE = 0.25         # a step moves a vertex by at most this fraction of its 
 COLLAPSE = 1e-10        # a face smaller than this fraction of its initial area has collapsed
 MODELS = ("mean-curvature", "static")
 MODES = ("none", "uniform", "length")
+MINIMAL_SURFACES = ("newton", "flow")
 
 
 @dataclass
@@ -59,6 +60,8 @@ class FlowSettings:
     length: float = None            # target member length in the caller's units
     reference_length: float = None  # caller length that becomes 1; None: largest extent
     #                                 of the boundary's bounding box (all vertices if closed)
+    minimal_surface: str = "newton"  # mode "none": "newton" (core/minimal_surface.py: Newton
+    #                                 on the area, stops by itself) | "flow" (this flow in time)
 
 
 @dataclass
@@ -466,6 +469,12 @@ class FlowSolver:
             self.warnings.append(
                 f"the tangential motion flipped triangles in {len(self._recovered)} step(s) "
                 f"(first at step {first}); they were redone with up to {most} sub-steps")
+        if s.mode == "none" and s.tolerance > 0 and not converged:
+            change = self.history["area_change"][-1] if self.history["area_change"] else 0.0
+            self.warnings.append(
+                f"the flow did not settle to flow.tolerance {s.tolerance:g} in {steps} steps "
+                f"(the area still changed by {change:.3g} per step); raise flow.steps, or use "
+                "flow.minimal_surface = 'newton', which stops by itself")
         error = self.history["length_error"][-1] if self.history["length_error"] else 0.0
         if s.mode != "none" and error > 0.01:
             what = f"prescribed length {s.length:g}" if s.mode == "length" else \

@@ -119,7 +119,8 @@ def flow_settings(spec, model=None, mode=None):
     return FlowSettings(model=model or spec.flow.model, time_step=spec.flow.time_step,
                         steps=spec.flow.steps, tolerance=spec.flow.tolerance, mode=mode,
                         omega=r.omega if mode != "none" else 0.0,
-                        length=r.length if mode == "length" else None)
+                        length=r.length if mode == "length" else None,
+                        minimal_surface=getattr(spec.flow, "minimal_surface", "newton"))
 
 
 def check_reachable_length(patch, network, target, units=""):
@@ -205,11 +206,11 @@ def solve_spec(spec, progress=None, cancel=None):
 
 
 def _solve(spec, patch, reference, progress, cancel):
-    from .flow import FlowSolver
+    from .minimal_surface import form_finding_solver
     network = build_network(patch, spec.redistribution)
     _check_length(spec, patch, network)
     settings = flow_settings(spec)
-    solver = FlowSolver(patch, network, settings, reference=reference)
+    solver = form_finding_solver(patch, network, settings, reference=reference)
     result = solver.run(progress=_phase_progress(progress, "remesh" if reference else "flow"),
                         cancel=cancel)
     return _solution(spec, patch, network, result, reference, settings.model, progress)
@@ -346,15 +347,16 @@ def _phase_progress(progress, label, span=(0.0, 1.0)):
 
 
 def _two_phase_progress(progress):
-    """The two phases report in turn: the fine flow (its info has "normal_speed") is the first
-    half of the progress, the remeshing the second."""
+    """The two phases report in turn: the fine minimal surface (its info has "decrement", or
+    "normal_speed" from the flow) is the first half of the progress, the remeshing the second."""
     if progress is None:
         return None
     fine = _phase_progress(progress, "fine flow", (0.0, 0.5))
     remesh = _phase_progress(progress, "remesh", (0.5, 1.0))
 
     def report(step, steps, info=None):
-        (fine if info and "normal_speed" in info else remesh)(step, steps, info)
+        fine_phase = info and ("decrement" in info or "normal_speed" in info)
+        (fine if fine_phase else remesh)(step, steps, info)
     return report
 
 

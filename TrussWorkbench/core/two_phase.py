@@ -3,12 +3,14 @@
 Coupled flow and redistribution degrade with refinement at fixed omega and tau (DESIGN.md
 section 4).  Splitting the two concerns removes that coupling:
 
-1. mean curvature flow without redistribution on the patch refined ``refine`` times, until
-   the normal speed of every free vertex falls below a tolerance.  A discrete minimal surface
-   keeps sliding its vertices tangentially, so neither the displacement nor the area change
-   settles: measured on Example 2 refined 4 times, the relative area change per step levels
-   off at 7e-10 and the tangential speed at 6e-4, while the normal speed falls from 2.3 to
-   2e-6 (unit-size geometry, tau = 6.25e-3);
+1. the minimal surface of the patch refined ``refine`` times: Newton's method on the discrete
+   area with the vertices on fixed lines (core/minimal_surface.py), to its stationarity test;
+   or, with ``settings.minimal_surface == "flow"``, the paper's mean curvature flow without
+   redistribution until the normal speed of every free vertex falls below FLOW_TOLERANCE.  (A
+   flowing discrete minimal surface keeps sliding its vertices tangentially, so neither the
+   displacement nor the area change settles: measured on Example 2 refined 4 times, the
+   relative area change per step levels off at 7e-10 and the tangential speed at 6e-4, while
+   the normal speed falls from 2.3 to 2e-6, unit-size geometry, tau = 6.25e-3);
 2. the coarse truss patch, started at the fine surface's points of the same (u, v), remeshed
    statically onto that fine surface (``ReferenceSurface`` of the fine result): the
    redistribution of the settings (eq. 33 for mode "length") with projection after every
@@ -22,12 +24,14 @@ import numpy as np
 
 from .errors import SolveCancelled, SolverError
 from .flow import FlowResult, FlowSettings, FlowSolver
+from .minimal_surface import MinimalSurfaceSolver
 from .network import network_from_patch
 from .operators import vertex_normals
 from .projection import ReferenceSurface
 
-FINE_TOLERANCE = 1e-5       # normal speed (unit-size geometry) that ends the fine flow
-FINE_STEPS = 2000           # at most
+FLOW_TOLERANCE = 1e-5       # normal speed (unit-size geometry) that ends a fine flow
+FLOW_STEPS = 2000           # time steps of a fine flow at most
+FINE_STEPS = 200            # Newton iterations at most (about 5 are needed)
 
 
 @dataclass
@@ -89,9 +93,33 @@ def minimal_surface_flow(patch, settings, tolerance, progress=None, cancel=None)
                       warnings=list(solver.warnings), converged=converged)
 
 
+def fine_minimal_surface(fine_patch, settings, fine_tolerance=None, fine_steps=None,
+                         progress=None, cancel=None):
+    """The first phase -> (FlowResult, warning or None): Newton on the area (the default) or
+    the flow (``settings.minimal_surface == "flow"``) on the fine patch, mode "none"."""
+    flow = getattr(settings, "minimal_surface", "newton") == "flow"
+    tolerance = fine_tolerance if fine_tolerance is not None else \
+        (FLOW_TOLERANCE if flow else 0.0)
+    steps = fine_steps if fine_steps is not None else (FLOW_STEPS if flow else FINE_STEPS)
+    fine_settings = FlowSettings(model="mean-curvature", time_step=settings.time_step,
+                                 steps=max(int(steps), int(settings.steps)),
+                                 tolerance=tolerance, mode="none",
+                                 reference_length=settings.reference_length,
+                                 minimal_surface="flow" if flow else "newton")
+    if flow:
+        result = minimal_surface_flow(fine_patch, fine_settings, tolerance, progress, cancel)
+        if result.converged:
+            return result, None
+        return result, (f"the fine flow did not slow to a normal speed of {tolerance:g} in "
+                        f"{result.steps} steps; raise flow.time_step, or flow.steps above "
+                        f"{result.steps}")
+    result = MinimalSurfaceSolver(fine_patch, fine_settings).solve(progress, cancel)
+    # its own warning (the stationarity missed) names the fix
+    return result, None
+
+
 def two_phase_form_finding(make_patch, divisions, refine, families, settings,
-                           fine_tolerance=FINE_TOLERANCE, fine_steps=FINE_STEPS,
-                           progress=None, cancel=None):
+                           fine_tolerance=None, fine_steps=None, progress=None, cancel=None):
     """Minimal surface on a refined mesh, then the truss remeshed statically onto it.
 
     Args:
@@ -100,11 +128,14 @@ def two_phase_form_finding(make_patch, divisions, refine, families, settings,
         refine: the fine patch has (refine n, refine m) divisions (>= 1).
         families: the network's family names on the truss patch.
         settings: FlowSettings of the truss phase (mode, omega, length, time_step, steps,
-            tolerance); its model is ignored (the remeshing is static).  The fine flow uses
-            the same time step with mode "none".
-        fine_tolerance: largest normal speed |dS/dt . N| of a free vertex (unit-size
-            geometry) that ends the fine flow.
-        fine_steps: most steps of the fine flow (raised to settings.steps when that is more).
+            tolerance); its model is ignored (the remeshing is static); its
+            ``minimal_surface`` chooses the first phase ("newton" | "flow", the flow with the
+            same time step and mode "none").
+        fine_tolerance: the first phase's tolerance: Newton's relative decrement (None: its
+            default), or for the flow the largest normal speed |dS/dt . N| of a free vertex
+            (unit-size geometry; None: FLOW_TOLERANCE).
+        fine_steps: most iterations (None: FINE_STEPS) or flow steps (FLOW_STEPS) of the first
+            phase (raised to settings.steps when that is more).
         progress, cancel: as FlowSolver.run (called for both phases in turn).
 
     Returns:
@@ -122,12 +153,8 @@ def two_phase_form_finding(make_patch, divisions, refine, families, settings,
     n, m = (int(d) for d in divisions)
     started = time.perf_counter()
     fine_patch = make_patch((refine * n, refine * m))
-    fine_settings = FlowSettings(model="mean-curvature", time_step=settings.time_step,
-                                 steps=max(int(fine_steps), int(settings.steps)),
-                                 tolerance=fine_tolerance, mode="none",
-                                 reference_length=settings.reference_length)
-    fine_result = minimal_surface_flow(fine_patch, fine_settings, fine_tolerance, progress,
-                                       cancel)
+    fine_result, unsettled = fine_minimal_surface(fine_patch, settings, fine_tolerance,
+                                                  fine_steps, progress, cancel)
     reference = ReferenceSurface(fine_result.V, fine_patch.mesh.F,
                                  name="refined minimal surface")
 
@@ -145,10 +172,8 @@ def two_phase_form_finding(make_patch, divisions, refine, families, settings,
     remesh_result = FlowSolver(patch, network, remesh_settings,
                                reference=reference).run(progress, cancel)
     warnings = list(fine_result.warnings) + list(remesh_result.warnings)
-    if not fine_result.converged:
-        warnings.append(f"the fine flow did not slow to a normal speed of {fine_tolerance:g} "
-                        f"in {fine_result.steps} steps; raise flow.time_step, or flow.steps "
-                        f"above {fine_result.steps}")
+    if unsettled:
+        warnings.append(unsettled)
     return TwoPhaseResult(
         V=remesh_result.V, F=remesh_result.F, steps=fine_result.steps + remesh_result.steps,
         seconds=time.perf_counter() - started, history=remesh_result.history,

@@ -13,14 +13,15 @@ import numpy as np
 import FreeCAD
 
 from ..core.errors import SolveCancelled, TrussError
-from ..core.flow import FlowSettings, FlowSolver
+from ..core.flow import FlowSettings
+from ..core.minimal_surface import form_finding_solver
 from ..core.metrics import family_statistics, member_lengths
 from ..core.operators import total_area
 from .. import geometry
 from ..spec import MAX_TIME_STEP
 from .base import RESULTS, Prop
 
-SOLVER_VERSION = "1"      # part of the fingerprint: bump when the solver's output changes
+SOLVER_VERSION = "2"      # part of the fingerprint: bump when the solver's output changes
 MODES = ["none", "uniform", "length"]
 
 _handlers = {"progress": None}
@@ -140,9 +141,10 @@ def up_to_date(obj, key):
 
 
 def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
-    """One FlowSolver run with the progress and cancel hooks -> FlowResult."""
+    """One solver run (core.minimal_surface.form_finding_solver: Newton on the area for mode
+    none, the flow otherwise) with the progress and cancel hooks -> FlowResult."""
     progress, cancel = hooks(obj, label)
-    solver = FlowSolver(patch_or_mesh, network, settings, reference=reference)
+    solver = form_finding_solver(patch_or_mesh, network, settings, reference=reference)
     return _cancellable(lambda: solver.run(progress=progress, cancel=cancel))
 
 
@@ -154,7 +156,8 @@ def run_two_phase(obj, make_patch, divisions, refine, families, settings):
     remesh, cancel = hooks(obj, "remesh", span=(0.5, 1.0))
 
     def progress(step, steps, info=None):
-        (fine if info and "normal_speed" in info else remesh)(step, steps, info)
+        fine_phase = info and ("decrement" in info or "normal_speed" in info)
+        (fine if fine_phase else remesh)(step, steps, info)
 
     return _cancellable(lambda: two_phase_form_finding(
         make_patch, divisions, refine, families, settings, progress=progress, cancel=cancel))
