@@ -119,10 +119,13 @@ def make_network(patch, families=None, name="CurveNetwork"):
 
 def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
                       time_step=6.25e-3, steps=800, tolerance=0.0, method="coupled",
-                      model="mean-curvature", refine=4, name="FormFinding"):
+                      model="mean-curvature", refine=4, name="FormFinding",
+                      minimal_surface="newton"):
     """The solver on a Patch (and CurveNetwork): mode none | uniform | length (length in mm),
     model mean-curvature | static, method coupled | two-phase.  The default mode is length when
-    a length is given, uniform with a network, none without."""
+    a length is given, uniform with a network, none without.  minimal_surface newton | flow:
+    how mode none and the two-phase method's first phase find the minimal surface (Newton on
+    the area, stopping by itself, or the paper's flow in time)."""
     from .objects.form_finding import FormFinding
     if mode is None:
         mode = "length" if length else ("uniform" if network is not None else "none")
@@ -133,7 +136,8 @@ def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
     FormFinding(obj)
     obj.Patch, obj.Network = patch, network
     set_inputs(obj, "make_form_finding", [
-        ("Model", "model", model), ("Method", "method", method), ("Refine", "refine", refine)]
+        ("Model", "model", model), ("Method", "method", method), ("Refine", "refine", refine),
+        ("MinimalSurface", "minimal_surface", minimal_surface)]
         + _solver_inputs(mode, length, omega, time_step, steps, tolerance))
     _attach(obj, "form_finding")
     return obj

@@ -88,7 +88,8 @@ def build_document(doc, spec):
     surface = make.make_form_finding(
         patch, network, mode=r.mode, length=length, omega=r.omega if r.mode != "none" else 0.0,
         time_step=spec.flow.time_step, steps=spec.flow.steps, tolerance=spec.flow.tolerance,
-        method=spec.flow.method, model=spec.flow.model, refine=spec.flow.refine)
+        method=spec.flow.method, model=spec.flow.model, refine=spec.flow.refine,
+        minimal_surface=spec.flow.minimal_surface)
     return surface, network
 
 

@@ -22,6 +22,7 @@ from .solving import request_cancel, set_progress_handler  # noqa: F401  (the GU
 TYPE = "TrussFormFinding"
 MODELS = ["mean-curvature", "static"]
 METHODS = ["coupled", "two-phase"]
+MINIMAL_SURFACES = ["newton", "flow"]
 
 
 class FormFinding(BaseProxy):
@@ -40,12 +41,17 @@ class FormFinding(BaseProxy):
                  "refined patch, then static remeshing onto it", METHODS),
             Prop("App::PropertyIntegerConstraint", "Refine", "Solver",
                  "Refinement of the flow phase (two-phase, static)", (4, 1, 64, 1)),
+            Prop("App::PropertyEnumeration", "MinimalSurface", "Solver",
+                 "Mode none and the two-phase method's first phase: newton (Newton on the "
+                 "area, stops by itself) or flow (the paper's mean curvature flow in time)",
+                 MINIMAL_SURFACES),
         ] + solving.solver_properties({"Mode": "length", "Omega": 800.0}) + \
             solving.result_properties()
 
     def compute(self, obj):
         patch_obj = check_type(obj, require_link(obj, "Patch", "Patch"), (PATCH_TYPE,), "Patch")
         settings = solving.settings_of(obj, "mean-curvature")
+        settings.minimal_surface = str(getattr(obj, "MinimalSurface", "newton"))
         patch, network = _patch_and_network(obj, patch_obj, settings)
         two_phase = obj.Method == "two-phase" or obj.Model == "static"
         key = solving.patch_fingerprint(patch, network, settings, obj.Model, obj.Method,

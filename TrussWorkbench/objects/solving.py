@@ -52,11 +52,13 @@ def solver_properties(defaults):
         Prop("App::PropertyFloatConstraint", "TimeStep", "Solver",
              "Time step tau (dimensionless: geometry scaled to unit size)",
              (float(defaults.get("TimeStep", 6.25e-3)), 1e-9, 1e3, 1e-3)),
-        Prop("App::PropertyIntegerConstraint", "Steps", "Solver", "Time steps at most",
+        Prop("App::PropertyIntegerConstraint", "Steps", "Solver",
+             "Time steps at most (Newton iterations for mode none)",
              (int(defaults.get("Steps", 800)), 0, 10 ** 7, 10)),
         Prop("App::PropertyFloatConstraint", "Tolerance", "Solver",
              "Stop when the relative change of area and of lengths per step is below it "
-             "(0: run all steps)", (float(defaults.get("Tolerance", 0.0)), 0.0, 1.0, 1e-6)),
+             "(0: run all steps); mode none with MinimalSurface newton: when the area the "
+             "next Newton step would gain, relative, is below it (0: 1e-12)", (float(defaults.get("Tolerance", 0.0)), 0.0, 1.0, 1e-6)),
         Prop("App::PropertyLength", "Length", "Solver",
              "Target member length (mode length)", float(defaults.get("Length", 0.0))),
     ]
