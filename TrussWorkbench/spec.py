@@ -17,7 +17,8 @@ Keys (defaults in brackets; examples/*.toml use them all):
     [mesh]      divisions = [n, m] (required), pattern = grid | diamond (annulus: annulus)
                 [grid], initial = coons | origin [coons]
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
-                (two-phase only), time_step [6.25e-3], steps [800], tolerance [0]
+                (two-phase only), time_step [6.25e-3], steps [800], tolerance [0],
+                minimal_surface = newton | flow [newton] (mode none, two-phase's first phase)
     [redistribution]  mode = none | uniform | length [none], omega (required unless none),
                 length (mode length only), families [the pattern's non-crossing ones]
     [truss]     profile = tube | rod, diameter [20 mm], wall [2 mm, tube only],
@@ -317,6 +318,12 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
             'flow.model = "static"'
         top.fail(f'{what} remeshes along curves: set redistribution.mode = "uniform" or '
                  '"length" (mode "none" would leave the mesh as it is)')
+    if flow.minimal_surface != "newton" and (redistribution.mode != "none" or
+                                             flow.model == "static") and \
+            flow.method != "two-phase":
+        top.fail('flow.minimal_surface chooses how mode "none" and the two-phase method\'s '
+                 'first phase find the minimal surface; remove it (the coupled flow is the '
+                 'paper\'s)')
     truss = _truss(top.table_of("truss") or {}, where, UNITS[units])
     return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
                 truss=truss, boundary=boundary, surface=surface, path=path,

@@ -295,3 +295,19 @@ def test_mode_none_spec_converges_and_an_unmet_tolerance_is_reported(tmp_path):
     report, stderr = solve_cli(tmp_path, 20, 'tolerance = 1e-13\nminimal_surface = "flow"')
     assert report["converged"] is False and report["solver"]["steps"] == 20
     assert "did not settle to flow.tolerance" in stderr
+
+
+def test_the_spec_key_is_checked():
+    import tomllib
+    from TrussWorkbench.core.errors import SpecError
+    from TrussWorkbench.spec import parse_spec
+    text = SKEW_SPEC.format(steps=10, extra='minimal_surface = "{}"')
+    assert parse_spec(tomllib.loads(text.format("flow"))).flow.minimal_surface == "flow"
+    assert parse_spec(tomllib.loads(SKEW_SPEC.format(steps=10, extra=""))) \
+        .flow.minimal_surface == "newton"
+    with pytest.raises(SpecError, match="minimal_surface must be one of newton, flow"):
+        parse_spec(tomllib.loads(text.format("magic")))
+    coupled = text.format("flow").replace('mode = "none"', 'mode = "uniform"\nomega = 100\n'
+                                          'families = ["rows"]')
+    with pytest.raises(SpecError, match="flow.minimal_surface chooses"):
+        parse_spec(tomllib.loads(coupled))
