@@ -8,7 +8,7 @@ PY=/usr/bin/python3
 OPENMESH_VERSION=1.2.1
 cache="${TRUSS_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trussworkbench}"
 packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib python3-hypothesis
-          xvfb xauth cmake g++ python3-dev)
+          xvfb xauth cmake g++ python3-dev evolver-nox)
 
 sudo_cmd=()
 [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
