@@ -52,6 +52,7 @@ ARMIJO = 1e-4           # a step must gain this fraction of the area its model p
 HALVINGS = 40           # line-search halvings before the step is given up as rounding
 COLLAPSE = 1e-10        # a face smaller than this fraction of its start area has collapsed
 REUSE_BELOW = 1e-5     # relative decrement below which the last factorisation is reused
+FAR_FROM_STATIONARY = 1e-4   # a decrement this large after all steps: no minimum near
 ROUNDING = 64 * np.finfo(float).eps   # relative area change indistinguishable from rounding
 
 
@@ -289,10 +290,13 @@ class MinimalSurfaceSolver:
         warnings = []
         if not converged:
             reached = f"{self.decrement:.3g}" if self.step_index else "not computed"
+            far = self.step_index and self.decrement > FAR_FROM_STATIONARY
             warnings.append(
                 f"the minimal surface did not reach the stationarity tolerance {tolerance:g} in "
                 f"{self.step_index} iterations (relative Newton decrement {reached}); raise "
-                f"flow.steps above {self.step_index}")
+                f"flow.steps above {self.step_index}" + (
+                    "; the area is still falling fast: this boundary may span no minimal "
+                    "surface near the start (rings too far apart?)" if far else ""))
         return FlowResult(V=self.V, F=self.F.copy(), steps=self.step_index,
                           seconds=time.perf_counter() - started,
                           history={k: np.asarray(v) for k, v in self.history.items()},
