@@ -152,7 +152,7 @@ class MinimalSurfaceSolver:
         self.step_index = 0
         self.decrement = math.inf
         self._factor = None
-        self.area = _face_terms(X, D, self.F)[0]
+        self.area = 0.5 * float(size.sum())
         self.history = {k: [] for k in ("area", "area_change", "decrement", "length_error",
                                         "length_change", "substeps")}
 
