@@ -8,7 +8,7 @@ PY=/usr/bin/python3
 OPENMESH_VERSION=1.2.1
 cache="${TRUSS_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trussworkbench}"
 # python3-setuptools and python3-wheel: the OpenMesh wheel build needs them, and Debian 13's pip
-# no longer pulls them in.
+# no longer pulls them in.  evolver-nox: Surface Evolver, the minimal-surface peer of the benchmarks.
 packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib python3-hypothesis
           xvfb xauth cmake g++ python3-dev python3-setuptools python3-wheel evolver-nox)
 
