@@ -1,0 +1,172 @@
+"""The structural check in one call: supports, loads, the frame (or CalculiX), member checks.
+
+    settings = AnalysisSettings(material="S355", area_load=1.0, load_factor=1.5)
+    result = structural_check(V, E, F, section, settings, name="demo")
+    result.summary   # max_deflection (mm), max_utilisation, load_total, reaction_total (kN) ...
+
+V (n, 3) in mm, E (m, 2) members, F (f, 3) the triangles that carry the area load.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..core.errors import TrussError
+from . import calculix
+from .design import member_checks
+from .frame import JOINTS, FrameSolver
+from .loads import total_loads
+from .materials import material as make_material
+
+SUPPORTS = ("fixed", "pinned")
+SOLVERS = ("frame", "calculix")
+
+
+@dataclass(frozen=True)
+class AnalysisSettings:
+    """Everything the check takes besides the geometry (the spec's [analysis] table).
+
+    supports: "fixed" (all six dofs) or "pinned" (translations) at ``support_nodes``, by
+    default every boundary node.  point_loads: rows (node, fx, fy, fz) in kN.
+    """
+    material: str = "S355"
+    E: float = None                # MPa; None: the preset's
+    G: float = None
+    density: float = None          # kg/m^3
+    fy: float = None               # MPa
+    supports: str = "fixed"
+    support_nodes: tuple = ()
+    joints: str = "rigid"
+    self_weight: bool = True
+    area_load: float = 0.0         # kN/m^2
+    point_loads: tuple = ()
+    load_factor: float = 1.0
+    buckling_factor: float = 1.0   # buckling length / member length
+    solver: str = "frame"
+    threads: int = 1               # ccx's OMP_NUM_THREADS
+
+    def material_object(self):
+        return make_material(self.material, self.E, self.G, self.density, self.fy)
+
+
+@dataclass
+class CheckResult:
+    """Per-member and per-node results (N, mm, MPa) and the report ``summary``."""
+    E: np.ndarray
+    length: np.ndarray            # (m,) mm
+    axial: np.ndarray             # (m,) N
+    moment: np.ndarray            # (m,) Nmm
+    stress: np.ndarray            # (m,) MPa
+    utilisation: np.ndarray       # (m,)
+    displacement: np.ndarray      # (n, 3) mm
+    reaction: np.ndarray          # (n, 3) N
+    loads: np.ndarray             # (n, 3) N, factored
+    supported: np.ndarray         # (n,) bool
+    summary: dict
+    warnings: list = field(default_factory=list)
+
+
+def boundary_nodes(n, F):
+    """(b,) the nodes on boundary edges (edges of one triangle only)."""
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    count = sp.coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n)).tocsr()
+    count.sum_duplicates()
+    rows, cols = count.nonzero()
+    once = np.asarray(count[rows, cols]).ravel() == 1
+    return np.unique(np.concatenate([rows[once], cols[once]]))
+
+
+def support_mask(n, F, settings, name):
+    """(n, 6) bool, the supported dofs."""
+    if settings.supports not in SUPPORTS:
+        raise TrussError(f"{name}: supports {settings.supports!r} must be one of "
+                         f"{', '.join(SUPPORTS)}")
+    nodes = np.asarray(settings.support_nodes, dtype=np.float64).ravel()
+    if nodes.size:
+        bad = (nodes != np.round(nodes)) | (nodes < 0) | (nodes >= n)
+        if bad.any():
+            raise TrussError(f"{name}: support node {nodes[bad][0]:g} does not exist; nodes are "
+                             f"0 to {n - 1}")
+        nodes = nodes.astype(np.int64)
+    else:
+        nodes = boundary_nodes(n, F)
+    fixed = np.zeros((n, 6), dtype=bool)
+    fixed[nodes, :6 if settings.supports == "fixed" else 3] = True
+    return fixed
+
+
+def structural_check(V, E, F, section, settings, name="structure", cancel=None):
+    """Solve the truss under its loads and check every member.
+
+    Raises:
+        TrussError: bad settings, no supports, no load on the structure (all on supports), a
+        mechanism, ccx missing or failing.
+    """
+    V = np.asarray(V, dtype=np.float64)
+    E = np.asarray(E, dtype=np.int64).reshape(-1, 2)
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    for key, allowed in (("joints", JOINTS), ("solver", SOLVERS)):
+        if getattr(settings, key) not in allowed:
+            raise TrussError(f"{name}: {key} {getattr(settings, key)!r} must be one of "
+                             f"{', '.join(allowed)}")
+    if section.area <= 0:
+        raise TrussError(f"{name}: the member section has zero area; give the members a "
+                         "diameter (and a tube a wall)")
+    material = settings.material_object()
+    if settings.solver == "calculix" and calculix.ccx_path() is None:
+        raise TrussError(f"{name}: {calculix.MISSING}")
+    fixed = support_mask(len(V), F, settings, name)
+    supported = fixed.any(axis=1)
+    P, parts = total_loads(V, E, F, section, material, settings.self_weight, settings.area_load,
+                           settings.point_loads, settings.load_factor)
+    if not np.any(P):
+        raise TrussError(f"{name}: no load; set self_weight, an area_load or point loads")
+    if not np.any(P[~supported]):
+        raise TrussError(f"{name}: every load acts on a supported node, so the members carry "
+                         "nothing; load free nodes (an area load, self weight or a point load "
+                         "on a node that is not a support)")
+    solver = FrameSolver(V, E, section, material, fixed, settings.joints, name=name)
+    frame = solver.solve(P)
+    axial, displacement = frame.axial, frame.displacement[:, :3]
+    reaction = frame.reaction[:, :3]
+    warnings = list(frame.warnings)
+    ccx_summary = None
+    if settings.solver == "calculix":
+        ccx = calculix.run_ccx(V, E, section, material, fixed, P, settings.joints,
+                               threads=settings.threads, cancel=cancel)
+        ccx_summary = calculix.agreement(axial, ccx.axial, frame.deflection.max(),
+                                         np.linalg.norm(ccx.displacement, axis=1).max())
+        ccx_summary["seconds"] = ccx.seconds
+        axial, displacement, reaction = ccx.axial, ccx.displacement, ccx.reaction
+    checks = member_checks(axial, frame.moment, solver.length, section, material,
+                           settings.buckling_factor)
+    deflection = np.linalg.norm(displacement, axis=1)
+    over = int(np.count_nonzero(checks.utilisation > 1.0))
+    worst = int(np.argmax(checks.utilisation))
+    if over:
+        warnings.append(f"{name}: {over} members are over-utilised (the largest "
+                        f"{checks.utilisation[worst]:.3g}, member M{worst:04d}); use a larger "
+                        "section, a stronger material or more supports")
+    summary = {
+        "solver": settings.solver, "joints": settings.joints, "supports": settings.supports,
+        "material": material.name, "fy": material.fy, "load_factor": float(settings.load_factor),
+        "support_nodes": int(supported.sum()),
+        "max_deflection": float(deflection.max()),
+        "max_deflection_node": int(np.argmax(deflection)),
+        "max_utilisation": float(checks.utilisation[worst]),
+        "max_utilisation_member": worst,
+        "members_over_1": over,
+        "max_axial_force": float(np.abs(axial).max()) / 1e3,
+        "load_total": float(-P[:, 2].sum()) / 1e3,
+        "reaction_total": float(reaction[:, 2].sum()) / 1e3,
+        "loads": {"self_weight": parts["self_weight"], "area_load": parts["area"],
+                  "point_loads": parts["points"], "loaded_area": parts["area_m2"]},
+    }
+    if ccx_summary is not None:
+        summary["calculix"] = ccx_summary
+    return CheckResult(E=E, length=solver.length, axial=axial, moment=frame.moment,
+                       stress=checks.stress, utilisation=checks.utilisation,
+                       displacement=displacement, reaction=reaction, loads=P,
+                       supported=supported, summary=summary, warnings=warnings)

@@ -1,0 +1,76 @@
+"""Nodal loads of a truss: self weight, an area load shared by the triangles, point loads.
+
+Forces in N on nodes, gravity along -z (FreeCAD's up is +z).  A member's self weight goes half
+to each end node; an area load q (kN/m^2) on a triangle of area a goes a/3 to each corner.
+"""
+
+import numpy as np
+
+from ..core.errors import TrussError
+
+GRAVITY = 9.81                  # m/s^2
+KN_PER_M2 = 1e-3                # kN/m^2 in N/mm^2
+KG_PER_M3 = 1e-9                # kg/m^3 in kg/mm^3
+
+
+def self_weight(V, E, section, material):
+    """(n, 3) the members' weight, density * g * A * L, half to each end (N)."""
+    length = np.linalg.norm(V[E[:, 1]] - V[E[:, 0]], axis=1)
+    weight = material.density * KG_PER_M3 * GRAVITY * section.area * length
+    P = np.zeros((len(V), 3))
+    np.add.at(P[:, 2], E.ravel(), -0.5 * np.repeat(weight, 2))
+    return P
+
+
+def triangle_areas(V, F):
+    """(f,) areas of the triangles (mm^2)."""
+    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
+                                axis=1)
+
+
+def area_load(V, F, q):
+    """(n, 3) a vertical load of q kN/m^2 on the surface area, a third of each triangle to each
+    of its corners (N)."""
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    P = np.zeros((len(V), 3))
+    if q and len(F):
+        share = triangle_areas(V, F) * (float(q) * KN_PER_M2 / 3.0)
+        np.add.at(P[:, 2], F.ravel(), -np.repeat(share, 3))
+    return P
+
+
+def point_loads(n, loads, name="point_loads"):
+    """(n, 3) from ``loads``: rows (node, fx, fy, fz) with forces in kN (N out)."""
+    P = np.zeros((n, 3))
+    rows = np.asarray(loads, dtype=np.float64).reshape(-1, 4) if len(loads) else np.zeros((0, 4))
+    if not np.all(np.isfinite(rows)):
+        raise TrussError(f"{name}: every point load must be finite numbers (node, fx, fy, fz)")
+    node = rows[:, 0]
+    bad = (node != np.round(node)) | (node < 0) | (node >= n)
+    if bad.any():
+        raise TrussError(f"{name}: node {rows[bad][0, 0]:g} does not exist; nodes are 0 to "
+                         f"{n - 1} (N0000 to N{n - 1:04d} in the node schedule)")
+    np.add.at(P, node.astype(np.int64), rows[:, 1:] * 1e3)
+    return P
+
+
+def total_loads(V, E, F, section, material, self_weight_on=True, area_q=0.0, points=(),
+                factor=1.0):
+    """The factored nodal loads and their parts.
+
+    Returns:
+        P (n, 3) in N; parts: dict self_weight, area, points -> the unfactored vertical total
+        of each in kN (positive downwards) plus "area_m2", the loaded surface area in m^2.
+    """
+    if not (np.isfinite(factor) and factor > 0):
+        raise TrussError(f"load_factor {factor!r} must be a positive number")
+    if not np.isfinite(area_q):
+        raise TrussError(f"area_load {area_q!r} kN/m^2 must be a finite number")
+    weight = self_weight(V, E, section, material) if self_weight_on else np.zeros((len(V), 3))
+    area = area_load(V, F, area_q)
+    point = point_loads(len(V), list(points))
+    parts = {"self_weight": -weight[:, 2].sum() / 1e3, "area": -area[:, 2].sum() / 1e3,
+             "points": -point[:, 2].sum() / 1e3,
+             "area_m2": float(triangle_areas(V, np.asarray(F).reshape(-1, 3)).sum()) / 1e6
+             if len(F) else 0.0}
+    return factor * (weight + area + point), parts
