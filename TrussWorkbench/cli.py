@@ -108,8 +108,13 @@ def cmd_solve(args):
     check_outputs(args)
     spec = load_spec(args.spec)
     solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
+    analysis = _analysis_of(solution) if spec.analysis is not None else None
     text = report_json(solution.report)
     files = write_core_outputs(solution, args.out) if args.out else {}
+    if analysis is not None and args.out:
+        from .analysis.outputs import write_analysis_files
+        files.update(write_analysis_files(analysis, solution.V, args.out, spec.name,
+                                          spec.mm_per_unit))
     if args.out and not args.report:
         args.report = os.path.join(args.out, f"{spec.name}-report.json")
     if args.report:
@@ -121,6 +126,16 @@ def cmd_solve(args):
     else:
         print(text)
     return EXIT_OK
+
+
+def _analysis_of(solution):
+    """The structural check of a core solve; its section goes into the report."""
+    from .analysis.outputs import check_spec_truss, report_section
+    spec = solution.spec
+    result = check_spec_truss(spec, solution.V, solution.edges, solution.F)
+    solution.report["analysis"] = report_section(result, spec.mm_per_unit)
+    solution.report["warnings"] += result.warnings
+    return result
 
 
 def write_core_outputs(solution, out):
@@ -253,6 +268,9 @@ def summary(report):
     lines.append(f"  solver: {solver['steps']} steps in {solver['seconds']:.2f} s "
                  f"({1000 * solver['seconds_per_step']:.1f} ms/step); surface area "
                  f"{report['surface']['area']:.6g} {units}^2")
+    if "analysis" in report:
+        from .analysis.outputs import summary_line
+        lines.append(summary_line(report["analysis"], units))
     lines += [f"  warning: {w}" for w in report["warnings"]]
     return "\n".join(lines)
 

@@ -22,6 +22,7 @@ Keys (defaults in brackets; examples/*.toml use them all):
                 length (mode length only), families [the pattern's non-crossing ones]
     [truss]     profile = tube | rod, diameter [20 mm], wall [2 mm, tube only],
                 node_diameter [50 mm, at least diameter], group_tolerance [0.5 mm]
+    [analysis]  optional, the structural check: analysis/spec_table.py lists its keys
 
 Limits worth knowing: ``flow.time_step`` is dimensionless (geometry scaled to unit size) and
 must be at most 1 (the paper uses 6.25e-3; anything near 1 jumps straight to the limit state and
@@ -60,7 +61,7 @@ MIN_TIME_STEP = 1e-9
 TRUSS_DEFAULTS_MM = {"diameter": 20.0, "wall": 2.0, "node_diameter": 50.0, "group_tolerance": 0.5}
 
 TOP_KEYS = ("name", "description", "units", "boundary", "mesh", "surface", "flow",
-            "redistribution", "truss")
+            "redistribution", "truss", "analysis")
 BOUNDARY_KEYS = ("topology", "sides", "tolerance")
 FORMULA_KEYS = ("x", "y", "z", "range", "name")
 POLYLINE_KEYS = ("points", "name")
@@ -159,6 +160,7 @@ class Spec:
     truss: TrussSpec
     boundary: BoundarySpec = None  # model = mean-curvature
     surface: SurfaceSpec = None    # model = static
+    analysis: object = None        # analysis.check.AnalysisSettings of [analysis], or None
     path: str = ""
     description: str = ""
 
@@ -317,8 +319,10 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail(f'{what} remeshes along curves: set redistribution.mode = "uniform" or '
                  '"length" (mode "none" would leave the mesh as it is)')
     truss = _truss(top.table_of("truss") or {}, where, UNITS[units])
+    from .analysis.spec_table import read_analysis_table      # it reads with _Reader
+    analysis = read_analysis_table(top.table_of("analysis"), where)
     return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
-                truss=truss, boundary=boundary, surface=surface, path=path,
+                truss=truss, boundary=boundary, surface=surface, analysis=analysis, path=path,
                 description=description)
 
 

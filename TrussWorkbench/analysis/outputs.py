@@ -1,0 +1,130 @@
+"""The check's results as the report section, CSV rows and the deformed-shape picture.
+
+CSV ``<name>-analysis.csv``: ``member,node_a,node_b,length,axial_force,moment,stress,
+utilisation`` with lengths in the spec's units, force kN (tension positive), moment kNm,
+stress MPa, names as in the cut list and node schedule (M0000, N0000).
+"""
+
+import numpy as np
+
+ANALYSIS_HEADER = ["member", "node_a", "node_b", "length", "axial_force", "moment", "stress",
+                   "utilisation"]
+# where the utilisation colours change (the picture and the GUI's colouring share them)
+UTILISATION_BANDS = (0.1, 0.25, 0.5, 0.8, 1.0)
+BAND_COLOURS = ((0.55, 0.70, 0.90), (0.16, 0.44, 0.80), (0.20, 0.66, 0.33), (0.93, 0.80, 0.10),
+                (0.96, 0.50, 0.10), (0.85, 0.12, 0.12))
+BAND_NAMES = ("utilisation < 0.1", "0.1 - 0.25", "0.25 - 0.5", "0.5 - 0.8", "0.8 - 1.0",
+              "over 1.0")
+
+
+def check_spec_truss(spec, V, E, F, cancel=None):
+    """The structural check of a spec's truss: V (n, 3) in the spec's units, E, F."""
+    from .check import structural_check
+    from .sections import section_of_profile
+    k = spec.mm_per_unit
+    truss = spec.truss
+    section = section_of_profile(truss.profile, truss.diameter * k, (truss.wall or 0.0) * k)
+    return structural_check(np.asarray(V, dtype=np.float64) * k, E, F, section, spec.analysis,
+                            name=spec.name, cancel=cancel)
+
+
+def write_analysis_files(result, V, folder, name, mm_per_unit=1.0):
+    """<name>-analysis.csv and <name>-analysis.png in ``folder``; V in the spec's units."""
+    import os
+    base = os.path.join(os.fspath(folder), name)
+    csv_path = write_analysis_csv(result, base + "-analysis.csv", mm_per_unit)
+    png = deformed_png(V, result, base + "-analysis.png", f"{name}: structural check",
+                       mm_per_unit)
+    return {"analysis": os.path.abspath(csv_path), "analysis_picture": os.path.abspath(png)}
+
+
+def summary_line(section, units):
+    """One line of the run summary."""
+    return (f"  analysis ({section['solver']}, {section['joints']} joints): max deflection "
+            f"{section['max_deflection']:.4g} {units}, max utilisation "
+            f"{section['max_utilisation']:.3g}, members over 1: {section['members_over_1']}, "
+            f"load {section['load_total']:.5g} kN, reactions {section['reaction_total']:.5g} kN")
+
+
+def utilisation_band(utilisation):
+    """(m,) index into BAND_COLOURS."""
+    return np.searchsorted(np.asarray(UTILISATION_BANDS), np.asarray(utilisation), side="left")
+
+
+def report_section(result, mm_per_unit=1.0):
+    """The report's ``analysis`` dict: max_deflection in the spec's units, forces kN."""
+    section = dict(result.summary)
+    section["max_deflection"] = result.summary["max_deflection"] / mm_per_unit
+    if "calculix" in section:
+        ccx = dict(section["calculix"])
+        for key in ("max_deflection_frame", "max_deflection_calculix"):
+            ccx[key] /= mm_per_unit
+        section["calculix"] = ccx
+    section["units"] = {"max_deflection": "spec units", "forces": "kN"}
+    section["warnings"] = list(result.warnings)
+    return section
+
+
+def analysis_rows(result, mm_per_unit=1.0, decimals=6):
+    """One row per member (see the module doc)."""
+    def number(values, scale):
+        rounded = np.round(np.asarray(values, dtype=np.float64) * scale, decimals)
+        return np.where(rounded == 0, 0.0, rounded).tolist()    # no "-0.0"
+    columns = zip(number(result.length, 1.0 / mm_per_unit), number(result.axial, 1e-3),
+                  number(result.moment, 1e-6), number(result.stress, 1.0),
+                  number(result.utilisation, 1.0))
+    return [[f"M{k:04d}", f"N{a:04d}", f"N{b:04d}", *values]
+            for k, ((a, b), values) in enumerate(zip(result.E.tolist(), columns))]
+
+
+def write_analysis_csv(result, path, mm_per_unit=1.0):
+    from ..fabrication.schedules import _write_csv
+    return _write_csv(path, ANALYSIS_HEADER, analysis_rows(result, mm_per_unit))
+
+
+def deformed_png(V, result, path, title="", mm_per_unit=1.0, width=10.0, dpi=120):
+    """The undeformed truss in grey and the deformed one coloured by utilisation band, the
+    displacements magnified so that the largest is 5 % of the structure's size.
+
+    V: (n, 3) node positions in units of ``mm_per_unit`` mm.
+    """
+    from matplotlib.collections import LineCollection
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from ..fabrication.picture import _figure_height, _save, axonometric
+    V = np.asarray(V, dtype=np.float64)
+    E = result.E
+    displacement = result.displacement
+    largest = float(np.linalg.norm(displacement, axis=1).max())
+    size = float(np.linalg.norm(np.ptp(V, axis=0)))
+    magnify = 0.05 * size / largest if largest > 0 else 0.0
+    moved = V + magnify * displacement        # displacement in mm, V in its units
+
+    screen, depth = axonometric(V)
+    screen_moved, _ = axonometric(moved)
+    order = np.argsort(depth[E].mean(axis=1))
+    figure = Figure(figsize=(width, _figure_height(screen, width, 9)), dpi=dpi)
+    axes = figure.add_axes([0.02, 0.02, 0.72, 0.88])
+    axes.add_collection(LineCollection(screen[E[order]], colors="0.8", linewidths=0.8))
+    colours = np.array(BAND_COLOURS)[utilisation_band(result.utilisation)]
+    axes.add_collection(LineCollection(screen_moved[E[order]], colors=colours[order],
+                                       linewidths=2.0 if len(E) < 500 else 1.0))
+    supported = result.supported
+    axes.scatter(screen[supported, 0], screen[supported, 1], marker="^", s=14, c="k", zorder=3)
+    axes.set_aspect("equal")
+    axes.autoscale_view()
+    axes.margins(0.03)
+    axes.set_axis_off()
+    s = result.summary
+    figure.suptitle(title or "structural check")
+    handles = [Line2D([0], [0], color=c, lw=3) for c in BAND_COLOURS]
+    handles += [Line2D([0], [0], color="0.8", lw=1),
+                Line2D([0], [0], marker="^", color="k", lw=0)]
+    names = list(BAND_NAMES) + ["undeformed", "support"]
+    figure.legend(handles, names, loc="upper left", bbox_to_anchor=(0.75, 0.90),
+                  fontsize="small", frameon=False, title="members")
+    figure.text(0.75, 0.25, f"max deflection {s['max_deflection']:.3g} mm\n"
+                f"(drawn x {magnify * mm_per_unit:.3g})\nmax utilisation {s['max_utilisation']:.3g}\n"
+                f"members over 1: {s['members_over_1']}\nload {s['load_total']:.4g} kN",
+                fontsize="small", va="top")
+    return _save(figure, path)
