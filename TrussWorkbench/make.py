@@ -182,6 +182,42 @@ def make_truss(surface, profile="tube", diameter=20.0, wall=2.0, node_diameter=5
     return obj
 
 
+def make_structural_check(truss, material="S355", supports="fixed", support_nodes=(),
+                          joints="rigid", self_weight=True, area_load=0.0, point_loads=(),
+                          load_factor=1.0, solver="frame", buckling_factor=1.0, E=0.0, G=0.0,
+                          density=0.0, fy=0.0, table=True, name="StructuralCheck"):
+    """The structural check of a Truss (the spec's [analysis] keys): supports fixed | pinned on
+    ``support_nodes`` (default: the boundary nodes), joints rigid | pinned, loads (area_load in
+    kN/m^2, point_loads rows (node, fx, fy, fz) in kN), solver frame | calculix; E, G, fy in
+    MPa and density in kg/m^3 override the material preset when non-zero.  ``table``: a
+    Spreadsheet of the members, linked as ``Table``."""
+    from .objects.structural_check import StructuralCheck
+    doc = truss.Document
+    obj = doc.addObject("Part::FeaturePython", name)
+    StructuralCheck(obj)
+    obj.Truss = truss
+    rows = [tuple(row) for row in point_loads]
+    if any(len(row) != 4 for row in rows):
+        doc.removeObject(obj.Name)
+        raise TrussError("make_structural_check: point_loads must be rows (node, fx, fy, fz)")
+    set_inputs(obj, "make_structural_check", [
+        ("Material", "material", material), ("Supports", "supports", supports),
+        ("Joints", "joints", joints), ("Solver", "solver", solver),
+        ("AreaLoad", "area_load", area_load), ("LoadFactor", "load_factor", load_factor),
+        ("BucklingFactor", "buckling_factor", buckling_factor), ("YoungsModulus", "E", E),
+        ("ShearModulus", "G", G), ("Density", "density", density), ("YieldStrength", "fy", fy)])
+    obj.SupportNodes = [int(n) for n in support_nodes]
+    obj.SelfWeight = bool(self_weight)
+    obj.PointLoadNodes = [int(row[0]) for row in rows]
+    obj.PointLoadForces = [FreeCAD.Vector(*(float(v) for v in row[1:])) for row in rows]
+    if table:
+        sheet = doc.addObject("Spreadsheet::Sheet", f"{obj.Name}Members")
+        sheet.Label = f"{obj.Label} members"
+        obj.Table = sheet
+    _attach(obj, "structural_check")
+    return obj
+
+
 def export_step(truss, path, nodes=True):
     """STEP of a Truss: one part per cut-list group and a named instance per member and node.
 

@@ -2,7 +2,8 @@
 objects the GUI makes), recomputed, saved and exported.
 
 Writes DIR/<name>.FCStd, <name>.step, <name>-cutlist.csv, <name>-nodes.csv, <name>.png,
-<name>-convergence.png and <name>-report.json.  The document is in mm (FreeCAD's unit); the
+<name>-convergence.png and <name>-report.json; with [analysis] also <name>-analysis.csv and
+<name>-analysis.png.  The document is in mm (FreeCAD's unit); the
 report, cut list, node schedule and picture are in the spec's units.
 """
 
@@ -43,6 +44,8 @@ def run_spec(spec, out, progress=None):
                                 wall=(spec.truss.wall or 0.0) * spec.mm_per_unit,
                                 node_diameter=spec.truss.node_diameter * spec.mm_per_unit,
                                 group_tolerance=spec.truss.group_tolerance * spec.mm_per_unit)
+        if spec.analysis is not None:
+            make.make_structural_check(truss, **check_keywords(spec.analysis))
         histories = []
         with _interruptible() as interrupted, _hooks(solving, progress, histories):
             doc.recompute()
@@ -175,12 +178,32 @@ def write_files(doc, spec, out, surface, network_obj, truss, histories):
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
     report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
         spec.flow.method == "two-phase" else "none"
+    check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
+                  == "TrussStructuralCheck"), None)
+    if check is not None:
+        from .analysis.outputs import report_section, write_analysis_files
+        from .objects.structural_check import check_of
+        result = check_of(check)            # the object's own inputs: the numbers it shows
+        report["analysis"] = report_section(result, k)
+        report["warnings"] += result.warnings
+        files.update(write_analysis_files(result, fab.nodes.V, out, spec.name, k))
     files["report"] = base + "-report.json"
     report["files"] = {label: os.path.abspath(path) for label, path in files.items()}
     _write_text(files["report"], report_json(report))
     files = {label: os.path.abspath(path) for label, path in files.items()}
     files["_report"] = report
     return files
+
+
+def check_keywords(settings):
+    """make_structural_check's keywords of the spec's AnalysisSettings."""
+    return {"material": settings.material, "supports": settings.supports,
+            "support_nodes": settings.support_nodes, "joints": settings.joints,
+            "self_weight": settings.self_weight, "area_load": settings.area_load,
+            "point_loads": settings.point_loads, "load_factor": settings.load_factor,
+            "solver": settings.solver, "buckling_factor": settings.buckling_factor,
+            "E": settings.E or 0.0, "G": settings.G or 0.0, "density": settings.density or 0.0,
+            "fy": settings.fy or 0.0}
 
 
 def _check_objects(doc):

@@ -1,0 +1,165 @@
+"""StructuralCheck: member forces, utilisation and deflection of a Truss (analysis/check.py).
+
+Fed by a Truss (its surface's nodes, members and triangles, its profile), it solves the 3-D
+frame (or the pinned truss, or CalculiX) on every recompute: about 0.1 s for the demo's 438
+members.  Its Shape is the members as lines, which the GUI colours by utilisation; per-member
+results live in float lists (AxialForces, Utilisations) and in the linked Spreadsheet.
+Units: lengths mm (FreeCAD's), forces kN, stresses MPa.
+"""
+
+import numpy as np
+
+from ..analysis.check import SOLVERS, SUPPORTS, AnalysisSettings, structural_check
+from ..analysis.frame import JOINTS
+from ..analysis.materials import MATERIAL_NAMES
+from ..core.errors import TrussError
+from ..core.mesh import SurfaceMesh
+from .base import RESULTS, BaseProxy, Prop, check_type, require_link
+from .solving import vertices_and_faces
+
+TYPE = "TrussStructuralCheck"
+TRUSS_TYPE = "TrussTruss"
+LOADS = "Loads"
+MATERIAL = "Material"
+
+
+class StructuralCheck(BaseProxy):
+    Type = TYPE
+
+    def properties(self):
+        return super().properties() + [
+            Prop("App::PropertyLink", "Truss", "Inputs", "The Truss to check"),
+            Prop("App::PropertyEnumeration", "Supports", "Inputs",
+                 "fixed: all six dofs held; pinned: translations held", list(SUPPORTS)),
+            Prop("App::PropertyIntegerList", "SupportNodes", "Inputs",
+                 "Supported node numbers (N0000 = 0); empty: every boundary node"),
+            Prop("App::PropertyEnumeration", "Joints", "Inputs",
+                 "rigid: a 3-D frame; pinned: an axial-only truss (warns when nearly a "
+                 "mechanism)", list(JOINTS)),
+            Prop("App::PropertyEnumeration", "Solver", "Inputs",
+                 "frame: the built-in solver; calculix: ccx (must be installed)", list(SOLVERS)),
+            Prop("App::PropertyFloatConstraint", "BucklingFactor", "Inputs",
+                 "Buckling length / member length", (1.0, 0.01, 100.0, 0.1)),
+            Prop("App::PropertyEnumeration", "Material", MATERIAL,
+                 "A preset (EN 10025 steels, EN AW-6061 T6) or custom", list(MATERIAL_NAMES),
+                 initial="S355"),
+            Prop("App::PropertyFloat", "YoungsModulus", MATERIAL, "E in MPa (0: the preset's)"),
+            Prop("App::PropertyFloat", "ShearModulus", MATERIAL, "G in MPa (0: the preset's)"),
+            Prop("App::PropertyFloat", "Density", MATERIAL,
+                 "kg/m^3 (0: the preset's; custom: 0 is weightless)"),
+            Prop("App::PropertyFloat", "YieldStrength", MATERIAL, "fy in MPa (0: the preset's)"),
+            Prop("App::PropertyBool", "SelfWeight", LOADS, "Add the members' weight", True),
+            Prop("App::PropertyFloat", "AreaLoad", LOADS,
+                 "Vertical load in kN/m^2 on the surface, a third of each triangle per corner"),
+            Prop("App::PropertyIntegerList", "PointLoadNodes", LOADS, "Nodes of point loads"),
+            Prop("App::PropertyVectorList", "PointLoadForces", LOADS,
+                 "Point loads in kN, one per node of PointLoadNodes"),
+            Prop("App::PropertyFloatConstraint", "LoadFactor", LOADS,
+                 "Every load times this (1.5: EN 1990 variable actions)", (1.0, 0.0, 1e3, 0.05)),
+            Prop("App::PropertyLink", "Table", "Inputs",
+                 "The Spreadsheet filled with one row per member"),
+            Prop("App::PropertyLength", "MaxDeflection", RESULTS, "Largest node displacement"),
+            Prop("App::PropertyFloat", "MaxUtilisation", RESULTS,
+                 "Largest member utilisation (EN 1993-1-1 6.2, 6.3.1)"),
+            Prop("App::PropertyInteger", "MembersOver1", RESULTS, "Members with utilisation > 1"),
+            Prop("App::PropertyFloat", "LoadTotal", RESULTS, "Total vertical load (kN)"),
+            Prop("App::PropertyFloat", "ReactionTotal", RESULTS, "Total vertical reaction (kN)"),
+            Prop("App::PropertyFloat", "MaxAxialForce", RESULTS, "Largest |axial force| (kN)"),
+            Prop("App::PropertyFloat", "CalculixDifference", RESULTS,
+                 "solver calculix: largest axial difference to the frame / largest axial force"),
+            Prop("App::PropertyFloatList", "AxialForces", RESULTS,
+                 "Per member, tension positive (kN)"),
+            Prop("App::PropertyFloatList", "Utilisations", RESULTS, "Per member"),
+            Prop("App::PropertyStringList", "Warnings", RESULTS, "What the check warns about"),
+        ]
+
+    def compute(self, obj):
+        result = check_of(obj)
+        s = result.summary
+        obj.Shape = member_lines(obj)
+        obj.MaxDeflection = s["max_deflection"]
+        obj.MaxUtilisation = s["max_utilisation"]
+        obj.MembersOver1 = s["members_over_1"]
+        obj.LoadTotal, obj.ReactionTotal = s["load_total"], s["reaction_total"]
+        obj.MaxAxialForce = s["max_axial_force"]
+        obj.CalculixDifference = s.get("calculix", {}).get("axial_max_difference", 0.0)
+        obj.AxialForces = (result.axial / 1e3).tolist()
+        obj.Utilisations = result.utilisation.tolist()
+        obj.Warnings = list(result.warnings)
+        if obj.Table is not None:
+            fill_table(obj.Table, result)
+        status = (f"OK: max utilisation {s['max_utilisation']:.3g} "
+                  f"(M{s['max_utilisation_member']:04d}), {s['members_over_1']} members over 1, "
+                  f"max deflection {s['max_deflection']:.3g} mm; load {s['load_total']:.5g} kN "
+                  f"= reactions {s['reaction_total']:.5g} kN ({s['solver']}, {s['joints']} "
+                  "joints)")
+        return "; warning: ".join([status] + list(result.warnings))
+
+
+def truss_geometry(obj):
+    """(V (n, 3) mm, E (m, 2), F (f, 3), Section) of the linked Truss."""
+    from ..analysis.sections import section_of_profile
+    truss = check_type(obj, require_link(obj, "Truss", "Truss"), (TRUSS_TYPE,), "Truss")
+    surface = require_link(truss, "Surface", "surface")
+    V, F = vertices_and_faces(surface)
+    if len(F) == 0:
+        raise TrussError(f"{obj.Label}: {surface.Label} has no triangles yet; recompute it")
+    mesh = SurfaceMesh(V, F, name=surface.Label)
+    section = section_of_profile(truss.Profile, float(truss.Diameter.Value),
+                                 float(truss.Wall.Value))
+    return np.asarray(mesh.V), mesh.edges, np.asarray(mesh.F), section
+
+
+def settings_of(obj):
+    """The AnalysisSettings the object's properties give (the spec's [analysis] keys)."""
+    nodes, forces = list(obj.PointLoadNodes), list(obj.PointLoadForces)
+    if len(nodes) != len(forces):
+        raise TrussError(f"{obj.Label}: {len(nodes)} PointLoadNodes but {len(forces)} "
+                         "PointLoadForces; give one force per node")
+
+    def preset(value):
+        return float(value) if value else None
+    return AnalysisSettings(
+        material=obj.Material, E=preset(obj.YoungsModulus), G=preset(obj.ShearModulus),
+        density=float(obj.Density) if obj.Material == "custom" or obj.Density else None,
+        fy=preset(obj.YieldStrength), supports=obj.Supports,
+        support_nodes=tuple(int(n) for n in obj.SupportNodes), joints=obj.Joints,
+        self_weight=bool(obj.SelfWeight), area_load=float(obj.AreaLoad),
+        point_loads=tuple((int(n), f.x, f.y, f.z) for n, f in zip(nodes, forces)),
+        load_factor=float(obj.LoadFactor), buckling_factor=float(obj.BucklingFactor),
+        solver=obj.Solver)
+
+
+def check_of(obj, cancel=None):
+    """The CheckResult of the object's inputs (what execute shows; `run` writes its files)."""
+    from .solving import _cancellable, hooks
+    if obj.LoadFactor <= 0:
+        raise TrussError(f"{obj.Label}: LoadFactor must be positive")
+    V, E, F, section = truss_geometry(obj)
+    cancel = cancel or hooks(obj, "structural check")[1]    # the GUI's Cancel stops ccx
+    return _cancellable(lambda: structural_check(V, E, F, section, settings_of(obj),
+                                                 name=obj.Label, cancel=cancel))
+
+
+def member_lines(obj):
+    """Part.Compound of one line edge per member (in member order)."""
+    import Part
+    from .. import geometry
+    V, E, _, _ = truss_geometry(obj)
+    points = geometry.vectors(V)
+    return Part.Compound([Part.LineSegment(points[a], points[b]).toShape() for a, b in E])
+
+
+def fill_table(sheet, result):
+    """One row per member, as <name>-analysis.csv (lengths in mm)."""
+    from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows
+    from ..fabrication.schedules import _column
+    sheet.clearAll()
+    columns = [_column(i) for i in range(len(ANALYSIS_HEADER))]
+    for column, title in zip(columns, ANALYSIS_HEADER):
+        sheet.set(f"{column}1", title)
+    for r, row in enumerate(analysis_rows(result), start=2):
+        for column, value in zip(columns, row):
+            sheet.set(f"{column}{r}", f"'{value}" if isinstance(value, str) else repr(value))
+    sheet.recompute()      # it is an input of the check (a link), recomputed before it: now
+    sheet.purgeTouched()
