@@ -1,0 +1,156 @@
+"""The StructuralCheck object and `run` with [analysis]: the same numbers as `solve` (the
+core) and as the analysis package alone, the files, the members Spreadsheet, bad input in
+Status, and a saved document that reopens valid."""
+
+import csv
+import json
+import os
+
+import numpy as np
+import pytest
+
+from TrussWorkbench.freecad_path import ensure_freecad
+
+FreeCAD = ensure_freecad()
+
+import TrussWorkbench as tw  # noqa: E402
+from TrussWorkbench import cli, run_document  # noqa: E402
+from TrussWorkbench.analysis import calculix  # noqa: E402
+from TrussWorkbench.core.errors import TrussError  # noqa: E402
+from TrussWorkbench.spec import load_spec  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ANALYSIS = """
+[analysis]
+material = "S355"
+supports = "fixed"
+joints = "rigid"
+self_weight = true
+area_load = 1.0
+load_factor = 1.5
+solver = "frame"
+"""
+SUMMARY_KEYS = ("max_deflection", "max_utilisation", "load_total", "reaction_total",
+                "members_over_1", "max_axial_force")
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """The demo with [analysis] through `solve --out` and through `run`."""
+    folder = tmp_path_factory.mktemp("analysis")
+    spec_path = folder / "demo.toml"
+    with open(os.path.join(ROOT, "examples", "demo.toml")) as stream:
+        spec_path.write_text(stream.read() + ANALYSIS)
+    assert cli.main(["solve", str(spec_path), "--out", str(folder / "solve"), "--quiet"]) == 0
+    files, report = run_document.run_spec(load_spec(str(spec_path)), str(folder / "run"))
+    solved = json.loads((folder / "solve" / "demo-report.json").read_text())
+    return {"folder": folder, "files": files, "run": report, "solve": solved}
+
+
+def test_run_and_solve_give_the_same_analysis(runs):
+    run, solve = runs["run"]["analysis"], runs["solve"]["analysis"]
+    for key in SUMMARY_KEYS:
+        assert run[key] == pytest.approx(solve[key], rel=1e-9, abs=1e-12), key
+    assert run["load_factor"] == 1.5 and run["members_over_1"] == 0
+    # 1.5 x (114.70 kN of area load + 23.63 kN of self weight), spec units (m) for deflection
+    assert run["load_total"] == pytest.approx(1.5 * 138.33, abs=0.02)
+    assert run["reaction_total"] == pytest.approx(run["load_total"], rel=1e-9)
+    assert 1e-3 < run["max_deflection"] < 1e-2
+    saved = json.loads(open(runs["files"]["report"]).read())
+    assert saved["analysis"]["max_utilisation"] == run["max_utilisation"]
+
+
+def test_run_writes_the_analysis_files(runs):
+    folder = runs["folder"]
+    run_csv = (folder / "run" / "demo-analysis.csv").read_text()
+    assert run_csv == (folder / "solve" / "demo-analysis.csv").read_text()
+    rows = list(csv.reader(run_csv.splitlines()))
+    assert rows[0] == ["member", "node_a", "node_b", "length", "axial_force", "moment",
+                       "stress", "utilisation"]
+    assert len(rows) == 439 and rows[1][:3] == ["M0000", "N0000", "N0001"]
+    utilisation = np.array([float(r[7]) for r in rows[1:]])
+    assert utilisation.max() == pytest.approx(runs["run"]["analysis"]["max_utilisation"],
+                                              abs=1e-6)
+    lengths = np.array([float(r[3]) for r in rows[1:]])
+    assert 0.5 < np.median(lengths) < 1.5            # metres, the spec's units
+    nodes = list(csv.reader((folder / "run" / "demo-nodes.csv").read_text().splitlines()))
+    assert {r[1] for r in rows[1:]} <= {r[0] for r in nodes[1:]}
+    png = folder / "run" / "demo-analysis.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20000
+    assert runs["files"]["analysis_picture"] == str(png)
+
+
+def test_the_saved_document_reopens_with_a_valid_check(runs):
+    doc = FreeCAD.openDocument(runs["files"]["document"])
+    try:
+        check = doc.getObject("StructuralCheck")
+        assert check.MaxUtilisation == pytest.approx(runs["run"]["analysis"]["max_utilisation"])
+        check.touch()
+        doc.recompute()
+        assert check.isValid(), check.Status
+        assert check.Status.startswith("OK: max utilisation 0.186")
+        assert len(check.Utilisations) == 438 and len(check.Shape.Edges) == 438
+        assert check.Table.get("A2") == "M0000"
+        assert check.Table.get("H1") == "utilisation"
+        assert float(check.Table.get(f"H{2 + int(np.argmax(check.Utilisations))}")) == \
+            pytest.approx(check.MaxUtilisation, abs=1e-6)
+        assert "Touched" not in check.Table.State
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
+@pytest.fixture
+def demo_check(runs):
+    doc = FreeCAD.openDocument(runs["files"]["document"])
+    yield doc, doc.getObject("StructuralCheck")
+    FreeCAD.closeDocument(doc.Name)
+
+
+def test_bad_input_is_one_line_in_status(demo_check):
+    doc, check = demo_check
+    check.SelfWeight, check.AreaLoad = False, 0.0
+    check.PointLoadNodes = [0]
+    check.PointLoadForces = [FreeCAD.Vector(0, 0, -5)]
+    doc.recompute()
+    assert not check.isValid()
+    assert check.Status.startswith("Error: StructuralCheck: every load acts on a supported node")
+    check.PointLoadNodes = [77, 3]
+    doc.recompute()
+    assert check.Status.startswith("Error: StructuralCheck: 2 PointLoadNodes but 1 "
+                                   "PointLoadForces")
+    check.PointLoadNodes = [77]
+    check.SupportNodes = [500]
+    doc.recompute()
+    assert "support node 500 does not exist" in check.Status
+    check.SupportNodes = []
+    check.Joints = "pinned"
+    doc.recompute()
+    assert check.isValid(), check.Status
+    assert "nearly a mechanism with pinned joints" in check.Status
+    assert any("stiffness ratio 6.3e+05" in w for w in check.Warnings)
+
+
+def test_make_structural_check_refuses_bad_arguments(demo_check):
+    doc, _ = demo_check
+    truss = doc.getObject("Truss")
+    count = len(doc.Objects)
+    with pytest.raises(TrussError, match="make_structural_check: material = 'S999' must be "
+                       "one of"):
+        tw.make_structural_check(truss, material="S999")
+    with pytest.raises(TrussError, match="make_structural_check: load_factor = -1 must be from"):
+        tw.make_structural_check(truss, load_factor=-1)
+    assert len(doc.Objects) == count
+
+
+@pytest.mark.skipif(calculix.ccx_path() is None, reason="CalculiX (ccx) is not installed")
+def test_calculix_solver_in_the_document(demo_check):
+    doc, check = demo_check
+    frame_axial = np.array(check.AxialForces)
+    check.Solver = "calculix"
+    doc.recompute()
+    assert check.isValid(), check.Status
+    assert check.Status.endswith("(calculix, rigid joints)")
+    assert 0 < check.CalculixDifference <= 0.03
+    difference = np.abs(np.array(check.AxialForces) - frame_axial).max()
+    assert difference <= 0.03 * np.abs(frame_axial).max()
+    assert check.ReactionTotal == pytest.approx(check.LoadTotal, rel=1e-6)
