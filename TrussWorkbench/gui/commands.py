@@ -85,7 +85,7 @@ def run_command(command, inputs):
 
 # A new result covers what it was made from: show the result, hide those inputs.
 HIDDEN_INPUTS = {"FormFinding": ("Patch", "Network"), "Remesh": ("Source",),
-                 "Truss": ("Surface",)}
+                 "Truss": ("Surface",), "StructuralCheck": ("Truss",)}
 
 
 def hide_inputs(created):
@@ -131,6 +131,10 @@ def _remesh_macro(source):
 
 def _truss_macro(surface):
     return [f"tw.make_truss({ref(surface)})", RECOMPUTE]
+
+
+def _structural_check_macro(truss):
+    return [f"tw.make_structural_check({ref(truss)})", RECOMPUTE]
 
 
 def _export_macro(function, extension, title, file_filter):
@@ -189,6 +193,10 @@ COMMANDS = [
     TrussCommand("Truss_Truss", "Truss",
                  "Struts and nodes on the selected form-finding or remeshing result",
                  surface_of, _truss_macro),
+    TrussCommand("Truss_StructuralCheck", "Structural check",
+                 "Member forces, utilisation (EN 1993-1-1) and deflection of the selected truss "
+                 "under self weight and loads; members coloured by utilisation",
+                 _truss_of, _structural_check_macro),
     TrussCommand("Truss_Edit", "Edit parameters",
                  "Edit the parameters of the selected Truss object in a task panel",
                  _edit_inputs, _edit_macro, transaction=False),

@@ -6,7 +6,8 @@ command's inputs, or None when the selection does not fit (the command is then g
 
 import FreeCADGui
 
-TRUSS_KINDS = ("Boundary", "Patch", "CurveNetwork", "FormFinding", "Remesh", "Truss")
+TRUSS_KINDS = ("Boundary", "Patch", "CurveNetwork", "FormFinding", "Remesh", "Truss",
+               "StructuralCheck")
 SURFACE_KINDS = ("FormFinding", "Remesh")
 
 

@@ -17,7 +17,7 @@ from .resources import ui_path
 from .selection import kind
 
 UI_FILES = {"Patch": "patch", "CurveNetwork": "network", "FormFinding": "form_finding",
-            "Remesh": "remesh", "Truss": "truss"}
+            "Remesh": "remesh", "Truss": "truss", "StructuralCheck": "structural_check"}
 EDITABLE_KINDS = tuple(UI_FILES)
 
 
@@ -70,7 +70,7 @@ class ParameterPanel:
     def _named_widgets(self):
         for widget in self.form.findChildren(QtGui.QWidget):
             if isinstance(widget, (QtGui.QComboBox, QtGui.QSpinBox, QtGui.QDoubleSpinBox,
-                                   QtGui.QListWidget)):
+                                   QtGui.QListWidget, QtGui.QCheckBox)):
                 yield widget.objectName(), widget
 
     def load(self):
@@ -85,6 +85,8 @@ class ParameterPanel:
                 _fill_checklist(widget, _choices_of(self.obj, name) or list(value), value)
             elif isinstance(widget, QtGui.QSpinBox):
                 widget.setValue(int(value))
+            elif isinstance(widget, QtGui.QCheckBox):
+                widget.setChecked(bool(value))
             else:
                 widget.setValue(float(getattr(value, "Value", value)))
         self.show_status()
@@ -105,6 +107,8 @@ class ParameterPanel:
             elif isinstance(widget, QtGui.QListWidget):
                 values[name] = [widget.item(i).text() for i in range(widget.count())
                                 if widget.item(i).checkState() == QtCore.Qt.Checked]
+            elif isinstance(widget, QtGui.QCheckBox):
+                values[name] = widget.isChecked()
             else:
                 values[name] = widget.value()
         return values
@@ -115,7 +119,9 @@ class ParameterPanel:
         for name, value in self.values().items():
             current = getattr(self.obj, name)
             current = getattr(current, "Value", current)
-            if isinstance(current, (list, tuple)):
+            if isinstance(current, bool):
+                different = current != value
+            elif isinstance(current, (list, tuple)):
                 different = list(current) != list(value)
             elif isinstance(current, float):
                 different = abs(current - value) > 1e-12 * max(1.0, abs(current))
@@ -143,6 +149,10 @@ class ParameterPanel:
         status = getattr(self.obj, "Status", "")
         if label is not None and status:
             label.setText(status)
+        legend = self.form.findChild(QtGui.QLabel, "legend")
+        if legend is not None:
+            from .view_providers import utilisation_legend_html
+            legend.setText(utilisation_legend_html(self.obj))
 
     def _close(self):
         FreeCADGui.ActiveDocument.resetEdit()

@@ -159,6 +159,52 @@ class ViewProviderTrussStructure(ViewProviderTruss):
             _later(lambda: colour_by_group(obj))
 
 
+class ViewProviderStructuralCheck(ViewProviderTruss):
+    """The members as lines coloured by utilisation band (analysis/outputs.py, the PNG's
+    colours); the task panel shows the legend."""
+
+    icon = "Truss_StructuralCheck"
+    children = ("Truss", "Table")
+
+    def style(self, vobj):
+        _set(vobj, "LineWidth", 4.0)
+        _set(vobj, "PointSize", 1.0)
+
+    def updateData(self, obj, prop):
+        if prop in ("Shape", "Utilisations"):
+            colour_by_utilisation(obj)
+            _later(lambda: colour_by_utilisation(obj))
+
+
+def utilisation_colours(utilisations):
+    """(r, g, b, a) per member of the utilisation bands (opaque)."""
+    from ..analysis.outputs import BAND_COLOURS, utilisation_band
+    alpha = opaque_alpha()
+    return [tuple(BAND_COLOURS[band]) + (alpha,) for band in utilisation_band(utilisations)]
+
+
+def colour_by_utilisation(obj):
+    vobj = getattr(obj, "ViewObject", None)
+    utilisations = list(getattr(obj, "Utilisations", []))
+    if vobj is None or obj.Shape.isNull() or len(obj.Shape.Edges) != len(utilisations):
+        return
+    if "LineColorArray" in vobj.PropertiesList:
+        vobj.LineColorArray = utilisation_colours(utilisations)
+
+
+def utilisation_legend_html(obj):
+    """The legend: each band's colour, range and member count."""
+    from ..analysis.outputs import BAND_COLOURS, BAND_NAMES, utilisation_band
+    import numpy as np
+    counts = np.bincount(utilisation_band(list(obj.Utilisations)), minlength=len(BAND_NAMES))
+    rows = []
+    for colour, name, count in zip(BAND_COLOURS, BAND_NAMES, counts):
+        hex_colour = "#" + "".join(f"{int(round(255 * c)):02x}" for c in colour)
+        rows.append(f"<tr><td style='background-color:{hex_colour}'>&nbsp;&nbsp;&nbsp;&nbsp;"
+                    f"</td><td>&nbsp;{name}</td><td align='right'>&nbsp;{count}</td></tr>")
+    return "<b>Members by utilisation</b><table>" + "".join(rows) + "</table>"
+
+
 VIEW_PROVIDERS = {
     "Boundary": ViewProviderBoundary,
     "Patch": ViewProviderPatch,
@@ -166,6 +212,7 @@ VIEW_PROVIDERS = {
     "FormFinding": ViewProviderFormFinding,
     "Remesh": ViewProviderRemesh,
     "Truss": ViewProviderTrussStructure,
+    "StructuralCheck": ViewProviderStructuralCheck,
 }
 
 
