@@ -20,16 +20,6 @@ from TrussWorkbench.core.errors import TrussError  # noqa: E402
 from TrussWorkbench.spec import load_spec  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-ANALYSIS = """
-[analysis]
-material = "S355"
-supports = "fixed"
-joints = "rigid"
-self_weight = true
-area_load = 1.0
-load_factor = 1.5
-solver = "frame"
-"""
 SUMMARY_KEYS = ("max_deflection", "max_utilisation", "load_total", "reaction_total",
                 "members_over_1", "max_axial_force")
 
@@ -40,7 +30,7 @@ def runs(tmp_path_factory):
     folder = tmp_path_factory.mktemp("analysis")
     spec_path = folder / "demo.toml"
     with open(os.path.join(ROOT, "examples", "demo.toml")) as stream:
-        spec_path.write_text(stream.read() + ANALYSIS)
+        spec_path.write_text(stream.read())   # it has [analysis]
     assert cli.main(["solve", str(spec_path), "--out", str(folder / "solve"), "--quiet"]) == 0
     files, report = run_document.run_spec(load_spec(str(spec_path)), str(folder / "run"))
     solved = json.loads((folder / "solve" / "demo-report.json").read_text())

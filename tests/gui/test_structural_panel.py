@@ -11,15 +11,6 @@ import pytest
 from gui_harness import ROOT, run_gui
 from gui_images import colour_counts, read_rgb8
 
-ANALYSIS = """
-[analysis]
-material = "S355"
-supports = "fixed"
-joints = "rigid"
-self_weight = true
-area_load = 1.0
-load_factor = 1.5
-"""
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +18,7 @@ def structural(tmp_path_factory):
     folder = tmp_path_factory.mktemp("structural")
     spec = folder / "demo.toml"
     with open(os.path.join(ROOT, "examples", "demo.toml")) as stream:
-        spec.write_text(stream.read() + ANALYSIS)
+        spec.write_text(stream.read())   # it has [analysis]
     done = subprocess.run(["/usr/bin/python3", "-m", "TrussWorkbench", "run", str(spec), "--out",
                            str(folder / "run"), "--quiet"], cwd=ROOT, capture_output=True,
                           text=True, timeout=300)
