@@ -15,6 +15,7 @@ import bench_linear_solvers  # noqa: E402
 import bench_projection  # noqa: E402
 import bench_scaling  # noqa: E402
 import bench_solver  # noqa: E402
+import bench_structural  # noqa: E402
 import common  # noqa: E402
 
 
@@ -33,6 +34,9 @@ def main(quick=False):
     bench_cotangent.main((8,) if quick else (8, 32))
     print()
     bench_projection.main(((64, 64),) if quick else ((64, 64), (256, 256)))
+    print()
+    print("# structural check: frame beside CalculiX (benchmarks/bench_structural.py)")
+    bench_structural.main((1, 4) if quick else (1, 4, 9), (1,) if quick else (1, 4))
     print()
     # fabrication (FreeCAD solids and STEP): its own script, run as it is run alone
     here = os.path.dirname(os.path.abspath(__file__))

@@ -7,7 +7,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PY=/usr/bin/python3
 OPENMESH_VERSION=1.2.1
 cache="${TRUSS_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trussworkbench}"
-packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib python3-hypothesis
+packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib python3-hypothesis calculix-ccx
           xvfb xauth cmake g++ python3-dev)
 
 sudo_cmd=()
