@@ -185,11 +185,12 @@ def make_truss(surface, profile="tube", diameter=20.0, wall=2.0, node_diameter=5
 def make_structural_check(truss, material="S355", supports="fixed", support_nodes=(),
                           joints="rigid", self_weight=True, area_load=0.0, point_loads=(),
                           load_factor=1.0, solver="frame", buckling_factor=1.0, E=0.0, G=0.0,
-                          density=0.0, fy=0.0, table=True, name="StructuralCheck"):
+                          density=0.0, fy=0.0, threads=1, table=True, name="StructuralCheck"):
     """The structural check of a Truss (the spec's [analysis] keys): supports fixed | pinned on
     ``support_nodes`` (default: the boundary nodes), joints rigid | pinned, loads (area_load in
     kN/m^2, point_loads rows (node, fx, fy, fz) in kN), solver frame | calculix; E, G, fy in
-    MPa and density in kg/m^3 override the material preset when non-zero.  ``table``: a
+    MPa and density in kg/m^3 override the material preset when non-zero; ``threads`` for
+    ccx.  ``table``: a
     Spreadsheet of the members, linked as ``Table``."""
     from .objects.structural_check import StructuralCheck
     doc = truss.Document
@@ -205,7 +206,8 @@ def make_structural_check(truss, material="S355", supports="fixed", support_node
         ("Joints", "joints", joints), ("Solver", "solver", solver),
         ("AreaLoad", "area_load", area_load), ("LoadFactor", "load_factor", load_factor),
         ("BucklingFactor", "buckling_factor", buckling_factor), ("YoungsModulus", "E", E),
-        ("ShearModulus", "G", G), ("Density", "density", density), ("YieldStrength", "fy", fy)])
+        ("ShearModulus", "G", G), ("Density", "density", density), ("YieldStrength", "fy", fy),
+        ("Threads", "threads", threads)])
     obj.SupportNodes = [int(n) for n in support_nodes]
     obj.SelfWeight = bool(self_weight)
     obj.PointLoadNodes = [int(row[0]) for row in rows]

@@ -203,7 +203,7 @@ def check_keywords(settings):
             "point_loads": settings.point_loads, "load_factor": settings.load_factor,
             "solver": settings.solver, "buckling_factor": settings.buckling_factor,
             "E": settings.E or 0.0, "G": settings.G or 0.0, "density": settings.density or 0.0,
-            "fy": settings.fy or 0.0}
+            "fy": settings.fy or 0.0, "threads": settings.threads}
 
 
 def _check_objects(doc):

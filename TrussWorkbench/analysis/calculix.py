@@ -32,7 +32,7 @@ def ccx_path():
     return shutil.which("ccx")
 
 
-def _rows(values, width=6):
+def _rows(values):
     return "\n".join(", ".join(f"{v:.12g}" for v in row) for row in values)
 
 

@@ -38,6 +38,8 @@ class StructuralCheck(BaseProxy):
                  "mechanism)", list(JOINTS)),
             Prop("App::PropertyEnumeration", "Solver", "Inputs",
                  "frame: the built-in solver; calculix: ccx (must be installed)", list(SOLVERS)),
+            Prop("App::PropertyIntegerConstraint", "Threads", "Inputs",
+                 "OMP_NUM_THREADS of ccx (solver calculix)", (1, 1, 64, 1)),
             Prop("App::PropertyFloatConstraint", "BucklingFactor", "Inputs",
                  "Buckling length / member length", (1.0, 0.01, 100.0, 0.1)),
             Prop("App::PropertyEnumeration", "Material", MATERIAL,
@@ -127,7 +129,7 @@ def settings_of(obj):
         self_weight=bool(obj.SelfWeight), area_load=float(obj.AreaLoad),
         point_loads=tuple((int(n), f.x, f.y, f.z) for n, f in zip(nodes, forces)),
         load_factor=float(obj.LoadFactor), buckling_factor=float(obj.BucklingFactor),
-        solver=obj.Solver)
+        solver=obj.Solver, threads=int(obj.Threads))
 
 
 def check_of(obj, cancel=None):

@@ -9,7 +9,6 @@ import pytest
 from TrussWorkbench.analysis import calculix
 from TrussWorkbench.analysis.check import AnalysisSettings, structural_check, support_mask
 from TrussWorkbench.analysis.frame import FrameSolver
-from TrussWorkbench.analysis.loads import total_loads
 from TrussWorkbench.analysis.sections import Section
 from TrussWorkbench.core.pipeline import solve_spec
 from TrussWorkbench.spec import load_spec
