@@ -107,6 +107,7 @@ def cmd_solve(args):
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
+    _check_analysis(spec)
     solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
     analysis = _analysis_of(solution) if spec.analysis is not None else None
     text = report_json(solution.report)
@@ -126,6 +127,13 @@ def cmd_solve(args):
     else:
         print(text)
     return EXIT_OK
+
+
+def _check_analysis(spec):
+    """[analysis] node numbers and loads against the patch, before the solve."""
+    if spec.analysis is not None:
+        from .analysis.spec_table import check_before_solve
+        check_before_solve(spec)
 
 
 def _analysis_of(solution):
@@ -161,6 +169,7 @@ def cmd_run(args):
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
+    _check_analysis(spec)
     _require_freecad()
     from . import run_document
     files, report = run_document.run_spec(spec, args.out,

@@ -97,6 +97,33 @@ def support_mask(n, F, settings, name):
     return fixed
 
 
+def _no_load(name):
+    return TrussError(f"{name}: no load; set self_weight, an area_load or point loads")
+
+
+def _support_only(name):
+    return TrussError(f"{name}: every load acts on a supported node, so the members carry "
+                      "nothing; load free nodes (an area load, self weight or a point load on a "
+                      "node that is not a support)")
+
+
+def check_topology(n, F, settings, name="structure"):
+    """The checks that need only the node count and the triangles (before any form finding):
+    support and point-load node numbers, no supports, no load, every load on a support."""
+    from .loads import point_loads
+    supported = support_mask(n, F, settings, name).any(axis=1)
+    if not supported.any():
+        raise TrussError(f"{name}: no supports; fix some nodes (supports on the boundary nodes "
+                         "or a node selection)")
+    point_loads(n, list(settings.point_loads))
+    if not settings.self_weight and not settings.area_load:
+        loaded = [int(row[0]) for row in settings.point_loads if any(row[1:])]
+        if not loaded:
+            raise _no_load(name)
+        if supported[loaded].all():
+            raise _support_only(name)
+
+
 def structural_check(V, E, F, section, settings, name="structure", cancel=None):
     """Solve the truss under its loads and check every member.
 
@@ -122,11 +149,9 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None):
     P, parts = total_loads(V, E, F, section, material, settings.self_weight, settings.area_load,
                            settings.point_loads, settings.load_factor)
     if not np.any(P):
-        raise TrussError(f"{name}: no load; set self_weight, an area_load or point loads")
+        raise _no_load(name)
     if not np.any(P[~supported]):
-        raise TrussError(f"{name}: every load acts on a supported node, so the members carry "
-                         "nothing; load free nodes (an area load, self weight or a point load "
-                         "on a node that is not a support)")
+        raise _support_only(name)
     solver = FrameSolver(V, E, section, material, fixed, settings.joints, name=name)
     frame = solver.solve(P)
     axial, displacement = frame.axial, frame.displacement[:, :3]

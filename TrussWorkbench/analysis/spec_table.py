@@ -56,3 +56,22 @@ def read_analysis_table(table, where):
         load_factor=r.number("load_factor", 1.0, positive=True),
         buckling_factor=r.number("buckling_factor", 1.0, positive=True), solver=solver,
         threads=r.integer("threads", 1, maximum=64), **values)
+
+
+def check_before_solve(spec):
+    """The [analysis] checks that need only the truss patch's topology, run before the form
+    finding so that a wrong node number costs no solve (check.check_topology).  A mesh or STEP
+    file surface is left to the check after the solve."""
+    if spec.analysis is None:
+        return
+    from ..core import pipeline
+    from .check import check_topology
+    if spec.flow.model == "static":
+        if spec.surface.kind != "bezier":
+            return
+        patch = pipeline.static_patch(spec)[0]
+    else:
+        patch = pipeline.make_patch(pipeline.build_sides(spec.boundary),
+                                    spec.boundary.topology, spec.mesh.pattern,
+                                    spec.mesh.divisions, spec.mesh.initial)
+    check_topology(len(patch.mesh.V), patch.mesh.F, spec.analysis, name=spec.name)

@@ -67,12 +67,13 @@ def test_solve_writes_the_analysis_section_and_files(tmp_path):
     ("load_factor = 0", "analysis.load_factor must be positive"),
     ('joints = "welded"', "analysis.joints must be one of rigid, pinned"),
     ("loads = 1", "unknown key `analysis.loads`; allowed keys in [analysis]: material"),
-    # past the spec check, found by the structural check itself
+    # past the spec check, found against the patch before the form finding
     ("self_weight = false\npoint_loads = [[0, 0, 0, -10]]",
      "vault: every load acts on a supported node, so the members carry nothing"),
     ("self_weight = false", "vault: no load; set self_weight, an area_load or point loads"),
     ("support_nodes = [999]", "vault: support node 999 does not exist; nodes are 0 to 24"),
     ("point_loads = [[99, 0, 0, -1]]", "node 99 does not exist; nodes are 0 to 24"),
+    # found by the structural check after the form finding
     ('joints = "pinned"\nsupport_nodes = [0, 4]',
      "vault is a mechanism with pinned joints: some nodes can move without resistance"),
 ])
@@ -82,3 +83,17 @@ def test_bad_analysis_input_is_one_line_and_exit_2(tmp_path, analysis, message):
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], lines
     assert not (tmp_path / "r.json").exists()
+
+
+@pytest.mark.parametrize("analysis", ["support_nodes = [999]",
+                                      "self_weight = false\npoint_loads = [[0, 0, 0, -10]]"])
+def test_node_and_load_errors_come_before_the_form_finding(tmp_path, analysis):
+    """A million flow steps would take minutes: the error comes at once."""
+    spec = tmp_path / "vault.toml"
+    spec.write_text(SPEC.replace("steps = 20", "steps = 1000000") + analysis + "\n")
+    for command in (["solve", str(spec), "--quiet"],
+                    ["run", str(spec), "--out", str(tmp_path / "out"), "--quiet"]):
+        done = subprocess.run([PYTHON, "-m", "TrussWorkbench", *command], cwd=ROOT,
+                              capture_output=True, text=True, timeout=60)
+        assert done.returncode == 2 and done.stderr.startswith("error: vault: "), done.stderr
+    assert not (tmp_path / "out").exists()
