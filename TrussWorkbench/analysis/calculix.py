@@ -129,13 +129,14 @@ class CalculixResult:
 
 
 def run_ccx(V, E, section, material, fixed, P, joints="rigid", threads=1, cancel=None,
-            keep=None, divisions=2):
+            keep=None, divisions=2, progress=None):
     """Write the deck, run ccx on it and read the results.
 
     Args:
         threads: OMP_NUM_THREADS for ccx.  cancel: callable -> True to stop (polled).
         keep: a folder to keep the deck and results in (default: a temporary one, removed).
         divisions: B32R elements per member (rigid joints).
+        progress: callable(seconds) called about every 0.25 s while ccx runs.
 
     Raises:
         TrussError: ccx missing or failed (its first *ERROR line).  SolveCancelled.
@@ -155,12 +156,16 @@ def run_ccx(V, E, section, material, fixed, P, joints="rigid", threads=1, cancel
             process = subprocess.Popen([executable, "-i", "truss"], cwd=folder, env=env,
                                        stdout=log, stderr=subprocess.STDOUT,
                                        stdin=subprocess.DEVNULL)
+            reported = started
             while process.poll() is None:
                 if cancel is not None and cancel():
                     process.kill()
                     process.wait()
                     raise SolveCancelled("CalculiX stopped")
                 time.sleep(0.02)
+                if progress is not None and time.perf_counter() - reported > 0.25:
+                    reported = time.perf_counter()
+                    progress(reported - started)
         seconds = time.perf_counter() - started
         dat = os.path.join(folder, "truss.dat")
         blocks = read_dat(dat) if os.path.isfile(dat) else {}

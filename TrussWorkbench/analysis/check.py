@@ -124,8 +124,13 @@ def check_topology(n, F, settings, name="structure"):
             raise _support_only(name)
 
 
-def structural_check(V, E, F, section, settings, name="structure", cancel=None):
+def structural_check(V, E, F, section, settings, name="structure", cancel=None,
+                     progress=None):
     """Solve the truss under its loads and check every member.
+
+    cancel: callable -> True stops a CalculiX run (SolveCancelled).  progress: callable
+    (fraction, message), called while CalculiX runs (the frame takes well under a second up to
+    some thousand members).
 
     Raises:
         TrussError: bad settings, no supports, no load on the structure (all on supports), a
@@ -159,8 +164,15 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None):
     warnings = list(frame.warnings)
     ccx_summary = None
     if settings.solver == "calculix":
+        def waited(seconds):           # ccx says nothing on its way: a bar that slows down
+            if progress is not None:
+                progress(0.1 + 0.85 * seconds / (seconds + 20.0),
+                         f"CalculiX running, {seconds:.0f} s")
+        waited(0.0)
         ccx = calculix.run_ccx(V, E, section, material, fixed, P, settings.joints,
-                               threads=settings.threads, cancel=cancel)
+                               threads=settings.threads, cancel=cancel, progress=waited)
+        if progress is not None:
+            progress(1.0, f"CalculiX done in {ccx.seconds:.1f} s")
         ccx_summary = calculix.agreement(axial, ccx.axial, frame.deflection.max(),
                                          np.linalg.norm(ccx.displacement, axis=1).max())
         ccx_summary["seconds"] = ccx.seconds

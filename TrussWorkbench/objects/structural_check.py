@@ -134,13 +134,17 @@ def settings_of(obj):
 
 def check_of(obj, cancel=None):
     """The CheckResult of the object's inputs (what execute shows; `run` writes its files)."""
-    from .solving import _cancellable, hooks
+    from .solving import _cancellable, _console_progress, _handlers, hooks
     if obj.LoadFactor <= 0:
         raise TrussError(f"{obj.Label}: LoadFactor must be positive")
     V, E, F, section = truss_geometry(obj)
     cancel = cancel or hooks(obj, "structural check")[1]    # the GUI's Cancel stops ccx
+
+    def progress(fraction, message):                         # the GUI's progress dialog
+        (_handlers["progress"] or _console_progress)(obj, fraction, message)
     return _cancellable(lambda: structural_check(V, E, F, section, settings_of(obj),
-                                                 name=obj.Label, cancel=cancel))
+                                                 name=obj.Label, cancel=cancel,
+                                                 progress=progress))
 
 
 def member_lines(obj):

@@ -97,3 +97,18 @@ def test_deck_is_the_same_model(tmp_path):
     assert "\n5, 500, 0, 0\n" in text
     assert "1, 1, 1\n1, 2, 2\n1, 3, 3\n1, 4, 4\n1, 5, 5\n1, 6, 6\n" in text
     assert "*CLOAD\n3, 3, -1000\n" in text
+
+
+@pytest.mark.skipif(calculix.ccx_path() is None, reason="CalculiX (ccx) is not installed")
+def test_calculix_reports_progress_and_stops_on_cancel(demo):
+    V, E, F = demo
+    seen = []
+    settings = AnalysisSettings(area_load=1.0, solver="calculix")
+    structural_check(V, E, F, TUBE, settings, name="demo",
+                     progress=lambda fraction, message: seen.append((fraction, message)))
+    assert seen[0][0] == pytest.approx(0.1) and seen[-1][0] == 1.0
+    assert seen[-1][1].startswith("CalculiX done in")
+    assert all(a <= b for (a, _), (b, _) in zip(seen, seen[1:]))
+    from TrussWorkbench.core.errors import SolveCancelled
+    with pytest.raises(SolveCancelled, match="CalculiX stopped"):
+        structural_check(V, E, F, TUBE, settings, name="demo", cancel=lambda: True)
