@@ -66,7 +66,8 @@ def write_deck(path, V, E, section, material, fixed, P, joints="rigid", division
     nu = material.E / (2.0 * material.G) - 1.0
     sets = []
     for axis in range(3):
-        members = np.flatnonzero(helper_axis == axis if joints == "rigid" else axis == 0)
+        members = np.flatnonzero(helper_axis == axis) if joints == "rigid" else \
+            (np.arange(m) if axis == 0 else np.arange(0))         # bars: one set
         if not members.size:
             continue
         name = f"E{axis}"
@@ -79,8 +80,11 @@ def write_deck(path, V, E, section, material, fixed, P, joints="rigid", division
     for name in sets:
         if joints == "rigid":
             kind = "CIRC" if section.solid else "PIPE"
-            dims = f"{section.outer_radius:.12g}" + ("" if section.solid
-                                                    else f", {section.wall:.12g}")
+            # CIRC takes the diameters in the 1- and 2-directions (an ellipse; measured: a
+            # radius there gives a 16x softer cantilever), PIPE the outer radius and the wall
+            radius, diameter = f"{section.outer_radius:.12g}", f"{section.diameter:.12g}"
+            dims = f"{diameter}, {diameter}" if section.solid else \
+                f"{radius}, {section.wall:.12g}"
             direction = ", ".join("1" if a == int(name[1]) else "0" for a in range(3))
             lines += [f"*BEAM SECTION, ELSET={name}, MATERIAL=MAT, SECTION={kind}", dims,
                       direction]

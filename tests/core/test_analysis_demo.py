@@ -112,3 +112,36 @@ def test_calculix_reports_progress_and_stops_on_cancel(demo):
     from TrussWorkbench.core.errors import SolveCancelled
     with pytest.raises(SolveCancelled, match="CalculiX stopped"):
         structural_check(V, E, F, TUBE, settings, name="demo", cancel=lambda: True)
+
+
+@pytest.mark.skipif(calculix.ccx_path() is None, reason="CalculiX (ccx) is not installed")
+def test_pinned_demo_in_calculix_is_the_same_truss(demo):
+    """Bars are exact in both programs: T3D2 and the pinned frame agree to round-off, also on
+    a model near a mechanism (and the frame warns about it)."""
+    V, E, F = demo
+    settings = AnalysisSettings(area_load=1.0, joints="pinned", solver="calculix")
+    result = structural_check(V, E, F, TUBE, settings, name="demo")
+    assert result.summary["calculix"]["axial_max_difference"] < 1e-5
+    assert result.summary["calculix"]["max_deflection_calculix"] == pytest.approx(
+        result.summary["calculix"]["max_deflection_frame"], rel=1e-5)
+    assert any("nearly a mechanism" in w for w in result.warnings)
+
+
+@pytest.mark.skipif(calculix.ccx_path() is None, reason="CalculiX (ccx) is not installed")
+@pytest.mark.parametrize("section", [TUBE, Section(40.0)])
+def test_calculix_cantilever_tip_deflection(section):
+    """ccx's PIPE and CIRC sections against PL^3/3EI (its quadratic beams: within 2 %)."""
+    L, n, P = 3000.0, 7, 1000.0
+    V = np.outer(np.linspace(0, L, n), np.array([1.0, 0.3, 0.2]) / np.linalg.norm([1, 0.3, 0.2]))
+    E = np.c_[np.arange(n - 1), np.arange(1, n)]
+    fixed = np.zeros((n, 6), bool)
+    fixed[0] = True
+    loads = np.zeros((n, 3))
+    loads[-1, 2] = -P
+    material = SETTINGS.material_object()
+    ccx = calculix.run_ccx(V, E, section, material, fixed, loads)
+    axis = V[-1] / L
+    across = np.array([0, 0, -1.0]) - axis * -axis[2]       # the load's part across the axis
+    exact = P * np.linalg.norm(across) * L ** 3 / (3 * material.E * section.second_moment)
+    tip = ccx.displacement[-1] - (ccx.displacement[-1] @ axis) * axis
+    assert np.linalg.norm(tip) == pytest.approx(exact, rel=0.02)
