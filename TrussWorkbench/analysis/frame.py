@@ -27,7 +27,8 @@ JOINTS = ("rigid", "pinned")
 # (1.4x); the ratio falls with mesh size, so a very fine good shell may warn too.
 MECHANISM = 1e-11
 NEAR_MECHANISM = 1e-5
-RESIDUAL_LIMIT = 1e-8
+# backward error |K u - f| / (|K| |u| + |f|) (infinity norms) of an acceptable solve
+BACKWARD_ERROR_LIMIT = 1e-10
 
 
 def member_frames(V, E):
@@ -166,6 +167,30 @@ class FrameSolver:
             nodes = np.flatnonzero(label == unsupported[0])
             raise TrussError(f"{self.name}: {len(nodes)} nodes (node {nodes[0]} among them) "
                              "form a part without any support; support it or connect it")
+        if self.dof == 6:
+            for part in range(count):
+                self._check_rigid_body(np.flatnonzero(label == part))
+
+    def _check_rigid_body(self, nodes):
+        """A connected frame with rigid joints deforms in every mode but the six rigid-body
+        motions (t + w x r, w); it is a mechanism exactly when its supports leave one of them
+        free: the supported rows of the rigid-body modes must have rank 6."""
+        r = self.V[nodes] - self.V[nodes].mean(axis=0)
+        size = max(float(np.abs(r).max()), 1e-300)
+        r = r / size
+        modes = np.zeros((len(nodes), 6, 6))
+        modes[:, :3, :3] = np.eye(3)
+        x, y, z = r[:, 0], r[:, 1], r[:, 2]
+        # w x r: columns for wx, wy, wz
+        modes[:, 0, 4], modes[:, 0, 5] = z, -y
+        modes[:, 1, 3], modes[:, 1, 5] = -z, x
+        modes[:, 2, 3], modes[:, 2, 4] = y, -x
+        modes[:, 3:, 3:] = np.eye(3)
+        held = modes[self.fixed[nodes]]
+        if len(held) < 6 or np.linalg.matrix_rank(held, tol=1e-9) < 6:
+            raise TrussError(f"{self.name} is a mechanism: it can move as a rigid body on its "
+                             "supports (all in a line or at one point, held in translation "
+                             "only); support more nodes or use supports = fixed")
 
     def _assemble(self):
         k = to_global(self.k_local, self.R)
@@ -213,9 +238,9 @@ class FrameSolver:
         u = np.zeros(f.size)
         u[self.free] = self._lu.solve(f[self.free])
         internal = self.K @ u
-        residual = np.linalg.norm(internal[self.free] - f[self.free])
-        if not (np.all(np.isfinite(u)) and
-                residual <= RESIDUAL_LIMIT * max(np.linalg.norm(f), 1e-300)):
+        residual = np.abs(internal[self.free] - f[self.free]).max(initial=0.0)
+        scale = abs(self.K).sum(axis=1).max() * np.abs(u).max() + np.abs(f).max()
+        if not (np.all(np.isfinite(u)) and residual <= BACKWARD_ERROR_LIMIT * scale):
             raise TrussError(self._mechanism_message())
         reaction = np.where(self.fixed.ravel(), internal - f, 0.0).reshape(n, self.dof)
         displacement = u.reshape(n, self.dof)

@@ -42,6 +42,9 @@ class ParameterPanel:
         self.load()
         if kind(obj) == "Remesh" and {"Pattern", "Families"} <= set(self.fields):
             self.fields["Pattern"].currentIndexChanged.connect(self._pattern_changed)
+        pick = self.form.findChild(QtGui.QPushButton, "pickSupports")
+        if pick is not None:
+            pick.clicked.connect(self.pick_supports)
 
     # --- FreeCAD task dialog protocol -----------------------------------------------------
 
@@ -153,6 +156,20 @@ class ParameterPanel:
         if legend is not None:
             from .view_providers import utilisation_legend_html
             legend.setText(utilisation_legend_html(self.obj))
+
+    def pick_supports(self):
+        """SupportNodes from the vertices selected in the 3D view (empty: the boundary)."""
+        from ..objects.structural_check import nodes_at
+        points = [tuple(shape.Point) for item in FreeCADGui.Selection.getSelectionEx()
+                  for name, shape in zip(item.SubElementNames, item.SubObjects)
+                  if name.startswith("Vertex")]
+        try:
+            self.obj.SupportNodes = nodes_at(self.obj, points) if points else []
+        except Exception as error:      # a point off the nodes: say so, keep the supports
+            FreeCAD.Console.PrintError(f"{error}\n")
+            return
+        self.doc.recompute()
+        self.show_status()
 
     def _close(self):
         FreeCADGui.ActiveDocument.resetEdit()

@@ -147,6 +147,22 @@ def check_of(obj, cancel=None):
                                                  progress=progress))
 
 
+def nodes_at(obj, points):
+    """The node numbers nearest to ``points`` (k, 3) mm, each within a tenth of the shortest
+    member (picked vertices of the check's lines or of the Truss); a point off every node
+    raises."""
+    V, E, _, _ = truss_geometry(obj)
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    tolerance = 0.1 * np.linalg.norm(V[E[:, 1]] - V[E[:, 0]], axis=1).min()
+    distance = np.linalg.norm(points[:, None, :] - V[None, :, :], axis=2)
+    nearest = distance.argmin(axis=1)
+    off = distance[np.arange(len(points)), nearest] > tolerance
+    if off.any():
+        raise TrussError(f"{obj.Label}: the picked point {points[off][0].round(3).tolist()} is "
+                         "not at a node; pick vertices of the members")
+    return sorted(set(int(n) for n in nearest))
+
+
 def member_lines(obj):
     """Part.Compound of one line edge per member (in member order)."""
     import Part

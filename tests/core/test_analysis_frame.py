@@ -180,3 +180,20 @@ def test_bad_inputs_get_one_line():
         structural_check(V, E, F, TUBE, AnalysisSettings(point_loads=((99, 0, 0, -1),)))
     with pytest.raises(TrussError, match="material 'S999' is unknown"):
         structural_check(V, E, F, TUBE, AnalysisSettings(material="S999"))
+
+
+def test_rigid_frame_on_supports_that_let_it_turn_is_a_mechanism():
+    """Rigid joints: the grid held in translation at two nodes (a hinge line) or at one node
+    turns as a rigid body; held at the same two nodes fully (or at three not in a line in
+    translation) it stands, even as a cantilever 5 m long."""
+    V, E, F = grid(n=4, rise=300.0)
+    for nodes in ([0], [0, 24]):
+        settings = AnalysisSettings(supports="pinned", support_nodes=tuple(nodes), area_load=1.0)
+        with pytest.raises(TrussError, match="is a mechanism: it can move as a rigid body on "
+                           "its supports"):
+            structural_check(V, E, F, TUBE, settings, name="grid")
+    for supports, nodes in (("fixed", (0, 1)), ("fixed", (0,)), ("pinned", (0, 1, 5))):
+        result = structural_check(V, E, F, TUBE, AnalysisSettings(
+            supports=supports, support_nodes=nodes, area_load=1.0), name="grid")
+        assert result.summary["reaction_total"] == pytest.approx(result.summary["load_total"],
+                                                                 rel=1e-9)

@@ -65,3 +65,13 @@ def test_members_coloured_by_utilisation_with_a_legend(structural):
     flat = read_rgb8(structural["flat_screenshot"])
     shown = colour_counts(flat, bands[np.unique(band)])
     assert shown.min() > 100, shown          # every band in use is drawn
+
+
+def test_supports_picked_in_the_3d_view(structural):
+    """Vertices 1-4 are the ends of members M0000 (N0000-N0001) and M0001 (N0000-N0013): the
+    supports become those three nodes; the truss then hangs from them (a mechanism-free frame
+    with three fixed nodes in a row is still stable) and Cancel restores the boundary."""
+    picked = structural["picked"]
+    assert picked["SupportNodes"] == [0, 1, 13]
+    assert picked["valid"] and picked["Status"].startswith("OK"), picked["Status"]
+    assert structural["after_cancel"] == []

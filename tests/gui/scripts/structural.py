@@ -67,6 +67,24 @@ def main(result):
     result["line_colours"] = [list(c) for c in check.ViewObject.LineColorArray]
     gui_common.checkpoint(result, "applied")
 
+    # Supports picked in the 3D view: the two ends of member 0 and 1 (vertices of the lines)
+    FreeCADGui.Selection.clearSelection()
+    for vertex in ("Vertex1", "Vertex2", "Vertex3", "Vertex4"):
+        FreeCADGui.Selection.addSelection(check, vertex)
+    result["picked_points"] = [list(check.Shape.getElement(v).Point) for v in
+                               ("Vertex1", "Vertex2", "Vertex3", "Vertex4")]
+    FreeCADGui.runCommand("Truss_Edit")
+    gui_common.pump(0.3)
+    panel = [w for w in FreeCADGui.getMainWindow().findChildren(
+        QtGui.QWidget, "TrussStructuralCheckPanel") if w.isVisible()][0]
+    panel.findChild(QtGui.QPushButton, "pickSupports").click()
+    gui_common.pump(0.3)
+    result["picked"] = {"SupportNodes": list(check.SupportNodes), "valid": check.isValid(),
+                        "Status": check.Status}
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    gui_common.pump(0.3)
+    result["after_cancel"] = list(check.SupportNodes)
+
     FreeCADGui.Selection.clearSelection()          # selected lines are drawn highlighted
     for obj in doc.Objects:
         obj.ViewObject.Visibility = obj.Name == check.Name
