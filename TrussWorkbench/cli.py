@@ -107,10 +107,16 @@ def cmd_solve(args):
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
+    _check_analysis(spec)
     solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
+    analysis = _analysis_of(solution) if spec.analysis is not None else None
     _warn(solution.report)
     text = report_json(solution.report)
     files = write_core_outputs(solution, args.out) if args.out else {}
+    if analysis is not None and args.out:
+        from .analysis.outputs import write_analysis_files
+        files.update(write_analysis_files(analysis, solution.V, args.out, spec.name,
+                                          spec.mm_per_unit))
     if args.out and not args.report:
         args.report = os.path.join(args.out, f"{spec.name}-report.json")
     if args.report:
@@ -122,6 +128,23 @@ def cmd_solve(args):
     else:
         print(text)
     return EXIT_OK
+
+
+def _check_analysis(spec):
+    """[analysis] node numbers and loads against the patch, before the solve."""
+    if spec.analysis is not None:
+        from .analysis.spec_table import check_before_solve
+        check_before_solve(spec)
+
+
+def _analysis_of(solution):
+    """The structural check of a core solve; its section goes into the report."""
+    from .analysis.outputs import check_spec_truss, report_section
+    spec = solution.spec
+    result = check_spec_truss(spec, solution.V, solution.edges, solution.F)
+    solution.report["analysis"] = report_section(result, spec.mm_per_unit)
+    solution.report["warnings"] += result.warnings
+    return result
 
 
 def write_core_outputs(solution, out):
@@ -147,6 +170,7 @@ def cmd_run(args):
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
+    _check_analysis(spec)
     _require_freecad()
     from . import run_document
     files, report = run_document.run_spec(spec, args.out,
@@ -255,6 +279,9 @@ def summary(report):
     lines.append(f"  solver: {solver['steps']} steps in {solver['seconds']:.2f} s "
                  f"({1000 * solver['seconds_per_step']:.1f} ms/step); surface area "
                  f"{report['surface']['area']:.6g} {units}^2")
+    if "analysis" in report:
+        from .analysis.outputs import summary_line
+        lines.append(summary_line(report["analysis"], units))
     lines += [f"  warning: {w}" for w in report["warnings"]]
     return "\n".join(lines)
 

@@ -17,7 +17,7 @@ from .resources import ui_path
 from .selection import kind
 
 UI_FILES = {"Patch": "patch", "CurveNetwork": "network", "FormFinding": "form_finding",
-            "Remesh": "remesh", "Truss": "truss"}
+            "Remesh": "remesh", "Truss": "truss", "StructuralCheck": "structural_check"}
 EDITABLE_KINDS = tuple(UI_FILES)
 
 
@@ -42,6 +42,9 @@ class ParameterPanel:
         self.load()
         if kind(obj) == "Remesh" and {"Pattern", "Families"} <= set(self.fields):
             self.fields["Pattern"].currentIndexChanged.connect(self._pattern_changed)
+        pick = self.form.findChild(QtGui.QPushButton, "pickSupports")
+        if pick is not None:
+            pick.clicked.connect(self.pick_supports)
 
     # --- FreeCAD task dialog protocol -----------------------------------------------------
 
@@ -70,7 +73,7 @@ class ParameterPanel:
     def _named_widgets(self):
         for widget in self.form.findChildren(QtGui.QWidget):
             if isinstance(widget, (QtGui.QComboBox, QtGui.QSpinBox, QtGui.QDoubleSpinBox,
-                                   QtGui.QListWidget)):
+                                   QtGui.QListWidget, QtGui.QCheckBox)):
                 yield widget.objectName(), widget
 
     def load(self):
@@ -85,6 +88,8 @@ class ParameterPanel:
                 _fill_checklist(widget, _choices_of(self.obj, name) or list(value), value)
             elif isinstance(widget, QtGui.QSpinBox):
                 widget.setValue(int(value))
+            elif isinstance(widget, QtGui.QCheckBox):
+                widget.setChecked(bool(value))
             else:
                 widget.setValue(float(getattr(value, "Value", value)))
         self.show_status()
@@ -105,6 +110,8 @@ class ParameterPanel:
             elif isinstance(widget, QtGui.QListWidget):
                 values[name] = [widget.item(i).text() for i in range(widget.count())
                                 if widget.item(i).checkState() == QtCore.Qt.Checked]
+            elif isinstance(widget, QtGui.QCheckBox):
+                values[name] = widget.isChecked()
             else:
                 values[name] = widget.value()
         return values
@@ -115,7 +122,9 @@ class ParameterPanel:
         for name, value in self.values().items():
             current = getattr(self.obj, name)
             current = getattr(current, "Value", current)
-            if isinstance(current, (list, tuple)):
+            if isinstance(current, bool):
+                different = current != value
+            elif isinstance(current, (list, tuple)):
                 different = list(current) != list(value)
             elif isinstance(current, float):
                 different = abs(current - value) > 1e-12 * max(1.0, abs(current))
@@ -143,6 +152,24 @@ class ParameterPanel:
         status = getattr(self.obj, "Status", "")
         if label is not None and status:
             label.setText(status)
+        legend = self.form.findChild(QtGui.QLabel, "legend")
+        if legend is not None:
+            from .view_providers import utilisation_legend_html
+            legend.setText(utilisation_legend_html(self.obj))
+
+    def pick_supports(self):
+        """SupportNodes from the vertices selected in the 3D view (empty: the boundary)."""
+        from ..objects.structural_check import nodes_at
+        points = [tuple(shape.Point) for item in FreeCADGui.Selection.getSelectionEx()
+                  for name, shape in zip(item.SubElementNames, item.SubObjects)
+                  if name.startswith("Vertex")]
+        try:
+            self.obj.SupportNodes = nodes_at(self.obj, points) if points else []
+        except Exception as error:      # a point off the nodes: say so, keep the supports
+            FreeCAD.Console.PrintError(f"{error}\n")
+            return
+        self.doc.recompute()
+        self.show_status()
 
     def _close(self):
         FreeCADGui.ActiveDocument.resetEdit()
