@@ -91,31 +91,65 @@ def _common(parser):
 
 def check_outputs(args):
     """Refuse output paths that cannot be written before any work (a long solve must not end
-    in an error about its report file)."""
+    in an error about its report file): a folder, device, FIFO or link as --report, a file as
+    --out (output_set.py has the rules)."""
+    from .output_set import check_target
     report = getattr(args, "report", None)
-    if report and os.path.isdir(report):
-        raise TrussError(f"--report {report} is a folder; give a file name such as "
-                         f"{os.path.join(report, 'report.json')}")
+    if report:
+        check_target(report, f"--report {report}")
     out = getattr(args, "out", None)
-    if out and os.path.exists(out) and not os.path.isdir(out):
+    if out and os.path.lexists(out) and not os.path.isdir(out):
         raise TrussError(f"--out {out} is a file, not a folder; give a folder name (it is "
                          "created if missing)")
 
 
+def spec_inputs(spec):
+    """The files a spec reads (never to be overwritten by an output)."""
+    return [path for path in (spec.path, spec.surface.file if spec.surface else None) if path]
+
+
+def _prepared_outputs(args, spec):
+    """The OutputSet of --out (or None) and the --report path, checked against the inputs
+    and for writability before the solve."""
+    from .output_set import OutputSet, check_target, probe_writable
+    inputs = spec_inputs(spec)
+    outputs = OutputSet(args.out, spec.name, inputs) if getattr(args, "out", None) else None
+    report = getattr(args, "report", None)
+    if outputs is not None:
+        outputs.check()
+    if report:
+        check_target(report, f"--report {report}", inputs)
+        if outputs is not None and any(os.path.abspath(report) == outputs.final(label)
+                                       for label in outputs.names if label != "report"):
+            raise TrussError(f"--report {report} is one of the files written into --out; "
+                             "give another name")
+        probe_writable(report, f"--report {report}")
+    return outputs, report
+
+
 def cmd_solve(args):
+    import contextlib
     from .core.pipeline import solve_spec
+    from .output_set import write_text_atomic
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
-    solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
-    text = report_json(solution.report)
-    files = write_core_outputs(solution, args.out) if args.out else {}
-    if args.out and not args.report:
-        args.report = os.path.join(args.out, f"{spec.name}-report.json")
-    if args.report:
-        _write_text(args.report, text)
+    outputs, report = _prepared_outputs(args, spec)
+    with outputs if outputs is not None else contextlib.nullcontext():
+        solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
+        text = report_json(solution.report)
+        files = {}
+        if outputs is not None:
+            write_core_outputs(solution, outputs.staging)
+            if not report:
+                with open(outputs.path("report"), "w", encoding="utf-8") as stream:
+                    stream.write(text)
+            files = outputs.commit()
+    if report:
+        write_text_atomic(report, text, f"--report {report}")
+        files["report"] = os.path.abspath(report)
+    if files:
         print(summary(solution.report))
-        files["report"] = os.path.abspath(args.report)
         for label, path in files.items():
             print(f"{label}: {path}")
     else:
@@ -146,6 +180,7 @@ def cmd_run(args):
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
+    _prepared_outputs(args, spec)
     _require_freecad()
     from . import run_document
     files, report = run_document.run_spec(spec, args.out,
@@ -160,6 +195,7 @@ def cmd_demo(args):
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
+    outputs, _ = _prepared_outputs(args, spec)
     progress = None if args.quiet else Progress(spec.name)
     if _make_api_available():
         from . import run_document
@@ -169,11 +205,12 @@ def cmd_demo(args):
             print(f"  {label}: {path}")
     else:
         from .core.pipeline import solve_spec
-        solution = solve_spec(spec, progress=progress)
-        report = solution.report
-        os.makedirs(args.out, exist_ok=True)
-        path = os.path.join(args.out, f"{spec.name}-report.json")
-        _write_text(path, report_json(report))
+        with outputs:
+            solution = solve_spec(spec, progress=progress)
+            report = solution.report
+            with open(outputs.path("report"), "w", encoding="utf-8") as stream:
+                stream.write(report_json(report))
+            path = outputs.commit()["report"]
         print("demo: the FreeCAD document builder (TrussWorkbench/make.py) is not available; "
               "ran the core only")
         print(f"  report: {os.path.abspath(path)}")
@@ -270,12 +307,8 @@ def lengths_table(report):
 
 
 def _write_text(path, text):
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    temporary = path + ".part"
-    with open(temporary, "w", encoding="utf-8") as stream:
-        stream.write(text)
-    os.replace(temporary, path)
+    from .output_set import write_text_atomic
+    write_text_atomic(path, text)
 
 
 def _one_line(error):

@@ -33,8 +33,14 @@ def run_spec(spec, out, progress=None):
     """
     FreeCAD = ensure_freecad()
     from . import make
+    from .cli import spec_inputs
     from .objects import solving
-    os.makedirs(out, exist_ok=True)
+    from .output_set import OutputSet
+    with OutputSet(out, spec.name, spec_inputs(spec)) as outputs:
+        return _run_in(FreeCAD, make, solving, spec, outputs, progress)
+
+
+def _run_in(FreeCAD, make, solving, spec, outputs, progress):
     doc = FreeCAD.newDocument(_document_name(spec.name))
     try:
         surface, network_obj = build_document(doc, spec)
@@ -49,7 +55,7 @@ def run_spec(spec, out, progress=None):
         if interrupted():
             raise KeyboardInterrupt
         _check_objects(doc)
-        files = write_files(doc, spec, out, surface, network_obj, truss, histories)
+        files = write_files(doc, spec, outputs, surface, network_obj, truss, histories)
         if progress is not None:
             progress(1.0, "document saved, files written")
         return files, files.pop("_report")
@@ -129,26 +135,26 @@ def _surface_source(doc, spec):
     return feature
 
 
-def write_files(doc, spec, out, surface, network_obj, truss, histories):
-    """Save the document and write every output; returns label -> path (+ "_report")."""
+def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
+    """Save the document and write every output into ``outputs`` (an output_set.OutputSet,
+    committed here once all are complete); returns label -> final path (+ "_report")."""
     from .core.report import build_report
     from .fabrication.outputs import write_outputs
     from .objects.solving import vertices_and_faces
     from .objects.truss import fabrication_of
-    from .cli import report_json, _write_text
+    from .cli import report_json
+    from .output_set import verify_fcstd
     k = spec.mm_per_unit
-    base = os.path.join(out, spec.name)
-    files = {"document": base + ".FCStd"}
-    if os.path.exists(files["document"]):
-        os.remove(files["document"])
-    doc.saveAs(files["document"])
+    out = outputs.staging
+    doc.saveAs(outputs.path("document"))
+    verify_fcstd(outputs.path("document"))
+    files = {"document": outputs.final("document")}
     fab = fabrication_of(truss).scaled(1.0 / k)
     history = _merged_history(histories)
     written = write_outputs(fab, out, spec.name, history=history, step=True, scale=k)
-    files.update({"step": written["step"]["path"], "cutlist": written["cutlist"],
-                  "nodes": written["nodes"], "picture": written["png"]})
+    files.update({label: outputs.final(label) for label in ("step", "cutlist", "nodes", "picture")})
     if written["convergence"]:
-        files["convergence"] = written["convergence"]
+        files["convergence"] = outputs.final("convergence")
     V_mm, F = vertices_and_faces(surface)
     network = None
     if network_obj is not None:
@@ -175,10 +181,11 @@ def write_files(doc, spec, out, surface, network_obj, truss, histories):
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
     report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
         spec.flow.method == "two-phase" else "none"
-    files["report"] = base + "-report.json"
-    report["files"] = {label: os.path.abspath(path) for label, path in files.items()}
-    _write_text(files["report"], report_json(report))
-    files = {label: os.path.abspath(path) for label, path in files.items()}
+    files["report"] = outputs.final("report")
+    report["files"] = dict(files)
+    with open(outputs.path("report"), "w", encoding="utf-8") as stream:
+        stream.write(report_json(report))
+    files = outputs.commit()
     files["_report"] = report
     return files
 
@@ -196,7 +203,9 @@ def _check_objects(doc):
                 # objects/base.py writes "Error: <Type>: ..." for exceptions that are not bad
                 # input: an internal error (exit 1), not the user's (exit 2)
                 raise RuntimeError(f"{obj.Label}: {message}")
-            raise SolverError(f"{obj.Label}: {message or 'failed to recompute'}")
+            message = message or "failed to recompute"
+            raise SolverError(message if message.startswith(f"{obj.Label}:")
+                              else f"{obj.Label}: {message}")
 
 
 _INPUT_ERRORS = {"TrussError", "ExpressionError", "BoundaryError", "MeshError", "NetworkError",

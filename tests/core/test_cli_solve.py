@@ -122,7 +122,8 @@ def test_bad_spec_exits_2_with_one_line(tmp_path):
                          str(blocked / "r.json"))
     assert unwritable.returncode == 2
     assert unwritable.stderr.splitlines() == [
-        f"error: {blocked}: File exists; choose a writable path"]
+        f"error: --report {blocked / 'r.json'}: cannot write in {blocked} (File exists); "
+        "choose a writable path"]
 
 
 def test_output_paths_are_checked_before_the_solve(tmp_path):

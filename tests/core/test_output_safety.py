@@ -1,0 +1,180 @@
+"""Outputs of `solve` are never destructive and never mixed (issue 10): a device node, FIFO or
+symbolic link as a target is refused, an input is never overwritten, nothing leaves --out, a
+second run on the same --out is refused naming the first, a killed run leaves the old set whole,
+and every output path is checked before the solve."""
+
+import fcntl
+import json
+import os
+import signal
+import subprocess
+import time
+
+import pytest
+
+from TrussWorkbench import output_set
+from TrussWorkbench.core.errors import TrussError
+
+from test_cli_solve import run_cli, small_spec, write_bump_obj
+
+
+def one_error_line(done):
+    assert done.returncode == 2, (done.returncode, done.stderr)
+    lines = done.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), done.stderr
+    return lines[0]
+
+
+def test_report_onto_a_fifo_or_device_is_refused_and_left_as_it_is(tmp_path):
+    spec = small_spec(tmp_path, steps=2)
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    line = one_error_line(run_cli("solve", spec, "--quiet", "--report", str(fifo)))
+    assert f"--report {fifo} exists and is not a regular file" in line
+    assert os.path.exists(fifo) and not os.path.isfile(fifo)
+    if os.geteuid() == 0:                        # a copy of /dev/null: a character device
+        device = tmp_path / "null"
+        os.mknod(device, 0o666 | 0o020000, os.makedev(1, 3))
+        line = one_error_line(run_cli("solve", spec, "--quiet", "--report", str(device)))
+        assert "is not a regular file" in line
+        assert os.stat(device).st_rdev == os.makedev(1, 3)
+
+
+def test_report_through_a_symbolic_link_is_refused(tmp_path):
+    spec = small_spec(tmp_path, steps=2)
+    target = tmp_path / "elsewhere.json"
+    target.write_text("keep me")
+    link = tmp_path / "r.json"
+    link.symlink_to(target)
+    line = one_error_line(run_cli("solve", spec, "--quiet", "--report", str(link)))
+    assert f"--report {link} is a symbolic link" in line
+    assert link.is_symlink() and target.read_text() == "keep me"
+
+
+def test_report_equal_to_an_input_is_refused(tmp_path):
+    spec = small_spec(tmp_path, steps=2)
+    before = open(spec).read()
+    line = one_error_line(run_cli("solve", spec, "--quiet", "--report", spec))
+    assert f"is the input file {spec}" in line
+    assert open(spec).read() == before
+    write_bump_obj(tmp_path / "bump.obj", n=6)
+    mesh_spec = tmp_path / "bump.toml"
+    mesh_spec.write_text('name = "bump"\n[surface]\nfile = "bump.obj"\n[mesh]\n'
+                         'divisions = [4, 4]\n[flow]\nmodel = "static"\nsteps = 2\n'
+                         '[redistribution]\nmode = "uniform"\nomega = 100\n')
+    mesh = (tmp_path / "bump.obj").read_text()
+    line = one_error_line(run_cli("solve", str(mesh_spec), "--quiet", "--report",
+                                  str(tmp_path / "." / "bump.obj")))
+    assert "is the input file" in line and (tmp_path / "bump.obj").read_text() == mesh
+
+
+def test_no_output_leaves_out_through_a_link_inside_it(tmp_path):
+    spec = small_spec(tmp_path, steps=2)
+    out = tmp_path / "out"
+    out.mkdir()
+    outside = tmp_path / "outside.csv"
+    outside.write_text("keep me")
+    (out / "small-cutlist.csv").symlink_to(outside)
+    (out / "small.png").symlink_to(tmp_path / "no-such.png")       # a dangling link too
+    line = one_error_line(run_cli("solve", spec, "--quiet", "--out", str(out)))
+    assert f"--out {out}: small-cutlist.csv is a symbolic link" in line
+    assert outside.read_text() == "keep me" and not (tmp_path / "no-such.png").exists()
+    assert sorted(p.name for p in out.iterdir()) == ["small-cutlist.csv", "small.png"]
+
+
+@pytest.mark.parametrize("where", ["proc", "folder-named-like-an-output", "report-in-proc"])
+def test_output_paths_are_checked_before_any_work(tmp_path, where):
+    spec = small_spec(tmp_path, steps=100000)          # minutes of work if it started
+    if where == "proc":
+        args, words = ["--out", "/proc/trussworkbench-out"], "--out /proc/trussworkbench-out: " \
+            "cannot create the folder"
+    elif where == "report-in-proc":
+        args, words = ["--report", "/proc/self/trussworkbench.json"], \
+            "--report /proc/self/trussworkbench.json: cannot write in /proc/self"
+    else:
+        (tmp_path / "out" / "small-nodes.csv").mkdir(parents=True)
+        args, words = ["--out", str(tmp_path / "out")], \
+            f"--out {tmp_path / 'out'}: small-nodes.csv is a folder, not a file"
+    started = time.perf_counter()
+    line = one_error_line(run_cli("solve", spec, *args))
+    assert words in line and "choose" in line
+    assert time.perf_counter() - started < 60     # (a guard against the minutes-long solve)
+
+
+def test_a_second_run_on_the_same_out_is_refused_naming_the_first(tmp_path):
+    spec = small_spec(tmp_path, steps=2)
+    out = tmp_path / "out"
+    out.mkdir()
+    with open(out / output_set.LOCK_NAME, "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        lock.write("pid 4242: python3 -m TrussWorkbench run other.toml\n")
+        lock.flush()
+        line = one_error_line(run_cli("solve", spec, "--quiet", "--out", str(out)))
+    assert line == (f"error: --out {out} is in use by another run (pid 4242: python3 -m "
+                    "TrussWorkbench run other.toml); wait for it to finish or choose another --out")
+    assert sorted(p.name for p in out.iterdir()) == [output_set.LOCK_NAME]
+    done = run_cli("solve", spec, "--quiet", "--out", str(out))   # the lock was released
+    assert done.returncode == 0, done.stderr
+    assert not (out / output_set.LOCK_NAME).exists()
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]
+
+
+def test_a_run_killed_during_a_rerun_leaves_the_old_set_whole(tmp_path):
+    out = tmp_path / "out"
+    first = run_cli("solve", small_spec(tmp_path, steps=2), "--quiet", "--out", str(out))
+    assert first.returncode == 0, first.stderr
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert "small-report.json" in before and len(before) == 5
+    process = subprocess.Popen(["/usr/bin/python3", "-m", "TrussWorkbench", "solve",
+                                small_spec(tmp_path, steps=100000), "--out", str(out)],
+                               cwd=os.path.dirname(os.path.dirname(os.path.dirname(__file__))),
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert "small:" in process.stderr.readline()        # solving: the lock is held
+    process.send_signal(signal.SIGKILL)
+    process.communicate(timeout=30)
+    assert {p.name: p.read_bytes() for p in out.iterdir()
+            if not p.name.startswith(".")} == before
+    again = run_cli("solve", small_spec(tmp_path, steps=3), "--quiet", "--out", str(out))
+    assert again.returncode == 0, again.stderr        # the dead run's lock and staging are gone
+    assert sorted(p.name for p in out.iterdir()) == sorted(before)
+    assert json.loads((out / "small-report.json").read_text())["solver"]["steps"] == 3
+
+
+def test_a_commit_cut_short_never_leaves_a_report_over_a_mixed_set(tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    names = output_set.set_names("x")
+    with output_set.OutputSet(out, "x") as outputs:
+        for label in ("cutlist", "nodes", "report"):
+            open(outputs.path(label), "w").write(f"old {label}")
+        outputs.commit()
+    real_replace, calls = os.replace, []
+
+    def dying_replace(source, target):       # the process "dies" after moving one file
+        calls.append(target)
+        if len(calls) > 1:
+            raise KeyboardInterrupt
+        real_replace(source, target)
+    with pytest.raises(KeyboardInterrupt):
+        with output_set.OutputSet(out, "x") as outputs:
+            for label in ("cutlist", "nodes", "report"):
+                open(outputs.path(label), "w").write(f"new {label}")
+            monkeypatch.setattr(os, "replace", dying_replace)
+            outputs.commit()
+    monkeypatch.setattr(os, "replace", real_replace)
+    assert not (out / names["report"]).exists()          # no report claims the mixed files
+    assert sorted(p.name for p in out.iterdir()) == sorted([names["cutlist"], names["nodes"]])
+
+
+def test_a_damaged_fcstd_is_detected(tmp_path):
+    import zipfile
+    good = tmp_path / "good.FCStd"
+    with zipfile.ZipFile(good, "w") as archive:
+        archive.writestr("Document.xml", "<Document/>" * 1000)
+        archive.writestr("GuiDocument.xml", "<Gui/>")
+    output_set.verify_fcstd(str(good))
+    cut = tmp_path / "cut.FCStd"
+    cut.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
+    with pytest.raises(TrussError, match="cut.FCStd is damaged: not a complete zip file"):
+        output_set.verify_fcstd(str(cut))
+    with pytest.raises(TrussError, match="is the disk full"):
+        output_set.verify_fcstd(str(tmp_path / "none.FCStd"))

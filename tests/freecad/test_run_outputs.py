@@ -1,0 +1,89 @@
+"""`run` writes its set atomically (issue 10): a second run on the same --out is refused naming
+the first, a full disk under FreeCAD's saveAs (which does not raise) is caught by checking the
+saved zip and leaves nothing in --out, and no output goes through a link inside --out."""
+
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+
+import pytest
+
+from test_cli_run import PYTHON, ROOT, SADDLE, run_cli
+
+
+def saddle(tmp_path, steps=40):
+    path = tmp_path / "saddle.toml"
+    path.write_text(SADDLE.replace("steps = 40", f"steps = {steps}"))
+    return str(path)
+
+
+def test_a_second_run_on_the_same_out_is_refused_naming_the_first(tmp_path):
+    out = tmp_path / "out"
+    first = subprocess.Popen([PYTHON, "-m", "TrussWorkbench", "run", saddle(tmp_path, 200000),
+                              "--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        assert "saddle:" in first.stderr.readline()        # solving, the lock is held
+        second = run_cli("run", saddle(tmp_path), "--out", str(out), "--quiet")
+        assert second.returncode == 2, second.stderr
+        (line,) = second.stderr.splitlines()
+        assert line.startswith(f"error: --out {out} is in use by another run (pid {first.pid}: ")
+        assert "run" in line and line.endswith("; wait for it to finish or choose another --out")
+    finally:
+        first.send_signal(signal.SIGINT)
+        first.communicate(timeout=60)
+    assert first.returncode == 130
+    assert os.listdir(out) == []                 # the cancelled run left nothing behind
+
+
+def test_no_output_goes_through_a_link_inside_out(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    outside = tmp_path / "outside.step"
+    outside.write_text("keep me")
+    (out / "saddle.step").symlink_to(outside)
+    done = run_cli("run", saddle(tmp_path), "--out", str(out), "--quiet")
+    assert done.returncode == 2
+    assert done.stderr.splitlines() == [
+        f"error: --out {out}: saddle.step is a symbolic link; outputs are never written through "
+        "links: remove it or choose another path"]
+    assert outside.read_text() == "keep me" and os.listdir(out) == ["saddle.step"]
+
+
+def _small_tmpfs(size):
+    """A tmpfs of ``size`` (a full disk on demand); None where mounting is not allowed."""
+    if os.geteuid() != 0 or not shutil.which("mount"):
+        return None
+    folder = tempfile.mkdtemp(prefix="truss-full-disk-")
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", folder],
+                          capture_output=True)
+    if done.returncode != 0:
+        os.rmdir(folder)
+        return None
+    return folder
+
+
+@pytest.mark.parametrize("size", ["60k", "400k"])
+def test_a_full_disk_leaves_nothing_in_out(tmp_path, size):
+    """60k: FreeCAD's saveAs truncates the FCStd and returns; 400k: the STEP file fails."""
+    disk = _small_tmpfs(size)
+    if disk is None:
+        pytest.skip("needs root and mount to make a small tmpfs (a full disk)")
+    try:
+        out = os.path.join(disk, "out")
+        done = run_cli("run", saddle(tmp_path), "--out", out, "--quiet")
+        assert done.returncode == 2, done.stderr
+        (line,) = done.stderr.splitlines()
+        if size == "60k":
+            assert line == ("error: the saved document saddle.FCStd is damaged: not a complete "
+                            "zip file (File is not a zip file); is the disk full? free some space "
+                            "and rerun")
+        else:
+            assert line.startswith(f"error: --out {out}: writing the outputs failed (Cannot "
+                                   f"open file {out}/saddle.step")
+        assert os.listdir(out) == []
+    finally:
+        subprocess.run(["umount", disk], check=True)
+        os.rmdir(disk)
