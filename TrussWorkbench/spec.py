@@ -32,10 +32,12 @@ length the mesh cannot take is refused by the pipeline (core/pipeline.check_reac
 import math
 import os
 import re
+import stat
 import tomllib
 from dataclasses import dataclass
 
 from .core.errors import SpecError, TrussError
+from .core.limits import check_problem_size
 
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 TOPOLOGIES = ("disk", "annulus")
@@ -54,6 +56,7 @@ PROFILES = ("tube", "rod")
 MESH_FILES = (".obj", ".off", ".ply", ".stl")
 STEP_FILES = (".step", ".stp")
 MAX_DIVISIONS = 2000
+MAX_SPEC_BYTES = 10_000_000       # a spec is text; meshes are read from surface.file
 MAX_TIME_STEP = 1.0
 MIN_TIME_STEP = 1e-9
 # Truss defaults are physical sizes (mm), converted to the spec's units.
@@ -115,9 +118,9 @@ class SurfaceSpec:
         return "step" if self.file.lower().endswith(STEP_FILES) else "mesh"
 
     def read_mesh(self):
-        """(V (n, 3) in the spec's units, F (m, 3)) of a mesh file, read through OpenMesh
-        (meshing/openmesh_adapter.py: the core itself never imports openmesh)."""
-        from .meshing.openmesh_adapter import read_mesh
+        """(V (n, 3) in the spec's units, F (m, 3)) of a mesh file, read by the numpy readers
+        (meshing/mesh_files.py; OpenMesh checks it too where it is installed)."""
+        from .meshing.mesh_files import read_mesh
         mesh = read_mesh(self.file, name=f"surface.file {os.path.basename(self.file)!r}")
         return mesh.V, mesh.F
 
@@ -218,8 +221,8 @@ class _Reader:
         value = self.raw(name, _REQUIRED if required else default)
         if value is None:
             return None
-        if not _is_number(value) or not math.isfinite(value):
-            self.fail(f"{self.key(name)} must be a finite number, got {value!r}")
+        if not _finite(value):
+            self.fail(f"{self.key(name)} must be a finite number, got {_short(value)}")
         if positive and not value > 0:
             self.fail(f"{self.key(name)} must be positive, got {value!r}")
         if minimum is not None and value < minimum:
@@ -231,9 +234,9 @@ class _Reader:
     def integer(self, name, default=None, minimum=1, maximum=None):
         value = self.raw(name, _REQUIRED if default is None else default)
         if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-            self.fail(f"{self.key(name)} must be an integer >= {minimum}, got {value!r}")
+            self.fail(f"{self.key(name)} must be an integer >= {minimum}, got {_short(value)}")
         if maximum is not None and value > maximum:
-            self.fail(f"{self.key(name)} must be at most {maximum}, got {value!r}")
+            self.fail(f"{self.key(name)} must be at most {maximum}, got {_short(value)}")
         return value
 
     def table_of(self, name, required=False):
@@ -248,9 +251,23 @@ def _is_number(value):
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+def _finite(value):
+    """A finite number; an integer beyond the float range (``1`` and 400 zeros) is not one."""
+    try:
+        return _is_number(value) and math.isfinite(value)
+    except OverflowError:
+        return False
+
+
+def _short(value):
+    """repr of a value for a message, at most 60 characters (a 400-digit integer is not)."""
+    text = repr(value)
+    return text if len(text) <= 60 else f"{text[:28]}...{text[-12:]} ({len(text)} characters)"
+
+
 def _point(value, length=3):
     return (isinstance(value, list) and len(value) == length
-            and all(_is_number(c) and math.isfinite(c) for c in value))
+            and all(_finite(c) for c in value))
 
 
 def load_spec(path):
@@ -267,8 +284,16 @@ def load_spec(path):
     """
     where = os.path.basename(path)
     try:
+        info = os.stat(path)
+        if not stat.S_ISREG(info.st_mode):     # /dev/zero eats memory, a FIFO hangs in open
+            kind = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file (a " \
+                "device, FIFO or socket)"
+            raise SpecError(f"{path} is {kind}; give a spec file (.toml)")
+        if info.st_size > MAX_SPEC_BYTES:
+            raise SpecError(f"{path} is {info.st_size:,} bytes, more than a spec's "
+                            f"{MAX_SPEC_BYTES:,}; give the spec file (meshes go in surface.file)")
         with open(path, "rb") as stream:
-            data = tomllib.load(stream)
+            data = tomllib.loads(stream.read(MAX_SPEC_BYTES + 1).decode("utf-8"))
     except FileNotFoundError:
         raise SpecError(f"{path}: no such spec file") from None
     except OSError as error:
@@ -317,6 +342,12 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail(f'{what} remeshes along curves: set redistribution.mode = "uniform" or '
                  '"length" (mode "none" would leave the mesh as it is)')
     truss = _truss(top.table_of("truss") or {}, where, UNITS[units])
+    try:
+        check_problem_size(mesh.divisions, mesh.pattern, flow.steps,
+                           refine=flow.refine if flow.method == "two-phase" else None,
+                           tolerance=flow.tolerance)
+    except TrussError as error:
+        top.fail(str(error))
     return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
                 truss=truss, boundary=boundary, surface=surface, path=path,
                 description=description)
@@ -372,10 +403,10 @@ def _side(table, index, where):
     formulas = {}
     for axis in "xyz":
         value = r.raw(axis, _REQUIRED)
-        if _is_number(value) and math.isfinite(value):
+        if _finite(value):
             value = repr(float(value))
         if not isinstance(value, str) or not value.strip():
-            r.fail(f"{prefix}.{axis} must be a formula in t (a string), got {value!r}")
+            r.fail(f"{prefix}.{axis} must be a formula in t (a string), got {_short(value)}")
         formulas[axis] = value
     t_range = r.raw("range", _REQUIRED)
     if not _point(t_range, 2) or not t_range[0] < t_range[1]:
@@ -408,7 +439,7 @@ def _mesh(table, where, topology):
                        for d in divisions)):
         r.fail(f"mesh.divisions must be two positive integers, got {divisions!r}")
     if max(divisions) > MAX_DIVISIONS:
-        r.fail(f"mesh.divisions must be at most {MAX_DIVISIONS} each, got {divisions!r}")
+        r.fail(f"mesh.divisions must be at most {MAX_DIVISIONS} each, got {_short(divisions)}")
     patterns = PATTERNS[topology]
     pattern = r.choice("pattern", patterns, patterns[0])
     initial = r.choice("initial", INITIALS, "coons")
@@ -483,15 +514,15 @@ def _truss(table, where, mm_per_unit):
     if profile == "tube":
         wall = r.number("wall", defaults["wall"] if not r.has("diameter")
                         else min(defaults["wall"], 0.1 * diameter), positive=True)
-        if not wall < diameter / 2:
-            r.fail(f"truss.wall must be less than half of truss.diameter ({diameter / 2!r}), "
-                   f"got {wall!r}")
     elif r.has("wall"):
         r.fail('truss.wall is only used with profile = "tube"; remove it')
     node_diameter = r.number("node_diameter", max(defaults["node_diameter"], 2.5 * diameter),
                              positive=True)
-    if node_diameter < diameter:
-        r.fail(f"truss.node_diameter ({node_diameter!r}) must be at least truss.diameter "
-               f"({diameter!r}) so that the struts end inside the nodes")
+    from .fabrication.members import check_sizes
+    try:
+        check_sizes(profile, diameter, wall, node_diameter, mm_per_unit,
+                    next(u for u, k in UNITS.items() if k == mm_per_unit))
+    except TrussError as error:
+        r.fail(str(error))
     group_tolerance = r.number("group_tolerance", defaults["group_tolerance"], positive=True)
     return TrussSpec(profile, diameter, wall, node_diameter, group_tolerance)

@@ -101,7 +101,9 @@ def coarse_grouping(lengths, tolerance, key="truss.group_tolerance", units=""):
     if not tolerance > COARSE_GROUPING * median:
         return None
     unit = f" {units}" if units else ""
-    return (f"{key} {tolerance:g}{unit} is {100 * tolerance / median:.0f} % of the median "
+    percent = 100 * tolerance / median
+    shown = f"{percent:.0f}" if percent < 1e6 else f"{percent:.3g}"   # never 300 digits
+    return (f"{key} {tolerance:g}{unit} is {shown} % of the median "
             f"member length {median:.4g}{unit}: members differing by that much share a "
             f"cut-list group; lower {key}")
 

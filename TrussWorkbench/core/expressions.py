@@ -63,6 +63,9 @@ def compile_expression(text, name="expression"):
                               "simplify the formula")
     if not text.strip():
         raise ExpressionError(f"{name}: the formula is empty; write an expression in t")
+    if "#" in text:          # Python's parser would drop the rest of the line as a comment
+        raise ExpressionError(f"{name} {shown}: '#' not allowed (a formula has no comments: "
+                              "everything after it would be ignored); remove it")
     # '^' is power here; Python would read it as xor with a lower precedence than '*'.
     source = text.replace("^", "**")
     try:

@@ -39,16 +39,50 @@ def validate_faces(F, vertex_count, name="mesh"):
         raise MeshError(f"{name}: face {repeated[0]} {F[repeated[0]].tolist()} repeats a vertex; "
                         "remove degenerate faces")
     sorted_faces = np.sort(F, axis=1)
-    _, first, counts = np.unique(sorted_faces, axis=0, return_index=True, return_counts=True)
-    if (counts > 1).any():
-        face = first[np.argmax(counts > 1)]
+    keys = row_keys(sorted_faces, vertex_count)
+    order = np.argsort(keys, kind="stable")
+    twice = np.flatnonzero(keys[order[1:]] == keys[order[:-1]])
+    if twice.size:
+        face = int(order[twice[0]])
         raise MeshError(f"{name}: face {face} {F[face].tolist()} appears twice; remove duplicates")
-    directed = np.sort(face_half_edges(F), axis=1)
-    _, edge_counts = np.unique(directed, axis=0, return_counts=True)
-    if (edge_counts > 2).any():
+    undirected = row_keys(np.sort(face_half_edges(F), axis=1), vertex_count)
+    undirected.sort()
+    if undirected.size > 2 and (undirected[2:] == undirected[:-2]).any():
         raise MeshError(f"{name}: an edge is shared by more than two faces (non-manifold); "
                         "split the mesh or remove the extra faces")
     return F
+
+
+def row_keys(rows, vertex_count):
+    """(k,) int64 keys of (k, 2) or (k, 3) rows of vertex ids, ordered like the rows
+    lexicographically (one integer sort instead of a row-wise np.unique).
+
+    Rows of three ids need vertex_count**3 < 2**63 (about two million vertices); beyond that
+    the keys are the ranks of the rows in lexicographic order."""
+    rows = np.asarray(rows, dtype=np.int64)
+    base = max(int(vertex_count), 1)
+    if rows.shape[1] == 2 or base ** 3 < 2 ** 62:
+        keys = rows[:, 0].copy()
+        for column in range(1, rows.shape[1]):
+            keys *= base
+            keys += rows[:, column]
+        return keys
+    order = np.lexsort(rows.T[::-1])
+    ranked = rows[order]
+    new = np.ones(len(rows), dtype=bool)
+    new[1:] = (ranked[1:] != ranked[:-1]).any(axis=1)
+    keys = np.empty(len(rows), dtype=np.int64)
+    keys[order] = np.cumsum(new) - 1
+    return keys
+
+
+def unique_rows(rows, vertex_count, return_inverse=False):
+    """np.unique(rows, axis=0, return_counts=True) (and the inverse) through row_keys."""
+    keys = row_keys(rows, vertex_count)
+    _, first, inverse, counts = np.unique(keys, return_index=True, return_inverse=True,
+                                          return_counts=True)
+    unique = np.asarray(rows)[first]
+    return (unique, inverse.ravel(), counts) if return_inverse else (unique, counts)
 
 
 def face_half_edges(F):
@@ -93,7 +127,7 @@ class SurfaceMesh:
 
     def _compute_edges(self):
         undirected = np.sort(face_half_edges(self.F), axis=1)
-        self._edges, self._edge_face_count = np.unique(undirected, axis=0, return_counts=True)
+        self._edges, self._edge_face_count = unique_rows(undirected, self.vertex_count)
 
     @property
     def edges(self):
@@ -106,9 +140,9 @@ class SurfaceMesh:
     def boundary_edges(self):
         """(b, 2) edges that belong to one face only, oriented as in that face."""
         directed = face_half_edges(self.F)
-        key = np.sort(directed, axis=1)
-        _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-        return directed[counts[inverse.ravel()] == 1]
+        _, inverse, counts = unique_rows(np.sort(directed, axis=1), self.vertex_count,
+                                         return_inverse=True)
+        return directed[counts[inverse] == 1]
 
     @property
     def boundary_mask(self):

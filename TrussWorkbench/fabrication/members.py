@@ -20,6 +20,42 @@ from ..core.cutlist import group_index, group_lengths
 from ..core.errors import TrussError
 
 PROFILE_KINDS = ("tube", "rod")
+# Member and node sizes: FreeCAD's solids fail below about a micrometre ("Wires are not
+# coplanar" at 1e-300) and setbacks overflow far above any structure (1e300: "cut length nan").
+MIN_SIZE_MM, MAX_SIZE_MM = 1e-3, 1e6
+SPEC_KEYS = {"diameter": "truss.diameter", "wall": "truss.wall",
+             "node_diameter": "truss.node_diameter"}
+
+
+def check_sizes(profile, diameter, wall, node_diameter, mm_per_unit=1.0, units="mm",
+                keys=SPEC_KEYS):
+    """The one fabrication check of `solve`, `run` and the Truss object, before any solve.
+
+    Args:
+        profile: "tube" or "rod" (a rod's wall is not checked).
+        diameter, wall, node_diameter: in ``units``; ``mm_per_unit`` converts to mm.
+        keys: how to name the three values (spec keys, or the object's properties).
+
+    Raises:
+        TrussError: a size outside 0.001 mm .. 1 km, a wall not below half the diameter, or
+            nodes not larger than the members (the struts must end inside the nodes).
+    """
+    values = {"diameter": diameter, "node_diameter": node_diameter}
+    if profile == "tube":
+        values["wall"] = wall
+    for key, value in values.items():
+        size_mm = float(value) * mm_per_unit
+        if not (np.isfinite(size_mm) and MIN_SIZE_MM <= size_mm <= MAX_SIZE_MM):
+            raise TrussError(f"{keys[key]} = {float(value):.6g} {units} is outside "
+                             f"{MIN_SIZE_MM:g} mm .. {MAX_SIZE_MM:g} mm (1 km); give it in "
+                             "the spec's units")
+    if profile == "tube" and not wall < diameter / 2:
+        raise TrussError(f"{keys['wall']} must be less than half of {keys['diameter']} "
+                         f"({diameter / 2:.6g}), got {wall:.6g}; use profile rod for a solid bar")
+    if not node_diameter > diameter:
+        raise TrussError(f"{keys['node_diameter']} ({node_diameter:.6g}) must be larger than "
+                         f"{keys['diameter']} ({diameter:.6g}) so that the members end inside "
+                         "the nodes; enlarge the nodes or thin the members")
 
 
 def member_label(member_id):

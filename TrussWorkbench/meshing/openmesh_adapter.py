@@ -79,6 +79,22 @@ def to_trimesh(V, F, name="mesh"):
     return mesh
 
 
+def available():
+    """True when openmesh imports (it is optional: the numpy readers work without it)."""
+    try:
+        _openmesh()
+    except MeshError:
+        return False
+    return True
+
+
+def second_opinion(mesh):
+    """Where openmesh is installed, OpenMesh must build ``mesh`` keeping every face (the numpy
+    checks of mesh_files.read_mesh should have refused anything it drops); a no-op without it."""
+    if available():
+        to_trimesh(mesh.V, mesh.F, mesh.name)
+
+
 def _first_missing_face(F, built):
     """Index of the first face of F that is not in the built face list (kept in order)."""
     k = 0

@@ -57,12 +57,14 @@ def declared_counts(path):
     return vertices, faces, None
 
 
-def parse_text(path, extension, name):
-    """(V (n, 3), F (m, 3)) of an OBJ, OFF or ASCII PLY file; None for binary formats."""
+def parse_text(path, extension, name, data=None):
+    """(V (n, 3), F (m, 3)) of an OBJ, OFF or ASCII PLY file (line by line: the reference
+    parser, and the one that names the line that does not parse); None for binary formats."""
     if extension == ".stl":
         return None
-    with open(path, "rb") as handle:
-        data = handle.read()
+    if data is None:
+        with open(path, "rb") as handle:
+            data = handle.read()
     if extension == ".ply" and b"format ascii" not in data[:data.find(b"end_header")]:
         return None
     lines = data.decode("latin-1").splitlines()

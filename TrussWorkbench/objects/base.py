@@ -148,6 +148,7 @@ class BaseProxy(Stateless):
 
     def execute(self, obj):
         try:
+            check_ranges(obj, self.properties())
             status = self.compute(obj)
         except SolveCancelled as cancelled:
             obj.Status = f"Cancelled: {cancelled or 'by the user'}; the previous result is kept"
@@ -175,8 +176,34 @@ class BaseProxy(Stateless):
         raise NotImplementedError
 
     def onDocumentRestored(self, obj):
-        """Migrations: properties added in later versions appear with their defaults."""
+        """Migrations: properties added in later versions appear with their defaults; ranges
+        of constrained properties are set again."""
         add_properties(obj, self.properties())
+        reapply_constraints(obj, self.properties())
+
+
+def reapply_constraints(obj, props):
+    """A restored constrained property has lost its range (FreeCAD saves only the value): a
+    value beyond the range (a file saying Steps = 999999999) is clamped and the range set again.
+    (An in-range value is left alone: setting it would mark the object touched.)"""
+    for prop in props:
+        if prop.type.endswith("Constraint") and prop.name in obj.PropertiesList:
+            value, low, high, step = prop.default
+            current = getattr(obj, prop.name)
+            if not low <= current <= high:
+                setattr(obj, prop.name, (min(max(current, low), high), low, high, step))
+
+
+def check_ranges(obj, props):
+    """Refuse a constrained property beyond its range before any work (ranges are lost on
+    restore, so a value typed in afterwards is not clamped by FreeCAD)."""
+    for prop in props:
+        if prop.type.endswith("Constraint") and prop.name in obj.PropertiesList:
+            low, high = prop.default[1], prop.default[2]
+            current = getattr(obj, prop.name)
+            if not low <= current <= high:
+                raise TrussError(f"{obj.Label}: {prop.name} = {current:g} must be from {low:g} "
+                                 f"to {high:g}")
 
 
 def _one_line(error):

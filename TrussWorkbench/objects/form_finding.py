@@ -12,6 +12,7 @@ result untouched.
 """
 
 from ..core.errors import SolverError
+from ..core.limits import check_problem_size
 from ..core.pipeline import check_reachable_length
 from .base import BaseProxy, Prop, check_type, require_link
 from .network import TYPE as NETWORK_TYPE, build_network
@@ -39,7 +40,7 @@ class FormFinding(BaseProxy):
                  "coupled: flow and redistribution together (the paper); two-phase: flow on a "
                  "refined patch, then static remeshing onto it", METHODS),
             Prop("App::PropertyIntegerConstraint", "Refine", "Solver",
-                 "Refinement of the flow phase (two-phase, static)", (4, 1, 64, 1)),
+                 "Refinement of the flow phase (two-phase, static)", (4, 1, 16, 1)),
         ] + solving.solver_properties({"Mode": "length", "Omega": 800.0}) + \
             solving.result_properties()
 
@@ -58,6 +59,11 @@ class FormFinding(BaseProxy):
                                   "target member length)")
             _check_length(obj, patch_obj, patch, network, settings)
         if two_phase:
+            check_problem_size(divisions(patch_obj), patch_obj.Pattern, settings.steps,
+                               refine=int(obj.Refine), tolerance=settings.tolerance,
+                               keys={"divisions": f"{obj.Label}: {patch_obj.Label} "
+                                     "DivisionsU/DivisionsV", "refine": "Refine",
+                                     "steps": "Steps", "tolerance": "Tolerance"})
             result, reference, extra = _two_phase(obj, patch_obj, patch, network, settings)
             patch = result.patch
         else:

@@ -7,6 +7,7 @@ bit, so nothing but the displayed initial mesh is stored here.
 
 from ..core import patch as makers
 from ..core.errors import MeshError
+from ..core.limits import check_problem_size
 from .. import geometry
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .boundary import TYPE as BOUNDARY_TYPE, boundary_sides
@@ -26,9 +27,9 @@ class Patch(BaseProxy):
                  "grid: quads split by one diagonal; diamond: the paper's checkerboard lattice; "
                  "annulus: rings and meridians", PATTERNS),
             Prop("App::PropertyIntegerConstraint", "DivisionsU", "Inputs",
-                 "Cells across, between sides 1 and 3 (annulus: around)", (10, 1, 10000, 1)),
+                 "Cells across, between sides 1 and 3 (annulus: around)", (10, 1, 2000, 1)),
             Prop("App::PropertyIntegerConstraint", "DivisionsV", "Inputs",
-                 "Cells along sides 1 and 3 (annulus: across)", (10, 1, 10000, 1)),
+                 "Cells along sides 1 and 3 (annulus: across)", (10, 1, 2000, 1)),
             Prop("App::PropertyEnumeration", "Initial", "Inputs",
                  "coons: the Coons patch of the sides; origin: the paper's S = 0", INITIALS),
             Prop("App::PropertyInteger", "VertexCount", RESULTS, "Vertices of the patch mesh"),
@@ -76,6 +77,9 @@ def build_patch(obj, refine=1, initial=None):
                         f"boundary {boundary.Label}; use "
                         f"{'annulus' if boundary.Topology == 'annulus' else 'grid or diamond'}")
     initial = initial or obj.Initial
+    check_problem_size(divisions(obj), pattern, 0, refine=refine,
+                       keys={"divisions": f"{obj.Label}: DivisionsU/DivisionsV",
+                             "refine": "Refine"})
     if refine > 1:
         return makers.refine_patch(pattern, sides, divisions(obj), refine, initial=initial)
     return makers.MAKERS[pattern](sides, divisions(obj), initial)

@@ -36,9 +36,9 @@ class Remesh(BaseProxy):
                  "grid: quads split by one diagonal; diamond: the checkerboard lattice",
                  ["grid", "diamond"]),
             Prop("App::PropertyIntegerConstraint", "DivisionsU", "Inputs",
-                 "Truss cells across (between sides 1 and 3)", (10, 1, 10000, 1)),
+                 "Truss cells across (between sides 1 and 3)", (10, 1, 2000, 1)),
             Prop("App::PropertyIntegerConstraint", "DivisionsV", "Inputs",
-                 "Truss cells along sides 1 and 3", (10, 1, 10000, 1)),
+                 "Truss cells along sides 1 and 3", (10, 1, 2000, 1)),
             Prop("App::PropertyStringList", "Families", "Inputs",
                  "Curve families to redistribute along (rows, columns, diagonals, "
                  "antidiagonals, boundary)"),

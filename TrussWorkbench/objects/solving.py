@@ -52,7 +52,7 @@ def solver_properties(defaults):
              "Time step tau (dimensionless: geometry scaled to unit size)",
              (float(defaults.get("TimeStep", 6.25e-3)), 1e-9, 1e3, 1e-3)),
         Prop("App::PropertyIntegerConstraint", "Steps", "Solver", "Time steps at most",
-             (int(defaults.get("Steps", 800)), 0, 10 ** 7, 10)),
+             (int(defaults.get("Steps", 800)), 0, 10 ** 6, 10)),
         Prop("App::PropertyFloatConstraint", "Tolerance", "Solver",
              "Stop when the relative change of area and of lengths per step is below it "
              "(0: run all steps)", (float(defaults.get("Tolerance", 0.0)), 0.0, 1.0, 1e-6)),

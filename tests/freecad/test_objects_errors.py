@@ -193,7 +193,7 @@ def test_make_functions_refuse_values_freecad_would_clamp(doc):
     patch = tw.make_patch(boundary, divisions=(4, 4))
     cases = [
         (lambda: tw.make_patch(boundary, divisions=(0, 4)),
-         "make_patch: divisions[0] = 0 must be from 1 to 10000"),
+         "make_patch: divisions[0] = 0 must be from 1 to 2000"),
         (lambda: tw.make_patch(boundary, divisions=(2.5, 4)),
          "make_patch: divisions[0] = 2.5 must be a whole number"),
         (lambda: tw.make_patch(boundary, divisions=4),
