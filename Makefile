@@ -1,6 +1,6 @@
 PY := /usr/bin/python3
 
-.PHONY: setup test test-core test-freecad test-gui demo bench
+.PHONY: setup test test-core test-freecad test-gui test-no-openmesh demo bench
 
 setup:
 	@bash tools/setup.sh
@@ -16,6 +16,11 @@ test-freecad: setup
 
 test-gui: setup
 	$(PY) -m pytest -q -p no:cacheprovider tests/gui
+
+# openmesh blocked (also in child processes): the workbench on the numpy mesh readers alone
+test-no-openmesh: setup
+	TRUSS_BLOCK_OPENMESH=1 PYTHONPATH=$(CURDIR)/tests/no_openmesh \
+		$(PY) -m pytest -q -p no:cacheprovider -rs tests/core tests/freecad
 
 demo: setup
 	$(PY) -m TrussWorkbench demo

@@ -90,6 +90,8 @@ def parse_mesh_bytes(data, extension, name, path="the file"):
         pass
     try:
         parsed = parse_text(path, extension, name, data=data)
+    except MeshError:
+        raise
     except (ValueError, IndexError, KeyError, StopIteration, OverflowError):
         parsed = None
     if parsed is None:

@@ -1,6 +1,9 @@
 """OpenMesh bridge: mesh files (obj, off, ply, stl), half-edge checks and edge paths.
 
-The only module that imports ``openmesh``.  OpenMesh 1.2.1 segfaults on a face that repeats a
+The only module that imports ``openmesh``, and only when called: openmesh is optional.  The
+workbench reads meshes with the numpy readers (mesh_files.py, half_edges.py) and asks OpenMesh
+for a second opinion where it is installed (``second_opinion``); this module's ``read_mesh`` is
+the OpenMesh reader, kept as the peer of the benchmark (benchmarks/bench_mesh_reading.py).  OpenMesh 1.2.1 segfaults on a face that repeats a
 vertex and silently drops non-manifold, duplicate and inconsistently oriented faces (and faces
 with out-of-range indices when reading), so faces are validated in numpy first
 (``core.mesh.validate_faces``) and face counts are compared after every build or read.
@@ -197,13 +200,17 @@ def write_mesh(mesh, path):
 
 
 def topology(mesh):
-    """Half-edge facts of a SurfaceMesh (through OpenMesh).
+    """Half-edge facts of a SurfaceMesh (through OpenMesh; without it, the same facts from
+    half_edges.topology in numpy).
 
     Returns:
         dict: vertices, edges, faces, boundary_loops (int), boundary_loop_sizes (list),
         euler (V - E + F), manifold (bool: every vertex has at most one boundary gap),
         non_manifold_vertices (list of ids), isolated_vertices (list of ids).
     """
+    if not available():
+        from .half_edges import topology as numpy_topology
+        return numpy_topology(mesh)
     trimesh = to_trimesh(mesh.V, mesh.F, mesh.name)
     face_of = trimesh.halfedge_face_indices()
     start = trimesh.halfedge_from_vertex_indices()

@@ -94,8 +94,9 @@ def parse_text(path, extension, name, data=None):
                      for number, w in body[first + nv:first + nv + nf]]
         else:
             vertices, faces = _parse_ply(lines)
-    except (ValueError, IndexError):
-        raise MeshError(f"{name}: line {number} of {path} does not parse as {extension[1:]}; "
+    except (ValueError, IndexError) as error:
+        where = f"line {number} of {path}" if number else f"{path} ({error})"
+        raise MeshError(f"{name}: {where} does not parse as {extension[1:]}; "
                         "check the file") from None
     V = np.array(vertices, dtype=np.float64).reshape(-1, 3) if vertices else np.zeros((0, 3))
     short = [k for k, face in enumerate(faces) if len(face) < 3]
@@ -126,6 +127,8 @@ def _parse_ply(lines):
     vertices, faces, at = [], [], 0
     for element, count in elements:
         block, at = rows[at:at + count], at + count
+        if len(block) < count:
+            raise ValueError(f"{count} {element} lines declared, {len(block)} given")
         if element == "vertex":
             axes = [properties["vertex"].index(axis) for axis in "xyz"]
             vertices = [[float(row[a]) for a in axes] for row in block]

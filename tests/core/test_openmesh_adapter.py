@@ -1,5 +1,7 @@
 """OpenMesh adapter: file round trips, the faces OpenMesh would drop refused, half-edge facts,
-edge paths.  (Lives in tests/core because it needs no FreeCAD.)"""
+edge paths.  (Lives in tests/core because it needs no FreeCAD.)  The tests of OpenMesh itself
+skip where it cannot be imported (the openmesh-blocked lane, `make test-no-openmesh`); the edge
+paths need no openmesh and always run."""
 
 import math
 
@@ -14,6 +16,10 @@ from TrussWorkbench.meshing.openmesh_adapter import (FORMATS, declared_counts, r
                                                      require_surface, to_trimesh, topology,
                                                      trace_edge_path, trace_polyline,
                                                      write_mesh)
+from TrussWorkbench.meshing.openmesh_adapter import available as openmesh_available
+
+needs_openmesh = pytest.mark.skipif(not openmesh_available(),
+                                    reason="openmesh blocked in this lane (or not installed)")
 
 
 def square_sides():
@@ -29,6 +35,7 @@ def example2_mesh():
     return diamond_patch(sides, (11, 6)).mesh
 
 
+@needs_openmesh
 @pytest.mark.parametrize("extension", FORMATS)
 def test_round_trip(tmp_path, extension):
     mesh = example2_mesh()
@@ -45,6 +52,7 @@ def test_round_trip(tmp_path, extension):
     assert declared_counts(str(path))[1:] == (276, 276)
 
 
+@needs_openmesh
 def test_text_writers_keep_full_precision(tmp_path):
     V = np.array([[0.123456789012345, 0, 0], [1, 0, 0], [0, 1, 0]])
     path = write_mesh(SurfaceMesh(V, [[0, 1, 2]], "tiny"), tmp_path / "tiny.obj")
@@ -58,6 +66,7 @@ def write(tmp_path, filename, text):
     return path
 
 
+@needs_openmesh
 def test_text_files_are_checked_in_numpy_before_openmesh(tmp_path):
     head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
     cases = {
@@ -88,6 +97,7 @@ def binary_stl(path, triangles):
     return path
 
 
+@needs_openmesh
 def test_binary_files_openmesh_drops_or_splits_are_caught(tmp_path, capfd):
     a, b, c, d, e = [0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]
     good = binary_stl(tmp_path / "good.stl", [[a, b, c], [b, a, d]])
@@ -102,6 +112,7 @@ def test_binary_files_openmesh_drops_or_splits_are_caught(tmp_path, capfd):
     assert capfd.readouterr().err == ""
 
 
+@needs_openmesh
 def test_polygons_are_triangulated_and_isolated_vertices_dropped(tmp_path):
     quad = write(tmp_path, "quad.off", "OFF\n5 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
                                        "9 9 9\n4 0 1 2 3\n")
@@ -111,6 +122,7 @@ def test_polygons_are_triangulated_and_isolated_vertices_dropped(tmp_path):
     np.testing.assert_allclose(mesh.V.max(axis=0), [1, 1, 0])
 
 
+@needs_openmesh
 def test_file_errors(tmp_path):
     with pytest.raises(MeshError, match="no such mesh file"):
         read_mesh(tmp_path / "missing.obj")
@@ -125,6 +137,7 @@ def test_file_errors(tmp_path):
         write_mesh(mesh, tmp_path / "no" / "such" / "dir.obj")
 
 
+@needs_openmesh
 def test_faces_are_validated_before_openmesh():
     V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], dtype=float)
     with pytest.raises(MeshError, match="repeats a vertex"):

@@ -101,7 +101,9 @@ def example2_point(side, t, scale=1.0):
 
 def run_python(code, timeout=120):
     """Run ``code`` in a fresh /usr/bin/python3 (crash-prone cases) -> CompletedProcess."""
-    env = dict(os.environ, PYTHONPATH=ROOT)
+    # ROOT first; a lane's own PYTHONPATH (tests/no_openmesh) stays behind it
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [ROOT] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
     return subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
                           timeout=timeout, env=env, cwd=ROOT)
 
