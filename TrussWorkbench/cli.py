@@ -32,8 +32,13 @@ def main(argv=None):
         parser.print_help(sys.stderr)
         return EXIT_INPUT
     from .core.errors import SolveCancelled
+    import warnings
     try:
-        return args.handler(args)
+        # stderr holds progress and one error line: a numpy RuntimeWarning (an overflow in an
+        # intermediate, checked for finiteness where it matters) is not printed
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return args.handler(args)
     except TrussError as error:
         _error(_one_line(error))
         return EXIT_INPUT

@@ -121,7 +121,12 @@ def _surface_source(doc, spec):
         feature.Shape = bezier.toShape()
         return feature
     if surface.kind == "step":
-        shape = Part.read(surface.file)          # STEP carries its own unit; FreeCAD gives mm
+        try:
+            shape = Part.read(surface.file)      # STEP carries its own unit; FreeCAD gives mm
+        except Exception as error:               # Part.OCCError, FreeCAD's Base.FreeCADError
+            raise TrussError(f"surface.file {os.path.basename(surface.file)!r}: not a readable "
+                             f"STEP file ({' '.join(str(error).split())[:120]}); export the face "
+                             "again as STEP (AP203/AP214)") from None
         if len(shape.Faces) != 1:
             raise TrussError(f"surface.file {surface.file!r} has {len(shape.Faces)} faces; "
                              "export the one face to remesh")

@@ -262,7 +262,7 @@ def _finite(value):
 def _short(value):
     """repr of a value for a message, at most 60 characters (a 400-digit integer is not)."""
     text = repr(value)
-    return text if len(text) <= 60 else f"{text[:28]}...{text[-12:]} ({len(text)} characters)"
+    return text if len(text) <= 40 else f"{text[:12]}...{text[-6:]} ({len(text)} characters)"
 
 
 def _point(value, length=3):
@@ -426,6 +426,7 @@ def _checked_formula(text, key, where, t_range=None):
             import numpy as np
             expressions.evaluate_checked(function, np.linspace(t_range[0], t_range[1], 129),
                                          name=key)
+            expressions.check_no_pole(function, t_range, name=key)
     except TrussError as error:
         raise SpecError(f"{where}: {error}") from None
     return text

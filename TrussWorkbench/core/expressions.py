@@ -108,6 +108,37 @@ def evaluate_checked(function, t, name="expression"):
     return values
 
 
+POLE_SAMPLES = 4097
+POLE_RATIO = 100.0
+
+
+def check_no_pole(function, t_range, name="expression"):
+    """Refuse a formula with a pole inside its range that the samples step over (f jumps
+    from a large value of one sign to one of the other: 0.001/(t - 0.3001) on [0, 1]); such a
+    side would otherwise fail later with a message about its ends.
+
+    A jump counts when both neighbours exceed POLE_RATIO times the median |f| on
+    POLE_SAMPLES points.
+
+    Raises:
+        ExpressionError: naming the two parameters the pole lies between.
+    """
+    t = np.linspace(float(t_range[0]), float(t_range[1]), POLE_SAMPLES)
+    with np.errstate(all="ignore"):
+        values = evaluate_checked(function, t, name)
+    scale = float(np.median(np.abs(values)))
+    if not scale > 0:
+        return
+    big = np.abs(values) > POLE_RATIO * scale
+    jump = np.flatnonzero(big[:-1] & big[1:] & (np.sign(values[:-1]) != np.sign(values[1:])))
+    if jump.size:
+        k = int(jump[0])
+        text = getattr(function, "text", "")
+        raise ExpressionError(f"{name} {_shown(text)}: a pole between t = {t[k]:.6g} and "
+                              f"t = {t[k + 1]:.6g} (it jumps from {values[k]:.3g} to "
+                              f"{values[k + 1]:.3g}); change the formula or its range")
+
+
 class _Compiled:
     """A compiled formula: callable on arrays, remembers its text."""
 

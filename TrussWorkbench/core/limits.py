@@ -67,7 +67,7 @@ def check_problem_size(divisions, pattern, steps, refine=None, tolerance=0.0, ke
         if factor > 1:
             fix += f" or a smaller {keys['refine']}"
         raise TrussError(f"{what} make about {vertices:,} vertices (about "
-                         f"{bytes_needed / 1e9:.2g} GB of memory), more than the limit of "
+                         f"{bytes_needed / 1e9:,.1f} GB of memory), more than the limit of "
                          f"{MAX_VERTICES:,}; {fix}")
     if not tolerance and seconds > MAX_HOURS * 3600:
         raise TrussError(f"{what} with {keys['steps']} = {int(steps):,} would take at least "

@@ -25,7 +25,8 @@ def orientation_conflict(F, vertex_count):
         return None
     h1, h2 = order[same[0]], order[same[0] + 1]
     m = len(F)
-    return int(h1 % m), int(h2 % m), tuple(int(x) for x in directed[h1])
+    (f1, f2) = sorted((int(h1 % m), int(h2 % m)))
+    return f1, f2, tuple(int(x) for x in directed[h1])
 
 
 def complex_vertices(F, vertex_count):

@@ -178,3 +178,21 @@ def test_a_damaged_fcstd_is_detected(tmp_path):
         output_set.verify_fcstd(str(cut))
     with pytest.raises(TrussError, match="is the disk full"):
         output_set.verify_fcstd(str(tmp_path / "none.FCStd"))
+
+
+def test_runtime_warnings_never_reach_stderr(tmp_path):
+    """One line on stderr: a numpy RuntimeWarning raised during a solve is not printed."""
+    code = ("import numpy as np\n"
+            "from TrussWorkbench import cli\n"
+            "from TrussWorkbench.core import pipeline\n"
+            "solve = pipeline.solve_spec\n"
+            "def noisy(*args, **kwargs):\n"
+            "    np.log(np.zeros(1))   # divide by zero encountered in log\n"
+            "    return solve(*args, **kwargs)\n"
+            "pipeline.solve_spec = noisy\n"
+            f"raise SystemExit(cli.main(['solve', {small_spec(tmp_path, steps=2)!r}, '--quiet', "
+            f"'--report', {str(tmp_path / 'r.json')!r}]))\n")
+    done = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
+                          cwd=os.path.dirname(os.path.dirname(os.path.dirname(__file__))),
+                          timeout=120)
+    assert done.returncode == 0 and done.stderr == "", done.stderr

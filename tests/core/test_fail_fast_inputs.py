@@ -1,0 +1,70 @@
+"""Inputs that must fail at once with exit 2 and one line (issue 10), beyond the table rows of
+docs/troubleshooting.md (tests/core/test_bad_inputs.py runs those): a spec that is a device or
+a FIFO (it ate memory or hung), the problem-size limits and the pole check on their own."""
+
+import os
+
+import numpy as np
+import pytest
+
+from TrussWorkbench.core import expressions, limits
+from TrussWorkbench.core.errors import ExpressionError, TrussError
+from TrussWorkbench.fabrication.members import check_sizes
+
+from test_cli_solve import run_cli
+
+
+@pytest.mark.parametrize("kind", ["device", "fifo", "folder"])
+def test_a_spec_that_is_not_a_regular_file_is_refused_at_once(tmp_path, kind):
+    if kind == "device":
+        path = "/dev/zero"
+    elif kind == "fifo":
+        path = str(tmp_path / "spec.toml")
+        os.mkfifo(path)          # no writer ever comes: opening it for reading would block
+    else:
+        path = str(tmp_path)
+    done = run_cli("solve", path, "--quiet")
+    assert done.returncode == 2, done.stderr
+    what = "a folder" if kind == "folder" else "not a regular file (a device, FIFO or socket)"
+    assert done.stderr.splitlines() == [f"error: {path} is {what}; give a spec file (.toml)"]
+
+
+def test_problem_size_estimates_by_hand():
+    # a 10 x 10 grid has 11 * 11 vertices; the diamond lattice at most twice that
+    assert limits.patch_vertices((10, 10), "grid") == 121
+    assert limits.patch_vertices((10, 10), "diamond") == 242
+    facts = limits.check_problem_size((100, 100), "grid", 800)
+    assert facts == {"vertices": 10201, "bytes": 10201 * 4000,
+                     "seconds": pytest.approx(10201 * 800 * 4e-6)}
+    # 706 x 706 fits (707^2 = 499,849), 707 x 707 does not (708^2 = 501,264)
+    limits.check_problem_size((706, 706), "grid", 1, tolerance=1e-6)
+    with pytest.raises(TrussError, match="make about 501,264 vertices"):
+        limits.check_problem_size((707, 707), "grid", 1)
+    # the time limit holds without a tolerance only
+    with pytest.raises(TrussError, match="would take at least"):
+        limits.check_problem_size((300, 300), "grid", 1_000_000)
+    limits.check_problem_size((300, 300), "grid", 1_000_000, tolerance=1e-7)
+
+
+def test_the_shared_fabrication_check():
+    check_sizes("tube", 80.0, 5.0, 200.0)                     # mm
+    check_sizes("rod", 0.08, None, 0.2, mm_per_unit=1000.0, units="m")
+    with pytest.raises(TrussError, match=r"truss.node_diameter \(80\) must be larger than "
+                                         r"truss.diameter \(80\)"):
+        check_sizes("tube", 80.0, 5.0, 80.0)
+    with pytest.raises(TrussError, match="Diameter = 1e-300 mm is outside 0.001 mm"):
+        check_sizes("rod", 1e-300, None, 1.0, keys={"diameter": "Diameter", "wall": "Wall",
+                                                    "node_diameter": "NodeDiameter"})
+    with pytest.raises(TrussError, match="truss.wall must be less than half of truss.diameter"):
+        check_sizes("tube", 10.0, 5.0, 20.0)
+
+
+def test_a_pole_between_samples_is_found_and_smooth_formulas_pass():
+    pole = expressions.compile_expression("0.001/(t - 0.3001)")
+    with pytest.raises(ExpressionError, match="a pole between t = 0.300049 and t = 0.300293"):
+        expressions.check_no_pole(pole, (0, 1))
+    for text in ("t^100", "exp(10*t)", "1e6*(t - 0.5)^3", "sin(40*pi*t)", "0*t", "tan(pi*t/2)"):
+        expressions.check_no_pole(expressions.compile_expression(text), (0, 1))
+    with pytest.raises(ExpressionError, match="'#' not allowed"):
+        expressions.compile_expression("0.1*sin(pi*t) # *0 + 5")
+    assert np.isfinite(expressions.compile_expression("t")(np.array([0.5]))).all()
