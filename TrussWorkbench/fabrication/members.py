@@ -28,7 +28,7 @@ SPEC_KEYS = {"diameter": "truss.diameter", "wall": "truss.wall",
 
 
 def check_sizes(profile, diameter, wall, node_diameter, mm_per_unit=1.0, units="mm",
-                keys=SPEC_KEYS):
+                keys=SPEC_KEYS, fix="give it in the spec's units"):
     """The one fabrication check of `solve`, `run` and the Truss object, before any solve.
 
     Args:
@@ -47,8 +47,7 @@ def check_sizes(profile, diameter, wall, node_diameter, mm_per_unit=1.0, units="
         size_mm = float(value) * mm_per_unit
         if not (np.isfinite(size_mm) and MIN_SIZE_MM <= size_mm <= MAX_SIZE_MM):
             raise TrussError(f"{keys[key]} = {float(value):.6g} {units} is outside "
-                             f"{MIN_SIZE_MM:g} mm .. {MAX_SIZE_MM:g} mm (1 km); give it in "
-                             "the spec's units")
+                             f"{MIN_SIZE_MM:g} mm .. {MAX_SIZE_MM:g} mm (1 km); {fix}")
     if profile == "tube" and not wall < diameter / 2:
         raise TrussError(f"{keys['wall']} must be less than half of {keys['diameter']} "
                          f"({diameter / 2:.6g}), got {wall:.6g}; use profile rod for a solid bar")

@@ -73,12 +73,12 @@ def surface_arrays(obj):
 def fabrication_of(obj):
     """The fabrication tables (members, nodes, cut-list groups) of a Truss object."""
     from ..fabrication.members import Profile, check_sizes, fabricate
-    check_sizes(obj.Profile, float(obj.Diameter.Value), float(obj.Wall.Value),
-                float(obj.NodeDiameter.Value),
-                keys={"diameter": "Diameter", "wall": "Wall", "node_diameter": "NodeDiameter"})
-    V, E = surface_arrays(obj)
     profile = Profile(kind=obj.Profile, diameter=float(obj.Diameter.Value),
                       wall=float(obj.Wall.Value) if obj.Profile == "tube" else 0.0)
+    check_sizes(obj.Profile, float(obj.Diameter.Value), float(obj.Wall.Value),
+                float(obj.NodeDiameter.Value), fix="set it in mm",
+                keys={"diameter": "Diameter", "wall": "Wall", "node_diameter": "NodeDiameter"})
+    V, E = surface_arrays(obj)
     return fabricate(V, E, profile, float(obj.NodeDiameter.Value),
                      float(obj.GroupTolerance.Value))
 

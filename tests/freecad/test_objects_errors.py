@@ -168,7 +168,7 @@ def test_crash_prone_cases_fail_cleanly_in_a_child_process(build):
     # the label replaces the core's "boundary:" prefix (no "Flat: boundary: ...")
     assert ": boundary:" not in lines["Flat"], lines["Flat"]
     expected = {"Flat": ["Flat: ", "cross", "simple loop"],
-                "ThinNodes": ["node_diameter 1.0 must be larger", "member diameter 2.0"],
+                "ThinNodes": ["ThinNodes: NodeDiameter (1) must be larger than Diameter (2)"],
                 "BadRemesh": ["BadRemesh:", "4 sides"],
                 "WrongPattern": ["annulus does not fit the disk boundary"],
                 "SquareFlow": ["no Patch linked", "set the Patch property"]}
@@ -201,7 +201,7 @@ def test_make_functions_refuse_values_freecad_would_clamp(doc):
         (lambda: tw.make_patch(boundary, pattern="hexagon"),
          "make_patch: pattern = 'hexagon' must be one of grid, diamond, annulus"),
         (lambda: tw.make_form_finding(patch, None, mode="none", steps=-5),
-         "make_form_finding: steps = -5 must be from 0 to 1e+07"),
+         "make_form_finding: steps = -5 must be from 0 to 1e+06"),
         (lambda: tw.make_form_finding(patch, None, mode="none", time_step=0),
          "make_form_finding: time_step = 0 must be from 1e-09 to 1000"),
         (lambda: tw.make_form_finding(patch, None, mode="none", omega=-1),
