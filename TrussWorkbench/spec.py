@@ -12,7 +12,7 @@ Keys (defaults in brackets; examples/*.toml use them all):
                 [[boundary.sides]]: x, y, z (formulas in t), range = [t0, t1]; or
                 points = [[x, y, z], ...]; name.  A disk has 4 sides, an annulus 2 rings.
     [surface]   (flow.model = static, instead of [boundary]) bezier = rows of [x, y, z]
-                control points, or file = *.obj|off|ply|stl (a mesh, read by OpenMesh) or
+                control points, or file = *.obj|off|ply|stl (a mesh, meshing/mesh_files.py) or
                 *.step|stp (a face; `run` only: STEP carries its own unit); samples [4]
     [mesh]      divisions = [n, m] (required), pattern = grid | diamond (annulus: annulus)
                 [grid], initial = coons | origin [coons]

@@ -275,8 +275,8 @@ def static_patch(spec, surface_mesh=None):
     Args:
         spec: a static Spec ([surface] bezier or file).
         surface_mesh: (V, F) of the surface when the caller has it already (a STEP face
-            tessellated by FreeCAD, a mesh read by openmesh); otherwise a mesh file is read
-            through ``spec.surface.read_mesh()`` (outside the core, it needs openmesh).
+            tessellated by FreeCAD, a mesh file already read); otherwise a mesh file is read
+            through ``spec.surface.read_mesh()`` (meshing/mesh_files.py, outside the core).
     """
     from .projection import ReferenceSurface
     surface = spec.surface

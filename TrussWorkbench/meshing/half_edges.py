@@ -14,33 +14,37 @@ from ..core.errors import MeshError
 from ..core.mesh import face_half_edges, row_keys
 
 
-def orientation_conflict(F, vertex_count):
-    """(f1, f2, (a, b)) for the first two faces that run along edge a -> b in the same
-    direction (an inconsistent orientation, or a fin of three faces), or None."""
-    directed = face_half_edges(F)
-    keys = row_keys(directed, vertex_count)
+def edge_pairs(F, vertex_count):
+    """(h1, h2): the two half-edges of every edge shared by two faces (faces validated:
+    no edge has more than two), h1 < h2, found by one sort of the undirected edge keys."""
+    keys = row_keys(np.sort(face_half_edges(F), axis=1), vertex_count)
     order = np.argsort(keys, kind="stable")
-    same = np.flatnonzero(keys[order[1:]] == keys[order[:-1]])
+    pair = np.flatnonzero(keys[order[1:]] == keys[order[:-1]])
+    return order[pair], order[pair + 1]
+
+
+def orientation_conflict(F, vertex_count, pairs=None):
+    """(f1, f2, (a, b)) for the first two faces (f1 < f2) that run along edge a -> b in the
+    same direction (an inconsistent orientation), or None."""
+    h1, h2 = pairs if pairs is not None else edge_pairs(F, vertex_count)
+    directed = face_half_edges(F)
+    same = np.flatnonzero(directed[h1, 0] == directed[h2, 0])
     if not same.size:
         return None
-    h1, h2 = order[same[0]], order[same[0] + 1]
     m = len(F)
-    (f1, f2) = sorted((int(h1 % m), int(h2 % m)))
-    return f1, f2, tuple(int(x) for x in directed[h1])
+    first = same[0]                                   # the smallest such edge
+    f1, f2 = sorted((int(h1[first] % m), int(h2[first] % m)))
+    return f1, f2, tuple(int(x) for x in directed[h1[first]])
 
 
-def complex_vertices(F, vertex_count):
+def complex_vertices(F, vertex_count, pairs=None):
     """(k,) ids of the vertices where more than one fan of faces meets (non-manifold vertices:
     two sheets touching at a point, a bow tie), for consistently oriented faces.
 
     Corners (face, vertex) are joined across every interior edge; a manifold vertex has all its
     corners in one connected piece."""
     m = len(F)
-    directed = face_half_edges(F)
-    keys = row_keys(np.sort(directed, axis=1), vertex_count)
-    order = np.argsort(keys, kind="stable")
-    pair = np.flatnonzero(keys[order[1:]] == keys[order[:-1]])
-    h1, h2 = order[pair], order[pair + 1]
+    h1, h2 = pairs if pairs is not None else edge_pairs(F, vertex_count)
     block1, face1 = np.divmod(h1, m)
     block2, face2 = np.divmod(h2, m)
     start1, end1 = 3 * face1 + block1, 3 * face1 + (block1 + 1) % 3
@@ -48,7 +52,7 @@ def complex_vertices(F, vertex_count):
     # consistent orientation: h1 = a -> b and h2 = b -> a, so start1 ~ end2 and end1 ~ start2
     rows = np.concatenate([start1, end1])
     cols = np.concatenate([end2, start2])
-    graph = sp.coo_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(3 * m, 3 * m))
+    graph = sp.csr_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(3 * m, 3 * m))
     _, label = connected_components(graph, directed=False)
     corner_vertex = F.ravel()                       # corner 3 f + j sits on F[f, j]
     fans = np.unique(corner_vertex.astype(np.int64) * (3 * m) + label)
@@ -62,13 +66,14 @@ def check_half_edges(F, vertex_count, name="mesh"):
     Raises:
         MeshError: two faces along one edge in the same direction, or a complex vertex.
     """
-    conflict = orientation_conflict(F, vertex_count)
+    pairs = edge_pairs(F, vertex_count)
+    conflict = orientation_conflict(F, vertex_count, pairs)
     if conflict is not None:
         f1, f2, (a, b) = conflict
         raise MeshError(f"{name}: faces {f1} and {f2} both run along the edge {a} -> {b} "
                         "(an inconsistently oriented face); reorient face "
                         f"{max(f1, f2)} {F[max(f1, f2)].tolist()} or repair the mesh")
-    bad = complex_vertices(F, vertex_count)
+    bad = complex_vertices(F, vertex_count, pairs)
     if bad.size:
         raise MeshError(f"{name}: vertex {bad[0]} is non-manifold (two surface sheets meet "
                         "there); repair the mesh")

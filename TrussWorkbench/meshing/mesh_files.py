@@ -23,6 +23,8 @@ PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": 
              "int16": "i2", "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4",
              "uint": "u4", "uint32": "u4", "float": "f4", "float32": "f4", "double": "f8",
              "float64": "f8"}
+_BLANK = np.zeros(256, dtype=bool)          # what bytes.split() splits on
+_BLANK[[9, 10, 11, 12, 13, 32]] = True
 STL_RECORD = np.dtype([("normal", "<f4", 3), ("points", "<f4", (3, 3)), ("attribute", "<u2")])
 
 
@@ -150,15 +152,18 @@ class _Lines:
         starts = self.starts[lines] - lo
         ends = self.ends[lines] - lo
         lengths = np.diff(np.append(self.starts[first:last + 1], hi + 1))
-        block = np.where(np.repeat(kept[first:last + 1], lengths)[:hi - lo],
-                         self.raw[lo:hi], np.uint8(32))
+        if kept[first:last + 1].all():                 # one block of lines (the usual file)
+            block = self.raw[lo:hi].copy()
+        else:
+            block = np.where(np.repeat(kept[first:last + 1], lengths)[:hi - lo],
+                             self.raw[lo:hi], np.uint8(32))
         block[self.ends[first:last] - lo] = 10                     # every newline stays
         for k in range(skip):                                      # the "v " of "v x y z"
             inside = starts + k < ends
             block[starts[inside] + k] = 32
         if "int" in np.dtype(dtype).name and 47 in block:          # "f 1/2/3": drop after '/'
             block = _without_slash_suffixes(block)
-        blank = (block == 32) | ((block >= 9) & (block <= 13))
+        blank = _BLANK[block]
         word_start = np.flatnonzero(~blank & np.concatenate([[True], blank[:-1]]))
         line_of_word = np.searchsorted(starts, word_start, side="right") - 1
         counts = np.bincount(line_of_word, minlength=len(starts))
@@ -176,7 +181,7 @@ class _Lines:
 
 def _without_slash_suffixes(block):
     """Blank every byte from a '/' to the end of its word ("7/3/2" -> "7    ")."""
-    blank = (block == 32) | ((block >= 9) & (block <= 13))
+    blank = _BLANK[block]
     slashes = np.cumsum(block == 47, dtype=np.int32)
     at_last_blank = np.maximum.accumulate(np.where(blank, slashes, 0))
     block = block.copy()
