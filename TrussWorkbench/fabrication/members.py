@@ -156,8 +156,9 @@ def member_table(V, E, profile, node_diameter):
     if short.size:
         k = short[np.argmin(cut_length[short])]
         raise TrussError(f"truss member {member_label(k)} (nodes {E[k, 0]}-{E[k, 1]}) is "
-                         f"{node_length[k]:.6g} long between node centres, less than the two "
-                         f"setbacks of {back:.6g}; use a smaller node_diameter or longer members")
+                         f"{node_length[k]:.6g} long between node centres, less than its two "
+                         f"setbacks into the nodes ({back:.6g} each, {2 * back:.6g} together); "
+                         "use a smaller node_diameter or longer members")
     return MemberTable(ids=np.arange(len(E), dtype=np.int64), E=E, start=start, end=end,
                        direction=(end - start) / node_length[:, None], node_length=node_length,
                        setback=back, cut_length=cut_length)

@@ -87,3 +87,32 @@ def test_a_full_disk_leaves_nothing_in_out(tmp_path, size):
     finally:
         subprocess.run(["umount", disk], check=True)
         os.rmdir(disk)
+
+
+def test_a_truss_error_after_the_solve_names_the_object_once(tmp_path):
+    """Nodes of 0.5 m on members of 0.18 m: the Truss fails in `run` ("Truss: Truss: ..."
+    before), exit 2, one line, and --out is left empty."""
+    path = tmp_path / "bignodes.toml"
+    path.write_text(SADDLE.replace("node_diameter = 0.03", "node_diameter = 0.5"))
+    out = tmp_path / "out"
+    done = run_cli("run", str(path), "--out", str(out), "--quiet")
+    assert done.returncode == 2, done.stderr
+    (line,) = done.stderr.splitlines()
+    assert line.startswith("error: Truss: truss member M") and "Truss: Truss:" not in line
+    assert "less than its two setbacks into the nodes (249.95 each, 499.9 together)" in line
+    assert line.endswith(
+        "use a smaller node_diameter or longer members")
+    assert os.listdir(out) == []
+
+
+def test_a_garbage_step_surface_is_bad_input(tmp_path):
+    (tmp_path / "bad.step").write_text("ISO-10303-21;\ngarbage\n")
+    path = tmp_path / "badstep.toml"
+    path.write_text('name = "badstep"\n[surface]\nfile = "bad.step"\n[mesh]\n'
+                    'divisions = [4, 4]\n[flow]\nmodel = "static"\nsteps = 5\n'
+                    '[redistribution]\nmode = "uniform"\nomega = 100\n')
+    done = run_cli("run", str(path), "--out", str(tmp_path / "out"), "--quiet")
+    assert done.returncode == 2, done.stderr
+    (line,) = done.stderr.splitlines()
+    assert line.startswith("error: surface.file 'bad.step': not a readable STEP file (")
+    assert line.endswith("); export the face again as STEP (AP203/AP214)")
