@@ -1,6 +1,6 @@
 """All benchmarks in one go (about 10 minutes on 2 cores): Example 2's 800 steps against the
 straightforward peer with a profile, the per-step scaling to 136k vertices, the linear
-solvers, the cotangent assembly against libigl, the projection of static remeshing and the fabrication benchmark.  Prints Markdown tables; asserts nothing
+solvers, the cotangent assembly against libigl, the projection of static remeshing, mesh file reading beside OpenMesh and the fabrication benchmark.  Prints Markdown tables; asserts nothing
 about time.  Usage: /usr/bin/python3 benchmarks/run_all.py [--quick]"""
 
 import os
@@ -12,6 +12,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import bench_cotangent  # noqa: E402
 import bench_linear_solvers  # noqa: E402
+import bench_mesh_reading  # noqa: E402
 import bench_projection  # noqa: E402
 import bench_scaling  # noqa: E402
 import bench_solver  # noqa: E402
@@ -33,6 +34,8 @@ def main(quick=False):
     bench_cotangent.main((8,) if quick else (8, 32))
     print()
     bench_projection.main(((64, 64),) if quick else ((64, 64), (256, 256)))
+    print()
+    bench_mesh_reading.main(100_000 if quick else 1_000_000)
     print()
     # fabrication (FreeCAD solids and STEP): its own script, run as it is run alone
     here = os.path.dirname(os.path.abspath(__file__))

@@ -359,7 +359,7 @@ def _stl(data, name, path):
         count = int(np.frombuffer(data, dtype="<u4", count=1, offset=80)[0])
         if len(data) == 84 + 50 * count:
             points = np.frombuffer(data, dtype=STL_RECORD, count=count, offset=84)["points"]
-            return _merged(points.reshape(-1, 3).astype(np.float64), name)
+            return _merged(points.reshape(-1, 3), name)
     if not data.lstrip()[:5].lower() == b"solid":
         raise MeshError(f"{name}: {path} is neither binary STL (84 + 50 bytes per triangle) nor "
                         "ASCII STL ('solid ...'); check the file")
@@ -376,25 +376,37 @@ def _stl(data, name, path):
 
 
 def _merged(points, name):
-    """(V, F) of a triangle soup (3m, 3): equal points become one vertex (first seen first)."""
+    """(V, F) of a triangle soup (3m, 3): equal points become one vertex (first seen first).
+
+    Points are grouped by their bit patterns (single precision: x and y in one 64-bit key, z in
+    a second: two integer sort keys instead of three float ones)."""
     finite = np.isfinite(points).all(axis=1)
     if not finite.all():
         corner = int(np.argmin(finite))
         raise MeshError(f"{name}: triangle {corner // 3} has a NaN or infinite coordinate; fix "
                         "the file")
-    points = points + 0.0                          # -0.0 and 0.0 are the same point
-    order = np.lexsort(points.T[::-1])
-    ranked = points[order]
-    new = np.ones(len(points), dtype=bool)
-    new[1:] = (ranked[1:] != ranked[:-1]).any(axis=1)
+    points = np.ascontiguousarray(points + points.dtype.type(0))   # -0.0 is 0.0
+    if points.dtype == np.float32:
+        bits = points.view(np.uint32)
+        keys = [bits[:, 2], (bits[:, 0].astype(np.uint64) << np.uint64(32)) | bits[:, 1]]
+    else:
+        bits = points.view(np.uint64)
+        keys = [bits[:, 2], bits[:, 1], bits[:, 0]]
+    order = np.lexsort(keys)
+    new = np.zeros(len(points), dtype=bool)
+    new[:1] = True
+    for key in keys:
+        ranked = key[order]
+        new[1:] |= ranked[1:] != ranked[:-1]
     group = np.cumsum(new) - 1
-    first_seen = np.full(group[-1] + 1 if len(group) else 0, len(points), dtype=np.int64)
+    count = int(group[-1]) + 1 if len(group) else 0
+    first_seen = np.full(count, len(points), dtype=np.int64)
     np.minimum.at(first_seen, group, order)
     rank = np.empty_like(first_seen)
-    rank[np.argsort(first_seen, kind="stable")] = np.arange(len(first_seen))
+    rank[np.argsort(first_seen, kind="stable")] = np.arange(count)
     index = np.empty(len(points), dtype=np.int64)
     index[order] = rank[group]
-    V = np.empty((len(first_seen), 3))
+    V = np.empty((count, 3))
     V[rank] = points[first_seen]
     return V, index.reshape(-1, 3)
 
