@@ -108,17 +108,21 @@ def check_outputs(args):
                          "created if missing)")
 
 
+SOLVE_LABELS = ("cutlist", "nodes", "picture", "convergence", "report")   # no FreeCAD files
+
+
 def spec_inputs(spec):
     """The files a spec reads (never to be overwritten by an output)."""
     return [path for path in (spec.path, spec.surface.file if spec.surface else None) if path]
 
 
-def _prepared_outputs(args, spec):
+def _prepared_outputs(args, spec, labels=None):
     """The OutputSet of --out (or None) and the --report path, checked against the inputs
     and for writability before the solve."""
     from .output_set import OutputSet, check_target, probe_writable
     inputs = spec_inputs(spec)
-    outputs = OutputSet(args.out, spec.name, inputs) if getattr(args, "out", None) else None
+    outputs = OutputSet(args.out, spec.name, inputs, labels) if getattr(args, "out", None) \
+        else None
     report = getattr(args, "report", None)
     if outputs is not None:
         outputs.check()
@@ -139,7 +143,7 @@ def cmd_solve(args):
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
-    outputs, report = _prepared_outputs(args, spec)
+    outputs, report = _prepared_outputs(args, spec, SOLVE_LABELS)
     with outputs if outputs is not None else contextlib.nullcontext():
         solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
         text = report_json(solution.report)
@@ -200,9 +204,10 @@ def cmd_demo(args):
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
-    outputs, _ = _prepared_outputs(args, spec)
+    with_freecad = _make_api_available()
+    outputs, _ = _prepared_outputs(args, spec, None if with_freecad else ("report",))
     progress = None if args.quiet else Progress(spec.name)
-    if _make_api_available():
+    if with_freecad:
         from . import run_document
         files, report = run_document.run_spec(spec, args.out, progress=progress)
         print(f"demo: {spec.name} ({_span_text(spec)}), outputs in {os.path.abspath(args.out)}")

@@ -150,9 +150,12 @@ class OutputSet:
     ``out`` as it was.
     """
 
-    def __init__(self, out, name, inputs=()):
+    def __init__(self, out, name, inputs=(), labels=None):
+        """``labels``: the files this command writes (all of set_names by default; `solve`
+        writes no document or STEP and leaves those of an earlier `run` alone)."""
         self.out, self.name = os.fspath(out), name
-        self.names = set_names(name)
+        self.names = {label: filename for label, filename in set_names(name).items()
+                      if labels is None or label in labels}
         self.inputs = [p for p in inputs if p]
         self.staging = None
         self._lock = None

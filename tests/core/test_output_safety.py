@@ -196,3 +196,21 @@ def test_runtime_warnings_never_reach_stderr(tmp_path):
                           cwd=os.path.dirname(os.path.dirname(os.path.dirname(__file__))),
                           timeout=120)
     assert done.returncode == 0 and done.stderr == "", done.stderr
+
+
+def test_solve_replaces_its_own_files_and_leaves_a_runs_document_alone(tmp_path):
+    """`solve --out` writes no FreeCAD files: an earlier `run`'s FCStd and STEP stay, a stale
+    convergence picture of the same set (no history this time) goes."""
+    from TrussWorkbench.cli import SOLVE_LABELS
+    out = tmp_path / "out"
+    out.mkdir()
+    for filename in ("x.FCStd", "x.step", "x-convergence.png", "x-report.json"):
+        (out / filename).write_text("old")
+    with output_set.OutputSet(out, "x", labels=SOLVE_LABELS) as outputs:
+        for label in ("cutlist", "nodes", "report"):
+            open(outputs.path(label), "w").write("new")
+        files = outputs.commit()
+    assert sorted(files) == ["cutlist", "nodes", "report"]
+    assert sorted(p.name for p in out.iterdir()) == ["x-cutlist.csv", "x-nodes.csv",
+                                                     "x-report.json", "x.FCStd", "x.step"]
+    assert (out / "x.FCStd").read_text() == "old" and (out / "x-report.json").read_text() == "new"
