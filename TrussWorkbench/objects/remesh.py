@@ -13,6 +13,7 @@ import numpy as np
 from ..core import patch as makers
 from ..core.boundary import chain_sides, polyline_side
 from ..core.errors import MeshError, TrussError
+from ..core.limits import check_problem_size
 from ..core.loops import sharpest_corners, split_loop
 from ..core.mesh import SurfaceMesh
 from ..core.network import network_from_patch
@@ -69,11 +70,16 @@ def build_remesh_patch(obj):
         raise TrussError(f"{obj.Label}: no source surface linked; set the Source property")
     source = obj.Source[0]
     divisions = (int(obj.DivisionsU), int(obj.DivisionsV))
+    check_problem_size(divisions, obj.Pattern, int(obj.Steps), tolerance=float(obj.Tolerance),
+                       keys={"divisions": f"{obj.Label}: DivisionsU/DivisionsV",
+                             "steps": "Steps", "tolerance": "Tolerance"})
     maker = makers.MAKERS[obj.Pattern]
     if hasattr(source, "Mesh") and not hasattr(source, "Shape"):
         return _mesh_patch(obj, source, maker, divisions)
     face = _source_face(obj, source)
     cells = int(obj.ReferenceDivisions)
+    check_problem_size((cells, cells), "grid", 0, keys={"divisions": f"{obj.Label}: "
+                                                         "ReferenceDivisions"})
     V, F, bounds = geometry.face_parameter_grid(face, cells, cells)
     reference = ReferenceSurface(V, F, name=f"{obj.Label} reference")
     sides = [polyline_side(points, name=f"face side {k + 1}") for k, points in

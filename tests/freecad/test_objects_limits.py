@@ -70,3 +70,18 @@ def test_a_restored_value_beyond_its_range_is_clamped(doc, tmp_path):
     finally:
         FreeCAD.closeDocument(reopened.Name)
     assert os.path.getsize(edited) > 0
+
+
+def test_a_reference_triangulation_beyond_the_limit_is_refused(doc):
+    import Part
+    face = doc.addObject("Part::Feature", "Face")
+    face.Shape = Part.makePlane(1000, 1000)
+    remesh = tw.make_remesh((face, ["Face1"]), divisions=(4, 4), steps=3)
+    remesh.ReferenceDivisions = 4096
+    doc.recompute()
+    assert not remesh.isValid()
+    assert "ReferenceDivisions [4096, 4096] make about 16,785,409 vertices" in remesh.Status, \
+        remesh.Status
+    remesh.ReferenceDivisions = 64
+    doc.recompute()
+    assert remesh.isValid(), remesh.Status
