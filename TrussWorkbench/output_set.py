@@ -159,6 +159,7 @@ class OutputSet:
         self.inputs = [p for p in inputs if p]
         self.staging = None
         self._lock = None
+        self._moving = False         # commit has started to replace files in out
 
     # -- checks and lock
     def check(self):
@@ -190,9 +191,10 @@ class OutputSet:
         if kind is not None and issubclass(kind, OSError):       # a full disk, a lost folder
             text = getattr(value, "strerror", None) or " ".join(str(value).split())
             text = text.replace(self.staging or "\0", self.out).replace("'", "")
-            raise TrussError(f"--out {self.out}: writing the outputs failed ({text}); nothing "
-                             "was changed in the folder: free some disk space or choose "
-                             "another --out") from None
+            state = ("the folder holds part of the new files and no report: rerun"
+                     if self._moving else "nothing was changed in the folder")
+            raise TrussError(f"--out {self.out}: writing the outputs failed ({text}); {state}; "
+                             "free some disk space or choose another --out") from None
         return False
 
     def _release(self):
@@ -218,7 +220,8 @@ class OutputSet:
         self.check()                     # nothing replaced a target by a link meanwhile
         staged = {label: self.path(label) for label in self.names
                   if os.path.isfile(self.path(label))}
-        report = os.path.join(self.out, self.names["report"])
+        report = os.path.join(self.out, set_names(self.name)["report"])   # marks a set whole
+        self._moving = True
         with _ignored():
             os.unlink(report)
         for label, filename in self.names.items():
