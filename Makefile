@@ -1,6 +1,6 @@
 PY := /usr/bin/python3
 
-.PHONY: setup test test-core test-freecad test-gui test-freecad1 freecad1-shell demo bench
+.PHONY: setup test test-core test-freecad test-gui test-freecad1 freecad1-shell test-no-openmesh demo bench
 
 setup:
 	@bash tools/setup.sh
@@ -23,6 +23,11 @@ test-freecad1:
 
 freecad1-shell:
 	@bash tools/freecad1-lane.sh shell
+
+# openmesh blocked (also in child processes): the workbench on the numpy mesh readers alone
+test-no-openmesh: setup
+	TRUSS_BLOCK_OPENMESH=1 PYTHONPATH=$(CURDIR)/tests/no_openmesh \
+		$(PY) -m pytest -q -p no:cacheprovider -rs tests/core tests/freecad
 
 demo: setup
 	$(PY) -m TrussWorkbench demo

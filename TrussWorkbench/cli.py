@@ -32,8 +32,13 @@ def main(argv=None):
         parser.print_help(sys.stderr)
         return EXIT_INPUT
     from .core.errors import SolveCancelled
+    import warnings
     try:
-        return args.handler(args)
+        # stderr holds progress and one error line: a numpy RuntimeWarning (an overflow in an
+        # intermediate, checked for finiteness where it matters) is not printed
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return args.handler(args)
     except TrussError as error:
         _error(_one_line(error))
         return EXIT_INPUT
@@ -91,38 +96,77 @@ def _common(parser):
 
 def check_outputs(args):
     """Refuse output paths that cannot be written before any work (a long solve must not end
-    in an error about its report file)."""
+    in an error about its report file): a folder, device, FIFO or link as --report, a file as
+    --out (output_set.py has the rules)."""
+    from .output_set import check_target
     report = getattr(args, "report", None)
-    if report and os.path.isdir(report):
-        raise TrussError(f"--report {report} is a folder; give a file name such as "
-                         f"{os.path.join(report, 'report.json')}")
+    if report:
+        check_target(report, f"--report {report}")
     out = getattr(args, "out", None)
-    if out and os.path.exists(out) and not os.path.isdir(out):
+    if out and os.path.lexists(out) and not os.path.isdir(out):
         raise TrussError(f"--out {out} is a file, not a folder; give a folder name (it is "
                          "created if missing)")
 
 
+SOLVE_LABELS = ("cutlist", "nodes", "picture", "convergence", "analysis", "analysis_picture",
+                "report")   # no FreeCAD files
+
+
+def spec_inputs(spec):
+    """The files a spec reads (never to be overwritten by an output)."""
+    return [path for path in (spec.path, spec.surface.file if spec.surface else None) if path]
+
+
+def _prepared_outputs(args, spec, labels=None):
+    """The OutputSet of --out (or None) and the --report path, checked against the inputs
+    and for writability before the solve."""
+    from .output_set import OutputSet, check_target, probe_writable
+    inputs = spec_inputs(spec)
+    outputs = OutputSet(args.out, spec.name, inputs, labels) if getattr(args, "out", None) \
+        else None
+    report = getattr(args, "report", None)
+    if outputs is not None:
+        outputs.check()
+    if report:
+        check_target(report, f"--report {report}", inputs)
+        if outputs is not None and any(os.path.abspath(report) == outputs.final(label)
+                                       for label in outputs.names if label != "report"):
+            raise TrussError(f"--report {report} is one of the files written into --out; "
+                             "give another name")
+        probe_writable(report, f"--report {report}")
+    return outputs, report
+
+
 def cmd_solve(args):
+    import contextlib
     from .core.pipeline import solve_spec
+    from .output_set import write_text_atomic
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
     _check_analysis(spec)
-    solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
-    analysis = _analysis_of(solution) if spec.analysis is not None else None
-    _warn(solution.report)
-    text = report_json(solution.report)
-    files = write_core_outputs(solution, args.out) if args.out else {}
-    if analysis is not None and args.out:
-        from .analysis.outputs import write_analysis_files
-        files.update(write_analysis_files(analysis, solution.V, args.out, spec.name,
-                                          spec.mm_per_unit))
-    if args.out and not args.report:
-        args.report = os.path.join(args.out, f"{spec.name}-report.json")
-    if args.report:
-        _write_text(args.report, text)
+    outputs, report = _prepared_outputs(args, spec, SOLVE_LABELS)
+    with outputs if outputs is not None else contextlib.nullcontext():
+        solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
+        analysis = _analysis_of(solution) if spec.analysis is not None else None
+        _warn(solution.report)
+        text = report_json(solution.report)
+        files = {}
+        if outputs is not None:
+            write_core_outputs(solution, outputs.staging)
+            if analysis is not None:
+                from .analysis.outputs import write_analysis_files
+                write_analysis_files(analysis, solution.V, outputs.staging, spec.name,
+                                     spec.mm_per_unit)
+            if not report:
+                with open(outputs.path("report"), "w", encoding="utf-8") as stream:
+                    stream.write(text)
+            files = outputs.commit()
+    if report:
+        write_text_atomic(report, text, f"--report {report}")
+        files["report"] = os.path.abspath(report)
+    if files:
         print(summary(solution.report))
-        files["report"] = os.path.abspath(args.report)
         for label, path in files.items():
             print(f"{label}: {path}")
     else:
@@ -171,6 +215,7 @@ def cmd_run(args):
     check_outputs(args)
     spec = load_spec(args.spec)
     _check_analysis(spec)
+    _prepared_outputs(args, spec)
     _require_freecad()
     from . import run_document
     files, report = run_document.run_spec(spec, args.out,
@@ -186,8 +231,10 @@ def cmd_demo(args):
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
+    with_freecad = _make_api_available()
+    outputs, _ = _prepared_outputs(args, spec, None if with_freecad else ("report",))
     progress = None if args.quiet else Progress(spec.name)
-    if _make_api_available():
+    if with_freecad:
         from . import run_document
         files, report = run_document.run_spec(spec, args.out, progress=progress)
         print(f"demo: {spec.name} ({_span_text(spec)}), outputs in {os.path.abspath(args.out)}")
@@ -195,11 +242,12 @@ def cmd_demo(args):
             print(f"  {label}: {path}")
     else:
         from .core.pipeline import solve_spec
-        solution = solve_spec(spec, progress=progress)
-        report = solution.report
-        os.makedirs(args.out, exist_ok=True)
-        path = os.path.join(args.out, f"{spec.name}-report.json")
-        _write_text(path, report_json(report))
+        with outputs:
+            solution = solve_spec(spec, progress=progress)
+            report = solution.report
+            with open(outputs.path("report"), "w", encoding="utf-8") as stream:
+                stream.write(report_json(report))
+            path = outputs.commit()["report"]
         print("demo: the FreeCAD document builder (TrussWorkbench/make.py) is not available; "
               "ran the core only")
         print(f"  report: {os.path.abspath(path)}")
@@ -299,12 +347,8 @@ def lengths_table(report):
 
 
 def _write_text(path, text):
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    temporary = path + ".part"
-    with open(temporary, "w", encoding="utf-8") as stream:
-        stream.write(text)
-    os.replace(temporary, path)
+    from .output_set import write_text_atomic
+    write_text_atomic(path, text)
 
 
 def _one_line(error):

@@ -1,7 +1,8 @@
 """All benchmarks in one go (about 10 minutes on 2 cores): Example 2's 800 steps against the
 straightforward peer with a profile, the per-step scaling to 136k vertices, the linear
 solvers, the cotangent assembly against libigl, the projection of static remeshing, minimal
-surfaces against Surface Evolver and the fabrication benchmark.  Prints Markdown tables; asserts nothing
+surfaces against Surface Evolver, mesh file reading beside OpenMesh, the structural check beside
+CalculiX and the fabrication benchmark.  Prints Markdown tables; asserts nothing
 about time.  Usage: /usr/bin/python3 benchmarks/run_all.py [--quick]"""
 
 import os
@@ -14,6 +15,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_cotangent  # noqa: E402
 import bench_linear_solvers  # noqa: E402
 import bench_minimal  # noqa: E402
+import bench_mesh_reading  # noqa: E402
 import bench_projection  # noqa: E402
 import bench_scaling  # noqa: E402
 import bench_solver  # noqa: E402
@@ -40,6 +42,7 @@ def main(quick=False):
     bench_minimal.main(bench_minimal.CELLS[:2] if quick else bench_minimal.CELLS)
     print("# structural check: frame beside CalculiX (benchmarks/bench_structural.py)")
     bench_structural.main((1, 4) if quick else (1, 4, 9), (1,) if quick else (1, 4))
+    bench_mesh_reading.main(100_000 if quick else 1_000_000)
     print()
     # fabrication (FreeCAD solids and STEP): its own script, run as it is run alone
     here = os.path.dirname(os.path.abspath(__file__))

@@ -54,7 +54,7 @@ def solver_properties(defaults):
              (float(defaults.get("TimeStep", 6.25e-3)), 1e-9, 1e3, 1e-3)),
         Prop("App::PropertyIntegerConstraint", "Steps", "Solver",
              "Time steps at most (Newton iterations for mode none)",
-             (int(defaults.get("Steps", 800)), 0, 10 ** 7, 10)),
+             (int(defaults.get("Steps", 800)), 0, 10 ** 6, 10)),
         Prop("App::PropertyFloatConstraint", "Tolerance", "Solver",
              "Stop when the relative change of area and of lengths per step is below it "
              "(0: run all steps); mode none with MinimalSurface newton: when the area the "
