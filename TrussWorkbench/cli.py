@@ -103,7 +103,7 @@ def check_outputs(args):
 
 
 def cmd_solve(args):
-    from .core.pipeline import solve_spec
+    from .economy.step import solve as solve_spec      # the core's solve, then [economy]
     from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
@@ -253,6 +253,9 @@ def summary(report):
     lines.append(f"  solver: {solver['steps']} steps in {solver['seconds']:.2f} s "
                  f"({1000 * solver['seconds_per_step']:.1f} ms/step); surface area "
                  f"{report['surface']['area']:.6g} {units}^2")
+    if "economy" in report:
+        from .economy.step import summary_line
+        lines.append(summary_line(report))
     lines += [f"  warning: {w}" for w in report["warnings"]]
     return "\n".join(lines)
 

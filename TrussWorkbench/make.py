@@ -182,6 +182,29 @@ def make_truss(surface, profile="tube", diameter=20.0, wall=2.0, node_diameter=5
     return obj
 
 
+def make_economy(surface, max_groups="auto", tolerance=2.5, max_shape_change=5.0,
+                 symmetry=True, exact_prescribed=False, name="Economy"):
+    """The economy step on a FormFinding/Remesh result: its nodes moved so that the members
+    fall into the fewest cut-list groups (max_groups "auto") or into max_groups groups, every
+    member within +-tolerance (mm) of its group's cut length and every inner node within
+    max_shape_change (mm) of the surface.  Link a Truss to it (make_truss(economy, ...))."""
+    from .objects.economy import Economy
+    if max_groups != "auto" and (isinstance(max_groups, bool) or not isinstance(max_groups, int)
+                                 or max_groups < 1):
+        raise TrussError(f'make_economy: max_groups = {max_groups!r} must be "auto" or a whole '
+                         "number >= 1")
+    obj = surface.Document.addObject("Mesh::FeaturePython", name)
+    Economy(obj)
+    obj.Surface = surface
+    set_inputs(obj, "make_economy", [
+        ("MaxGroups", "max_groups", 0 if max_groups == "auto" else max_groups),
+        ("Tolerance", "tolerance", tolerance), ("MaxShapeChange", "max_shape_change",
+                                                 max_shape_change)])
+    obj.Symmetry, obj.ExactPrescribed = bool(symmetry), bool(exact_prescribed)
+    _attach(obj, "economy")
+    return obj
+
+
 def export_step(truss, path, nodes=True):
     """STEP of a Truss: one part per cut-list group and a named instance per member and node.
 

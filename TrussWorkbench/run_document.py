@@ -38,7 +38,14 @@ def run_spec(spec, out, progress=None):
     doc = FreeCAD.newDocument(_document_name(spec.name))
     try:
         surface, network_obj = build_document(doc, spec)
-        truss = make.make_truss(surface, profile=spec.truss.profile,
+        shape = surface
+        if spec.economy is not None:       # the Truss on the moved nodes (objects/economy.py)
+            e = spec.economy
+            shape = make.make_economy(surface, max_groups=e.max_groups,
+                                      tolerance=e.tolerance * spec.mm_per_unit,
+                                      max_shape_change=e.max_shape_change * spec.mm_per_unit,
+                                      symmetry=e.symmetry, exact_prescribed=e.exact_prescribed)
+        truss = make.make_truss(shape, profile=spec.truss.profile,
                                 diameter=spec.truss.diameter * spec.mm_per_unit,
                                 wall=(spec.truss.wall or 0.0) * spec.mm_per_unit,
                                 node_diameter=spec.truss.node_diameter * spec.mm_per_unit,
@@ -149,7 +156,7 @@ def write_files(doc, spec, out, surface, network_obj, truss, histories):
                   "nodes": written["nodes"], "picture": written["png"]})
     if written["convergence"]:
         files["convergence"] = written["convergence"]
-    V_mm, F = vertices_and_faces(surface)
+    V_mm, F = vertices_and_faces(truss.Surface)      # the Economy's nodes when there is one
     network = None
     if network_obj is not None:
         from .objects.network import build_network
@@ -175,6 +182,11 @@ def write_files(doc, spec, out, surface, network_obj, truss, histories):
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
     report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
         spec.flow.method == "two-phase" else "none"
+    if spec.economy is not None:
+        from .objects.economy import report_section
+        report["economy"] = report_section(truss.Surface, k)
+        if "; warning: " in truss.Surface.Status:
+            report["warnings"].append(truss.Surface.Status.split("; warning: ", 1)[1])
     files["report"] = base + "-report.json"
     report["files"] = {label: os.path.abspath(path) for label, path in files.items()}
     _write_text(files["report"], report_json(report))

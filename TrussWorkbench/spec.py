@@ -36,6 +36,7 @@ import tomllib
 from dataclasses import dataclass
 
 from .core.errors import SpecError, TrussError
+from .economy.spec_table import economy_spec
 
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 TOPOLOGIES = ("disk", "annulus")
@@ -60,7 +61,7 @@ MIN_TIME_STEP = 1e-9
 TRUSS_DEFAULTS_MM = {"diameter": 20.0, "wall": 2.0, "node_diameter": 50.0, "group_tolerance": 0.5}
 
 TOP_KEYS = ("name", "description", "units", "boundary", "mesh", "surface", "flow",
-            "redistribution", "truss")
+            "redistribution", "truss", "economy")
 BOUNDARY_KEYS = ("topology", "sides", "tolerance")
 FORMULA_KEYS = ("x", "y", "z", "range", "name")
 POLYLINE_KEYS = ("points", "name")
@@ -161,6 +162,7 @@ class Spec:
     surface: SurfaceSpec = None    # model = static
     path: str = ""
     description: str = ""
+    economy: object = None         # economy.spec_table.EconomySpec; None: no economy step
 
     @property
     def mm_per_unit(self):
@@ -317,9 +319,10 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail(f'{what} remeshes along curves: set redistribution.mode = "uniform" or '
                  '"length" (mode "none" would leave the mesh as it is)')
     truss = _truss(top.table_of("truss") or {}, where, UNITS[units])
+    economy = economy_spec(top.table_of("economy"), where, truss, _Reader)
     return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
                 truss=truss, boundary=boundary, surface=surface, path=path,
-                description=description)
+                description=description, economy=economy)
 
 
 def _flow(table, where):

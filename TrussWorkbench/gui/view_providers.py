@@ -141,6 +141,11 @@ class ViewProviderRemesh(ViewProviderFormFinding):
     children = ("Source", "Network")
 
 
+class ViewProviderEconomy(ViewProviderFormFinding):
+    icon = "Truss_FormFinding"
+    children = ("Surface",)
+
+
 class ViewProviderTrussStructure(ViewProviderTruss):
     """Members coloured by cut-list group, nodes grey (the Truss Shape: members, then nodes)."""
 
@@ -165,6 +170,7 @@ VIEW_PROVIDERS = {
     "CurveNetwork": ViewProviderCurveNetwork,
     "FormFinding": ViewProviderFormFinding,
     "Remesh": ViewProviderRemesh,
+    "Economy": ViewProviderEconomy,
     "Truss": ViewProviderTrussStructure,
 }
 

@@ -1,0 +1,108 @@
+"""The economy step of a core solve: ``economise_solution`` after the form finding.
+
+The form-found truss triangulation itself is the surface the nodes must stay near (the same
+reference in ``solve``, ``run`` and the FreeCAD Economy object, which has no finer surface).
+When the solve has a finer reference (two-phase, static), the report also gives the distance
+to it.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from ..core import metrics
+from ..core.report import build_report
+from .optimise import EconomySolver
+
+
+def prescribed_members(network, edges, mode):
+    """(e,) bool: the members whose length the form finding prescribed (mode "length": the
+    inner segments of the open inner curves, eq. 31); all False otherwise."""
+    edges = np.asarray(edges, dtype=np.int64)
+    mask = np.zeros(len(edges), dtype=bool)
+    if network is None or mode != "length":
+        return mask
+    segments = metrics.curve_segments(network)
+    controlled = metrics._is_length_controlled(segments, network)
+    n = int(edges.max()) + 1 if len(edges) else 0
+    keys = np.minimum(edges[:, 0], edges[:, 1]) * n + np.maximum(edges[:, 0], edges[:, 1])
+    a, b = segments["start"][controlled], segments["end"][controlled]
+    wanted = np.minimum(a, b) * n + np.maximum(a, b)
+    return np.isin(keys, wanted)
+
+
+def solver_for(V, F, edges, settings, patch, network, mode):
+    """An EconomySolver for a form-found truss on ``patch`` (its sides and vertex_side)."""
+    return EconomySolver(V, F, edges, settings,
+                         vertex_side=getattr(patch, "vertex_side", None),
+                         sides=getattr(patch, "sides", ()) or (),
+                         prescribed=prescribed_members(network, edges, mode))
+
+
+def outcome_warning(result, tolerance, max_shape_change, units=""):
+    """A warning (str) when a number of groups asked for was not met, else None."""
+    if result.met:
+        return None
+    unit = f" {units}" if units else ""
+    return (f"economy.max_groups = {result.target} not met: at {result.groups_after} groups the "
+            f"members deviate up to {result.max_member_deviation:.4g}{unit} from their group "
+            f"(tolerance {tolerance:g}{unit}) with nodes up to {result.max_node_distance:.4g}"
+            f"{unit} from the surface (max_shape_change {max_shape_change:g}{unit}); the "
+            f"fewest groups both limits allow is {result.groups_met}; ask for that many or "
+            f"relax economy.tolerance or economy.max_shape_change")
+
+
+def economise_solution(solution, progress=None, cancel=None):
+    """The solution with its nodes moved by the economy step of ``solution.spec.economy``.
+
+    The report is rebuilt from the moved nodes (members, families, surface) and gains the
+    ``economy`` section; solver entries stay those of the form finding.
+
+    Returns:
+        (Solution, EconomyResult).
+    """
+    spec = solution.spec
+    settings = spec.economy.settings()
+    solver = solver_for(solution.V, solution.F, solution.edges, settings, solution.patch,
+                        solution.network, spec.redistribution.mode)
+    result = solver.run(progress=progress, cancel=cancel)
+    old = solution.report
+    warnings = list(solution.result.warnings)
+    message = outcome_warning(result, settings.tolerance, settings.max_shape_change,
+                              spec.units)
+    if message:
+        warnings.append(message)
+    report = build_report(
+        name=spec.name, units=spec.units, V=result.V, F=solution.F, edges=solution.edges,
+        network=solution.network, mode=spec.redistribution.mode,
+        target=spec.redistribution.length, group_tolerance=spec.truss.group_tolerance,
+        steps=old["solver"]["steps"], seconds=old["solver"]["seconds"],
+        reference=solution.reference, warnings=warnings)
+    for key, value in old.items():
+        report.setdefault(key, value)
+    report["economy"] = result.report()
+    if solution.reference is not None:
+        report["economy"]["max_distance_to_reference"] = float(
+            solution.reference.project(result.V[solver.measured])[2].max()) \
+            if solver.measured.any() else 0.0
+    moved = dataclasses.replace(solution.result, V=result.V)
+    return dataclasses.replace(solution, result=moved, report=report), result
+
+
+def solve(spec, progress=None, cancel=None):
+    """``core.pipeline.solve_spec`` followed by the economy step when the spec has [economy]
+    (the core knows nothing of this package) -> Solution."""
+    from ..core.pipeline import solve_spec
+    solution = solve_spec(spec, progress=progress, cancel=cancel)
+    if getattr(spec, "economy", None) is None:
+        return solution
+    return economise_solution(solution, progress, cancel)[0]
+
+
+def summary_line(report):
+    """One line for the command line summary: groups before and after, the deviations."""
+    e, units = report["economy"], report["units"]
+    return (f"  economy: {e['groups_before']} -> {e['groups_after']} groups "
+            f"({'met' if e['met'] else 'NOT met'}), members within "
+            f"{e['max_member_deviation']:.4g} {units} of their group, nodes within "
+            f"{e['max_node_distance']:.4g} {units} of the surface, {e['seconds']:.2f} s")

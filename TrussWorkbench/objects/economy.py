@@ -1,0 +1,144 @@
+"""Economy: the form-found nodes moved a little so that the members need fewer cut lengths.
+
+Its own object between the solver (FormFinding or Remesh) and the Truss, rather than options
+of the Truss: it has its own inputs and results (groups before and after, deviations), a solve
+that takes seconds with progress and cancel, and a mesh of its own that the Truss, the cut
+list, the node schedule, STEP and the pictures all read like any other surface.  Unlinking it
+(Truss.Surface back to the solver) shows the truss without it.
+
+The nodes move in the solver's own coordinates (its Vertices, where the boundary sides are):
+inner nodes in 3-D, boundary nodes along their side curves, corners fixed (economy/).
+"""
+
+import numpy as np
+
+from ..core.errors import TrussError
+from .. import geometry
+from .base import RESULTS, BaseProxy, Prop, check_type, require_link
+from . import solving
+
+TYPE = "TrussEconomy"
+SOURCE_TYPES = ("TrussFormFinding", "TrussRemesh")
+
+
+class Economy(BaseProxy):
+    Type = TYPE
+
+    def properties(self):
+        return super().properties() + [
+            Prop("App::PropertyLink", "Surface", "Inputs",
+                 "The FormFinding or Remesh result whose nodes move"),
+            Prop("App::PropertyIntegerConstraint", "MaxGroups", "Inputs",
+                 "Cut-list groups to reach; 0: auto, the fewest both limits allow",
+                 (0, 0, 100000, 1)),
+            Prop("App::PropertyLength", "Tolerance", "Inputs",
+                 "Every member within +- this of its group's cut length (the Truss's "
+                 "GroupTolerance is the window: twice this)", 2.5),
+            Prop("App::PropertyLength", "MaxShapeChange", "Inputs",
+                 "Every inner node within this distance of the form-found surface", 5.0),
+            Prop("App::PropertyBool", "Symmetry", "Inputs",
+                 "Keep the boundary's mirror and rotation symmetries", True),
+            Prop("App::PropertyBool", "ExactPrescribed", "Inputs",
+                 "Members of prescribed length (mode length) keep it exactly; otherwise they "
+                 "stay in one group cut to that length", False),
+            Prop("App::PropertyVectorList", "Vertices", RESULTS,
+                 "The moved nodes, exact doubles in the object's own coordinates"),
+            Prop("App::PropertyInteger", "GroupsBefore", RESULTS,
+                 "Fewest groups within the tolerance before the step"),
+            Prop("App::PropertyInteger", "GroupsAfter", RESULTS, "Groups after the step"),
+            Prop("App::PropertyInteger", "GroupsMet", RESULTS,
+                 "Fewest groups at which both limits held"),
+            Prop("App::PropertyBool", "Met", RESULTS, "Both limits hold at GroupsAfter"),
+            Prop("App::PropertyLength", "MaxMemberDeviation", RESULTS,
+                 "Largest distance of a member's length from its group's cut length"),
+            Prop("App::PropertyLength", "MaxNodeDistance", RESULTS,
+                 "Largest distance of an inner node from the form-found surface"),
+            Prop("App::PropertyInteger", "SymmetryOrder", RESULTS,
+                 "Symmetries kept (1: none found)"),
+            Prop("App::PropertyFloat", "SmallestAngle", RESULTS,
+                 "Smallest triangle angle after the step (degrees)"),
+            Prop("App::PropertyFloat", "Seconds", RESULTS, "Time of the step"),
+            Prop("App::PropertyString", "InputHash", RESULTS,
+                 "Fingerprint of the step's inputs (unchanged: no rerun)", hidden=True),
+        ]
+
+    def compute(self, obj):
+        source = check_type(obj, require_link(obj, "Surface", "surface"), SOURCE_TYPES,
+                            "FormFinding or Remesh")
+        if not len(source.Vertices):
+            raise TrussError(f"{obj.Label}: {source.Label} has no result yet; recompute it")
+        V = geometry.as_array(source.Vertices)
+        _, F = geometry.mesh_arrays(source.Mesh)
+        settings = settings_of(obj)
+        key = solving.fingerprint(V, F, sorted(vars(settings).items()), source.Mode)
+        if obj.InputHash == key and len(obj.Vertices):
+            return obj.Status
+        patch, network = patch_and_network(source)
+        from ..core.mesh import SurfaceMesh
+        from ..economy.step import outcome_warning, solver_for
+        edges = SurfaceMesh(V, F, name=source.Label).edges
+        solver = solver_for(V, F, edges, settings, patch, network, source.Mode)
+        step, cancel = solving.hooks(obj, "economy")
+        result = solving._cancellable(lambda: solver.run(
+            progress=lambda fraction, message: step(int(1000 * fraction), 1000),
+            cancel=cancel))
+        write_results(obj, result, F, key)
+        status = (f"OK: {result.groups_before} -> {result.groups_after} groups within +-"
+                  f"{settings.tolerance:g} mm, members within {result.max_member_deviation:.3g}"
+                  f" mm, nodes within {result.max_node_distance:.3g} mm of the surface, "
+                  f"{result.seconds:.2f} s")
+        warning = outcome_warning(result, settings.tolerance, settings.max_shape_change, "mm")
+        return f"{status}; warning: {warning}" if warning else status
+
+
+def settings_of(obj):
+    from ..economy.optimise import EconomySettings
+    if not float(obj.Tolerance.Value) > 0:
+        raise TrussError(f"{obj.Label}: Tolerance must be positive (the shop tolerance of a "
+                         "cut length, e.g. 2.5 mm)")
+    return EconomySettings(max_groups=int(obj.MaxGroups) or "auto",
+                           tolerance=float(obj.Tolerance.Value),
+                           max_shape_change=float(obj.MaxShapeChange.Value),
+                           symmetry=bool(obj.Symmetry),
+                           exact_prescribed=bool(obj.ExactPrescribed))
+
+
+def patch_and_network(source):
+    """(core Patch with the sides and vertex_side, CurveNetwork or None) of the solver."""
+    if source.Proxy.Type == "TrussRemesh":
+        from ..core.network import network_from_patch
+        from .remesh import build_remesh_patch
+        patch = build_remesh_patch(source)[0]
+        network = network_from_patch(patch, list(source.Families), name=source.Label) \
+            if source.Mode != "none" else None
+        return patch, network
+    from .network import build_network
+    from .patch import build_patch
+    if source.Network is not None and source.Mode != "none":
+        return build_network(source.Network)
+    return build_patch(source.Patch), None
+
+
+def write_results(obj, result, F, key):
+    V = np.asarray(result.V, dtype=np.float64)
+    obj.Vertices = geometry.vectors(V)
+    obj.Mesh = geometry.make_mesh(V, np.asarray(F, dtype=np.int64), obj.Placement)
+    obj.GroupsBefore, obj.GroupsAfter = int(result.groups_before), int(result.groups_after)
+    obj.GroupsMet, obj.Met = int(result.groups_met), bool(result.met)
+    obj.MaxMemberDeviation = float(result.max_member_deviation)
+    obj.MaxNodeDistance = float(result.max_node_distance)
+    obj.SymmetryOrder = int(result.symmetry_order)
+    obj.SmallestAngle = float(result.smallest_angle)
+    obj.Seconds = round(float(result.seconds), 6)
+    obj.InputHash = key
+
+
+def report_section(obj, mm_per_unit=1.0):
+    """The report's ``economy`` section of an Economy object, lengths in spec units."""
+    k = float(mm_per_unit)
+    return {"groups_before": int(obj.GroupsBefore), "groups_after": int(obj.GroupsAfter),
+            "max_member_deviation": float(obj.MaxMemberDeviation.Value) / k,
+            "max_node_distance": float(obj.MaxNodeDistance.Value) / k, "met": bool(obj.Met),
+            "max_groups": int(obj.MaxGroups) or "auto", "groups_met": int(obj.GroupsMet),
+            "symmetry_order": int(obj.SymmetryOrder),
+            "smallest_angle": float(obj.SmallestAngle), "seconds": float(obj.Seconds)}
