@@ -90,7 +90,7 @@ class NodeMotion:
         P[sliders] = np.einsum("ni,nj->nij", self.tangent[sliders], self.tangent[sliders])
         return P
 
-    def positions(self, u, exact=False):
+    def positions(self, u, exact=False, derivatives=True):
         """Positions and their derivative for displacements ``u`` (n, 3).
 
         A slider's parameter moves by dt = (tangent . u) / |c'(t0)|.  On a smooth side its
@@ -102,14 +102,15 @@ class NodeMotion:
         Returns:
             X: (n, 3) node positions.
             W: (n, 3, 3) dX/du (identity inside, c'(t)/|c'(t0)| tangent^T on a slider, zero
-               on a corner).
+               on a corner); None unless ``derivatives``.
         """
         u = np.asarray(u, dtype=np.float64).reshape(self.count, 3)
         X = self.V0.copy()
-        W = np.zeros((self.count, 3, 3))
+        W = np.zeros((self.count, 3, 3)) if derivatives else None
         inner = self.kind == INNER
         X[inner] += u[inner]
-        W[inner] = np.eye(3)
+        if derivatives:
+            W[inner] = np.eye(3)
         mine = self._sliders
         if not mine.size:
             return X, W
@@ -128,10 +129,11 @@ class NodeMotion:
             if self._closed[index]:
                 t = side.t0 + np.mod(t - side.t0, side.t1 - side.t0)
             X[mine[on]] = side.evaluate(t)
-            if not self._smooth[index]:
+            if derivatives and not self._smooth[index]:
                 d[on] = side.derivative(t)
-        d /= self.speed[mine][:, None]
-        W[mine] = np.einsum("ni,nj->nij", d, self.tangent[mine])
+        if derivatives:
+            d /= self.speed[mine][:, None]
+            W[mine] = np.einsum("ni,nj->nij", d, self.tangent[mine])
         return X, W
 
     def _prepare_taylor(self):
@@ -207,3 +209,47 @@ def smallest_angle(X, F):
         cos = np.einsum("ij,ij->i", u, v) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
         angles.append(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
     return float(np.min(angles))
+
+
+def node_blocks(B, count):
+    """The symmetric basis B (3n, p) as per-node dense blocks.
+
+    Every node's three rows of B touch at most three columns (the basis of its orbit's
+    representative), so B = blocks[i] at rows 3i..3i+2, columns columns[i].
+
+    Returns:
+        columns: (n, 3) int64 column of each block column (0 with a zero block column).
+        blocks: (n, 3, 3) the values.
+    """
+    coo = B.tocoo()
+    node, row = coo.row // 3, coo.row % 3
+    columns = np.zeros((count, 3), dtype=np.int64)
+    blocks = np.zeros((count, 3, 3))
+    used = np.zeros(count, dtype=np.int64)
+    slot = {}
+    for i, r, c, v in zip(node.tolist(), row.tolist(), coo.col.tolist(), coo.data.tolist()):
+        key = (i, c)
+        if key not in slot:
+            slot[key] = used[i]
+            columns[i, used[i]] = c
+            used[i] += 1
+        blocks[i, r, slot[key]] = v
+    return columns, blocks
+
+
+def reduced_length_rows(X, M, columns, edges, scale):
+    """Triplets (rows, cols, values) of d(length / scale)/dz, M (n, 3, 3) = dX/du @ block."""
+    a, b = edges[:, 0], edges[:, 1]
+    g = X[b] - X[a]
+    g /= np.linalg.norm(g, axis=1)[:, None]
+    values = np.concatenate([-np.einsum("ei,eij->ej", g, M[a]),
+                             np.einsum("ei,eij->ej", g, M[b])], axis=1) / scale
+    rows = np.repeat(np.arange(len(edges)), 6)
+    cols = np.concatenate([columns[a], columns[b]], axis=1)
+    return rows, cols.ravel(), values.ravel()
+
+
+def reduced_normal_rows(normals, M, columns, scale):
+    """Triplets of d(n_i . X_i / scale)/dz for every node."""
+    values = np.einsum("ni,nij->nj", normals, M) / scale
+    return np.repeat(np.arange(len(normals)), 3), columns.ravel(), values.ravel()

@@ -130,7 +130,8 @@ def fewest_windows(values, tolerance):
 
 
 def window_deviation(values, labels, k=None):
-    """(g,) centres (min + max) / 2 of each labelled group and the largest |value - centre|."""
+    """(g,) centres (min + max) / 2 of each labelled group (nan for an empty one) and the
+    largest |value - centre|."""
     values = np.asarray(values, dtype=np.float64)
     labels = np.asarray(labels, dtype=np.int64)
     k = int(labels.max()) + 1 if k is None else k
@@ -138,7 +139,8 @@ def window_deviation(values, labels, k=None):
     high = np.full(k, -np.inf)
     np.minimum.at(low, labels, values)
     np.maximum.at(high, labels, values)
-    centres = 0.5 * (low + high)
+    with np.errstate(invalid="ignore"):
+        centres = 0.5 * (low + high)            # nan for a label no value has
     deviation = float(np.max(np.abs(values - centres[labels]))) if len(values) else 0.0
     return centres, deviation
 

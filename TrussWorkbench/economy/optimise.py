@@ -3,7 +3,7 @@
 For a number of groups k the unknowns are the node displacements (in the symmetric basis of
 symmetry.py: inner nodes in 3-D, boundary nodes along their side curves, corners fixed) and
 the k group lengths; members are assigned to groups a whole symmetry orbit at a time.  Two
-formulations, both solved by least_squares.levenberg_marquardt with the analytic sparse
+formulations, both solved by least_squares.solve_least_squares with the analytic sparse
 Jacobian of geometry.py:
 
 1. least squares: (L_e - c_g(e)) / tol for every member and w (n_i . (X_i - q_i)) / tol for
@@ -34,7 +34,7 @@ import scipy.sparse as sp
 from ..core.errors import SolveCancelled, TrussError
 from ..core.projection import ReferenceSurface
 from . import geometry, grouping, symmetry as sym
-from .least_squares import levenberg_marquardt
+from .least_squares import solve_least_squares
 
 SAFETY = 0.98           # aim at 98 % of each limit: the cut list's window is half-open
 SQUARES_WEIGHT = 1.0    # offset against length error in the least squares (both per tol)
@@ -45,7 +45,7 @@ PIN_WEIGHT = 1000.0     # stiffness of the prescribed group's length
 REGULARISATION = 1e-3   # Tikhonov on the displacements, per max_shape_change
 SQUARES_ROUNDS = 4      # least-squares solves alternated with the reassignment
 TOLERANCE_ROUNDS = 3    # tolerance solves, each from a new closest-point linearisation
-ITERATIONS = 30         # Levenberg-Marquardt steps per solve
+ITERATIONS = 30         # residual evaluations per least-squares solve
 
 
 @dataclass
@@ -134,6 +134,7 @@ class EconomySolver:
             self.symmetry = sym.detect_symmetry(self.motion.V0, self.edges, self.motion.kind,
                                                 self.motion.tangent)
         self.B = sym.symmetric_basis(self.symmetry, self.motion.projectors()).tocsr()
+        self.columns, self.blocks = geometry.node_blocks(self.B, len(V))
         orbit = sym.member_orbits(self.symmetry, self.edges)
         _, self.orbit_of = np.unique(orbit, return_inverse=True)
         self.orbit_size = np.bincount(self.orbit_of).astype(np.float64)
@@ -167,7 +168,8 @@ class EconomySolver:
         z = np.zeros(self.B.shape[1])
         best = self._state(z, z, labels0, before, met=True)
         attempts, failed = [], None
-        for k in range(before - 1, floor - 1, -1):
+        k = before - 1
+        while k >= floor:
             if cancel is not None and cancel():
                 raise SolveCancelled("economy cancelled")
             if progress is not None:
@@ -184,6 +186,7 @@ class EconomySolver:
                 failed = state
                 break
             best = state
+            k = min(k, state["k"]) - 1
         groups_met, met = best["k"], True
         if target != "auto" and best["k"] > floor:
             # the number asked for is not reached: report the attempt at that number
@@ -205,8 +208,12 @@ class EconomySolver:
             attempts=attempts)
 
     def _state(self, z_squares, z, labels, k, met):
-        X = self.positions(z, exact=True)[0]
+        """The result of an attempt; a group that lost all its members is dropped (k counts
+        the groups that are cut)."""
+        X = self.positions(z, exact=True, derivatives=False)[0]
         L = geometry.member_lengths(X, self.edges)
+        used, labels = np.unique(labels, return_inverse=True)
+        k = len(used)
         centres, deviation = grouping.window_deviation(L, labels, k)
         return {"z_squares": z_squares, "z": z, "X": X, "labels": labels, "k": int(k),
                 "centres": centres, "deviation": float(deviation),
@@ -218,20 +225,20 @@ class EconomySolver:
             return 0.0
         return float(self.reference.project(X[self.measured])[2].max())
 
-    def positions(self, z, exact=False):
-        """(X (n, 3), dX/du (n, 3, 3)) for the symmetric coordinates z (p,)."""
-        return self.motion.positions((self.B @ z).reshape(-1, 3), exact)
+    def positions(self, z, exact=False, derivatives=True):
+        """(X (n, 3), dX/du (n, 3, 3) or None) for the symmetric coordinates z (p,)."""
+        return self.motion.positions((self.B @ z).reshape(-1, 3), exact, derivatives)
 
     # ------------------------------------------------------------------ one k
 
     def _attempt(self, z, k):
         """Optimise for k groups from displacements z -> the state (see ``_state``)."""
-        X = self.positions(z)[0]
+        X = self.positions(z, derivatives=False)[0]
         L = geometry.member_lengths(X, self.edges)
         labels, centres = self._initial_groups(L, k)
         for _ in range(SQUARES_ROUNDS):
             z, centres = self._solve(z, labels, centres, self._planes(X), "squares")
-            X = self.positions(z)[0]
+            X = self.positions(z, derivatives=False)[0]
             L = geometry.member_lengths(X, self.edges)
             new = self._assign(L, centres)
             if (new == labels).all():
@@ -240,7 +247,7 @@ class EconomySolver:
         z_squares, met = z, False
         for _ in range(TOLERANCE_ROUNDS):
             z, centres = self._solve(z, labels, centres, self._planes(X), "tolerance")
-            X = self.positions(z)[0]
+            X = self.positions(z, derivatives=False)[0]
             L = geometry.member_lengths(X, self.edges)
             labels = self._assign(L, centres)
             met = self._meets(X, L, labels, k)
@@ -291,7 +298,7 @@ class EconomySolver:
     def _solve(self, z, labels, centres, plane, mode):
         """One formulation's minimum in (z, group lengths) -> (z, centres)."""
         p = len(z)
-        y = levenberg_marquardt(
+        y = solve_least_squares(
             lambda y, jacobian: self._residuals(y[:p], y[p:], labels, plane, mode, jacobian),
             np.concatenate([z, centres]), ITERATIONS)
         return y[:p], y[p:]
@@ -302,7 +309,7 @@ class EconomySolver:
         s = self.settings
         tol = s.tolerance * SAFETY
         D = max(s.max_shape_change, 1e-9 * s.tolerance) * SAFETY
-        X, W = self.positions(z)
+        X, W = self.positions(z, derivatives=jacobian)
         L = geometry.member_lengths(X, self.edges)
         excess = L - centres[labels]
         Q, normals = plane
@@ -332,23 +339,45 @@ class EconomySolver:
         r = np.concatenate(parts)
         if not jacobian:
             return r, None
-        p, k = self.B.shape[1], len(centres)
-        J_lengths = geometry.length_jacobian(X, W, self.edges, tol) @ self.B
-        J_centres = sp.csr_matrix((-slope / tol, (np.arange(len(L)), labels)),
-                                  shape=(len(L), k))
-        J_offset = geometry.normal_jacobian(normals, W, D) @ self.B
-        J_pin = sp.csr_matrix((np.full(len(pinned), PIN_WEIGHT / tol),
-                               (np.arange(len(pinned)), np.asarray(pinned, np.int64))),
-                              shape=(len(pinned), k))
-        rows = [[sp.diags(slope) @ J_lengths, J_centres],
-                [FIXED_WEIGHT * J_lengths[np.flatnonzero(fixed)],
-                 sp.csr_matrix((int(fixed.sum()), k))],
-                [sp.csr_matrix((len(pinned), p)), J_pin],
-                [sp.diags(beta) @ J_offset, None]]
+        return r, self._jacobian(X, W, labels, len(centres), slope, fixed, pinned, beta,
+                                 normals, mode, tol, D, len(r))
+
+    def _jacobian(self, X, W, labels, k, slope, fixed, pinned, beta, normals, mode, tol, D,
+                  count):
+        """The residuals' sparse Jacobian, assembled once from (row, column, value) triplets
+        of per-node blocks (geometry.node_blocks): no sparse products per evaluation."""
+        p = self.B.shape[1]
+        M = np.einsum("nij,njk->nik", W, self.blocks)
+        e = len(labels)
+        rows, cols, values = [], [], []
+
+        def add(r, c, v, offset):
+            rows.append(r + offset)
+            cols.append(c)
+            values.append(v)
+        r_len, c_len, v_len = geometry.reduced_length_rows(X, M, self.columns, self.edges, tol)
+        add(r_len, c_len, v_len * slope[r_len], 0)
+        add(np.arange(e), p + labels, -slope / tol, 0)
+        offset = e
+        if fixed.any():
+            rank = np.cumsum(fixed) - 1
+            keep = fixed[r_len]
+            add(rank[r_len[keep]], c_len[keep], FIXED_WEIGHT * v_len[keep], offset)
+            offset += int(fixed.sum())
+        if pinned:
+            add(np.zeros(1, np.int64), p + np.asarray(pinned, np.int64),
+                np.full(1, PIN_WEIGHT / tol), offset)
+            offset += 1
+        r_n, c_n, v_n = geometry.reduced_normal_rows(normals, M, self.columns, D)
+        add(r_n, c_n, v_n * beta[r_n], offset)
+        offset += len(X)
         if mode != "squares":
-            rows.append([PULL_WEIGHT * J_offset, None])
-        rows.append([sp.identity(p) * (REGULARISATION / D), None])
-        return r, sp.bmat(rows, format="csr")
+            add(r_n, c_n, PULL_WEIGHT * v_n, offset)
+            offset += len(X)
+        add(np.arange(p), np.arange(p), np.full(p, REGULARISATION / D), offset)
+        return sp.csr_matrix((np.concatenate(values), (np.concatenate(rows),
+                                                        np.concatenate(cols))),
+                             shape=(count, p + k))
 
 
 def _checked(settings):

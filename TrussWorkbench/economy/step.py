@@ -93,10 +93,12 @@ def solve(spec, progress=None, cancel=None):
     """``core.pipeline.solve_spec`` followed by the economy step when the spec has [economy]
     (the core knows nothing of this package) -> Solution."""
     from ..core.pipeline import solve_spec
-    solution = solve_spec(spec, progress=progress, cancel=cancel)
     if getattr(spec, "economy", None) is None:
-        return solution
-    return economise_solution(solution, progress, cancel)[0]
+        return solve_spec(spec, progress=progress, cancel=cancel)
+    halves = [None, None] if progress is None else \
+        [lambda f, m: progress(0.5 * f, m), lambda f, m: progress(0.5 + 0.5 * f, m)]
+    solution = solve_spec(spec, progress=halves[0], cancel=cancel)
+    return economise_solution(solution, halves[1], cancel)[0]
 
 
 def summary_line(report):
