@@ -156,7 +156,7 @@ def write_files(doc, spec, out, surface, network_obj, truss, histories):
                   "nodes": written["nodes"], "picture": written["png"]})
     if written["convergence"]:
         files["convergence"] = written["convergence"]
-    V_mm, F = vertices_and_faces(truss.Surface)      # the Economy's nodes when there is one
+    V_mm, F = vertices_and_faces(surface)
     network = None
     if network_obj is not None:
         from .objects.network import build_network
@@ -182,11 +182,16 @@ def write_files(doc, spec, out, surface, network_obj, truss, histories):
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
     report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
         spec.flow.method == "two-phase" else "none"
-    if spec.economy is not None:
+    if spec.economy is not None:       # the members (cut list) of the moved nodes
+        from .economy.step import with_moved_nodes
         from .objects.economy import report_section
-        report["economy"] = report_section(truss.Surface, k)
-        if "; warning: " in truss.Surface.Status:
-            report["warnings"].append(truss.Surface.Status.split("; warning: ", 1)[1])
+        economy = truss.Surface
+        report["economy"] = report_section(economy, k)
+        if "; warning: " in economy.Status:
+            report["warnings"].append(economy.Status.split("; warning: ", 1)[1])
+        with_moved_nodes(report, vertices_and_faces(economy)[0] / k, mesh.edges, network,
+                         spec.redistribution.mode, spec.redistribution.length,
+                         spec.truss.group_tolerance)
     files["report"] = base + "-report.json"
     report["files"] = {label: os.path.abspath(path) for label, path in files.items()}
     _write_text(files["report"], report_json(report))

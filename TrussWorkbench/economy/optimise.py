@@ -296,12 +296,18 @@ class EconomySolver:
         return Q, normals
 
     def _solve(self, z, labels, centres, plane, mode):
-        """One formulation's minimum in (z, group lengths) -> (z, centres)."""
-        p = len(z)
-        y = solve_least_squares(
-            lambda y, jacobian: self._residuals(y[:p], y[p:], labels, plane, mode, jacobian),
-            np.concatenate([z, centres]), ITERATIONS)
-        return y[:p], y[p:]
+        """One formulation's minimum in (z, group lengths) -> (z, centres).
+
+        The unknowns go to the solver in units of the tolerance (and the Jacobian with them):
+        every residual is dimensionless already, so the solve, its stopping tests included,
+        is the same in mm and in m."""
+        p, unit = len(z), self.settings.tolerance
+
+        def evaluate(y, jacobian):
+            r, J = self._residuals(unit * y[:p], unit * y[p:], labels, plane, mode, jacobian)
+            return r, (J * unit if J is not None else None)
+        y = solve_least_squares(evaluate, np.concatenate([z, centres]) / unit, ITERATIONS)
+        return unit * y[:p], unit * y[p:]
 
     def _residuals(self, z, centres, labels, plane, mode, jacobian):
         """Residuals (lengths, prescribed, pin, offsets[, pull], regularisation) and their

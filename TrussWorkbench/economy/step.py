@@ -6,12 +6,13 @@ When the solve has a finer reference (two-phase, static), the report also gives 
 to it.
 """
 
+import copy
 import dataclasses
 
 import numpy as np
 
 from ..core import metrics
-from ..core.report import build_report
+from ..core.report import check_finite
 from .optimise import EconomySolver
 
 
@@ -52,39 +53,49 @@ def outcome_warning(result, tolerance, max_shape_change, units=""):
             f"relax economy.tolerance or economy.max_shape_change")
 
 
+def with_moved_nodes(report, V, edges, network, mode, target, group_tolerance):
+    """The report of a form finding updated for the economy's moved nodes V (n, 3).
+
+    ``members`` becomes that of the moved nodes (the cut list the shop gets); ``families``,
+    ``surface`` and their warnings stay those of the form finding (what the method reached:
+    the economy moves the equal members apart on purpose, within the tolerance, and reports
+    its own distance to the surface), and the moved nodes' family rows go to
+    ``economy.families``.  Changes ``report`` in place.
+    """
+    report["members"] = dict(metrics.member_statistics(V, edges, group_tolerance),
+                             group_tolerance=float(group_tolerance))
+    economy = report.setdefault("economy", {})
+    economy["families"] = metrics.family_statistics(network, V, mode, target) \
+        if network is not None and mode != "none" else []
+    check_finite(report)
+    return report
+
+
 def economise_solution(solution, progress=None, cancel=None):
     """The solution with its nodes moved by the economy step of ``solution.spec.economy``.
 
-    The report is rebuilt from the moved nodes (members, families, surface) and gains the
-    ``economy`` section; solver entries stay those of the form finding.
-
     Returns:
-        (Solution, EconomyResult).
+        (Solution, EconomyResult): the report as ``with_moved_nodes`` makes it, with the
+        ``economy`` section (and a warning when a number of groups was not met).
     """
     spec = solution.spec
     settings = spec.economy.settings()
     solver = solver_for(solution.V, solution.F, solution.edges, settings, solution.patch,
                         solution.network, spec.redistribution.mode)
     result = solver.run(progress=progress, cancel=cancel)
-    old = solution.report
-    warnings = list(solution.result.warnings)
-    message = outcome_warning(result, settings.tolerance, settings.max_shape_change,
-                              spec.units)
-    if message:
-        warnings.append(message)
-    report = build_report(
-        name=spec.name, units=spec.units, V=result.V, F=solution.F, edges=solution.edges,
-        network=solution.network, mode=spec.redistribution.mode,
-        target=spec.redistribution.length, group_tolerance=spec.truss.group_tolerance,
-        steps=old["solver"]["steps"], seconds=old["solver"]["seconds"],
-        reference=solution.reference, warnings=warnings)
-    for key, value in old.items():
-        report.setdefault(key, value)
+    report = copy.deepcopy(solution.report)
     report["economy"] = result.report()
     if solution.reference is not None:
         report["economy"]["max_distance_to_reference"] = float(
             solution.reference.project(result.V[solver.measured])[2].max()) \
             if solver.measured.any() else 0.0
+    message = outcome_warning(result, settings.tolerance, settings.max_shape_change,
+                              spec.units)
+    if message:
+        report["warnings"].append(message)
+    with_moved_nodes(report, result.V, solution.edges, solution.network,
+                     spec.redistribution.mode, spec.redistribution.length,
+                     spec.truss.group_tolerance)
     moved = dataclasses.replace(solution.result, V=result.V)
     return dataclasses.replace(solution, result=moved, report=report), result
 
