@@ -6,7 +6,7 @@ command's inputs, or None when the selection does not fit (the command is then g
 
 import FreeCADGui
 
-TRUSS_KINDS = ("Boundary", "Patch", "CurveNetwork", "FormFinding", "Remesh", "Truss")
+TRUSS_KINDS = ("Boundary", "Patch", "CurveNetwork", "FormFinding", "Remesh", "Economy", "Truss")
 SURFACE_KINDS = ("FormFinding", "Remesh")
 
 
@@ -111,5 +111,5 @@ def remesh_source(selection):
 
 
 def surface_of(selection):
-    """A FormFinding or Remesh result to build a truss on."""
-    return single_of_kind(selection, *SURFACE_KINDS)
+    """A FormFinding or Remesh result (or an Economy on one) to build a truss on."""
+    return single_of_kind(selection, *SURFACE_KINDS, "Economy")

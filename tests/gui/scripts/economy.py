@@ -1,0 +1,50 @@
+"""The Economy object in the real GUI: made by tw.make_economy between the FormFinding and the
+Truss, it gets its view provider, shows its mesh, sits under the Truss in the tree, and its
+Status and results are what the property editor shows."""
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.environ["TRUSS_REPO"], "tests", "gui", "scripts"))
+import gui_common  # noqa: E402
+
+
+def main(result):
+    import FreeCAD
+    import FreeCADGui
+    import Part
+    import TrussWorkbench as tw
+
+    FreeCADGui.activateWorkbench("TrussWorkbench")
+    doc = FreeCAD.newDocument("Economy")
+    frame = doc.addObject("Part::Feature", "Frame")
+    frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in
+                                    [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0),
+                                     (0, 1000, 400), (0, 0, 0)]])
+    boundary = tw.make_boundary(doc, [frame])
+    patch = tw.make_patch(boundary, divisions=(6, 6))
+    network = tw.make_network(patch, families=["rows", "columns", "boundary"])
+    form = tw.make_form_finding(patch, network, steps=60)
+    economy = tw.make_economy(form, tolerance=0.5, max_shape_change=2.0)
+    truss = tw.make_truss(economy, group_tolerance=1.0)
+    doc.recompute()
+    gui_common.pump(0.3)
+    gui_common.checkpoint(result, "chain built")
+    result["valid"] = {o.Name: o.isValid() for o in doc.Objects}
+    result["view_provider"] = type(economy.ViewObject.Proxy).__name__
+    result["visible"] = bool(economy.ViewObject.Visibility)
+    result["truss_children"] = [o.Name for o in truss.ViewObject.Proxy.claimChildren()]
+    result["economy_children"] = [o.Name for o in economy.ViewObject.Proxy.claimChildren()]
+    result["status"] = economy.Status
+    result["groups"] = {"before": economy.GroupsBefore, "after": economy.GroupsAfter,
+                        "truss": truss.GroupCount, "met": economy.Met}
+    result["facets"] = int(economy.Mesh.CountFacets)
+    result["editor_modes"] = {name: economy.getEditorMode(name)
+                              for name in ("GroupsAfter", "MaxNodeDistance", "Tolerance")}
+    # the Truss command takes a selected Economy as its surface
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(economy)
+    gui_common.pump(0.05)
+    result["truss_command_active"] = FreeCADGui.isCommandActive("Truss_Truss")
+
+
+gui_common.run(main)
