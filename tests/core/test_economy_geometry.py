@@ -112,3 +112,17 @@ def test_symmetric_basis_is_orthonormal_symmetric_and_allowed(demo_patch):
     along = np.einsum("ij,ij->i", u[sliders], motion.tangent[sliders])
     assert np.allclose(u[sliders], along[:, None] * motion.tangent[sliders], atol=1e-12)
     assert not u[motion.kind == geometry.FIXED].any()
+
+
+def test_the_step_reports_progress_and_stops_when_cancelled(demo_patch):
+    from TrussWorkbench.core.errors import SolveCancelled
+    from TrussWorkbench.economy.optimise import EconomySettings, EconomySolver
+    mesh = demo_patch.mesh
+    solver = EconomySolver(mesh.V, mesh.F, mesh.edges, EconomySettings("auto", 0.0025, 0.005),
+                           demo_patch.vertex_side, demo_patch.sides)
+    calls = []
+    with pytest.raises(SolveCancelled):
+        solver.run(progress=lambda fraction, message: calls.append((fraction, message)),
+                   cancel=lambda: len(calls) >= 2)
+    assert len(calls) == 2 and calls[0][1].startswith("economy: ")
+    assert 0.0 < calls[0][0] < calls[1][0] < 1.0
