@@ -18,6 +18,7 @@ import common  # noqa: E402
 
 from TrussWorkbench.core.pipeline import solve_spec  # noqa: E402
 from TrussWorkbench.economy import optimise  # noqa: E402
+from TrussWorkbench.economy.least_squares import LSMR_ITERATIONS  # noqa: E402
 from TrussWorkbench.economy.step import economise_solution  # noqa: E402
 from TrussWorkbench.spec import load_spec  # noqa: E402
 
@@ -43,7 +44,8 @@ def finite_difference_least_squares(evaluate, y, evaluations=30, relative_decrea
     pattern.data[:] = 1.0
     return least_squares(lambda v: evaluate(v, False)[0], y, jac="2-point",
                          jac_sparsity=pattern, method="trf", tr_solver="lsmr",
-                         max_nfev=evaluations, ftol=relative_decrease).x
+                         tr_options={"maxiter": LSMR_ITERATIONS}, max_nfev=evaluations,
+                         ftol=relative_decrease).x
 
 
 def timed_economy(solution):

@@ -10,6 +10,11 @@ time, so the step uses it and the loop is gone.
 import numpy as np
 from scipy.optimize import least_squares
 
+# LSMR iterations per trust-region subproblem (scipy's default: up to the number of unknowns).
+# Measured on the 6501-member case: 45 s CPU for 28 groups with 50, 58 s for 27 without a
+# limit; the demo (19) and Example 1 (29) reach the same groups either way.
+LSMR_ITERATIONS = 50
+
 
 def solve_least_squares(evaluate, y, evaluations=30, relative_decrease=1e-8):
     """Minimise |r(y)|^2 from y.
@@ -36,4 +41,5 @@ def solve_least_squares(evaluate, y, evaluations=30, relative_decrease=1e-8):
         return evaluate(v, True)[1]
 
     return least_squares(residuals, y, jac=jacobian, method="trf", tr_solver="lsmr",
-                         max_nfev=evaluations, ftol=relative_decrease).x
+                         tr_options={"maxiter": LSMR_ITERATIONS}, max_nfev=evaluations,
+                         ftol=relative_decrease).x
