@@ -139,7 +139,7 @@ def _prepared_outputs(args, spec, labels=None):
 
 def cmd_solve(args):
     import contextlib
-    from .core.pipeline import solve_spec
+    from .economy.step import solve as solve_spec      # the core's solve, then [economy]
     from .output_set import write_text_atomic
     from .spec import load_spec
     check_outputs(args)
@@ -327,6 +327,9 @@ def summary(report):
     lines.append(f"  solver: {solver['steps']} steps in {solver['seconds']:.2f} s "
                  f"({1000 * solver['seconds_per_step']:.1f} ms/step); surface area "
                  f"{report['surface']['area']:.6g} {units}^2")
+    if "economy" in report:
+        from .economy.step import summary_line
+        lines.append(summary_line(report))
     if "analysis" in report:
         from .analysis.outputs import summary_line
         lines.append(summary_line(report["analysis"], units))

@@ -45,7 +45,14 @@ def _run_in(FreeCAD, make, solving, spec, outputs, progress):
     doc = FreeCAD.newDocument(_document_name(spec.name))
     try:
         surface, network_obj = build_document(doc, spec)
-        truss = make.make_truss(surface, profile=spec.truss.profile,
+        shape = surface
+        if spec.economy is not None:       # the Truss on the moved nodes (objects/economy.py)
+            e = spec.economy
+            shape = make.make_economy(surface, max_groups=e.max_groups,
+                                      tolerance=e.tolerance * spec.mm_per_unit,
+                                      max_shape_change=e.max_shape_change * spec.mm_per_unit,
+                                      symmetry=e.symmetry, exact_prescribed=e.exact_prescribed)
+        truss = make.make_truss(shape, profile=spec.truss.profile,
                                 diameter=spec.truss.diameter * spec.mm_per_unit,
                                 wall=(spec.truss.wall or 0.0) * spec.mm_per_unit,
                                 node_diameter=spec.truss.node_diameter * spec.mm_per_unit,
@@ -190,6 +197,16 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
     report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
         spec.flow.method == "two-phase" else "none"
+    if spec.economy is not None:       # the members (cut list) of the moved nodes
+        from .economy.step import with_moved_nodes
+        from .objects.economy import report_section as economy_section
+        economy = truss.Surface
+        report["economy"] = economy_section(economy, k)
+        if "; warning: " in economy.Status:
+            report["warnings"].append(economy.Status.split("; warning: ", 1)[1])
+        with_moved_nodes(report, vertices_and_faces(economy)[0] / k, mesh.edges, network,
+                         spec.redistribution.mode, spec.redistribution.length,
+                         spec.truss.group_tolerance)
     check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
                   == "TrussStructuralCheck"), None)
     if check is not None:

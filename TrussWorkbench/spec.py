@@ -40,6 +40,7 @@ from dataclasses import dataclass
 
 from .core.errors import SpecError, TrussError
 from .core.limits import check_problem_size
+from .economy.spec_table import economy_spec
 
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 TOPOLOGIES = ("disk", "annulus")
@@ -65,7 +66,7 @@ MIN_TIME_STEP = 1e-9
 TRUSS_DEFAULTS_MM = {"diameter": 20.0, "wall": 2.0, "node_diameter": 50.0, "group_tolerance": 0.5}
 
 TOP_KEYS = ("name", "description", "units", "boundary", "mesh", "surface", "flow",
-            "redistribution", "truss", "analysis")
+            "redistribution", "truss", "analysis", "economy")
 BOUNDARY_KEYS = ("topology", "sides", "tolerance")
 FORMULA_KEYS = ("x", "y", "z", "range", "name")
 POLYLINE_KEYS = ("points", "name")
@@ -168,6 +169,7 @@ class Spec:
     analysis: object = None        # analysis.check.AnalysisSettings of [analysis], or None
     path: str = ""
     description: str = ""
+    economy: object = None         # economy.spec_table.EconomySpec; None: no economy step
 
     @property
     def mm_per_unit(self):
@@ -360,9 +362,10 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail(str(error))
     from .analysis.spec_table import read_analysis_table      # it reads with _Reader
     analysis = read_analysis_table(top.table_of("analysis"), where)
+    economy = economy_spec(top.table_of("economy"), where, truss, _Reader)
     return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
                 truss=truss, boundary=boundary, surface=surface, analysis=analysis, path=path,
-                description=description)
+                description=description, economy=economy)
 
 
 def _flow(table, where):
