@@ -10,12 +10,15 @@ Keys (defaults in brackets; examples/*.toml use them all):
     name [file stem], description, units = mm | cm | m [mm]
     [boundary]  topology = disk | annulus [disk], tolerance [core default, 1e-6 x size]
                 [[boundary.sides]]: x, y, z (formulas in t), range = [t0, t1]; or
-                points = [[x, y, z], ...]; name.  A disk has 4 sides, an annulus 2 rings.
+                points = [[x, y, z], ...]; name.  A disk has 3 to 8 sides, an annulus 2
+                rings.
     [surface]   (flow.model = static, instead of [boundary]) bezier = rows of [x, y, z]
                 control points, or file = *.obj|off|ply|stl (a mesh, read by OpenMesh) or
                 *.step|stp (a face; `run` only: STEP carries its own unit); samples [4]
-    [mesh]      divisions = [n, m] (required), pattern = grid | diamond (annulus: annulus)
-                [grid], initial = coons | origin [coons]
+    [mesh]      divisions = [n, m] or spacing = L (the member length; required for a disk
+                that is not four-sided), pattern = grid | diamond (annulus: annulus) [grid],
+                initial = coons | origin [coons], lattice = structured | clipped [structured
+                for four sides; a disk of 3 or 5 to 8 sides is always clipped]
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
                 (two-phase only), time_step [6.25e-3], steps [800], tolerance [0]
     [redistribution]  mode = none | uniform | length [none], omega (required unless none),
@@ -35,7 +38,9 @@ import re
 import tomllib
 from dataclasses import dataclass
 
+from .core.boundary import DISK_SIDES
 from .core.errors import SpecError, TrussError
+from .core.layout import LATTICES
 
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 TOPOLOGIES = ("disk", "annulus")
@@ -64,7 +69,7 @@ TOP_KEYS = ("name", "description", "units", "boundary", "mesh", "surface", "flow
 BOUNDARY_KEYS = ("topology", "sides", "tolerance")
 FORMULA_KEYS = ("x", "y", "z", "range", "name")
 POLYLINE_KEYS = ("points", "name")
-MESH_KEYS = ("divisions", "pattern", "initial")
+MESH_KEYS = ("divisions", "spacing", "lattice", "pattern", "initial")
 SURFACE_KEYS = ("bezier", "file", "samples")
 FLOW_KEYS = ("model", "method", "refine", "time_step", "steps", "tolerance")
 REDISTRIBUTION_KEYS = ("mode", "omega", "length", "families")
@@ -96,9 +101,11 @@ class BoundarySpec:
 
 @dataclass(frozen=True)
 class MeshSpec:
-    divisions: tuple               # (n, m)
+    divisions: tuple               # (n, m); None when spacing sets them (core/layout.py)
     pattern: str
     initial: str
+    spacing: float = None          # member length in units, instead of divisions
+    lattice: str = None            # "clipped": a four-sided disk laid out like any outline
 
 
 @dataclass(frozen=True)
@@ -306,7 +313,8 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
                      'flow.model = "static"')
         boundary = _boundary(top.table_of("boundary", required=True), where)
     topology = boundary.topology if boundary else "disk"
-    mesh = _mesh(top.table_of("mesh", required=True), where, topology)
+    mesh = _mesh(top.table_of("mesh", required=True), where, topology,
+                 len(boundary.sides) if boundary else 4, surface is not None)
     if surface is not None and surface.kind == "bezier" and mesh.initial == "origin":
         top.fail('mesh.initial = "origin" is for mean-curvature flow; a static surface starts '
                  'on itself: remove mesh.initial')
@@ -351,10 +359,11 @@ def _boundary(table, where):
     raw = r.raw("sides", _REQUIRED)
     if not isinstance(raw, list) or not all(isinstance(s, dict) for s in raw):
         r.fail("boundary.sides must be an array of tables ([[boundary.sides]])")
-    wanted = 4 if topology == "disk" else 2
-    if len(raw) != wanted:
-        kind = "a disk needs 4 sides" if topology == "disk" else "an annulus needs 2 closed rings"
-        r.fail(f"boundary.sides: {kind}, got {len(raw)}")
+    if topology == "disk" and not DISK_SIDES[0] <= len(raw) <= DISK_SIDES[1]:
+        r.fail(f"boundary.sides: a disk needs {DISK_SIDES[0]} to {DISK_SIDES[1]} sides, got "
+               f"{len(raw)}")
+    if topology == "annulus" and len(raw) != 2:
+        r.fail(f"boundary.sides: an annulus needs 2 closed rings, got {len(raw)}")
     sides = tuple(_side(side, index + 1, where) for index, side in enumerate(raw))
     return BoundarySpec(topology, sides, tolerance)
 
@@ -400,19 +409,39 @@ def _checked_formula(text, key, where, t_range=None):
     return text
 
 
-def _mesh(table, where, topology):
+def _mesh(table, where, topology, side_count=4, static=False):
     r = _Reader(table, "mesh", where, MESH_KEYS)
-    divisions = r.raw("divisions", _REQUIRED)
-    if (not isinstance(divisions, list) or len(divisions) != 2
-            or not all(isinstance(d, int) and not isinstance(d, bool) and d > 0
-                       for d in divisions)):
-        r.fail(f"mesh.divisions must be two positive integers, got {divisions!r}")
-    if max(divisions) > MAX_DIVISIONS:
-        r.fail(f"mesh.divisions must be at most {MAX_DIVISIONS} each, got {divisions!r}")
+    lattice = r.choice("lattice", LATTICES, None) if r.has("lattice") else None
+    clipped = topology == "disk" and (side_count != 4 or lattice == "clipped")
+    if r.has("spacing") and r.has("divisions"):
+        r.fail("mesh: give either mesh.divisions = [n, m] or mesh.spacing = L (the member "
+               "length), not both")
+    if lattice is not None and topology != "disk":
+        r.fail("mesh.lattice is for a disk; remove it")
+    if static and r.has("spacing"):
+        r.fail("mesh.spacing needs a [boundary]; give mesh.divisions = [n, m] for a [surface]")
+    divisions = spacing = None
+    if r.has("spacing"):
+        spacing = r.number("spacing", positive=True)
+    elif clipped:
+        r.fail(f"mesh.divisions: a disk of {side_count} sides is laid out by member length; "
+               "give mesh.spacing = L instead")
+    else:
+        divisions = r.raw("divisions", _REQUIRED)
+        if (not isinstance(divisions, list) or len(divisions) != 2
+                or not all(isinstance(d, int) and not isinstance(d, bool) and d > 0
+                           for d in divisions)):
+            r.fail(f"mesh.divisions must be two positive integers, got {divisions!r}")
+        if max(divisions) > MAX_DIVISIONS:
+            r.fail(f"mesh.divisions must be at most {MAX_DIVISIONS} each, got {divisions!r}")
+        divisions = tuple(divisions)
     patterns = PATTERNS[topology]
     pattern = r.choice("pattern", patterns, patterns[0])
+    if clipped and pattern != "diamond":
+        r.fail(f'mesh.pattern: a disk of {side_count} sides (or lattice = "clipped") takes the '
+               'diamond lattice; set pattern = "diamond"')
     initial = r.choice("initial", INITIALS, "coons")
-    return MeshSpec(tuple(divisions), pattern, initial)
+    return MeshSpec(divisions, pattern, initial, spacing, lattice)
 
 
 def _surface(table, where, folder):

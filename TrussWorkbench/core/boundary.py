@@ -2,8 +2,8 @@
 
 A :class:`Side` is exact in its own parameter ``t`` in ``[t0, t1]`` (a formula is evaluated, a
 polyline is interpolated piecewise linearly in normalised arclength), and carries a dense
-arclength table for equal-length sampling.  ``chain_sides`` orders and orients the four sides of
-a disk, ``chain_rings`` the two rings of an annulus; both check gaps and crossings.
+arclength table for equal-length sampling.  ``chain_sides`` orders and orients the 3 to 8 sides
+of a disk, ``chain_rings`` the two rings of an annulus; both check gaps and crossings.
 
 Shapes: parameters and arclengths are (k,) float64, points (k, 3) float64.
 """
@@ -18,6 +18,7 @@ RELATIVE_TOLERANCE = 1e-6     # default gap tolerance, times the loop's bounding
 MAX_COORDINATE = 1e75          # beyond this, fourth powers (segment distances, areas) overflow
 MIN_EXTENT = 1e-60            # below this, areas and curvatures underflow to 0
 CROSSING_SAMPLES = 64         # segments per side in the coarse crossing test
+DISK_SIDES = (3, 8)           # sides of a disk (four: structured patches; others: clipped)
 
 
 class Side:
@@ -246,7 +247,8 @@ def chain_sides(sides, tolerance=None, count=4):
         sides: list of Side in any order and direction.
         tolerance: largest gap between joined ends; default 1e-6 times the loop's bounding-box
             diagonal.
-        count: the number of sides required (4 for a disk; None: any number >= 2).
+        count: the number of sides required (4 for the structured patches; a pair (low,
+            high) for a range, DISK_SIDES = (3, 8) for any disk; None: any number >= 2).
 
     Returns:
         list[Side] in loop order: the end of each is the start of the next, the last ends at the
@@ -257,7 +259,13 @@ def chain_sides(sides, tolerance=None, count=4):
             (naming both ends, their coordinates and the gap) or sides that cross.
     """
     sides = list(sides)
-    if count is not None and len(sides) != count:
+    if isinstance(count, tuple):
+        low, high = count
+        if not low <= len(sides) <= high:
+            raise BoundaryError(f"boundary: a disk needs {low} to {high} sides, got "
+                                f"{len(sides)}; give {low} to {high} sides (split or join "
+                                "curves)")
+    elif count is not None and len(sides) != count:
         raise BoundaryError(f"boundary: a disk needs exactly {count} sides, got {len(sides)}; "
                             f"give {count} sides (split or join curves)")
     if len(sides) < 2:

@@ -33,12 +33,16 @@ class Curve:
         closed: the last vertex connects back to the first.
         family: the family it came from ("rows", "diagonals", "boundary", ...).
         side: index of the boundary side it lies on, -1 for an inner curve.
+        end_ratio: first segment / last segment at rest of a prescribed curve (eq. 31 holds
+            them equal: 1); a clipped lattice's curve keeps the ratio of its layout so that
+            its ends do not shear the lattice (core/outline_patch.py).
     """
 
     vertices: np.ndarray
     closed: bool = False
     family: str = ""
     side: int = -1
+    end_ratio: float = 1.0
 
 
 class CurveNetwork:
@@ -73,6 +77,7 @@ class CurveNetwork:
         self.nodes = np.concatenate([np.asarray(c.vertices, dtype=np.int64) for c in curves])
         self.closed = np.array([bool(c.closed) for c in curves])
         self.side = np.array([int(c.side) for c in curves], dtype=np.int64)
+        self.end_ratio = np.array([float(getattr(c, "end_ratio", 1.0)) for c in curves])
         self.curve_of_node = np.repeat(np.arange(len(curves)), counts)
         self.position_in_curve = np.arange(len(self.nodes)) - self.offsets[self.curve_of_node]
         self._link_nodes(counts)

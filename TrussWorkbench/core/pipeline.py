@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import SolverError, SpecError
+from .errors import SolverError, SpecError, TrussError
 
 # Outside this band of the natural member length (the median inner member of the Coons start)
 # a prescribed length folds the mesh: measured on Example 2 (natural 0.107), 0.065 ran and
@@ -55,7 +55,7 @@ class Solution:
 
 def build_sides(boundary):
     """The boundary spec's sides as core ``Side`` objects, chained (disk) or paired (annulus)."""
-    from .boundary import chain_rings, chain_sides, formula_side, polyline_side
+    from .boundary import DISK_SIDES, chain_rings, chain_sides, formula_side, polyline_side
     sides = []
     for side in boundary.sides:
         if side.kind == "polyline":
@@ -67,8 +67,8 @@ def build_sides(boundary):
             [_snapped(side, side.start, side.start)
              for side in chain_rings(sides, tolerance=boundary.tolerance)]
     if boundary.tolerance is None:
-        return chain_sides(sides)
-    return snap_loop(chain_sides(sides, tolerance=boundary.tolerance))
+        return chain_sides(sides, count=DISK_SIDES)
+    return snap_loop(chain_sides(sides, tolerance=boundary.tolerance, count=DISK_SIDES))
 
 
 def snap_loop(sides):
@@ -93,14 +93,36 @@ def _snapped(side, start, end):
     return Side(function, t0, t1, name=side.name)
 
 
-def make_patch(sides, topology, pattern, divisions, initial):
-    """Dispatch to the patch maker of a pattern (core/patch.py)."""
-    from . import patch as makers
-    if topology == "annulus":
-        return makers.annulus_patch(sides, divisions=tuple(divisions), initial=initial)
-    if pattern == "diamond":
-        return makers.diamond_patch(sides, divisions=tuple(divisions), initial=initial)
-    return makers.grid_patch(sides, divisions=tuple(divisions), initial=initial)
+def make_patch(sides, topology, pattern, divisions, initial, spacing=None, lattice=None):
+    """Dispatch to the patch maker of a pattern (core/patch.py), or to the clipped lattice of a
+    disk that is not four-sided (core/layout.py)."""
+    from .layout import layout_patch
+    return layout_patch(sides, topology, pattern, divisions, initial, spacing=spacing,
+                        lattice=lattice)
+
+
+def resolved_mesh_spec(spec, sides):
+    """The spec with ``mesh.divisions`` set from ``mesh.spacing`` (core/layout.py) when the
+    spacing is given; otherwise the spec itself."""
+    from dataclasses import replace
+    from .layout import resolve_divisions
+    mesh = spec.mesh
+    spacing, lattice = getattr(mesh, "spacing", None), getattr(mesh, "lattice", None)
+    if spacing is None and lattice is None and len(sides) == 4:
+        return spec
+    try:
+        divisions = resolve_divisions(sides, spec.boundary.topology, mesh.pattern,
+                                      mesh.divisions, spacing, lattice)
+    except TrussError as error:
+        raise SpecError(str(error)) from None
+    return replace(spec, mesh=replace(mesh, divisions=divisions))
+
+
+def _patch_of(spec, sides, divisions, initial=None):
+    mesh = spec.mesh
+    return make_patch(sides, spec.boundary.topology, mesh.pattern, divisions,
+                      initial or mesh.initial, spacing=getattr(mesh, "spacing", None),
+                      lattice=getattr(mesh, "lattice", None))
 
 
 def build_network(patch, redistribution):
@@ -197,8 +219,8 @@ def solve_spec(spec, progress=None, cancel=None):
         patch, reference = static_patch(spec)
         return _solve(spec, patch, reference, progress, cancel)
     sides = build_sides(spec.boundary)
-    patch = make_patch(sides, spec.boundary.topology, spec.mesh.pattern, spec.mesh.divisions,
-                       spec.mesh.initial)
+    spec = resolved_mesh_spec(spec, sides)
+    patch = _patch_of(spec, sides, spec.mesh.divisions)
     if spec.flow.method == "two-phase":
         return _solve_two_phase(spec, sides, patch, progress, cancel)
     return _solve(spec, patch, None, progress, cancel)
@@ -223,8 +245,7 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     _check_length(spec, patch, network)
 
     def maker(divisions):
-        return make_patch(sides, spec.boundary.topology, spec.mesh.pattern, divisions,
-                          spec.mesh.initial)
+        return _patch_of(spec, sides, divisions)
     result = two_phase_form_finding(maker, spec.mesh.divisions, spec.flow.refine,
                                     list(spec.redistribution.families), flow_settings(spec),
                                     progress=_two_phase_progress(progress), cancel=cancel)
@@ -247,8 +268,7 @@ def _check_length(spec, patch, network):
         return
     start = patch
     if spec.mesh.initial == "origin" and patch.sides:
-        start = make_patch(patch.sides, patch.topology, spec.mesh.pattern, spec.mesh.divisions,
-                           "coons")
+        start = _patch_of(spec, patch.sides, spec.mesh.divisions, "coons")
     check_reachable_length(start, network, spec.redistribution.length, spec.units)
 
 
@@ -257,7 +277,8 @@ def _solution(spec, patch, network, result, reference, model, progress):
     if not np.isfinite(result.V).all():
         raise SolverError(f"{spec.name}: the solver diverged (non-finite vertices); lower "
                           "flow.time_step or redistribution.omega")
-    mesh = patch.mesh
+    from .outline_patch import settle_cell_splits
+    mesh = settle_cell_splits(patch, result.V, network).mesh
     report = build_report(
         name=spec.name, units=spec.units, V=result.V, F=mesh.F, edges=mesh.edges,
         network=network, mode=spec.redistribution.mode, target=spec.redistribution.length,

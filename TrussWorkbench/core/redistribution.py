@@ -42,6 +42,7 @@ class FlatCurves:
         self.offsets = np.concatenate([[0], np.cumsum(counts)])
         self.closed = np.array([bool(c.closed) for c in curves])
         self.side = np.array([int(c.side) for c in curves], dtype=np.int64)
+        self.end_ratio = np.array([float(getattr(c, "end_ratio", 1.0)) for c in curves])
         self.names = [f"{c.family}[{k}]" for k, c in enumerate(curves)]
 
 
@@ -136,6 +137,9 @@ class CurveSweep:
         pair = prescribed & (seg_count > 1)
         self._first = self.first_seg_of_curve[pair]
         self._last = self.last_seg_of_curve[pair]
+        # a curve may keep its ends in a ratio other than 1 (Curve.end_ratio); None: all 1
+        ratio = np.asarray(getattr(net, "end_ratio", np.ones(c)), dtype=np.float64)[pair]
+        self._end_ratio = ratio if (ratio != 1.0).any() else None
         # uniform open curves end with alpha = 0 (alpha(0) = alpha(L) = 0, eq. 6)
         self.zero_alpha = self.open_last & ~prescribed[curve_of_node]
         self.curve_of_node = curve_of_node
@@ -313,6 +317,9 @@ class CurveSweep:
         np.multiply(np.add.reduceat(h, self.first_seg_of_curve), self._inverse_count,
                     out=pool[S:-1])
         inc = pool.take(self._goal_index)
+        if self._end_ratio is not None:
+            inc[self._first] *= self._end_ratio
+            inc[self._last] /= self._end_ratio
         inc -= h
         inc *= self.omega
         if beta_inc is None and beta_mid is not None:

@@ -1,0 +1,111 @@
+"""Which patch lays out a boundary, and with how many cells: divisions or a member length.
+
+Two layouts share one entry point, :func:`layout_patch`:
+
+- the structured patches of core/patch.py (a four-sided disk's grid or diamond lattice, an
+  annulus), sized by ``divisions = (n, m)`` or by ``spacing = L`` through
+  :func:`divisions_for_spacing`;
+- the clipped diamond lattice of core/outline_patch.py for a disk of 3 to 8 sides (or a
+  four-sided disk when ``lattice = "clipped"`` is asked), sized by ``spacing`` alone.  Its
+  ``divisions`` are ``(k, k)``: the lattice at spacing / k, which is how the two-phase method
+  (core/two_phase.py, it multiplies divisions by ``refine``) gets its finer mesh of the same
+  domain.
+
+Lengths are in the sides' units.
+"""
+
+import numpy as np
+
+from .errors import MeshError
+
+LATTICES = ("structured", "clipped")
+MIN_SIDES, MAX_SIDES = 3, 8
+MAX_DIVISIONS = 2000
+RING_SAMPLES = 256
+
+
+def uses_clipped_lattice(topology, side_count, lattice=None):
+    """True when a disk is laid out by the clipped lattice: asked for, or not four sides."""
+    if topology != "disk":
+        return False
+    return lattice == "clipped" or side_count != 4
+
+
+def divisions_for_spacing(sides, topology, pattern, spacing):
+    """(n, m) cells of a structured patch whose members are about ``spacing`` long.
+
+    Args:
+        sides: the chained sides (a disk's four in loop order, or an annulus's two rings).
+        topology: "disk" | "annulus".
+        pattern: "grid" | "diamond" | "annulus".
+        spacing: the member length wanted (> 0).
+
+    A grid's rows and columns are members: n = round(W / L), m = round(H / L) with W the mean
+    length of sides 2 and 4 and H that of sides 1 and 3.  A diamond's members are the diagonals
+    of its half cells; square diamonds of diagonal L are W / 2n = L / sqrt(2) wide, so
+    n = round(W / (sqrt(2) L)).  An annulus has round(ring length / L) vertices around and
+    round(mean gap between the rings / L) cells across.
+
+    Raises:
+        MeshError: a spacing that is not a positive number, or one that needs more than
+            MAX_DIVISIONS cells.
+    """
+    spacing = _positive_spacing(spacing)
+    lengths = np.array([side.length for side in sides])
+    if topology == "annulus":
+        fractions = np.linspace(0.0, 1.0, RING_SAMPLES, endpoint=False)
+        gaps = np.linalg.norm(sides[0].points_at_fractions(fractions)[0]
+                              - sides[1].points_at_fractions(fractions)[0], axis=1)
+        cells = (max(3, round(lengths.mean() / spacing)), max(1, round(gaps.mean() / spacing)))
+    else:
+        width, height = 0.5 * (lengths[1] + lengths[3]), 0.5 * (lengths[0] + lengths[2])
+        member = spacing * np.sqrt(2.0) if pattern == "diamond" else spacing
+        cells = (max(1, round(width / member)), max(1, round(height / member)))
+    if max(cells) > MAX_DIVISIONS:
+        raise MeshError(f"mesh.spacing = {spacing:g} needs {cells[0]} x {cells[1]} cells (at "
+                        f"most {MAX_DIVISIONS} each); choose a longer spacing")
+    return tuple(int(c) for c in cells)
+
+
+def resolve_divisions(sides, topology, pattern, divisions=None, spacing=None, lattice=None):
+    """The divisions to hand to :func:`layout_patch`: the given ones, those of a spacing on a
+    structured patch, or (1, 1) for the clipped lattice (which needs the spacing)."""
+    if uses_clipped_lattice(topology, len(sides), lattice):
+        if spacing is None:
+            raise MeshError(f"mesh.divisions: a disk of {len(sides)} sides is laid out by member "
+                            "length; give mesh.spacing = L (the member length) instead")
+        _positive_spacing(spacing)
+        return (1, 1)
+    if spacing is not None:
+        return divisions_for_spacing(sides, topology, pattern, spacing)
+    if divisions is None:
+        raise MeshError("mesh: give mesh.divisions = [n, m] or mesh.spacing = L")
+    return tuple(divisions)
+
+
+def layout_patch(sides, topology, pattern, divisions, initial, spacing=None, lattice=None):
+    """The Patch of a boundary: structured at ``divisions``, or the clipped lattice at
+    ``spacing / divisions[0]`` (see the module docstring)."""
+    from . import patch as makers
+    if uses_clipped_lattice(topology, len(sides), lattice):
+        from .outline_patch import outline_patch
+        if spacing is None:
+            raise MeshError(f"mesh: a disk of {len(sides)} sides needs mesh.spacing = L")
+        refine = int(divisions[0]) if divisions is not None else 1
+        return outline_patch(sides, _positive_spacing(spacing) / refine, initial=initial,
+                             pattern=pattern)
+    if topology == "annulus":
+        return makers.annulus_patch(sides, divisions=tuple(divisions), initial=initial)
+    if pattern == "diamond":
+        return makers.diamond_patch(sides, divisions=tuple(divisions), initial=initial)
+    return makers.grid_patch(sides, divisions=tuple(divisions), initial=initial)
+
+
+def _positive_spacing(spacing):
+    try:
+        value = float(spacing)
+    except (TypeError, ValueError):
+        value = float("nan")
+    if isinstance(spacing, bool) or not (np.isfinite(value) and value > 0):
+        raise MeshError(f"mesh.spacing must be a positive length, got {spacing!r}")
+    return value

@@ -1,0 +1,142 @@
+"""The patch of a disk of any 3 to 8 sides: a clipped diamond lattice in a polygon domain.
+
+The outline's corners in plan make the parameter polygon (core/outline_domain.py); the lattice
+of members ``spacing`` long (scaled by the polygon's perimeter over the outline's, so that the
+boundary nodes come about ``spacing`` apart) is laid in it with its rows along side 1 and a
+node on corner 1, and clipped at the edges (core/clipped_lattice.py).  Boundary nodes sit on
+their side at the arclength fraction of their place on the polygon edge; inner nodes start on
+the mean-value map of the outline (``initial = "coons"``, the analogue of the Coons patch) or
+at the origin (the paper's S = 0).
+
+Families as the structured diamond patch: "diagonals" and "antidiagonals" (lattice lines from
+boundary to boundary, meeting at 60 degrees) and "boundary" (one curve per side, corner to
+corner).  The same sides and spacing give the same arrays bit for bit.
+"""
+
+import numpy as np
+
+from .boundary import DISK_SIDES, chain_sides
+from .clipped_lattice import clipped_lattice
+from .errors import MeshError
+from .mesh import SurfaceMesh
+from .network import Curve
+from .outline_domain import (MeanValueMap, check_simple_polygon, domain_polygon, outline_frame,
+                             polygon_perimeter)
+
+INITIAL_SHAPES = ("coons", "origin")
+MAX_VERTICES = 200_000
+CALIBRATION_TOLERANCE = 0.02
+
+
+def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outline"):
+    """The Patch of a disk of 3 to 8 sides (any order and direction) at member ``spacing``.
+
+    Raises:
+        BoundaryError: fewer than 3 or more than 8 sides, gaps, a crossing outline, or corners
+            that do not make a simple polygon in plan.
+        MeshError: a pattern other than diamond, a bad initial, a spacing that is not positive
+            or gives too many nodes.
+    """
+    if pattern != "diamond":
+        raise MeshError(f"{name}: a disk of {len(list(sides))} sides takes the diamond "
+                        f'lattice; set pattern = "diamond"')
+    if initial not in INITIAL_SHAPES:
+        raise MeshError(f"{name}: initial must be one of {', '.join(INITIAL_SHAPES)}, got "
+                        f"{initial!r}")
+    spacing = float(spacing)
+    if not (np.isfinite(spacing) and spacing > 0):
+        raise MeshError(f"mesh.spacing must be a positive length, got {spacing!r}")
+    sides = chain_sides(sides, count=DISK_SIDES)
+    frame = outline_frame(sides)
+    polygon = domain_polygon(sides, frame)
+    check_simple_polygon(polygon, [f"side {k + 1}" for k in range(len(sides))])
+    outline_length = float(sum(side.length for side in sides))
+    h = spacing * polygon_perimeter(polygon) / outline_length
+    area = 0.5 * abs(float(np.dot(polygon[:, 0], np.roll(polygon[:, 1], -1))
+                           - np.dot(np.roll(polygon[:, 0], -1), polygon[:, 1])))
+    if area / (0.433 * h * h) > MAX_VERTICES:
+        raise MeshError(f"mesh.spacing = {spacing:g} gives about {area / (0.433 * h * h):.3g} "
+                        f"nodes (at most {MAX_VERTICES}); choose a longer spacing")
+    lattice = clipped_lattice(polygon, h, polygon[1] - polygon[0], polygon[0])
+    # The mean-value start stretches the domain unevenly (arched sides are longer than their
+    # chords, the inside less so): one correction makes its inner members ``spacing`` long.
+    natural = _median_inner_member(lattice, MeanValueMap(sides, polygon))
+    if natural is not None and abs(natural / spacing - 1.0) > CALIBRATION_TOLERANCE:
+        h *= spacing / natural
+        lattice = clipped_lattice(polygon, h, polygon[1] - polygon[0], polygon[0])
+    n = len(lattice.points)
+    V = np.zeros((n, 3))
+    side_parameter = np.full(n, np.nan)
+    vertex_side = np.full(n, -1, dtype=np.int64)
+    for k, side in enumerate(sides):
+        on = np.flatnonzero(lattice.edge == k)
+        points, t = side.points_at_fractions(lattice.fraction[on])
+        t = np.where(lattice.fraction[on] <= 0.0, side.t0, t)
+        V[on], side_parameter[on], vertex_side[on] = points, t, k
+        V[on[lattice.corner[on]]] = side.start
+    vertex_side[lattice.corner] = -2
+    inner = lattice.edge < 0
+    if initial == "coons":
+        V[inner] = MeanValueMap(sides, polygon)(lattice.points[inner])
+    uv = lattice.points
+
+    def line(ids, family):
+        # the ends keep their layout's ratio: eq. 31's equal ends would shift each line along
+        # itself by half the difference and shear the lattice between neighbouring lines
+        first = np.linalg.norm(uv[ids[1]] - uv[ids[0]])
+        last = np.linalg.norm(uv[ids[-1]] - uv[ids[-2]])
+        return Curve(ids, False, family, -1, float(first / last))
+    families = {family: [line(ids, family) for ids in lattice.lines[family]]
+                for family in ("diagonals", "antidiagonals")}
+    families["boundary"] = [Curve(ids, False, "boundary", k)
+                            for k, ids in enumerate(lattice.boundary)]
+    from .patch import Patch
+    patch = Patch(SurfaceMesh(V, lattice.faces, name), lattice.points.copy(), families,
+                  list(sides), side_parameter, vertex_side, topology="disk", pattern="diamond")
+    patch.spacing = spacing
+    patch.clipped = True
+    return patch
+
+
+def settle_cell_splits(patch, V, network=None):
+    """After form finding at positions V (n, 3): flip the members of a clipped patch that lie
+    on no curve towards fatter triangles (core/cell_flips.py) and store the faces in
+    ``patch.mesh``.  Any other patch is left as it is."""
+    if not getattr(patch, "clipped", False):
+        return patch
+    from .cell_flips import flip_free_edges
+    fixed = np.zeros((0, 2), dtype=np.int64)
+    if network is not None:
+        fixed = np.asarray(network.nodes)[np.asarray(network.segments)]
+    F = flip_free_edges(np.asarray(V, dtype=np.float64), patch.mesh.F, fixed)
+    patch.mesh = SurfaceMesh(patch.mesh.V, F, patch.mesh.name)
+    return patch
+
+
+def _median_inner_member(lattice, mapping):
+    """Median length on the mean-value start of the lattice edges between inner nodes (None
+    when there are none)."""
+    inner = np.flatnonzero(lattice.edge < 0)
+    if len(inner) < 2:
+        return None
+    position = np.zeros((len(lattice.points), 3))
+    position[inner] = mapping(lattice.points[inner])
+    F = lattice.faces
+    edges = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    both = (lattice.edge[edges[:, 0]] < 0) & (lattice.edge[edges[:, 1]] < 0)
+    if not both.any():
+        return None
+    lengths = np.linalg.norm(position[edges[both, 0]] - position[edges[both, 1]], axis=1)
+    return float(np.median(lengths))
+
+
+def smallest_angles(V, F):
+    """(m,) smallest interior angle in degrees of each triangle F (m, 3) at positions V."""
+    P = V[F]
+    angles = []
+    for k in range(3):
+        a = P[:, (k + 1) % 3] - P[:, k]
+        b = P[:, (k + 2) % 3] - P[:, k]
+        cosine = (a * b).sum(axis=1) / (np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1))
+        angles.append(np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0))))
+    return np.min(angles, axis=0)
