@@ -86,17 +86,29 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
     return obj
 
 
-def make_patch(boundary, divisions=(10, 10), pattern="grid", initial="coons", name="Patch"):
+def make_patch(boundary, divisions=(10, 10), pattern="grid", initial="coons", name="Patch",
+               spacing=None, lattice="structured"):
     """The structured patch of a Boundary: pattern grid | diamond | annulus, initial coons |
-    origin; divisions (n, m): n cells across (annulus: around), m along sides 1/3."""
+    origin; divisions (n, m): n cells across (annulus: around), m along sides 1/3; or spacing
+    (mm), the member length that sets the cells instead (a disk of 3 or 5 to 8 sides needs it:
+    its clipped diamond lattice has members of that length); lattice "clipped" lays a
+    four-sided disk out the same way."""
     from .objects.patch import Patch
     divisions = _pair(divisions, "make_patch")
     obj = boundary.Document.addObject("Mesh::FeaturePython", name)
     Patch(obj)
     obj.Boundary = boundary
-    set_inputs(obj, "make_patch", [
-        ("Pattern", "pattern", pattern), ("DivisionsU", "divisions[0]", divisions[0]),
-        ("DivisionsV", "divisions[1]", divisions[1]), ("Initial", "initial", initial)])
+    rows = [("Pattern", "pattern", pattern), ("DivisionsU", "divisions[0]", divisions[0]),
+            ("DivisionsV", "divisions[1]", divisions[1]), ("Initial", "initial", initial),
+            ("Lattice", "lattice", lattice)]
+    if spacing is not None:
+        value = getattr(spacing, "Value", spacing)
+        if isinstance(value, (int, float)) and not value > 0:
+            boundary.Document.removeObject(obj.Name)
+            raise TrussError(f"make_patch: spacing must be a positive length in mm, got "
+                             f"{spacing!r}")
+        rows.append(("Spacing", "spacing", spacing))
+    set_inputs(obj, "make_patch", rows)
     _attach(obj, "patch")
     return obj
 

@@ -80,8 +80,10 @@ def build_document(doc, spec):
     boundary = make.make_boundary(doc, items, topology=spec.boundary.topology,
                                   tolerance=(spec.boundary.tolerance or 0.0) * k,
                                   formula_scale=k)
-    patch = make.make_patch(boundary, divisions=spec.mesh.divisions, pattern=spec.mesh.pattern,
-                            initial=spec.mesh.initial)
+    spacing = spec.mesh.spacing * k if spec.mesh.spacing else None
+    patch = make.make_patch(boundary, divisions=spec.mesh.divisions or (10, 10),
+                            pattern=spec.mesh.pattern, initial=spec.mesh.initial,
+                            spacing=spacing, lattice=spec.mesh.lattice or "structured")
     network = None
     if r.mode != "none":
         network = make.make_network(patch, families=list(r.families))

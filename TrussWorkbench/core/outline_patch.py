@@ -114,20 +114,21 @@ def settle_cell_splits(patch, V, network=None):
 
 
 def _median_inner_member(lattice, mapping):
-    """Median length on the mean-value start of the lattice edges between inner nodes (None
-    when there are none)."""
-    inner = np.flatnonzero(lattice.edge < 0)
-    if len(inner) < 2:
+    """Median length on the mean-value start of the lattice lines' segments between inner
+    nodes (None when there are none)."""
+    inner = lattice.edge < 0
+    pairs = [np.stack([ids[:-1], ids[1:]], axis=1) for family in lattice.lines.values()
+             for ids in family if len(ids) > 3]
+    if not pairs:
+        return None
+    pairs = np.concatenate(pairs)
+    pairs = pairs[inner[pairs[:, 0]] & inner[pairs[:, 1]]]
+    if not len(pairs):
         return None
     position = np.zeros((len(lattice.points), 3))
     position[inner] = mapping(lattice.points[inner])
-    F = lattice.faces
-    edges = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
-    both = (lattice.edge[edges[:, 0]] < 0) & (lattice.edge[edges[:, 1]] < 0)
-    if not both.any():
-        return None
-    lengths = np.linalg.norm(position[edges[both, 0]] - position[edges[both, 1]], axis=1)
-    return float(np.median(lengths))
+    return float(np.median(np.linalg.norm(position[pairs[:, 0]] - position[pairs[:, 1]],
+                                          axis=1)))
 
 
 def smallest_angles(V, F):

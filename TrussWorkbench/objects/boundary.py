@@ -2,10 +2,10 @@
 
 Each linked object (a Sketch, a Draft wire, a Part feature, or chosen sub-edges of one) gives
 its edges, sampled with ``edge.discretize`` at a fine deflection and joined end to end into
-pieces.  Four open pieces (or formula sides) are the four sides of a disk, chained in any order
-and direction by ``core.boundary.chain_sides``; any other set of pieces must join into one
-closed loop, which is split at four corners (the ``Corners`` the user lists, or the four
-sharpest turns).  An annulus takes two closed rings.
+pieces.  Three to eight open pieces (or formula sides) are the sides of a disk, chained in any
+order and direction by ``core.boundary.chain_sides``; any other set of pieces must join into one
+closed loop, which is split at its corners (the ``Corners`` the user lists, the ``Sides``
+sharpest turns, or every sharp turn; four equal arcs for a smooth loop).  An annulus takes two closed rings.
 
 The sampled sides are stored (``SidePoints``, doubles) so that everything downstream rebuilds
 the same core ``Side`` objects bit for bit, before and after a save: see ``boundary_sides``.
@@ -14,16 +14,17 @@ the same core ``Side`` objects bit for bit, before and after a save: see ``bound
 import numpy as np
 
 from .. import geometry
-from ..core.boundary import (RELATIVE_TOLERANCE, chain_rings, chain_sides, formula_side,
-                             polyline_side)
+from ..core.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings, chain_sides,
+                             formula_side, polyline_side)
 from ..core.errors import BoundaryError
-from ..core.loops import sharpest_corners, split_loop
+from ..core.loops import sharpest_corners, split_loop, turning_angles
 from ..core.pipeline import _snapped, snap_loop
 from .base import RESULTS, BaseProxy, Prop
 
 TYPE = "TrussBoundary"
 DEFLECTION_RATIO = 1e-5     # default sampling deflection, times the edges' bounding-box diagonal
 FORMULA_SAMPLES = 256       # points per formula side in the displayed wire
+SHARP_TURN = np.radians(30.0)   # a closed loop's corners: where it turns by more than this
 
 
 class Boundary(BaseProxy):
@@ -42,10 +43,13 @@ class Boundary(BaseProxy):
             Prop("App::PropertyFloat", "FormulaScale", "Inputs",
                  "Millimetres per formula unit (1000 when the formulas are in metres)", 1.0),
             Prop("App::PropertyEnumeration", "Topology", "Inputs",
-                 "disk: one loop of four sides; annulus: two closed rings", ["disk", "annulus"]),
+                 "disk: one loop of 3 to 8 sides; annulus: two closed rings", ["disk", "annulus"]),
             Prop("App::PropertyIntegerList", "Corners", "Inputs",
                  "Corner vertices (0-based, in loop order, 0 = the first linked edge's start) "
-                 "where one closed loop is split into four sides; empty: the sharpest turns"),
+                 "where one closed loop is split into 3 to 8 sides; empty: its sharp turns"),
+            Prop("App::PropertyInteger", "Sides", "Inputs",
+                 "Sides to split one closed loop into at its sharpest turns (3 to 8; 0: one "
+                 "side per sharp turn, four equal arcs for a smooth loop)", 0),
             Prop("App::PropertyInteger", "FirstSide", "Inputs",
                  "Which side is side 1 (0-based: linked pieces first, then formula sides)", 0),
             Prop("App::PropertyLength", "Tolerance", "Inputs",
@@ -72,7 +76,7 @@ class Boundary(BaseProxy):
         if obj.Topology == "annulus":
             chained = chain_rings(sides, tolerance=tolerance)
         else:
-            chained = chain_sides(sides, tolerance=tolerance)
+            chained = chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
         kinds, names, polylines = _loop_order(sides, kinds, names, chained)
         obj.SidePoints = geometry.vectors(np.concatenate(polylines)) if polylines else []
         obj.SideOffsets = np.concatenate([[0], np.cumsum([len(p) for p in polylines])]
@@ -114,7 +118,7 @@ def boundary_sides(obj):
     if obj.Topology == "annulus":
         rings = chain_rings(sides, tolerance=tolerance)
         return rings if tolerance is None else [_snapped(s, s.start, s.start) for s in rings]
-    loop = chain_sides(sides, tolerance=tolerance)
+    loop = chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
     return loop if tolerance is None else snap_loop(loop)
 
 
@@ -258,27 +262,54 @@ def _piece_tolerance(obj, pieces):
 
 def _disk_sides(obj, pieces, formula_count, tolerance):
     closed_count = sum(1 for _, closed, *_ in pieces if closed)
-    if not obj.Corners and closed_count == 0 and len(pieces) + formula_count == 4:
+    low, high = DISK_SIDES
+    given = len(pieces) + formula_count
+    if not obj.Corners and closed_count == 0 and not getattr(obj, "Sides", 0) and \
+            (given == 4 or formula_count):
+        if not low <= given <= high:
+            raise BoundaryError(f"{obj.Label}: a disk needs {low} to {high} sides, the links "
+                                f"give {len(pieces)} pieces and {formula_count} formulas; "
+                                "add or remove sides")
         return [p for p, *_ in pieces], [label for _, _, label, _ in pieces]
     if formula_count:
         raise BoundaryError(f"{obj.Label}: with formula sides the links must give the other "
-                            f"sides one piece each (4 in all), got {len(pieces)} linked pieces "
-                            f"and {formula_count} formulas")
+                            f"sides one piece each ({low} to {high} in all), got {len(pieces)} "
+                            f"linked pieces and {formula_count} formulas")
     loop, breaks, label = _one_loop(obj, pieces, tolerance)
+    corners = _loop_corners(obj, loop, breaks)
+    polylines = split_loop(loop, corners)
+    return polylines, [f"{label} {k + 1}/{len(corners)}" for k in range(len(corners))]
+
+
+def _loop_corners(obj, loop, breaks):
+    """Where one closed loop is cut into sides: the listed Corners, the Sides sharpest turns,
+    or every sharp turn (SHARP_TURN); a smooth loop is cut into four equal arcs."""
+    low, high = DISK_SIDES
     if obj.Corners:
         corners = sorted(set(int(c) for c in obj.Corners))
-        if len(corners) != 4 or not all(0 <= c < len(breaks) for c in corners):
-            raise BoundaryError(f"{obj.Label}: Corners must list 4 different vertex indices "
-                                f"between 0 and {len(breaks) - 1} (the loop's vertices), "
-                                f"got {list(obj.Corners)}")
-        corners = [breaks[c] for c in corners]
-    else:
-        corners = sharpest_corners(loop, 4)
-        if len(corners) < 4:
-            raise BoundaryError(f"{obj.Label}: the loop has fewer than 4 points to put corners "
-                                "on; link finer edges or list Corners")
-    polylines = split_loop(loop, corners)
-    return polylines, [f"{label} {k + 1}/4" for k in range(4)]
+        if not low <= len(corners) <= high or not all(0 <= c < len(breaks) for c in corners):
+            raise BoundaryError(f"{obj.Label}: Corners must list {low} to {high} different "
+                                f"vertex indices between 0 and {len(breaks) - 1} (the loop's "
+                                f"vertices), got {list(obj.Corners)}")
+        return [breaks[c] for c in corners]
+    wanted = int(getattr(obj, "Sides", 0))
+    if wanted and not low <= wanted <= high:
+        raise BoundaryError(f"{obj.Label}: Sides must be {low} to {high} (or 0: automatic), "
+                            f"got {wanted}")
+    if not wanted:
+        sharp = np.flatnonzero(turning_angles(loop) > SHARP_TURN)
+        if len(sharp) > high:
+            raise BoundaryError(f"{obj.Label}: the loop turns sharply at {len(sharp)} points, "
+                                f"more than {high} sides; set Sides ({low} to {high}) or list "
+                                "Corners")
+        if len(sharp) >= low:
+            return sorted(int(c) for c in sharp)
+        wanted = 4
+    corners = sharpest_corners(loop, wanted)
+    if len(corners) < wanted:
+        raise BoundaryError(f"{obj.Label}: the loop has fewer than {wanted} points to put "
+                            "corners on; link finer edges or list Corners")
+    return corners
 
 
 def _one_loop(obj, pieces, tolerance):

@@ -12,6 +12,7 @@ result untouched.
 """
 
 from ..core.errors import SolverError
+from ..core.outline_patch import settle_cell_splits
 from ..core.pipeline import check_reachable_length
 from .base import BaseProxy, Prop, check_type, require_link
 from .network import TYPE as NETWORK_TYPE, build_network
@@ -63,6 +64,7 @@ class FormFinding(BaseProxy):
         else:
             result, reference = solving.run(obj, patch, network, settings), None
             extra = {}
+        patch = settle_cell_splits(patch, result.V, network)   # clipped lattices only
         solving.write_results(obj, result, patch.mesh.F, network, settings, key,
                               reference=reference, **extra)
         return _summary(obj)

@@ -7,6 +7,7 @@ bit, so nothing but the displayed initial mesh is stored here.
 
 from ..core import patch as makers
 from ..core.errors import MeshError
+from ..core.layout import LATTICES, layout_patch, resolve_divisions, uses_clipped_lattice
 from .. import geometry
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .boundary import TYPE as BOUNDARY_TYPE, boundary_sides
@@ -29,6 +30,12 @@ class Patch(BaseProxy):
                  "Cells across, between sides 1 and 3 (annulus: around)", (10, 1, 10000, 1)),
             Prop("App::PropertyIntegerConstraint", "DivisionsV", "Inputs",
                  "Cells along sides 1 and 3 (annulus: across)", (10, 1, 10000, 1)),
+            Prop("App::PropertyLength", "Spacing", "Inputs",
+                 "Member length that sets the cells instead of DivisionsU/V (0: use the "
+                 "divisions); a disk of 3 or 5 to 8 sides needs it", 0.0),
+            Prop("App::PropertyEnumeration", "Lattice", "Inputs",
+                 "structured: the four-sided patches; clipped: the diamond lattice clipped at "
+                 "the outline (always for 3 or 5 to 8 sides; needs Spacing)", list(LATTICES)),
             Prop("App::PropertyEnumeration", "Initial", "Inputs",
                  "coons: the Coons patch of the sides; origin: the paper's S = 0", INITIALS),
             Prop("App::PropertyInteger", "VertexCount", RESULTS, "Vertices of the patch mesh"),
@@ -45,20 +52,50 @@ class Patch(BaseProxy):
         obj.VertexCount, obj.FaceCount = mesh.vertex_count, mesh.face_count
         obj.EdgeCount = len(mesh.edges)
         obj.Families = sorted(patch.families)
-        return (f"OK: {obj.Pattern} {obj.DivisionsU} x {obj.DivisionsV}, {mesh.vertex_count} "
-                f"vertices, {len(mesh.edges)} edges, {mesh.face_count} faces")
+        if getattr(patch, "clipped", False):
+            layout = f"{obj.Pattern} lattice of {obj.Spacing.Value:g} mm members"
+        else:
+            cells = divisions(obj)
+            layout = f"{obj.Pattern} {cells[0]} x {cells[1]}"
+        return (f"OK: {layout}, {mesh.vertex_count} vertices, {len(mesh.edges)} edges, "
+                f"{mesh.face_count} faces")
+
+
+def _spacing(obj):
+    value = float(obj.Spacing.Value) if hasattr(obj, "Spacing") else 0.0
+    return value if value > 0 else None
+
+
+def _lattice(obj):
+    return getattr(obj, "Lattice", "structured")
+
+
+def _inputs(obj):
+    boundary = check_type(obj, require_link(obj, "Boundary", "Boundary"), (BOUNDARY_TYPE,),
+                          "Boundary")
+    return boundary, boundary_sides(boundary)
 
 
 def divisions(obj):
-    return (int(obj.DivisionsU), int(obj.DivisionsV))
+    """The divisions of the patch: DivisionsU/V, or those the Spacing gives (core/layout.py:
+    (1, 1) for the clipped lattice of a disk that is not four-sided)."""
+    given = (int(obj.DivisionsU), int(obj.DivisionsV))
+    spacing = _spacing(obj)
+    if spacing is None:
+        return given
+    boundary, sides = _inputs(obj)
+    return resolve_divisions(sides, boundary.Topology, obj.Pattern, given, spacing,
+                             _lattice(obj))
 
 
 def patch_maker(obj):
     """callable(divisions) -> core Patch with this object's boundary, pattern and initial."""
-    boundary = check_type(obj, require_link(obj, "Boundary", "Boundary"), (BOUNDARY_TYPE,),
-                          "Boundary")
-    sides, pattern, initial = boundary_sides(boundary), obj.Pattern, obj.Initial
-    return lambda cells: makers.MAKERS[pattern](sides, tuple(cells), initial)
+    boundary, sides = _inputs(obj)
+    pattern, initial, spacing = obj.Pattern, obj.Initial, _spacing(obj)
+    topology = boundary.Topology
+    lattice = _lattice(obj)
+    return lambda cells: layout_patch(sides, topology, pattern, tuple(cells), initial,
+                                      spacing=spacing, lattice=lattice)
 
 
 def build_patch(obj, refine=1, initial=None):
@@ -67,15 +104,27 @@ def build_patch(obj, refine=1, initial=None):
     Raises:
         TrussError: no valid Boundary, a pattern that does not fit the topology, bad divisions.
     """
-    boundary = check_type(obj, require_link(obj, "Boundary", "Boundary"), (BOUNDARY_TYPE,),
-                          "Boundary")
-    sides = boundary_sides(boundary)
+    boundary, sides = _inputs(obj)
     pattern = obj.Pattern
     if (boundary.Topology == "annulus") != (pattern == "annulus"):
         raise MeshError(f"{obj.Label}: pattern {pattern} does not fit the {boundary.Topology} "
                         f"boundary {boundary.Label}; use "
                         f"{'annulus' if boundary.Topology == 'annulus' else 'grid or diamond'}")
+    spacing = _spacing(obj)
+    if uses_clipped_lattice(boundary.Topology, len(sides), _lattice(obj)) and spacing is None:
+        raise MeshError(f"{obj.Label}: the boundary {boundary.Label} has {len(sides)} sides "
+                        f"({_lattice(obj)} lattice); such a disk is laid out by member length: "
+                        "set Spacing (mm)")
     initial = initial or obj.Initial
-    if refine > 1:
-        return makers.refine_patch(pattern, sides, divisions(obj), refine, initial=initial)
-    return makers.MAKERS[pattern](sides, divisions(obj), initial)
+    cells = divisions(obj)
+    if uses_clipped_lattice(boundary.Topology, len(sides), _lattice(obj)) and \
+            pattern != "diamond":
+        raise MeshError(f"{obj.Label}: a disk of {len(sides)} sides takes the diamond lattice; "
+                        "set Pattern to diamond")
+    if spacing is None and refine <= 1:
+        return makers.MAKERS[pattern](sides, cells, initial)
+    if spacing is None:
+        return makers.refine_patch(pattern, sides, cells, refine, initial=initial)
+    return layout_patch(sides, boundary.Topology, pattern,
+                        (cells[0] * refine, cells[1] * refine), initial, spacing=spacing,
+                        lattice=_lattice(obj))

@@ -92,8 +92,9 @@ def test_the_table_and_the_bad_specs_match():
 
 # The issue's list of bad inputs: each must have at least one row (matched in the first column).
 ISSUE_CASES = {
-    "open boundary": r"open boundary", "gap": r"\bgap\b", "fewer sides": r"fewer than four",
-    "more sides": r"more than four", "crossing sides": r"sides that cross",
+    "open boundary": r"open boundary", "gap": r"\bgap\b",
+    "fewer sides": r"fewer than (four|three)", "more sides": r"more than (four|eight)",
+    "crossing sides": r"sides that cross",
     "zero divisions": r"zero divisions", "negative divisions": r"negative divisions",
     "zero omega": r"zero omega", "negative omega": r"negative omega",
     "zero length": r"zero target length", "negative length": r"negative target length",

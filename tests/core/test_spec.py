@@ -233,7 +233,7 @@ def test_bad_values_name_the_key(tmp_path, old, new, words):
     ('name = "small"', 'name = "small"\ncolour = "red"',
      "unknown key `colour`; allowed keys in the top level: name, description, units"),
     ("[mesh]\n", "[mesh]\nsize = 3\n",
-     "unknown key `mesh.size`; allowed keys in [mesh]: divisions, pattern, initial"),
+     "unknown key `mesh.size`; allowed keys in [mesh]: divisions, pattern, initial, spacing, lattice"),
     ("[flow]\n", "[flow]\ntau = 3\n", "unknown key `flow.tau`; allowed keys in [flow]: model"),
     ("[redistribution]\n", "[redistribution]\nspeed = 3\n",
      "unknown key `redistribution.speed`; allowed keys in [redistribution]: mode, omega"),
@@ -265,7 +265,11 @@ def test_structural_errors(tmp_path):
     no_mesh = edited("[mesh]\ndivisions = [11, 6]\npattern = \"diamond\"\n", "")
     assert "missing required key `mesh`" in error_of(tmp_path, no_mesh)
     three_sides = BASE.replace("[[boundary.sides]]\npoints = [[0, 1, 0], [1, 1, 0]]\n\n", "")
-    assert "a disk needs 4 sides, got 3" in error_of(tmp_path, three_sides)
+    assert "a disk of 3 sides is laid out by member length; give mesh.spacing" in \
+        error_of(tmp_path, three_sides)
+    two_sides = three_sides.replace("[[boundary.sides]]\npoints = [[0, 0, 0], [1, 0, 0]]\n\n",
+                                    "")
+    assert "boundary.sides: a disk needs 3 to 8 sides, got 2" in error_of(tmp_path, two_sides)
     top_mesh = "mesh = 3\n" + no_mesh
     assert "`mesh` must be a table" in error_of(tmp_path, top_mesh)
     uniform_with_length = edited('mode = "length"', 'mode = "uniform"')

@@ -66,10 +66,18 @@ def set_formula(boundary, axis, index, text):
     setattr(boundary, f"Formula{axis}", values)
 
 
-def drop_last_formula(boundary):
+def drop_last_formula(boundary, keep=3):
     for axis in "XYZ":
-        setattr(boundary, f"Formula{axis}", list(getattr(boundary, f"Formula{axis}"))[:3])
-    boundary.FormulaRange = list(boundary.FormulaRange)[:6]
+        setattr(boundary, f"Formula{axis}", list(getattr(boundary, f"Formula{axis}"))[:keep])
+    boundary.FormulaRange = list(boundary.FormulaRange)[:2 * keep]
+
+
+def make_triangle(boundary):
+    """Three formula sides that close (a triangle of 1 m sides, in metres)."""
+    boundary.FormulaX = ["t", "1 - 0.5*t", "0.5 - 0.5*t"]
+    boundary.FormulaY = ["0", "0.866*t", "0.866 - 0.866*t"]
+    boundary.FormulaZ = ["0", "0", "0"]
+    boundary.FormulaRange = [0.0, 1.0] * 3
 
 
 def add_formula(boundary, side):
@@ -83,10 +91,12 @@ def add_formula(boundary, side):
 CASES = {
     "gap": (lambda c: set_formula(c.boundary, "X", 2, "1.01 - 0.05*(2*t-1)^2 + 0.05"),
             "boundary", ["side 3", "10 apart"]),
-    "three_sides": (lambda c: drop_last_formula(c.boundary), "boundary", ["4", "3 formulas"]),
-    "five_sides": (lambda c: add_formula(c.boundary, {"x": "t", "y": "2", "z": "0",
-                                                      "range": [0, 1]}),
-                   "boundary", ["4", "5 formulas"]),
+    "two_sides": (lambda c: drop_last_formula(c.boundary, 2), "boundary",
+                  ["3 to 8", "2 formulas"]),
+    "three_sides": (lambda c: make_triangle(c.boundary), "patch", ["3 sides", "Spacing"]),
+    "nine_sides": (lambda c: [add_formula(c.boundary, {"x": "t", "y": f"{k + 2}", "z": "0",
+                                                       "range": [0, 1]}) for k in range(5)],
+                   "boundary", ["3 to 8", "9 formulas"]),
     "expression_import": (lambda c: set_formula(c.boundary, "X", 0,
                                                 "__import__('os').system('true')"),
                           "boundary", ["formula 1 x", "not allowed"]),
