@@ -214,21 +214,30 @@ def _assemble(polygon, h, nodes, state, entries, pieces, shape):
 
 
 def _merge(position, priority, perimeter, gap):
-    """entry -> representative entry: greedy clusters along the perimeter (cyclic, starting at
-    corner 0, whose entry is 0) of span below ``gap``; the highest priority represents."""
-    order = np.argsort(position, kind="stable")
-    clusters, current = [], [int(order[0])]
-    for e in order[1:]:
-        if position[e] - position[current[0]] < gap:
-            current.append(int(e))
+    """entry -> representative entry.  Entries within ``gap`` of a corner (priority 3) along
+    the perimeter join that corner; the others form greedy clusters of span below ``gap``
+    between the corners, represented by their highest priority."""
+    position = np.asarray(position, dtype=np.float64)
+    corners = [e for e in range(len(position)) if priority[e] == 3]
+    corner_at = np.array([position[c] for c in corners])
+    representative = {c: c for c in corners}
+    free = []
+    for e in np.argsort(position, kind="stable").tolist():
+        if e in representative:
+            continue
+        apart = np.abs(corner_at - position[e])
+        apart = np.minimum(apart, perimeter - apart)
+        nearest = int(np.argmin(apart))
+        if apart[nearest] < gap:
+            representative[e] = corners[nearest]
         else:
-            clusters.append(current)
-            current = [int(e)]
-    clusters.append(current)
-    if len(clusters) > 1 and position[clusters[0][0]] + perimeter - position[clusters[-1][0]] \
-            < gap:
-        clusters[0] = clusters.pop() + clusters[0]
-    representative = {}
+            free.append(e)
+    clusters = []
+    for e in free:
+        if clusters and position[e] - position[clusters[-1][0]] < gap:
+            clusters[-1].append(e)
+        else:
+            clusters.append([e])
     for cluster in clusters:
         best = max(cluster, key=lambda e: (priority[e], -e))
         for e in cluster:

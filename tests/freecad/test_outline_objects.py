@@ -1,0 +1,96 @@
+"""Outlines of 3 to 8 sides in FreeCAD (issue 16): `run` on the four outline specs, and the
+document chain built from sketches (a closed five-edge sketch is five sides, not four)."""
+
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+from TrussWorkbench.freecad_path import ensure_freecad
+
+FreeCAD = ensure_freecad()
+
+import TrussWorkbench as tw  # noqa: E402
+from TrussWorkbench.geometry import as_array  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+OUTLINES = os.path.join(ROOT, "tests", "data", "outlines")
+PYTHON = "/usr/bin/python3"
+
+
+@pytest.mark.parametrize("name", ["triangle", "pentagon", "hexagon", "l_shape"])
+def test_run_builds_the_document_and_the_prescribed_members_are_exact(name, tmp_path):
+    out = tmp_path / name
+    result = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run",
+                             os.path.join(OUTLINES, f"{name}.toml"), "--out", str(out)],
+                            capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    report = json.loads((out / f"{name}-report.json").read_text())
+    rows = {row["name"]: row for row in report["families"]}
+    for family in ("diagonals", "antidiagonals"):
+        assert rows[family]["members"] > 10
+        assert rows[family]["max_rel_dev"] < 1e-9, rows[family]
+        assert abs(rows[family]["mean"] - 1.0) < 1e-9    # metres, as the spec
+    assert (out / f"{name}.step").stat().st_size > 0
+
+
+def regular(count, radius, phase=np.pi / 2):
+    angles = phase + 2 * np.pi * np.arange(count) / count
+    return [(radius * np.cos(a), radius * np.sin(a)) for a in angles]
+
+
+def chain(doc, boundary, spacing):
+    patch = tw.make_patch(boundary, pattern="diamond", spacing=spacing)
+    network = tw.make_network(patch)
+    solver = tw.make_form_finding(patch, network, mode="length", length=spacing, omega=800,
+                                  steps=300, method="two-phase", refine=2)
+    doc.recompute()
+    for obj in (boundary, patch, network, solver):
+        assert obj.isValid() and obj.Status.startswith("OK"), (obj.Label, obj.Status)
+    return patch, network, solver
+
+
+def test_a_closed_five_edge_sketch_is_a_pentagon(doc, build):
+    sketch = build.polygon_sketch(doc, regular(5, 5000.0), "Pentagon")
+    doc.recompute()
+    boundary = tw.make_boundary(doc, [sketch])
+    patch, network, solver = chain(doc, boundary, 1000.0)
+    assert boundary.SideCount == 5
+    corners = as_array(boundary.CornerPoints)[:, :2]
+    expected = np.array(regular(5, 5000.0))
+    assert max(np.min(np.linalg.norm(expected - c, axis=1)) for c in corners) < 1e-6
+    assert "lattice of 1000 mm members" in patch.Status
+    assert list(network.Families) == ["diagonals", "antidiagonals", "boundary"]
+    names = list(solver.FamilyNames)
+    for family in ("diagonals", "antidiagonals"):
+        k = names.index(family)
+        assert solver.FamilyMembers[k] > 10
+        assert solver.FamilyMaxRelDev[k] < 1e-9
+        assert abs(solver.FamilyMean[k] - 1000.0) < 1e-6
+
+
+def test_three_line_sketches_in_space_are_a_triangle(doc, build):
+    corners = [(0.0, 0.0, 0.0), (8000.0, 0.0, 1000.0), (4000.0, 6928.2, 0.0)]
+    sides = [build.line_sketch(doc, corners[k], corners[(k + 1) % 3], f"Side{k}")
+             for k in (2, 0, 1)]                                  # any order
+    doc.recompute()
+    boundary = tw.make_boundary(doc, sides)
+    chain(doc, boundary, 1000.0)
+    assert boundary.SideCount == 3
+
+
+def test_a_two_sided_boundary_is_refused_and_a_patch_without_spacing_says_so(doc, build):
+    sketch = build.polygon_sketch(doc, regular(3, 5000.0), "Triangle")
+    doc.recompute()
+    boundary = tw.make_boundary(doc, [sketch])
+    patch = tw.make_patch(boundary, pattern="diamond")
+    doc.recompute()
+    assert boundary.isValid() and boundary.SideCount == 3
+    assert not patch.isValid()
+    assert "set Spacing" in patch.Status
+    boundary.Sides = 2
+    doc.recompute()
+    assert not boundary.isValid()
+    assert "Sides must be 3 to 8" in boundary.Status
