@@ -109,6 +109,12 @@ def _boundary_macro(items):
 
 
 def _patch_macro(boundary):
+    if getattr(boundary, "Topology", "disk") == "disk" and getattr(boundary, "SideCount", 4) \
+            not in (0, 4):
+        # a disk of 3 or 5 to 8 sides is laid out by member length: about 40 along the loop
+        spacing = float(f"{boundary.BoundaryLength.Value / 40.0:.2g}")
+        return [f"tw.make_patch({ref(boundary)}, pattern='diamond', spacing={spacing!r})",
+                RECOMPUTE]
     return [f"tw.make_patch({ref(boundary)})", RECOMPUTE]
 
 
