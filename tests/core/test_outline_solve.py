@@ -64,3 +64,19 @@ def test_the_truss_covers_the_outline_once(solved):
     assert len(loops) == 1
     on_sides = np.flatnonzero(solution.patch.vertex_side != -1)
     assert sorted(loops[0]) == sorted(on_sides.tolist())
+
+
+@pytest.mark.parametrize("name", sorted(FINE_AREA))
+def test_with_the_boundary_curves_the_sides_are_uniform_and_the_lattice_still_exact(name):
+    """The network of the issue: the diagonals, the antidiagonals and the boundary as one curve
+    per side (uniform, its nodes gliding along the side)."""
+    from dataclasses import replace
+    spec = load_spec(os.path.join(OUTLINES, f"{name}.toml"))
+    families = ("diagonals", "antidiagonals", "boundary")
+    spec = replace(spec, redistribution=replace(spec.redistribution, families=families))
+    solution = solve_spec(spec)
+    rows = {row["name"]: row for row in solution.report["families"]}
+    assert rows["diagonals"]["max_rel_dev"] < 1e-9 and rows["antidiagonals"]["max_rel_dev"] < 1e-9
+    assert rows["boundary"]["max_rel_dev"] < 1e-6, rows["boundary"]      # equal on each side
+    assert len(solution.patch.families["boundary"]) == len(solution.patch.sides)
+    assert smallest_angles(solution.V, solution.F).min() >= 15.0
