@@ -10,15 +10,12 @@ Keys (defaults in brackets; examples/*.toml use them all):
     name [file stem], description, units = mm | cm | m [mm]
     [boundary]  topology = disk | annulus [disk], tolerance [core default, 1e-6 x size]
                 [[boundary.sides]]: x, y, z (formulas in t), range = [t0, t1]; or
-                points = [[x, y, z], ...]; name.  A disk has 3 to 8 sides, an annulus 2
-                rings.
+                points = [[x, y, z], ...]; name.  Disk: 3 to 8 sides; annulus: 2 rings.
     [surface]   (flow.model = static, instead of [boundary]) bezier = rows of [x, y, z]
                 control points, or file = *.obj|off|ply|stl (a mesh, read by OpenMesh) or
                 *.step|stp (a face; `run` only: STEP carries its own unit); samples [4]
-    [mesh]      divisions = [n, m] or spacing = L (the member length; required for a disk
-                that is not four-sided), pattern = grid | diamond (annulus: annulus) [grid],
-                initial = coons | origin [coons], lattice = structured | clipped [structured
-                for four sides; a disk of 3 or 5 to 8 sides is always clipped]
+    [mesh]      divisions = [n, m] or spacing = L (spec_layout.py), pattern = grid | diamond
+                (annulus: annulus) [grid], initial = coons | origin [coons], lattice
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
                 (two-phase only), time_step [6.25e-3], steps [800], tolerance [0]
     [redistribution]  mode = none | uniform | length [none], omega (required unless none),
@@ -38,9 +35,8 @@ import re
 import tomllib
 from dataclasses import dataclass
 
-from .core.boundary import DISK_SIDES
 from .core.errors import SpecError, TrussError
-from .core.layout import LATTICES
+from .spec_layout import check_layout_pattern, check_side_count, layout_keys
 
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 TOPOLOGIES = ("disk", "annulus")
@@ -359,11 +355,7 @@ def _boundary(table, where):
     raw = r.raw("sides", _REQUIRED)
     if not isinstance(raw, list) or not all(isinstance(s, dict) for s in raw):
         r.fail("boundary.sides must be an array of tables ([[boundary.sides]])")
-    if topology == "disk" and not DISK_SIDES[0] <= len(raw) <= DISK_SIDES[1]:
-        r.fail(f"boundary.sides: a disk needs {DISK_SIDES[0]} to {DISK_SIDES[1]} sides, got "
-               f"{len(raw)}")
-    if topology == "annulus" and len(raw) != 2:
-        r.fail(f"boundary.sides: an annulus needs 2 closed rings, got {len(raw)}")
+    check_side_count(r, topology, len(raw))
     sides = tuple(_side(side, index + 1, where) for index, side in enumerate(raw))
     return BoundarySpec(topology, sides, tolerance)
 
@@ -411,35 +403,11 @@ def _checked_formula(text, key, where, t_range=None):
 
 def _mesh(table, where, topology, side_count=4, static=False):
     r = _Reader(table, "mesh", where, MESH_KEYS)
-    lattice = r.choice("lattice", LATTICES, None) if r.has("lattice") else None
-    clipped = topology == "disk" and (side_count != 4 or lattice == "clipped")
-    if r.has("spacing") and r.has("divisions"):
-        r.fail("mesh: give either mesh.divisions = [n, m] or mesh.spacing = L (the member "
-               "length), not both")
-    if lattice is not None and topology != "disk":
-        r.fail("mesh.lattice is for a disk; remove it")
-    if static and r.has("spacing"):
-        r.fail("mesh.spacing needs a [boundary]; give mesh.divisions = [n, m] for a [surface]")
-    divisions = spacing = None
-    if r.has("spacing"):
-        spacing = r.number("spacing", positive=True)
-    elif clipped:
-        r.fail(f"mesh.divisions: a disk of {side_count} sides is laid out by member length; "
-               "give mesh.spacing = L instead")
-    else:
-        divisions = r.raw("divisions", _REQUIRED)
-        if (not isinstance(divisions, list) or len(divisions) != 2
-                or not all(isinstance(d, int) and not isinstance(d, bool) and d > 0
-                           for d in divisions)):
-            r.fail(f"mesh.divisions must be two positive integers, got {divisions!r}")
-        if max(divisions) > MAX_DIVISIONS:
-            r.fail(f"mesh.divisions must be at most {MAX_DIVISIONS} each, got {divisions!r}")
-        divisions = tuple(divisions)
+    divisions, spacing, lattice, clipped = layout_keys(r, topology, side_count, static,
+                                                       MAX_DIVISIONS, _REQUIRED)
     patterns = PATTERNS[topology]
     pattern = r.choice("pattern", patterns, patterns[0])
-    if clipped and pattern != "diamond":
-        r.fail(f'mesh.pattern: a disk of {side_count} sides (or lattice = "clipped") takes the '
-               'diamond lattice; set pattern = "diamond"')
+    check_layout_pattern(r, clipped, side_count, pattern)
     initial = r.choice("initial", INITIALS, "coons")
     return MeshSpec(divisions, pattern, initial, spacing, lattice)
 

@@ -5,7 +5,8 @@ its edges, sampled with ``edge.discretize`` at a fine deflection and joined end 
 pieces.  Three to eight open pieces (or formula sides) are the sides of a disk, chained in any
 order and direction by ``core.boundary.chain_sides``; any other set of pieces must join into one
 closed loop, which is split at its corners (the ``Corners`` the user lists, the ``Sides``
-sharpest turns, or every sharp turn; four equal arcs for a smooth loop).  An annulus takes two closed rings.
+sharpest turns, or every sharp turn; four equal arcs for a smooth loop).  An annulus takes two
+closed rings.
 
 The sampled sides are stored (``SidePoints``, doubles) so that everything downstream rebuilds
 the same core ``Side`` objects bit for bit, before and after a save: see ``boundary_sides``.

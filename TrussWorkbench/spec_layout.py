@@ -1,0 +1,52 @@
+"""The [mesh] keys that choose a layout by member length (issue 16), checked for spec.py.
+
+``spacing = L`` replaces ``divisions`` (core/layout.py turns it into divisions for the
+structured patches); a disk that is not four-sided, or ``lattice = "clipped"``, is laid out by
+the clipped diamond lattice and needs the spacing and the diamond pattern.
+"""
+
+from .core.boundary import DISK_SIDES
+from .core.layout import LATTICES
+
+
+def layout_keys(reader, topology, side_count, static, max_divisions, required):
+    """(divisions or None, spacing or None, lattice or None, clipped) of a [mesh] table;
+    ``reader`` is spec.py's _Reader of that table (its ``fail`` raises the SpecError),
+    ``required`` its marker of a required key."""
+    lattice = reader.choice("lattice", LATTICES, None) if reader.has("lattice") else None
+    clipped = topology == "disk" and (side_count != 4 or lattice == "clipped")
+    if reader.has("spacing") and reader.has("divisions"):
+        reader.fail("mesh: give either mesh.divisions = [n, m] or mesh.spacing = L (the member "
+                    "length), not both")
+    if lattice is not None and topology != "disk":
+        reader.fail("mesh.lattice is for a disk; remove it")
+    if static and reader.has("spacing"):
+        reader.fail("mesh.spacing needs a [boundary]; give mesh.divisions = [n, m] for a "
+                    "[surface]")
+    if reader.has("spacing"):
+        return None, reader.number("spacing", positive=True), lattice, clipped
+    if clipped:
+        reader.fail(f"mesh.divisions: a disk of {side_count} sides is laid out by member "
+                    "length; give mesh.spacing = L instead")
+    divisions = reader.raw("divisions", required)
+    if (not isinstance(divisions, list) or len(divisions) != 2
+            or not all(isinstance(d, int) and not isinstance(d, bool) and d > 0
+                       for d in divisions)):
+        reader.fail(f"mesh.divisions must be two positive integers, got {divisions!r}")
+    if max(divisions) > max_divisions:
+        reader.fail(f"mesh.divisions must be at most {max_divisions} each, got {divisions!r}")
+    return tuple(divisions), None, lattice, clipped
+
+
+def check_side_count(reader, topology, count):
+    low, high = DISK_SIDES
+    if topology == "disk" and not low <= count <= high:
+        reader.fail(f"boundary.sides: a disk needs {low} to {high} sides, got {count}")
+    if topology == "annulus" and count != 2:
+        reader.fail(f"boundary.sides: an annulus needs 2 closed rings, got {count}")
+
+
+def check_layout_pattern(reader, clipped, side_count, pattern):
+    if clipped and pattern != "diamond":
+        reader.fail(f'mesh.pattern: a disk of {side_count} sides (or lattice = "clipped") takes '
+                    'the diamond lattice; set pattern = "diamond"')
