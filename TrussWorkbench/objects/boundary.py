@@ -2,9 +2,9 @@
 
 Each linked object (a Sketch, a Draft wire, a Part feature, or chosen sub-edges of one) gives
 its edges, sampled with ``edge.discretize`` at a fine deflection and joined end to end into
-pieces.  Three to eight open pieces (or formula sides) are the sides of a disk, chained in any
-order and direction by ``core.boundary.chain_sides``; any other set of pieces must join into one
-closed loop, which is split at its corners (the ``Corners`` the user lists, the ``Sides``
+pieces.  Four open pieces (or pieces and formula sides, 3 to 8 in all) are the sides of a disk,
+chained in any order and direction by ``core.boundary.chain_sides``; any other set of pieces
+must join into one closed loop, which is split at its corners (the ``Corners`` the user lists, the ``Sides``
 sharpest turns, or every sharp turn; four equal arcs for a smooth loop).  An annulus takes two
 closed rings.
 

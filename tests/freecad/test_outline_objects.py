@@ -94,3 +94,19 @@ def test_a_two_sided_boundary_is_refused_and_a_patch_without_spacing_says_so(doc
     doc.recompute()
     assert not boundary.isValid()
     assert "Sides must be 3 to 8" in boundary.Status
+
+
+@pytest.mark.parametrize("name", ["triangle", "l_shape"])
+def test_run_and_solve_give_the_same_truss(name, tmp_path):
+    """The document path (mm, FreeCAD objects) and the core alone (m) lay the same lattice."""
+    from TrussWorkbench.core.pipeline import solve_spec
+    from TrussWorkbench.spec import load_spec
+    spec_path = os.path.join(OUTLINES, f"{name}.toml")
+    result = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run", spec_path, "--out",
+                             str(tmp_path)], capture_output=True, text=True, cwd=ROOT,
+                            timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    document = json.loads((tmp_path / f"{name}-report.json").read_text())
+    core = solve_spec(load_spec(spec_path)).report
+    assert document["mesh"] == core["mesh"]
+    assert document["surface"]["area"] == pytest.approx(core["surface"]["area"], rel=1e-9)
