@@ -35,6 +35,7 @@ class _Triangulation:
         self.P = points
         self.faces = {}
         self.edges = {}
+        self.vertex_faces = {}
         self.next_id = 0
         for face in faces:
             self.add(tuple(int(v) for v in face))
@@ -48,10 +49,12 @@ class _Triangulation:
         self.faces[fid] = face
         for u, v in ((face[0], face[1]), (face[1], face[2]), (face[2], face[0])):
             self.edges.setdefault((min(u, v), max(u, v)), set()).add(fid)
+            self.vertex_faces.setdefault(u, set()).add(fid)
 
     def remove(self, fid):
         face = self.faces.pop(fid)
         for u, v in ((face[0], face[1]), (face[1], face[2]), (face[2], face[0])):
+            self.vertex_faces[u].discard(fid)
             key = (min(u, v), max(u, v))
             self.edges[key].discard(fid)
             if not self.edges[key]:
@@ -114,10 +117,52 @@ def constrained_triangulation(points, constraints, polygon_inside):
 
 
 def _crossing_edges(tri, a, b):
+    """Edges that the segment ab crosses, walking from a across the triangles it passes
+    through; a segment through another vertex falls back to testing every edge."""
     P = tri.P
-    return [key for key in tri.edges
-            if a not in key and b not in key and _properly_cross(P[a], P[b], P[key[0]],
-                                                                 P[key[1]])]
+    start = None
+    for fid in tri.vertex_faces.get(a, ()):
+        face = tri.faces[fid]
+        i = face.index(a)
+        u, v = face[(i + 1) % 3], face[(i + 2) % 3]
+        if _properly_cross(P[a], P[b], P[u], P[v]):
+            start = (u, v, fid)
+            break
+    if start is None:
+        return _crossing_edges_by_testing_all(tri, a, b)
+    u, v, fid = start
+    crossing = []
+    for _ in range(len(tri.faces)):
+        key = (min(u, v), max(u, v))
+        crossing.append(key)
+        others = tri.edges.get(key, set()) - {fid}
+        if not others:
+            break
+        fid = others.pop()
+        w = [x for x in tri.faces[fid] if x not in key][0]
+        if w == b:
+            return crossing
+        if _properly_cross(P[a], P[b], P[u], P[w]):
+            v = w
+        elif _properly_cross(P[a], P[b], P[w], P[v]):
+            u = w
+        else:
+            break
+    return _crossing_edges_by_testing_all(tri, a, b)
+
+
+def _crossing_edges_by_testing_all(tri, a, b):
+    keys = np.array(list(tri.edges), dtype=np.int64)
+    P = tri.P
+    p, q = P[keys[:, 0]], P[keys[:, 1]]
+    A, B = P[a], P[b]
+
+    def orient(x, y, z):
+        return (y[..., 0] - x[..., 0]) * (z[..., 1] - x[..., 1]) - \
+            (y[..., 1] - x[..., 1]) * (z[..., 0] - x[..., 0])
+    cross = (orient(A, B, p) * orient(A, B, q) < 0) & (orient(p, q, A) * orient(p, q, B) < 0)
+    cross &= (keys != a).all(axis=1) & (keys != b).all(axis=1)
+    return [tuple(k) for k in keys[cross].tolist()]
 
 
 def _recover(tri, a, b):
