@@ -12,6 +12,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import bench_cotangent  # noqa: E402
 import bench_linear_solvers  # noqa: E402
+import bench_outline  # noqa: E402
 import bench_projection  # noqa: E402
 import bench_scaling  # noqa: E402
 import bench_solver  # noqa: E402
@@ -33,6 +34,8 @@ def main(quick=False):
     bench_cotangent.main((8,) if quick else (8, 32))
     print()
     bench_projection.main(((64, 64),) if quick else ((64, 64), (256, 256)))
+    print()
+    bench_outline.main((1.0, 0.5) if quick else (1.0, 0.5, 0.25, 0.125))
     print()
     # fabrication (FreeCAD solids and STEP): its own script, run as it is run alone
     here = os.path.dirname(os.path.abspath(__file__))
