@@ -10,12 +10,12 @@ Keys (defaults in brackets; examples/*.toml use them all):
     name [file stem], description, units = mm | cm | m [mm]
     [boundary]  topology = disk | annulus [disk], tolerance [core default, 1e-6 x size]
                 [[boundary.sides]]: x, y, z (formulas in t), range = [t0, t1]; or
-                points = [[x, y, z], ...]; name.  A disk has 4 sides, an annulus 2 rings.
+                points = [[x, y, z], ...]; name.  Disk: 3 to 8 sides; annulus: 2 rings.
     [surface]   (flow.model = static, instead of [boundary]) bezier = rows of [x, y, z]
                 control points, or file = *.obj|off|ply|stl (a mesh, meshing/mesh_files.py) or
                 *.step|stp (a face; `run` only: STEP carries its own unit); samples [4]
-    [mesh]      divisions = [n, m] (required), pattern = grid | diamond (annulus: annulus)
-                [grid], initial = coons | origin [coons]
+    [mesh]      divisions = [n, m] or spacing = L (spec_layout.py), pattern = grid | diamond
+                (annulus: annulus) [grid], initial = coons | origin [coons], lattice
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
                 (two-phase only), time_step [6.25e-3], steps [800], tolerance [0],
                 minimal_surface = newton | flow [newton] (mode none, two-phase's first phase)
@@ -41,6 +41,7 @@ from dataclasses import dataclass
 from .core.errors import SpecError, TrussError
 from .core.limits import check_problem_size
 from .economy.spec_table import economy_spec
+from .spec_layout import check_layout_pattern, check_side_count, layout_keys
 
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 TOPOLOGIES = ("disk", "annulus")
@@ -70,7 +71,7 @@ TOP_KEYS = ("name", "description", "units", "boundary", "mesh", "surface", "flow
 BOUNDARY_KEYS = ("topology", "sides", "tolerance")
 FORMULA_KEYS = ("x", "y", "z", "range", "name")
 POLYLINE_KEYS = ("points", "name")
-MESH_KEYS = ("divisions", "pattern", "initial")
+MESH_KEYS = ("divisions", "pattern", "initial", "spacing", "lattice")
 SURFACE_KEYS = ("bezier", "file", "samples")
 FLOW_KEYS = ("model", "method", "refine", "time_step", "steps", "tolerance", "minimal_surface")
 REDISTRIBUTION_KEYS = ("mode", "omega", "length", "families")
@@ -102,9 +103,11 @@ class BoundarySpec:
 
 @dataclass(frozen=True)
 class MeshSpec:
-    divisions: tuple               # (n, m)
+    divisions: tuple               # (n, m); None when spacing sets them (core/layout.py)
     pattern: str
     initial: str
+    spacing: float = None          # member length in units, instead of divisions
+    lattice: str = None            # "clipped": a four-sided disk laid out like any outline
 
 
 @dataclass(frozen=True)
@@ -337,7 +340,8 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
                      'flow.model = "static"')
         boundary = _boundary(top.table_of("boundary", required=True), where)
     topology = boundary.topology if boundary else "disk"
-    mesh = _mesh(top.table_of("mesh", required=True), where, topology)
+    mesh = _mesh(top.table_of("mesh", required=True), where, topology,
+                 len(boundary.sides) if boundary else 4, surface is not None)
     if surface is not None and surface.kind == "bezier" and mesh.initial == "origin":
         top.fail('mesh.initial = "origin" is for mean-curvature flow; a static surface starts '
                  'on itself: remove mesh.initial')
@@ -355,9 +359,10 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
                  'paper\'s)')
     truss = _truss(top.table_of("truss") or {}, where, UNITS[units])
     try:
-        check_problem_size(mesh.divisions, mesh.pattern, flow.steps,
-                           refine=flow.refine if flow.method == "two-phase" else None,
-                           tolerance=flow.tolerance)
+        if mesh.divisions is not None:   # a spacing: core/pipeline.py checks once it has sides
+            check_problem_size(mesh.divisions, mesh.pattern, flow.steps,
+                               refine=flow.refine if flow.method == "two-phase" else None,
+                               tolerance=flow.tolerance)
     except TrussError as error:
         top.fail(str(error))
     from .analysis.spec_table import read_analysis_table      # it reads with _Reader
@@ -398,10 +403,7 @@ def _boundary(table, where):
     raw = r.raw("sides", _REQUIRED)
     if not isinstance(raw, list) or not all(isinstance(s, dict) for s in raw):
         r.fail("boundary.sides must be an array of tables ([[boundary.sides]])")
-    wanted = 4 if topology == "disk" else 2
-    if len(raw) != wanted:
-        kind = "a disk needs 4 sides" if topology == "disk" else "an annulus needs 2 closed rings"
-        r.fail(f"boundary.sides: {kind}, got {len(raw)}")
+    check_side_count(r, topology, len(raw))
     sides = tuple(_side(side, index + 1, where) for index, side in enumerate(raw))
     return BoundarySpec(topology, sides, tolerance)
 
@@ -448,19 +450,15 @@ def _checked_formula(text, key, where, t_range=None):
     return text
 
 
-def _mesh(table, where, topology):
+def _mesh(table, where, topology, side_count=4, static=False):
     r = _Reader(table, "mesh", where, MESH_KEYS)
-    divisions = r.raw("divisions", _REQUIRED)
-    if (not isinstance(divisions, list) or len(divisions) != 2
-            or not all(isinstance(d, int) and not isinstance(d, bool) and d > 0
-                       for d in divisions)):
-        r.fail(f"mesh.divisions must be two positive integers, got {divisions!r}")
-    if max(divisions) > MAX_DIVISIONS:
-        r.fail(f"mesh.divisions must be at most {MAX_DIVISIONS} each, got {_short(divisions)}")
+    divisions, spacing, lattice, clipped = layout_keys(r, topology, side_count, static,
+                                                       MAX_DIVISIONS, _REQUIRED)
     patterns = PATTERNS[topology]
     pattern = r.choice("pattern", patterns, patterns[0])
+    check_layout_pattern(r, clipped, side_count, pattern)
     initial = r.choice("initial", INITIALS, "coons")
-    return MeshSpec(tuple(divisions), pattern, initial)
+    return MeshSpec(divisions, pattern, initial, spacing, lattice)
 
 
 def _surface(table, where, folder):

@@ -16,6 +16,7 @@ import bench_cotangent  # noqa: E402
 import bench_linear_solvers  # noqa: E402
 import bench_minimal  # noqa: E402
 import bench_mesh_reading  # noqa: E402
+import bench_outline  # noqa: E402
 import bench_projection  # noqa: E402
 import bench_scaling  # noqa: E402
 import bench_solver  # noqa: E402
@@ -43,6 +44,7 @@ def main(quick=False):
     print("# structural check: frame beside CalculiX (benchmarks/bench_structural.py)")
     bench_structural.main((1, 4) if quick else (1, 4, 9), (1,) if quick else (1, 4))
     bench_mesh_reading.main(100_000 if quick else 1_000_000)
+    bench_outline.main((1.0, 0.5) if quick else (1.0, 0.5, 0.25, 0.125))
     print()
     # fabrication (FreeCAD solids and STEP): its own script, run as it is run alone
     here = os.path.dirname(os.path.abspath(__file__))

@@ -30,7 +30,8 @@ def patch_vertices(divisions, pattern):
     return (n + 1) * (m + 1) * (2 if pattern == "diamond" else 1)
 
 
-def check_problem_size(divisions, pattern, steps, refine=None, tolerance=0.0, keys=None):
+def check_problem_size(divisions, pattern, steps, refine=None, tolerance=0.0, keys=None,
+                       spacing=None):
     """Refuse a problem beyond MAX_VERTICES or MAX_HOURS before it is built.
 
     Args:
@@ -40,8 +41,10 @@ def check_problem_size(divisions, pattern, steps, refine=None, tolerance=0.0, ke
         refine: the two-phase refinement of the flow's patch, or None.
         tolerance: the stopping tolerance; with one (> 0) the time is not limited (the run
             may stop long before ``steps``; it shows progress and can be cancelled).
-        keys: how to name the settings: dict with "divisions", "refine", "steps" (spec keys
-            by default; the FreeCAD objects give their property names).
+        keys: how to name the settings: dict with "divisions", "refine", "steps", "spacing"
+            (spec keys by default; the FreeCAD objects give their property names).
+        spacing: the member length the divisions come from (mesh.spacing), or None: the
+            advice is then a larger spacing, not fewer divisions.
 
     Returns:
         dict: vertices (of the largest mesh), bytes, seconds (estimated).
@@ -50,20 +53,22 @@ def check_problem_size(divisions, pattern, steps, refine=None, tolerance=0.0, ke
         TrussError: one line with the estimate, the limit and the fix.
     """
     keys = {"divisions": "mesh.divisions", "refine": "flow.refine", "steps": "flow.steps",
-            "tolerance": "flow.tolerance",
+            "tolerance": "flow.tolerance", "spacing": "mesh.spacing",
             **(keys or {})}
     n, m = (int(d) for d in divisions)
     factor = int(refine) if refine else 1
     vertices = patch_vertices((n * factor, m * factor), pattern)
     bytes_needed = vertices * BYTES_PER_VERTEX
     seconds = vertices * int(steps) * SECONDS_PER_VERTEX_STEP
-    what = f"{keys['divisions']} [{n}, {m}]"
+    what = f"{keys['divisions']} [{n}, {m}]" if spacing is None else \
+        f"{keys['spacing']} {spacing:g} (about {n} x {m} cells)"
     if factor > 1:
         what += f" refined {factor} times ({keys['refine']})"
     if vertices > MAX_VERTICES:
         scale = math.sqrt(MAX_VERTICES / vertices)
         fit = [max(1, int(d * scale)) for d in (n, m)]
-        fix = f"use at most about {fit[0]} x {fit[1]} divisions"
+        fix = f"use at most about {fit[0]} x {fit[1]} divisions" if spacing is None else \
+            f"use {keys['spacing']} of at least about {spacing / scale:.3g}"
         if factor > 1:
             fix += f" or a smaller {keys['refine']}"
         raise TrussError(f"{what} make about {vertices:,} vertices (about "

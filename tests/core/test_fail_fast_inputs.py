@@ -11,7 +11,7 @@ from TrussWorkbench.core import expressions, limits
 from TrussWorkbench.core.errors import ExpressionError, TrussError
 from TrussWorkbench.fabrication.members import check_sizes
 
-from test_cli_solve import run_cli
+from test_cli_solve import ROOT, run_cli
 
 
 @pytest.mark.parametrize("kind", ["device", "fifo", "folder"])
@@ -68,3 +68,21 @@ def test_a_pole_between_samples_is_found_and_smooth_formulas_pass():
     with pytest.raises(ExpressionError, match="'#' not allowed"):
         expressions.compile_expression("0.1*sin(pi*t) # *0 + 5")
     assert np.isfinite(expressions.compile_expression("t")(np.array([0.5]))).all()
+
+
+def test_a_spacing_far_too_fine_is_refused_before_the_lattice_is_laid(tmp_path):
+    """The pentagon's arches span about 13 m: a 0.1 mm spacing would lay about 1.7e10 cells
+    (refined 3 times for two-phase), so the advice is the spacing that fits 500,000 vertices,
+    given by hand as 0.1 mm x sqrt(vertices / 500,000)."""
+    with open(os.path.join(ROOT, "examples", "pentagon.toml")) as stream:
+        text = stream.read()
+    assert "spacing = 1.0 " in text
+    spec = tmp_path / "fine.toml"
+    spec.write_text(text.replace("spacing = 1.0 ", "spacing = 0.0001 "))
+    done = run_cli("solve", str(spec), "--quiet")
+    assert done.returncode == 2, done.stderr
+    [line] = done.stderr.splitlines()
+    assert line.startswith("error: mesh.spacing 0.0001 (about "), line
+    vertices = int(line.split("make about ")[1].split(" vertices")[0].replace(",", ""))
+    advised = float(line.split("use mesh.spacing of at least about ")[1].split(" ")[0])
+    assert advised == pytest.approx(1e-4 * np.sqrt(vertices / limits.MAX_VERTICES), rel=2e-3)
