@@ -81,8 +81,10 @@ def test_a_full_disk_leaves_nothing_in_out(tmp_path, size):
                             "zip file (File is not a zip file); is the disk full? free some space "
                             "and rerun")
         else:
+            # OCC's own words differ between versions ("Cannot open file: : PATH" on 1.0)
             assert line.startswith(f"error: --out {out}: writing the outputs failed (Cannot "
-                                   f"open file {out}/saddle.step")
+                                   "open file"), line
+            assert f"{out}/saddle.step)" in line and "nothing was changed in the folder" in line
         assert os.listdir(out) == []
     finally:
         subprocess.run(["umount", disk], check=True)
