@@ -58,6 +58,12 @@ if ! "$PY" -c "import sksparse.cholmod" 2>/dev/null; then
   "$PY" -c "import sksparse.cholmod" 2>/dev/null || echo "setup: warning: CHOLMOD unavailable, the solver uses scipy alone"
 fi
 
+# PySide6 (Qt6, as in FreeCAD 1.1) only for tests/core/test_qt_compat.py: the panels' enum
+# handling is tested under both bindings.  FreeCAD itself keeps using PySide2.
+if ! "$PY" -c "import PySide6.QtWidgets" 2>/dev/null; then
+  "${sudo_cmd[@]}" "$PY" -m pip install -q --break-system-packages --root-user-action=ignore "PySide6-Essentials" || echo "setup: warning: PySide6 unavailable, test_qt_compat fails"
+fi
+
 # FreeCAD 0.20 reads ~/.FreeCAD/Mod, 0.21 and later ~/.local/share/FreeCAD/Mod.
 for mod in "$HOME/.FreeCAD/Mod" "$HOME/.local/share/FreeCAD/Mod"; do
   mkdir -p "$mod"

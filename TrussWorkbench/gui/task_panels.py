@@ -13,6 +13,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
+from .qt_compat import is_button, standard_buttons
 from .resources import ui_path
 from .selection import kind
 
@@ -46,11 +47,10 @@ class ParameterPanel:
     # --- FreeCAD task dialog protocol -----------------------------------------------------
 
     def getStandardButtons(self):
-        return int(QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Apply
-                   | QtGui.QDialogButtonBox.Cancel)
+        return standard_buttons(QtGui.QDialogButtonBox, "Ok", "Apply", "Cancel")
 
     def clicked(self, button):
-        if button == int(QtGui.QDialogButtonBox.Apply):
+        if is_button(button, QtGui.QDialogButtonBox, "Apply"):
             self.apply()
 
     def accept(self):

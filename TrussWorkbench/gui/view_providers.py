@@ -13,6 +13,7 @@ import FreeCAD
 import FreeCADGui
 
 from ..objects.base import Stateless
+from .appearance import set_shape_colour
 from .resources import icon_path
 from .selection import kind
 
@@ -105,7 +106,7 @@ class ViewProviderBoundary(ViewProviderTruss):
 
 def _surface_style(vobj, colour):
     """A triangle mesh shown flat with its edges, lit on both sides (patches, solver results)."""
-    _set(vobj, "ShapeColor", colour)
+    set_shape_colour(vobj, colour)
     _set(vobj, "DisplayMode", "Flat Lines")
     _set(vobj, "Lighting", "Two side")
 

@@ -1,0 +1,33 @@
+"""What differs between PySide2 (FreeCAD 0.20, 1.0) and PySide6 (FreeCAD 1.1) in our panels.
+
+PySide6 turned Qt's enums into Python ``enum.Flag`` members: ``int(QDialogButtonBox.Ok)``
+raises TypeError, and FreeCAD 1.1 hands ``clicked`` a ``StandardButton`` instead of an int.
+FreeCAD 1.1 reads ``getStandardButtons`` with ``PythonWrapper::toEnum`` (an int, or the
+``value`` of an enum), 0.20 and 1.0 with ``Py::Int`` (anything with ``__int__``, which PySide2's
+flags have).  So the panels return the binding's own enum combination and compare buttons by
+their integer value, taken the way each binding allows.
+"""
+
+
+def enum_value(member):
+    """The integer of a Qt enum member or flag combination (PySide2, PySide6) or of an int."""
+    value = getattr(member, "value", member)     # PySide6: enum.Flag has .value
+    return int(value)                            # PySide2: flags and enums have __int__
+
+
+def standard_buttons(button_box_class, *names):
+    """The combination of ``button_box_class``'s StandardButtons ``names`` ("Ok", "Apply",
+    ...), as the binding's own flag type: what getStandardButtons returns."""
+    enum = getattr(button_box_class, "StandardButton", button_box_class)
+    combined = None
+    for name in names:
+        member = getattr(enum, name)
+        combined = member if combined is None else combined | member
+    return combined
+
+
+def is_button(button, button_box_class, name):
+    """True when ``button`` (an int or an enum, whatever FreeCAD passed to ``clicked``) is the
+    StandardButton ``name``."""
+    enum = getattr(button_box_class, "StandardButton", button_box_class)
+    return enum_value(button) == enum_value(getattr(enum, name))
