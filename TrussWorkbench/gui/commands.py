@@ -156,6 +156,8 @@ def ask_save_path(title, default_name, file_filter):
 def _edit_inputs(selection):
     from .task_panels import EDITABLE_KINDS
     objects = [obj for obj, _ in selection]
+    if FreeCADGui.Control.activeDialog():      # a second edit would lose the first's Cancel
+        return None
     if len(objects) == 1 and kind(objects[0]) in EDITABLE_KINDS:
         return objects[0]
     return None

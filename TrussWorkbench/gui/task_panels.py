@@ -22,6 +22,38 @@ UI_FILES = {"Patch": "patch", "CurveNetwork": "network", "FormFinding": "form_fi
 EDITABLE_KINDS = tuple(UI_FILES)
 
 
+# The ParameterPanel on screen, if any (FreeCAD shows one task dialog at a time).
+_open = {"panel": None}
+
+
+def open_panel():
+    return _open["panel"]
+
+
+def refuse_second_edit(obj):
+    """True (and a word to the user) when a task panel is already open: a second edit would
+    close it and commit what it applied, so its Cancel would be lost.  FreeCAD's own tasks
+    refuse the same way.  The open panel is brought to the front."""
+    if not FreeCADGui.Control.activeDialog():
+        return False
+    panel = _open["panel"]
+    if panel is not None and panel.obj == obj:
+        return True            # already editing this object: nothing to do
+    busy = f"the {panel.obj.Label} panel" if panel is not None else "another task panel"
+    message = f"{obj.Label}: {busy} is open; close it with OK or Cancel first"
+    FreeCAD.Console.PrintWarning(message + "\n")
+    FreeCADGui.getMainWindow().statusBar().showMessage(message, 8000)
+    FreeCADGui.Control.showTaskView()
+    return True
+
+
+def cancel_open_panel(obj):
+    """Give the open panel of ``obj`` its Cancel semantics if it is closed any other way."""
+    panel = _open["panel"]
+    if panel is not None and panel.obj == obj and not panel.finished:
+        panel.restore()
+
+
 def panel_for(obj):
     """The task panel of ``obj``, or None for objects without parameters to edit."""
     name = UI_FILES.get(kind(obj))
@@ -39,7 +71,9 @@ class ParameterPanel:
         self.fields = {name: widget for name, widget in self._named_widgets()
                        if name in obj.PropertiesList}
         self.applied = 0
+        self.finished = False
         self.doc.openTransaction(f"Edit {obj.Label}")
+        _open["panel"] = self
         self.load()
         if kind(obj) == "Remesh" and {"Pattern", "Families"} <= set(self.fields):
             self.fields["Pattern"].currentIndexChanged.connect(self._pattern_changed)
@@ -55,15 +89,21 @@ class ParameterPanel:
 
     def accept(self):
         self.apply()
+        self.finished = True
         self.doc.commitTransaction()
         self._close()
         return True
 
     def reject(self):
-        self.doc.abortTransaction()
-        self.doc.recompute()
+        self.restore()
         self._close()
         return True
+
+    def restore(self):
+        """Cancel: undo what the panel applied (parameters and results alike)."""
+        self.finished = True
+        self.doc.abortTransaction()
+        self.doc.recompute()
 
     # --- binding ------------------------------------------------------------------------
 
@@ -145,6 +185,8 @@ class ParameterPanel:
             label.setText(status)
 
     def _close(self):
+        if _open["panel"] is self:
+            _open["panel"] = None
         FreeCADGui.ActiveDocument.resetEdit()
 
 

@@ -63,21 +63,22 @@ class ViewProviderTruss(Stateless):
         return targets
 
     def doubleClicked(self, vobj):
-        from .task_panels import EDITABLE_KINDS
+        from .task_panels import EDITABLE_KINDS, refuse_second_edit
         if kind(vobj.Object) not in EDITABLE_KINDS:
             return False
-        FreeCADGui.ActiveDocument.setEdit(vobj.Object, 0)
+        # Checked here, before FreeCAD's setEdit closes the open panel (and with it the undo
+        # transaction that its Cancel needs).
+        if not refuse_second_edit(vobj.Object):
+            FreeCADGui.ActiveDocument.setEdit(vobj.Object, 0)
         return True
 
     def setEdit(self, vobj, mode=0):
         if mode != 0:
             return None     # other modes (Transform, ...): FreeCAD's default handling
-        from .task_panels import EDITABLE_KINDS, panel_for
+        from .task_panels import EDITABLE_KINDS, panel_for, refuse_second_edit
         if kind(vobj.Object) not in EDITABLE_KINDS:
             return False
-        if FreeCADGui.Control.activeDialog():
-            FreeCAD.Console.PrintWarning(f"{vobj.Object.Label}: another task panel is open; "
-                                         "close it (OK or Cancel) first\n")
+        if refuse_second_edit(vobj.Object):
             return False
         FreeCADGui.Control.showDialog(panel_for(vobj.Object))
         return True
@@ -85,6 +86,10 @@ class ViewProviderTruss(Stateless):
     def unsetEdit(self, vobj, mode=0):
         if mode != 0:
             return None
+        from .task_panels import cancel_open_panel
+        # FreeCAD closed the edit without OK or Cancel (another edit, the document closing):
+        # what the panel applied is undone, as its Cancel would.
+        cancel_open_panel(vobj.Object)
         FreeCADGui.Control.closeDialog()
         return True
 

@@ -1,0 +1,92 @@
+"""Clicks a person makes: a real double-click on a tree item, a screenshot of the window."""
+import os
+
+import gui_common
+
+
+def show_tab(text):
+    """Click the combo view's tab ``text`` ("Model", "Tasks") as a person would."""
+    import FreeCADGui
+    from PySide import QtGui
+    for tabs in FreeCADGui.getMainWindow().findChildren(QtGui.QTabWidget):
+        bar = tabs.tabBar()
+        for index in range(bar.count()):
+            if bar.tabText(index).replace("&", "") == text and bar.isVisible():
+                point = bar.tabRect(index).center()
+                send_mouse(bar, "MouseButtonPress", point)
+                send_mouse(bar, "MouseButtonRelease", point)
+                gui_common.pump(0.1)
+                return tabs.currentIndex() == index
+    return False
+
+
+def tree_widget():
+    """FreeCAD's document tree (Gui::TreeWidget, the Model tab of the combo view)."""
+    import FreeCADGui
+    from PySide import QtGui
+    show_tab("Model")
+    trees = [t for t in FreeCADGui.getMainWindow().findChildren(QtGui.QTreeWidget)
+             if t.isVisible() and t.topLevelItemCount()]
+    return trees[0] if trees else None
+
+
+def tree_item(label):
+    """(tree, the first row showing ``label``, depth first) or (tree, None)."""
+    gui_common.pump(0.05)
+    tree = tree_widget()
+    stack = [tree.topLevelItem(i) for i in range(tree.topLevelItemCount())][::-1]
+    while stack:
+        item = stack.pop()
+        if item.text(0) == label:
+            return tree, item
+        stack.extend([item.child(i) for i in range(item.childCount())][::-1])
+    return tree, None
+
+
+def double_click_in_tree(label):
+    """Double-click the tree row of the object labelled ``label`` (expanding its parents).
+
+    Returns True when the row was found and clicked."""
+    from PySide import QtCore
+    tree, item = tree_item(label)
+    if item is None:
+        return False
+    # Expanding a parent may rebuild its children's items: find the row again after each.
+    for _ in range(10):
+        parent = item.parent()
+        while parent is not None and parent.isExpanded():
+            parent = parent.parent()
+        if parent is None:
+            break
+        parent.setExpanded(True)
+        gui_common.pump(0.1)
+        tree, item = tree_item(label)
+    tree.scrollToItem(item)
+    gui_common.pump(0.1)
+    point = tree.visualItemRect(item).center()
+    # The event sequence of a double-click (QTest's, which Debian's PySide2 lacks): press,
+    # release, double-click, release, delivered to the tree's viewport as the mouse would.
+    for kind in ("MouseButtonPress", "MouseButtonRelease", "MouseButtonDblClick",
+                 "MouseButtonRelease"):
+        send_mouse(tree.viewport(), kind, point)
+    gui_common.pump(0.3)
+    return True
+
+
+def window_shot(name):
+    """The whole main window as a PNG in the output folder; returns its path."""
+    import FreeCADGui
+    gui_common.pump(0.2)
+    path = os.path.join(gui_common.OUT, name)
+    FreeCADGui.getMainWindow().grab().save(path)
+    return path
+
+
+def send_mouse(widget, kind, point):
+    from PySide import QtCore, QtGui
+    buttons = QtCore.Qt.NoButton if kind == "MouseButtonRelease" else QtCore.Qt.LeftButton
+    event = QtGui.QMouseEvent(getattr(QtCore.QEvent, kind), QtCore.QPointF(point),
+                              widget.mapToGlobal(point), QtCore.Qt.LeftButton, buttons,
+                              QtCore.Qt.NoModifier)
+    QtGui.QApplication.sendEvent(widget, event)
+    gui_common.pump(0.02)
