@@ -2,7 +2,10 @@
 
 Each editable widget in a .ui file is named after the property it edits, so one panel class
 serves every object: a QComboBox edits an enumeration, a QSpinBox an integer, a QDoubleSpinBox
-a float or a length (in mm), a QListWidget of checkable items a list of curve families.
+a float, a Gui::QuantitySpinBox a length (shown in the user's unit system, bound to the property
+with Gui.ExpressionBinding so that an expression can be entered or kept), a QListWidget of
+checkable items a list of curve families.  Apply writes the changed properties through
+FreeCADGui.doCommand, so the Python console and a recording macro show each assignment.
 
 The panel opens an undo transaction: Apply writes the properties and recomputes (the panel
 stays open), OK applies and commits, Cancel aborts the transaction, which restores the
@@ -17,6 +20,7 @@ from .qt_compat import is_button, standard_buttons
 from .resources import ui_path
 from .selection import kind
 
+LENGTH_MIN_MM = 0.001       # a target member length must be above zero (mode length)
 UI_FILES = {"Patch": "patch", "CurveNetwork": "network", "FormFinding": "form_finding",
             "Remesh": "remesh", "Truss": "truss"}
 EDITABLE_KINDS = tuple(UI_FILES)
@@ -75,13 +79,21 @@ class ParameterPanel:
         self.doc.openTransaction(f"Edit {obj.Label}")
         _open["panel"] = self
         self.load()
+        self._bind_expressions()
+        fit_narrow(self.form)
+        self.apply_button = add_apply_button(self.form, self.apply)
+        if {"Mode", "Length"} <= set(self.fields):
+            self._mode_changed()
+            self.fields["Mode"].currentIndexChanged.connect(self._mode_changed)
         if kind(obj) == "Remesh" and {"Pattern", "Families"} <= set(self.fields):
             self.fields["Pattern"].currentIndexChanged.connect(self._pattern_changed)
 
     # --- FreeCAD task dialog protocol -----------------------------------------------------
 
     def getStandardButtons(self):
-        return standard_buttons(QtGui.QDialogButtonBox, "Ok", "Apply", "Cancel")
+        # Apply is the panel's own button (add_apply_button): OK, Cancel and Apply side by side
+        # are wider than the default combo view and pushed the whole panel off its edge.
+        return standard_buttons(QtGui.QDialogButtonBox, "Ok", "Cancel")
 
     def clicked(self, button):
         if is_button(button, QtGui.QDialogButtonBox, "Apply"):
@@ -110,8 +122,18 @@ class ParameterPanel:
     def _named_widgets(self):
         for widget in self.form.findChildren(QtGui.QWidget):
             if isinstance(widget, (QtGui.QComboBox, QtGui.QSpinBox, QtGui.QDoubleSpinBox,
-                                   QtGui.QListWidget)):
+                                   QtGui.QListWidget)) or _is_quantity(widget):
                 yield widget.objectName(), widget
+
+    def _bind_expressions(self):
+        """Gui.ExpressionBinding on every length field: the f(x) button, and a property
+        driven by an expression shows it instead of being overwritten."""
+        self.bindings = {}
+        for name, widget in self.fields.items():
+            if _is_quantity(widget):
+                binding = FreeCADGui.ExpressionBinding(widget)
+                binding.bind(self.obj, name)
+                self.bindings[name] = binding
 
     def load(self):
         """Show the object's current values."""
@@ -125,9 +147,27 @@ class ParameterPanel:
                 _fill_checklist(widget, _choices_of(self.obj, name) or list(value), value)
             elif isinstance(widget, QtGui.QSpinBox):
                 widget.setValue(int(value))
+            elif _is_quantity(widget):
+                widget.setProperty("rawValue", float(getattr(value, "Value", value)))
             else:
                 widget.setValue(float(getattr(value, "Value", value)))
+        self.loaded = self.values()
         self.show_status()
+
+    def _mode_changed(self, *_):
+        """The target Length counts in mode length only: it must then be above zero (the
+        field's minimum) and starts from the result's mean member length when unset."""
+        length = self.fields["Length"]
+        in_use = self.fields["Mode"].currentText() == "length"
+        length.setEnabled(in_use)
+        if not in_use:
+            length.setProperty("minimum", 0.0)
+            return
+        length.setProperty("minimum", LENGTH_MIN_MM)
+        if float(length.property("rawValue")) <= LENGTH_MIN_MM:
+            mean = getattr(getattr(self.obj, "LengthsMean", None), "Value", 0.0)
+            if mean > 0:
+                length.setProperty("rawValue", float(mean))
 
     def _pattern_changed(self, _index):
         """A Remesh's families follow its pattern: offer the new pattern's, check its default."""
@@ -145,14 +185,23 @@ class ParameterPanel:
             elif isinstance(widget, QtGui.QListWidget):
                 values[name] = [widget.item(i).text() for i in range(widget.count())
                                 if widget.item(i).checkState() == QtCore.Qt.Checked]
+            elif _is_quantity(widget):
+                values[name] = float(widget.property("rawValue"))
             else:
                 values[name] = widget.value()
         return values
 
     def changed(self):
-        """The properties whose widget value differs from the object's."""
+        """The properties whose widget the user changed and whose value differs from the
+        object's (a field that clamped what it was shown, e.g. a Length of 0 in a field whose
+        minimum is above zero, changes nothing until the user edits it)."""
         changes = {}
+        loaded = getattr(self, "loaded", {})
         for name, value in self.values().items():
+            if name in loaded and _same(loaded[name], value):
+                continue
+            if _expression_of(self.obj, name):
+                continue            # an expression drives it: the binding keeps it
             current = getattr(self.obj, name)
             current = getattr(current, "Value", current)
             if isinstance(current, (list, tuple)):
@@ -168,8 +217,14 @@ class ParameterPanel:
     def apply(self):
         """Write the changed properties and recompute; errors go to the Report view."""
         changes = self.changed()
+        target = f"FreeCAD.getDocument({self.doc.Name!r}).getObject({self.obj.Name!r})"
         for name, value in changes.items():
-            setattr(self.obj, name, value)
+            # the console shows (and a macro records) the assignment the panel makes
+            FreeCADGui.doCommand(f"{target}.{name} = {value!r}")
+        for name, binding in getattr(self, "bindings", {}).items():
+            if binding.hasExpression():
+                binding.apply(f"{target}.{name}")
+        self.loaded = self.values()
         if changes or "Touched" in self.obj.State or not self.obj.isValid():
             self.doc.recompute()
         self.applied += 1
@@ -188,6 +243,66 @@ class ParameterPanel:
         if _open["panel"] is self:
             _open["panel"] = None
         FreeCADGui.ActiveDocument.resetEdit()
+
+
+# The default combo view is 264 px wide; labels, margins and these fields fit in it (a
+# number field shows "50.00 mm" and its f(x) button, a list field a word).
+FIELD_MIN_WIDTH = 80
+NUMBER_MIN_WIDTH = 104
+
+
+def fit_narrow(form):
+    """Let the fields shrink to FIELD_MIN_WIDTH: a spin box's own minimum width is that of
+    its largest value with every decimal (up to 180 px), which cut the panels off."""
+    for layout in form.findChildren(QtGui.QFormLayout):
+        layout.setRowWrapPolicy(QtGui.QFormLayout.WrapLongRows)    # narrow: field under label
+        layout.setFieldGrowthPolicy(QtGui.QFormLayout.AllNonFixedFieldsGrow)
+    for widget in form.findChildren(QtGui.QWidget):
+        if isinstance(widget, (QtGui.QAbstractSpinBox, QtGui.QComboBox)):
+            number = isinstance(widget, QtGui.QAbstractSpinBox) and not \
+                isinstance(widget, QtGui.QSpinBox)
+            widget.setMinimumWidth(NUMBER_MIN_WIDTH if number else FIELD_MIN_WIDTH)
+            policy = widget.sizePolicy()
+            policy.setHorizontalPolicy(QtGui.QSizePolicy.Expanding)
+            widget.setSizePolicy(policy)
+            if isinstance(widget, QtGui.QComboBox):
+                widget.setSizeAdjustPolicy(QtGui.QComboBox.AdjustToMinimumContentsLengthWithIcon)
+                widget.setMinimumContentsLength(6)
+
+
+def add_apply_button(form, apply):
+    """An Apply button in the panel, above its status line (or at the end)."""
+    box = QtGui.QDialogButtonBox(standard_buttons(QtGui.QDialogButtonBox, "Apply"), form)
+    box.setObjectName("applyButtons")
+    button = box.button(QtGui.QDialogButtonBox.Apply)
+    button.setToolTip("Recompute with these values; the panel stays open and Cancel still "
+                      "restores what was there before it opened")
+    button.clicked.connect(lambda *_: apply())
+    layout = form.layout()
+    status = form.findChild(QtGui.QLabel, "status")
+    index = layout.indexOf(status) if status is not None else -1
+    if index >= 0:
+        layout.insertWidget(index, box)
+    else:
+        layout.addWidget(box)
+    return button
+
+
+def _expression_of(obj, name):
+    for path, expression in getattr(obj, "ExpressionEngine", ()):
+        if path.lstrip(".") == name:
+            return expression
+    return None
+
+
+def _is_quantity(widget):
+    return widget.metaObject().className() == "Gui::QuantitySpinBox"
+
+
+def _same(a, b):
+    if isinstance(a, float) and isinstance(b, float):
+        return abs(a - b) <= 1e-12 * max(1.0, abs(a))
+    return a == b
 
 
 def _fill_checklist(widget, choices, chosen):

@@ -25,3 +25,28 @@ def test_a_second_double_click_in_the_tree_keeps_the_first_panel_and_its_cancel(
     # One Cancel restores what was there before the panel opened.
     assert designer["after_cancel"] == {"Steps": 60, "StepsTaken": 60, "valid": True,
                                         "cancels": 1, "undo": []}
+
+
+def test_every_panel_fits_the_default_combo_view(designer):
+    fits = designer["panels_fit"]
+    assert set(fits) == {"Patch", "CurveNetwork", "FormFinding", "Truss"}
+    for label, fit in fits.items():
+        assert fit["combo_width"] <= 264, fit          # the default layout, not a wider one
+        assert fit["cut"] == [], (label, fit["cut"])   # no field, button or status cut off
+
+
+def test_lengths_follow_the_unit_system_and_refuse_zero(designer):
+    # Imperial decimal: the Truss panel shows inches; "1 in" typed is 25.4 mm on the object.
+    assert designer["inch_text"]["class"] == "Gui::QuantitySpinBox"
+    assert designer["inch_text"]["Diameter"] == "0.79 in"      # 20 mm
+    assert designer["inch_after_ok"]["Diameter"] == pytest.approx(25.4)
+    assert designer["inch_after_ok"]["NodeDiameter"] == 50.0   # "0 mm" typed: refused
+    assert designer["inch_after_ok"]["valid"]
+    # the panel's assignment is in the Python console (a macro records it)
+    assert designer["console_after_ok"] == [
+        ">>> FreeCAD.getDocument('Designer').getObject('Truss').Diameter = 25.4"]
+    length = designer["target_length"]
+    assert not length["uniform_enabled"] and length["length_enabled"]
+    assert length["length_raw"] == pytest.approx(length["mean"], abs=0.005)
+    assert length["after_zero"] > 0
+    assert length["Mode_after_cancel"] == "uniform"

@@ -2,6 +2,8 @@
 
 1. A second double-click in the tree while a panel is open must not lose the first panel's
    Cancel.
+2. Every panel fits the default combo view; lengths are Gui::QuantitySpinBox fields in the
+   user's unit system, refusing zero for a diameter.
 """
 import os
 import sys
@@ -56,6 +58,109 @@ def second_edit_keeps_cancel(result, doc, form, truss):
                               "undo": doc.UndoNames[:2]}
 
 
+PANELS = [("Patch", "TrussPatchPanel"), ("CurveNetwork", "TrussNetworkPanel"),
+          ("FormFinding", "TrussFormFindingPanel"), ("Truss", "TrussTrussPanel")]
+
+
+def panels_fit(result, doc):
+    """Point 2: open each panel by a tree double-click, screenshot it, measure what is cut."""
+    import FreeCADGui
+    from PySide import QtGui
+    fits = {}
+    for label, form_name in PANELS:
+        tree_clicks.double_click_in_tree(label)
+        panel = _visible(form_name)
+        window = FreeCADGui.getMainWindow()
+        combo = _combo_view()
+        scroll = panel
+        while scroll is not None and not isinstance(scroll, QtGui.QScrollArea):
+            scroll = scroll.parentWidget()
+        viewport = scroll.viewport() if scroll is not None else combo
+        right_edge = min(viewport.mapTo(window, viewport.rect().topRight()).x(),
+                         combo.mapTo(window, combo.rect().topRight()).x())
+        cut = []
+        widgets = [w for w in panel.findChildren(QtGui.QWidget) if w.isVisible()]
+        for box in window.findChildren(QtGui.QDialogButtonBox):
+            if box.isVisible():
+                widgets += [b for b in box.buttons() if b.isVisible()]
+        for widget in widgets:
+            right = widget.mapTo(window, widget.rect().topRight()).x()
+            if right > right_edge and widget.objectName() != "qt_scrollarea_viewport":
+                cut.append(widget.objectName() or widget.text())
+        fits[label] = {"cut": sorted(set(cut)), "combo_width": combo.width(),
+                       "panel_min_width": panel.minimumSizeHint().width(),
+                       "shot": tree_clicks.window_shot(f"panel_{label}.png")}
+        gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    result["panels_fit"] = fits
+
+
+def units_in_panels(result, doc, truss):
+    """Point 2: in inches the Truss panel shows inches; typing "1 in" sets 25.4 mm; a
+    diameter of 0 is refused by the field."""
+    import FreeCAD
+    import FreeCADGui
+    from PySide import QtGui
+    schema = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Units").GetInt("UserSchema")
+    FreeCAD.Units.setSchema(3)             # Imperial decimal (in/lb)
+    try:
+        tree_clicks.double_click_in_tree(truss.Label)
+        panel = _visible("TrussTrussPanel")
+        diameter = panel.findChild(QtGui.QWidget, "Diameter")
+        wall = panel.findChild(QtGui.QWidget, "Wall")
+        result["inch_text"] = {"Diameter": diameter.text(), "Wall": wall.text(),
+                               "class": diameter.metaObject().className()}
+        result["inch_shot"] = tree_clicks.window_shot("panel_Truss_inches.png")
+        diameter.lineEdit().selectAll()
+        diameter.lineEdit().insert("1 in")
+        gui_common.pump(0.1)
+        node = panel.findChild(QtGui.QWidget, "NodeDiameter")
+        node.lineEdit().selectAll()
+        node.lineEdit().insert("0 mm")
+        gui_common.pump(0.1)
+        result["zero_typed"] = {"text": node.text(), "raw": node.property("rawValue")}
+        gui_common.click_task_button(QtGui.QDialogButtonBox.Ok)
+        result["inch_after_ok"] = {"Diameter": truss.Diameter.Value,
+                                   "NodeDiameter": truss.NodeDiameter.Value,
+                                   "valid": truss.isValid()}
+        result["console_after_ok"] = [line for line in gui_common.console_text().splitlines()
+                                      if ".Diameter = " in line or ".NodeDiameter = " in line]
+        doc.undo()
+        doc.recompute()
+    finally:
+        FreeCAD.Units.setSchema(schema)
+
+
+def target_length_field(result, form):
+    """Point 2: the target Length is off in mode uniform; in mode length it starts from the
+    result's mean member length and refuses zero."""
+    from PySide import QtGui
+    tree_clicks.double_click_in_tree(form.Label)
+    panel = _visible("TrussFormFindingPanel")
+    length = panel.findChild(QtGui.QWidget, "Length")
+    mode = panel.findChild(QtGui.QComboBox, "Mode")
+    seen = {"uniform_enabled": length.isEnabled(), "uniform_raw": length.property("rawValue")}
+    mode.setCurrentIndex(mode.findText("length"))
+    gui_common.pump(0.1)
+    seen.update({"length_enabled": length.isEnabled(), "length_raw": length.property("rawValue"),
+                 "mean": form.LengthsMean.Value})
+    length.setProperty("rawValue", 0.0)
+    gui_common.pump(0.05)
+    seen["after_zero"] = length.property("rawValue")
+    result["length_shot"] = tree_clicks.window_shot("panel_FormFinding_length.png")
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    seen["Mode_after_cancel"] = form.Mode
+    result["target_length"] = seen
+
+
+def _combo_view():
+    import FreeCADGui
+    from PySide import QtGui
+    for dock in FreeCADGui.getMainWindow().findChildren(QtGui.QDockWidget):
+        if dock.isVisible() and dock.windowTitle().replace("&", "") == "Combo View":
+            return dock
+    raise AssertionError("no Combo View")
+
+
 def _visible(name):
     import FreeCADGui
     from PySide import QtGui
@@ -77,6 +182,11 @@ def main(result):
     gui_common.checkpoint(result, "chain built")
     second_edit_keeps_cancel(result, doc, form, truss)
     gui_common.checkpoint(result, "second edit")
+    panels_fit(result, doc)
+    gui_common.checkpoint(result, "panels fit")
+    units_in_panels(result, doc, truss)
+    target_length_field(result, form)
+    gui_common.checkpoint(result, "units")
     result["report"] = gui_common.report_text()
     result["dialogs"] = catcher.seen
     catcher.stop()

@@ -100,11 +100,11 @@ def main(result):
     gui_common.pump(0.2)
     panel = find(QtGui.QWidget, "TrussTrussPanel")
     result["truss_panel_open"] = panel is not None and panel.isVisible()
-    diameter = panel.findChild(QtGui.QDoubleSpinBox, "Diameter")
-    result["truss_panel_loaded"] = {"Diameter": diameter.value(),
+    diameter = panel.findChild(QtGui.QWidget, "Diameter")      # a Gui::QuantitySpinBox
+    result["truss_panel_loaded"] = {"Diameter": diameter.property("rawValue"),
                                     "Profile": panel.findChild(QtGui.QComboBox,
                                                                "Profile").currentText()}
-    diameter.setValue(30.0)
+    diameter.setProperty("rawValue", 30.0)
     panel.findChild(QtGui.QComboBox, "Profile").setCurrentIndex(
         panel.findChild(QtGui.QComboBox, "Profile").findText("rod"))
     gui_common.click_task_button(QtGui.QDialogButtonBox.Ok)
