@@ -141,6 +141,8 @@ class BaseProxy(Stateless):
         obj.Proxy = self
         add_properties(obj, self.properties())
         obj.Status = "Not computed yet: recompute the document"
+        from . import upstream
+        upstream.install()
 
     def properties(self):
         return [Prop("App::PropertyString", "Status", RESULTS,
@@ -153,6 +155,12 @@ class BaseProxy(Stateless):
             obj.Status = f"Cancelled: {cancelled or 'by the user'}; the previous result is kept"
             raise
         except TrussError as error:
+            from .upstream import UpstreamFailed
+            if isinstance(error, UpstreamFailed):
+                # the input that failed has printed its error: say nothing more here
+                obj.Status = _one_line(error)
+                raise
+            previous = obj.Status
             message = _one_line(error)
             for key, name in SPEC_KEYS_AS_PROPERTIES:
                 message = message.replace(key, name)
@@ -163,11 +171,14 @@ class BaseProxy(Stateless):
             if not message.startswith(obj.Label):
                 message = f"{obj.Label}: {message}"
             obj.Status = f"Error: {message}"
-            FreeCAD.Console.PrintError(message + "\n")
+            if obj.Status != previous:       # the same error again: printed once already
+                FreeCAD.Console.PrintError(message + "\n")
             raise
         except Exception as error:  # a bug, not bad input: keep the traceback in the report
+            previous = obj.Status
             obj.Status = f"Error: {type(error).__name__}: {_one_line(error)}"
-            FreeCAD.Console.PrintError(f"{obj.Label}: {traceback.format_exc()}\n")
+            if obj.Status != previous:
+                FreeCAD.Console.PrintError(f"{obj.Label}: {traceback.format_exc()}\n")
             raise
         obj.Status = status or "OK"
 
@@ -177,6 +188,8 @@ class BaseProxy(Stateless):
     def onDocumentRestored(self, obj):
         """Migrations: properties added in later versions appear with their defaults."""
         add_properties(obj, self.properties())
+        from . import upstream
+        upstream.install()
 
 
 def _one_line(error):
@@ -189,8 +202,8 @@ def require_link(obj, name, what):
     if target is None:
         raise TrussError(f"{obj.Label}: no {what} linked; set the {name} property")
     if hasattr(target, "isValid") and not target.isValid():
-        raise TrussError(f"{obj.Label}: the linked {what} {target.Label} is invalid; fix it first "
-                         f"({getattr(target, 'Status', 'see its error')})")
+        from .upstream import UpstreamFailed, root_failure
+        raise UpstreamFailed(root_failure(target))
     return target
 
 

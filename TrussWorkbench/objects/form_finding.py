@@ -51,7 +51,7 @@ class FormFinding(BaseProxy):
         key = solving.patch_fingerprint(patch, network, settings, obj.Model, obj.Method,
                                         int(obj.Refine) if two_phase else 0)
         if solving.up_to_date(obj, key):
-            return obj.Status
+            return _summary(obj)      # the stored result's (the Status may say a failed input)
         if settings.mode == "length":
             if not settings.length > 0:
                 raise SolverError(f"{obj.Label}: mode length needs a positive Length (the "

@@ -53,11 +53,12 @@ class Remesh(BaseProxy):
         network = network_from_patch(patch, list(obj.Families), name=obj.Label)
         settings = solving.settings_of(obj, "static")
         key = solving.patch_fingerprint(patch, network, settings, reference_key)
-        if solving.up_to_date(obj, key):
-            return obj.Status
-        result = solving.run(obj, patch, network, settings, reference=reference, label="remesh")
-        solving.write_results(obj, result, patch.mesh.F, network, settings, key,
-                              reference=reference)
+        if not solving.up_to_date(obj, key):
+            result = solving.run(obj, patch, network, settings, reference=reference,
+                                 label="remesh")
+            solving.write_results(obj, result, patch.mesh.F, network, settings, key,
+                                  reference=reference)
+        # the stored result's summary (the Status may say a failed input since)
         return (f"OK: {obj.StepsTaken} steps in {obj.Seconds:.2f} s, members "
                 f"{obj.LengthsMin.Value:.6g}...{obj.LengthsMax.Value:.6g} mm, max distance "
                 f"{obj.MaxDistance.Value:.3g} mm")

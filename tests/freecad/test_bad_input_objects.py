@@ -151,12 +151,17 @@ def test_bad_input_makes_the_object_invalid(case, doc):
     doc.recompute()
     target = getattr(chain, culprit)
     assert_invalid(target, *words)
-    # what comes after the object at fault keeps its last good result
+    # what comes after the object at fault keeps its last good result, marked failed upstream
+    # with the object at fault named (issue 12: it no longer looks valid)
     if culprit in ("boundary", "patch", "network", "solver"):
         assert geometry.as_array(chain.solver.Vertices).tobytes() == vertices.tobytes()
-    if culprit != "truss":
-        assert chain.truss.Status == before[chain.truss.Name]
-    assert chain.solver.Status.startswith("OK") or culprit == "solver"
+    downstream = [obj for obj in chain.objects if target in obj.OutListRecursive]
+    for obj in downstream:
+        assert not obj.isValid(), obj.Name
+        assert obj.Status.startswith(f"Failed upstream: {target.Label}: "), obj.Status
+    for obj in chain.objects:
+        if obj is not target and obj not in downstream:
+            assert obj.Status == before[obj.Name]
 
 
 def test_zero_divisions_are_clamped_by_the_property_not_taken(doc):
@@ -297,10 +302,13 @@ def test_a_solver_failure_midway_keeps_the_last_result(doc, monkeypatch):
     assert_invalid(chain.solver, "step 6", "triangle 3 flipped")
     assert geometry.as_array(chain.solver.Vertices).tobytes() == vertices.tobytes()
     assert chain.solver.Runs == runs
-    assert chain.truss.Status == truss_status and chain.truss.isValid()
+    # the truss on it is marked (issue 12), naming the solver and its error
+    assert not chain.truss.isValid()
+    assert chain.truss.Status.startswith(f"Failed upstream: {chain.solver.Label}: step 6")
     monkeypatch.setattr(flow.FlowSolver, "step", real_step)
     doc.recompute()
     assert chain.solver.isValid() and chain.solver.Runs == runs + 1
+    assert chain.truss.isValid() and chain.truss.Status.startswith("OK")
 
 
 def test_cancel_keeps_the_last_result_and_says_so(doc):

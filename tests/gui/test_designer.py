@@ -50,3 +50,16 @@ def test_lengths_follow_the_unit_system_and_refuse_zero(designer):
     assert length["length_raw"] == pytest.approx(length["mean"], abs=0.005)
     assert length["after_zero"] > 0
     assert length["Mode_after_cancel"] == "uniform"
+
+
+def test_a_broken_boundary_marks_every_result_in_the_tree(designer):
+    stale = designer["stale"]
+    root = stale["Boundary"]["Status"]
+    assert root.startswith("Error: Boundary: the boundary is open")
+    for name in ("Patch", "CurveNetwork", "FormFinding", "Truss"):
+        assert not stale[name]["valid"], name
+        assert stale[name]["Status"] == "Failed upstream: " + root[len("Error: "):], name
+    # FreeCAD's error mark on every row of the chain (stale_tree.png)
+    assert all(row["icon_changed"] for row in stale.values()), stale
+    # the frame put back: the chain is valid again
+    assert all(designer["stale_fixed"].values()), designer["stale_fixed"]

@@ -4,6 +4,7 @@
    Cancel.
 2. Every panel fits the default combo view; lengths are Gui::QuantitySpinBox fields in the
    user's unit system, refusing zero for a diameter.
+3. A broken boundary marks every result after it failed-upstream, in the tree too.
 """
 import os
 import sys
@@ -152,6 +153,44 @@ def target_length_field(result, form):
     result["target_length"] = seen
 
 
+def stale_results_marked(result, doc, frame):
+    """Point 3: move one corner of the frame so that the loop breaks, press Recompute; the
+    tree shows every result as failed, its tooltip naming the Boundary."""
+    import FreeCAD
+    import FreeCADGui
+    import Part
+    good = frame.Shape.copy()
+    names = ("Boundary", "Patch", "CurveNetwork", "FormFinding", "Truss")
+    icons_before = {name: _tree_icon(doc.getObject(name)) for name in names}
+    corners = [FreeCAD.Vector(*p) for p in [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0),
+                                            (0, 1000, 400), (0, 0, 0)]]
+    corners[1] = FreeCAD.Vector(1200, -300, 400)        # the frame's lines no longer meet
+    frame.Shape = Part.Wire([Part.makeLine(corners[0], corners[1] + FreeCAD.Vector(0, 0, 50)),
+                             ] + [Part.makeLine(a, b) for a, b in zip(corners[1:], corners[2:])])
+    FreeCADGui.runCommand("Std_Refresh")
+    gui_common.pump(0.3)
+    seen = {}
+    for name in names:
+        obj = doc.getObject(name)
+        seen[name] = {"valid": obj.isValid(), "Status": obj.Status,
+                      # FreeCAD's error mark over the icon: the tree row's pixels change
+                      "icon_changed": _tree_icon(obj) != icons_before[name]}
+    result["stale"] = seen
+    result["stale_shot"] = tree_clicks.window_shot("stale_tree.png")
+    frame.Shape = good
+    FreeCADGui.runCommand("Std_Refresh")
+    gui_common.pump(0.3)
+    result["stale_fixed"] = {name: doc.getObject(name).isValid() for name in seen}
+
+
+def _tree_icon(obj):
+    """The bytes of the 16 x 16 icon the tree shows for ``obj``."""
+    _, item = tree_clicks.tree_item(obj.Label)
+    image = item.icon(0).pixmap(16, 16).toImage()
+    return bytes(image.constBits())[:image.byteCount()] if hasattr(image, "byteCount") \
+        else bytes(image.constBits())
+
+
 def _combo_view():
     import FreeCADGui
     from PySide import QtGui
@@ -186,6 +225,8 @@ def main(result):
     gui_common.checkpoint(result, "panels fit")
     units_in_panels(result, doc, truss)
     target_length_field(result, form)
+    stale_results_marked(result, doc, frame)
+    gui_common.checkpoint(result, "stale")
     gui_common.checkpoint(result, "units")
     result["report"] = gui_common.report_text()
     result["dialogs"] = catcher.seen

@@ -1,0 +1,103 @@
+"""Results whose input failed are marked, not left looking valid (App only: no GUI).
+
+FreeCAD's recompute leaves out every object that depends on one that failed: a Patch, its
+FormFinding and its Truss keep Status "OK" and their old result although their Boundary is
+broken.  After each document recompute, ``UpstreamObserver`` recomputes, in dependency order,
+each of our objects that is still valid but links an invalid object; ``require_link`` then
+raises ``UpstreamFailed``, so the object turns invalid (FreeCAD's error mark in the tree) and
+its Status names the input that failed first:
+``Failed upstream: Boundary: the loop does not close ...``.  Fixing the input and recomputing
+brings the chain back (the solver does not rerun when its inputs are unchanged).
+"""
+
+import FreeCAD
+
+from ..core.errors import TrussError
+
+UPSTREAM_PREFIX = "Failed upstream: "
+
+
+class UpstreamFailed(TrussError):
+    """An input of the object is invalid; the message ("Failed upstream: <label>: <reason>")
+    names the first failed input.  It is also FreeCAD's status string, the tree's tooltip."""
+
+    def __init__(self, root):
+        super().__init__(UPSTREAM_PREFIX + root)
+
+
+def root_failure(target):
+    """"<label>: <reason>" of the input where the failure started, seen from ``target``."""
+    status = str(getattr(target, "Status", "") or "")
+    if status.startswith(UPSTREAM_PREFIX):
+        return status[len(UPSTREAM_PREFIX):]
+    if status.startswith("Error: "):
+        status = status[len("Error: "):]
+    if status.startswith(target.Label + ": "):
+        status = status[len(target.Label) + 2:]
+    return f"{target.Label}: {status or 'recompute failed'}"
+
+
+def _is_ours(obj):
+    from .base import BaseProxy
+    return isinstance(getattr(obj, "Proxy", None), BaseProxy)
+
+
+def _has_invalid_input(obj):
+    """An input failed.  A cancelled solve does not count: it keeps the result that ``obj``
+    was made from."""
+    for target in obj.OutList:
+        try:
+            if not target.isValid() and \
+                    not str(getattr(target, "Status", "")).startswith("Cancelled"):
+                return True
+        except (ReferenceError, RuntimeError):
+            continue
+    return False
+
+
+def mark_stale(doc):
+    """Recompute each of our objects that is valid but has an invalid input, pass after pass
+    until none is left (each pass marks the next link of the chain).  Returns the names
+    marked."""
+    marked = []
+    for _ in range(len(doc.Objects)):
+        found = []
+        for obj in doc.Objects:
+            try:
+                if _is_ours(obj) and obj.isValid() and _has_invalid_input(obj):
+                    found.append(obj)
+            except (ReferenceError, RuntimeError):
+                continue
+        if not found:
+            break
+        for obj in found:
+            obj.recompute()
+            marked.append(obj.Name)
+    return marked
+
+
+class UpstreamObserver:
+    """Runs ``mark_stale`` after each document recompute (not re-entrant)."""
+
+    def __init__(self):
+        self.busy = False
+
+    def slotRecomputedDocument(self, doc):
+        if self.busy:
+            return
+        self.busy = True
+        try:
+            mark_stale(doc)
+        finally:
+            self.busy = False
+
+
+_installed = {"observer": None}
+
+
+def install():
+    """Add the observer once per session (new objects and restored documents call this)."""
+    if _installed["observer"] is None:
+        _installed["observer"] = UpstreamObserver()
+        FreeCAD.addDocumentObserver(_installed["observer"])
+    return _installed["observer"]
