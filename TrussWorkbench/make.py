@@ -179,6 +179,8 @@ def make_truss(surface, profile="tube", diameter=20.0, wall=2.0, node_diameter=5
         ("GroupTolerance", "group_tolerance", group_tolerance)])
     obj.Nodes = bool(nodes)
     _attach(obj, "truss")
+    from .objects.cutlist_sheet import add_cutlist_sheet
+    add_cutlist_sheet(obj)          # filled at the truss's recompute
     return obj
 
 

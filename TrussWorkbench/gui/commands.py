@@ -78,8 +78,10 @@ def run_command(command, inputs):
     if not failures:
         hide_inputs(created)
     if created:
+        # the Truss, not the cut-list sheet made with it
+        ours = [obj for obj in created if kind(obj)] or created
         FreeCADGui.Selection.clearSelection()
-        FreeCADGui.Selection.addSelection(created[-1])
+        FreeCADGui.Selection.addSelection(ours[-1])
     return created
 
 

@@ -82,6 +82,10 @@ class ParameterPanel:
         self._bind_expressions()
         fit_narrow(self.form)
         self.apply_button = add_apply_button(self.form, self.apply)
+        self.legend = None
+        if kind(obj) == "Truss" and len(obj.GroupLengths):
+            from .legend import add_legend
+            self.legend = add_legend(self.form, obj)
         if {"Mode", "Length"} <= set(self.fields):
             self._mode_changed()
             self.fields["Mode"].currentIndexChanged.connect(self._mode_changed)
@@ -228,6 +232,10 @@ class ParameterPanel:
         if changes or "Touched" in self.obj.State or not self.obj.isValid():
             self.doc.recompute()
         self.applied += 1
+        if self.legend is not None:             # the groups may have changed
+            from .legend import add_legend
+            self.legend.setParent(None)
+            self.legend = add_legend(self.form, self.obj)
         self.show_status()
         if not self.obj.isValid():
             FreeCAD.Console.PrintError(f"{self.obj.Label}: {getattr(self.obj, 'Status', '')}\n")

@@ -50,6 +50,9 @@ class Truss(BaseProxy):
         obj.GroupCount = len(fab.groups)
         obj.GroupLengths = [float(g.length) for g in fab.groups]
         obj.GroupCounts = [int(g.count) for g in fab.groups]
+        from ..fabrication.picture import group_colours
+        from .cutlist_sheet import fill_cutlist_sheets
+        fill_cutlist_sheets(obj, fab, group_colours(len(fab.groups)))
         status = (f"OK: {obj.MemberCount} members in {obj.GroupCount} length groups, "
                   f"{obj.NodeCount} nodes")
         coarse = coarse_grouping(fab.members.cut_length, fab.tolerance, key="GroupTolerance",

@@ -35,7 +35,11 @@ def test_each_command_is_active_only_on_its_input_and_makes_a_valid_object(chain
     for command, (proxy_type, type_id, view_provider) in expected.items():
         step = chain["steps"][command]
         assert command in step["active"]
-        [(name, made_type_id, made_proxy, valid, status)] = step["created"]
+        made = [row for row in step["created"] if row[2] is not None]
+        [(name, made_type_id, made_proxy, valid, status)] = made
+        if command == "Truss_Truss":          # and its cut list, a spreadsheet (issue 12)
+            assert [tuple(row[:2]) for row in step["created"] if row[2] is None] == [
+                ("TrussCutList", "Spreadsheet::Sheet")]
         assert (made_proxy, made_type_id) == (proxy_type, type_id)
         assert valid and status.startswith("OK"), (command, status)
         assert step["view_provider"] == [view_provider]
@@ -53,7 +57,8 @@ def test_each_command_is_active_only_on_its_input_and_makes_a_valid_object(chain
 
 
 def test_chain_numbers_against_hand_counts(chain):
-    status = {c: s["created"][0][4] for c, s in chain["steps"].items()}
+    status = {c: [row for row in s["created"] if row[2]][0][4]
+              for c, s in chain["steps"].items()}
     assert f"length {4 * FRAME_SIDE:.2f} mm" in status["Truss_Boundary"]
     # grid 10 x 10: (n+1)(m+1) vertices, n(m+1) + m(n+1) + nm edges, 2nm faces
     assert "121 vertices, 320 edges, 200 faces" in status["Truss_Patch"]

@@ -63,3 +63,25 @@ def test_a_broken_boundary_marks_every_result_in_the_tree(designer):
     assert all(row["icon_changed"] for row in stale.values()), stale
     # the frame put back: the chain is valid again
     assert all(designer["stale_fixed"].values()), designer["stale_fixed"]
+
+
+def test_the_cut_list_is_a_sheet_and_the_panel_a_legend_that_selects(designer):
+    sheet = designer["sheet"]
+    assert sheet["exists"] and sheet["in_tree"] and sheet["label"] == "Truss cut list"
+    counts, lengths = sheet["GroupCounts"], sheet["GroupLengths"]
+    assert sum(counts) == 120                    # 6 x 6 grid: 120 edges, every one a member
+    assert [row["group"] for row in sheet["rows"]] == [f"G{i + 1:02d}"
+                                                       for i in range(len(counts))]
+    assert [row["count"] for row in sheet["rows"]] == counts
+    assert [row["length"] for row in sheet["rows"]] == pytest.approx(lengths, abs=1e-6)
+    # each group cell has the colour its members have in the 3D view
+    for index, row in enumerate(sheet["rows"]):
+        assert row["background"] == pytest.approx(sheet["member_colours"][str(index)],
+                                                  abs=1.5 / 255)
+    legend = designer["legend_rows"]
+    assert legend[:-1] == [[f"G{i + 1:02d}", f"{lengths[i]:.2f} mm", str(counts[i])]
+                           for i in range(len(counts))]
+    assert legend[-1] == ["nodes", "", "49"]
+    picked = designer["legend_selection"]
+    assert picked["objects"] == ["Truss"]
+    assert picked["members"] == picked["group_members"] and len(picked["members"]) == counts[1]

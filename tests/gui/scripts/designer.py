@@ -5,6 +5,8 @@
 2. Every panel fits the default combo view; lengths are Gui::QuantitySpinBox fields in the
    user's unit system, refusing zero for a diameter.
 3. A broken boundary marks every result after it failed-upstream, in the tree too.
+5. The cut list is a spreadsheet in the document, its group cells in the groups' colours; the
+   Truss panel has a legend, and selecting a group selects its members.
 """
 import os
 import sys
@@ -183,6 +185,62 @@ def stale_results_marked(result, doc, frame):
     result["stale_fixed"] = {name: doc.getObject(name).isValid() for name in seen}
 
 
+def cutlist_and_legend(result, doc, truss):
+    """Point 5: the sheet, the legend, and a group selected from the legend."""
+    import FreeCADGui
+    from PySide import QtGui
+    sheet = doc.getObject(truss.Name + "CutList")
+    rows = []
+    for row in range(2, 2 + truss.GroupCount):
+        rows.append({"group": sheet.get(f"A{row}"), "length": sheet.get(f"B{row}"),
+                     "count": sheet.get(f"C{row}"),
+                     "background": list(sheet.getBackground(f"A{row}") or ())[:3]})
+    member_colours = {}
+    from TrussWorkbench.objects.truss import fabrication_of
+    fab = fabrication_of(truss)
+    colours = truss.ViewObject.DiffuseColor
+    faces_before = 0
+    first_face = []
+    for solid in truss.Shape.Solids:
+        first_face.append(faces_before)
+        faces_before += len(solid.Faces)
+    for index, group in enumerate(fab.groups):
+        member_colours[index] = list(colours[first_face[int(group.members[0])]])[:3]
+    result["sheet"] = {"exists": sheet is not None, "label": sheet.Label, "rows": rows,
+                       "GroupLengths": list(truss.GroupLengths),
+                       "GroupCounts": list(truss.GroupCounts),
+                       "member_colours": member_colours,
+                       "in_tree": tree_clicks.tree_item(sheet.Label)[1] is not None}
+    tree_clicks.double_click_in_tree(truss.Label)
+    panel = _visible("TrussTrussPanel")
+    legend = panel.findChild(QtGui.QTreeWidget, "legend")
+    result["legend_rows"] = [[legend.topLevelItem(i).text(c) for c in range(3)]
+                             for i in range(legend.topLevelItemCount())]
+    # a click on the second group's row, as a person would
+    item = legend.topLevelItem(1)
+    point = legend.visualItemRect(item).center()
+    for kind in ("MouseButtonPress", "MouseButtonRelease"):
+        tree_clicks.send_mouse(legend.viewport(), kind, point)
+    gui_common.pump(0.2)
+    selection = FreeCADGui.Selection.getSelectionEx()
+    names = [n for s in selection for n in s.SubElementNames]
+    solid_of_face = []
+    for k, solid in enumerate(truss.Shape.Solids):
+        solid_of_face += [k] * len(solid.Faces)
+    result["legend_selection"] = {
+        "objects": [s.ObjectName for s in selection],
+        "members": sorted({solid_of_face[int(n[4:]) - 1] for n in names}),
+        "group_members": sorted(int(m) for m in fab.groups[1].members)}
+    result["legend_shot"] = tree_clicks.window_shot("panel_Truss_legend.png")
+    view = FreeCADGui.ActiveDocument.ActiveView
+    view.viewIsometric()
+    view.fitAll()
+    gui_common.pump(0.2)
+    view.saveImage(os.path.join(gui_common.OUT, "legend_selection_3d.png"), 800, 600, "White")
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    FreeCADGui.Selection.clearSelection()
+
+
 def _tree_icon(obj):
     """The bytes of the 16 x 16 icon the tree shows for ``obj``."""
     _, item = tree_clicks.tree_item(obj.Label)
@@ -225,6 +283,8 @@ def main(result):
     gui_common.checkpoint(result, "panels fit")
     units_in_panels(result, doc, truss)
     target_length_field(result, form)
+    cutlist_and_legend(result, doc, truss)
+    gui_common.checkpoint(result, "cut list")
     stale_results_marked(result, doc, frame)
     gui_common.checkpoint(result, "stale")
     gui_common.checkpoint(result, "units")
