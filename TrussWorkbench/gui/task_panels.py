@@ -76,6 +76,8 @@ class ParameterPanel:
                        if name in obj.PropertiesList}
         self.applied = 0
         self.finished = False
+        # what needed a recompute before the panel opened still does after a Cancel
+        self.touched_before = {o.Name for o in self.doc.Objects if "Touched" in o.State}
         self.doc.openTransaction(f"Edit {obj.Label}")
         _open["panel"] = self
         self.load()
@@ -116,10 +118,15 @@ class ParameterPanel:
         return True
 
     def restore(self):
-        """Cancel: undo what the panel applied (parameters and results alike)."""
+        """Cancel: undo what the panel applied.  The transaction holds the results too
+        (solver vertices, shapes, Status), so they come back as they were and nothing is
+        recomputed: the objects the undo touched are marked up to date again."""
         self.finished = True
         self.doc.abortTransaction()
-        self.doc.recompute()
+        for other in self.doc.Objects:
+            if "Touched" in other.State and other.Name not in self.touched_before \
+                    and other.isValid():
+                other.purgeTouched()
 
     # --- binding ------------------------------------------------------------------------
 
