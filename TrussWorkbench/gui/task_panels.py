@@ -21,7 +21,7 @@ from .resources import ui_path
 from .selection import kind
 
 LENGTH_MIN_MM = 0.001       # a target member length must be above zero (mode length)
-UI_FILES = {"Patch": "patch", "CurveNetwork": "network", "FormFinding": "form_finding",
+UI_FILES = {"Boundary": "boundary", "Patch": "patch", "CurveNetwork": "network", "FormFinding": "form_finding",
             "Remesh": "remesh", "Truss": "truss"}
 EDITABLE_KINDS = tuple(UI_FILES)
 
@@ -253,6 +253,12 @@ class ParameterPanel:
         status = getattr(self.obj, "Status", "")
         if label is not None and status:
             label.setText(status)
+        sides = self.form.findChild(QtGui.QLabel, "sides")
+        if sides is not None and "SideNames" in self.obj.PropertiesList:
+            from .side_labels import side_label_texts
+            texts = side_label_texts(len(self.obj.SideNames), self.obj.Topology)
+            sides.setText("\n".join(f"{text}: {name}" for text, name in
+                                     zip(texts, self.obj.SideNames)))
 
     def _close(self):
         if _open["panel"] is self:

@@ -101,12 +101,30 @@ class ViewProviderTruss(Stateless):
 
 
 class ViewProviderBoundary(ViewProviderTruss):
+    """The loop, and its side numbers in the 3D view (gui/side_labels.py)."""
+
     icon = "Truss_Boundary"
+
+    def attach(self, vobj):
+        super().attach(vobj)
+        from .side_labels import update_side_labels
+        _later(lambda: update_side_labels(vobj.Object))     # a restored document
 
     def style(self, vobj):
         _set(vobj, "LineColor", BOUNDARY_COLOUR)
         _set(vobj, "LineWidth", BOUNDARY_LINE_WIDTH)
         _set(vobj, "PointColor", NETWORK_COLOUR)
+
+    def updateData(self, obj, prop):
+        # Boundary.compute sets Shape last; an undo restores these in any order
+        if prop in ("Shape", "SidePoints", "SideKinds", "SideNames"):
+            from .side_labels import update_side_labels
+            update_side_labels(obj)
+
+    def onChanged(self, vobj, prop):
+        if prop == "Visibility":
+            from .side_labels import follow_visibility
+            follow_visibility(vobj)
 
 
 def _surface_style(vobj, colour):

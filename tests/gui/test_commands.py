@@ -48,7 +48,7 @@ def test_each_command_is_active_only_on_its_input_and_makes_a_valid_object(chain
     # patch the network or the plain flow (and editing), a form-finding result the truss and
     # remeshing.
     assert chain["steps"]["Truss_Boundary"]["active"] == ["Truss_Boundary"]
-    assert chain["steps"]["Truss_Patch"]["active"] == ["Truss_Patch"]
+    assert chain["steps"]["Truss_Patch"]["active"] == ["Truss_Edit", "Truss_Patch"]
     assert chain["steps"]["Truss_Network"]["active"] == ["Truss_Edit", "Truss_FormFinding",
                                                          "Truss_Network"]
     assert chain["steps"]["Truss_FormFinding"]["active"] == ["Truss_Edit", "Truss_FormFinding"]

@@ -85,3 +85,23 @@ def test_the_cut_list_is_a_sheet_and_the_panel_a_legend_that_selects(designer):
     picked = designer["legend_selection"]
     assert picked["objects"] == ["Truss"]
     assert picked["members"] == picked["group_members"] and len(picked["members"]) == counts[1]
+
+
+def test_the_boundary_numbers_its_sides_and_its_panel_picks_side_1(designer):
+    sides = designer["sides"]
+    x0, y0 = sides["corners"][0][:2]
+    # "1 (V)" at the middle of Edge1 (corners 0 -> 1), then round the loop
+    mid = [[(a[i] + b[i]) / 2 for i in range(3)] for a, b in
+           zip(sides["corners"], sides["corners"][1:] + sides["corners"][:1])]
+    assert sides["before"] == [["1 (V)", mid[0]], ["2 (U)", mid[1]], ["3 (V)", mid[2]],
+                               ["4 (U)", mid[3]]]
+    assert sides["panel_open"]
+    assert sides["panel_sides"] == "1 (V): Edge1\n2 (U): Edge2\n3 (V): Edge3\n4 (U): Edge4"
+    # FirstSide 1 in the panel, Apply: Edge2 is side 1, the labels and the patch follow
+    assert sides["names_after_apply"] == ["Edge2", "Edge3", "Edge4", "Edge1"]
+    assert [label[1] for label in sides["after_apply"]] == mid[1:] + mid[:1]
+    assert sides["patch_after_apply"][0] != sides["patch_first_row"][0]
+    # Cancel: the first side and the labels as before
+    assert sides["FirstSide_after_cancel"] == 0
+    assert sides["after_cancel"] == sides["before"]
+    assert [x0, y0] == [2000.0, 0.0]

@@ -5,6 +5,7 @@
 2. Every panel fits the default combo view; lengths are Gui::QuantitySpinBox fields in the
    user's unit system, refusing zero for a diameter.
 3. A broken boundary marks every result after it failed-upstream, in the tree too.
+4. The Boundary shows its side numbers in the 3D view; its panel changes which side is first.
 5. The cut list is a spreadsheet in the document, its group cells in the groups' colours; the
    Truss panel has a legend, and selecting a group selects its members.
 """
@@ -241,6 +242,66 @@ def cutlist_and_legend(result, doc, truss):
     FreeCADGui.Selection.clearSelection()
 
 
+def side_numbers(result, doc):
+    """Point 4: a boundary of four lines; the 3D view numbers its sides; the Boundary panel
+    (tree double-click) makes another side side 1; Cancel puts it back."""
+    import FreeCAD
+    import FreeCADGui
+    from PySide import QtGui
+    import TrussWorkbench as tw
+    from TrussWorkbench.gui.side_labels import shown_labels
+    corners = [(2000, 0, 0), (3000, 0, 300), (3000, 1500, 0), (2000, 1500, 300)]
+    lines = []
+    for k, (a, b) in enumerate(zip(corners, corners[1:] + corners[:1])):
+        line = doc.addObject("Part::Line", f"Edge{k + 1}")
+        line.X1, line.Y1, line.Z1 = a
+        line.X2, line.Y2, line.Z2 = b
+        lines.append(line)
+    boundary = tw.make_boundary(doc, lines, name="SideBoundary")
+    patch = tw.make_patch(boundary, divisions=(4, 2), name="SidePatch")
+    doc.recompute()
+    gui_common.pump(0.2)
+    seen = {"before": shown_labels(boundary.ViewObject), "names": list(boundary.SideNames)}
+    for obj in doc.Objects:
+        obj.ViewObject.Visibility = obj.Name in ("SideBoundary", "SidePatch")
+    view = FreeCADGui.ActiveDocument.ActiveView
+    view.viewTop()
+    view.fitAll()
+    gui_common.pump(0.3)
+    view.saveImage(os.path.join(gui_common.OUT, "side_numbers.png"), 800, 600, "White")
+    seen["patch_first_row"] = _first_row(patch)
+    tree_clicks.double_click_in_tree(boundary.Label)
+    panel = _visible("TrussBoundaryPanel")
+    seen["panel_open"] = panel is not None
+    seen["panel_sides"] = panel.findChild(QtGui.QLabel, "sides").text()
+    panel.findChild(QtGui.QSpinBox, "FirstSide").setValue(1)
+    apply = [b for b in panel.findChildren(QtGui.QPushButton) if b.text().replace("&", "") ==
+             "Apply"][0]
+    apply.click()
+    gui_common.pump(0.3)
+    seen["after_apply"] = shown_labels(boundary.ViewObject)
+    seen["names_after_apply"] = list(boundary.SideNames)
+    seen["patch_after_apply"] = _first_row(patch)
+    view.fitAll()
+    gui_common.pump(0.3)
+    view.saveImage(os.path.join(gui_common.OUT, "side_numbers_first_side_1.png"), 800, 600,
+                   "White")
+    seen["panel_shot"] = tree_clicks.window_shot("panel_Boundary.png")
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    gui_common.pump(0.3)
+    seen["after_cancel"] = shown_labels(boundary.ViewObject)
+    seen["FirstSide_after_cancel"] = boundary.FirstSide
+    seen["corners"] = [[float(c) for c in p] for p in corners]
+    result["sides"] = seen
+    for obj in doc.Objects:
+        obj.ViewObject.Visibility = obj.Name in ("Truss",)
+
+
+def _first_row(patch):
+    """The first few vertices of the patch (where side 1 starts decides them)."""
+    return [[round(float(c), 6) for c in v] for v in patch.Mesh.Topology[0][:3]]
+
+
 def _tree_icon(obj):
     """The bytes of the 16 x 16 icon the tree shows for ``obj``."""
     _, item = tree_clicks.tree_item(obj.Label)
@@ -285,6 +346,8 @@ def main(result):
     target_length_field(result, form)
     cutlist_and_legend(result, doc, truss)
     gui_common.checkpoint(result, "cut list")
+    side_numbers(result, doc)
+    gui_common.checkpoint(result, "side numbers")
     stale_results_marked(result, doc, frame)
     gui_common.checkpoint(result, "stale")
     gui_common.checkpoint(result, "units")
