@@ -152,6 +152,15 @@ def ask_save_path(title, default_name, file_filter):
                          default_name)
     path, _ = QtGui.QFileDialog.getSaveFileName(FreeCADGui.getMainWindow(), title, start,
                                                 file_filter)
+    return with_extension(path, os.path.splitext(default_name)[1])
+
+
+def with_extension(path, extension):
+    """``path`` with ``extension`` added when the user typed a name without one ("truss" ->
+    "truss.step"; "truss.stp" stays).  An empty path (the dialog cancelled) stays empty."""
+    import os
+    if path and not os.path.splitext(os.path.basename(path))[1]:
+        return path + extension
     return path
 
 

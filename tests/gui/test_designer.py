@@ -105,3 +105,8 @@ def test_the_boundary_numbers_its_sides_and_its_panel_picks_side_1(designer):
     assert sides["FirstSide_after_cancel"] == 0
     assert sides["after_cancel"] == sides["before"]
     assert [x0, y0] == [2000.0, 0.0]
+
+
+def test_export_dialogs_add_the_extension_to_a_bare_name(designer):
+    assert designer["typed_exports"] == {"Truss_ExportStep": ["typed_step.step"],
+                                         "Truss_ExportCutList": ["typed_cuts.csv"]}

@@ -302,6 +302,30 @@ def _first_row(patch):
     return [[round(float(c), 6) for c in v] for v in patch.Mesh.Topology[0][:3]]
 
 
+def export_adds_extension(result, doc, truss):
+    """Point 7: a file name typed without an extension in the export dialogs gets one."""
+    import FreeCADGui
+    from PySide import QtGui
+    typed = {"Truss_ExportStep": os.path.join(gui_common.OUT, "typed_step"),
+             "Truss_ExportCutList": os.path.join(gui_common.OUT, "typed_cuts")}
+    real = QtGui.QFileDialog.getSaveFileName
+    written = {}
+    try:
+        for command, path in typed.items():
+            # the user types a bare name in the real command's dialog
+            QtGui.QFileDialog.getSaveFileName = staticmethod(
+                lambda *args, path=path: (path, ""))
+            FreeCADGui.Selection.clearSelection()
+            FreeCADGui.Selection.addSelection(truss)
+            FreeCADGui.runCommand(command)
+            gui_common.pump(0.2)
+            written[command] = sorted(name for name in os.listdir(gui_common.OUT)
+                                      if name.startswith(os.path.basename(path)))
+    finally:
+        QtGui.QFileDialog.getSaveFileName = real
+    result["typed_exports"] = written
+
+
 def _tree_icon(obj):
     """The bytes of the 16 x 16 icon the tree shows for ``obj``."""
     _, item = tree_clicks.tree_item(obj.Label)
@@ -346,6 +370,8 @@ def main(result):
     target_length_field(result, form)
     cutlist_and_legend(result, doc, truss)
     gui_common.checkpoint(result, "cut list")
+    export_adds_extension(result, doc, truss)
+    gui_common.checkpoint(result, "exports")
     side_numbers(result, doc)
     gui_common.checkpoint(result, "side numbers")
     stale_results_marked(result, doc, frame)
