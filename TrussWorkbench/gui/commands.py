@@ -8,6 +8,9 @@ recompute.  A command is active only when its input is selected.
 
 import FreeCAD
 import FreeCADGui
+from FreeCAD import Qt
+
+QT_TRANSLATE_NOOP = Qt.QT_TRANSLATE_NOOP
 
 from . import reporting
 from .resources import icon_path
@@ -30,8 +33,11 @@ class TrussCommand:
         self.transaction = transaction    # False: the command does not change the document
 
     def GetResources(self):
-        resources = {"Pixmap": icon_path(self.icon), "MenuText": self.menu,
-                     "ToolTip": self.tooltip}
+        # FreeCAD translates MenuText and ToolTip in the command's context (its name); the
+        # table's strings are marked for lupdate with QT_TRANSLATE_NOOP below.
+        resources = {"Pixmap": icon_path(self.icon),
+                     "MenuText": QT_TRANSLATE_NOOP(self.name, self.menu),
+                     "ToolTip": QT_TRANSLATE_NOOP(self.name, self.tooltip)}
         if self.accel:
             resources["Accel"] = self.accel
         return resources
@@ -120,19 +126,28 @@ def _network_macro(patch):
     return [f"tw.make_network({ref(patch)}, families={families!r})", RECOMPUTE]
 
 
+def _preferred(arguments):
+    """", name=value, ..." of the preference defaults (gui/preferences.py) for a macro line."""
+    return "".join(f", {name}={value!r}" for name, value in arguments.items())
+
+
 def _form_finding_macro(pair):
+    from .preferences import solver_arguments
     patch, network = pair
+    extra = _preferred(solver_arguments())
     if network is None:
-        return [f"tw.make_form_finding({ref(patch)})", RECOMPUTE]
-    return [f"tw.make_form_finding({ref(patch)}, {ref(network)})", RECOMPUTE]
+        return [f"tw.make_form_finding({ref(patch)}{extra})", RECOMPUTE]
+    return [f"tw.make_form_finding({ref(patch)}, {ref(network)}{extra})", RECOMPUTE]
 
 
 def _remesh_macro(source):
-    return [f"tw.make_remesh({ref(source)})", RECOMPUTE]
+    from .preferences import solver_arguments
+    return [f"tw.make_remesh({ref(source)}{_preferred(solver_arguments())})", RECOMPUTE]
 
 
 def _truss_macro(surface):
-    return [f"tw.make_truss({ref(surface)})", RECOMPUTE]
+    from .preferences import truss_arguments
+    return [f"tw.make_truss({ref(surface)}{_preferred(truss_arguments())})", RECOMPUTE]
 
 
 def _export_macro(function, extension, title, file_filter):

@@ -78,7 +78,8 @@ def report_exception(command_name, error):
 
 
 def show_error_dialog(title, message):
-    if not SHOW_DIALOGS:
+    from .preferences import show_dialogs
+    if not SHOW_DIALOGS or not show_dialogs():      # the preference page's check box
         return
     from PySide import QtGui
     import FreeCADGui

@@ -20,8 +20,9 @@ class TrussWorkbench(FreeCADGui.Workbench):
     Icon = icon_path("TrussWorkbench")
 
     def Initialize(self):
-        from . import commands
+        from . import commands, preferences
         commands.register_all()
+        preferences.add_page()
         self.appendToolbar("Truss", CHAIN_COMMANDS + ["Separator"] + EDIT_COMMANDS
                            + ["Separator"] + EXPORT_COMMANDS)
         self.appendMenu("&Truss", CHAIN_COMMANDS + ["Separator"] + EDIT_COMMANDS

@@ -85,10 +85,13 @@ def test_console_records_the_make_calls_and_undo_reverts(chain):
                  "tw.make_patch(FreeCAD.ActiveDocument.getObject('Boundary'))",
                  "tw.make_network(FreeCAD.ActiveDocument.getObject('Patch'), "
                  "families=['rows', 'columns', 'boundary'])",
+                 # the preference defaults (gui/preferences.py) written into the call
                  "tw.make_form_finding(FreeCAD.ActiveDocument.getObject('Patch'), "
-                 "FreeCAD.ActiveDocument.getObject('CurveNetwork'))",
-                 "tw.make_truss(FreeCAD.ActiveDocument.getObject('FormFinding'))",
-                 "tw.make_remesh(FreeCAD.ActiveDocument.getObject('FormFinding'))",
+                 "FreeCAD.ActiveDocument.getObject('CurveNetwork'), tolerance=0.0)",
+                 "tw.make_truss(FreeCAD.ActiveDocument.getObject('FormFinding'), "
+                 "profile='tube', diameter=20.0, wall=2.0, node_diameter=50.0)",
+                 "tw.make_remesh(FreeCAD.ActiveDocument.getObject('FormFinding'), "
+                 "tolerance=0.0)",
                  "tw.export_step(FreeCAD.ActiveDocument.getObject('Truss'), ",
                  "tw.export_cutlist(FreeCAD.ActiveDocument.getObject('Truss'), "]:
         assert ">>> " + call in console, call

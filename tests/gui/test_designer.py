@@ -110,3 +110,13 @@ def test_the_boundary_numbers_its_sides_and_its_panel_picks_side_1(designer):
 def test_export_dialogs_add_the_extension_to_a_bare_name(designer):
     assert designer["typed_exports"] == {"Truss_ExportStep": ["typed_step.step"],
                                          "Truss_ExportCutList": ["typed_cuts.csv"]}
+
+
+def test_preferences_give_the_commands_their_defaults(designer):
+    prefs = designer["preferences"]
+    assert prefs["page"] and prefs["page_visible"]      # Edit > Preferences > Truss
+    assert prefs["made"] == [{"Profile": "rod", "Diameter": 12.0, "NodeDiameter": 30.0,
+                              "valid": True}]
+    assert prefs["console"] == [
+        ">>> tw.make_truss(FreeCAD.ActiveDocument.getObject('FormFinding'), profile='rod', "
+        "diameter=12.0, wall=2.0, node_diameter=30.0)"]

@@ -6,6 +6,7 @@
    user's unit system, refusing zero for a diameter.
 3. A broken boundary marks every result after it failed-upstream, in the tree too.
 4. The Boundary shows its side numbers in the 3D view; its panel changes which side is first.
+7. Preferences (FreeCAD.ParamGet, the Truss preference page) give the commands' defaults.
 5. The cut list is a spreadsheet in the document, its group cells in the groups' colours; the
    Truss panel has a legend, and selecting a group selects its members.
 """
@@ -41,7 +42,7 @@ def second_edit_keeps_cancel(result, doc, form, truss):
     from PySide import QtGui
     result["form_clicked"] = tree_clicks.double_click_in_tree(form.Label)
     dialog = FreeCADGui.Control.activeDialog()
-    panel = _visible("TrussFormFindingPanel")
+    panel = _wait_visible("TrussFormFindingPanel")
     result["form_panel_open"] = bool(dialog) and panel is not None
     panel.findChild(QtGui.QSpinBox, "Steps").setValue(90)
     gui_common.click_task_button(QtGui.QDialogButtonBox.Apply)
@@ -73,7 +74,11 @@ def panels_fit(result, doc):
     fits = {}
     for label, form_name in PANELS:
         tree_clicks.double_click_in_tree(label)
-        panel = _visible(form_name)
+        panel = _wait_visible(form_name)
+        if panel is None:
+            raise AssertionError(f"no {form_name} after a double-click on {label}; dialog "
+                                 f"{FreeCADGui.Control.activeDialog()}; report: "
+                                 f"{gui_common.report_text()[-600:]}")
         window = FreeCADGui.getMainWindow()
         combo = _combo_view()
         scroll = panel
@@ -108,7 +113,7 @@ def units_in_panels(result, doc, truss):
     FreeCAD.Units.setSchema(3)             # Imperial decimal (in/lb)
     try:
         tree_clicks.double_click_in_tree(truss.Label)
-        panel = _visible("TrussTrussPanel")
+        panel = _wait_visible("TrussTrussPanel")
         diameter = panel.findChild(QtGui.QWidget, "Diameter")
         wall = panel.findChild(QtGui.QWidget, "Wall")
         result["inch_text"] = {"Diameter": diameter.text(), "Wall": wall.text(),
@@ -139,7 +144,7 @@ def target_length_field(result, form):
     result's mean member length and refuses zero."""
     from PySide import QtGui
     tree_clicks.double_click_in_tree(form.Label)
-    panel = _visible("TrussFormFindingPanel")
+    panel = _wait_visible("TrussFormFindingPanel")
     length = panel.findChild(QtGui.QWidget, "Length")
     mode = panel.findChild(QtGui.QComboBox, "Mode")
     seen = {"uniform_enabled": length.isEnabled(), "uniform_raw": length.property("rawValue")}
@@ -213,7 +218,7 @@ def cutlist_and_legend(result, doc, truss):
                        "member_colours": member_colours,
                        "in_tree": tree_clicks.tree_item(sheet.Label)[1] is not None}
     tree_clicks.double_click_in_tree(truss.Label)
-    panel = _visible("TrussTrussPanel")
+    panel = _wait_visible("TrussTrussPanel")
     legend = panel.findChild(QtGui.QTreeWidget, "legend")
     result["legend_rows"] = [[legend.topLevelItem(i).text(c) for c in range(3)]
                              for i in range(legend.topLevelItemCount())]
@@ -271,7 +276,7 @@ def side_numbers(result, doc):
     view.saveImage(os.path.join(gui_common.OUT, "side_numbers.png"), 800, 600, "White")
     seen["patch_first_row"] = _first_row(patch)
     tree_clicks.double_click_in_tree(boundary.Label)
-    panel = _visible("TrussBoundaryPanel")
+    panel = _wait_visible("TrussBoundaryPanel")
     seen["panel_open"] = panel is not None
     seen["panel_sides"] = panel.findChild(QtGui.QLabel, "sides").text()
     panel.findChild(QtGui.QSpinBox, "FirstSide").setValue(1)
@@ -326,6 +331,60 @@ def export_adds_extension(result, doc, truss):
     result["typed_exports"] = written
 
 
+def preferences_page(result, doc, form):
+    """Point 7: the Truss page in Edit > Preferences shows the parameters; Truss_Truss takes
+    its defaults from them and records them in the console."""
+    import FreeCAD
+    import FreeCADGui
+    from PySide import QtCore, QtGui
+    group = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Mod/TrussWorkbench")
+    group.SetInt("Profile", 1)
+    group.SetFloat("Diameter", 12.0)
+    group.SetFloat("NodeDiameter", 30.0)
+    seen = {}
+
+    def look_and_close():
+        dialog = QtGui.QApplication.activeModalWidget()
+        page = dialog.findChild(QtGui.QWidget, "TrussPreferences") if dialog else None
+        seen["page"] = page is not None
+        if page is not None:
+            for groups in dialog.findChildren(QtGui.QListWidget):     # the page groups
+                found = groups.findItems("Truss", QtCore.Qt.MatchExactly)
+                if found:
+                    rect = groups.visualItemRect(found[0])
+                    for kind in ("MouseButtonPress", "MouseButtonRelease"):
+                        tree_clicks.send_mouse(groups.viewport(), kind, rect.center())
+            gui_common.pump(0.3)
+            seen["page_visible"] = page.isVisible()
+            seen["profile"] = page.findChild(QtGui.QComboBox, "Profile").currentText()
+            seen["diameter"] = page.findChild(QtGui.QDoubleSpinBox, "Diameter").value()
+            path = os.path.join(gui_common.OUT, "preferences_truss.png")
+            dialog.grab().save(path)
+            seen["shot"] = path
+        if dialog is not None:
+            dialog.reject()
+    QtCore.QTimer.singleShot(2500, look_and_close)
+    FreeCADGui.runCommand("Std_DlgPreferences")
+    gui_common.pump(0.3)
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(form)
+    before = {o.Name for o in doc.Objects}
+    FreeCADGui.runCommand("Truss_Truss")
+    gui_common.pump(0.2)
+    made = [o for o in doc.Objects if o.Name not in before and o.TypeId != "Spreadsheet::Sheet"]
+    seen["made"] = [{"Profile": o.Profile, "Diameter": o.Diameter.Value,
+                     "NodeDiameter": o.NodeDiameter.Value, "valid": o.isValid()} for o in made]
+    seen["console"] = [line for line in gui_common.console_text().splitlines()
+                       if "tw.make_truss(" in line]
+    for obj in made:
+        for sheet in obj.InList:
+            doc.removeObject(sheet.Name)
+        doc.removeObject(obj.Name)
+    for name in ("Profile", "Diameter", "NodeDiameter"):
+        group.RemFloat(name) if name != "Profile" else group.RemInt(name)
+    result["preferences"] = seen
+
+
 def _tree_icon(obj):
     """The bytes of the 16 x 16 icon the tree shows for ``obj``."""
     _, item = tree_clicks.tree_item(obj.Label)
@@ -341,6 +400,18 @@ def _combo_view():
         if dock.isVisible() and dock.windowTitle().replace("&", "") == "Combo View":
             return dock
     raise AssertionError("no Combo View")
+
+
+def _wait_visible(name, seconds=5.0):
+    """The panel ``name`` once it shows (a loaded machine may take a moment), or None."""
+    import time
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        panel = _visible(name)
+        if panel is not None:
+            return panel
+        gui_common.pump(0.1)
+    return None
 
 
 def _visible(name):
@@ -372,6 +443,8 @@ def main(result):
     gui_common.checkpoint(result, "cut list")
     export_adds_extension(result, doc, truss)
     gui_common.checkpoint(result, "exports")
+    preferences_page(result, doc, form)
+    gui_common.checkpoint(result, "preferences")
     side_numbers(result, doc)
     gui_common.checkpoint(result, "side numbers")
     stale_results_marked(result, doc, frame)
