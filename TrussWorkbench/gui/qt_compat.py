@@ -4,8 +4,9 @@ PySide6 turned Qt's enums into Python ``enum.Flag`` members: ``int(QDialogButton
 raises TypeError, and FreeCAD 1.1 hands ``clicked`` a ``StandardButton`` instead of an int.
 FreeCAD 1.1 reads ``getStandardButtons`` with ``PythonWrapper::toEnum`` (an int, or the
 ``value`` of an enum), 0.20 and 1.0 with ``Py::Int`` (anything with ``__int__``, which PySide2's
-flags have).  So the panels return the binding's own enum combination and compare buttons by
-their integer value, taken the way each binding allows.
+flags have).  So the panels build the binding's own enum combination and hand FreeCAD its
+integer value, and compare buttons by value; the integer is always taken the way the binding
+allows (``enum_value``), never by ``int()`` of an enum.
 """
 
 

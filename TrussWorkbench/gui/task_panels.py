@@ -16,7 +16,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from .qt_compat import is_button, standard_buttons
+from .qt_compat import enum_value, is_button, standard_buttons
 from .resources import ui_path
 from .selection import kind
 
@@ -99,7 +99,10 @@ class ParameterPanel:
     def getStandardButtons(self):
         # Apply is the panel's own button (add_apply_button): OK, Cancel and Apply side by side
         # are wider than the default combo view and pushed the whole panel off its edge.
-        return standard_buttons(QtGui.QDialogButtonBox, "Ok", "Cancel")
+        # A plain int, taken with enum_value (never int() of a PySide6 enum): FreeCAD 0.20
+        # and 1.0 read it with Py::Int, newer FreeCAD with PythonWrapper::toEnum; an int
+        # suits both, a PySide6 enum only the second (gui/qt_compat.py).
+        return enum_value(standard_buttons(QtGui.QDialogButtonBox, "Ok", "Cancel"))
 
     def clicked(self, button):
         if is_button(button, QtGui.QDialogButtonBox, "Apply"):

@@ -25,12 +25,17 @@ try:
 except TypeError:
     int_works = False
 buttons = qt_compat.standard_buttons(B, "Ok", "Apply", "Cancel")
-box = QtWidgets.QDialogButtonBox(buttons)       # the binding accepts what we return
+box = QtWidgets.QDialogButtonBox(buttons)       # the binding's own flags
 shown = sorted(b.text().replace("&", "") for b in box.buttons())
 value = qt_compat.enum_value(buttons)
+# what the panels hand FreeCAD (an int) names the same buttons when read back as Qt flags
+enum = getattr(B, "StandardButton", B)
+again = QtWidgets.QDialogButtonBox(enum(value) if hasattr(enum, "__members__") else
+                                   B.StandardButtons(value))
+shown_again = sorted(b.text().replace("&", "") for b in again.buttons())
 apply_member = getattr(B, "StandardButton", B).Apply
 print(json.dumps({
-    "int_works": int_works, "value": value, "shown": shown,
+    "int_works": int_works, "value": value, "shown": shown, "shown_again": shown_again,
     # FreeCAD 1.1 passes clicked() an enum member, 0.20 and 1.0 an int: both must match
     "apply_enum": qt_compat.is_button(apply_member, B, "Apply"),
     "apply_int": qt_compat.is_button(qt_compat.enum_value(apply_member), B, "Apply"),
@@ -58,7 +63,7 @@ def test_standard_buttons_and_clicked_under_each_binding(binding):
     seen = json.loads(run.stdout.strip().splitlines()[-1])
     # Qt's values (qdialogbuttonbox.h): Ok 0x400, Apply 0x2000000, Cancel 0x400000
     assert seen["value"] == 0x400 | 0x2000000 | 0x400000
-    assert seen["shown"] == ["Apply", "Cancel", "OK"]
+    assert seen["shown"] == seen["shown_again"] == ["Apply", "Cancel", "OK"]
     assert seen["apply_enum"] and seen["apply_int"] and not seen["ok_is_apply"]
     assert seen["plain_int"] == 7
     # the reason for the module: PySide6's enums refuse int(), PySide2's accept it
