@@ -34,7 +34,8 @@ def labels_switch(vobj):
             return child
     switch = coin.SoSwitch()
     switch.setName(NODE_NAME)
-    switch.addChild(coin.SoSeparator())
+    # an annotation is drawn last, over the surfaces: a label on a patch edge stays readable
+    switch.addChild(coin.SoAnnotation())
     root.addChild(switch)
     return switch
 

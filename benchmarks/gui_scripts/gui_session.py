@@ -68,6 +68,22 @@ def main(result):
                         "touched": [o.Name for o in doc.Objects if "Touched" in o.State],
                         "restored": form.Steps == 102})
     result["cancel"] = cancels
+    # the peer: Cancel as it was before issue 12 (undo, then recompute what the undo touched)
+    from TrussWorkbench.gui import task_panels
+    form.ViewObject.doubleClicked()
+    gui_common.pump(0.2)
+    panel = [w for w in FreeCADGui.getMainWindow().findChildren(
+        QtGui.QWidget, "TrussFormFindingPanel") if w.isVisible()][0]
+    panel.findChild(QtGui.QSpinBox, "Steps").setValue(122)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Apply)
+    settle()
+    open_panel = task_panels.open_panel()
+    start = time.perf_counter()
+    open_panel.finished = True
+    doc.abortTransaction()
+    doc.recompute()
+    open_panel._close()
+    result["cancel_with_recompute"] = time.perf_counter() - start + settle()
     result["members"] = truss.MemberCount
 
 

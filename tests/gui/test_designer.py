@@ -25,6 +25,10 @@ def test_a_second_double_click_in_the_tree_keeps_the_first_panel_and_its_cancel(
     # One Cancel restores what was there before the panel opened.
     assert designer["after_cancel"] == {"Steps": 60, "StepsTaken": 60, "valid": True,
                                         "cancels": 1, "undo": []}
+    # Cancel brings the stored results back from the undo step: nothing recomputed, nothing
+    # left needing a recompute (benchmarks/bench_gui.py times it)
+    assert designer["recomputed_by_cancel"] == []
+    assert designer["touched_after_cancel"] == []
 
 
 def test_every_panel_fits_the_default_combo_view(designer):

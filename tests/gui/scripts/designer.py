@@ -54,13 +54,27 @@ def second_edit_keeps_cancel(result, doc, form, truss):
         "truss_panel": _visible("TrussTrussPanel") is not None,
         "undo": doc.UndoNames[:2]}
     # Cancel whichever panel is open now; then Cancel again if the first one is still there.
+    # Point 6: Cancel restores the stored results; it recomputes nothing.
+    import FreeCAD
+
+    class Recomputed:
+        names = []
+
+        def slotRecomputedObject(self, obj):
+            self.names.append(obj.Name)
+    watcher = Recomputed()
+    FreeCAD.addDocumentObserver(watcher)
     cancels = 0
     while FreeCADGui.Control.activeDialog() and cancels < 3:
         gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
         cancels += 1
+    gui_common.pump(0.2)
+    FreeCAD.removeDocumentObserver(watcher)
     result["after_cancel"] = {"Steps": form.Steps, "StepsTaken": form.StepsTaken,
                               "valid": form.isValid(), "cancels": cancels,
                               "undo": doc.UndoNames[:2]}
+    result["recomputed_by_cancel"] = watcher.names
+    result["touched_after_cancel"] = [o.Name for o in doc.Objects if "Touched" in o.State]
 
 
 PANELS = [("Patch", "TrussPatchPanel"), ("CurveNetwork", "TrussNetworkPanel"),
@@ -152,9 +166,11 @@ def target_length_field(result, form):
     gui_common.pump(0.1)
     seen.update({"length_enabled": length.isEnabled(), "length_raw": length.property("rawValue"),
                  "mean": form.LengthsMean.Value})
-    length.setProperty("rawValue", 0.0)
-    gui_common.pump(0.05)
-    seen["after_zero"] = length.property("rawValue")
+    length.lineEdit().selectAll()
+    length.lineEdit().insert("0 mm")              # typed, as a person would
+    gui_common.pump(0.1)
+    from TrussWorkbench.gui import task_panels
+    seen["after_zero"] = task_panels.open_panel().values()["Length"]
     result["length_shot"] = tree_clicks.window_shot("panel_FormFinding_length.png")
     gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
     seen["Mode_after_cancel"] = form.Mode
