@@ -70,10 +70,34 @@ def mark_stale(doc):
                 continue
         if not found:
             break
-        for obj in found:
-            obj.recompute()
-            marked.append(obj.Name)
+        saved = _errors_off()
+        try:
+            for obj in found:
+                obj.recompute()
+                marked.append(obj.Name)
+        finally:
+            _errors_back(saved)
     return marked
+
+
+# FreeCAD prints the traceback of every failed execute; the failed input has printed its error
+# once, so the marks (each saying the same in its Status) stay out of the Report view.
+CONSOLE_OBSERVERS = ("Console", "ReportOutput")
+
+
+def _errors_off():
+    saved = {}
+    for name in CONSOLE_OBSERVERS:
+        state = FreeCAD.Console.GetStatus(name, "Err")
+        if state is not None:
+            saved[name] = bool(state)
+            FreeCAD.Console.SetStatus(name, "Err", False)
+    return saved
+
+
+def _errors_back(saved):
+    for name, state in saved.items():
+        FreeCAD.Console.SetStatus(name, "Err", state)
 
 
 class UpstreamObserver:

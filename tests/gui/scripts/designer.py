@@ -191,8 +191,10 @@ def stale_results_marked(result, doc, frame):
     corners[1] = FreeCAD.Vector(1200, -300, 400)        # the frame's lines no longer meet
     frame.Shape = Part.Wire([Part.makeLine(corners[0], corners[1] + FreeCAD.Vector(0, 0, 50)),
                              ] + [Part.makeLine(a, b) for a, b in zip(corners[1:], corners[2:])])
+    report_before = len(gui_common.report_text())
     FreeCADGui.runCommand("Std_Refresh")
     gui_common.pump(0.3)
+    result["stale_report"] = gui_common.report_text()[report_before:]
     seen = {}
     for name in names:
         obj = doc.getObject(name)
