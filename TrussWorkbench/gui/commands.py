@@ -182,7 +182,8 @@ def with_extension(path, extension):
 def _edit_inputs(selection):
     from .task_panels import EDITABLE_KINDS
     objects = [obj for obj, _ in selection]
-    if FreeCADGui.Control.activeDialog():      # a second edit would lose the first's Cancel
+    from .task_panels import blocks_edit
+    if blocks_edit():                        # a second edit would lose the first's Cancel
         return None
     if len(objects) == 1 and kind(objects[0]) in EDITABLE_KINDS:
         return objects[0]

@@ -34,13 +34,40 @@ def open_panel():
     return _open["panel"]
 
 
+def closing():
+    """True while the last panel, closed with OK or Cancel, is still FreeCAD's active dialog
+    (Qt deletes it when the event loop next runs; FreeCAD shows no other dialog until then)."""
+    panel = _open["panel"]
+    return bool(FreeCADGui.Control.activeDialog()) and panel is not None and panel.finished
+
+
+def blocks_edit():
+    """True when an open task panel (one of ours not closed yet, or FreeCAD's) must be closed
+    before another edit starts."""
+    return bool(FreeCADGui.Control.activeDialog()) and not closing()
+
+
+def edit_when_closed(obj, attempts=40, interval_ms=50):
+    """Start editing ``obj`` once the closing panel is gone (a double-click right after OK or
+    Cancel would otherwise be lost)."""
+    def attempt(left):
+        if closing() and left > 0:
+            QtCore.QTimer.singleShot(interval_ms, lambda: attempt(left - 1))
+        elif not blocks_edit():
+            FreeCADGui.ActiveDocument.setEdit(obj, 0)
+    QtCore.QTimer.singleShot(0, lambda: attempt(attempts))
+
+
 def refuse_second_edit(obj):
     """True (and a word to the user) when a task panel is already open: a second edit would
     close it and commit what it applied, so its Cancel would be lost.  FreeCAD's own tasks
-    refuse the same way.  The open panel is brought to the front."""
-    if not FreeCADGui.Control.activeDialog():
+    refuse the same way.  The open panel is brought to the front.  A panel that is closing
+    does not count (see edit_when_closed)."""
+    if not blocks_edit():
         return False
     panel = _open["panel"]
+    if panel is not None and panel.finished:
+        panel = None               # ours has closed: what is open is another task dialog
     if panel is not None and panel.obj == obj:
         return True            # already editing this object: nothing to do
     busy = f"the {panel.obj.Label} panel" if panel is not None else "another task panel"
@@ -264,8 +291,7 @@ class ParameterPanel:
                                      zip(texts, self.obj.SideNames)))
 
     def _close(self):
-        if _open["panel"] is self:
-            _open["panel"] = None
+        # _open keeps the finished panel: closing() tells it from a dialog still open
         FreeCADGui.ActiveDocument.resetEdit()
 
 

@@ -63,20 +63,26 @@ class ViewProviderTruss(Stateless):
         return targets
 
     def doubleClicked(self, vobj):
-        from .task_panels import EDITABLE_KINDS, refuse_second_edit
+        from .task_panels import EDITABLE_KINDS, closing, edit_when_closed, refuse_second_edit
         if kind(vobj.Object) not in EDITABLE_KINDS:
             return False
         # Checked here, before FreeCAD's setEdit closes the open panel (and with it the undo
         # transaction that its Cancel needs).
-        if not refuse_second_edit(vobj.Object):
+        if closing():
+            edit_when_closed(vobj.Object)
+        elif not refuse_second_edit(vobj.Object):
             FreeCADGui.ActiveDocument.setEdit(vobj.Object, 0)
         return True
 
     def setEdit(self, vobj, mode=0):
         if mode != 0:
             return None     # other modes (Transform, ...): FreeCAD's default handling
-        from .task_panels import EDITABLE_KINDS, panel_for, refuse_second_edit
+        from .task_panels import (EDITABLE_KINDS, closing, edit_when_closed, panel_for,
+                                  refuse_second_edit)
         if kind(vobj.Object) not in EDITABLE_KINDS:
+            return False
+        if closing():                  # the last panel is not gone yet: start a moment later
+            edit_when_closed(vobj.Object)
             return False
         if refuse_second_edit(vobj.Object):
             return False
