@@ -63,6 +63,12 @@ if ! "$PY" -c "import sksparse.cholmod" 2>/dev/null; then
     echo "setup: note: CHOLMOD (scikit-sparse) unavailable here, the solver uses scipy alone (same results; Example 2 takes 0.98 s instead of 0.60 s)"
 fi
 
+# PySide6 (Qt6, as in FreeCAD 1.1) only for tests/core/test_qt_compat.py: the panels' enum
+# handling is tested under both bindings.  FreeCAD itself keeps using PySide2.
+if ! "$PY" -c "import PySide6.QtWidgets" 2>/dev/null; then
+  "${sudo_cmd[@]}" "$PY" -m pip install -q --break-system-packages --root-user-action=ignore "PySide6-Essentials" || echo "setup: warning: PySide6 unavailable, test_qt_compat fails"
+fi
+
 # FreeCAD 0.20 reads ~/.FreeCAD/Mod, 0.21 and 1.0 ~/.local/share/FreeCAD/Mod, 1.1 a folder per
 # minor version, ~/.local/share/FreeCAD/v1-1/Mod.
 for mod in "$HOME/.FreeCAD/Mod" "$HOME/.local/share/FreeCAD/Mod" "$HOME/.local/share/FreeCAD/v1-1/Mod"; do

@@ -2,7 +2,10 @@
 
 Each editable widget in a .ui file is named after the property it edits, so one panel class
 serves every object: a QComboBox edits an enumeration, a QSpinBox an integer, a QDoubleSpinBox
-a float or a length (in mm), a QListWidget of checkable items a list of curve families.
+a float, a Gui::QuantitySpinBox a length (shown in the user's unit system, bound to the property
+with Gui.ExpressionBinding so that an expression can be entered or kept), a QListWidget of
+checkable items a list of curve families.  Apply writes the changed properties through
+FreeCADGui.doCommand, so the Python console and a recording macro show each assignment.
 
 The panel opens an undo transaction: Apply writes the properties and recomputes (the panel
 stays open), OK applies and commits, Cancel aborts the transaction, which restores the
@@ -13,12 +16,74 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
+from .qt_compat import enum_value, is_button, standard_buttons
 from .resources import ui_path
 from .selection import kind
 
-UI_FILES = {"Patch": "patch", "CurveNetwork": "network", "FormFinding": "form_finding",
-            "Remesh": "remesh", "Truss": "truss", "StructuralCheck": "structural_check"}
+LENGTH_MIN_MM = 0.001       # a target member length must be above zero (mode length)
+UI_FILES = {"Boundary": "boundary", "Patch": "patch", "CurveNetwork": "network",
+            "FormFinding": "form_finding", "Remesh": "remesh", "Truss": "truss",
+            "StructuralCheck": "structural_check"}
 EDITABLE_KINDS = tuple(UI_FILES)
+
+
+# The ParameterPanel on screen, if any (FreeCAD shows one task dialog at a time).
+_open = {"panel": None}
+
+
+def open_panel():
+    return _open["panel"]
+
+
+def closing():
+    """True while the last panel, closed with OK or Cancel, is still FreeCAD's active dialog
+    (Qt deletes it when the event loop next runs; FreeCAD shows no other dialog until then)."""
+    panel = _open["panel"]
+    return bool(FreeCADGui.Control.activeDialog()) and panel is not None and panel.finished
+
+
+def blocks_edit():
+    """True when an open task panel (one of ours not closed yet, or FreeCAD's) must be closed
+    before another edit starts."""
+    return bool(FreeCADGui.Control.activeDialog()) and not closing()
+
+
+def edit_when_closed(obj, attempts=40, interval_ms=50):
+    """Start editing ``obj`` once the closing panel is gone (a double-click right after OK or
+    Cancel would otherwise be lost)."""
+    def attempt(left):
+        if closing() and left > 0:
+            QtCore.QTimer.singleShot(interval_ms, lambda: attempt(left - 1))
+        elif not blocks_edit():
+            FreeCADGui.ActiveDocument.setEdit(obj, 0)
+    QtCore.QTimer.singleShot(0, lambda: attempt(attempts))
+
+
+def refuse_second_edit(obj):
+    """True (and a word to the user) when a task panel is already open: a second edit would
+    close it and commit what it applied, so its Cancel would be lost.  FreeCAD's own tasks
+    refuse the same way.  The open panel is brought to the front.  A panel that is closing
+    does not count (see edit_when_closed)."""
+    if not blocks_edit():
+        return False
+    panel = _open["panel"]
+    if panel is not None and panel.finished:
+        panel = None               # ours has closed: what is open is another task dialog
+    if panel is not None and panel.obj == obj:
+        return True            # already editing this object: nothing to do
+    busy = f"the {panel.obj.Label} panel" if panel is not None else "another task panel"
+    message = f"{obj.Label}: {busy} is open; close it with OK or Cancel first"
+    FreeCAD.Console.PrintWarning(message + "\n")
+    FreeCADGui.getMainWindow().statusBar().showMessage(message, 8000)
+    FreeCADGui.Control.showTaskView()
+    return True
+
+
+def cancel_open_panel(obj):
+    """Give the open panel of ``obj`` its Cancel semantics if it is closed any other way."""
+    panel = _open["panel"]
+    if panel is not None and panel.obj == obj and not panel.finished:
+        panel.restore()
 
 
 def panel_for(obj):
@@ -38,8 +103,22 @@ class ParameterPanel:
         self.fields = {name: widget for name, widget in self._named_widgets()
                        if name in obj.PropertiesList}
         self.applied = 0
+        self.finished = False
+        # what needed a recompute before the panel opened still does after a Cancel
+        self.touched_before = {o.Name for o in self.doc.Objects if "Touched" in o.State}
         self.doc.openTransaction(f"Edit {obj.Label}")
+        _open["panel"] = self
         self.load()
+        self._bind_expressions()
+        fit_narrow(self.form)
+        self.apply_button = add_apply_button(self.form, self.apply)
+        self.legend = None
+        if kind(obj) == "Truss" and len(obj.GroupLengths):
+            from .legend import add_legend
+            self.legend = add_legend(self.form, obj)
+        if {"Mode", "Length"} <= set(self.fields):
+            self._mode_changed()
+            self.fields["Mode"].currentIndexChanged.connect(self._mode_changed)
         if kind(obj) == "Remesh" and {"Pattern", "Families"} <= set(self.fields):
             self.fields["Pattern"].currentIndexChanged.connect(self._pattern_changed)
         pick = self.form.findChild(QtGui.QPushButton, "pickSupports")
@@ -49,32 +128,57 @@ class ParameterPanel:
     # --- FreeCAD task dialog protocol -----------------------------------------------------
 
     def getStandardButtons(self):
-        return int(QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Apply
-                   | QtGui.QDialogButtonBox.Cancel)
+        # Apply is the panel's own button (add_apply_button): OK, Cancel and Apply side by side
+        # are wider than the default combo view and pushed the whole panel off its edge.
+        # A plain int, taken with enum_value (never int() of a PySide6 enum): FreeCAD 0.20
+        # and 1.0 read it with Py::Int, newer FreeCAD with PythonWrapper::toEnum; an int
+        # suits both, a PySide6 enum only the second (gui/qt_compat.py).
+        return enum_value(standard_buttons(QtGui.QDialogButtonBox, "Ok", "Cancel"))
 
     def clicked(self, button):
-        if button == int(QtGui.QDialogButtonBox.Apply):
+        if is_button(button, QtGui.QDialogButtonBox, "Apply"):
             self.apply()
 
     def accept(self):
         self.apply()
+        self.finished = True
         self.doc.commitTransaction()
         self._close()
         return True
 
     def reject(self):
-        self.doc.abortTransaction()
-        self.doc.recompute()
+        self.restore()
         self._close()
         return True
+
+    def restore(self):
+        """Cancel: undo what the panel applied.  The transaction holds the results too
+        (solver vertices, shapes, Status), so they come back as they were and nothing is
+        recomputed: the objects the undo touched are marked up to date again."""
+        self.finished = True
+        self.doc.abortTransaction()
+        for other in self.doc.Objects:
+            if "Touched" in other.State and other.Name not in self.touched_before \
+                    and other.isValid():
+                other.purgeTouched()
 
     # --- binding ------------------------------------------------------------------------
 
     def _named_widgets(self):
         for widget in self.form.findChildren(QtGui.QWidget):
             if isinstance(widget, (QtGui.QComboBox, QtGui.QSpinBox, QtGui.QDoubleSpinBox,
-                                   QtGui.QListWidget, QtGui.QCheckBox)):
+                                   QtGui.QListWidget, QtGui.QCheckBox)) or _is_quantity(widget):
                 yield widget.objectName(), widget
+
+    def _bind_expressions(self):
+        """Gui.ExpressionBinding on every length field: the f(x) button, and a property
+        driven by an expression shows it instead of being overwritten."""
+        self.bindings = {}
+        for name, widget in self.fields.items():
+            if _is_quantity(widget):
+                binding = FreeCADGui.ExpressionBinding(widget)
+                binding.bind(self.obj, name)
+                self.bindings[name] = binding
 
     def load(self):
         """Show the object's current values."""
@@ -90,9 +194,27 @@ class ParameterPanel:
                 widget.setValue(int(value))
             elif isinstance(widget, QtGui.QCheckBox):
                 widget.setChecked(bool(value))
+            elif _is_quantity(widget):
+                widget.setProperty("rawValue", float(getattr(value, "Value", value)))
             else:
                 widget.setValue(float(getattr(value, "Value", value)))
+        self.loaded = self.values()
         self.show_status()
+
+    def _mode_changed(self, *_):
+        """The target Length counts in mode length only: it must then be above zero (the
+        field's minimum) and starts from the result's mean member length when unset."""
+        length = self.fields["Length"]
+        in_use = self.fields["Mode"].currentText() == "length"
+        length.setEnabled(in_use)
+        if not in_use:
+            length.setProperty("minimum", 0.0)
+            return
+        length.setProperty("minimum", LENGTH_MIN_MM)
+        if float(length.property("rawValue")) <= LENGTH_MIN_MM:
+            mean = getattr(getattr(self.obj, "LengthsMean", None), "Value", 0.0)
+            if mean > 0:
+                length.setProperty("rawValue", float(mean))
 
     def _pattern_changed(self, _index):
         """A Remesh's families follow its pattern: offer the new pattern's, check its default."""
@@ -112,14 +234,23 @@ class ParameterPanel:
                                 if widget.item(i).checkState() == QtCore.Qt.Checked]
             elif isinstance(widget, QtGui.QCheckBox):
                 values[name] = widget.isChecked()
+            elif _is_quantity(widget):
+                values[name] = float(widget.property("rawValue"))
             else:
                 values[name] = widget.value()
         return values
 
     def changed(self):
-        """The properties whose widget value differs from the object's."""
+        """The properties whose widget the user changed and whose value differs from the
+        object's (a field that clamped what it was shown, e.g. a Length of 0 in a field whose
+        minimum is above zero, changes nothing until the user edits it)."""
         changes = {}
+        loaded = getattr(self, "loaded", {})
         for name, value in self.values().items():
+            if name in loaded and _same(loaded[name], value):
+                continue
+            if _expression_of(self.obj, name):
+                continue            # an expression drives it: the binding keeps it
             current = getattr(self.obj, name)
             current = getattr(current, "Value", current)
             if isinstance(current, bool):
@@ -137,11 +268,21 @@ class ParameterPanel:
     def apply(self):
         """Write the changed properties and recompute; errors go to the Report view."""
         changes = self.changed()
+        target = f"FreeCAD.getDocument({self.doc.Name!r}).getObject({self.obj.Name!r})"
         for name, value in changes.items():
-            setattr(self.obj, name, value)
+            # the console shows (and a macro records) the assignment the panel makes
+            FreeCADGui.doCommand(f"{target}.{name} = {value!r}")
+        for name, binding in getattr(self, "bindings", {}).items():
+            if binding.hasExpression():
+                binding.apply(f"{target}.{name}")
+        self.loaded = self.values()
         if changes or "Touched" in self.obj.State or not self.obj.isValid():
             self.doc.recompute()
         self.applied += 1
+        if self.legend is not None:             # the groups may have changed
+            from .legend import add_legend
+            self.legend.setParent(None)
+            self.legend = add_legend(self.form, self.obj)
         self.show_status()
         if not self.obj.isValid():
             FreeCAD.Console.PrintError(f"{self.obj.Label}: {getattr(self.obj, 'Status', '')}\n")
@@ -156,6 +297,13 @@ class ParameterPanel:
         if legend is not None:
             from .view_providers import utilisation_legend_html
             legend.setText(utilisation_legend_html(self.obj))
+
+        sides = self.form.findChild(QtGui.QLabel, "sides")
+        if sides is not None and "SideNames" in self.obj.PropertiesList:
+            from .side_labels import side_label_texts
+            texts = side_label_texts(len(self.obj.SideNames), self.obj.Topology)
+            sides.setText("\n".join(f"{text}: {name}" for text, name in
+                                     zip(texts, self.obj.SideNames)))
 
     def pick_supports(self):
         """SupportNodes from the vertices selected in the 3D view (empty: the boundary)."""
@@ -172,7 +320,68 @@ class ParameterPanel:
         self.show_status()
 
     def _close(self):
+        # _open keeps the finished panel: closing() tells it from a dialog still open
         FreeCADGui.ActiveDocument.resetEdit()
+
+
+# The default combo view is 264 px wide; labels, margins and these fields fit in it (a
+# number field shows "50.00 mm" and its f(x) button, a list field a word).
+FIELD_MIN_WIDTH = 80
+NUMBER_MIN_WIDTH = 104
+
+
+def fit_narrow(form):
+    """Let the fields shrink to FIELD_MIN_WIDTH: a spin box's own minimum width is that of
+    its largest value with every decimal (up to 180 px), which cut the panels off."""
+    for layout in form.findChildren(QtGui.QFormLayout):
+        layout.setRowWrapPolicy(QtGui.QFormLayout.WrapLongRows)    # narrow: field under label
+        layout.setFieldGrowthPolicy(QtGui.QFormLayout.AllNonFixedFieldsGrow)
+    for widget in form.findChildren(QtGui.QWidget):
+        if isinstance(widget, (QtGui.QAbstractSpinBox, QtGui.QComboBox)):
+            number = isinstance(widget, QtGui.QAbstractSpinBox) and not \
+                isinstance(widget, QtGui.QSpinBox)
+            widget.setMinimumWidth(NUMBER_MIN_WIDTH if number else FIELD_MIN_WIDTH)
+            policy = widget.sizePolicy()
+            policy.setHorizontalPolicy(QtGui.QSizePolicy.Expanding)
+            widget.setSizePolicy(policy)
+            if isinstance(widget, QtGui.QComboBox):
+                widget.setSizeAdjustPolicy(QtGui.QComboBox.AdjustToMinimumContentsLengthWithIcon)
+                widget.setMinimumContentsLength(6)
+
+
+def add_apply_button(form, apply):
+    """An Apply button in the panel, above its status line (or at the end)."""
+    box = QtGui.QDialogButtonBox(standard_buttons(QtGui.QDialogButtonBox, "Apply"), form)
+    box.setObjectName("applyButtons")
+    button = box.button(QtGui.QDialogButtonBox.Apply)
+    button.setToolTip("Recompute with these values; the panel stays open and Cancel still "
+                      "restores what was there before it opened")
+    button.clicked.connect(lambda *_: apply())
+    layout = form.layout()
+    status = form.findChild(QtGui.QLabel, "status")
+    index = layout.indexOf(status) if status is not None else -1
+    if index >= 0:
+        layout.insertWidget(index, box)
+    else:
+        layout.addWidget(box)
+    return button
+
+
+def _expression_of(obj, name):
+    for path, expression in getattr(obj, "ExpressionEngine", ()):
+        if path.lstrip(".") == name:
+            return expression
+    return None
+
+
+def _is_quantity(widget):
+    return widget.metaObject().className() == "Gui::QuantitySpinBox"
+
+
+def _same(a, b):
+    if isinstance(a, float) and isinstance(b, float):
+        return abs(a - b) <= 1e-12 * max(1.0, abs(a))
+    return a == b
 
 
 def _fill_checklist(widget, choices, chosen):

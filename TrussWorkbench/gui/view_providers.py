@@ -13,6 +13,7 @@ import FreeCAD
 import FreeCADGui
 
 from ..objects.base import Stateless
+from .appearance import set_face_colours
 from .resources import icon_path
 from .selection import kind
 
@@ -62,21 +63,28 @@ class ViewProviderTruss(Stateless):
         return targets
 
     def doubleClicked(self, vobj):
-        from .task_panels import EDITABLE_KINDS
+        from .task_panels import EDITABLE_KINDS, closing, edit_when_closed, refuse_second_edit
         if kind(vobj.Object) not in EDITABLE_KINDS:
             return False
-        FreeCADGui.ActiveDocument.setEdit(vobj.Object, 0)
+        # Checked here, before FreeCAD's setEdit closes the open panel (and with it the undo
+        # transaction that its Cancel needs).
+        if closing():
+            edit_when_closed(vobj.Object)
+        elif not refuse_second_edit(vobj.Object):
+            FreeCADGui.ActiveDocument.setEdit(vobj.Object, 0)
         return True
 
     def setEdit(self, vobj, mode=0):
         if mode != 0:
             return None     # other modes (Transform, ...): FreeCAD's default handling
-        from .task_panels import EDITABLE_KINDS, panel_for
+        from .task_panels import (EDITABLE_KINDS, closing, edit_when_closed, panel_for,
+                                  refuse_second_edit)
         if kind(vobj.Object) not in EDITABLE_KINDS:
             return False
-        if FreeCADGui.Control.activeDialog():
-            FreeCAD.Console.PrintWarning(f"{vobj.Object.Label}: another task panel is open; "
-                                         "close it (OK or Cancel) first\n")
+        if closing():                  # the last panel is not gone yet: start a moment later
+            edit_when_closed(vobj.Object)
+            return False
+        if refuse_second_edit(vobj.Object):
             return False
         FreeCADGui.Control.showDialog(panel_for(vobj.Object))
         return True
@@ -84,6 +92,10 @@ class ViewProviderTruss(Stateless):
     def unsetEdit(self, vobj, mode=0):
         if mode != 0:
             return None
+        from .task_panels import cancel_open_panel
+        # FreeCAD closed the edit without OK or Cancel (another edit, the document closing):
+        # what the panel applied is undone, as its Cancel would.
+        cancel_open_panel(vobj.Object)
         FreeCADGui.Control.closeDialog()
         return True
 
@@ -95,12 +107,30 @@ class ViewProviderTruss(Stateless):
 
 
 class ViewProviderBoundary(ViewProviderTruss):
+    """The loop, and its side numbers in the 3D view (gui/side_labels.py)."""
+
     icon = "Truss_Boundary"
+
+    def attach(self, vobj):
+        super().attach(vobj)
+        from .side_labels import update_side_labels
+        _later(lambda: update_side_labels(vobj.Object))     # a restored document
 
     def style(self, vobj):
         _set(vobj, "LineColor", BOUNDARY_COLOUR)
         _set(vobj, "LineWidth", BOUNDARY_LINE_WIDTH)
         _set(vobj, "PointColor", NETWORK_COLOUR)
+
+    def updateData(self, obj, prop):
+        # Boundary.compute sets Shape last; an undo restores these in any order
+        if prop in ("Shape", "SidePoints", "SideKinds", "SideNames"):
+            from .side_labels import update_side_labels
+            update_side_labels(obj)
+
+    def onChanged(self, vobj, prop):
+        if prop == "Visibility":
+            from .side_labels import follow_visibility
+            follow_visibility(vobj)
 
 
 def _surface_style(vobj, colour):
@@ -244,37 +274,6 @@ def _later(function):
 def _set(vobj, name, value):
     if name in vobj.PropertiesList:
         setattr(vobj, name, value)
-
-
-def set_face_colours(vobj, colours):
-    """Give a view object opaque colours: one (r, g, b) for the whole shape, or one per face.
-
-    FreeCAD 1.0 and later keep colours in ShapeAppearance (a list of materials) and no longer
-    list ShapeColor; their DiffuseColor still reads the 4th component as a transparency in
-    1.0.0 (1 draws nothing) but as an alpha in later versions.  A material states both
-    colour and transparency, so it means the same everywhere.  0.20 has only ShapeColor and
-    DiffuseColor, whose 4th component is a transparency.
-    """
-    rgbs = [tuple(float(c) for c in colour[:3]) for colour in colours]
-    if "ShapeAppearance" in vobj.PropertiesList:
-        materials = []
-        for rgb in rgbs:
-            material = FreeCAD.Material()
-            material.DiffuseColor = rgb
-            material.Transparency = 0.0
-            materials.append(material)
-        vobj.ShapeAppearance = materials
-    elif len(rgbs) == 1 and "ShapeColor" in vobj.PropertiesList:
-        vobj.ShapeColor = rgbs[0]
-    elif "DiffuseColor" in vobj.PropertiesList:
-        vobj.DiffuseColor = [rgb + (0.0,) for rgb in rgbs]
-
-
-def face_colours(vobj):
-    """(k, 3) the per-face colours a view object shows (as set_face_colours gave them)."""
-    if "ShapeAppearance" in vobj.PropertiesList:
-        return [tuple(m.DiffuseColor[:3]) for m in vobj.ShapeAppearance]
-    return [tuple(c[:3]) for c in vobj.DiffuseColor]
 
 
 def member_face_colours(shape, group_of_member, colours, node_colour=NODE_COLOUR):

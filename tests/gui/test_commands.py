@@ -35,7 +35,11 @@ def test_each_command_is_active_only_on_its_input_and_makes_a_valid_object(chain
     for command, (proxy_type, type_id, view_provider) in expected.items():
         step = chain["steps"][command]
         assert command in step["active"]
-        [(name, made_type_id, made_proxy, valid, status)] = step["created"]
+        made = [row for row in step["created"] if row[2] is not None]
+        [(name, made_type_id, made_proxy, valid, status)] = made
+        if command == "Truss_Truss":          # and its cut list, a spreadsheet (issue 12)
+            assert [tuple(row[:2]) for row in step["created"] if row[2] is None] == [
+                ("TrussCutList", "Spreadsheet::Sheet")]
         assert (made_proxy, made_type_id) == (proxy_type, type_id)
         assert valid and status.startswith("OK"), (command, status)
         assert step["view_provider"] == [view_provider]
@@ -44,7 +48,7 @@ def test_each_command_is_active_only_on_its_input_and_makes_a_valid_object(chain
     # patch the network or the plain flow (and editing), a form-finding result the truss and
     # remeshing.
     assert chain["steps"]["Truss_Boundary"]["active"] == ["Truss_Boundary"]
-    assert chain["steps"]["Truss_Patch"]["active"] == ["Truss_Patch"]
+    assert chain["steps"]["Truss_Patch"]["active"] == ["Truss_Edit", "Truss_Patch"]
     assert chain["steps"]["Truss_Network"]["active"] == ["Truss_Edit", "Truss_FormFinding",
                                                          "Truss_Network"]
     assert chain["steps"]["Truss_FormFinding"]["active"] == ["Truss_Edit", "Truss_FormFinding"]
@@ -53,7 +57,8 @@ def test_each_command_is_active_only_on_its_input_and_makes_a_valid_object(chain
 
 
 def test_chain_numbers_against_hand_counts(chain):
-    status = {c: s["created"][0][4] for c, s in chain["steps"].items()}
+    status = {c: [row for row in s["created"] if row[2]][0][4]
+              for c, s in chain["steps"].items()}
     assert f"length {4 * FRAME_SIDE:.2f} mm" in status["Truss_Boundary"]
     # grid 10 x 10: (n+1)(m+1) vertices, n(m+1) + m(n+1) + nm edges, 2nm faces
     assert "121 vertices, 320 edges, 200 faces" in status["Truss_Patch"]
@@ -80,10 +85,13 @@ def test_console_records_the_make_calls_and_undo_reverts(chain):
                  "tw.make_patch(FreeCAD.ActiveDocument.getObject('Boundary'))",
                  "tw.make_network(FreeCAD.ActiveDocument.getObject('Patch'), "
                  "families=['rows', 'columns', 'boundary'])",
+                 # the preference defaults (gui/preferences.py) written into the call
                  "tw.make_form_finding(FreeCAD.ActiveDocument.getObject('Patch'), "
-                 "FreeCAD.ActiveDocument.getObject('CurveNetwork'))",
-                 "tw.make_truss(FreeCAD.ActiveDocument.getObject('FormFinding'))",
-                 "tw.make_remesh(FreeCAD.ActiveDocument.getObject('FormFinding'))",
+                 "FreeCAD.ActiveDocument.getObject('CurveNetwork'), tolerance=0.0)",
+                 "tw.make_truss(FreeCAD.ActiveDocument.getObject('FormFinding'), "
+                 "profile='tube', diameter=20.0, wall=2.0, node_diameter=50.0)",
+                 "tw.make_remesh(FreeCAD.ActiveDocument.getObject('FormFinding'), "
+                 "tolerance=0.0)",
                  "tw.export_step(FreeCAD.ActiveDocument.getObject('Truss'), ",
                  "tw.export_cutlist(FreeCAD.ActiveDocument.getObject('Truss'), "]:
         assert ">>> " + call in console, call

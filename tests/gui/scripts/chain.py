@@ -64,7 +64,7 @@ def main(result):
     result["steps"] = steps
 
     truss = doc.getObject("Truss")
-    from TrussWorkbench.gui.view_providers import face_colours
+    from TrussWorkbench.gui.appearance import face_colours
     result["truss"] = {"members": truss.MemberCount, "nodes": truss.NodeCount,
                        "groups": truss.GroupCount, "group_counts": list(truss.GroupCounts),
                        "faces": len(truss.Shape.Faces), "solids": len(truss.Shape.Solids),
