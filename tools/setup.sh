@@ -8,28 +8,48 @@ PY=/usr/bin/python3
 OPENMESH_VERSION=1.2.1
 cache="${TRUSS_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trussworkbench}"
 # python3-setuptools and python3-wheel: the OpenMesh wheel build needs them, and Debian 13's pip
-# no longer pulls them in.  evolver-nox: Surface Evolver, the minimal-surface peer of the benchmarks.
-# calculix-ccx: CalculiX, the structural check's second solver.
+# no longer pulls them in.
 packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib python3-hypothesis
-          xvfb xauth cmake g++ python3-dev python3-setuptools python3-wheel evolver-nox
-          calculix-ccx)
+          xvfb xauth cmake g++ python3-dev python3-setuptools python3-wheel)
+# The peers, installed where the release has them: evolver-nox (Surface Evolver, the benchmarks'
+# minimal-surface peer) and calculix-ccx (CalculiX, the structural check's second solver; Debian
+# 13 has no calculix-ccx, and its tests then skip saying so).
+optional_packages=(evolver-nox calculix-ccx)
 
 sudo_cmd=()
 [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
 
+is_installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
+
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  is_installed "$p" || missing+=("$p")
 done
+optional_missing=()
+for p in "${optional_packages[@]}"; do
+  is_installed "$p" || optional_missing+=("$p")
+done
+if [ $(( ${#missing[@]} + ${#optional_missing[@]} )) -gt 0 ]; then
+  "${sudo_cmd[@]}" apt-get update -qq -o DPkg::Lock::Timeout=600
+fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing Debian packages: ${missing[*]}"
-  "${sudo_cmd[@]}" apt-get update -qq -o DPkg::Lock::Timeout=600
   log=$(mktemp)
   if ! DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq -o DPkg::Lock::Timeout=600 "${missing[@]}" >"$log" 2>&1; then
     tail -n 20 "$log" >&2; echo "setup: apt-get install failed (log above)" >&2; exit 1
   fi
   rm -f "$log"
 fi
+for p in "${optional_missing[@]}"; do
+  if apt-cache policy "$p" 2>/dev/null | grep -q "Candidate: (none)" ||
+     [ -z "$(apt-cache policy "$p" 2>/dev/null)" ]; then
+    echo "setup: note: $p is not in this release's archive; what needs it skips, saying so"
+    continue
+  fi
+  echo "setup: installing Debian package: $p"
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq -o DPkg::Lock::Timeout=600 "$p" >/dev/null 2>&1 ||
+    { echo "setup: apt-get install $p failed" >&2; exit 1; }
+done
 
 if ! "$PY" -c "import openmesh" 2>/dev/null; then
   mkdir -p "$cache/wheels"

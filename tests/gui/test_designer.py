@@ -64,10 +64,13 @@ def test_a_broken_boundary_marks_every_result_in_the_tree(designer):
         assert not stale[name]["valid"], name
         assert stale[name]["Status"] == "Failed upstream: " + root[len("Error: "):], name
     # the Report view has the Boundary's error (its line and FreeCAD's traceback of it); the
-    # four marks add no traceback of their own
+    # four marks add no traceback of their own.  FreeCAD 1.0 itself lists every invalid object
+    # after a recompute, one line each: at most that.
     report = designer["stale_report"]
     assert "Boundary: the boundary is open" in report
-    assert "UpstreamFailed" not in report and "Failed upstream" not in report, report
+    assert "UpstreamFailed" not in report, report
+    marks = [line for line in report.splitlines() if "Failed upstream" in line]
+    assert len(marks) <= (4 if designer["freecad"] >= [1, 0] else 0), report
     # FreeCAD's error mark on every row of the chain (stale_tree.png)
     assert all(row["icon_changed"] for row in stale.values()), stale
     # the frame put back: the chain is valid again

@@ -38,8 +38,10 @@ def build_chain(doc):
 def second_edit_keeps_cancel(result, doc, form, truss):
     """Point 1: FormFinding panel open (by a tree double-click), Apply with Steps 90, then a
     double-click on Truss; Cancel must still restore Steps 60 and its result."""
+    import FreeCAD
     import FreeCADGui
     from PySide import QtGui
+    result["freecad"] = [int(v) for v in FreeCAD.Version()[:2]]
     result["form_clicked"] = tree_clicks.double_click_in_tree(form.Label)
     dialog = FreeCADGui.Control.activeDialog()
     panel = _wait_visible("TrussFormFindingPanel")
@@ -367,10 +369,15 @@ def preferences_page(result, doc, form):
         page = dialog.findChild(QtGui.QWidget, "TrussPreferences") if dialog else None
         seen["page"] = page is not None
         if page is not None:
-            for groups in dialog.findChildren(QtGui.QListWidget):     # the page groups
-                found = groups.findItems("Truss", QtCore.Qt.MatchExactly)
+            # the page groups: a list in 0.20, a tree in 1.0; click the "Truss" entry
+            for groups in dialog.findChildren(QtGui.QAbstractItemView):
+                model = groups.model()
+                if model is None or not model.rowCount():
+                    continue
+                found = model.match(model.index(0, 0), QtCore.Qt.DisplayRole, "Truss", 1,
+                                    QtCore.Qt.MatchExactly | QtCore.Qt.MatchRecursive)
                 if found:
-                    rect = groups.visualItemRect(found[0])
+                    rect = groups.visualRect(found[0])
                     for kind in ("MouseButtonPress", "MouseButtonRelease"):
                         tree_clicks.send_mouse(groups.viewport(), kind, rect.center())
             gui_common.pump(0.3)
@@ -413,12 +420,14 @@ def _tree_icon(obj):
 
 
 def _combo_view():
+    """The dock that shows task panels: the Combo View (0.20), or 1.0's own Tasks dock."""
     import FreeCADGui
     from PySide import QtGui
-    for dock in FreeCADGui.getMainWindow().findChildren(QtGui.QDockWidget):
-        if dock.isVisible() and dock.windowTitle().replace("&", "") == "Combo View":
-            return dock
-    raise AssertionError("no Combo View")
+    for title in ("Combo View", "Tasks"):
+        for dock in FreeCADGui.getMainWindow().findChildren(QtGui.QDockWidget):
+            if dock.isVisible() and dock.windowTitle().replace("&", "") == title:
+                return dock
+    raise AssertionError("no Combo View or Tasks dock")
 
 
 def _wait_visible(name, seconds=5.0):
