@@ -67,7 +67,7 @@ def write_node_csv(fab, path, decimals=6):
     return _write_csv(path, NODE_HEADER, node_rows(fab, decimals))
 
 
-def _column(index):
+def column_name(index):
     """Spreadsheet column name of a 0-based index: 0 -> A, 25 -> Z, 26 -> AA."""
     name = ""
     index += 1
@@ -77,14 +77,9 @@ def _column(index):
     return name
 
 
-def _fill_sheet(doc, name, label, header, rows):
-    sheet = doc.getObject(name)
-    if sheet is None or sheet.TypeId != "Spreadsheet::Sheet":
-        sheet = doc.addObject("Spreadsheet::Sheet", name)
-    else:
-        sheet.clearAll()
-    sheet.Label = label
-    columns = [_column(i) for i in range(len(header))]
+def write_cells(sheet, header, rows):
+    """``header`` in row 1 and ``rows`` below it, from column A, into a Spreadsheet::Sheet."""
+    columns = [column_name(i) for i in range(len(header))]
     for column, title in zip(columns, header):
         sheet.set(f"{column}1", title)
     for r, row in enumerate(rows, start=2):
@@ -92,6 +87,16 @@ def _fill_sheet(doc, name, label, header, rows):
             # a leading apostrophe keeps text text (a label list like "45.0" or "M0001")
             text = value if isinstance(value, str) else repr(value)
             sheet.set(f"{column}{r}", f"'{text}" if isinstance(value, str) and text else text)
+
+
+def _fill_sheet(doc, name, label, header, rows):
+    sheet = doc.getObject(name)
+    if sheet is None or sheet.TypeId != "Spreadsheet::Sheet":
+        sheet = doc.addObject("Spreadsheet::Sheet", name)
+    else:
+        sheet.clearAll()
+    sheet.Label = label
+    write_cells(sheet, header, rows)
     return sheet
 
 

@@ -110,7 +110,16 @@ def require_surface(mesh, boundary_loops=None):
     Raises:
         MeshError: a non-manifold vertex, or the wrong number of boundary loops.
     """
-    facts = topology(mesh)
+    return check_surface(mesh, topology(mesh), boundary_loops)
+
+
+def check_surface(mesh, facts, boundary_loops=None):
+    """``facts`` (a ``topology`` dict of ``mesh``) if they describe a manifold surface with
+    ``boundary_loops`` loops (None: any number).
+
+    Raises:
+        MeshError: a non-manifold vertex, or the wrong number of boundary loops.
+    """
     if not facts["manifold"]:
         vertex = facts["non_manifold_vertices"][0]
         raise MeshError(f"{mesh.name}: vertex {vertex} is non-manifold (two surface sheets meet "

@@ -21,6 +21,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from ..core.errors import MeshError
 from ..core.mesh import SurfaceMesh, validate_faces
+from .half_edges import check_surface
 from .text_formats import declared_counts, parse_text, write_text
 
 FORMATS = (".obj", ".off", ".ply", ".stl")
@@ -250,15 +251,7 @@ def require_surface(mesh, boundary_loops=None):
     Raises:
         MeshError: a non-manifold vertex, or the wrong number of boundary loops.
     """
-    facts = topology(mesh)
-    if not facts["manifold"]:
-        vertex = facts["non_manifold_vertices"][0]
-        raise MeshError(f"{mesh.name}: vertex {vertex} is non-manifold (two surface sheets meet "
-                        "there); repair the mesh")
-    if boundary_loops is not None and facts["boundary_loops"] != boundary_loops:
-        raise MeshError(f"{mesh.name}: {facts['boundary_loops']} boundary loops, expected "
-                        f"{boundary_loops}; use a mesh of the required topology")
-    return facts
+    return check_surface(mesh, topology(mesh), boundary_loops)
 
 
 def nearest_vertex(mesh, point):

@@ -7,7 +7,7 @@ it would touch the truss again).  The group cells take the group's colour in the
 in the fabrication PNG: the sheet is the legend of the colours.
 """
 
-from ..fabrication.schedules import CUTLIST_HEADER, cutlist_rows
+from ..fabrication.schedules import CUTLIST_HEADER, column_name, cutlist_rows, write_cells
 
 LINK = "Truss"
 FILLED = "FilledRows"
@@ -39,14 +39,14 @@ def fill_cutlist_sheets(truss, fab, colours):
         fill_sheet(sheet, CUTLIST_HEADER, rows)
         for row, colour in enumerate(colours[:len(rows)], start=2):
             sheet.setBackground(f"A{row}", tuple(float(c) for c in colour[:3]) + (1.0,))
-        sheet.setStyle(f"A1:{_column(len(CUTLIST_HEADER) - 1)}1", "bold")
+        sheet.setStyle(f"A1:{column_name(len(CUTLIST_HEADER) - 1)}1", "bold")
     return sheets
 
 
 def fill_sheet(sheet, header, rows):
     """Replace the cells of ``sheet`` by ``header`` and ``rows`` (Sheet.clearAll would also
     remove the sheet's own properties, its link to the truss among them)."""
-    columns = [_column(i) for i in range(len(header))]
+    columns = [column_name(i) for i in range(len(header))]
     # FreeCAD 0.20's Sheet has no getUsedCells: the sheet remembers how many rows it holds
     if FILLED not in sheet.PropertiesList:
         sheet.addProperty("App::PropertyInteger", FILLED, "Truss", "Rows the cut list filled")
@@ -55,20 +55,4 @@ def fill_sheet(sheet, header, rows):
         for column in columns:
             sheet.clear(f"{column}{r}")
     setattr(sheet, FILLED, len(rows))
-    for column, title in zip(columns, header):
-        sheet.set(f"{column}1", title)
-    for r, row in enumerate(rows, start=2):
-        for column, value in zip(columns, row):
-            # a leading apostrophe keeps text text (a member list like "M0001 M0004")
-            text = value if isinstance(value, str) else repr(value)
-            sheet.set(f"{column}{r}", f"'{text}" if isinstance(value, str) and text else text)
-
-
-def _column(index):
-    """0 -> A, 25 -> Z, 26 -> AA."""
-    name = ""
-    index += 1
-    while index:
-        index, rest = divmod(index - 1, 26)
-        name = chr(ord("A") + rest) + name
-    return name
+    write_cells(sheet, header, rows)

@@ -175,13 +175,8 @@ def member_lines(obj):
 def fill_table(sheet, result):
     """One row per member, as <name>-analysis.csv (lengths in mm)."""
     from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows
-    from ..fabrication.schedules import _column
+    from ..fabrication.schedules import write_cells
     sheet.clearAll()
-    columns = [_column(i) for i in range(len(ANALYSIS_HEADER))]
-    for column, title in zip(columns, ANALYSIS_HEADER):
-        sheet.set(f"{column}1", title)
-    for r, row in enumerate(analysis_rows(result), start=2):
-        for column, value in zip(columns, row):
-            sheet.set(f"{column}{r}", f"'{value}" if isinstance(value, str) else repr(value))
+    write_cells(sheet, ANALYSIS_HEADER, analysis_rows(result))
     sheet.recompute()      # it is an input of the check (a link), recomputed before it: now
     sheet.purgeTouched()
