@@ -156,6 +156,10 @@ def _truss_macro(surface):
     return [f"tw.make_truss({ref(surface)}{_preferred(truss_arguments())})", RECOMPUTE]
 
 
+def _economy_macro(surface):
+    return [f"tw.make_economy({ref(surface)})", RECOMPUTE]
+
+
 def _structural_check_macro(truss):
     return [f"tw.make_structural_check({ref(truss)})", RECOMPUTE]
 
@@ -228,6 +232,10 @@ COMMANDS = [
     TrussCommand("Truss_Truss", "Truss",
                  "Struts and nodes on the selected form-finding or remeshing result",
                  surface_of, _truss_macro),
+    TrussCommand("Truss_Economy", "Economy",
+                 "Fewer cut lengths: the selected form-finding or remeshing result's nodes moved "
+                 "so that every member is within a shop tolerance of as few lengths as possible",
+                 lambda s: single_of_kind(s, "FormFinding", "Remesh"), _economy_macro),
     TrussCommand("Truss_StructuralCheck", "Structural check",
                  "Member forces, utilisation (EN 1993-1-1) and deflection of the selected truss "
                  "under self weight and loads; members coloured by utilisation",

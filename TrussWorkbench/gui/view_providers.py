@@ -172,7 +172,7 @@ class ViewProviderRemesh(ViewProviderFormFinding):
 
 
 class ViewProviderEconomy(ViewProviderFormFinding):
-    icon = "Truss_FormFinding"
+    icon = "Truss_Economy"
     children = ("Surface",)
 
 

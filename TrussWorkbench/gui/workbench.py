@@ -6,7 +6,7 @@ from .resources import icon_path
 
 # Order of the toolbar and menu: the parametric chain, then editing and output.
 CHAIN_COMMANDS = ["Truss_Boundary", "Truss_Patch", "Truss_Network", "Truss_FormFinding",
-                  "Truss_Remesh", "Truss_Truss", "Truss_StructuralCheck"]
+                  "Truss_Remesh", "Truss_Economy", "Truss_Truss", "Truss_StructuralCheck"]
 EDIT_COMMANDS = ["Truss_Edit"]
 EXPORT_COMMANDS = ["Truss_ExportStep", "Truss_ExportCutList"]
 

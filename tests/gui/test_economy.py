@@ -6,6 +6,8 @@ from gui_harness import run_gui
 def test_economy_object_shows_in_the_tree_with_its_results(tmp_path):
     rc, result, log = run_gui("economy.py", tmp_path, timeout=120)
     assert rc == 0, result.get("error", log[-2000:])
+    assert result["economy_command_active"] and result["economy_made_by_command"]
+    assert result["economy_call_in_console"]
     assert all(result["valid"].values()), result["valid"]
     assert result["view_provider"] == "ViewProviderEconomy" and result["visible"]
     assert "Economy" in result["truss_children"]

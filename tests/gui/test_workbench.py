@@ -7,7 +7,8 @@ import pytest
 
 from gui_harness import ROOT, run_gui
 
-EXPECTED_COMMANDS = ["Truss_Boundary", "Truss_Edit", "Truss_ExportCutList", "Truss_ExportStep",
+EXPECTED_COMMANDS = ["Truss_Boundary", "Truss_Economy", "Truss_Edit", "Truss_ExportCutList",
+                     "Truss_ExportStep",
                      "Truss_FormFinding", "Truss_Network", "Truss_Patch", "Truss_Remesh",
                      "Truss_StructuralCheck", "Truss_Truss"]
 
@@ -29,7 +30,7 @@ def test_workbench_activates_with_toolbar_menu_and_commands(activated):
     assert result["toolbar_visible"]
     menu_texts = [t for t in result["menu_actions"] if t]
     assert menu_texts == ["Boundary", "Patch", "Curve network", "Form finding",
-                          "Static remeshing", "Truss", "Structural check", "Edit parameters",
+                          "Static remeshing", "Economy", "Truss", "Structural check", "Edit parameters",
                           "Export STEP",
                           "Export cut list"]
     assert [t for t in result["toolbar_actions"] if t] == menu_texts

@@ -24,7 +24,18 @@ def main(result):
     patch = tw.make_patch(boundary, divisions=(6, 6))
     network = tw.make_network(patch, families=["rows", "columns", "boundary"])
     form = tw.make_form_finding(patch, network, steps=60)
-    economy = tw.make_economy(form, tolerance=0.5, max_shape_change=2.0)
+    doc.recompute()
+    # the Economy as a designer makes it: the form finding selected, the toolbar command
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(form)
+    gui_common.pump(0.05)
+    result["economy_command_active"] = FreeCADGui.isCommandActive("Truss_Economy")
+    FreeCADGui.runCommand("Truss_Economy")
+    gui_common.pump(0.2)
+    economy = doc.getObject("Economy")
+    result["economy_made_by_command"] = economy is not None
+    result["economy_call_in_console"] = "tw.make_economy(" in gui_common.console_text()
+    economy.Tolerance, economy.MaxShapeChange = 0.5, 2.0
     truss = tw.make_truss(economy, group_tolerance=1.0)
     doc.recompute()
     gui_common.pump(0.3)
