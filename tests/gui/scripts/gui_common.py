@@ -34,25 +34,47 @@ def checkpoint(result, phase):
 
 
 def pump(seconds=0.2):
-    """Let Qt process events (repaint, timers) for about ``seconds``."""
-    from PySide import QtGui
+    """Let Qt process events (repaint, timers) for about ``seconds``, as the event loop would
+    between a person's clicks.  processEvents() leaves deleteLater() requests alone while the
+    script runs inside the loop, so a closed task dialog could stay FreeCAD's active dialog
+    for the rest of the script: the deferred deletes are sent too."""
+    from PySide import QtCore, QtGui
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         QtGui.QApplication.processEvents()
+        QtCore.QCoreApplication.sendPostedEvents(None, QtCore.QEvent.DeferredDelete)
         time.sleep(0.01)
 
 
-def click_task_button(which):
-    """Click Apply/OK/Cancel of the open task dialog, as a user would."""
+def wait_until(condition, seconds=10.0):
+    """Pump events until ``condition()`` is true (True) or ``seconds`` pass (False)."""
+    end = time.monotonic() + seconds
+    while not condition():
+        if time.monotonic() > end:
+            return False
+        pump(0.05)
+    return True
+
+
+def click_task_button(which, seconds=5.0):
+    """Click Apply/OK/Cancel of the open task dialog, as a user would.  A closing dialog's
+    buttons may be deleted while they are looked at: look again (up to ``seconds``)."""
     import FreeCADGui
     from PySide import QtGui
-    for box in FreeCADGui.getMainWindow().findChildren(QtGui.QDialogButtonBox):
-        button = box.button(which)
-        if button is not None and button.isVisible():
-            button.click()
-            pump(0.1)
-            return True
-    return False
+    end = time.monotonic() + seconds
+    while True:
+        try:
+            for box in FreeCADGui.getMainWindow().findChildren(QtGui.QDialogButtonBox):
+                button = box.button(which)
+                if button is not None and button.isVisible():
+                    button.click()
+                    pump(0.1)
+                    return True
+        except RuntimeError:          # "Internal C++ object ... already deleted"
+            pass
+        if time.monotonic() > end:
+            return False
+        pump(0.05)
 
 
 def report_text():

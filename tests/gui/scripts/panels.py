@@ -7,13 +7,20 @@ sys.path.insert(0, os.path.join(os.environ["TRUSS_REPO"], "tests", "gui", "scrip
 import gui_common  # noqa: E402
 
 
-def find(widget_class, name):
-    """The visible widget of that class and name (closed dialogs may linger until deleted)."""
+def find(widget_class, name, seconds=10.0):
+    """The visible widget of that class and name (closed dialogs may linger until deleted),
+    waiting up to ``seconds`` for it: an edit asked for while the last panel is still being
+    deleted opens once it is gone, later on a loaded machine."""
+    import time
     import FreeCADGui
-    for widget in FreeCADGui.getMainWindow().findChildren(widget_class, name):
-        if widget.isVisible():
-            return widget
-    return None
+    end = time.monotonic() + seconds
+    while True:
+        for widget in FreeCADGui.getMainWindow().findChildren(widget_class, name):
+            if widget.isVisible():
+                return widget
+        if time.monotonic() > end:
+            return None
+        gui_common.pump(0.05)
 
 
 def main(result):
@@ -94,8 +101,10 @@ def main(result):
     # --- Truss panel through the Truss_Edit command: OK writes, recomputes, closes.
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(truss)
-    gui_common.pump(0.05)
-    result["edit_active"] = FreeCADGui.isCommandActive("Truss_Edit")
+    # as a person would, click the button once it is enabled: it stays off while the closed
+    # Network panel is still being deleted (a second edit would lose the first's Cancel)
+    result["edit_active"] = gui_common.wait_until(
+        lambda: FreeCADGui.isCommandActive("Truss_Edit"))
     FreeCADGui.runCommand("Truss_Edit")
     gui_common.pump(0.2)
     panel = find(QtGui.QWidget, "TrussTrussPanel")
@@ -136,7 +145,7 @@ def main(result):
     seen = {}
 
     def press_cancel():
-        dialog = find(QtGui.QProgressDialog, "TrussSolveProgress")
+        dialog = find(QtGui.QProgressDialog, "TrussSolveProgress", seconds=0)
         if dialog is None:
             QtCore.QTimer.singleShot(100, press_cancel)
             return
@@ -157,7 +166,8 @@ def main(result):
     result["after_solve_cancel"] = {"Status": form.Status, "StepsTaken": form.StepsTaken,
                                     "StepsTaken_before": steps_taken, "valid": form.isValid(),
                                     "dialog_left_open": bool(
-                                        find(QtGui.QProgressDialog, "TrussSolveProgress")),
+                                        find(QtGui.QProgressDialog, "TrussSolveProgress",
+                                             seconds=0)),
                                     "error_dialogs": len(catcher.seen) - dialogs_before}
 
     gui_common.checkpoint(result, "progress done")
