@@ -375,7 +375,10 @@ def _expression_of(obj, name):
 
 
 def _is_quantity(widget):
-    return widget.metaObject().className() == "Gui::QuantitySpinBox"
+    try:
+        return widget.metaObject().className() == "Gui::QuantitySpinBox"
+    except RuntimeError:        # a widget Qt deleted meanwhile (a closed panel's)
+        return False
 
 
 def _same(a, b):

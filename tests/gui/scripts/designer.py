@@ -431,14 +431,23 @@ def _combo_view():
 
 
 def _wait_visible(name, seconds=5.0):
-    """The panel ``name`` once it shows (a loaded machine may take a moment), or None."""
+    """The panel ``name`` once it shows (a loaded machine may take a moment), or None.
+
+    A closed panel's deleteLater() waits for the event loop, which this script holds: while
+    it lingers as FreeCAD's active dialog the edit waits (task_panels.edit_when_closed).
+    Past ``seconds`` it is closed as the loop would close it, and the edit gets as long again."""
     import time
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        panel = _visible(name)
-        if panel is not None:
-            return panel
-        gui_common.pump(0.1)
+    import FreeCADGui
+    from TrussWorkbench.gui import task_panels
+    for attempt in range(2):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            panel = _visible(name)
+            if panel is not None:
+                return panel
+            gui_common.pump(0.1)
+        if attempt == 0 and task_panels.closing():
+            FreeCADGui.Control.closeDialog()
     return None
 
 

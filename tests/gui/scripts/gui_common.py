@@ -34,15 +34,13 @@ def checkpoint(result, phase):
 
 
 def pump(seconds=0.2):
-    """Let Qt process events (repaint, timers) for about ``seconds``, as the event loop would
-    between a person's clicks.  processEvents() leaves deleteLater() requests alone while the
-    script runs inside the loop, so a closed task dialog could stay FreeCAD's active dialog
-    for the rest of the script: the deferred deletes are sent too."""
-    from PySide import QtCore, QtGui
+    """Let Qt process events (repaint, timers) for about ``seconds``.  (processEvents() leaves
+    deleteLater() requests alone while the script holds the event loop: a closed task dialog
+    may linger as FreeCAD's active dialog; the scripts close it as the loop would.)"""
+    from PySide import QtGui
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         QtGui.QApplication.processEvents()
-        QtCore.QCoreApplication.sendPostedEvents(None, QtCore.QEvent.DeferredDelete)
         time.sleep(0.01)
 
 

@@ -107,8 +107,24 @@ def main(result):
         lambda: FreeCADGui.isCommandActive("Truss_Edit"))
     FreeCADGui.runCommand("Truss_Edit")
     gui_common.pump(0.2)
-    panel = find(QtGui.QWidget, "TrussTrussPanel")
+    panel = find(QtGui.QWidget, "TrussTrussPanel", seconds=5.0)
+    if panel is None:
+        # The closed Network panel is still FreeCAD's active dialog: its deleteLater() waits
+        # for the event loop, which this script holds (a person's clicks return to it).  Seen
+        # in about 1 run in 3 of the whole suite; close it as the loop would and click again.
+        from TrussWorkbench.gui import task_panels
+        result["truss_edit_retried"] = {"closing": task_panels.closing(),
+                                        "active": bool(FreeCADGui.Control.activeDialog())}
+        if task_panels.closing():
+            FreeCADGui.Control.closeDialog()      # the waiting edit then opens by itself
+        panel = find(QtGui.QWidget, "TrussTrussPanel", seconds=3.0)
+        if panel is None:
+            gui_common.wait_until(lambda: FreeCADGui.isCommandActive("Truss_Edit"))
+            FreeCADGui.runCommand("Truss_Edit")
+            panel = find(QtGui.QWidget, "TrussTrussPanel")
     result["truss_panel_open"] = panel is not None and panel.isVisible()
+    if panel is None:
+        raise AssertionError(f"the Truss panel did not open: {result.get('truss_edit_retried')}")
     diameter = panel.findChild(QtGui.QWidget, "Diameter")      # a Gui::QuantitySpinBox
     result["truss_panel_loaded"] = {"Diameter": diameter.property("rawValue"),
                                     "Profile": panel.findChild(QtGui.QComboBox,
