@@ -94,8 +94,7 @@ def main(result):
     select(doc, "Remesh")
     FreeCADGui.runCommand("Truss_Edit")
     gui_common.pump(0.2)
-    panel = [w for w in FreeCADGui.getMainWindow().findChildren(QtGui.QWidget, "TrussRemeshPanel")
-             if w.isVisible()][0]
+    panel = gui_common.wait_visible(QtGui.QWidget, "TrussRemeshPanel")
     families = panel.findChild(QtGui.QListWidget, "Families")
     result["remesh_panel"] = {
         "Pattern": panel.findChild(QtGui.QComboBox, "Pattern").currentText(),

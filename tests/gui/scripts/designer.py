@@ -104,10 +104,9 @@ def panels_fit(result, doc):
         right_edge = min(viewport.mapTo(window, viewport.rect().topRight()).x(),
                          combo.mapTo(window, combo.rect().topRight()).x())
         cut = []
-        widgets = [w for w in panel.findChildren(QtGui.QWidget) if w.isVisible()]
-        for box in window.findChildren(QtGui.QDialogButtonBox):
-            if box.isVisible():
-                widgets += [b for b in box.buttons() if b.isVisible()]
+        widgets = gui_common.showing(panel.findChildren(QtGui.QWidget))
+        for box in gui_common.showing(window.findChildren(QtGui.QDialogButtonBox)):
+            widgets += gui_common.showing(box.buttons())
         for widget in widgets:
             right = widget.mapTo(window, widget.rect().topRight()).x()
             if right > right_edge and widget.objectName() != "qt_scrollarea_viewport":
@@ -430,34 +429,16 @@ def _combo_view():
     raise AssertionError("no Combo View or Tasks dock")
 
 
-def _wait_visible(name, seconds=5.0):
-    """The panel ``name`` once it shows (a loaded machine may take a moment), or None.
-
-    A closed panel's deleteLater() waits for the event loop, which this script holds: while
-    it lingers as FreeCAD's active dialog the edit waits (task_panels.edit_when_closed).
-    Past ``seconds`` it is closed as the loop would close it, and the edit gets as long again."""
-    import time
-    import FreeCADGui
-    from TrussWorkbench.gui import task_panels
-    for attempt in range(2):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            panel = _visible(name)
-            if panel is not None:
-                return panel
-            gui_common.pump(0.1)
-        if attempt == 0 and task_panels.closing():
-            FreeCADGui.Control.closeDialog()
-    return None
+def _wait_visible(name, seconds=10.0):
+    from PySide import QtGui
+    return gui_common.wait_visible(QtGui.QWidget, name, seconds)
 
 
 def _visible(name):
     import FreeCADGui
     from PySide import QtGui
-    for widget in FreeCADGui.getMainWindow().findChildren(QtGui.QWidget, name):
-        if widget.isVisible():
-            return widget
-    return None
+    found = gui_common.showing(FreeCADGui.getMainWindow().findChildren(QtGui.QWidget, name))
+    return found[0] if found else None
 
 
 def main(result):

@@ -54,6 +54,39 @@ def wait_until(condition, seconds=10.0):
     return True
 
 
+def showing(widgets):
+    """The widgets of ``widgets`` that are alive and visible.  PySide may hand back a wrapper
+    whose C++ widget Qt deleted meanwhile (a closing panel's children): it is skipped."""
+    alive = []
+    for widget in widgets:
+        try:
+            if widget.isVisible():
+                alive.append(widget)
+        except RuntimeError:          # "Internal C++ object ... already deleted"
+            pass
+    return alive
+
+
+def wait_visible(widget_class, name, seconds=10.0):
+    """The visible widget of that class and name once it shows, or None after ``seconds``.
+
+    A closed panel's deleteLater() waits for the event loop, which the script holds: while it
+    lingers as FreeCAD's active dialog the edit waits (task_panels.edit_when_closed).  Halfway
+    it is closed as the event loop would close it."""
+    import FreeCADGui
+    from TrussWorkbench.gui import task_panels
+    for attempt in range(2):
+        end = time.monotonic() + seconds / 2
+        while time.monotonic() < end:
+            found = showing(FreeCADGui.getMainWindow().findChildren(widget_class, name))
+            if found:
+                return found[0]
+            pump(0.05)
+        if attempt == 0 and task_panels.closing():
+            FreeCADGui.Control.closeDialog()
+    return None
+
+
 def click_task_button(which, seconds=5.0):
     """Click Apply/OK/Cancel of the open task dialog, as a user would.  A closing dialog's
     buttons may be deleted while they are looked at: look again (up to ``seconds``)."""

@@ -15,9 +15,9 @@ def find(widget_class, name, seconds=10.0):
     import FreeCADGui
     end = time.monotonic() + seconds
     while True:
-        for widget in FreeCADGui.getMainWindow().findChildren(widget_class, name):
-            if widget.isVisible():
-                return widget
+        found = gui_common.showing(FreeCADGui.getMainWindow().findChildren(widget_class, name))
+        if found:
+            return found[0]
         if time.monotonic() > end:
             return None
         gui_common.pump(0.05)

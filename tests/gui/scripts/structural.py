@@ -52,8 +52,7 @@ def main(result):
     gui_common.pump(0.3)
     result["report_after_edit"] = gui_common.report_text()
     gui_common.checkpoint(result, "edit")
-    panel = [w for w in FreeCADGui.getMainWindow().findChildren(
-        QtGui.QWidget, "TrussStructuralCheckPanel") if w.isVisible()][0]
+    panel = gui_common.wait_visible(QtGui.QWidget, "TrussStructuralCheckPanel")
     result["panel_material"] = panel.findChild(QtGui.QComboBox, "Material").currentText()
     result["panel_self_weight"] = panel.findChild(QtGui.QCheckBox, "SelfWeight").isChecked()
     panel.findChild(QtGui.QDoubleSpinBox, "AreaLoad").setValue(1.0)
@@ -75,8 +74,7 @@ def main(result):
                                ("Vertex1", "Vertex2", "Vertex3", "Vertex4")]
     FreeCADGui.runCommand("Truss_Edit")
     gui_common.pump(0.3)
-    panel = [w for w in FreeCADGui.getMainWindow().findChildren(
-        QtGui.QWidget, "TrussStructuralCheckPanel") if w.isVisible()][0]
+    panel = gui_common.wait_visible(QtGui.QWidget, "TrussStructuralCheckPanel")
     panel.findChild(QtGui.QPushButton, "pickSupports").click()
     gui_common.pump(0.3)
     result["picked"] = {"SupportNodes": list(check.SupportNodes), "valid": check.isValid(),
