@@ -10,7 +10,8 @@ Keys (defaults in brackets; examples/*.toml use them all):
     name [file stem], description, units = mm | cm | m [mm]
     [boundary]  topology = disk | annulus [disk], tolerance [core default, 1e-6 x size]
                 [[boundary.sides]]: x, y, z (formulas in t), range = [t0, t1]; or
-                points = [[x, y, z], ...]; name.  Disk: 3 to 8 sides; annulus: 2 rings.
+                points = [[x, y, z], ...]; name.  Disk: 3 to 8 sides; annulus: 2 rings;
+                split = 1 | 3..8: one closed side used as one loop or cut into N sides
     [surface]   (flow.model = static, instead of [boundary]) bezier = rows of [x, y, z]
                 control points, or file = *.obj|off|ply|stl (a mesh, meshing/mesh_files.py) or
                 *.step|stp (a face; `run` only: STEP carries its own unit); samples [4]
@@ -41,7 +42,7 @@ from dataclasses import dataclass
 from .core.errors import SpecError, TrussError
 from .core.limits import check_problem_size
 from .economy.spec_table import economy_spec
-from .spec_layout import check_layout_pattern, check_side_count, layout_keys
+from .spec_layout import boundary_split, check_layout_pattern, check_side_count, layout_keys
 
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 TOPOLOGIES = ("disk", "annulus")
@@ -68,7 +69,7 @@ TRUSS_DEFAULTS_MM = {"diameter": 20.0, "wall": 2.0, "node_diameter": 50.0, "grou
 
 TOP_KEYS = ("name", "description", "units", "boundary", "mesh", "surface", "flow",
             "redistribution", "truss", "analysis", "economy")
-BOUNDARY_KEYS = ("topology", "sides", "tolerance")
+BOUNDARY_KEYS = ("topology", "sides", "tolerance", "split")
 FORMULA_KEYS = ("x", "y", "z", "range", "name")
 POLYLINE_KEYS = ("points", "name")
 MESH_KEYS = ("divisions", "pattern", "initial", "spacing", "lattice")
@@ -99,6 +100,13 @@ class BoundarySpec:
     topology: str
     sides: tuple                   # tuple[SideSpec]
     tolerance: float = None        # chaining gap tolerance in units; None: the core's default
+    split: int = None              # one closed side: 1 (one loop) or the sides to cut it into
+
+    @property
+    def side_count(self):
+        """Sides for the [mesh] checks: a closed curve, whole or cut, counts as one loop (the
+        clipped lattice, by spacing, diamond)."""
+        return 1 if self.split else len(self.sides)
 
 
 @dataclass(frozen=True)
@@ -341,7 +349,7 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         boundary = _boundary(top.table_of("boundary", required=True), where)
     topology = boundary.topology if boundary else "disk"
     mesh = _mesh(top.table_of("mesh", required=True), where, topology,
-                 len(boundary.sides) if boundary else 4, surface is not None)
+                 boundary.side_count if boundary else 4, surface is not None)
     if surface is not None and surface.kind == "bezier" and mesh.initial == "origin":
         top.fail('mesh.initial = "origin" is for mean-curvature flow; a static surface starts '
                  'on itself: remove mesh.initial')
@@ -403,9 +411,11 @@ def _boundary(table, where):
     raw = r.raw("sides", _REQUIRED)
     if not isinstance(raw, list) or not all(isinstance(s, dict) for s in raw):
         r.fail("boundary.sides must be an array of tables ([[boundary.sides]])")
-    check_side_count(r, topology, len(raw))
+    split = boundary_split(r, topology, len(raw))
+    if split is None:
+        check_side_count(r, topology, len(raw))
     sides = tuple(_side(side, index + 1, where) for index, side in enumerate(raw))
-    return BoundarySpec(topology, sides, tolerance)
+    return BoundarySpec(topology, sides, tolerance, split)
 
 
 def _side(table, index, where):

@@ -26,8 +26,9 @@ def layout_keys(reader, topology, side_count, static, max_divisions, required):
     if reader.has("spacing"):
         return None, reader.number("spacing", positive=True), lattice, clipped
     if clipped:
-        reader.fail(f"mesh.divisions: a disk of {side_count} sides is laid out by member "
-                    "length; give mesh.spacing = L instead")
+        what = "a closed curve" if side_count == 1 else f"a disk of {side_count} sides"
+        reader.fail(f"mesh.divisions: {what} is laid out by member length; give "
+                    "mesh.spacing = L instead")
     divisions = reader.raw("divisions", required)
     if (not isinstance(divisions, list) or len(divisions) != 2
             or not all(isinstance(d, int) and not isinstance(d, bool) and d > 0
@@ -38,8 +39,30 @@ def layout_keys(reader, topology, side_count, static, max_divisions, required):
     return tuple(divisions), None, lattice, clipped
 
 
+def boundary_split(reader, topology, count):
+    """``boundary.split`` (None when absent): 1 (one loop) or 3 to 8 sides cut out of the one
+    closed side given (core/loops.split_closed_side); a closed side needs it."""
+    if not reader.has("split"):
+        return None
+    low, high = DISK_SIDES
+    value = reader.raw("split", None)
+    if topology != "disk":
+        reader.fail("boundary.split is for a disk bounded by one closed curve; remove it")
+    if isinstance(value, bool) or not isinstance(value, int) or \
+            not (value == 1 or low <= value <= high):
+        reader.fail(f"boundary.split must be 1 (one loop, no corners) or {low} to {high} (the "
+                    f"sides to cut the closed curve into), got {value!r}")
+    if count != 1:
+        reader.fail(f"boundary.split cuts one closed curve into sides; give exactly one "
+                    f"[[boundary.sides]] (got {count}) or remove boundary.split")
+    return value
+
+
 def check_side_count(reader, topology, count):
     low, high = DISK_SIDES
+    if topology == "disk" and count == 1:
+        reader.fail("boundary.sides: one side must be a closed curve cut by boundary.split = N "
+                    f"({low} to {high} sides) or used whole with boundary.split = 1")
     if topology == "disk" and not low <= count <= high:
         reader.fail(f"boundary.sides: a disk needs {low} to {high} sides, got {count}")
     if topology == "annulus" and count != 2:
@@ -48,5 +71,6 @@ def check_side_count(reader, topology, count):
 
 def check_layout_pattern(reader, clipped, side_count, pattern):
     if clipped and pattern != "diamond":
-        reader.fail(f'mesh.pattern: a disk of {side_count} sides (or lattice = "clipped") takes '
-                    'the diamond lattice; set pattern = "diamond"')
+        what = "a closed curve" if side_count == 1 else f"a disk of {side_count} sides"
+        reader.fail(f'mesh.pattern: {what} (or lattice = "clipped") takes the diamond lattice; '
+                    'set pattern = "diamond"')

@@ -58,10 +58,17 @@ def lattice_directions(row_direction):
     return e0, e1, e2
 
 
-def clipped_lattice(polygon, spacing, row_direction, origin):
-    """The clipped triangular lattice of spacing ``spacing`` over ``polygon`` (see module)."""
+def clipped_lattice(polygon, spacing, row_direction, origin, corners=None):
+    """The clipped triangular lattice of spacing ``spacing`` over ``polygon`` (see module).
+
+    ``corners``: None, every polygon vertex is a corner; else the polygon is a fine chordal
+    approximation of a smooth outline (core/loop_patch.py) and only the listed vertices
+    (ascending, possibly none: one loop) are corners; ``boundary`` then runs from corner to
+    corner, or is one closed list of all boundary nodes in perimeter order."""
     polygon = np.asarray(polygon, dtype=np.float64)
     count = len(polygon)
+    smooth = corners is not None
+    corner_vertices = list(range(count)) if corners is None else [int(c) for c in corners]
     h = float(spacing)
     _, e1, e2 = lattice_directions(row_direction)
     basis = np.column_stack([e1, e2]) * h
@@ -78,14 +85,14 @@ def clipped_lattice(polygon, spacing, row_direction, origin):
     state = np.where(inside & (distance >= EDGE_SNAP * h), KEPT,
                      np.where(distance < EDGE_SNAP * h, SNAPPED, OUTSIDE))
     # boundary entries: (edge, fraction, priority, node or -1)
-    entries = [(k, 0.0, 3, -1) for k in range(count)]
+    entries = [(k, 0.0, 3, -1) for k in corner_vertices]
     snapped_entry = {}
-    for k in range(count):
+    for entry, k in enumerate(corner_vertices):
         gaps = np.linalg.norm(nodes - polygon[k], axis=1)
         nearest = int(np.argmin(gaps))
         if gaps[nearest] < CORNER_SNAP * h:
             state[nearest] = SNAPPED
-            snapped_entry[nearest] = k          # entry k is corner k
+            snapped_entry[nearest] = entry      # entry k is the k-th corner
     for node in np.flatnonzero(state == SNAPPED):
         if node not in snapped_entry:
             snapped_entry[int(node)] = len(entries)
@@ -102,7 +109,7 @@ def clipped_lattice(polygon, spacing, row_direction, origin):
                 end = _piece_end(piece[-1], piece[-2], nodes, polygon, state, entries,
                                  snapped_entry)
                 pieces[family].append((start, piece[1:-1], end))
-    return _assemble(polygon, h, nodes, state, entries, pieces, A.shape)
+    return _assemble(polygon, h, nodes, state, entries, pieces, A.shape, smooth)
 
 
 def _pieces(line, state):
@@ -143,7 +150,7 @@ def _piece_end(beyond, last, nodes, polygon, state, entries, snapped_entry):
     return len(entries) - 1
 
 
-def _assemble(polygon, h, nodes, state, entries, pieces, shape):
+def _assemble(polygon, h, nodes, state, entries, pieces, shape, smooth=False):
     count = len(polygon)
     edge_lengths = np.linalg.norm(np.roll(polygon, -1, axis=0) - polygon, axis=1)
     starts = np.concatenate([[0.0], np.cumsum(edge_lengths)])
@@ -158,7 +165,10 @@ def _assemble(polygon, h, nodes, state, entries, pieces, shape):
         group = [e for e, r in representative.items() if r == rep]
         best = max(entries[e][2] for e in group)
         if best == 1:
-            merged_position[rep] = float(np.mean(position[group]))
+            places = position[group]
+            if np.ptp(places) > 0.5 * perimeter:       # a group across 0 of a smooth loop
+                places = np.where(places < 0.5 * perimeter, places + perimeter, places)
+            merged_position[rep] = float(np.mean(places) % perimeter)
         else:
             merged_position[rep] = float(position[rep])
     chosen.sort(key=lambda e: merged_position[e])
@@ -199,10 +209,16 @@ def _assemble(polygon, h, nodes, state, entries, pieces, shape):
     order = np.arange(len(kept), n)
     constraints += np.stack([order, np.roll(order, -1)], 1).tolist()
 
+    # a smooth loop's triangles fill the polygon of its boundary nodes, not the fine one
+    region = points[len(kept):] if smooth else polygon
+
     def inside(centroids):
-        return points_in_polygon(centroids, polygon)
+        return points_in_polygon(centroids, region)
     faces = constrained_triangulation(points, np.array(constraints), inside)
-    _check_cover(points, faces, polygon)
+    _check_cover(points, faces, region)
+    if smooth:    # runs between the corners of a fine polygon, or the whole loop
+        return ClippedLattice(points, all_edge, all_fraction, corner, faces, lines,
+                              _runs(np.arange(len(kept), n, dtype=np.int64), corner))
     boundary = []
     for k in range(count):
         on = np.flatnonzero((all_edge == k) & ~corner)
@@ -211,6 +227,17 @@ def _assemble(polygon, h, nodes, state, entries, pieces, shape):
         stop = np.flatnonzero(corner & (all_edge == (k + 1) % count))[0]
         boundary.append(np.concatenate([[start], on, [stop]]).astype(np.int64))
     return ClippedLattice(points, all_edge, all_fraction, corner, faces, lines, boundary)
+
+
+def _runs(loop, corner):
+    """The boundary node ids ``loop`` (perimeter order) cut at its corners into runs from one
+    corner to the next (both included); no corner: the whole loop, once."""
+    at = np.flatnonzero(corner[loop])
+    if not len(at):
+        return [loop]
+    loop = np.roll(loop, -int(at[0]))
+    at = np.append(at - at[0], len(loop))
+    return [loop[np.arange(a, b + 1) % len(loop)] for a, b in zip(at[:-1], at[1:])]
 
 
 def _merge(position, priority, perimeter, gap):
@@ -225,6 +252,9 @@ def _merge(position, priority, perimeter, gap):
     for e in np.argsort(position, kind="stable").tolist():
         if e in representative:
             continue
+        if not corners:          # a smooth loop (clipped_lattice's smooth)
+            free.append(e)
+            continue
         apart = np.abs(corner_at - position[e])
         apart = np.minimum(apart, perimeter - apart)
         nearest = int(np.argmin(apart))
@@ -238,6 +268,9 @@ def _merge(position, priority, perimeter, gap):
             clusters[-1].append(e)
         else:
             clusters.append([e])
+    if not corners and len(clusters) > 1 and \
+            position[clusters[0][0]] + perimeter - position[clusters[-1][-1]] < gap:
+        clusters[0] = clusters.pop() + clusters[0]     # the loop's two ends meet at 0
     for cluster in clusters:
         best = max(cluster, key=lambda e: (priority[e], -e))
         for e in cluster:

@@ -7,6 +7,7 @@ spec, the FreeCAD Boundary and Remesh objects for edges and mesh features), so `
 
 import numpy as np
 
+from .boundary import DISK_SIDES, polyline_side
 from .errors import BoundaryError
 
 
@@ -71,4 +72,65 @@ def split_loop(loop, corners):
     pieces = []
     for a, b in zip(corners, corners[1:] + [corners[0] + k]):
         pieces.append(loop[np.arange(a, b + 1) % k])
+    return pieces
+
+
+# A closed loop's corners when no count is asked for: where it turns by more than this.
+SHARP_TURN = np.radians(30.0)
+ONE_LOOP = 1            # split = 1 / Sides = 1: the closed curve is one loop with no corners
+
+
+def loop_corners(loop, wanted=0, name="boundary"):
+    """Where one closed polyline (k, 3) is cut into sides, the one rule of the spec's
+    ``boundary.split = N`` and the FreeCAD Boundary's ``Sides = N``:
+
+    - N (3 to 8): ``sharpest_corners`` -- the N sharpest turns when they are clearly (1.5 times)
+      sharper than the rest, else N arcs of equal length from the sharpest turn (equal turns,
+      as on a circle: the first in loop order, i.e. the curve's start);
+    - 0 (automatic, FreeCAD's default): every turn sharper than SHARP_TURN when there are 3 to
+      8 of them, else four equal arcs.
+
+    Raises:
+        BoundaryError: N outside 3 to 8, more than 8 sharp turns, or too few points.
+    """
+    low, high = DISK_SIDES
+    if wanted and not low <= wanted <= high:
+        raise BoundaryError(f"{name}: a closed loop is split into {low} to {high} sides (or 1: "
+                            f"one loop, 0: automatic), got {wanted}")
+    if not wanted:
+        sharp = np.flatnonzero(turning_angles(loop) > SHARP_TURN)
+        if len(sharp) > high:
+            raise BoundaryError(f"{name}: the loop turns sharply at {len(sharp)} points, more "
+                                f"than {high} sides; ask for {low} to {high} sides or list the "
+                                "corners")
+        if len(sharp) >= low:
+            return sorted(int(c) for c in sharp)
+        wanted = 4
+    corners = sharpest_corners(loop, wanted)
+    if len(corners) < wanted:
+        raise BoundaryError(f"{name}: the loop has fewer than {wanted} points to put corners "
+                            "on; give a finer curve or list the corners")
+    return corners
+
+
+def split_closed_side(side, split, name="boundary"):
+    """The sides of a disk bounded by one closed ``Side``: itself for ``split = 1`` (one loop),
+    else its samples (a formula's arclength table, a polyline's points) cut by
+    ``loop_corners`` into ``split`` polyline sides named "<side> k/N", in loop order.
+
+    Raises:
+        BoundaryError: the side is not closed, or as ``loop_corners``.
+    """
+    if not side.closed:
+        gap = float(np.linalg.norm(side.end - side.start))
+        raise BoundaryError(f"{name}: {side.name} is not closed (its ends are {gap:.6g} apart); "
+                            "boundary.split needs one closed curve: make its ends meet")
+    if split == ONE_LOOP:
+        return [side]
+    loop = np.asarray(side._points, dtype=np.float64)[:-1]
+    corners = loop_corners(loop, split, name)
+    pieces = [polyline_side(piece, name=f"{side.name} {k + 1}/{len(corners)}")
+              for k, piece in enumerate(split_loop(loop, corners))]
+    for piece in pieces:     # core/layout.py lays them out in the loop's fine polygon
+        piece.cut_from_loop = True
     return pieces

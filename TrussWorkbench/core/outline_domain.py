@@ -117,6 +117,15 @@ class MeanValueMap:
                                       for k in range(len(sides))])
         self.values = np.concatenate([side.points_at_fractions(fractions)[0] for side in sides])
 
+    @classmethod
+    def from_samples(cls, domain, values):
+        """The map of boundary samples given directly: domain points (M, 2) of a fine polygon
+        (its vertices) and their points in space (M, 3) (core/loop_patch.py)."""
+        mapping = cls.__new__(cls)
+        mapping.domain = np.asarray(domain, dtype=np.float64)
+        mapping.values = np.asarray(values, dtype=np.float64)
+        return mapping
+
     def __call__(self, points, chunk=2048):
         out = np.empty((len(points), 3))
         for start in range(0, len(points), chunk):

@@ -66,6 +66,11 @@ def build_sides(boundary):
         return chain_rings(sides) if boundary.tolerance is None else \
             [_snapped(side, side.start, side.start)
              for side in chain_rings(sides, tolerance=boundary.tolerance)]
+    if getattr(boundary, "split", None):        # one closed curve (core/loops.py)
+        from .loops import split_closed_side
+        sides = split_closed_side(sides[0], boundary.split)
+        if len(sides) == 1:
+            return sides
     if boundary.tolerance is None:
         return chain_sides(sides, count=DISK_SIDES)
     return snap_loop(chain_sides(sides, tolerance=boundary.tolerance, count=DISK_SIDES))
