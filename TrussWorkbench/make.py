@@ -23,7 +23,7 @@ from .objects.base import set_inputs  # noqa: E402
 
 
 def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tolerance=0.0,
-                  deflection=0.0, first_side=0, formula_scale=1.0, name="Boundary"):
+                  deflection=0.0, first_side=0, formula_scale=1.0, name="Boundary", sides=0):
     """A Boundary from linked edges and formula sides.
 
     Args:
@@ -39,6 +39,8 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
         deflection: sampling deflection of curved edges in mm (0: automatic).
         first_side: which side is side 1 (default: the first item given).
         formula_scale: mm per formula unit.
+        sides: for one closed loop (or one closed formula), the sides to cut it into (3 to 8,
+            core/loops.loop_corners), 1: one loop with no corners, 0: automatic.
     """
     from .objects.boundary import Boundary
     links, formula_list, first_formula, made = [], [], None, []
@@ -77,7 +79,7 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
         set_inputs(obj, "make_boundary", [
             ("FormulaScale", "formula_scale", formula_scale), ("Topology", "topology", topology),
             ("Tolerance", "tolerance", tolerance), ("Deflection", "deflection", deflection),
-            ("FirstSide", "first_side", first_side)])
+            ("FirstSide", "first_side", first_side), ("Sides", "sides", sides)])
     except TrussError:
         discard()
         raise

@@ -95,7 +95,7 @@ def build_document(doc, spec):
             items.append({"x": side.x, "y": side.y, "z": side.z, "range": list(side.range)})
     boundary = make.make_boundary(doc, items, topology=spec.boundary.topology,
                                   tolerance=(spec.boundary.tolerance or 0.0) * k,
-                                  formula_scale=k)
+                                  formula_scale=k, sides=spec.boundary.split or 0)
     spacing = spec.mesh.spacing * k if spec.mesh.spacing else None
     patch = make.make_patch(boundary, divisions=spec.mesh.divisions or (10, 10),
                             pattern=spec.mesh.pattern, initial=spec.mesh.initial,

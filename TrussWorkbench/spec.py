@@ -104,9 +104,12 @@ class BoundarySpec:
 
     @property
     def side_count(self):
-        """Sides for the [mesh] checks: a closed curve, whole or cut, counts as one loop (the
-        clipped lattice, by spacing, diamond)."""
-        return 1 if self.split else len(self.sides)
+        """Sides for the [mesh] checks: a closed curve whole (split = 1) or cut into other
+        than four sides takes the clipped lattice (by spacing, diamond); cut into four it may
+        also take divisions (the structured patch)."""
+        if self.split:
+            return 4 if self.split == 4 else 1
+        return len(self.sides)
 
 
 @dataclass(frozen=True)

@@ -31,16 +31,24 @@ def uses_clipped_lattice(topology, side_count, lattice=None):
     return lattice == "clipped" or side_count != 4
 
 
-def is_smooth_loop(topology, sides):
-    """True for one closed side, or sides cut out of one closed curve (core/loops.py): the
-    clipped lattice in the curve's fine polygon (core/loop_patch.py)."""
+def is_smooth_loop(topology, sides, spacing=None):
+    """True for one closed side, or for sides cut at equal arcs out of one smooth closed curve
+    (core/loops.mark_smooth_cut) when laid out by member length: the clipped lattice in the
+    curve's fine polygon (core/loop_patch.py).  Four such sides with divisions instead keep the
+    structured patch."""
     sides = list(sides)
-    return topology == "disk" and (len(sides) == 1 or
-                                   all(getattr(s, "cut_from_loop", False) for s in sides))
+    if topology != "disk":
+        return False
+    if len(sides) == 1:
+        return True
+    cut = all(getattr(s, "cut_from_loop", False) for s in sides)
+    return cut and (spacing is not None or len(sides) != 4)
 
 
-def _clipped(topology, sides, lattice):
-    return is_smooth_loop(topology, sides) or \
+def clipped_layout(topology, sides, lattice=None, spacing=None):
+    """True when the chained ``sides`` are laid out by a clipped lattice (fine or corner
+    polygon), by spacing alone."""
+    return is_smooth_loop(topology, sides, spacing) or \
         uses_clipped_lattice(topology, len(sides), lattice)
 
 
@@ -83,7 +91,7 @@ def divisions_for_spacing(sides, topology, pattern, spacing):
 def resolve_divisions(sides, topology, pattern, divisions=None, spacing=None, lattice=None):
     """The divisions to hand to :func:`layout_patch`: the given ones, those of a spacing on a
     structured patch, or (1, 1) for the clipped lattice (which needs the spacing)."""
-    if _clipped(topology, sides, lattice):
+    if clipped_layout(topology, sides, lattice, spacing):
         if spacing is None:
             raise MeshError(f"mesh.divisions: a disk of {len(sides)} sides is laid out by member "
                             "length; give mesh.spacing = L (the member length) instead")
@@ -100,7 +108,7 @@ def size_divisions(sides, topology, pattern, divisions, spacing=None, lattice=No
     """(n, m) cells for the size check (core/limits.py) of a layout: the structured patch's
     own, or for the clipped lattice the cells of ``spacing`` over the outline's two largest
     extents (an upper bound: the lattice fills only the outline)."""
-    if not _clipped(topology, sides, lattice):
+    if not clipped_layout(topology, sides, lattice, spacing):
         return tuple(int(d) for d in divisions)
     points = np.concatenate([side.points_at_fractions(np.linspace(0.0, 1.0, 33))[0]
                              for side in sides])
@@ -112,14 +120,14 @@ def layout_patch(sides, topology, pattern, divisions, initial, spacing=None, lat
     """The Patch of a boundary: structured at ``divisions``, or the clipped lattice at
     ``spacing / divisions[0]`` (see the module docstring)."""
     from . import patch as makers
-    if is_smooth_loop(topology, sides):
+    if is_smooth_loop(topology, sides, spacing):
         from .loop_patch import loop_patch       # one smooth closed curve, whole or cut
         if spacing is None:
             raise MeshError("mesh: a smooth closed outline needs mesh.spacing = L")
         refine = int(divisions[0]) if divisions is not None else 1
         return loop_patch(sides, _positive_spacing(spacing) / refine, initial=initial,
                           pattern=pattern)
-    if _clipped(topology, sides, lattice):
+    if clipped_layout(topology, sides, lattice, spacing):
         from .outline_patch import outline_patch
         if spacing is None:
             raise MeshError(f"mesh: a disk of {len(sides)} sides needs mesh.spacing = L")

@@ -51,7 +51,7 @@ def sharpest_corners(loop, count=4, name=None):
     angles = turning_angles(loop)
     order = rank_turns(angles)
     ranked = angles[order]
-    if len(ranked) <= count or ranked[count - 1] > 1.5 * ranked[count]:
+    if has_clear_corners(ranked, count):
         return sorted(int(i) for i in order[:count])
     start = int(order[0])
     rolled = np.roll(loop, -start, axis=0)
@@ -63,6 +63,19 @@ def sharpest_corners(loop, count=4, name=None):
         # a few long edges: two arc ends fell on one vertex; the sharpest turns are distinct
         return sorted(int(i) for i in order[:count])
     return sorted(int((start + p) % len(loop)) for p in picks)
+
+
+def has_clear_corners(ranked, count):
+    """True when the ``count`` sharpest of the turns ``ranked`` (sharpest first) are clearly
+    (1.5 times) sharper than the next: the loop has corners; otherwise it is smooth."""
+    return len(ranked) <= count or ranked[count - 1] > 1.5 * ranked[count]
+
+
+def is_smooth_cut(loop, count):
+    """True when ``sharpest_corners(loop, count)`` cuts at equal arcs (no clear corners): the
+    sides are laid out in the loop's fine polygon (core/loop_patch.py)."""
+    angles = turning_angles(loop)
+    return not has_clear_corners(angles[rank_turns(angles)], count)
 
 
 def split_loop(loop, corners):
@@ -116,7 +129,8 @@ def loop_corners(loop, wanted=0, name="boundary"):
 def split_closed_side(side, split, name="boundary"):
     """The sides of a disk bounded by one closed ``Side``: itself for ``split = 1`` (one loop),
     else its samples (a formula's arclength table, a polyline's points) cut by
-    ``loop_corners`` into ``split`` polyline sides named "<side> k/N", in loop order.
+    ``loop_corners`` into ``split`` polyline sides named "<side> k/N", in loop order (marked
+    by ``mark_smooth_cut`` when cut at equal arcs).
 
     Raises:
         BoundaryError: the side is not closed, or as ``loop_corners``.
@@ -131,6 +145,14 @@ def split_closed_side(side, split, name="boundary"):
     corners = loop_corners(loop, split, name)
     pieces = [polyline_side(piece, name=f"{side.name} {k + 1}/{len(corners)}")
               for k, piece in enumerate(split_loop(loop, corners))]
-    for piece in pieces:     # core/layout.py lays them out in the loop's fine polygon
-        piece.cut_from_loop = True
+    mark_smooth_cut(pieces, loop, len(corners))
     return pieces
+
+
+def mark_smooth_cut(sides, loop, count):
+    """Mark the sides cut out of a smooth loop (``is_smooth_cut``) so that core/layout.py lays
+    them out in its fine polygon; sides cut at clear corners are an n-sided outline."""
+    if is_smooth_cut(loop, count):
+        for side in sides:
+            side.cut_from_loop = True
+    return sides

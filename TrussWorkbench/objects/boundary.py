@@ -18,14 +18,13 @@ from .. import geometry
 from ..core.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings, chain_sides,
                              formula_side, polyline_side)
 from ..core.errors import BoundaryError
-from ..core.loops import sharpest_corners, split_loop, turning_angles
+from ..core.loops import ONE_LOOP, is_smooth_cut, loop_corners, split_loop
 from ..core.pipeline import _snapped, snap_loop
 from .base import RESULTS, BaseProxy, Prop
 
 TYPE = "TrussBoundary"
 DEFLECTION_RATIO = 1e-5     # default sampling deflection, times the edges' bounding-box diagonal
 FORMULA_SAMPLES = 256       # points per formula side in the displayed wire
-SHARP_TURN = np.radians(30.0)   # a closed loop's corners: where it turns by more than this
 
 
 class Boundary(BaseProxy):
@@ -49,8 +48,9 @@ class Boundary(BaseProxy):
                  "Corner vertices (0-based, in loop order, 0 = the first linked edge's start) "
                  "where one closed loop is split into 3 to 8 sides; empty: its sharp turns"),
             Prop("App::PropertyInteger", "Sides", "Inputs",
-                 "Sides to split one closed loop into at its sharpest turns (3 to 8; 0: one "
-                 "side per sharp turn, four equal arcs for a smooth loop)", 0),
+                 "Sides to split one closed loop into at its sharpest turns, or equal arcs "
+                 "from its sharpest turn when it is smooth (3 to 8; 1: one loop with no "
+                 "corners; 0: one side per sharp turn, four equal arcs for a smooth loop)", 0),
             Prop("App::PropertyInteger", "FirstSide", "Inputs",
                  "Which side is side 1 (0-based: linked pieces first, then formula sides)", 0),
             Prop("App::PropertyLength", "Tolerance", "Inputs",
@@ -77,7 +77,7 @@ class Boundary(BaseProxy):
         if obj.Topology == "annulus":
             chained = chain_rings(sides, tolerance=tolerance)
         else:
-            chained = chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
+            chained = _chained_disk(obj, sides, tolerance)
         kinds, names, polylines = _loop_order(sides, kinds, names, chained)
         obj.SidePoints = geometry.vectors(np.concatenate(polylines)) if polylines else []
         obj.SideOffsets = np.concatenate([[0], np.cumsum([len(p) for p in polylines])]
@@ -119,8 +119,18 @@ def boundary_sides(obj):
     if obj.Topology == "annulus":
         rings = chain_rings(sides, tolerance=tolerance)
         return rings if tolerance is None else [_snapped(s, s.start, s.start) for s in rings]
-    loop = chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
-    return loop if tolerance is None else snap_loop(loop)
+    loop = _chained_disk(obj, sides, tolerance)
+    return loop if tolerance is None or len(loop) == 1 else snap_loop(loop)
+
+
+def _chained_disk(obj, sides, tolerance):
+    """The disk's sides chained into one loop, or the one closed side of Sides = 1."""
+    if len(sides) == 1 and int(getattr(obj, "Sides", 0)) == ONE_LOOP:
+        if not sides[0].closed:
+            raise BoundaryError(f"{obj.Label}: Sides = 1 uses one closed curve as one loop, but "
+                                f"{sides[0].name} is open; close it or set Sides to 3 to 8")
+        return sides
+    return chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
 
 
 def _side(obj, kind, name, polylines):
@@ -128,7 +138,10 @@ def _side(obj, kind, name, polylines):
     index = int(index)
     side = polyline_side(polylines[index], name=name) if what == "points" else \
         _formula(obj, index, name)
-    return side.reversed() if "reversed" in flags else side
+    side = side.reversed() if "reversed" in flags else side
+    if "loop" in flags:        # cut at equal arcs of a smooth loop (core/loop_patch.py)
+        side.cut_from_loop = True
+    return side
 
 
 def _loop_order(sides, kinds, names, chained):
@@ -143,7 +156,8 @@ def _loop_order(sides, kinds, names, chained):
                                   rtol=0, atol=1e-9 * max(original.size, 1e-300))
         what, index = kinds[k].split()[:2]
         if what == "points":
-            new_kinds.append(f"points {len(new_polylines)}")
+            loop = " loop" if "loop" in kinds[k].split()[2:] else ""
+            new_kinds.append(f"points {len(new_polylines)}{loop}")
             new_polylines.append(np.array(side._points))
         else:
             new_kinds.append(f"formula {index}" + (" reversed" if flipped else ""))
@@ -192,11 +206,16 @@ def _gather_sides(obj):
         raise BoundaryError(f"{obj.Label}: nothing to build the boundary from; link sketches, "
                             "Draft wires or Part edges in Links, or add formula sides")
     tolerance = _piece_tolerance(obj, pieces)
+    smooth = False
     if obj.Topology == "annulus":
         polylines, names = _rings(obj, pieces, tolerance)
+    elif not pieces and formula_count == 1 and int(getattr(obj, "Sides", 0)) > ONE_LOOP:
+        polylines, names, smooth = _cut_formula_loop(obj)      # `run` of a spec's split
+        formula_count = 0
     else:
-        polylines, names = _disk_sides(obj, pieces, formula_count, tolerance)
-    entries = [(f"points {k}", name) for k, name in enumerate(names)]
+        polylines, names, smooth = _disk_sides(obj, pieces, formula_count, tolerance)
+    flag = " loop" if smooth else ""
+    entries = [(f"points {k}{flag}", name) for k, name in enumerate(names)]
     entries += [(f"formula {k}", f"formula {k + 1}") for k in range(formula_count)]
     first = obj.FirstSide
     if not 0 <= first < len(entries):
@@ -265,26 +284,45 @@ def _disk_sides(obj, pieces, formula_count, tolerance):
     closed_count = sum(1 for _, closed, *_ in pieces if closed)
     low, high = DISK_SIDES
     given = len(pieces) + formula_count
+    if not pieces and formula_count == 1 and int(getattr(obj, "Sides", 0)) == ONE_LOOP:
+        return [], [], False           # the closed formula is the loop (_chained_disk)
     if not obj.Corners and closed_count == 0 and not getattr(obj, "Sides", 0) and \
             (given == 4 or formula_count):
         if not low <= given <= high:
             raise BoundaryError(f"{obj.Label}: a disk needs {low} to {high} sides, the links "
                                 f"give {len(pieces)} pieces and {formula_count} formulas; "
                                 "add or remove sides")
-        return [p for p, *_ in pieces], [label for _, _, label, _ in pieces]
+        return [p for p, *_ in pieces], [label for _, _, label, _ in pieces], False
     if formula_count:
         raise BoundaryError(f"{obj.Label}: with formula sides the links must give the other "
                             f"sides one piece each ({low} to {high} in all), got {len(pieces)} "
                             f"linked pieces and {formula_count} formulas")
     loop, breaks, label = _one_loop(obj, pieces, tolerance)
+    if not obj.Corners and int(getattr(obj, "Sides", 0)) == ONE_LOOP:
+        return [np.concatenate([loop, loop[:1]])], [label], False
     corners = _loop_corners(obj, loop, breaks)
     polylines = split_loop(loop, corners)
-    return polylines, [f"{label} {k + 1}/{len(corners)}" for k in range(len(corners))]
+    smooth = not obj.Corners and is_smooth_cut(loop, len(corners))
+    return polylines, [f"{label} {k + 1}/{len(corners)}" for k in range(len(corners))], smooth
+
+
+def _cut_formula_loop(obj):
+    """One closed formula side cut into Sides polyline sides by the rule of a spec's
+    ``boundary.split`` (core/loops.py), on the same samples: `run` and `solve` cut alike."""
+    side = _formula(obj, 0, "formula 1")
+    if not side.closed:
+        raise BoundaryError(f"{obj.Label}: Sides = {obj.Sides} cuts one closed curve, but "
+                            "formula 1 is open; make its ends meet or give the sides")
+    loop = np.asarray(side._points, dtype=np.float64)[:-1]
+    corners = loop_corners(loop, int(obj.Sides), obj.Label)
+    names = [f"formula 1 {k + 1}/{len(corners)}" for k in range(len(corners))]
+    return split_loop(loop, corners), names, is_smooth_cut(loop, len(corners))
 
 
 def _loop_corners(obj, loop, breaks):
-    """Where one closed loop is cut into sides: the listed Corners, the Sides sharpest turns,
-    or every sharp turn (SHARP_TURN); a smooth loop is cut into four equal arcs."""
+    """Where one closed loop is cut into sides: the listed Corners, else the rule of a spec's
+    ``boundary.split`` (core/loops.loop_corners: the Sides sharpest turns, equal arcs from the
+    sharpest turn for a smooth loop; Sides = 0: every sharp turn, else four equal arcs)."""
     low, high = DISK_SIDES
     if obj.Corners:
         corners = sorted(set(int(c) for c in obj.Corners))
@@ -295,22 +333,9 @@ def _loop_corners(obj, loop, breaks):
         return [breaks[c] for c in corners]
     wanted = int(getattr(obj, "Sides", 0))
     if wanted and not low <= wanted <= high:
-        raise BoundaryError(f"{obj.Label}: Sides must be {low} to {high} (or 0: automatic), "
-                            f"got {wanted}")
-    if not wanted:
-        sharp = np.flatnonzero(turning_angles(loop) > SHARP_TURN)
-        if len(sharp) > high:
-            raise BoundaryError(f"{obj.Label}: the loop turns sharply at {len(sharp)} points, "
-                                f"more than {high} sides; set Sides ({low} to {high}) or list "
-                                "Corners")
-        if len(sharp) >= low:
-            return sorted(int(c) for c in sharp)
-        wanted = 4
-    corners = sharpest_corners(loop, wanted)
-    if len(corners) < wanted:
-        raise BoundaryError(f"{obj.Label}: the loop has fewer than {wanted} points to put "
-                            "corners on; link finer edges or list Corners")
-    return corners
+        raise BoundaryError(f"{obj.Label}: Sides must be {low} to {high} (1: one loop, 0: "
+                            f"automatic), got {wanted}")
+    return loop_corners(loop, wanted, obj.Label)
 
 
 def _one_loop(obj, pieces, tolerance):

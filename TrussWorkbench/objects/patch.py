@@ -8,8 +8,8 @@ bit, so nothing but the displayed initial mesh is stored here.
 from ..core import patch as makers
 from ..core.errors import MeshError
 from ..core.limits import check_problem_size
-from ..core.layout import (LATTICES, layout_patch, resolve_divisions, size_divisions,
-                           uses_clipped_lattice)
+from ..core.layout import (LATTICES, clipped_layout, layout_patch, resolve_divisions,
+                           size_divisions)
 from .. import geometry
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .boundary import TYPE as BOUNDARY_TYPE, boundary_sides
@@ -113,13 +113,13 @@ def build_patch(obj, refine=1, initial=None):
                         f"boundary {boundary.Label}; use "
                         f"{'annulus' if boundary.Topology == 'annulus' else 'grid or diamond'}")
     spacing = _spacing(obj)
-    if uses_clipped_lattice(boundary.Topology, len(sides), _lattice(obj)) and spacing is None:
+    if clipped_layout(boundary.Topology, sides, _lattice(obj), spacing) and spacing is None:
         raise MeshError(f"{obj.Label}: the boundary {boundary.Label} has {len(sides)} sides "
                         f"({_lattice(obj)} lattice); such a disk is laid out by member length: "
                         "set Spacing (mm)")
     initial = initial or obj.Initial
     cells = divisions(obj)
-    if uses_clipped_lattice(boundary.Topology, len(sides), _lattice(obj)) and \
+    if clipped_layout(boundary.Topology, sides, _lattice(obj), spacing) and \
             pattern != "diamond":
         raise MeshError(f"{obj.Label}: a disk of {len(sides)} sides takes the diamond lattice; "
                         "set Pattern to diamond")
