@@ -39,6 +39,10 @@ from .operators import cotangent_weights_from, face_geometry
 from .redistribution import CurveSweep, SideGlide, segment_lengths
 
 SUBSTEP_LIMIT = 1.0     # omega * tau per explicit tangential sub-step (measured stable: 1.2)
+# ... when boundary nodes of a clipped lattice glide (its "boundary" family prescribed): at
+# omega dt = 1.0 the large pentagon example stalls at 1.04 % (800 or 4000 steps alike), at
+# 0.94 and below it is exact (docs/numerics.md)
+GLIDE_SUBSTEP_LIMIT = 0.8
 MAX_SUBSTEPS = 1000     # more per step means omega * tau is a typo, not a setting
 RECOVERY_STEPS = 20     # steps that keep the sub-steps of a recovery
 FLAT_STEPS = 10         # steps with the parameter-domain Laplacian after an S = 0 start
@@ -154,6 +158,8 @@ class FlowSolver:
             self.glide = SideGlide(self.sweep, sides, patch, self.center, self.scale)
             if self.glide.count == 0:
                 self.glide = None
+        self.substep_limit = GLIDE_SUBSTEP_LIMIT if self.glide is not None and \
+            getattr(patch, "clipped", False) else SUBSTEP_LIMIT
         self.free = ~boundary
         self.pinned = boundary.copy()
         if self.glide is not None:
@@ -251,7 +257,7 @@ class FlowSolver:
                 DS[self.free_ids[ok]] = -LX[ok] / Mf[ok, None]
         if not self._reachable_checked:
             self._check_reachable(X)
-        base = max(1, math.ceil(s.omega * self.tau / SUBSTEP_LIMIT - 1e-12))
+        base = max(1, math.ceil(s.omega * self.tau / self.substep_limit - 1e-12))
         # after a recovery the doubled sub-steps are kept for RECOVERY_STEPS steps
         factor = self._recovery[0] if self._recovery[1] > self.step_index else 1
         k = base * factor
