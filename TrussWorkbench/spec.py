@@ -105,7 +105,7 @@ class BoundarySpec:
     @property
     def side_count(self):
         """Sides for the [mesh] checks: a closed curve whole (split = 1) or cut into other
-        than four sides takes the clipped lattice (by spacing, diamond); cut into four it may
+        than four sides takes the clipped lattice (by spacing); cut into four it may
         also take divisions (the structured patch)."""
         if self.split:
             return 4 if self.split == 4 else 1

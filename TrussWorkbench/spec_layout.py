@@ -2,7 +2,7 @@
 
 ``spacing = L`` replaces ``divisions`` (core/layout.py turns it into divisions for the
 structured patches); a disk that is not four-sided, or ``lattice = "clipped"``, is laid out by
-the clipped diamond lattice and needs the spacing and the diamond pattern.
+the clipped lattice (diamond or grid) and needs the spacing.
 """
 
 from .core.boundary import DISK_SIDES
@@ -70,7 +70,9 @@ def check_side_count(reader, topology, count):
 
 
 def check_layout_pattern(reader, clipped, side_count, pattern):
-    if clipped and pattern != "diamond":
+    """A clipped lattice takes the diamond or the grid pattern (a clipped grid's cell splits
+    lie on no curve: it has no "diagonals" family)."""
+    if clipped and pattern not in ("diamond", "grid"):
         what = "a closed curve" if side_count == 1 else f"a disk of {side_count} sides"
-        reader.fail(f'mesh.pattern: {what} (or lattice = "clipped") takes the diamond lattice; '
-                    'set pattern = "diamond"')
+        reader.fail(f'mesh.pattern: {what} (or lattice = "clipped") takes the diamond or the '
+                    'grid lattice; set pattern = "diamond" or "grid"')

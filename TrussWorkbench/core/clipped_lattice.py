@@ -49,6 +49,22 @@ class ClippedLattice:
     boundary: list
 
 
+# The lattice's two line families under each pattern: the diamond's lines run at 45 degrees
+# to its rows (the cells' split); a grid's rows and columns are the same square lattice turned
+# by 45 degrees (``pattern_row_direction``), its cells split along one diagonal.
+LINE_FAMILIES = {"diamond": ("diagonals", "antidiagonals"), "grid": ("rows", "columns")}
+
+
+def pattern_row_direction(direction, pattern):
+    """The row direction e0 to hand to ``clipped_lattice`` so that a grid's rows (the lines
+    along e1) run along ``direction`` (2,); a diamond's rows run along it themselves."""
+    d = np.asarray(direction, dtype=np.float64)
+    if pattern != "grid":
+        return d
+    c = s = np.sqrt(0.5)
+    return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+
+
 def lattice_directions(row_direction):
     e0 = np.asarray(row_direction, dtype=np.float64)
     e0 = e0 / np.linalg.norm(e0)

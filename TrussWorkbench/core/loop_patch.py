@@ -8,7 +8,8 @@ clipped as for any outline.  A boundary node at fraction f of polygon edge k sit
 at arclength fraction (k + f) / LOOP_VERTICES.  Inner nodes start on the mean-value map of the
 curve over the polygon (``initial = "coons"``) or at the origin.
 
-Families: "diagonals" and "antidiagonals" (lattice lines from boundary to boundary) and
+Families: "diagonals" and "antidiagonals" (grid: "rows" and "columns", the lattice turned by
+45 degrees; lattice lines from boundary to boundary) and
 "boundary": one closed curve on side 0, gliding along it as an annulus ring does.  The polygon
 does not depend on the spacing, so the two-phase method's refined patch (spacing / refine) has
 the same parameter domain as the truss patch.
@@ -16,7 +17,7 @@ the same parameter domain as the truss patch.
 
 import numpy as np
 
-from .clipped_lattice import clipped_lattice
+from .clipped_lattice import LINE_FAMILIES, clipped_lattice, pattern_row_direction
 from .errors import BoundaryError, MeshError
 from .mesh import SurfaceMesh
 from .network import Curve
@@ -37,11 +38,11 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
 
     Raises:
         BoundaryError: one side that is not closed, or a plan that crosses itself.
-        MeshError: a pattern other than diamond, a bad initial or spacing.
+        MeshError: a pattern other than diamond or grid, a bad initial or spacing.
     """
-    if pattern != "diamond":
-        raise MeshError(f'{name}: a smooth outline takes the diamond lattice; set pattern = '
-                        '"diamond"')
+    if pattern not in LINE_FAMILIES:
+        raise MeshError(f'{name}: a smooth outline takes the diamond or the grid lattice; set '
+                        'pattern = "diamond" or "grid"')
     if initial not in INITIAL_SHAPES:
         raise MeshError(f"{name}: initial must be one of {', '.join(INITIAL_SHAPES)}, got "
                         f"{initial!r}")
@@ -71,7 +72,7 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
     # rows along the tangent at the outline's start, a lattice node on the polygon's centre
     centre = polygon.mean(axis=0)
     radial = polygon[0] - centre
-    rows = np.array([-radial[1], radial[0]])
+    rows = pattern_row_direction(np.array([-radial[1], radial[0]]), pattern)
     mapping = MeanValueMap.from_samples(polygon, samples)
     lattice = clipped_lattice(polygon, h, rows, centre, corners=corners)
     natural = _median_inner_member(lattice, mapping)
@@ -101,8 +102,8 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
         first_step = np.linalg.norm(uv[ids[1]] - uv[ids[0]])
         last_step = np.linalg.norm(uv[ids[-1]] - uv[ids[-2]])
         return Curve(ids, False, family, -1, float(first_step / last_step))
-    families = {family: [line(ids, family) for ids in lattice.lines[family]]
-                for family in ("diagonals", "antidiagonals")}
+    families = {family: [line(ids, family) for ids in lattice.lines[key]]
+                for family, key in zip(LINE_FAMILIES[pattern], ("diagonals", "antidiagonals"))}
     if len(sides) == 1:
         families["boundary"] = [Curve(lattice.boundary[0], True, "boundary", 0)]
     else:   # the runs start at the corner of polygon vertex 0, side 1's start
@@ -110,7 +111,7 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
                                 for k, ids in enumerate(lattice.boundary)]
     from .patch import Patch
     patch = Patch(SurfaceMesh(V, lattice.faces, name), lattice.points.copy(), families,
-                  sides, side_parameter, vertex_side, topology="disk", pattern="diamond")
+                  sides, side_parameter, vertex_side, topology="disk", pattern=pattern)
     patch.spacing = spacing
     patch.clipped = True
     return patch

@@ -8,6 +8,8 @@ their side at the arclength fraction of their place on the polygon edge; inner n
 the mean-value map of the outline (``initial = "coons"``, the analogue of the Coons patch) or
 at the origin (the paper's S = 0).
 
+With ``pattern = "grid"`` the same square lattice is turned by 45 degrees: its lines are the
+"rows" (along side 1) and "columns", the cells split along one diagonal.
 Families as the structured diamond patch: "diagonals" and "antidiagonals" (lattice lines from
 boundary to boundary, meeting at 60 degrees) and "boundary" (one curve per side, corner to
 corner).  The same sides and spacing give the same arrays bit for bit.
@@ -16,7 +18,7 @@ corner).  The same sides and spacing give the same arrays bit for bit.
 import numpy as np
 
 from .boundary import DISK_SIDES, chain_sides
-from .clipped_lattice import clipped_lattice
+from .clipped_lattice import LINE_FAMILIES, clipped_lattice, pattern_row_direction
 from .errors import MeshError
 from .mesh import SurfaceMesh
 from .network import Curve
@@ -34,12 +36,12 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
     Raises:
         BoundaryError: fewer than 3 or more than 8 sides, gaps, a crossing outline, or corners
             that do not make a simple polygon in plan.
-        MeshError: a pattern other than diamond, a bad initial, a spacing that is not positive
-            or gives too many nodes.
+        MeshError: a pattern other than diamond or grid, a bad initial, a spacing that is not
+            positive or gives too many nodes.
     """
-    if pattern != "diamond":
-        raise MeshError(f"{name}: a disk of {len(list(sides))} sides takes the diamond "
-                        f'lattice; set pattern = "diamond"')
+    if pattern not in LINE_FAMILIES:
+        raise MeshError(f"{name}: a disk of {len(list(sides))} sides takes the diamond or the "
+                        f'grid lattice; set pattern = "diamond" or "grid"')
     if initial not in INITIAL_SHAPES:
         raise MeshError(f"{name}: initial must be one of {', '.join(INITIAL_SHAPES)}, got "
                         f"{initial!r}")
@@ -57,13 +59,14 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
     if area / (0.433 * h * h) > MAX_VERTICES:
         raise MeshError(f"mesh.spacing = {spacing:g} gives about {area / (0.433 * h * h):.3g} "
                         f"nodes (at most {MAX_VERTICES}); choose a longer spacing")
-    lattice = clipped_lattice(polygon, h, polygon[1] - polygon[0], polygon[0])
+    rows = pattern_row_direction(polygon[1] - polygon[0], pattern)
+    lattice = clipped_lattice(polygon, h, rows, polygon[0])
     # The mean-value start stretches the domain unevenly (arched sides are longer than their
     # chords, the inside less so): one correction makes its inner members ``spacing`` long.
     natural = _median_inner_member(lattice, MeanValueMap(sides, polygon))
     if natural is not None and abs(natural / spacing - 1.0) > CALIBRATION_TOLERANCE:
         h *= spacing / natural
-        lattice = clipped_lattice(polygon, h, polygon[1] - polygon[0], polygon[0])
+        lattice = clipped_lattice(polygon, h, rows, polygon[0])
     n = len(lattice.points)
     V = np.zeros((n, 3))
     side_parameter = np.full(n, np.nan)
@@ -86,13 +89,13 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
         first = np.linalg.norm(uv[ids[1]] - uv[ids[0]])
         last = np.linalg.norm(uv[ids[-1]] - uv[ids[-2]])
         return Curve(ids, False, family, -1, float(first / last))
-    families = {family: [line(ids, family) for ids in lattice.lines[family]]
-                for family in ("diagonals", "antidiagonals")}
+    families = {family: [line(ids, family) for ids in lattice.lines[key]]
+                for family, key in zip(LINE_FAMILIES[pattern], ("diagonals", "antidiagonals"))}
     families["boundary"] = [Curve(ids, False, "boundary", k)
                             for k, ids in enumerate(lattice.boundary)]
     from .patch import Patch
     patch = Patch(SurfaceMesh(V, lattice.faces, name), lattice.points.copy(), families,
-                  list(sides), side_parameter, vertex_side, topology="disk", pattern="diamond")
+                  list(sides), side_parameter, vertex_side, topology="disk", pattern=pattern)
     patch.spacing = spacing
     patch.clipped = True
     return patch

@@ -36,8 +36,9 @@ class Patch(BaseProxy):
                  "Member length that sets the cells instead of DivisionsU/V (0: use the "
                  "divisions); a disk of 3 or 5 to 8 sides needs it", 0.0),
             Prop("App::PropertyEnumeration", "Lattice", "Inputs",
-                 "structured: the four-sided patches; clipped: the diamond lattice clipped at "
-                 "the outline (always for 3 or 5 to 8 sides; needs Spacing)", list(LATTICES)),
+                 "structured: the four-sided patches; clipped: the diamond or grid lattice "
+                 "clipped at the outline (always for 3 or 5 to 8 sides; needs Spacing)",
+                 list(LATTICES)),
             Prop("App::PropertyEnumeration", "Initial", "Inputs",
                  "coons: the Coons patch of the sides; origin: the paper's S = 0", INITIALS),
             Prop("App::PropertyInteger", "VertexCount", RESULTS, "Vertices of the patch mesh"),
@@ -120,9 +121,9 @@ def build_patch(obj, refine=1, initial=None):
     initial = initial or obj.Initial
     cells = divisions(obj)
     if clipped_layout(boundary.Topology, sides, _lattice(obj), spacing) and \
-            pattern != "diamond":
-        raise MeshError(f"{obj.Label}: a disk of {len(sides)} sides takes the diamond lattice; "
-                        "set Pattern to diamond")
+            pattern not in ("diamond", "grid"):
+        raise MeshError(f"{obj.Label}: a disk of {len(sides)} sides takes the diamond or the "
+                        "grid lattice; set Pattern to diamond or grid")
     check_problem_size(size_divisions(sides, boundary.Topology, pattern, cells, spacing,
                                       _lattice(obj)), pattern, 0, refine=refine,
                        keys={"divisions": f"{obj.Label}: DivisionsU/DivisionsV",

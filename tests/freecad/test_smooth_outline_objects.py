@@ -122,3 +122,26 @@ def test_run_of_a_split_spec_is_exact_and_agrees_with_solve(name, tmp_path):
     core = solve_spec(load_spec(spec_path)).report
     assert document["mesh"] == core["mesh"]
     assert document["surface"]["area"] == pytest.approx(core["surface"]["area"], rel=1e-6)
+
+
+@pytest.mark.parametrize("name", ["triangle", "pentagon", "hexagon", "l_shape"])
+def test_run_lays_the_clipped_grid_and_its_rows_and_columns_are_exact(name, tmp_path):
+    """The grid pattern on the outlines of issue 16 (the test specs with pattern = "grid" and
+    the rows and columns prescribed), built as a document by `run`."""
+    import re
+    text = open(os.path.join(OUTLINES, f"{name}.toml")).read()
+    text = text.replace('pattern = "diamond"', 'pattern = "grid"')
+    text = re.sub(r"families = \[[^\]]*\]", 'families = ["rows", "columns"]', text)
+    assert 'pattern = "grid"' in text and '"rows", "columns"' in text
+    spec_path = tmp_path / f"{name}.toml"
+    spec_path.write_text(text)
+    out = tmp_path / "out"
+    result = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run", str(spec_path), "--out",
+                             str(out)], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    report = json.loads((out / f"{name}-report.json").read_text())
+    rows = {row["name"]: row for row in report["families"]}
+    for family in ("rows", "columns"):
+        assert rows[family]["members"] > 10
+        assert rows[family]["max_rel_dev"] < 1e-9, rows[family]
+        assert abs(rows[family]["mean"] - 1.0) < 1e-9
