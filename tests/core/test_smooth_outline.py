@@ -76,7 +76,7 @@ def test_the_one_loop_area_converges_like_h_squared():
     for spacing in (1.0, 0.5, 0.25):
         patch = loop_patch([circle()], spacing)
         errors.append(1.0 - face_areas(patch.mesh.V, patch.mesh.F).sum() / (np.pi * R * R))
-    # measured 4.8e-3, 1.6e-3, 3.9e-4: each halving at least halves the error
+    # measured 4.8e-3, 1.6e-3, 3.6e-4: each halving at least halves the error
     assert all(e > 0 for e in errors)
     assert errors[1] < 0.5 * errors[0] and errors[2] < 0.5 * errors[1], errors
 
