@@ -134,7 +134,6 @@ def spec_with(boundary=None, mesh=None):
     ({"split": 4, "sides": BASE["boundary"]["sides"] * 2}, None, "exactly one"),
     ({"split": None}, None, None),
     (None, {"spacing": None, "divisions": [4, 4]}, "a closed curve is laid out by member"),
-    (None, {"pattern": "grid"}, "a closed curve (or lattice"),
 ])
 def test_bad_splits_are_refused_in_one_line(boundary, mesh, words):
     data = spec_with(boundary, mesh)
@@ -155,3 +154,18 @@ def test_an_open_curve_with_split_is_refused_naming_the_gap():
     with pytest.raises(Exception) as error:
         build_sides(spec.boundary)
     assert "is not closed" in str(error.value) and "boundary.split" in str(error.value)
+
+
+def test_the_grid_on_one_loop_is_exact():
+    from dataclasses import replace
+    spec = load_spec(os.path.join(OUTLINES, "circle_loop.toml"))
+    spec = replace(spec, mesh=replace(spec.mesh, pattern="grid"),
+                   redistribution=replace(spec.redistribution, families=("rows", "columns")))
+    solution = solve_spec(spec)
+    rows = {row["name"]: row for row in solution.report["families"]}
+    for family in ("rows", "columns"):
+        assert rows[family]["members"] > 40
+        assert rows[family]["max_rel_dev"] < 1e-9, rows[family]
+    assert smallest_angles(solution.V, solution.F).min() >= 15.0
+    area = face_areas(solution.V, solution.F).sum()
+    assert 0.0 < 1.0 - area / (np.pi * R * R) < 0.01
