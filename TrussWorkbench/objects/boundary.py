@@ -4,9 +4,12 @@ Each linked object (a Sketch, a Draft wire, a Part feature, or chosen sub-edges 
 its edges, sampled with ``edge.discretize`` at a fine deflection and joined end to end into
 pieces.  Four open pieces (or pieces and formula sides, 3 to 8 in all) are the sides of a disk,
 chained in any order and direction by ``core.boundary.chain_sides``; any other set of pieces
-must join into one closed loop, which is split at its corners (the ``Corners`` the user lists, the ``Sides``
-sharpest turns, or every sharp turn; four equal arcs for a smooth loop).  An annulus takes two
-closed rings.
+must join into one closed loop, which is split at its corners (the ``Corners`` the user lists, or
+core/loops.loop_corners, the rule of a spec's ``boundary.split``: the ``Sides`` sharpest turns,
+equal arcs for a smooth loop, every sharp turn for Sides = 0), or kept whole as one loop with
+``Sides = 1``; one closed formula side is cut (or kept) the same way.  Sides cut at equal arcs
+are stored with the flag "loop" (laid out in the loop's fine polygon, core/loop_patch.py).
+An annulus takes two closed rings.
 
 The sampled sides are stored (``SidePoints``, doubles) so that everything downstream rebuilds
 the same core ``Side`` objects bit for bit, before and after a save: see ``boundary_sides``.
