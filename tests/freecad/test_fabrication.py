@@ -74,6 +74,24 @@ def test_truss_shape_has_one_solid_per_member_and_node_in_place(fab):
         np.testing.assert_allclose([centre.x, centre.y, centre.z], fab.nodes.V[n], atol=1e-6)
 
 
+def test_members_of_a_group_share_one_topology(fab):
+    """Members of a group are one TShape under different locations (the 3D view meshes it once:
+    docs/freecad-facts.md), so the shape holds one face set per group plus one sphere."""
+    shape = solids.truss_shape(fab)
+    members = len(fab.members.ids)
+    group = fab.group_of_member
+    first = {}
+    for k, solid in enumerate(shape.Solids[:members]):
+        first.setdefault(int(group[k]), k)
+        assert solid.isPartner(shape.Solids[first[int(group[k])]])
+    leaders = sorted(first.values())
+    assert len(leaders) == len(fab.groups) > 1
+    assert not shape.Solids[leaders[0]].isPartner(shape.Solids[leaders[1]])
+    nodes = shape.Solids[members:]
+    assert all(node.isPartner(nodes[0]) for node in nodes)
+    assert not nodes[0].isSame(nodes[1])        # same topology, another place
+
+
 def test_outer_rims_of_the_cut_ends_lie_on_the_node_spheres(fab):
     # an exact cut's outer rim is at sqrt(setback^2 + r^2) = R from the node centre; the group
     # prototype is shifted along the axis by delta = (cut - nominal) / 2 at both ends
