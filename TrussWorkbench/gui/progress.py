@@ -8,11 +8,17 @@ the object keeps its previous result.  The dialog closes when the solve reaches 
 Cancel, or when the document's recompute ends (an error part way through), whichever is first.
 """
 
+import time
+
 import FreeCAD
 
 # A solve shorter than this never shows the dialog (QProgressDialog's minimum duration, ms).
 MIN_DURATION_MS = 300
 SCALE = 1000            # the dialog's maximum: fractions in 0.1 % steps
+# The dialog is redrawn (and Qt's events processed, the Cancel click among them) at most this
+# often: done at every step, the 100 steps of benchmarks/bench_gui.py's solve spent about 0.1 s
+# in QProgressDialog.setValue and processEvents, more than the solve itself.
+UPDATE_INTERVAL_S = 0.05
 
 
 class SolveProgress:
@@ -27,7 +33,8 @@ class SolveProgress:
         self.label = f"Solving {obj.Label}"
         self.object_name = obj.Name
         self.was_cancelled = False
-        self.updates = 0
+        self.updates = 0            # times the dialog was redrawn and events processed
+        self.shown_at = 0.0
         self.last_fraction = 0.0
         self.dialog = QtGui.QProgressDialog(self.label, "Cancel", 0, SCALE,
                                             FreeCADGui.getMainWindow())
@@ -41,8 +48,12 @@ class SolveProgress:
         self.dialog.setValue(0)
 
     def update(self, fraction, message):
-        self.updates += 1
         self.last_fraction = float(fraction)
+        now = time.monotonic()
+        if self.updates and now - self.shown_at < UPDATE_INTERVAL_S and fraction < 1.0:
+            return
+        self.updates += 1
+        self.shown_at = now
         self.dialog.setLabelText(f"{self.label}\n{message}")
         self.dialog.setValue(int(round(SCALE * min(max(fraction, 0.0), 1.0))))
         self._QtGui.QApplication.processEvents()
@@ -51,7 +62,7 @@ class SolveProgress:
         from ..objects import solving
         self.was_cancelled = True
         solving.request_cancel()
-        FreeCAD.Console.PrintWarning(f"{self.label}: cancel requested\n")
+        quiet_cancel.begin(self.object_name)
 
     def close(self):
         if SolveProgress.current is self:
@@ -86,17 +97,101 @@ def close_current():
         progress.close()
 
 
+def translate(text):
+    from PySide import QtGui
+    return QtGui.QApplication.translate("Truss", text)
+
+
+class QuietCancel:
+    """A Cancel the user clicked is news, not an error: one calm line in the Report view.
+
+    The object raises ``SolveCancelled`` from ``execute`` (that is what keeps it invalid, so
+    the next recompute solves again), and FreeCAD prints every exception leaving an
+    ``execute`` as a red traceback, then "Recompute failed! Please check report view." at the
+    end of the recompute.  From the click until the cancelled object's recompute ends, errors
+    are kept out of the Report view and the terminal (the Console observers' "Err" switch, as
+    objects/upstream.py does for its marks); if the cancel is the only failure of the
+    recompute, the closing "Recompute failed!" line is kept out too, until the event loop
+    runs again.  Any other object's error is still printed.
+    """
+
+    OBSERVERS = ("Console", "ReportOutput")
+
+    def __init__(self):
+        self.object_name = None     # the object whose solve was cancelled, until it is done
+        self.cancelled = set()      # names cancelled in this recompute
+        self.saved = {}             # observer name -> its "Err" switch before
+
+    def begin(self, object_name):
+        self.object_name = object_name
+        self.cancelled.add(object_name)
+        self._errors_off()
+
+    def object_done(self, obj):
+        """The cancelled object's recompute ended: say so once, print errors again."""
+        if self.object_name is None or getattr(obj, "Name", None) != self.object_name:
+            return
+        self.object_name = None
+        self._errors_back()
+        if str(getattr(obj, "Status", "")).startswith("Cancelled"):
+            FreeCAD.Console.PrintMessage(translate("Cancelled by the user: {} keeps its last "
+                                                   "result").format(obj.Label) + "\n")
+
+    def document_done(self, doc):
+        """End of the recompute: when only cancelled solves failed, FreeCAD's "Recompute
+        failed!" that follows this signal is kept out as well, until the event loop runs."""
+        if self.object_name is not None:            # the object's own signal never came
+            cancelled = doc.getObject(self.object_name)
+            if cancelled is not None:
+                self.object_done(cancelled)
+            else:
+                self.object_name = None
+                self._errors_back()
+        failed = [o for o in doc.Objects if _is_invalid(o)]
+        if self.cancelled & {o.Name for o in failed} and \
+                all(str(getattr(o, "Status", "")).startswith("Cancelled") for o in failed):
+            from PySide import QtCore
+            self._errors_off()
+            QtCore.QTimer.singleShot(0, self._errors_back)
+        self.cancelled = set()
+
+    def _errors_off(self):
+        for name in self.OBSERVERS:
+            state = FreeCAD.Console.GetStatus(name, "Err")
+            if state is not None and name not in self.saved:
+                self.saved[name] = bool(state)
+                FreeCAD.Console.SetStatus(name, "Err", False)
+
+    def _errors_back(self):
+        saved, self.saved = self.saved, {}
+        for name, state in saved.items():
+            FreeCAD.Console.SetStatus(name, "Err", state)
+
+
+def _is_invalid(obj):
+    try:
+        return not obj.isValid()
+    except (ReferenceError, RuntimeError):
+        return False
+
+
+quiet_cancel = QuietCancel()
+
+
 class _RecomputeObserver:
     """Closes a dialog left open by a solve that stopped early (a tolerance reached, an
-    error part way through), whether the document or the object alone was recomputed."""
+    error part way through), whether the document or the object alone was recomputed; tells
+    ``quiet_cancel`` where the recompute is."""
 
     def slotRecomputedObject(self, obj):
         progress = SolveProgress.current
         if progress is not None and getattr(obj, "Name", None) == progress.object_name:
             close_current()
+        quiet_cancel.object_done(obj)
 
     def slotRecomputedDocument(self, doc):
         close_current()
+        quiet_cancel.document_done(doc)
 
 
 _installed = {"observer": None}

@@ -57,6 +57,10 @@ def test_progress_dialog_cancel_stops_the_solve_and_keeps_the_result(panels):
     assert after["StepsTaken"] == after["StepsTaken_before"] == 60
     assert not after["dialog_left_open"]
     assert after["error_dialogs"] == 0            # a cancel the user asked for: no dialog
+    # ... and one calm line in the Report view: no traceback, no "Recompute failed!"
+    lines = panels["cancel_report"].strip().splitlines()
+    assert len(lines) == 1, lines
+    assert lines[0].endswith("Cancelled by the user: FormFinding keeps its last result")
 
 
 def test_errors_dialog_only_for_a_new_object_report_view_always(panels):
@@ -71,7 +75,6 @@ def test_errors_dialog_only_for_a_new_object_report_view_always(panels):
     report = panels["report"]
     assert "Truss_Boundary: " + name in report
     assert later["Status"][len("Error: "):] in report      # the later error, Report view only
-    assert "cancel requested" in report
 
 
 def test_a_command_that_raises_shows_its_message(panels):

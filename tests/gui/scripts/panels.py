@@ -176,9 +176,11 @@ def main(result):
     form.Steps = 20000
     QtCore.QTimer.singleShot(100, press_cancel)
     dialogs_before = len(catcher.seen)
+    report_before = gui_common.report_text()
     doc.recompute()
     gui_common.pump(0.2)
     result["progress"] = seen
+    result["cancel_report"] = gui_common.report_text()[len(report_before):]
     result["after_solve_cancel"] = {"Status": form.Status, "StepsTaken": form.StepsTaken,
                                     "StepsTaken_before": steps_taken, "valid": form.isValid(),
                                     "dialog_left_open": bool(
