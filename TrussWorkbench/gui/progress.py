@@ -12,6 +12,8 @@ import time
 
 import FreeCAD
 
+from .qt_compat import translate
+
 # A solve shorter than this never shows the dialog (QProgressDialog's minimum duration, ms).
 MIN_DURATION_MS = 300
 SCALE = 1000            # the dialog's maximum: fractions in 0.1 % steps
@@ -30,16 +32,16 @@ class SolveProgress:
         from PySide import QtCore, QtGui
         import FreeCADGui
         self._QtGui = QtGui
-        self.label = f"Solving {obj.Label}"
+        self.label = translate("Solving {}").format(obj.Label)
         self.object_name = obj.Name
         self.was_cancelled = False
         self.updates = 0            # times the dialog was redrawn and events processed
         self.shown_at = 0.0
         self.last_fraction = 0.0
-        self.dialog = QtGui.QProgressDialog(self.label, "Cancel", 0, SCALE,
+        self.dialog = QtGui.QProgressDialog(self.label, translate("Cancel"), 0, SCALE,
                                             FreeCADGui.getMainWindow())
         self.dialog.setObjectName("TrussSolveProgress")
-        self.dialog.setWindowTitle("Truss solve")
+        self.dialog.setWindowTitle(translate("Truss solve"))
         self.dialog.setWindowModality(QtCore.Qt.WindowModal)
         self.dialog.setMinimumDuration(MIN_DURATION_MS)
         self.dialog.setAutoClose(False)
@@ -95,11 +97,6 @@ def close_current():
     if progress is not None:
         last["progress"] = progress
         progress.close()
-
-
-def translate(text):
-    from PySide import QtGui
-    return QtGui.QApplication.translate("Truss", text)
 
 
 class QuietCancel:

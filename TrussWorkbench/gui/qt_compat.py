@@ -10,6 +10,16 @@ allows (``enum_value``), never by ``int()`` of an enum.
 """
 
 
+def translate(text, context="Truss"):
+    """``text`` in the user's language when a translation is installed (the context is what
+    lupdate files the string under); the text itself otherwise, or without Qt."""
+    try:
+        from PySide import QtCore      # FreeCAD's shim: PySide2 or PySide6
+    except ImportError:
+        return text
+    return QtCore.QCoreApplication.translate(context, text)
+
+
 def enum_value(member):
     """The integer of a Qt enum member or flag combination (PySide2, PySide6) or of an int."""
     value = getattr(member, "value", member)     # PySide6: enum.Flag has .value

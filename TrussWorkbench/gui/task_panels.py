@@ -16,7 +16,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from .qt_compat import enum_value, is_button, standard_buttons
+from .qt_compat import enum_value, is_button, standard_buttons, translate
 from .resources import ui_path
 from .selection import kind
 
@@ -71,8 +71,10 @@ def refuse_second_edit(obj):
         panel = None               # ours has closed: what is open is another task dialog
     if panel is not None and panel.obj == obj:
         return True            # already editing this object: nothing to do
-    busy = f"the {panel.obj.Label} panel" if panel is not None else "another task panel"
-    message = f"{obj.Label}: {busy} is open; close it with OK or Cancel first"
+    busy = translate("the {} panel").format(panel.obj.Label) if panel is not None else \
+        translate("another task panel")
+    message = translate("{}: {} is open; close it with OK or Cancel first").format(obj.Label,
+                                                                                   busy)
     FreeCAD.Console.PrintWarning(message + "\n")
     FreeCADGui.getMainWindow().statusBar().showMessage(message, 8000)
     FreeCADGui.Control.showTaskView()
@@ -106,7 +108,7 @@ class ParameterPanel:
         self.finished = False
         # what needed a recompute before the panel opened still does after a Cancel
         self.touched_before = {o.Name for o in self.doc.Objects if "Touched" in o.State}
-        self.doc.openTransaction(f"Edit {obj.Label}")
+        self.doc.openTransaction(translate("Edit {}").format(obj.Label))
         _open["panel"] = self
         self.load()
         self._bind_expressions()
@@ -354,8 +356,8 @@ def add_apply_button(form, apply):
     box = QtGui.QDialogButtonBox(standard_buttons(QtGui.QDialogButtonBox, "Apply"), form)
     box.setObjectName("applyButtons")
     button = box.button(QtGui.QDialogButtonBox.Apply)
-    button.setToolTip("Recompute with these values; the panel stays open and Cancel still "
-                      "restores what was there before it opened")
+    button.setToolTip(translate("Recompute with these values; the panel stays open and Cancel "
+                                "still restores what was there before it opened"))
     button.clicked.connect(lambda *_: apply())
     layout = form.layout()
     status = form.findChild(QtGui.QLabel, "status")

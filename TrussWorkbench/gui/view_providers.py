@@ -237,7 +237,8 @@ def utilisation_legend_html(obj):
         hex_colour = "#" + "".join(f"{int(round(255 * c)):02x}" for c in colour)
         rows.append(f"<tr><td style='background-color:{hex_colour}'>&nbsp;&nbsp;&nbsp;&nbsp;"
                     f"</td><td>&nbsp;{name}</td><td align='right'>&nbsp;{count}</td></tr>")
-    return "<b>Members by utilisation</b><table>" + "".join(rows) + "</table>"
+    from .qt_compat import translate
+    return f"<b>{translate('Members by utilisation')}</b><table>" + "".join(rows) + "</table>"
 
 
 VIEW_PROVIDERS = {

@@ -1,8 +1,13 @@
 """The TrussWorkbench workbench: toolbar, menu and context menu of the Truss_* commands."""
 
 import FreeCADGui
+from FreeCAD import Qt
 
 from .resources import icon_path
+
+# FreeCAD translates workbench texts and toolbar/menu names in the "Workbench" context; these
+# mark them for lupdate.
+QT_TRANSLATE_NOOP = Qt.QT_TRANSLATE_NOOP
 
 # Order of the toolbar and menu: the parametric chain, then editing and output.
 CHAIN_COMMANDS = ["Truss_Boundary", "Truss_Patch", "Truss_Network", "Truss_FormFinding",
@@ -14,19 +19,20 @@ EXPORT_COMMANDS = ["Truss_ExportStep", "Truss_ExportCutList"]
 class TrussWorkbench(FreeCADGui.Workbench):
     """Truss structures with members of equal length on minimal and free-form surfaces."""
 
-    MenuText = "Truss"
-    ToolTip = ("Truss structures with equal members: form finding by mean curvature flow, "
-               "length-oriented remeshing, struts, nodes, cut list and STEP")
+    MenuText = QT_TRANSLATE_NOOP("Workbench", "Truss")
+    ToolTip = QT_TRANSLATE_NOOP("Workbench", "Truss structures with equal members: form "
+                                "finding by mean curvature flow, length-oriented remeshing, "
+                                "struts, nodes, cut list and STEP")
     Icon = icon_path("TrussWorkbench")
 
     def Initialize(self):
         from . import commands, preferences
         commands.register_all()
         preferences.add_page()
-        self.appendToolbar("Truss", CHAIN_COMMANDS + ["Separator"] + EDIT_COMMANDS
-                           + ["Separator"] + EXPORT_COMMANDS)
-        self.appendMenu("&Truss", CHAIN_COMMANDS + ["Separator"] + EDIT_COMMANDS
-                        + ["Separator"] + EXPORT_COMMANDS)
+        commands_in_order = (CHAIN_COMMANDS + ["Separator"] + EDIT_COMMANDS + ["Separator"]
+                             + EXPORT_COMMANDS)
+        self.appendToolbar(QT_TRANSLATE_NOOP("Workbench", "Truss"), commands_in_order)
+        self.appendMenu(QT_TRANSLATE_NOOP("Workbench", "&Truss"), commands_in_order)
 
     def Activated(self):
         from . import progress
@@ -41,7 +47,7 @@ class TrussWorkbench(FreeCADGui.Workbench):
             active = [name for name in CHAIN_COMMANDS + EDIT_COMMANDS + EXPORT_COMMANDS
                       if commands.is_active(name)]
             if active:
-                self.appendContextMenu("Truss", active)
+                self.appendContextMenu(QT_TRANSLATE_NOOP("Workbench", "Truss"), active)
 
     def GetClassName(self):
         return "Gui::PythonWorkbench"
