@@ -23,7 +23,8 @@ from .objects.base import set_inputs  # noqa: E402
 
 
 def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tolerance=0.0,
-                  deflection=0.0, first_side=0, formula_scale=1.0, name="Boundary"):
+                  deflection=0.0, first_side=0, formula_scale=1.0, name="Boundary",
+                  reverse=False):
     """A Boundary from linked edges and formula sides.
 
     Args:
@@ -38,6 +39,7 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
         tolerance: largest gap between joined ends in mm (0: automatic).
         deflection: sampling deflection of curved edges in mm (0: automatic).
         first_side: which side is side 1 (default: the first item given).
+        reverse: run the loop the other way (side 1 reversed, the side before it is side 2).
         formula_scale: mm per formula unit.
     """
     from .objects.boundary import Boundary
@@ -82,6 +84,7 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
         discard()
         raise
     obj.Corners = [int(c) for c in corners]
+    obj.Reversed = bool(reverse)
     _attach(obj, "boundary")
     return obj
 

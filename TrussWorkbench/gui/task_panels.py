@@ -110,6 +110,7 @@ class ParameterPanel:
         self.touched_before = {o.Name for o in self.doc.Objects if "Touched" in o.State}
         self.doc.openTransaction(translate("Edit {}").format(obj.Label))
         _open["panel"] = self
+        _limit_first_side(self.fields.get("FirstSide"), obj)
         self.load()
         self._bind_expressions()
         fit_narrow(self.form)
@@ -367,6 +368,14 @@ def add_apply_button(form, apply):
     else:
         layout.addWidget(box)
     return button
+
+
+def _limit_first_side(field, obj):
+    """A Boundary's FirstSide picks one of its sides: 0 to SideCount - 1 (the .ui's 3 is a
+    four-sided disk's), never below the value it has."""
+    if field is None or "SideCount" not in obj.PropertiesList:
+        return
+    field.setMaximum(max(int(obj.SideCount) - 1, int(obj.FirstSide), 0))
 
 
 def _expression_of(obj, name):

@@ -53,6 +53,9 @@ class Boundary(BaseProxy):
                  "side per sharp turn, four equal arcs for a smooth loop)", 0),
             Prop("App::PropertyInteger", "FirstSide", "Inputs",
                  "Which side is side 1 (0-based: linked pieces first, then formula sides)", 0),
+            Prop("App::PropertyBool", "Reversed", "Inputs",
+                 "Run a disk's loop the other way: side 1 keeps its place, reversed, and the "
+                 "side before it becomes side 2", False),
             Prop("App::PropertyLength", "Tolerance", "Inputs",
                  "Largest gap between joined ends; 0: 1e-6 of the boundary's size", 0.0),
             Prop("App::PropertyLength", "Deflection", "Inputs",
@@ -78,6 +81,8 @@ class Boundary(BaseProxy):
             chained = chain_rings(sides, tolerance=tolerance)
         else:
             chained = chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
+            if obj.Reversed:
+                chained = reversed_loop(chained)
         kinds, names, polylines = _loop_order(sides, kinds, names, chained)
         obj.SidePoints = geometry.vectors(np.concatenate(polylines)) if polylines else []
         obj.SideOffsets = np.concatenate([[0], np.cumsum([len(p) for p in polylines])]
@@ -121,6 +126,12 @@ def boundary_sides(obj):
         return rings if tolerance is None else [_snapped(s, s.start, s.start) for s in rings]
     loop = chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
     return loop if tolerance is None else snap_loop(loop)
+
+
+def reversed_loop(loop):
+    """The same closed loop run the other way: side 1 stays first (reversed) and the others
+    follow in the opposite order, so the old last side is side 2."""
+    return [loop[0].reversed()] + [side.reversed() for side in reversed(loop[1:])]
 
 
 def _side(obj, kind, name, polylines):

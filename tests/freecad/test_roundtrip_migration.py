@@ -44,13 +44,14 @@ EXAMPLE2 = [
 # Properties the legacy document lacks, per object: the values the chain below uses are their
 # defaults, so the migrated document must recompute to the same result.
 REMOVED = {
-    "Boundary": ["Deflection", "FirstSide"],
+    "Boundary": ["Deflection", "FirstSide", "Reversed"],
     "Patch": ["Initial"],
     "FormFinding": ["Refine", "Tolerance", "Warnings", "MaxDistance", "Converged", "Runs",
                     "InputHash"],
     "Truss": ["Nodes"],
 }
 DEFAULTS = {("Boundary", "Deflection"): 0.0, ("Boundary", "FirstSide"): 0,
+            ("Boundary", "Reversed"): False,
             ("Patch", "Initial"): "coons", ("FormFinding", "Refine"): 4,
             ("FormFinding", "Tolerance"): 0.0, ("FormFinding", "Runs"): 0,
             ("FormFinding", "InputHash"): "", ("Truss", "Nodes"): True}
