@@ -38,8 +38,7 @@ def main(result):
     from TrussWorkbench.gui import commands
     catcher = gui_common.DialogCatcher()
     doc = FreeCAD.newDocument("Chain")
-    corners = [FreeCAD.Vector(*p) for p in
-               [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0), (0, 1000, 400), (0, 0, 0)]]
+    corners = [FreeCAD.Vector(*p) for p in gui_common.SKEW_QUAD + gui_common.SKEW_QUAD[:1]]
     frame = doc.addObject("Part::Feature", "Frame")
     frame.Shape = Part.makePolygon(corners)
     doc.recompute()

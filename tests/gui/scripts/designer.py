@@ -19,20 +19,8 @@ import tree_clicks  # noqa: E402
 
 
 def build_chain(doc):
-    import FreeCAD
-    import Part
-    import TrussWorkbench as tw
-    frame = doc.addObject("Part::Feature", "Frame")
-    frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in
-                                    [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0),
-                                     (0, 1000, 400), (0, 0, 0)]])
-    boundary = tw.make_boundary(doc, [frame])
-    patch = tw.make_patch(boundary, divisions=(6, 6))
-    network = tw.make_network(patch, families=["rows", "columns", "boundary"])
-    form = tw.make_form_finding(patch, network, steps=60)
-    truss = tw.make_truss(form)
-    doc.recompute()
-    return frame, boundary, patch, network, form, truss
+    chain = gui_common.skew_quad_chain(doc)
+    return chain.frame, chain.boundary, chain.patch, chain.network, chain.form, chain.truss
 
 
 def second_edit_keeps_cancel(result, doc, form, truss):

@@ -11,20 +11,11 @@ import gui_common  # noqa: E402
 def main(result):
     import FreeCAD
     import FreeCADGui
-    import Part
     import TrussWorkbench as tw
 
     FreeCADGui.activateWorkbench("TrussWorkbench")
     doc = FreeCAD.newDocument("Economy")
-    frame = doc.addObject("Part::Feature", "Frame")
-    frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in
-                                    [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0),
-                                     (0, 1000, 400), (0, 0, 0)]])
-    boundary = tw.make_boundary(doc, [frame])
-    patch = tw.make_patch(boundary, divisions=(6, 6))
-    network = tw.make_network(patch, families=["rows", "columns", "boundary"])
-    form = tw.make_form_finding(patch, network, steps=60)
-    doc.recompute()
+    form = gui_common.skew_quad_chain(doc, truss=False).form
     # the Economy as a designer makes it: the form finding selected, the toolbar command
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(form)

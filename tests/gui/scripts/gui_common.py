@@ -26,6 +26,32 @@ def run(main):
         os._exit(rc)
 
 
+# The skew quadrilateral the GUI scripts build on (mm): a saddle 1 m across, 0.4 m high.
+SKEW_QUAD = [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0), (0, 1000, 400)]
+
+
+def skew_quad_chain(doc, truss=True):
+    """The chain the GUI scripts share, recomputed: a closed polygon "Frame" through SKEW_QUAD,
+    its Boundary, a 6 x 6 grid Patch, rows, columns and boundary as the CurveNetwork, a
+    FormFinding of 60 steps and (unless ``truss`` is False) a Truss of the default tubes.
+
+    Returns a SimpleNamespace: frame, boundary, patch, network, form, truss (or None)."""
+    import types
+    import FreeCAD
+    import Part
+    import TrussWorkbench as tw
+    frame = doc.addObject("Part::Feature", "Frame")
+    frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in SKEW_QUAD + SKEW_QUAD[:1]])
+    boundary = tw.make_boundary(doc, [frame])
+    patch = tw.make_patch(boundary, divisions=(6, 6))
+    network = tw.make_network(patch, families=["rows", "columns", "boundary"])
+    form = tw.make_form_finding(patch, network, steps=60)
+    made_truss = tw.make_truss(form) if truss else None
+    doc.recompute()
+    return types.SimpleNamespace(frame=frame, boundary=boundary, patch=patch, network=network,
+                                 form=form, truss=made_truss)
+
+
 def checkpoint(result, phase):
     """Record how far the script got (the harness shows it when the script hangs)."""
     result.setdefault("phases", []).append(phase)

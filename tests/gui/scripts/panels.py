@@ -33,16 +33,8 @@ def main(result):
     FreeCADGui.activateWorkbench("TrussWorkbench")
     catcher = gui_common.DialogCatcher()
     doc = FreeCAD.newDocument("Panels")
-    frame = doc.addObject("Part::Feature", "Frame")
-    frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in
-                                    [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0),
-                                     (0, 1000, 400), (0, 0, 0)]])
-    boundary = tw.make_boundary(doc, [frame])
-    patch = tw.make_patch(boundary, divisions=(6, 6))
-    network = tw.make_network(patch, families=["rows", "columns", "boundary"])
-    form = tw.make_form_finding(patch, network, steps=60)
-    truss = tw.make_truss(form)
-    doc.recompute()
+    chain = gui_common.skew_quad_chain(doc)
+    patch, network, form, truss = chain.patch, chain.network, chain.form, chain.truss
     result["valid"] = {o.Name: o.isValid() for o in doc.Objects}
 
     gui_common.checkpoint(result, "chain built")
