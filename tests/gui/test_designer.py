@@ -127,6 +127,8 @@ def test_export_dialogs_add_the_extension_to_a_bare_name(designer):
 def test_preferences_give_the_commands_their_defaults(designer):
     prefs = designer["preferences"]
     assert prefs["page"] and prefs["page_visible"]      # Edit > Preferences > Truss
+    # shown for real: the click on "Truss" in the page groups made it every stack's current
+    assert prefs["page_current"], prefs["group_views"]
     assert prefs["made"] == [{"Profile": "rod", "Diameter": 12.0, "NodeDiameter": 30.0,
                               "valid": True}]
     assert prefs["console"] == [

@@ -356,17 +356,22 @@ def preferences_page(result, doc, form):
         page = dialog.findChild(QtGui.QWidget, "TrussPreferences") if dialog else None
         seen["page"] = page is not None
         if page is not None:
-            # the page groups: a list in 0.20, a tree in 1.0; click the "Truss" entry
-            for groups in dialog.findChildren(QtGui.QAbstractItemView):
-                model = groups.model()
-                if model is None or not model.rowCount():
-                    continue
+            # click "Truss" in the list of page groups (a list in 0.20, a tree in 1.0): the one
+            # item view outside the pages (a page may list workbenches, "Truss" among them)
+            groups = [view for view in dialog.findChildren(QtGui.QAbstractItemView)
+                      if view.isVisible() and not _inside_pages(view) and view.model()
+                      and view.model().rowCount()]
+            seen["group_views"] = [type(view).__name__ for view in groups]
+            for view in groups:
+                model = view.model()
                 found = model.match(model.index(0, 0), QtCore.Qt.DisplayRole, "Truss", 1,
                                     QtCore.Qt.MatchExactly | QtCore.Qt.MatchRecursive)
                 if found:
-                    rect = groups.visualRect(found[0])
+                    view.scrollTo(found[0])
+                    rect = view.visualRect(found[0])
                     for kind in ("MouseButtonPress", "MouseButtonRelease"):
-                        tree_clicks.send_mouse(groups.viewport(), kind, rect.center())
+                        tree_clicks.send_mouse(view.viewport(), kind, rect.center())
+            seen["page_current"] = gui_common.wait_until(lambda: _current_page(page), 5.0)
             gui_common.pump(0.3)
             seen["page_visible"] = page.isVisible()
             seen["profile"] = page.findChild(QtGui.QComboBox, "Profile").currentText()
@@ -396,6 +401,29 @@ def preferences_page(result, doc, form):
     for name in ("Profile", "Diameter", "NodeDiameter"):
         group.RemFloat(name) if name != "Profile" else group.RemInt(name)
     result["preferences"] = seen
+
+
+def _inside_pages(widget):
+    """True for a widget on a preference page (inside the dialog's stack of pages)."""
+    from PySide import QtGui
+    parent = widget.parentWidget()
+    while parent is not None:
+        if isinstance(parent, QtGui.QStackedWidget):
+            return True
+        parent = parent.parentWidget()
+    return False
+
+
+def _current_page(page):
+    """True when every stack holding ``page`` shows it: the page is what the dialog shows."""
+    from PySide import QtGui
+    child, parent = page, page.parentWidget()
+    while parent is not None:
+        if isinstance(parent, QtGui.QStackedWidget) and \
+                parent.indexOf(child) != parent.currentIndex():
+            return False
+        child, parent = parent, parent.parentWidget()
+    return page.isVisible()
 
 
 def _tree_icon(obj):
