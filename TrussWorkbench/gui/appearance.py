@@ -20,13 +20,16 @@ def set_face_colours(vobj, colours):
     """
     rgbs = [tuple(float(c) for c in colour[:3]) for colour in colours]
     if "ShapeAppearance" in vobj.PropertiesList:
-        materials = []
+        # one material per distinct colour, shared by its faces (a truss has a few group
+        # colours over thousands of faces)
+        made = {}
         for rgb in rgbs:
-            material = FreeCAD.Material()
-            material.DiffuseColor = rgb
-            material.Transparency = 0.0
-            materials.append(material)
-        vobj.ShapeAppearance = materials
+            if rgb not in made:
+                material = FreeCAD.Material()
+                material.DiffuseColor = rgb
+                material.Transparency = 0.0
+                made[rgb] = material
+        vobj.ShapeAppearance = [made[rgb] for rgb in rgbs]
     elif len(rgbs) == 1 and "ShapeColor" in vobj.PropertiesList:
         vobj.ShapeColor = rgbs[0]
     elif "DiffuseColor" in vobj.PropertiesList:

@@ -291,26 +291,34 @@ def member_face_colours(shape, group_of_member, colours, node_colour=NODE_COLOUR
     group_rgb = [tuple(float(c) for c in colour[:3]) for colour in colours]
     node_rgb = tuple(float(c) for c in node_colour[:3])
     members = len(group_of_member)
+    # The members of a group are copies of one prototype, the nodes of one sphere: their face
+    # counts are counted once (a Face object per face cost 0.1 s for 2746 faces on 1.0).
+    faces_of = {}
     colours_of_faces = []
     for index, solid in enumerate(shape.Solids):
-        rgb = group_rgb[group_of_member[index]] if index < members else node_rgb
-        colours_of_faces.extend([rgb] * len(solid.Faces))
+        key = int(group_of_member[index]) if index < members else "node"
+        if key not in faces_of:
+            faces_of[key] = solid.countElement("Face")
+        rgb = group_rgb[key] if index < members else node_rgb
+        colours_of_faces.extend([rgb] * faces_of[key])
     return colours_of_faces
 
 
 def colour_by_group(obj):
     """Colour the Truss's members by their cut-list group (the fabrication PNG's palette)."""
     vobj = getattr(obj, "ViewObject", None)
-    if vobj is None or obj.Shape.isNull() or not obj.Shape.Solids:
+    shape = obj.Shape
+    if vobj is None or shape.isNull() or not shape.countElement("Solid"):
         return
     from ..fabrication.picture import group_colours
     from ..objects.truss import fabrication_of
     fab = fabrication_of(obj)
     colours = group_colours(len(fab.groups))
-    colours_of_faces = member_face_colours(obj.Shape, fab.group_of_member, colours)
-    if len(colours_of_faces) == len(obj.Shape.Faces):
+    colours_of_faces = member_face_colours(shape, fab.group_of_member, colours)
+    faces = shape.countElement("Face")
+    if len(colours_of_faces) == faces:
         set_face_colours(vobj, colours_of_faces)
     else:
-        FreeCAD.Console.PrintWarning(f"{obj.Label}: {len(obj.Shape.Faces)} faces but "
+        FreeCAD.Console.PrintWarning(f"{obj.Label}: {faces} faces but "
                                      f"{len(colours_of_faces)} colours; members left "
                                      "uncoloured\n")
