@@ -152,6 +152,12 @@ class QuietCancel:
             QtCore.QTimer.singleShot(0, self._errors_back)
         self.cancelled = set()
 
+    def document_starts(self):
+        """A new recompute: what the last one kept out (its closing line) is printed again,
+        even when no event loop ran in between (a macro recomputing twice)."""
+        if self.object_name is None:
+            self._errors_back()
+
     def _errors_off(self):
         for name in self.OBSERVERS:
             state = FreeCAD.Console.GetStatus(name, "Err")
@@ -189,6 +195,9 @@ class _RecomputeObserver:
     def slotRecomputedDocument(self, doc):
         close_current()
         quiet_cancel.document_done(doc)
+
+    def slotBeforeRecomputeDocument(self, doc):
+        quiet_cancel.document_starts()
 
 
 _installed = {"observer": None}

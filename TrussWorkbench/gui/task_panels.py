@@ -108,6 +108,7 @@ class ParameterPanel:
         self.finished = False
         # what needed a recompute before the panel opened still does after a Cancel
         self.touched_before = {o.Name for o in self.doc.Objects if "Touched" in o.State}
+        self.valid_before = {o.Name for o in self.doc.Objects if o.isValid()}
         self.doc.openTransaction(translate("Edit {}").format(obj.Label))
         _open["panel"] = self
         _limit_first_side(self.fields.get("FirstSide"), obj)
@@ -161,7 +162,12 @@ class ParameterPanel:
         self.finished = True
         self.doc.abortTransaction()
         for other in self.doc.Objects:
-            if "Touched" in other.State and other.Name not in self.touched_before \
+            if other.Name in self.valid_before and not other.isValid():
+                # a solve cancelled during an Apply: the undo restores the result but not
+                # FreeCAD's error mark; recomputing finds the result up to date (InputHash)
+                # and solves nothing
+                other.recompute()
+            elif "Touched" in other.State and other.Name not in self.touched_before \
                     and other.isValid():
                 other.purgeTouched()
 
@@ -287,8 +293,9 @@ class ParameterPanel:
             self.legend.setParent(None)
             self.legend = add_legend(self.form, self.obj)
         self.show_status()
-        if not self.obj.isValid():
-            FreeCAD.Console.PrintError(f"{self.obj.Label}: {getattr(self.obj, 'Status', '')}\n")
+        status = str(getattr(self.obj, "Status", ""))
+        if not self.obj.isValid() and not status.startswith("Cancelled"):
+            FreeCAD.Console.PrintError(f"{self.obj.Label}: {status}\n")
         return changes
 
     def show_status(self):

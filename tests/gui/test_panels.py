@@ -61,6 +61,13 @@ def test_progress_dialog_cancel_stops_the_solve_and_keeps_the_result(panels):
     lines = panels["cancel_report"].strip().splitlines()
     assert len(lines) == 1, lines
     assert lines[0].endswith("Cancelled by the user: FormFinding keeps its last result")
+    # the same from the FormFinding panel's Apply; the panel's Cancel then restores
+    assert panels["apply_cancel_clicked"]
+    lines = panels["apply_cancel_report"].strip().splitlines()
+    assert len(lines) == 1 and lines[0].endswith("Cancelled by the user: FormFinding keeps "
+                                                 "its last result"), lines
+    # valid again (the undo alone left FreeCAD's error mark), without solving again
+    assert panels["apply_cancel_restored"] == {"Steps": 60, "valid": True, "solver_runs": 0}
 
 
 def test_errors_dialog_only_for_a_new_object_report_view_always(panels):

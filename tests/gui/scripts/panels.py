@@ -181,6 +181,25 @@ def main(result):
                                     "error_dialogs": len(catcher.seen) - dialogs_before}
 
     gui_common.checkpoint(result, "progress done")
+    # --- The same Cancel during a panel's Apply: still one calm line, nothing in red.
+    form.Steps = 60
+    doc.recompute()
+    runs_before_panel = form.Runs
+    form.ViewObject.doubleClicked()
+    panel = find(QtGui.QWidget, "TrussFormFindingPanel")
+    panel.findChild(QtGui.QSpinBox, "Steps").setValue(20000)
+    seen.clear()
+    QtCore.QTimer.singleShot(100, press_cancel)
+    report_before = gui_common.report_text()
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Apply)
+    gui_common.pump(0.2)
+    result["apply_cancel_report"] = gui_common.report_text()[len(report_before):]
+    result["apply_cancel_clicked"] = seen.get("clicked", False)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    gui_common.wait_until(lambda: not FreeCADGui.Control.activeDialog())
+    result["apply_cancel_restored"] = {"Steps": form.Steps, "valid": form.isValid(),
+                                       "solver_runs": form.Runs - runs_before_panel}
+    gui_common.checkpoint(result, "apply cancel done")
     # --- Errors: a later recompute failure reaches the Report view only ...
     form.Steps = 60
     form.Mode = "length"
