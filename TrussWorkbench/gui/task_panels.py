@@ -16,7 +16,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from .qt_compat import enum_value, is_button, standard_buttons
+from .qt_compat import enum_value, is_button, standard_buttons, translate
 from .resources import ui_path
 from .selection import kind
 
@@ -71,8 +71,10 @@ def refuse_second_edit(obj):
         panel = None               # ours has closed: what is open is another task dialog
     if panel is not None and panel.obj == obj:
         return True            # already editing this object: nothing to do
-    busy = f"the {panel.obj.Label} panel" if panel is not None else "another task panel"
-    message = f"{obj.Label}: {busy} is open; close it with OK or Cancel first"
+    busy = translate("the {} panel").format(panel.obj.Label) if panel is not None else \
+        translate("another task panel")
+    message = translate("{}: {} is open; close it with OK or Cancel first").format(obj.Label,
+                                                                                   busy)
     FreeCAD.Console.PrintWarning(message + "\n")
     FreeCADGui.getMainWindow().statusBar().showMessage(message, 8000)
     FreeCADGui.Control.showTaskView()
@@ -106,8 +108,10 @@ class ParameterPanel:
         self.finished = False
         # what needed a recompute before the panel opened still does after a Cancel
         self.touched_before = {o.Name for o in self.doc.Objects if "Touched" in o.State}
-        self.doc.openTransaction(f"Edit {obj.Label}")
+        self.valid_before = {o.Name for o in self.doc.Objects if o.isValid()}
+        self.doc.openTransaction(translate("Edit {}").format(obj.Label))
         _open["panel"] = self
+        _limit_first_side(self.fields.get("FirstSide"), obj)
         self.load()
         self._bind_expressions()
         fit_narrow(self.form)
@@ -158,7 +162,12 @@ class ParameterPanel:
         self.finished = True
         self.doc.abortTransaction()
         for other in self.doc.Objects:
-            if "Touched" in other.State and other.Name not in self.touched_before \
+            if other.Name in self.valid_before and not other.isValid():
+                # a solve cancelled during an Apply: the undo restores the result but not
+                # FreeCAD's error mark; recomputing finds the result up to date (InputHash)
+                # and solves nothing
+                other.recompute()
+            elif "Touched" in other.State and other.Name not in self.touched_before \
                     and other.isValid():
                 other.purgeTouched()
 
@@ -284,8 +293,9 @@ class ParameterPanel:
             self.legend.setParent(None)
             self.legend = add_legend(self.form, self.obj)
         self.show_status()
-        if not self.obj.isValid():
-            FreeCAD.Console.PrintError(f"{self.obj.Label}: {getattr(self.obj, 'Status', '')}\n")
+        status = str(getattr(self.obj, "Status", ""))
+        if not self.obj.isValid() and not status.startswith("Cancelled"):
+            FreeCAD.Console.PrintError(f"{self.obj.Label}: {status}\n")
         return changes
 
     def show_status(self):
@@ -354,8 +364,8 @@ def add_apply_button(form, apply):
     box = QtGui.QDialogButtonBox(standard_buttons(QtGui.QDialogButtonBox, "Apply"), form)
     box.setObjectName("applyButtons")
     button = box.button(QtGui.QDialogButtonBox.Apply)
-    button.setToolTip("Recompute with these values; the panel stays open and Cancel still "
-                      "restores what was there before it opened")
+    button.setToolTip(translate("Recompute with these values; the panel stays open and Cancel "
+                                "still restores what was there before it opened"))
     button.clicked.connect(lambda *_: apply())
     layout = form.layout()
     status = form.findChild(QtGui.QLabel, "status")
@@ -365,6 +375,14 @@ def add_apply_button(form, apply):
     else:
         layout.addWidget(box)
     return button
+
+
+def _limit_first_side(field, obj):
+    """A Boundary's FirstSide picks one of its sides: 0 to SideCount - 1 (the .ui's 3 is a
+    four-sided disk's), never below the value it has."""
+    if field is None or "SideCount" not in obj.PropertiesList:
+        return
+    field.setMaximum(max(int(obj.SideCount) - 1, int(obj.FirstSide), 0))
 
 
 def _expression_of(obj, name):

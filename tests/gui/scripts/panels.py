@@ -33,16 +33,8 @@ def main(result):
     FreeCADGui.activateWorkbench("TrussWorkbench")
     catcher = gui_common.DialogCatcher()
     doc = FreeCAD.newDocument("Panels")
-    frame = doc.addObject("Part::Feature", "Frame")
-    frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in
-                                    [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0),
-                                     (0, 1000, 400), (0, 0, 0)]])
-    boundary = tw.make_boundary(doc, [frame])
-    patch = tw.make_patch(boundary, divisions=(6, 6))
-    network = tw.make_network(patch, families=["rows", "columns", "boundary"])
-    form = tw.make_form_finding(patch, network, steps=60)
-    truss = tw.make_truss(form)
-    doc.recompute()
+    chain = gui_common.skew_quad_chain(doc)
+    patch, network, form, truss = chain.patch, chain.network, chain.form, chain.truss
     result["valid"] = {o.Name: o.isValid() for o in doc.Objects}
 
     gui_common.checkpoint(result, "chain built")
@@ -176,9 +168,11 @@ def main(result):
     form.Steps = 20000
     QtCore.QTimer.singleShot(100, press_cancel)
     dialogs_before = len(catcher.seen)
+    report_before = gui_common.report_text()
     doc.recompute()
     gui_common.pump(0.2)
     result["progress"] = seen
+    result["cancel_report"] = gui_common.report_text()[len(report_before):]
     result["after_solve_cancel"] = {"Status": form.Status, "StepsTaken": form.StepsTaken,
                                     "StepsTaken_before": steps_taken, "valid": form.isValid(),
                                     "dialog_left_open": bool(
@@ -187,6 +181,25 @@ def main(result):
                                     "error_dialogs": len(catcher.seen) - dialogs_before}
 
     gui_common.checkpoint(result, "progress done")
+    # --- The same Cancel during a panel's Apply: still one calm line, nothing in red.
+    form.Steps = 60
+    doc.recompute()
+    runs_before_panel = form.Runs
+    form.ViewObject.doubleClicked()
+    panel = find(QtGui.QWidget, "TrussFormFindingPanel")
+    panel.findChild(QtGui.QSpinBox, "Steps").setValue(20000)
+    seen.clear()
+    QtCore.QTimer.singleShot(100, press_cancel)
+    report_before = gui_common.report_text()
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Apply)
+    gui_common.pump(0.2)
+    result["apply_cancel_report"] = gui_common.report_text()[len(report_before):]
+    result["apply_cancel_clicked"] = seen.get("clicked", False)
+    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    gui_common.wait_until(lambda: not FreeCADGui.Control.activeDialog())
+    result["apply_cancel_restored"] = {"Steps": form.Steps, "valid": form.isValid(),
+                                       "solver_runs": form.Runs - runs_before_panel}
+    gui_common.checkpoint(result, "apply cancel done")
     # --- Errors: a later recompute failure reaches the Report view only ...
     form.Steps = 60
     form.Mode = "length"
