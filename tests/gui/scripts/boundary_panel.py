@@ -27,8 +27,7 @@ def click(widget):
 
 def open_panel(boundary):
     from PySide import QtGui
-    tree_clicks.double_click_in_tree(boundary.Label)
-    panel = gui_common.wait_visible(QtGui.QWidget, "TrussBoundaryPanel")
+    panel = tree_clicks.edit_by_double_click(boundary.Label, "TrussBoundaryPanel")
     if panel is None:
         raise AssertionError(f"the {boundary.Label} panel did not open")
     return panel

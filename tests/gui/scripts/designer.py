@@ -77,8 +77,7 @@ def panels_fit(result, doc):
     from PySide import QtGui
     fits = {}
     for label, form_name in PANELS:
-        tree_clicks.double_click_in_tree(label)
-        panel = _wait_visible(form_name)
+        panel = tree_clicks.edit_by_double_click(label, form_name)
         if panel is None:
             raise AssertionError(f"no {form_name} after a double-click on {label}; dialog "
                                  f"{FreeCADGui.Control.activeDialog()}; report: "
@@ -115,8 +114,7 @@ def units_in_panels(result, doc, truss):
     schema = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Units").GetInt("UserSchema")
     FreeCAD.Units.setSchema(3)             # Imperial decimal (in/lb)
     try:
-        tree_clicks.double_click_in_tree(truss.Label)
-        panel = _wait_visible("TrussTrussPanel")
+        panel = tree_clicks.edit_by_double_click(truss.Label, "TrussTrussPanel")
         diameter = panel.findChild(QtGui.QWidget, "Diameter")
         wall = panel.findChild(QtGui.QWidget, "Wall")
         result["inch_text"] = {"Diameter": diameter.text(), "Wall": wall.text(),
@@ -146,8 +144,7 @@ def target_length_field(result, form):
     """Point 2: the target Length is off in mode uniform; in mode length it starts from the
     result's mean member length and refuses zero."""
     from PySide import QtGui
-    tree_clicks.double_click_in_tree(form.Label)
-    panel = _wait_visible("TrussFormFindingPanel")
+    panel = tree_clicks.edit_by_double_click(form.Label, "TrussFormFindingPanel")
     length = panel.findChild(QtGui.QWidget, "Length")
     mode = panel.findChild(QtGui.QComboBox, "Mode")
     seen = {"uniform_enabled": length.isEnabled(), "uniform_raw": length.property("rawValue")}
@@ -225,8 +222,7 @@ def cutlist_and_legend(result, doc, truss):
                        "GroupCounts": list(truss.GroupCounts),
                        "member_colours": member_colours,
                        "in_tree": tree_clicks.tree_item(sheet.Label)[1] is not None}
-    tree_clicks.double_click_in_tree(truss.Label)
-    panel = _wait_visible("TrussTrussPanel")
+    panel = tree_clicks.edit_by_double_click(truss.Label, "TrussTrussPanel")
     legend = panel.findChild(QtGui.QTreeWidget, "legend")
     result["legend_rows"] = [[legend.topLevelItem(i).text(c) for c in range(3)]
                              for i in range(legend.topLevelItemCount())]
@@ -283,8 +279,7 @@ def side_numbers(result, doc):
     gui_common.pump(0.3)
     view.saveImage(os.path.join(gui_common.OUT, "side_numbers.png"), 800, 600, "White")
     seen["patch_first_row"] = _first_row(patch)
-    tree_clicks.double_click_in_tree(boundary.Label)
-    panel = _wait_visible("TrussBoundaryPanel")
+    panel = tree_clicks.edit_by_double_click(boundary.Label, "TrussBoundaryPanel")
     seen["panel_open"] = panel is not None
     seen["panel_sides"] = panel.findChild(QtGui.QLabel, "sides").text()
     panel.findChild(QtGui.QSpinBox, "FirstSide").setValue(1)

@@ -90,3 +90,17 @@ def send_mouse(widget, kind, point):
                               QtCore.Qt.NoModifier)
     QtGui.QApplication.sendEvent(widget, event)
     gui_common.pump(0.02)
+
+
+def edit_by_double_click(label, panel_name, tries=3):
+    """Double-click ``label`` in the tree until its task panel ``panel_name`` shows, as a person
+    would click again when nothing opened (on a loaded machine a click that lands while a
+    closing dialog is still modal is lost).  Returns the panel, or None after ``tries``."""
+    import FreeCADGui
+    from PySide import QtGui
+    for _ in range(tries):
+        double_click_in_tree(label)
+        panel = gui_common.wait_visible(QtGui.QWidget, panel_name, seconds=8.0)
+        if panel is not None or FreeCADGui.Control.activeDialog():
+            return panel
+    return None
