@@ -34,7 +34,7 @@ class TestTrussCore(unittest.TestCase):
     """The numerical core alone."""
 
     def test_areas_and_cotangents_of_a_right_triangle(self):
-        from TrussWorkbench.core import operators
+        from TrussWorkbench.core.mesh import operators
         V = np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
         F = np.array([[0, 1, 2]])
         self.assertAlmostEqual(operators.total_area(V, F), 2.0, places=12)

@@ -303,7 +303,7 @@ class Progress:
 
 
 def report_json(report):
-    from .core.report import check_finite, to_json_ready
+    from .core.results.report import check_finite, to_json_ready
     check_finite(report)
     return json.dumps(to_json_ready(report), indent=2, allow_nan=False) + "\n"
 

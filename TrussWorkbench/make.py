@@ -323,7 +323,7 @@ def _is_points(item):
 def _polyline_feature(doc, points, name, label):
     import Part
     from . import geometry
-    from .core.boundary import polyline_side
+    from .core.layouts.boundary import polyline_side
     polyline_side(points, label)   # the core's checks (coincident points, NaN) before OCC's
     feature = doc.addObject("Part::Feature", name)
     feature.Shape = Part.makePolygon(geometry.vectors(points))

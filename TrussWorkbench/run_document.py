@@ -122,7 +122,7 @@ def _surface_source(doc, spec):
     FreeCAD = ensure_freecad()
     surface, k = spec.surface, spec.mm_per_unit
     if surface.kind == "bezier":
-        # Remesh maps a face's (u, v) to the patch's (v, u), core/bezier.py takes the spec's
+        # Remesh maps a face's (u, v) to the patch's (v, u), core/layouts/bezier.py takes the spec's
         # rows as u: the face gets the transposed net so that both read divisions alike.
         net = np.asarray(surface.bezier, dtype=np.float64).transpose(1, 0, 2) * k
         bezier = Part.BezierSurface()
@@ -156,7 +156,7 @@ def _surface_source(doc, spec):
 def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     """Save the document and write every output into ``outputs`` (an output_set.OutputSet,
     committed here once all are complete); returns label -> final path (+ "_report")."""
-    from .core.report import build_report
+    from .core.results.report import build_report
     from .fabrication.outputs import write_outputs
     from .objects.solving import vertices_and_faces
     from .objects.truss import fabrication_of
@@ -180,10 +180,10 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
         network = build_network(network_obj)[1]
     elif spec.redistribution.mode != "none" and spec.flow.model == "static":
         from .objects.remesh import build_remesh_patch
-        from .core.network import network_from_patch
+        from .core.layouts.network import network_from_patch
         patch = build_remesh_patch(surface)[0]
         network = network_from_patch(patch, list(spec.redistribution.families))
-    from .core.mesh import SurfaceMesh
+    from .core.mesh.surface_mesh import SurfaceMesh
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
     report = build_report(
         name=spec.name, units=spec.units, V=mesh.V, F=mesh.F, edges=mesh.edges, network=network,

@@ -3,7 +3,7 @@
 Every key, type and range is checked here so that a bad spec stops before any work with one line
 naming the file, the key and the fix (``SpecError``).  Lengths stay in the spec's ``units``; the
 core is scale invariant and the FreeCAD path converts with ``Spec.mm_per_unit``.  Formulas are
-only parsed by ``core/expressions.py`` (an ast whitelist), never evaluated as Python.
+only parsed by ``core/layouts/expressions.py`` (an ast whitelist), never evaluated as Python.
 
 Keys (defaults in brackets; examples/*.toml use them all):
 
@@ -39,7 +39,7 @@ import tomllib
 from dataclasses import dataclass
 
 from .core.errors import SpecError, TrussError
-from .core.limits import check_problem_size
+from .core.layouts.limits import check_problem_size
 from .economy.spec_table import economy_spec
 from .spec_layout import check_layout_pattern, check_side_count, layout_keys
 
@@ -103,7 +103,7 @@ class BoundarySpec:
 
 @dataclass(frozen=True)
 class MeshSpec:
-    divisions: tuple               # (n, m); None when spacing sets them (core/layout.py)
+    divisions: tuple               # (n, m); None when spacing sets them (core/layouts/layout.py)
     pattern: str
     initial: str
     spacing: float = None          # member length in units, instead of divisions
@@ -437,7 +437,7 @@ def _side(table, index, where):
 def _checked_formula(text, key, where, t_range=None):
     """Parse (and, given the range, sample) a formula with the safe evaluator, so that a typo or
     a formula undefined on its range stops at load time."""
-    from .core import expressions
+    from .core.layouts import expressions
     try:
         function = expressions.compile_expression(text, name=key)
         if t_range is not None:

@@ -1,12 +1,12 @@
 """The [mesh] keys that choose a layout by member length (issue 16), checked for spec.py.
 
-``spacing = L`` replaces ``divisions`` (core/layout.py turns it into divisions for the
+``spacing = L`` replaces ``divisions`` (core/layouts/layout.py turns it into divisions for the
 structured patches); a disk that is not four-sided, or ``lattice = "clipped"``, is laid out by
 the clipped diamond lattice and needs the spacing and the diamond pattern.
 """
 
-from .core.boundary import DISK_SIDES
-from .core.layout import LATTICES
+from .core.layouts.boundary import DISK_SIDES
+from .core.layouts.layout import LATTICES
 
 
 def layout_keys(reader, topology, side_count, static, max_divisions, required):

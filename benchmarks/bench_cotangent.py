@@ -1,4 +1,4 @@
-"""Cotangent stiffness and lumped (barycentric) mass: core/operators.py against libigl's
+"""Cotangent stiffness and lumped (barycentric) mass: core/mesh/operators.py against libigl's
 cotmatrix and massmatrix (PyPI ``libigl``, installed for this benchmark only, never a runtime
 dependency) on the same meshes: Example 2's lattice refined 8 and 32 times, flowed a few steps
 so that the triangles are not all alike.  igl's cotmatrix is negative semi-definite, ours is
@@ -9,8 +9,8 @@ import sys
 import numpy as np
 
 import common
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.operators import barycentric_areas, cotangent_laplacian
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.mesh.operators import barycentric_areas, cotangent_laplacian
 
 try:
     import igl

@@ -21,7 +21,7 @@ from TrussWorkbench.freecad_path import ensure_freecad  # noqa: E402
 
 ensure_freecad()
 
-from TrussWorkbench.core.mesh import SurfaceMesh  # noqa: E402
+from TrussWorkbench.core.mesh.surface_mesh import SurfaceMesh  # noqa: E402
 from TrussWorkbench.fabrication import Profile, fabricate  # noqa: E402
 from TrussWorkbench.fabrication.picture import structure_png  # noqa: E402
 from TrussWorkbench.fabrication.schedules import write_cutlist_csv, write_node_csv  # noqa: E402

@@ -1,5 +1,5 @@
 """The SPD system of one flow step, (M/tau + L) X = M/tau S~ on the free vertices, solved by
-the candidates behind core/linsolve.py: splu (factorised every step), conjugate gradients
+the candidates behind core/solvers/linsolve.py: splu (factorised every step), conjugate gradients
 warm-started from the previous step's solution (Jacobi preconditioner), CHOLMOD through
 scikit-sparse (symbolic analysis once, numeric factorisation every step) where it is
 installed, and the project's SPDSolver("auto").  The system is taken from Example 2's lattice
@@ -12,9 +12,9 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import cg, splu
 
 import common
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.linsolve import SPDSolver
-from TrussWorkbench.core.operators import barycentric_areas, cotangent_laplacian
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.solvers.linsolve import SPDSolver
+from TrussWorkbench.core.mesh.operators import barycentric_areas, cotangent_laplacian
 
 try:
     from sksparse.cholmod import analyze as cholmod_analyze

@@ -17,7 +17,7 @@ import tempfile
 import numpy as np
 
 import common  # noqa: F401  (puts the repository on sys.path)
-from TrussWorkbench.core.mesh import SurfaceMesh
+from TrussWorkbench.core.mesh.surface_mesh import SurfaceMesh
 from TrussWorkbench.meshing import mesh_files
 from TrussWorkbench.meshing.text_formats import write_text
 

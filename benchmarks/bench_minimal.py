@@ -27,11 +27,11 @@ import time
 import numpy as np
 
 import common
-from TrussWorkbench.core.boundary import chain_sides, formula_side, polyline_side
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.minimal_surface import MinimalSurfaceSolver
-from TrussWorkbench.core.operators import total_area
-from TrussWorkbench.core.patch import grid_patch
+from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side, polyline_side
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.solvers.minimal_surface import MinimalSurfaceSolver
+from TrussWorkbench.core.mesh.operators import total_area
+from TrussWorkbench.core.layouts.patch import grid_patch
 
 REFERENCE = {"Example 2": 1.1472259689, "skew quad": 1.0514819764}
 CELLS = (32, 64, 128)                  # 1089, 4225, 16641 vertices

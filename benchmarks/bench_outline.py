@@ -19,9 +19,9 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from TrussWorkbench.core import constrained_triangulation as cdt  # noqa: E402
-from TrussWorkbench.core.boundary import polyline_side  # noqa: E402
-from TrussWorkbench.core.outline_patch import outline_patch, smallest_angles  # noqa: E402
+from TrussWorkbench.core.mesh import constrained_triangulation as cdt  # noqa: E402
+from TrussWorkbench.core.layouts.boundary import polyline_side  # noqa: E402
+from TrussWorkbench.core.layouts.outline_patch import outline_patch, smallest_angles  # noqa: E402
 
 
 def pentagon(radius=7.0):

@@ -1,4 +1,4 @@
-"""Closest points on a triangle mesh (core/projection.py, the static remeshing's projection):
+"""Closest points on a triangle mesh (core/mesh/projection.py, the static remeshing's projection):
 queries near and off a Bezier roof triangulated at 8k to 131k faces, against a brute force
 over all triangles (same exact kernel, no k-d tree) on the smallest size; and the cost of a
 static remeshing step (paper section 5, 5 sub-steps each with a projection)."""
@@ -7,10 +7,10 @@ static remeshing step (paper section 5, 5 sub-steps each with a projection)."""
 import numpy as np
 
 import common
-from TrussWorkbench.core.bezier import BezierSurface, bezier_patch
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.network import network_from_patch
-from TrussWorkbench.core.projection import ReferenceSurface, closest_points_on_triangles
+from TrussWorkbench.core.layouts.bezier import BezierSurface, bezier_patch
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.mesh.projection import ReferenceSurface, closest_points_on_triangles
 
 
 def roof():

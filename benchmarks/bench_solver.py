@@ -12,7 +12,7 @@ import numpy as np
 
 import common
 from straightforward import StraightforwardSolver
-from TrussWorkbench.core.metrics import family_statistics
+from TrussWorkbench.core.results.metrics import family_statistics
 
 
 def main(steps=common.STEPS, peer_steps=None):

@@ -15,10 +15,10 @@ if ROOT not in sys.path:
 
 import numpy as np  # noqa: E402
 
-from TrussWorkbench.core.boundary import chain_sides, formula_side  # noqa: E402
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver  # noqa: E402
-from TrussWorkbench.core.network import network_from_patch  # noqa: E402
-from TrussWorkbench.core.patch import diamond_patch  # noqa: E402
+from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side  # noqa: E402
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver  # noqa: E402
+from TrussWorkbench.core.layouts.network import network_from_patch  # noqa: E402
+from TrussWorkbench.core.layouts.patch import diamond_patch  # noqa: E402
 
 EXAMPLE2_FAMILIES = ["diagonals", "antidiagonals", "boundary"]
 # The paper's Example 2 settings (section 4.3).

@@ -38,7 +38,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 if HERE not in sys.path:
     sys.path.insert(0, HERE)
 
-from TrussWorkbench.core import expressions  # noqa: E402
+from TrussWorkbench.core.layouts import expressions  # noqa: E402
 from TrussWorkbench.core.errors import TrussError  # noqa: E402
 # the strategies, re-exported for tests/core/test_fuzz_sample.py
 from fuzz_strategies import (EXPRESSION_TEXT, MESH_MARKER, SPEC_TEXT,  # noqa: E402,F401
@@ -186,8 +186,8 @@ def asked_for_a_long_run(text, folder):
     substeps = max(1, math.ceil(spec.redistribution.omega * spec.flow.time_step))
     work = spec.flow.steps * substeps * vertices
     if spec.flow.method == "two-phase":
-        # the fine flow runs up to core.two_phase.FINE_STEPS steps on refine^2 the vertices
-        from TrussWorkbench.core.two_phase import FINE_STEPS
+        # the fine flow runs up to core.solvers.two_phase.FINE_STEPS steps on refine^2 the vertices
+        from TrussWorkbench.core.solvers.two_phase import FINE_STEPS
         work += FINE_STEPS * vertices * spec.flow.refine ** 2
     return work > LONG_RUN_WORK
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
-from TrussWorkbench.core import expressions
+from TrussWorkbench.core.layouts import expressions
 
 # --------------------------------------------------------------------------- formulas
 

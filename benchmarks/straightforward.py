@@ -4,7 +4,7 @@ What a first implementation of the paper looks like: the cotangent matrix assemb
 coo matrix every step, the system ``(M/tau + L)`` refactorised with ``splu`` every step, and
 the tangential velocity computed curve by curve (eq. 17-29, 31).
 The curves are looped over in Python (numpy along each curve), the boundary vertices one by
-one.  It follows TrussWorkbench/core/flow.py step for step (same normalisation, same explicit
+one.  It follows TrussWorkbench/core/solvers/flow.py step for step (same normalisation, same explicit
 sub-steps, boundary vertices gliding in arc length on their sides), so the two must agree to
 round-off and the timing compares implementations, not algorithms.  Not used by the
 workbench; it is also an independent check of the solver's result.
@@ -99,7 +99,7 @@ def curve_alpha(P, N1, DS, closed, prescribed, omega, target):
 
 
 class StraightforwardSolver:
-    """The same scheme as core/flow.py for a disk Patch, written the direct way."""
+    """The same scheme as core/solvers/flow.py for a disk Patch, written the direct way."""
 
     def __init__(self, patch, curves, time_step, omega, target, substep_limit=1.0):
         V = patch.mesh.V
@@ -158,7 +158,7 @@ class StraightforwardSolver:
         M = lumped_areas(X, F)
         DS = np.zeros_like(X)
         DS[self.free] = -(L @ X)[self.free] / M[self.free, None]
-        # eq. 13 in k sub-steps of tau/k, the operator from S^(n-1) (as core/flow.py)
+        # eq. 13 in k sub-steps of tau/k, the operator from S^(n-1) (as core/solvers/flow.py)
         dt = self.tau / self.substeps
         A = (sp.diags(M / dt) + L).tocsr()
         A_free = A[self.free]

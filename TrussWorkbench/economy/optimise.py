@@ -32,7 +32,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..core.errors import SolveCancelled, TrussError
-from ..core.projection import ReferenceSurface
+from ..core.mesh.projection import ReferenceSurface
 from . import geometry, grouping, symmetry as sym
 from .least_squares import solve_least_squares
 

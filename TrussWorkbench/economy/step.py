@@ -11,8 +11,8 @@ import dataclasses
 
 import numpy as np
 
-from ..core import metrics
-from ..core.report import check_finite
+from ..core.results import metrics
+from ..core.results.report import check_finite
 from .optimise import EconomySolver
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..core.cutlist import group_index, group_lengths
+from .cutlist import group_index, group_lengths
 from ..core.errors import TrussError
 
 PROFILE_KINDS = ("tube", "rod")

@@ -3,7 +3,7 @@ complex vertex where two fans of faces meet), and the facts OpenMesh's half-edge
 (boundary loops, Euler characteristic).  Linear in the faces up to one sort; no openmesh.
 
 Shapes: V (n, 3) float64, F (m, 3) int64; half-edge h = j * m + f runs along face f from its
-corner j to corner (j + 1) % 3 (the order of core.mesh.face_half_edges).
+corner j to corner (j + 1) % 3 (the order of core.mesh.surface_mesh.face_half_edges).
 """
 
 import numpy as np
@@ -11,7 +11,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 from ..core.errors import MeshError
-from ..core.mesh import face_half_edges, row_keys
+from ..core.mesh.surface_mesh import face_half_edges, row_keys
 
 
 def edge_pairs(F, vertex_count):

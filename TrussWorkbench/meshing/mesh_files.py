@@ -14,7 +14,7 @@ import re
 import numpy as np
 
 from ..core.errors import MeshError
-from ..core.mesh import SurfaceMesh
+from ..core.mesh.surface_mesh import SurfaceMesh
 from .half_edges import check_half_edges
 from .text_formats import parse_text, write_text
 
@@ -41,7 +41,7 @@ def read_mesh(path, name=None, second_opinion=True):
 
     Text is parsed in double precision, binary PLY with its declared types, STL in single
     precision with equal points merged into shared vertices.  Then: finite vertices, faces
-    (core.mesh.validate_faces), half-edge checks (half_edges.check_half_edges: what OpenMesh
+    (core.mesh.surface_mesh.validate_faces), half-edge checks (half_edges.check_half_edges: what OpenMesh
     would drop), vertices used by no face dropped.  With openmesh installed and
     ``second_opinion``, OpenMesh must keep every face too.
 

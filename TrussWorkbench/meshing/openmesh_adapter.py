@@ -6,7 +6,7 @@ for a second opinion where it is installed (``second_opinion``); this module's `
 the OpenMesh reader, kept as the peer of the benchmark (benchmarks/bench_mesh_reading.py).  OpenMesh 1.2.1 segfaults on a face that repeats a
 vertex and silently drops non-manifold, duplicate and inconsistently oriented faces (and faces
 with out-of-range indices when reading), so faces are validated in numpy first
-(``core.mesh.validate_faces``) and face counts are compared after every build or read.
+(``core.mesh.surface_mesh.validate_faces``) and face counts are compared after every build or read.
 ``write_mesh`` returns nothing in OpenMesh: the written file is checked instead.
 """
 
@@ -20,7 +20,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import dijkstra
 
 from ..core.errors import MeshError
-from ..core.mesh import SurfaceMesh, validate_faces
+from ..core.mesh.surface_mesh import SurfaceMesh, validate_faces
 from .half_edges import check_surface
 from .text_formats import declared_counts, parse_text, write_text
 

@@ -3,7 +3,7 @@
 Each linked object (a Sketch, a Draft wire, a Part feature, or chosen sub-edges of one) gives
 its edges, sampled with ``edge.discretize`` at a fine deflection and joined end to end into
 pieces.  Four open pieces (or pieces and formula sides, 3 to 8 in all) are the sides of a disk,
-chained in any order and direction by ``core.boundary.chain_sides``; any other set of pieces
+chained in any order and direction by ``core.layouts.boundary.chain_sides``; any other set of pieces
 must join into one closed loop, which is split at its corners (the ``Corners`` the user lists, the ``Sides``
 sharpest turns, or every sharp turn; four equal arcs for a smooth loop).  An annulus takes two
 closed rings.
@@ -15,10 +15,10 @@ the same core ``Side`` objects bit for bit, before and after a save: see ``bound
 import numpy as np
 
 from .. import geometry
-from ..core.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings, chain_sides,
+from ..core.layouts.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings, chain_sides,
                              formula_side, polyline_side)
 from ..core.errors import BoundaryError
-from ..core.loops import sharpest_corners, split_loop, turning_angles
+from ..core.mesh.loops import sharpest_corners, split_loop, turning_angles
 from ..core.pipeline import _snapped, snap_loop
 from .base import RESULTS, BaseProxy, Prop
 

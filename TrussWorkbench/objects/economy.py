@@ -74,7 +74,7 @@ class Economy(BaseProxy):
         if obj.InputHash == key and len(obj.Vertices):
             return obj.Status
         patch, network = patch_and_network(source)
-        from ..core.mesh import SurfaceMesh
+        from ..core.mesh.surface_mesh import SurfaceMesh
         from ..economy.step import outcome_warning, solver_for
         edges = SurfaceMesh(V, F, name=source.Label).edges
         solver = solver_for(V, F, edges, settings, patch, network, source.Mode)
@@ -106,7 +106,7 @@ def settings_of(obj):
 def patch_and_network(source):
     """(core Patch with the sides and vertex_side, CurveNetwork or None) of the solver."""
     if source.Proxy.Type == "TrussRemesh":
-        from ..core.network import network_from_patch
+        from ..core.layouts.network import network_from_patch
         from .remesh import build_remesh_patch
         patch = build_remesh_patch(source)[0]
         network = network_from_patch(patch, list(source.Families), name=source.Label) \

@@ -12,8 +12,8 @@ result untouched.
 """
 
 from ..core.errors import SolverError
-from ..core.limits import check_problem_size
-from ..core.outline_patch import settle_cell_splits
+from ..core.layouts.limits import check_problem_size
+from ..core.layouts.outline_patch import settle_cell_splits
 from ..core.pipeline import check_reachable_length
 from .base import BaseProxy, Prop, check_type, require_link
 from .network import TYPE as NETWORK_TYPE, build_network
@@ -104,7 +104,7 @@ def _check_length(obj, patch_obj, patch, network, settings):
 
 
 def _two_phase(obj, patch_obj, patch, network, settings):
-    """core.two_phase: the minimal surface on the patch refined ``Refine`` times, then the truss
+    """core.solvers.two_phase: the minimal surface on the patch refined ``Refine`` times, then the truss
     patch remeshed statically onto it (the same call as ``python3 -m TrussWorkbench solve``)."""
     if settings.mode == "none":
         raise SolverError(f"{obj.Label}: the two-phase method remeshes along a network; set "

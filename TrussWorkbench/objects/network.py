@@ -1,12 +1,12 @@
 """CurveNetwork: the curve families of a Patch the solver redistributes along.
 
-Validated by ``core.network.network_from_patch`` (a node on three curves, crossing curves with
+Validated by ``core.layouts.network.network_from_patch`` (a node on three curves, crossing curves with
 parallel tangents, ...); its Shape shows the curves as polylines on the patch's initial surface.
 """
 
 import numpy as np
 
-from ..core.network import network_from_patch
+from ..core.layouts.network import network_from_patch
 from .. import geometry
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .patch import TYPE as PATCH_TYPE, build_patch

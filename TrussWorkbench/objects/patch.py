@@ -5,10 +5,10 @@ Boundary's stored sides and this object's settings: the same inputs give the sam
 bit, so nothing but the displayed initial mesh is stored here.
 """
 
-from ..core import patch as makers
+from ..core.layouts import patch as makers
 from ..core.errors import MeshError
-from ..core.limits import check_problem_size
-from ..core.layout import (LATTICES, layout_patch, resolve_divisions, size_divisions,
+from ..core.layouts.limits import check_problem_size
+from ..core.layouts.layout import (LATTICES, layout_patch, resolve_divisions, size_divisions,
                            uses_clipped_lattice)
 from .. import geometry
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
@@ -79,7 +79,7 @@ def _inputs(obj):
 
 
 def divisions(obj):
-    """The divisions of the patch: DivisionsU/V, or those the Spacing gives (core/layout.py:
+    """The divisions of the patch: DivisionsU/V, or those the Spacing gives (core/layouts/layout.py:
     (1, 1) for the clipped lattice of a disk that is not four-sided)."""
     given = (int(obj.DivisionsU), int(obj.DivisionsV))
     spacing = _spacing(obj)

@@ -10,14 +10,14 @@ patch starts as their Coons patch projected onto the mesh.
 
 import numpy as np
 
-from ..core import patch as makers
-from ..core.boundary import chain_sides, polyline_side
+from ..core.layouts import patch as makers
+from ..core.layouts.boundary import chain_sides, polyline_side
 from ..core.errors import MeshError, TrussError
-from ..core.limits import check_problem_size
-from ..core.loops import sharpest_corners, split_loop
-from ..core.mesh import SurfaceMesh
-from ..core.network import network_from_patch
-from ..core.projection import ReferenceSurface
+from ..core.layouts.limits import check_problem_size
+from ..core.mesh.loops import sharpest_corners, split_loop
+from ..core.mesh.surface_mesh import SurfaceMesh
+from ..core.layouts.network import network_from_patch
+from ..core.mesh.projection import ReferenceSurface
 from .. import geometry
 from .base import BaseProxy, Prop
 from . import solving

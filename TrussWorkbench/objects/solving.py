@@ -13,10 +13,10 @@ import numpy as np
 import FreeCAD
 
 from ..core.errors import SolveCancelled, TrussError
-from ..core.flow import FlowSettings
-from ..core.minimal_surface import form_finding_solver
-from ..core.metrics import family_statistics, member_lengths
-from ..core.operators import total_area
+from ..core.solvers.flow import FlowSettings
+from ..core.solvers.minimal_surface import form_finding_solver
+from ..core.results.metrics import family_statistics, member_lengths
+from ..core.mesh.operators import total_area
 from .. import geometry
 from ..spec import MAX_TIME_STEP
 from .base import RESULTS, Prop
@@ -143,7 +143,7 @@ def up_to_date(obj, key):
 
 
 def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
-    """One solver run (core.minimal_surface.form_finding_solver: Newton on the area for mode
+    """One solver run (core.solvers.minimal_surface.form_finding_solver: Newton on the area for mode
     none, the flow otherwise) with the progress and cancel hooks -> FlowResult."""
     progress, cancel = hooks(obj, label)
     solver = form_finding_solver(patch_or_mesh, network, settings, reference=reference)
@@ -151,9 +151,9 @@ def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
 
 
 def run_two_phase(obj, make_patch, divisions, refine, families, settings):
-    """core.two_phase.two_phase_form_finding with the hooks: the fine flow reports the first
+    """core.solvers.two_phase.two_phase_form_finding with the hooks: the fine flow reports the first
     half of the progress, the remeshing the second -> TwoPhaseResult."""
-    from ..core.two_phase import two_phase_form_finding
+    from ..core.solvers.two_phase import two_phase_form_finding
     fine, _ = hooks(obj, "fine flow", span=(0.0, 0.5))
     remesh, cancel = hooks(obj, "remesh", span=(0.5, 1.0))
 
@@ -219,7 +219,7 @@ def write_results(obj, result, F, network, settings, key, reference=None, second
     obj.Seconds = round(float(result.seconds if seconds is None else seconds), 6)
     obj.Converged = bool(result.converged)
     obj.Warnings = list(warnings) + list(result.warnings)
-    from ..core.mesh import SurfaceMesh
+    from ..core.mesh.surface_mesh import SurfaceMesh
     lengths = member_lengths(V, SurfaceMesh(V, F, validate=False).edges)
     obj.LengthsMin, obj.LengthsMax = float(lengths.min()), float(lengths.max())
     obj.LengthsMean = float(lengths.mean())

@@ -13,7 +13,7 @@ from ..analysis.check import SOLVERS, SUPPORTS, AnalysisSettings, structural_che
 from ..analysis.frame import JOINTS
 from ..analysis.materials import MATERIAL_NAMES
 from ..core.errors import TrussError
-from ..core.mesh import SurfaceMesh
+from ..core.mesh.surface_mesh import SurfaceMesh
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .solving import vertices_and_faces
 

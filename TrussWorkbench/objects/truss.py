@@ -7,9 +7,9 @@ The cut list and STEP come from the same ``fabrication_of`` (make.export_step/ex
 
 import numpy as np
 
-from ..core.cutlist import coarse_grouping
+from ..fabrication.cutlist import coarse_grouping
 from ..core.errors import TrussError
-from ..core.mesh import SurfaceMesh
+from ..core.mesh.surface_mesh import SurfaceMesh
 from .base import RESULTS, BaseProxy, Prop, require_link
 from .solving import vertices_and_faces
 

@@ -397,7 +397,7 @@ families = ["diagonals", "antidiagonals"]
 
 def test_a_warning_names_a_key_that_helps():
     """When the two-phase method's fine flow does not settle, the warning's advice must be a
-    key that changes it: the fine flow takes at most core.two_phase.FINE_STEPS steps whatever
+    key that changes it: the fine flow takes at most core.solvers.two_phase.FINE_STEPS steps whatever
     flow.steps is, so "raise flow.steps" cannot help."""
     import dataclasses
     import tomllib

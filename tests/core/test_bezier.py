@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.bezier import BezierSurface, bernstein, bezier_patch
+from TrussWorkbench.core.layouts.bezier import BezierSurface, bernstein, bezier_patch
 from TrussWorkbench.core.errors import SpecError
-from TrussWorkbench.core.network import network_from_patch
-from TrussWorkbench.core.operators import total_area
-from TrussWorkbench.core.projection import ReferenceSurface
+from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.mesh.operators import total_area
+from TrussWorkbench.core.mesh.projection import ReferenceSurface
 
 
 def de_casteljau(net, u, v):

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import (Side, chain_rings, chain_sides, formula_side,
+from TrussWorkbench.core.layouts.boundary import (Side, chain_rings, chain_sides, formula_side,
                                           polyline_side)
 from TrussWorkbench.core.errors import BoundaryError, ExpressionError
 
@@ -202,7 +202,7 @@ def test_generous_gap_tolerance_does_not_make_a_straight_side_cross_itself():
 def test_equal_turns_rank_by_index_whatever_the_rounding():
     """The tie rule, not the rounding: the same fan turned about the z axis (which changes every
     angle's last bits) and equal turns perturbed by 1e-13 rank the same way everywhere."""
-    from TrussWorkbench.core.loops import rank_turns, sharpest_corners
+    from TrussWorkbench.core.mesh.loops import rank_turns, sharpest_corners
     assert list(rank_turns(np.array([0.1, 0.3, 0.1, 0.3 + 1e-13, 0.1 - 1e-13, 0.2]))) == \
         [1, 3, 5, 0, 2, 4]
     assert list(rank_turns(np.array([0.3, 0.2, 0.1]))) == [0, 1, 2]
@@ -213,10 +213,10 @@ def test_equal_turns_rank_by_index_whatever_the_rounding():
 
 
 def test_loop_corners_sharp_smooth_and_too_few():
-    """core/loops.py: a square's four corners; a 36-gon with one vertex pushed out is cut into
+    """core/mesh/loops.py: a square's four corners; a 36-gon with one vertex pushed out is cut into
     four equal arcs from that spike; an arc whose equal arcs collide falls back to the sharpest
     turns; three points cannot make four sides."""
-    from TrussWorkbench.core.loops import sharpest_corners, split_loop
+    from TrussWorkbench.core.mesh.loops import sharpest_corners, split_loop
     square = np.array([[0, 0, 0], [0.5, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
     assert sharpest_corners(square, 4) == [0, 2, 3, 4]
     assert [len(p) for p in split_loop(square, [0, 2, 3, 4])] == [3, 2, 2, 2]

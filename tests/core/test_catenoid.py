@@ -10,10 +10,10 @@ Measured (around x across divisions, relative area error, EOC):
 import numpy as np
 from scipy.optimize import brentq
 
-from TrussWorkbench.core.boundary import formula_side
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.operators import total_area
-from TrussWorkbench.core.patch import annulus_patch
+from TrussWorkbench.core.layouts.boundary import formula_side
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.mesh.operators import total_area
+from TrussWorkbench.core.layouts.patch import annulus_patch
 
 D = 0.5
 
@@ -60,7 +60,7 @@ def test_annulus_rings_glide_around_and_become_uniform():
     parametrised as t^2, so its vertices start bunched; uniform redistribution (eq. 6) on the
     rings, meridians and both boundary rings evens every curve out, and the ring vertices stay
     on their circles."""
-    from TrussWorkbench.core.network import network_from_patch
+    from TrussWorkbench.core.layouts.network import network_from_patch
     rings = [formula_side("cos(2*pi*t)", "sin(2*pi*t)", "-0.5", (0, 1), "ring 1"),
              formula_side("1.3*cos(2*pi*t^2)", "1.3*sin(2*pi*t^2)", "0.5", (0, 1), "ring 2")]
     patch = annulus_patch(rings, (24, 6), spacing="parameter")

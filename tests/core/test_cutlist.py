@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.cutlist import group_index, group_lengths
+from TrussWorkbench.fabrication.cutlist import group_index, group_lengths
 from TrussWorkbench.core.errors import TrussError
 
 

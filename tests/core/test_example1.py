@@ -5,11 +5,11 @@ paper reports equal segments within about 1 % on every curve; here within 0.4 %.
 
 import numpy as np
 
-from TrussWorkbench.core.boundary import chain_sides, formula_side
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.network import network_from_patch
-from TrussWorkbench.core.operators import mean_curvature_vector
-from TrussWorkbench.core.patch import grid_patch
+from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.mesh.operators import mean_curvature_vector
+from TrussWorkbench.core.layouts.patch import grid_patch
 
 GAMMA = [("0.1*(2*t-1)^2-0.1", "t", "0.05*sin(2*pi*t)+0.1*pi*t"), ("t", "0", "0"),
          ("1", "t", "0.3*sin(pi*t)"), ("t", "1", "0.1*pi-0.1*pi*t")]

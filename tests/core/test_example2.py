@@ -21,10 +21,10 @@ Two readings the text leaves open, both with the paper's counts (163 vertices, 4
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import chain_sides, formula_side
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.network import network_from_patch
-from TrussWorkbench.core.patch import diamond_patch
+from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.layouts.patch import diamond_patch
 
 GAMMA = [("0.05*(2*t-1)^2-0.05", "t", "0.25*sin(pi*t)"), ("t", "0", "0"),
          ("1-0.05*(2*t-1)^2+0.05", "t", "0.25*sin(pi*t)"), ("t", "1", "0")]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from TrussWorkbench.core.errors import ExpressionError, TrussError
-from TrussWorkbench.core.expressions import compile_expression, evaluate_checked
+from TrussWorkbench.core.layouts.expressions import compile_expression, evaluate_checked
 
 
 def test_paper_example2_side_at_hand_values():

@@ -7,7 +7,7 @@ import os
 import numpy as np
 import pytest
 
-from TrussWorkbench.core import expressions, limits
+from TrussWorkbench.core.layouts import expressions, limits
 from TrussWorkbench.core.errors import ExpressionError, TrussError
 from TrussWorkbench.fabrication.members import check_sizes
 

@@ -4,13 +4,13 @@ folds and unreachable lengths, progress/cancel, tolerance stop, settings checks.
 import numpy as np
 import pytest
 
-from TrussWorkbench.core import flow
-from TrussWorkbench.core.boundary import chain_sides, formula_side
+from TrussWorkbench.core.solvers import flow
+from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side
 from TrussWorkbench.core.errors import SolveCancelled, SolverError
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.network import network_from_patch
-from TrussWorkbench.core.operators import total_area
-from TrussWorkbench.core.patch import diamond_patch, grid_patch
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.mesh.operators import total_area
+from TrussWorkbench.core.layouts.patch import diamond_patch, grid_patch
 
 EXAMPLE2 = [("0.05*(2*t-1)^2-0.05", "t", "0.25*sin(pi*t)"), ("t", "0", "0"),
             ("1-0.05*(2*t-1)^2+0.05", "t", "0.25*sin(pi*t)"), ("t", "1", "0")]
@@ -161,9 +161,9 @@ def test_redistribution_needs_a_network():
 
 @pytest.mark.parametrize("method", ["dense", "cg", "splu", "auto"])
 def test_linear_solver_methods_agree(method):
-    from TrussWorkbench.core.linsolve import SPDSolver
-    from TrussWorkbench.core.operators import barycentric_areas, cotangent_laplacian
-    from TrussWorkbench.core.sphere import sphere_patch
+    from TrussWorkbench.core.solvers.linsolve import SPDSolver
+    from TrussWorkbench.core.mesh.operators import barycentric_areas, cotangent_laplacian
+    from TrussWorkbench.core.layouts.sphere import sphere_patch
     mesh = sphere_patch(1).mesh
     A = (cotangent_laplacian(mesh.V, mesh.F)
          + np.diag(barycentric_areas(mesh.V, mesh.F) / 0.01)).astype(float)
@@ -184,7 +184,7 @@ def test_static_model_at_printed_settings_on_a_cylinder():
     quarter cylinder x^2 + y^2 = 1 drawn with boundary nodes at equal *parameter* of
     non-uniformly parametrised sides: the static remeshing makes every row and column uniform
     and keeps every vertex on the cylinder (the reference's chordal error is 7.5e-5)."""
-    from TrussWorkbench.core.projection import ReferenceSurface
+    from TrussWorkbench.core.mesh.projection import ReferenceSurface
     phi, z = np.meshgrid(np.linspace(0, np.pi / 2, 129), np.linspace(0, 1, 33), indexing="ij")
     V_ref = np.column_stack([np.cos(phi).ravel(), np.sin(phi).ravel(), z.ravel()])
     ids = np.arange(V_ref.shape[0]).reshape(phi.shape)
@@ -221,9 +221,9 @@ def test_static_model_at_printed_settings_on_a_cylinder():
                                               ("cg", 0)])
 def test_factorised_solve_matches_the_one_shot_solve(method, lu_limit, monkeypatch):
     """FreeBlockSystem.factorize (one factorisation for the sub-steps) against solve()."""
-    from TrussWorkbench.core import linsolve
+    from TrussWorkbench.core.solvers import linsolve
     monkeypatch.setattr(linsolve, "FACTOR_LIMIT", lu_limit)
-    from TrussWorkbench.core.operators import cotangent_weights_from, face_geometry
+    from TrussWorkbench.core.mesh.operators import cotangent_weights_from, face_geometry
     patch, _ = example2()
     mesh = patch.mesh
     free = np.flatnonzero(~mesh.boundary_mask)
@@ -246,8 +246,8 @@ def test_free_laplacian_equals_the_cotangent_laplacian_on_free_rows():
     """FreeBlockSystem's assembled free block (plus the free-to-fixed edges) against the
     independent coo assembly of operators.cotangent_laplacian, on the curved Example 2 mesh
     moved off its plane."""
-    from TrussWorkbench.core.linsolve import FreeBlockSystem
-    from TrussWorkbench.core.operators import (cotangent_laplacian, cotangent_weights_from,
+    from TrussWorkbench.core.solvers.linsolve import FreeBlockSystem
+    from TrussWorkbench.core.mesh.operators import (cotangent_laplacian, cotangent_weights_from,
                                                face_geometry)
     patch, _ = example2()
     mesh = patch.mesh

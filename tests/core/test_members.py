@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from TrussWorkbench.core.errors import TrussError
-from TrussWorkbench.core.mesh import SurfaceMesh
+from TrussWorkbench.core.mesh.surface_mesh import SurfaceMesh
 from TrussWorkbench.fabrication import Profile, fabricate, member_table, node_table, setback
 from TrussWorkbench.fabrication.schedules import (CUTLIST_HEADER, NODE_HEADER, write_cutlist_csv,
                                                   write_node_csv)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from TrussWorkbench.core.errors import MeshError
-from TrussWorkbench.core.mesh import SurfaceMesh, row_keys, unique_rows, validate_faces
+from TrussWorkbench.core.mesh.surface_mesh import SurfaceMesh, row_keys, unique_rows, validate_faces
 from TrussWorkbench.meshing import half_edges, mesh_files, openmesh_adapter
 from TrussWorkbench.meshing.text_formats import parse_text
 

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.bezier import BezierSurface, bezier_patch, grid_faces
-from TrussWorkbench.core.metrics import (curve_segments, equal_fraction, family_statistics,
+from TrussWorkbench.core.layouts.bezier import BezierSurface, bezier_patch, grid_faces
+from TrussWorkbench.core.results.metrics import (curve_segments, equal_fraction, family_statistics,
                                          length_groups, member_lengths, member_statistics,
                                          mean_curvature_norms, surface_statistics)
-from TrussWorkbench.core.network import network_from_patch
-from TrussWorkbench.core.projection import ReferenceSurface
+from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.mesh.projection import ReferenceSurface
 
 
 def test_member_lengths_by_hand():

@@ -1,4 +1,4 @@
-"""MinimalSurfaceSolver (core/minimal_surface.py) against independent truth: finite differences
+"""MinimalSurfaceSolver (core/solvers/minimal_surface.py) against independent truth: finite differences
 of the area, the catenoid's analytic area, and Surface Evolver on the two boundaries of issue
 13 (its converged reference areas, and its linear-element error at the same vertex count).
 
@@ -12,14 +12,14 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from TrussWorkbench.core.boundary import chain_sides, formula_side, polyline_side
+from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side, polyline_side
 from TrussWorkbench.core.errors import SolveCancelled, SolverError
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.minimal_surface import (MinimalSurfaceSolver, _face_terms,
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.solvers.minimal_surface import (MinimalSurfaceSolver, _face_terms,
                                                  form_finding_solver, solve_minimal_surface)
-from TrussWorkbench.core.operators import face_normals, total_area
-from TrussWorkbench.core.patch import annulus_patch, grid_patch
-from TrussWorkbench.core.sphere import sphere_patch
+from TrussWorkbench.core.mesh.operators import face_normals, total_area
+from TrussWorkbench.core.layouts.patch import annulus_patch, grid_patch
+from TrussWorkbench.core.layouts.sphere import sphere_patch
 
 # Surface Evolver converged to 9+ digits (quadratic elements, Richardson extrapolation; issue 13)
 EVOLVER_AREA = {"example2": 1.1472259689, "skew": 1.0514819764}

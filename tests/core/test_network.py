@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import formula_side, polyline_side
+from TrussWorkbench.core.layouts.boundary import formula_side, polyline_side
 from TrussWorkbench.core.errors import NetworkError
-from TrussWorkbench.core.mesh import SurfaceMesh
-from TrussWorkbench.core.network import Curve, CurveNetwork, network_from_patch
-from TrussWorkbench.core.patch import annulus_patch, diamond_patch, grid_patch
+from TrussWorkbench.core.mesh.surface_mesh import SurfaceMesh
+from TrussWorkbench.core.layouts.network import Curve, CurveNetwork, network_from_patch
+from TrussWorkbench.core.layouts.patch import annulus_patch, diamond_patch, grid_patch
 
 
 def grid_mesh(n=3, m=2):

@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import formula_side, polyline_side
+from TrussWorkbench.core.layouts.boundary import formula_side, polyline_side
 from TrussWorkbench.core.errors import MeshError
-from TrussWorkbench.core.mesh import SurfaceMesh
-from TrussWorkbench.core.patch import annulus_patch, diamond_patch, grid_patch
+from TrussWorkbench.core.mesh.surface_mesh import SurfaceMesh
+from TrussWorkbench.core.layouts.patch import annulus_patch, diamond_patch, grid_patch
 from TrussWorkbench.meshing.openmesh_adapter import (FORMATS, declared_counts, read_mesh,
                                                      require_surface, to_trimesh, topology,
                                                      trace_edge_path, trace_polyline,

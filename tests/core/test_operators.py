@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from TrussWorkbench.core import operators as op
+from TrussWorkbench.core.mesh import operators as op
 
 
 def right_isoceles():
@@ -84,7 +84,7 @@ def test_vertex_normals_are_normalised_means():
 
 def test_mean_curvature_vector_on_a_sphere():
     # H N = -2/r * x/r on a sphere of radius r (H = kappa_1 + kappa_2)
-    from TrussWorkbench.core.sphere import sphere_patch
+    from TrussWorkbench.core.layouts.sphere import sphere_patch
     patch = sphere_patch(2)
     r = 2.5
     V = patch.mesh.V * r

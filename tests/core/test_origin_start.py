@@ -11,10 +11,10 @@ with them on the straight sides (side 1 = gamma_2, examples/example2.toml) both 
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import chain_sides, formula_side
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.network import network_from_patch
-from TrussWorkbench.core.patch import diamond_patch
+from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.layouts.patch import diamond_patch
 
 GAMMA = [("0.05*(2*t-1)^2-0.05", "t", "0.25*sin(pi*t)"), ("t", "0", "0"),
          ("1-0.05*(2*t-1)^2+0.05", "t", "0.25*sin(pi*t)"), ("t", "1", "0")]

@@ -8,13 +8,13 @@ integer points (the lattice's diagonals run at 45 degrees, rows along side 1 fro
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import polyline_side
+from TrussWorkbench.core.layouts.boundary import polyline_side
 from TrussWorkbench.core.errors import BoundaryError, MeshError
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.layout import divisions_for_spacing, layout_patch
-from TrussWorkbench.core.network import Curve, network_from_patch
-from TrussWorkbench.core.outline_domain import mean_value_weights
-from TrussWorkbench.core.outline_patch import outline_patch, smallest_angles
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.layouts.layout import divisions_for_spacing, layout_patch
+from TrussWorkbench.core.layouts.network import Curve, network_from_patch
+from TrussWorkbench.core.layouts.outline_domain import mean_value_weights
+from TrussWorkbench.core.layouts.outline_patch import outline_patch, smallest_angles
 from TrussWorkbench.core.pipeline import solve_spec
 from TrussWorkbench.spec import parse_spec
 

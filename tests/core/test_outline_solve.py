@@ -14,7 +14,7 @@ import os
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.outline_patch import smallest_angles
+from TrussWorkbench.core.layouts.outline_patch import smallest_angles
 from TrussWorkbench.core.pipeline import solve_spec
 from TrussWorkbench.spec import load_spec
 

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import formula_side, polyline_side
+from TrussWorkbench.core.layouts.boundary import formula_side, polyline_side
 from TrussWorkbench.core.errors import MeshError
-from TrussWorkbench.core.patch import (annulus_patch, coarse_vertex_map, diamond_patch,
+from TrussWorkbench.core.layouts.patch import (annulus_patch, coarse_vertex_map, diamond_patch,
                                        grid_patch, refine_patch)
 
 
@@ -205,5 +205,5 @@ def test_maker_input_errors():
 
 
 def test_sphere_patch_is_re_exported():
-    from TrussWorkbench.core import patch, sphere
+    from TrussWorkbench.core.layouts import patch, sphere
     assert patch.sphere_patch is sphere.sphere_patch

@@ -5,7 +5,7 @@ import pytest
 from scipy.spatial import ConvexHull
 
 from TrussWorkbench.core.errors import MeshError
-from TrussWorkbench.core.projection import ReferenceSurface, closest_points_on_triangles
+from TrussWorkbench.core.mesh.projection import ReferenceSurface, closest_points_on_triangles
 
 TRI = np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.network import Curve
-from TrussWorkbench.core.redistribution import CurveSweep
+from TrussWorkbench.core.layouts.network import Curve
+from TrussWorkbench.core.solvers.redistribution import CurveSweep
 
 OMEGA = 10.0
 

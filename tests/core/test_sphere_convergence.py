@@ -23,9 +23,9 @@ from functools import lru_cache
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.operators import barycentric_areas
-from TrussWorkbench.core.sphere import sphere_patch
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.mesh.operators import barycentric_areas
+from TrussWorkbench.core.layouts.sphere import sphere_patch
 
 TAU = [0.01, 0.0025, 0.000625, 0.00015625]
 TABLES = {0.0: [3.6622e-3, 1.9804e-3, 6.9700e-4, 1.7627e-4],

@@ -5,12 +5,12 @@ given by a 9 x 5 Bezier net (the paper's net size; its coordinates are not print
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.bezier import BezierSurface, bezier_patch
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.metrics import family_statistics, member_lengths
-from TrussWorkbench.core.network import network_from_patch
-from TrussWorkbench.core.operators import face_normals
-from TrussWorkbench.core.projection import ReferenceSurface
+from TrussWorkbench.core.layouts.bezier import BezierSurface, bezier_patch
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.results.metrics import family_statistics, member_lengths
+from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.mesh.operators import face_normals
+from TrussWorkbench.core.mesh.projection import ReferenceSurface
 
 
 def roof_net():

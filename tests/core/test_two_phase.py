@@ -4,13 +4,13 @@ refined mesh, then the 11 x 6 diamond truss remeshed onto it (Table 4 lengths)."
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import chain_sides, formula_side
+from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side
 from TrussWorkbench.core.errors import SolverError
-from TrussWorkbench.core.flow import FlowSettings
-from TrussWorkbench.core.metrics import family_statistics, member_statistics
-from TrussWorkbench.core.patch import diamond_patch
-from TrussWorkbench.core.projection import ReferenceSurface
-from TrussWorkbench.core.two_phase import minimal_surface_flow, two_phase_form_finding
+from TrussWorkbench.core.solvers.flow import FlowSettings
+from TrussWorkbench.core.results.metrics import family_statistics, member_statistics
+from TrussWorkbench.core.layouts.patch import diamond_patch
+from TrussWorkbench.core.mesh.projection import ReferenceSurface
+from TrussWorkbench.core.solvers.two_phase import minimal_surface_flow, two_phase_form_finding
 
 FAMILIES = ["diagonals", "antidiagonals", "boundary"]
 

@@ -3,7 +3,7 @@ and lifted to a dome, so its members come in many distinct lengths."""
 
 import numpy as np
 
-from TrussWorkbench.core.mesh import SurfaceMesh
+from TrussWorkbench.core.mesh.surface_mesh import SurfaceMesh
 
 
 def dome(n=5, m=4, h=1000.0, rise=600.0):

@@ -297,7 +297,7 @@ def test_crash_prone_bad_input_in_a_child_process(case, build):
 
 
 def test_a_solver_failure_midway_keeps_the_last_result(doc, monkeypatch):
-    from TrussWorkbench.core import flow
+    from TrussWorkbench.core.solvers import flow
     from TrussWorkbench.core.errors import SolverError
     chain = Chain(doc)
     vertices = geometry.as_array(chain.solver.Vertices).copy()

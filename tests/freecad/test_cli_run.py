@@ -160,7 +160,7 @@ def test_run_bad_spec_exits_2(tmp_path):
 
 def test_run_static_bezier_matches_solve(tmp_path):
     """The Bezier net as a Part face remeshed by the Remesh object gives the core's result
-    (core/bezier.py) up to the two reference triangulations."""
+    (core/layouts/bezier.py) up to the two reference triangulations."""
     text = open(os.path.join(ROOT, "examples", "bezier-remesh.toml")).read()
     text = text.replace("steps = 150", "steps = 30").replace("[16, 8]", "[8, 4]") \
         .replace("length = 0.13", "length = 0.26").replace('name = "bezier-remesh"',
@@ -205,7 +205,7 @@ def write_round_mesh(path, rings=6, spokes=40):
 
 
 def test_run_and_solve_cut_a_mesh_outline_at_the_same_corners(tmp_path):
-    """One corner rule (core/loops.py) for `solve` and for the Remesh object of `run`: on a
+    """One corner rule (core/mesh/loops.py) for `solve` and for the Remesh object of `run`: on a
     smooth outline both split it into the same four equal arcs, so the boundary members and
     the inner curves come out the same (to 1e-6: the document works in mm)."""
     write_round_mesh(tmp_path / "dome.obj")

@@ -5,10 +5,10 @@ old document without the property gets it on restore."""
 import numpy as np
 
 import TrussWorkbench as tw
-from TrussWorkbench.core.boundary import chain_sides, polyline_side
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.minimal_surface import MinimalSurfaceSolver
-from TrussWorkbench.core.patch import grid_patch
+from TrussWorkbench.core.layouts.boundary import chain_sides, polyline_side
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.solvers.minimal_surface import MinimalSurfaceSolver
+from TrussWorkbench.core.layouts.patch import grid_patch
 from TrussWorkbench.geometry import as_array
 
 # the skew quadrilateral of issue 13 at 1 m: Surface Evolver's converged area 1.0514819764 m^2

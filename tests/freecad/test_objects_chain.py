@@ -4,10 +4,10 @@ geometry and the core solver run directly."""
 import numpy as np
 
 import TrussWorkbench as tw
-from TrussWorkbench.core.boundary import chain_sides, formula_side
-from TrussWorkbench.core.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.network import network_from_patch
-from TrussWorkbench.core.patch import diamond_patch
+from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side
+from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
+from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.layouts.patch import diamond_patch
 from TrussWorkbench.geometry import as_array
 
 
@@ -168,7 +168,7 @@ def test_annulus_between_two_circles(doc):
 
 
 def test_two_phase_matches_the_core_two_phase_bit_for_bit(doc, build):
-    from TrussWorkbench.core.two_phase import two_phase_form_finding
+    from TrussWorkbench.core.solvers.two_phase import two_phase_form_finding
     boundary = tw.make_boundary(doc, build.EXAMPLE2, formula_scale=1000.0)
     patch = tw.make_patch(boundary, divisions=(3, 2), pattern="diamond")
     families = ["diagonals", "antidiagonals", "boundary"]

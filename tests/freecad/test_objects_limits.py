@@ -1,5 +1,5 @@
 """The document objects refuse a problem too large before building it (issue 10): the same
-limits as the spec (core/limits.py), the constrained ranges the spec has (DivisionsU at most
+limits as the spec (core/layouts/limits.py), the constrained ranges the spec has (DivisionsU at most
 2000, Refine at most 16, Steps at most 1e6), and a saved file beyond a range is clamped on
 restore (FreeCAD saves a constrained property's value, not its range)."""
 

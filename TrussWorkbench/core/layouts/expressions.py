@@ -14,7 +14,7 @@ import warnings
 
 import numpy as np
 
-from .errors import ExpressionError
+from ..errors import ExpressionError
 
 MAX_LENGTH = 500
 MAX_DEPTH = 100

@@ -10,8 +10,8 @@ import math
 import numpy as np
 
 from . import metrics
-from .cutlist import coarse_grouping
-from .errors import SolverError
+from ...fabrication.cutlist import coarse_grouping
+from ..errors import SolverError
 
 # The paper's admissible tolerance for equal members (Example 1: "about 1 % of the truss length").
 LENGTH_TOLERANCE = 0.01

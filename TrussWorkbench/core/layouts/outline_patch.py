@@ -1,9 +1,9 @@
 """The patch of a disk of any 3 to 8 sides: a clipped diamond lattice in a polygon domain.
 
-The outline's corners in plan make the parameter polygon (core/outline_domain.py); the lattice
+The outline's corners in plan make the parameter polygon (core/layouts/outline_domain.py); the lattice
 of members ``spacing`` long (scaled by the polygon's perimeter over the outline's, so that the
 boundary nodes come about ``spacing`` apart) is laid in it with its rows along side 1 and a
-node on corner 1, and clipped at the edges (core/clipped_lattice.py).  Boundary nodes sit on
+node on corner 1, and clipped at the edges (core/layouts/clipped_lattice.py).  Boundary nodes sit on
 their side at the arclength fraction of their place on the polygon edge; inner nodes start on
 the mean-value map of the outline (``initial = "coons"``, the analogue of the Coons patch) or
 at the origin (the paper's S = 0).
@@ -17,8 +17,8 @@ import numpy as np
 
 from .boundary import DISK_SIDES, chain_sides
 from .clipped_lattice import clipped_lattice
-from .errors import MeshError
-from .mesh import SurfaceMesh
+from ..errors import MeshError
+from ..mesh.surface_mesh import SurfaceMesh
 from .network import Curve
 from .outline_domain import (MeanValueMap, check_simple_polygon, domain_polygon, outline_frame,
                              polygon_perimeter)
@@ -100,11 +100,11 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
 
 def settle_cell_splits(patch, V, network=None):
     """After form finding at positions V (n, 3): flip the members of a clipped patch that lie
-    on no curve towards fatter triangles (core/cell_flips.py) and store the faces in
+    on no curve towards fatter triangles (core/mesh/cell_flips.py) and store the faces in
     ``patch.mesh``.  Any other patch is left as it is."""
     if not getattr(patch, "clipped", False):
         return patch
-    from .cell_flips import flip_free_edges
+    from ..mesh.cell_flips import flip_free_edges
     fixed = np.zeros((0, 2), dtype=np.int64)
     if network is not None:
         fixed = np.asarray(network.nodes)[np.asarray(network.segments)]

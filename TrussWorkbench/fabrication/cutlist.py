@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import TrussError
+from ..core.errors import TrussError
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ Clipping, so that no triangle at the boundary is a sliver:
 - boundary nodes closer than MERGE h along the boundary become one (a corner first, then a moved
   lattice node, else their midpoint);
 - the points are triangulated with every lattice edge between inside nodes, every line's end
-  segment and every boundary edge as constraints (core/constrained_triangulation.py).
+  segment and every boundary edge as constraints (core/mesh/constrained_triangulation.py).
 
 Shapes: polygon (N, 2) counter-clockwise; points (n, 2); faces (m, 3) counter-clockwise.
 """
@@ -24,8 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .constrained_triangulation import constrained_triangulation
-from .errors import MeshError
+from ..mesh.constrained_triangulation import constrained_triangulation
+from ..errors import MeshError
 from .outline_domain import nearest_on_polygon, points_in_polygon
 
 CORNER_SNAP = 0.5

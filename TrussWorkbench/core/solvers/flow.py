@@ -32,10 +32,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from .errors import NetworkError, SolveCancelled, SolverError
+from ..errors import NetworkError, SolveCancelled, SolverError
 from .linsolve import FreeBlockSystem, spmm
-from .mesh import SurfaceMesh
-from .operators import cotangent_weights_from, face_geometry
+from ..mesh.surface_mesh import SurfaceMesh
+from ..mesh.operators import cotangent_weights_from, face_geometry
 from .redistribution import CurveSweep, SideGlide, segment_lengths
 
 SUBSTEP_LIMIT = 1.0     # omega * tau per explicit tangential sub-step (measured stable: 1.2)
@@ -60,7 +60,7 @@ class FlowSettings:
     length: float = None            # target member length in the caller's units
     reference_length: float = None  # caller length that becomes 1; None: largest extent
     #                                 of the boundary's bounding box (all vertices if closed)
-    minimal_surface: str = "newton"  # mode "none": "newton" (core/minimal_surface.py: Newton
+    minimal_surface: str = "newton"  # mode "none": "newton" (core/solvers/minimal_surface.py: Newton
     #                                 on the area, stops by itself) | "flow" (this flow in time)
 
 

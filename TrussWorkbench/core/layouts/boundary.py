@@ -10,7 +10,7 @@ Shapes: parameters and arclengths are (k,) float64, points (k, 3) float64.
 
 import numpy as np
 
-from .errors import BoundaryError
+from ..errors import BoundaryError
 from .expressions import compile_expression, evaluate_checked
 
 TABLE_SAMPLES = 4097          # arclength table of a formula side (odd: Richardson on pairs)
@@ -168,7 +168,7 @@ def _arclength_table(points):
 
 
 def formula_side(x, y, z, t_range=(0.0, 1.0), name="side"):
-    """A side given by three formulas in t (strings or numbers, see core/expressions.py).
+    """A side given by three formulas in t (strings or numbers, see core/layouts/expressions.py).
 
     Raises:
         ExpressionError: a formula that is not plain arithmetic in t, or not finite on the range.

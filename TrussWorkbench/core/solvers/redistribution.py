@@ -24,9 +24,9 @@ The formulas as implemented (DESIGN.md section 4, checked here):
 import numpy as np
 import scipy.sparse as sp
 
-from .errors import NetworkError
+from ..errors import NetworkError
 from .linsolve import spmm
-from .operators import cross
+from ..mesh.operators import cross
 
 
 class FlatCurves:

@@ -43,9 +43,9 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from .errors import SolveCancelled, SolverError
-from .mesh import SurfaceMesh
-from .operators import cotangent_weights, cross, laplacian_from_weights, vertex_normals
+from ..errors import SolveCancelled, SolverError
+from ..mesh.surface_mesh import SurfaceMesh
+from ..mesh.operators import cotangent_weights, cross, laplacian_from_weights, vertex_normals
 
 STATIONARITY = 1e-12    # relative Newton decrement that ends a run with tolerance 0
 ARMIJO = 1e-4           # a step must gain this fraction of the area its model predicts

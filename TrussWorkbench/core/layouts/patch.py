@@ -23,9 +23,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .boundary import chain_rings, chain_sides
-from .errors import MeshError
+from ..errors import MeshError
 from .lattices import annulus_lattice, diamond_lattice, grid_lattice
-from .mesh import SurfaceMesh
+from ..mesh.surface_mesh import SurfaceMesh
 from .network import Curve
 
 INITIAL_SHAPES = ("coons", "origin")
@@ -163,7 +163,7 @@ def coarse_vertex_map(coarse, fine, decimals=9):
 
 
 def __getattr__(attribute):
-    # sphere_patch lives in core/sphere.py (another part); re-exported lazily so that this module
+    # sphere_patch lives in core/layouts/sphere.py (another part); re-exported lazily so that this module
     # imports before that one exists.
     if attribute == "sphere_patch":
         from .sphere import sphere_patch

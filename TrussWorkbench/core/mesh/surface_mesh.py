@@ -6,7 +6,7 @@ vertex index first, sorted lexicographically.
 
 import numpy as np
 
-from .errors import MeshError
+from ..errors import MeshError
 
 
 def validate_faces(F, vertex_count, name="mesh"):

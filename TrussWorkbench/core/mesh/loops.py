@@ -7,7 +7,7 @@ spec, the FreeCAD Boundary and Remesh objects for edges and mesh features), so `
 
 import numpy as np
 
-from .errors import BoundaryError
+from ..errors import BoundaryError
 
 
 def turning_angles(loop):

@@ -4,7 +4,7 @@ Coupled flow and redistribution degrade with refinement at fixed omega and tau (
 section 4).  Splitting the two concerns removes that coupling:
 
 1. the minimal surface of the patch refined ``refine`` times: Newton's method on the discrete
-   area with the vertices on fixed lines (core/minimal_surface.py), to its stationarity test;
+   area with the vertices on fixed lines (core/solvers/minimal_surface.py), to its stationarity test;
    or, with ``settings.minimal_surface == "flow"``, the paper's mean curvature flow without
    redistribution until the normal speed of every free vertex falls below FLOW_TOLERANCE.  (A
    flowing discrete minimal surface keeps sliding its vertices tangentially, so neither the
@@ -22,12 +22,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import SolveCancelled, SolverError
+from ..errors import SolveCancelled, SolverError
 from .flow import FlowResult, FlowSettings, FlowSolver
 from .minimal_surface import MinimalSurfaceSolver
-from .network import network_from_patch
-from .operators import vertex_normals
-from .projection import ReferenceSurface
+from ..layouts.network import network_from_patch
+from ..mesh.operators import vertex_normals
+from ..mesh.projection import ReferenceSurface
 
 FLOW_TOLERANCE = 1e-5       # normal speed (unit-size geometry) that ends a fine flow
 FLOW_STEPS = 2000           # time steps of a fine flow at most

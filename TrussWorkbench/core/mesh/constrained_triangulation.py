@@ -11,7 +11,7 @@ Shapes: points (n, 2), constraints (c, 2) vertex ids, faces (m, 3) counter-clock
 import numpy as np
 from scipy.spatial import Delaunay
 
-from .errors import MeshError
+from ..errors import MeshError
 
 MAX_FLIP_ROUNDS = 10000
 

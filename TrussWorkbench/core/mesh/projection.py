@@ -15,7 +15,7 @@ covers every triangle (brute force).  Everything is vectorized over (points x ca
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .errors import MeshError
+from ..errors import MeshError
 
 _INITIAL_CANDIDATES = 16
 _CHUNK_PAIRS = 1 << 18

@@ -18,7 +18,7 @@ import scipy.sparse as sp
 from scipy.linalg import lapack
 from scipy.sparse.linalg import splu
 
-from .errors import SolverError
+from ..errors import SolverError
 
 DENSE_LIMIT = 0      # "auto" never picks dense: see the module docstring
 CG_RTOL = 1e-12      # relative residual per column

@@ -12,7 +12,7 @@ Shapes: domain points (k, 2), space points (k, 3), corners (N, 2).
 
 import numpy as np
 
-from .errors import BoundaryError
+from ..errors import BoundaryError
 
 SAMPLES_PER_SIDE = 64
 

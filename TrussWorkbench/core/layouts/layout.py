@@ -2,13 +2,13 @@
 
 Two layouts share one entry point, :func:`layout_patch`:
 
-- the structured patches of core/patch.py (a four-sided disk's grid or diamond lattice, an
+- the structured patches of core/layouts/patch.py (a four-sided disk's grid or diamond lattice, an
   annulus), sized by ``divisions = (n, m)`` or by ``spacing = L`` through
   :func:`divisions_for_spacing`;
-- the clipped diamond lattice of core/outline_patch.py for a disk of 3 to 8 sides (or a
+- the clipped diamond lattice of core/layouts/outline_patch.py for a disk of 3 to 8 sides (or a
   four-sided disk when ``lattice = "clipped"`` is asked), sized by ``spacing`` alone.  Its
   ``divisions`` are ``(k, k)``: the lattice at spacing / k, which is how the two-phase method
-  (core/two_phase.py, it multiplies divisions by ``refine``) gets its finer mesh of the same
+  (core/solvers/two_phase.py, it multiplies divisions by ``refine``) gets its finer mesh of the same
   domain.
 
 Lengths are in the sides' units.
@@ -16,7 +16,7 @@ Lengths are in the sides' units.
 
 import numpy as np
 
-from .errors import MeshError
+from ..errors import MeshError
 
 LATTICES = ("structured", "clipped")
 MIN_SIDES, MAX_SIDES = 3, 8
@@ -84,7 +84,7 @@ def resolve_divisions(sides, topology, pattern, divisions=None, spacing=None, la
 
 
 def size_divisions(sides, topology, pattern, divisions, spacing=None, lattice=None):
-    """(n, m) cells for the size check (core/limits.py) of a layout: the structured patch's
+    """(n, m) cells for the size check (core/layouts/limits.py) of a layout: the structured patch's
     own, or for the clipped lattice the cells of ``spacing`` over the outline's two largest
     extents (an upper bound: the lattice fills only the outline)."""
     if not uses_clipped_lattice(topology, len(sides), lattice):

@@ -14,8 +14,8 @@ meridian's (eq. 8).
 
 import numpy as np
 
-from .errors import MeshError
-from .mesh import SurfaceMesh
+from ..errors import MeshError
+from ..mesh.surface_mesh import SurfaceMesh
 from .network import Curve
 from .patch import Patch
 

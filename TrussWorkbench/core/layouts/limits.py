@@ -15,7 +15,7 @@ with one line naming the keys and the largest divisions that fit.
 
 import math
 
-from .errors import TrussError
+from ..errors import TrussError
 
 MAX_VERTICES = 500_000
 MAX_HOURS = 24.0

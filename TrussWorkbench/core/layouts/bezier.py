@@ -14,9 +14,9 @@ import numpy as np
 from scipy.special import comb
 
 from .boundary import MAX_COORDINATE, Side, polyline_side
-from .errors import SpecError
+from ..errors import SpecError
 from .lattices import diamond_lattice, grid_lattice
-from .mesh import SurfaceMesh
+from ..mesh.surface_mesh import SurfaceMesh
 from .network import Curve
 from .patch import Patch
 
@@ -144,7 +144,7 @@ def bezier_patch(surface, divisions, pattern="grid", refine=8, name="bezier",
                  sides="reference"):
     """The truss patch of a Bezier surface and its reference triangulation.
 
-    The truss uses the shared lattices (core/lattices.py, the conventions of core/patch.py:
+    The truss uses the shared lattices (core/layouts/lattices.py, the conventions of core/layouts/patch.py:
     side 0 is u = 0 with v rising, side 1 is v = 1, side 2 is u = 1, side 3 is v = 0), its
     vertices on the Bezier surface at their (u, v).  The reference is a uniform grid whose
     parameter step divides the lattice's ``refine`` times, so every truss vertex is a
@@ -204,7 +204,7 @@ def bezier_patch(surface, divisions, pattern="grid", refine=8, name="bezier",
                          for c, closed, side in curves]
                 for family, curves in families_ij.items()}
     # boundary vertices: side and arclength knot of their reference vertex (a corner belongs
-    # to the side that starts there, as in core/patch.py)
+    # to the side that starts there, as in core/layouts/patch.py)
     position_on_side = [J, I, B - J, A - I]
     on_side = [I == 0, J == B, I == A, J == 0]
     vertex_side = np.full(count, -1, dtype=np.int64)

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import NetworkError
+from ..errors import NetworkError
 
 PARALLEL_COSINE = 0.999
 
@@ -35,7 +35,7 @@ class Curve:
         side: index of the boundary side it lies on, -1 for an inner curve.
         end_ratio: first segment / last segment at rest of a prescribed curve (eq. 31 holds
             them equal: 1); a clipped lattice's curve keeps the ratio of its layout so that
-            its ends do not shear the lattice (core/outline_patch.py).
+            its ends do not shear the lattice (core/layouts/outline_patch.py).
     """
 
     vertices: np.ndarray

@@ -7,8 +7,8 @@ A network is a ``CurveNetwork``: its flat arrays ``nodes`` (N,), ``offsets`` (c+
 
 import numpy as np
 
-from .cutlist import group_lengths
-from .operators import barycentric_areas, cotangent_laplacian, total_area
+from ...fabrication.cutlist import group_lengths
+from ..mesh.operators import barycentric_areas, cotangent_laplacian, total_area
 
 # --------------------------------------------------------------------------- members
 
