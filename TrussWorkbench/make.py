@@ -18,6 +18,8 @@ from .freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 
+from .core import catalog  # noqa: E402
+from .core.catalog import PATTERNS, TRUSS_DEFAULTS  # noqa: E402
 from .core.errors import TrussError  # noqa: E402
 from .objects.base import set_inputs  # noqa: E402
 
@@ -118,9 +120,9 @@ def make_network(patch, families=None, name="CurveNetwork"):
     spec uses for the patch's pattern (grid: rows, columns, boundary; diamond: diagonals,
     antidiagonals, boundary; annulus: rings, meridians)."""
     from .objects.network import CurveNetwork
-    from .spec import DEFAULT_FAMILIES
     if families is None:
-        families = DEFAULT_FAMILIES.get(patch.Pattern, ("boundary",))
+        families = PATTERNS.get(patch.Pattern, f"make_network: {patch.Label}.Pattern"
+                                ).default_families
     obj = patch.Document.addObject("Part::FeaturePython", name)
     CurveNetwork(obj)
     obj.Patch = patch
@@ -130,9 +132,9 @@ def make_network(patch, families=None, name="CurveNetwork"):
 
 
 def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
-                      time_step=6.25e-3, steps=800, tolerance=0.0, method="coupled",
-                      model="mean-curvature", refine=4, name="FormFinding",
-                      minimal_surface="newton"):
+                      time_step=catalog.TIME_STEP, steps=catalog.STEPS, tolerance=0.0,
+                      method=catalog.METHODS.default, model=catalog.MODELS.default, refine=4,
+                      name="FormFinding", minimal_surface=catalog.MINIMAL_SURFACES.default):
     """The solver on a Patch (and CurveNetwork): mode none | uniform | length (length in mm),
     model mean-curvature | static, method coupled | two-phase.  The default mode is length when
     a length is given, uniform with a network, none without.  minimal_surface newton | flow:
@@ -156,7 +158,7 @@ def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
 
 
 def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode="uniform",
-                length=None, omega=100.0, time_step=6.25e-3, steps=200, tolerance=0.0,
+                length=None, omega=100.0, time_step=catalog.TIME_STEP, steps=200, tolerance=0.0,
                 reference_divisions=64, name="Remesh"):
     """Static remeshing of an existing surface: ``source`` a Part object with one face, a pair
     (object, "FaceN"), or a Mesh object."""
@@ -166,12 +168,12 @@ def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode=
     if mode == "length" and not length:
         raise TrussError("make_remesh: mode length needs length= (the target member length "
                          "in mm)")
+    PATTERNS.check(pattern, "make_remesh: pattern", allowed=PATTERNS.where(static=True))
     obj = target.Document.addObject("Mesh::FeaturePython", name)
     Remesh(obj)
     obj.Source = (target, [subs] if isinstance(subs, str) else list(subs)) if subs else target
     if families is None:
-        families = ["rows", "columns", "boundary"] if pattern == "grid" else \
-            ["diagonals", "antidiagonals", "boundary"]
+        families = PATTERNS[pattern].default_families
     obj.Families = [str(f) for f in families]
     set_inputs(obj, "make_remesh", [
         ("Pattern", "pattern", pattern), ("DivisionsU", "divisions[0]", divisions[0]),
@@ -182,8 +184,9 @@ def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode=
     return obj
 
 
-def make_truss(surface, profile="tube", diameter=20.0, wall=2.0, node_diameter=50.0,
-               group_tolerance=0.5, nodes=True, name="Truss"):
+def make_truss(surface, profile=catalog.PROFILES.default, diameter=TRUSS_DEFAULTS.diameter,
+               wall=TRUSS_DEFAULTS.wall, node_diameter=TRUSS_DEFAULTS.node_diameter,
+               group_tolerance=TRUSS_DEFAULTS.group_tolerance, nodes=True, name="Truss"):
     """Member and node solids on the edges and vertices of a FormFinding/Remesh/Mesh object."""
     from .objects.truss import Truss
     obj = surface.Document.addObject("Part::FeaturePython", name)

@@ -14,6 +14,7 @@ import signal
 
 import numpy as np
 
+from .core.catalog import PATTERNS
 from .core.errors import SolveCancelled, SolverError, TrussError
 from .freecad_path import ensure_freecad
 
@@ -112,7 +113,7 @@ def build_document(doc, spec):
 
 
 def _reference_divisions(spec):
-    per_division = 2 if spec.mesh.pattern == "diamond" else 1
+    per_division = PATTERNS[spec.mesh.pattern].steps_per_division
     return int(max(16, min(512, spec.surface.samples * per_division * max(spec.mesh.divisions))))
 
 

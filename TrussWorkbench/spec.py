@@ -38,33 +38,19 @@ import stat
 import tomllib
 from dataclasses import dataclass
 
+from .core import catalog
+from .core.catalog import (INITIALS, METHODS, MINIMAL_SURFACES, MM_PER_UNIT, MODELS, MODES,
+                           PATTERNS, PROFILES, TOPOLOGIES, TRUSS_DEFAULTS, patterns_for)
 from .core.errors import SpecError, TrussError
 from .core.layouts.limits import check_problem_size
 from .economy.spec_table import economy_spec
 from .spec_layout import check_layout_pattern, check_side_count, layout_keys
 
-UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
-TOPOLOGIES = ("disk", "annulus")
-PATTERNS = {"disk": ("grid", "diamond"), "annulus": ("annulus",)}
-FAMILIES = {"grid": ("rows", "columns", "diagonals", "boundary"),
-            "diamond": ("diagonals", "antidiagonals", "boundary"),
-            "annulus": ("rings", "meridians", "boundary")}
-DEFAULT_FAMILIES = {"grid": ("rows", "columns", "boundary"),
-                    "diamond": ("diagonals", "antidiagonals", "boundary"),
-                    "annulus": ("rings", "meridians")}
-INITIALS = ("coons", "origin")
-MODELS = ("mean-curvature", "static")
-METHODS = ("coupled", "two-phase")
-MODES = ("none", "uniform", "length")
-PROFILES = ("tube", "rod")
+# The choices (names, defaults, families per pattern) are core/catalog.py's.
 MESH_FILES = (".obj", ".off", ".ply", ".stl")
 STEP_FILES = (".step", ".stp")
 MAX_DIVISIONS = 2000
 MAX_SPEC_BYTES = 10_000_000       # a spec is text; meshes are read from surface.file
-MAX_TIME_STEP = 1.0
-MIN_TIME_STEP = 1e-9
-# Truss defaults are physical sizes (mm), converted to the spec's units.
-TRUSS_DEFAULTS_MM = {"diameter": 20.0, "wall": 2.0, "node_diameter": 50.0, "group_tolerance": 0.5}
 
 TOP_KEYS = ("name", "description", "units", "boundary", "mesh", "surface", "flow",
             "redistribution", "truss", "analysis", "economy")
@@ -176,7 +162,7 @@ class Spec:
 
     @property
     def mm_per_unit(self):
-        return UNITS[self.units]
+        return MM_PER_UNIT[self.units]
 
 
 _REQUIRED = object()
@@ -323,7 +309,7 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail(f"name must be letters, digits, '_', '-' or '.' (it names the output files), "
                  f"got {name!r}")
     description = top.string("description", "")
-    units = top.choice("units", tuple(UNITS), "mm")
+    units = top.choice("units", catalog.UNITS.names, catalog.UNITS.default)
     flow = _flow(top.table_of("flow") or {}, where)
     surface_table, boundary_table = top.table_of("surface"), top.table_of("boundary")
     boundary = surface = None
@@ -357,7 +343,7 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail('flow.minimal_surface chooses how mode "none" and the two-phase method\'s '
                  'first phase find the minimal surface; remove it (the coupled flow is the '
                  'paper\'s)')
-    truss = _truss(top.table_of("truss") or {}, where, UNITS[units])
+    truss = _truss(top.table_of("truss") or {}, where, MM_PER_UNIT[units])
     try:
         if mesh.divisions is not None:   # a spacing: core/pipeline.py checks once it has sides
             check_problem_size(mesh.divisions, mesh.pattern, flow.steps,
@@ -375,30 +361,31 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
 
 def _flow(table, where):
     r = _Reader(table, "flow", where, FLOW_KEYS)
-    model = r.choice("model", MODELS, "mean-curvature")
-    method = r.choice("method", METHODS, "coupled")
+    model = r.choice("model", MODELS.names, MODELS.default)
+    method = r.choice("method", METHODS.names, METHODS.default)
     if method == "two-phase" and model == "static":
         r.fail('flow.method = "two-phase" runs a flow first; a static model has none: use '
                'method = "coupled"')
     if r.has("refine") and method != "two-phase":
         r.fail('flow.refine is only used with flow.method = "two-phase"; remove it')
     refine = r.integer("refine", 4, minimum=2, maximum=16)
-    time_step = r.number("time_step", 6.25e-3, positive=True)
-    if time_step < MIN_TIME_STEP:   # the FreeCAD TimeStep property's floor: run and solve agree
-        r.fail(f"flow.time_step must be at least {MIN_TIME_STEP:g}, got {time_step!r}; the "
-               "paper uses 6.25e-3 (it is dimensionless)")
-    if time_step > MAX_TIME_STEP:
+    time_step = r.number("time_step", catalog.TIME_STEP, positive=True)
+    if time_step < catalog.MIN_TIME_STEP:   # the TimeStep property's floor: run and solve agree
+        r.fail(f"flow.time_step must be at least {catalog.MIN_TIME_STEP:g}, got {time_step!r}; "
+               "the paper uses 6.25e-3 (it is dimensionless)")
+    if time_step > catalog.MAX_TIME_STEP:
         r.fail(f"flow.time_step is dimensionless (geometry scaled to unit size) and must be at "
-               f"most {MAX_TIME_STEP}, got {time_step!r}; the paper uses 6.25e-3")
-    steps = r.integer("steps", 800, maximum=1_000_000)
+               f"most {catalog.MAX_TIME_STEP}, got {time_step!r}; the paper uses 6.25e-3")
+    steps = r.integer("steps", catalog.STEPS, maximum=1_000_000)
     tolerance = r.number("tolerance", 0.0, minimum=0.0, maximum=0.5)
-    minimal_surface = r.choice("minimal_surface", ("newton", "flow"), "newton")
+    minimal_surface = r.choice("minimal_surface", MINIMAL_SURFACES.names,
+                               MINIMAL_SURFACES.default)
     return FlowSpec(model, method, refine, time_step, steps, tolerance, minimal_surface)
 
 
 def _boundary(table, where):
     r = _Reader(table, "boundary", where, BOUNDARY_KEYS)
-    topology = r.choice("topology", TOPOLOGIES, "disk")
+    topology = r.choice("topology", TOPOLOGIES.names, TOPOLOGIES.default)
     tolerance = r.number("tolerance", None, positive=True)
     raw = r.raw("sides", _REQUIRED)
     if not isinstance(raw, list) or not all(isinstance(s, dict) for s in raw):
@@ -454,10 +441,10 @@ def _mesh(table, where, topology, side_count=4, static=False):
     r = _Reader(table, "mesh", where, MESH_KEYS)
     divisions, spacing, lattice, clipped = layout_keys(r, topology, side_count, static,
                                                        MAX_DIVISIONS, _REQUIRED)
-    patterns = PATTERNS[topology]
+    patterns = patterns_for(topology)
     pattern = r.choice("pattern", patterns, patterns[0])
     check_layout_pattern(r, clipped, side_count, pattern)
-    initial = r.choice("initial", INITIALS, "coons")
+    initial = r.choice("initial", INITIALS.names, INITIALS.default)
     return MeshSpec(divisions, pattern, initial, spacing, lattice)
 
 
@@ -491,7 +478,7 @@ def _surface(table, where, folder):
 
 def _redistribution(table, where, pattern):
     r = _Reader(table, "redistribution", where, REDISTRIBUTION_KEYS)
-    mode = r.choice("mode", MODES, "none")
+    mode = r.choice("mode", MODES.names, MODES.default)
     if mode == "none":
         for key in ("omega", "length"):
             if r.has(key):
@@ -505,8 +492,8 @@ def _redistribution(table, where, pattern):
                'remove it')
     else:
         length = None
-    allowed = FAMILIES[pattern]
-    families = r.raw("families", list(DEFAULT_FAMILIES[pattern]))
+    allowed = PATTERNS[pattern].families
+    families = r.raw("families", list(PATTERNS[pattern].default_families))
     if not isinstance(families, list) or not all(isinstance(f, str) for f in families):
         r.fail(f"redistribution.families must be a list of names, got {families!r}")
     for family in families:
@@ -522,8 +509,8 @@ def _redistribution(table, where, pattern):
 
 def _truss(table, where, mm_per_unit):
     r = _Reader(table, "truss", where, TRUSS_KEYS)
-    defaults = {key: value / mm_per_unit for key, value in TRUSS_DEFAULTS_MM.items()}
-    profile = r.choice("profile", PROFILES, "tube")
+    defaults = {key: value / mm_per_unit for key, value in TRUSS_DEFAULTS.as_dict().items()}
+    profile = r.choice("profile", PROFILES.names, PROFILES.default)
     diameter = r.number("diameter", defaults["diameter"], positive=True)
     wall = None
     if profile == "tube":
@@ -536,7 +523,7 @@ def _truss(table, where, mm_per_unit):
     from .fabrication.members import check_sizes
     try:
         check_sizes(profile, diameter, wall, node_diameter, mm_per_unit,
-                    next(u for u, k in UNITS.items() if k == mm_per_unit))
+                    next(u for u, k in MM_PER_UNIT.items() if k == mm_per_unit))
     except TrussError as error:
         r.fail(str(error))
     group_tolerance = r.number("group_tolerance", defaults["group_tolerance"], positive=True)

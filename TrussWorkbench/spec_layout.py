@@ -5,15 +5,15 @@ structured patches); a disk that is not four-sided, or ``lattice = "clipped"``, 
 the clipped diamond lattice and needs the spacing and the diamond pattern.
 """
 
+from .core.catalog import LATTICES, PATTERNS
 from .core.layouts.boundary import DISK_SIDES
-from .core.layouts.layout import LATTICES
 
 
 def layout_keys(reader, topology, side_count, static, max_divisions, required):
     """(divisions or None, spacing or None, lattice or None, clipped) of a [mesh] table;
     ``reader`` is spec.py's _Reader of that table (its ``fail`` raises the SpecError),
     ``required`` its marker of a required key."""
-    lattice = reader.choice("lattice", LATTICES, None) if reader.has("lattice") else None
+    lattice = reader.choice("lattice", LATTICES.names, None) if reader.has("lattice") else None
     clipped = topology == "disk" and (side_count != 4 or lattice == "clipped")
     if reader.has("spacing") and reader.has("divisions"):
         reader.fail("mesh: give either mesh.divisions = [n, m] or mesh.spacing = L (the member "
@@ -47,6 +47,8 @@ def check_side_count(reader, topology, count):
 
 
 def check_layout_pattern(reader, clipped, side_count, pattern):
-    if clipped and pattern != "diamond":
+    clipped_patterns = PATTERNS.where(clipped=True)
+    if clipped and pattern not in clipped_patterns:
         reader.fail(f'mesh.pattern: a disk of {side_count} sides (or lattice = "clipped") takes '
-                    'the diamond lattice; set pattern = "diamond"')
+                    f"the {' or '.join(clipped_patterns)} lattice; set pattern = "
+                    f'"{clipped_patterns[0]}"')

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from ..core import catalog
 from ..core.errors import TrussError
 from . import calculix
 from .design import member_checks
@@ -19,8 +20,7 @@ from .frame import JOINTS, FrameSolver
 from .loads import total_loads
 from .materials import material as make_material
 
-SUPPORTS = ("fixed", "pinned")
-SOLVERS = ("frame", "calculix")
+SUPPORTS, SOLVERS = catalog.SUPPORTS.names, catalog.SOLVERS.names   # declared in the catalog
 
 
 @dataclass(frozen=True)

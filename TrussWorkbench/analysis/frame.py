@@ -18,9 +18,10 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 from scipy.sparse.linalg import eigsh, splu
 
+from ..core import catalog
 from ..core.errors import TrussError
 
-JOINTS = ("rigid", "pinned")
+JOINTS = catalog.JOINTS.names          # declared in core/catalog.py
 # Softest/stiffest eigenvalue of a pinned truss's free stiffness: below MECHANISM it is one
 # (round-off of a singular matrix), below NEAR_MECHANISM nearly one.  Measured: the demo 1.6e-6
 # (pinned deflection 40x the rigid one), a 24 x 24 paraboloid grid of rise/span 0.2 7e-5

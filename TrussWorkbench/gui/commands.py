@@ -12,6 +12,7 @@ from FreeCAD import Qt
 
 QT_TRANSLATE_NOOP = Qt.QT_TRANSLATE_NOOP
 
+from ..core.catalog import PATTERNS
 from . import reporting
 from .resources import icon_path
 from .selection import (boundary_inputs, form_finding_inputs, kind, ref, remesh_source,
@@ -127,8 +128,7 @@ def _patch_macro(boundary):
 
 
 def _network_macro(patch):
-    from ..spec import DEFAULT_FAMILIES
-    families = list(DEFAULT_FAMILIES.get(patch.Pattern, patch.Families))
+    families = list(PATTERNS[patch.Pattern].default_families)
     return [f"tw.make_network({ref(patch)}, families={families!r})", RECOMPUTE]
 
 

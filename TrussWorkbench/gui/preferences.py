@@ -8,15 +8,17 @@ are then) and whether a failed command shows a dialog.  Headless scripts pass th
 
 import FreeCAD
 
+from ..core.catalog import PROFILES as PROFILE_CHOICES, TRUSS_DEFAULTS
+
 PARAMETER_PATH = "User parameter:BaseApp/Preferences/Mod/TrussWorkbench"
-PROFILES = ["tube", "rod"]          # the order of the page's combo box (stored as its index)
+PROFILES = list(PROFILE_CHOICES.names)   # the page's combo box order (stored as its index)
 
 # name: (kind, default); the names are the page widgets' prefEntry
 DEFAULTS = {
     "Profile": ("int", 0),
-    "Diameter": ("float", 20.0),
-    "Wall": ("float", 2.0),
-    "NodeDiameter": ("float", 50.0),
+    "Diameter": ("float", TRUSS_DEFAULTS.diameter),
+    "Wall": ("float", TRUSS_DEFAULTS.wall),
+    "NodeDiameter": ("float", TRUSS_DEFAULTS.node_diameter),
     "Tolerance": ("float", 0.0),
     "ShowDialogs": ("bool", True),
 }

@@ -16,6 +16,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
+from ..core.catalog import PATTERNS
 from .qt_compat import enum_value, is_button, standard_buttons
 from .resources import ui_path
 from .selection import kind
@@ -218,10 +219,9 @@ class ParameterPanel:
 
     def _pattern_changed(self, _index):
         """A Remesh's families follow its pattern: offer the new pattern's, check its default."""
-        from ..spec import DEFAULT_FAMILIES, FAMILIES
-        pattern = self.fields["Pattern"].currentText()
-        _fill_checklist(self.fields["Families"], FAMILIES.get(pattern, ()),
-                        DEFAULT_FAMILIES.get(pattern, ()))
+        pattern = PATTERNS.rows.get(self.fields["Pattern"].currentText())
+        _fill_checklist(self.fields["Families"], pattern.families if pattern else (),
+                        pattern.default_families if pattern else ())
 
     def values(self):
         """The widgets' values by property name (lengths in mm, as floats)."""
@@ -402,8 +402,7 @@ def _choices_of(obj, name):
     if name != "Families":
         return None
     if kind(obj) == "Remesh":
-        from ..spec import FAMILIES
-        offered = list(FAMILIES.get(obj.Pattern, ()))
+        offered = list(PATTERNS[obj.Pattern].families)
     else:
         offered = list(getattr(getattr(obj, "Patch", None), "Families", []) or [])
     return offered + [family for family in obj.Families if family not in offered] or None

@@ -17,6 +17,7 @@ import numpy as np
 from .. import geometry
 from ..core.layouts.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings, chain_sides,
                              formula_side, polyline_side)
+from ..core.catalog import QT_TRANSLATE_NOOP, TOPOLOGIES
 from ..core.errors import BoundaryError
 from ..core.mesh.loops import sharpest_corners, split_loop, turning_angles
 from ..core.pipeline import _snapped, snap_loop
@@ -34,40 +35,60 @@ class Boundary(BaseProxy):
     def properties(self):
         return super().properties() + [
             Prop("App::PropertyLinkSubList", "Links", "Inputs",
-                 "Sketches, Draft wires, Part edges or sub-edges forming the boundary"),
+                 QT_TRANSLATE_NOOP("App::Property", "Sketches, Draft wires, Part edges or "
+                                                    "sub-edges forming the boundary")),
             Prop("App::PropertyStringList", "FormulaX", "Inputs",
-                 "x(t) of each formula side (plain arithmetic in t: + - * / ^, sin, cos, pi, ...)"),
-            Prop("App::PropertyStringList", "FormulaY", "Inputs", "y(t) of each formula side"),
-            Prop("App::PropertyStringList", "FormulaZ", "Inputs", "z(t) of each formula side"),
+                 QT_TRANSLATE_NOOP("App::Property", "x(t) of each formula side (plain arithmetic "
+                                                    "in t: + - * / ^, sin, cos, pi, ...)")),
+            Prop("App::PropertyStringList", "FormulaY", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "y(t) of each formula side")),
+            Prop("App::PropertyStringList", "FormulaZ", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "z(t) of each formula side")),
             Prop("App::PropertyFloatList", "FormulaRange", "Inputs",
-                 "Parameter range of each formula side: start, end, start, end, ..."),
+                 QT_TRANSLATE_NOOP("App::Property", "Parameter range of each formula side: start, "
+                                                    "end, start, end, ...")),
             Prop("App::PropertyFloat", "FormulaScale", "Inputs",
-                 "Millimetres per formula unit (1000 when the formulas are in metres)", 1.0),
-            Prop("App::PropertyEnumeration", "Topology", "Inputs",
-                 "disk: one loop of 3 to 8 sides; annulus: two closed rings", ["disk", "annulus"]),
+                 QT_TRANSLATE_NOOP("App::Property", "Millimetres per formula unit (1000 when the "
+                                                    "formulas are in metres)"), 1.0),
+            Prop("App::PropertyEnumeration", "Topology", "Inputs", TOPOLOGIES.tooltip(),
+                 list(TOPOLOGIES.names)),
             Prop("App::PropertyIntegerList", "Corners", "Inputs",
-                 "Corner vertices (0-based, in loop order, 0 = the first linked edge's start) "
-                 "where one closed loop is split into 3 to 8 sides; empty: its sharp turns"),
+                 QT_TRANSLATE_NOOP("App::Property", "Corner vertices (0-based, in loop order, 0 = "
+                                                    "the first linked edge's start) where one "
+                                                    "closed loop is split into 3 to 8 sides; "
+                                                    "empty: its sharp turns")),
             Prop("App::PropertyInteger", "Sides", "Inputs",
-                 "Sides to split one closed loop into at its sharpest turns (3 to 8; 0: one "
-                 "side per sharp turn, four equal arcs for a smooth loop)", 0),
+                 QT_TRANSLATE_NOOP("App::Property", "Sides to split one closed loop into at its "
+                                                    "sharpest turns (3 to 8; 0: one side per "
+                                                    "sharp turn, four equal arcs for a smooth "
+                                                    "loop)"), 0),
             Prop("App::PropertyInteger", "FirstSide", "Inputs",
-                 "Which side is side 1 (0-based: linked pieces first, then formula sides)", 0),
+                 QT_TRANSLATE_NOOP("App::Property", "Which side is side 1 (0-based: linked pieces "
+                                                    "first, then formula sides)"), 0),
             Prop("App::PropertyLength", "Tolerance", "Inputs",
-                 "Largest gap between joined ends; 0: 1e-6 of the boundary's size", 0.0),
+                 QT_TRANSLATE_NOOP("App::Property", "Largest gap between joined ends; 0: 1e-6 of "
+                                                    "the boundary's size"), 0.0),
             Prop("App::PropertyLength", "Deflection", "Inputs",
-                 "Largest distance between an edge and its sampled polyline; 0: automatic", 0.0),
+                 QT_TRANSLATE_NOOP("App::Property", "Largest distance between an edge and its "
+                                                    "sampled polyline; 0: automatic"), 0.0),
             Prop("App::PropertyVectorList", "SidePoints", RESULTS,
-                 "Sampled points of the polyline sides, concatenated (document coordinates)"),
+                 QT_TRANSLATE_NOOP("App::Property", "Sampled points of the polyline sides, "
+                                                    "concatenated (document coordinates)")),
             Prop("App::PropertyIntegerList", "SideOffsets", RESULTS,
-                 "Start of each polyline side in SidePoints, then the end"),
+                 QT_TRANSLATE_NOOP("App::Property", "Start of each polyline side in SidePoints, "
+                                                    "then the end")),
             Prop("App::PropertyStringList", "SideKinds", RESULTS,
-                 "For each side in order: 'points k' (k-th polyline) or 'formula k'"),
-            Prop("App::PropertyStringList", "SideNames", RESULTS, "Where each side came from"),
-            Prop("App::PropertyInteger", "SideCount", RESULTS, "Number of sides (rings)"),
-            Prop("App::PropertyLength", "BoundaryLength", RESULTS, "Total length of the loop(s)"),
+                 QT_TRANSLATE_NOOP("App::Property", "For each side in order: 'points k' (k-th "
+                                                    "polyline) or 'formula k'")),
+            Prop("App::PropertyStringList", "SideNames", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Where each side came from")),
+            Prop("App::PropertyInteger", "SideCount", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Number of sides (rings)")),
+            Prop("App::PropertyLength", "BoundaryLength", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Total length of the loop(s)")),
             Prop("App::PropertyVectorList", "CornerPoints", RESULTS,
-                 "The corners between the sides, in loop order"),
+                 QT_TRANSLATE_NOOP("App::Property", "The corners between the sides, in loop order"),
+                 ),
         ]
 
     def compute(self, obj):

@@ -11,6 +11,7 @@ sets ``set_progress_handler`` and calls ``request_cancel``; a cancelled run leav
 result untouched.
 """
 
+from ..core.catalog import METHODS, MINIMAL_SURFACES, MODELS, QT_TRANSLATE_NOOP
 from ..core.errors import SolverError
 from ..core.layouts.limits import check_problem_size
 from ..core.layouts.outline_patch import settle_cell_splits
@@ -22,9 +23,6 @@ from . import solving
 from .solving import request_cancel, set_progress_handler  # noqa: F401  (the GUI's hooks)
 
 TYPE = "TrussFormFinding"
-MODELS = ["mean-curvature", "static"]
-METHODS = ["coupled", "two-phase"]
-MINIMAL_SURFACES = ["newton", "flow"]
 
 
 class FormFinding(BaseProxy):
@@ -32,28 +30,29 @@ class FormFinding(BaseProxy):
 
     def properties(self):
         return super().properties() + [
-            Prop("App::PropertyLink", "Patch", "Inputs", "The Patch to evolve"),
+            Prop("App::PropertyLink", "Patch", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "The Patch to evolve")),
             Prop("App::PropertyLink", "Network", "Inputs",
-                 "The CurveNetwork to redistribute along (none needed for mode none)"),
+                 QT_TRANSLATE_NOOP("App::Property", "The CurveNetwork to redistribute along (none "
+                                                    "needed for mode none)")),
             Prop("App::PropertyEnumeration", "Model", "Solver",
-                 "mean-curvature: the flow; static: remesh onto the refined flow's surface",
-                 MODELS),
-            Prop("App::PropertyEnumeration", "Method", "Solver",
-                 "coupled: flow and redistribution together (the paper); two-phase: flow on a "
-                 "refined patch, then static remeshing onto it", METHODS),
+                 MODELS.tooltip() + " (on a FormFinding: onto the refined flow's surface)",
+                 list(MODELS.names)),
+            Prop("App::PropertyEnumeration", "Method", "Solver", METHODS.tooltip(),
+                 list(METHODS.names)),
             Prop("App::PropertyIntegerConstraint", "Refine", "Solver",
-                 "Refinement of the flow phase (two-phase, static)", (4, 1, 16, 1)),
+                 QT_TRANSLATE_NOOP("App::Property", "Refinement of the flow phase (two-phase, "
+                                                    "static)"), (4, 1, 16, 1)),
             Prop("App::PropertyEnumeration", "MinimalSurface", "Solver",
-                 "Mode none and the two-phase method's first phase: newton (Newton on the "
-                 "area, stops by itself) or flow (the paper's mean curvature flow in time)",
-                 MINIMAL_SURFACES),
+                 MINIMAL_SURFACES.tooltip("Mode none and the two-phase method's first phase: "),
+                 list(MINIMAL_SURFACES.names)),
         ] + solving.solver_properties({"Mode": "length", "Omega": 800.0}) + \
             solving.result_properties()
 
     def compute(self, obj):
         patch_obj = check_type(obj, require_link(obj, "Patch", "Patch"), (PATCH_TYPE,), "Patch")
         settings = solving.settings_of(obj, "mean-curvature")
-        settings.minimal_surface = str(getattr(obj, "MinimalSurface", "newton"))
+        settings.minimal_surface = str(getattr(obj, "MinimalSurface", MINIMAL_SURFACES.default))
         patch, network = _patch_and_network(obj, patch_obj, settings)
         two_phase = obj.Method == "two-phase" or obj.Model == "static"
         key = solving.patch_fingerprint(patch, network, settings, obj.Model, obj.Method,

@@ -6,6 +6,7 @@ parallel tangents, ...); its Shape shows the curves as polylines on the patch's 
 
 import numpy as np
 
+from ..core.catalog import QT_TRANSLATE_NOOP
 from ..core.layouts.network import network_from_patch
 from .. import geometry
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
@@ -19,13 +20,18 @@ class CurveNetwork(BaseProxy):
 
     def properties(self):
         return super().properties() + [
-            Prop("App::PropertyLink", "Patch", "Inputs", "The Patch whose curve families to use"),
+            Prop("App::PropertyLink", "Patch", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "The Patch whose curve families to use")),
             Prop("App::PropertyStringList", "Families", "Inputs",
-                 "Families to redistribute along: rows, columns, diagonals, antidiagonals, "
-                 "boundary (grid/diamond); rings, meridians, boundary (annulus)"),
-            Prop("App::PropertyInteger", "CurveCount", RESULTS, "Curves in the network"),
+                 QT_TRANSLATE_NOOP("App::Property", "Families to redistribute along: rows, "
+                                                    "columns, diagonals, antidiagonals, boundary "
+                                                    "(grid/diamond); rings, meridians, boundary "
+                                                    "(annulus)")),
+            Prop("App::PropertyInteger", "CurveCount", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Curves in the network")),
             Prop("App::PropertyInteger", "NodeCount", RESULTS,
-                 "Curve nodes (a crossing counts once per curve)"),
+                 QT_TRANSLATE_NOOP("App::Property", "Curve nodes (a crossing counts once per "
+                                                    "curve)")),
         ]
 
     def compute(self, obj):

@@ -5,18 +5,17 @@ Boundary's stored sides and this object's settings: the same inputs give the sam
 bit, so nothing but the displayed initial mesh is stored here.
 """
 
-from ..core.layouts import patch as makers
-from ..core.errors import MeshError
-from ..core.layouts.limits import check_problem_size
-from ..core.layouts.layout import (LATTICES, layout_patch, resolve_divisions, size_divisions,
-                           uses_clipped_lattice)
 from .. import geometry
+from ..core.catalog import INITIALS, LATTICES, PATTERNS, QT_TRANSLATE_NOOP, patterns_for
+from ..core.errors import MeshError
+from ..core.layouts import patch as makers
+from ..core.layouts.layout import (layout_patch, resolve_divisions, size_divisions,
+                                   uses_clipped_lattice)
+from ..core.layouts.limits import check_problem_size
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .boundary import TYPE as BOUNDARY_TYPE, boundary_sides
 
 TYPE = "TrussPatch"
-PATTERNS = ["grid", "diamond", "annulus"]
-INITIALS = ["coons", "origin"]
 
 
 class Patch(BaseProxy):
@@ -24,27 +23,32 @@ class Patch(BaseProxy):
 
     def properties(self):
         return super().properties() + [
-            Prop("App::PropertyLink", "Boundary", "Inputs", "The Boundary to triangulate"),
-            Prop("App::PropertyEnumeration", "Pattern", "Inputs",
-                 "grid: quads split by one diagonal; diamond: the paper's checkerboard lattice; "
-                 "annulus: rings and meridians", PATTERNS),
+            Prop("App::PropertyLink", "Boundary", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "The Boundary to triangulate")),
+            Prop("App::PropertyEnumeration", "Pattern", "Inputs", PATTERNS.tooltip(),
+                 list(PATTERNS.names)),
             Prop("App::PropertyIntegerConstraint", "DivisionsU", "Inputs",
-                 "Cells across, between sides 1 and 3 (annulus: around)", (10, 1, 2000, 1)),
+                 QT_TRANSLATE_NOOP("App::Property", "Cells across, between sides 1 and 3 "
+                                                    "(annulus: around)"), (10, 1, 2000, 1)),
             Prop("App::PropertyIntegerConstraint", "DivisionsV", "Inputs",
-                 "Cells along sides 1 and 3 (annulus: across)", (10, 1, 2000, 1)),
+                 QT_TRANSLATE_NOOP("App::Property", "Cells along sides 1 and 3 (annulus: across)"),
+                 (10, 1, 2000, 1)),
             Prop("App::PropertyLength", "Spacing", "Inputs",
-                 "Member length that sets the cells instead of DivisionsU/V (0: use the "
-                 "divisions); a disk of 3 or 5 to 8 sides needs it", 0.0),
-            Prop("App::PropertyEnumeration", "Lattice", "Inputs",
-                 "structured: the four-sided patches; clipped: the diamond lattice clipped at "
-                 "the outline (always for 3 or 5 to 8 sides; needs Spacing)", list(LATTICES)),
-            Prop("App::PropertyEnumeration", "Initial", "Inputs",
-                 "coons: the Coons patch of the sides; origin: the paper's S = 0", INITIALS),
-            Prop("App::PropertyInteger", "VertexCount", RESULTS, "Vertices of the patch mesh"),
-            Prop("App::PropertyInteger", "FaceCount", RESULTS, "Triangles of the patch mesh"),
-            Prop("App::PropertyInteger", "EdgeCount", RESULTS, "Edges (truss members)"),
+                 QT_TRANSLATE_NOOP("App::Property", "Member length that sets the cells instead of "
+                                                    "DivisionsU/V (0: use the divisions); a disk "
+                                                    "of 3 or 5 to 8 sides needs it"), 0.0),
+            Prop("App::PropertyEnumeration", "Lattice", "Inputs", LATTICES.tooltip(),
+                 list(LATTICES.names)),
+            Prop("App::PropertyEnumeration", "Initial", "Inputs", INITIALS.tooltip(),
+                 list(INITIALS.names)),
+            Prop("App::PropertyInteger", "VertexCount", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Vertices of the patch mesh")),
+            Prop("App::PropertyInteger", "FaceCount", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Triangles of the patch mesh")),
+            Prop("App::PropertyInteger", "EdgeCount", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Edges (truss members)")),
             Prop("App::PropertyStringList", "Families", RESULTS,
-                 "The curve families this pattern offers"),
+                 QT_TRANSLATE_NOOP("App::Property", "The curve families this pattern offers")),
         ]
 
     def compute(self, obj):
@@ -108,10 +112,10 @@ def build_patch(obj, refine=1, initial=None):
     """
     boundary, sides = _inputs(obj)
     pattern = obj.Pattern
-    if (boundary.Topology == "annulus") != (pattern == "annulus"):
+    fitting = patterns_for(boundary.Topology)
+    if pattern not in fitting:
         raise MeshError(f"{obj.Label}: pattern {pattern} does not fit the {boundary.Topology} "
-                        f"boundary {boundary.Label}; use "
-                        f"{'annulus' if boundary.Topology == 'annulus' else 'grid or diamond'}")
+                        f"boundary {boundary.Label}; use {' or '.join(fitting)}")
     spacing = _spacing(obj)
     if uses_clipped_lattice(boundary.Topology, len(sides), _lattice(obj)) and spacing is None:
         raise MeshError(f"{obj.Label}: the boundary {boundary.Label} has {len(sides)} sides "
@@ -119,10 +123,11 @@ def build_patch(obj, refine=1, initial=None):
                         "set Spacing (mm)")
     initial = initial or obj.Initial
     cells = divisions(obj)
+    clipped = PATTERNS.where(clipped=True)
     if uses_clipped_lattice(boundary.Topology, len(sides), _lattice(obj)) and \
-            pattern != "diamond":
-        raise MeshError(f"{obj.Label}: a disk of {len(sides)} sides takes the diamond lattice; "
-                        "set Pattern to diamond")
+            pattern not in clipped:
+        raise MeshError(f"{obj.Label}: a disk of {len(sides)} sides takes the "
+                        f"{' or '.join(clipped)} lattice; set Pattern to {clipped[0]}")
     check_problem_size(size_divisions(sides, boundary.Topology, pattern, cells, spacing,
                                       _lattice(obj)), pattern, 0, refine=refine,
                        keys={"divisions": f"{obj.Label}: DivisionsU/DivisionsV",

@@ -10,19 +10,21 @@ patch starts as their Coons patch projected onto the mesh.
 
 import numpy as np
 
+from .. import geometry
+from ..core.catalog import PATTERNS, QT_TRANSLATE_NOOP
+from ..core.errors import MeshError, TrussError
 from ..core.layouts import patch as makers
 from ..core.layouts.boundary import chain_sides, polyline_side
-from ..core.errors import MeshError, TrussError
 from ..core.layouts.limits import check_problem_size
-from ..core.mesh.loops import sharpest_corners, split_loop
-from ..core.mesh.surface_mesh import SurfaceMesh
 from ..core.layouts.network import network_from_patch
+from ..core.mesh.loops import sharpest_corners, split_loop
 from ..core.mesh.projection import ReferenceSurface
-from .. import geometry
+from ..core.mesh.surface_mesh import SurfaceMesh
 from .base import BaseProxy, Prop
 from . import solving
 
 TYPE = "TrussRemesh"
+REMESH_PATTERNS = PATTERNS.where(static=True)
 SIDE_SAMPLES_PER_CELL = 4    # boundary polyline points per reference cell
 
 
@@ -32,20 +34,23 @@ class Remesh(BaseProxy):
     def properties(self):
         return super().properties() + [
             Prop("App::PropertyLinkSub", "Source", "Inputs",
-                 "The surface to remesh: a Part object (optionally one Face) or a Mesh"),
+                 QT_TRANSLATE_NOOP("App::Property", "The surface to remesh: a Part object "
+                                                    "(optionally one Face) or a Mesh")),
             Prop("App::PropertyEnumeration", "Pattern", "Inputs",
-                 "grid: quads split by one diagonal; diamond: the checkerboard lattice",
-                 ["grid", "diamond"]),
+                 "; ".join(f"{p.name}: {p.tooltip}" for p in PATTERNS
+                           if p.name in REMESH_PATTERNS), list(REMESH_PATTERNS)),
             Prop("App::PropertyIntegerConstraint", "DivisionsU", "Inputs",
-                 "Truss cells across (between sides 1 and 3)", (10, 1, 2000, 1)),
+                 QT_TRANSLATE_NOOP("App::Property", "Truss cells across (between sides 1 and 3)"),
+                 (10, 1, 2000, 1)),
             Prop("App::PropertyIntegerConstraint", "DivisionsV", "Inputs",
-                 "Truss cells along sides 1 and 3", (10, 1, 2000, 1)),
+                 QT_TRANSLATE_NOOP("App::Property", "Truss cells along sides 1 and 3"),
+                 (10, 1, 2000, 1)),
             Prop("App::PropertyStringList", "Families", "Inputs",
-                 "Curve families to redistribute along (rows, columns, diagonals, "
-                 "antidiagonals, boundary)"),
+                 QT_TRANSLATE_NOOP("App::Property", "Curve families to redistribute along (those "
+                                                    "of the pattern)")),
             Prop("App::PropertyIntegerConstraint", "ReferenceDivisions", "Inputs",
-                 "Cells per parameter direction of a face's reference triangulation",
-                 (64, 2, 4096, 8)),
+                 QT_TRANSLATE_NOOP("App::Property", "Cells per parameter direction of a face's "
+                                                    "reference triangulation"), (64, 2, 4096, 8)),
         ] + solving.solver_properties({"Mode": "uniform", "Omega": 100.0}) + \
             solving.result_properties()
 

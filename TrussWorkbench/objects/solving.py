@@ -12,17 +12,17 @@ import numpy as np
 
 import FreeCAD
 
+from .. import geometry
+from ..core import catalog
+from ..core.catalog import MAX_TIME_STEP, MODES, QT_TRANSLATE_NOOP
 from ..core.errors import SolveCancelled, TrussError
+from ..core.mesh.operators import total_area
+from ..core.results.metrics import family_statistics, member_lengths
 from ..core.solvers.flow import FlowSettings
 from ..core.solvers.minimal_surface import form_finding_solver
-from ..core.results.metrics import family_statistics, member_lengths
-from ..core.mesh.operators import total_area
-from .. import geometry
-from ..spec import MAX_TIME_STEP
 from .base import RESULTS, Prop
 
 SOLVER_VERSION = "2"      # part of the fingerprint: bump when the solver's output changes
-MODES = ["none", "uniform", "length"]
 
 _handlers = {"progress": None}
 _cancel = {"requested": False}
@@ -44,52 +44,75 @@ def solver_properties(defaults):
     """Solver-group properties shared by FormFinding and Remesh (``defaults`` by name)."""
     return [
         Prop("App::PropertyEnumeration", "Mode", "Solver",
-             "Tangential redistribution: none, uniform (eq. 6), length (eq. 7)",
-             MODES, initial=defaults.get("Mode", "none")),
+             MODES.tooltip("Tangential redistribution: "), list(MODES.names),
+             initial=defaults.get("Mode", MODES.default)),
         Prop("App::PropertyFloatConstraint", "Omega", "Solver",
-             "Redistribution speed omega (dimensionless)",
+             QT_TRANSLATE_NOOP("App::Property", "Redistribution speed omega (dimensionless)"),
              (float(defaults.get("Omega", 0.0)), 0.0, 1e9, 10.0)),
         Prop("App::PropertyFloatConstraint", "TimeStep", "Solver",
-             "Time step tau (dimensionless: geometry scaled to unit size)",
-             (float(defaults.get("TimeStep", 6.25e-3)), 1e-9, 1e3, 1e-3)),
+             QT_TRANSLATE_NOOP("App::Property", "Time step tau (dimensionless: geometry scaled to "
+                                                "unit size)"),
+             (float(defaults.get("TimeStep", catalog.TIME_STEP)), catalog.MIN_TIME_STEP, 1e3, 1e-3)),
         Prop("App::PropertyIntegerConstraint", "Steps", "Solver",
-             "Time steps at most (Newton iterations for mode none)",
-             (int(defaults.get("Steps", 800)), 0, 10 ** 6, 10)),
+             QT_TRANSLATE_NOOP("App::Property", "Time steps at most (Newton iterations for mode "
+                                                "none)"),
+             (int(defaults.get("Steps", catalog.STEPS)), 0, 10 ** 6, 10)),
         Prop("App::PropertyFloatConstraint", "Tolerance", "Solver",
-             "Stop when the relative change of area and of lengths per step is below it "
-             "(0: run all steps); mode none with MinimalSurface newton: when the area the "
-             "next Newton step would gain, relative, is below it (0: 1e-12)", (float(defaults.get("Tolerance", 0.0)), 0.0, 1.0, 1e-6)),
+             QT_TRANSLATE_NOOP("App::Property", "Stop when the relative change of area and of "
+                                                "lengths per step is below it (0: run all steps); "
+                                                "mode none with MinimalSurface newton: when the "
+                                                "area the next Newton step would gain, relative, "
+                                                "is below it (0: 1e-12)"),
+             (float(defaults.get("Tolerance", 0.0)), 0.0, 1.0, 1e-6)),
         Prop("App::PropertyLength", "Length", "Solver",
-             "Target member length (mode length)", float(defaults.get("Length", 0.0))),
+             QT_TRANSLATE_NOOP("App::Property", "Target member length (mode length)"),
+             float(defaults.get("Length", 0.0))),
     ]
 
 
 def result_properties():
     return [
         Prop("App::PropertyVectorList", "Vertices", RESULTS,
-             "Evolved vertices, exact doubles in the object's own coordinates"),
-        Prop("App::PropertyArea", "Area", RESULTS, "Area of the evolved surface"),
-        Prop("App::PropertyInteger", "StepsTaken", RESULTS, "Time steps the solver took"),
-        Prop("App::PropertyFloat", "Seconds", RESULTS, "Solver time in seconds"),
-        Prop("App::PropertyBool", "Converged", RESULTS, "The tolerance stopped the solver"),
-        Prop("App::PropertyInteger", "Runs", RESULTS, "How many times the solver ran", 0),
+             QT_TRANSLATE_NOOP("App::Property", "Evolved vertices, exact doubles in the object's "
+                                                "own coordinates")),
+        Prop("App::PropertyArea", "Area", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Area of the evolved surface")),
+        Prop("App::PropertyInteger", "StepsTaken", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Time steps the solver took")),
+        Prop("App::PropertyFloat", "Seconds", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Solver time in seconds")),
+        Prop("App::PropertyBool", "Converged", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "The tolerance stopped the solver")),
+        Prop("App::PropertyInteger", "Runs", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "How many times the solver ran"), 0),
         Prop("App::PropertyStringList", "Warnings", RESULTS,
-             "What the run missed (lengths not reached, ...)"),
-        Prop("App::PropertyLength", "LengthsMin", RESULTS, "Shortest member (mesh edge)"),
-        Prop("App::PropertyLength", "LengthsMax", RESULTS, "Longest member"),
-        Prop("App::PropertyLength", "LengthsMean", RESULTS, "Mean member length"),
-        Prop("App::PropertyStringList", "FamilyNames", RESULTS, "Curve families, in order"),
+             QT_TRANSLATE_NOOP("App::Property", "What the run missed (lengths not reached, ...)")),
+        Prop("App::PropertyLength", "LengthsMin", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Shortest member (mesh edge)")),
+        Prop("App::PropertyLength", "LengthsMax", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Longest member")),
+        Prop("App::PropertyLength", "LengthsMean", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Mean member length")),
+        Prop("App::PropertyStringList", "FamilyNames", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Curve families, in order")),
         Prop("App::PropertyIntegerList", "FamilyMembers", RESULTS,
-             "Members whose length the method sets, per family"),
-        Prop("App::PropertyFloatList", "FamilyMin", RESULTS, "Shortest of them (mm)"),
-        Prop("App::PropertyFloatList", "FamilyMax", RESULTS, "Longest of them (mm)"),
-        Prop("App::PropertyFloatList", "FamilyMean", RESULTS, "Their mean (mm)"),
+             QT_TRANSLATE_NOOP("App::Property", "Members whose length the method sets, per family"),
+             ),
+        Prop("App::PropertyFloatList", "FamilyMin", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Shortest of them (mm)")),
+        Prop("App::PropertyFloatList", "FamilyMax", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Longest of them (mm)")),
+        Prop("App::PropertyFloatList", "FamilyMean", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Their mean (mm)")),
         Prop("App::PropertyFloatList", "FamilyMaxRelDev", RESULTS,
-             "Largest relative deviation from the target (or the curve's mean)"),
+             QT_TRANSLATE_NOOP("App::Property", "Largest relative deviation from the target (or "
+                                                "the curve's mean)")),
         Prop("App::PropertyLength", "MaxDistance", RESULTS,
-             "Largest distance of a vertex from the reference surface (static, two-phase)"),
+             QT_TRANSLATE_NOOP("App::Property", "Largest distance of a vertex from the reference "
+                                                "surface (static, two-phase)")),
         Prop("App::PropertyString", "InputHash", RESULTS,
-             "Fingerprint of the solver's inputs (unchanged: no rerun)", hidden=True),
+             QT_TRANSLATE_NOOP("App::Property", "Fingerprint of the solver's inputs (unchanged: "
+                                                "no rerun)"), hidden=True),
     ]
 
 

@@ -9,9 +9,9 @@ Units: lengths mm (FreeCAD's), forces kN, stresses MPa.
 
 import numpy as np
 
-from ..analysis.check import SOLVERS, SUPPORTS, AnalysisSettings, structural_check
-from ..analysis.frame import JOINTS
+from ..analysis.check import AnalysisSettings, structural_check
 from ..analysis.materials import MATERIAL_NAMES
+from ..core.catalog import JOINTS, QT_TRANSLATE_NOOP, SOLVERS, SUPPORTS
 from ..core.errors import TrussError
 from ..core.mesh.surface_mesh import SurfaceMesh
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
@@ -28,51 +28,74 @@ class StructuralCheck(BaseProxy):
 
     def properties(self):
         return super().properties() + [
-            Prop("App::PropertyLink", "Truss", "Inputs", "The Truss to check"),
+            Prop("App::PropertyLink", "Truss", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "The Truss to check")),
             Prop("App::PropertyEnumeration", "Supports", "Inputs",
-                 "fixed: all six dofs held; pinned: translations held", list(SUPPORTS)),
+                 SUPPORTS.tooltip(), list(SUPPORTS.names)),
             Prop("App::PropertyIntegerList", "SupportNodes", "Inputs",
-                 "Supported node numbers (N0000 = 0); empty: every boundary node"),
+                 QT_TRANSLATE_NOOP("App::Property", "Supported node numbers (N0000 = 0); empty: "
+                                                    "every boundary node")),
             Prop("App::PropertyEnumeration", "Joints", "Inputs",
-                 "rigid: a 3-D frame; pinned: an axial-only truss (warns when nearly a "
-                 "mechanism)", list(JOINTS)),
+                 JOINTS.tooltip(), list(JOINTS.names)),
             Prop("App::PropertyEnumeration", "Solver", "Inputs",
-                 "frame: the built-in solver; calculix: ccx (must be installed)", list(SOLVERS)),
+                 SOLVERS.tooltip(), list(SOLVERS.names)),
             Prop("App::PropertyIntegerConstraint", "Threads", "Inputs",
-                 "OMP_NUM_THREADS of ccx (solver calculix)", (1, 1, 64, 1)),
+                 QT_TRANSLATE_NOOP("App::Property", "OMP_NUM_THREADS of ccx (solver calculix)"),
+                 (1, 1, 64, 1)),
             Prop("App::PropertyFloatConstraint", "BucklingFactor", "Inputs",
-                 "Buckling length / member length", (1.0, 0.01, 100.0, 0.1)),
+                 QT_TRANSLATE_NOOP("App::Property", "Buckling length / member length"),
+                 (1.0, 0.01, 100.0, 0.1)),
             Prop("App::PropertyEnumeration", "Material", MATERIAL,
-                 "A preset (EN 10025 steels, EN AW-6061 T6) or custom", list(MATERIAL_NAMES),
-                 initial="S355"),
-            Prop("App::PropertyFloat", "YoungsModulus", MATERIAL, "E in MPa (0: the preset's)"),
-            Prop("App::PropertyFloat", "ShearModulus", MATERIAL, "G in MPa (0: the preset's)"),
+                 QT_TRANSLATE_NOOP("App::Property", "A preset (EN 10025 steels, EN AW-6061 T6) or "
+                                                    "custom"),
+                 list(MATERIAL_NAMES), initial="S355"),
+            Prop("App::PropertyFloat", "YoungsModulus", MATERIAL,
+                 QT_TRANSLATE_NOOP("App::Property", "E in MPa (0: the preset's)")),
+            Prop("App::PropertyFloat", "ShearModulus", MATERIAL,
+                 QT_TRANSLATE_NOOP("App::Property", "G in MPa (0: the preset's)")),
             Prop("App::PropertyFloat", "Density", MATERIAL,
-                 "kg/m^3 (0: the preset's; custom: 0 is weightless)"),
-            Prop("App::PropertyFloat", "YieldStrength", MATERIAL, "fy in MPa (0: the preset's)"),
-            Prop("App::PropertyBool", "SelfWeight", LOADS, "Add the members' weight", True),
+                 QT_TRANSLATE_NOOP("App::Property", "kg/m^3 (0: the preset's; custom: 0 is "
+                                                    "weightless)")),
+            Prop("App::PropertyFloat", "YieldStrength", MATERIAL,
+                 QT_TRANSLATE_NOOP("App::Property", "fy in MPa (0: the preset's)")),
+            Prop("App::PropertyBool", "SelfWeight", LOADS,
+                 QT_TRANSLATE_NOOP("App::Property", "Add the members' weight"), True),
             Prop("App::PropertyFloat", "AreaLoad", LOADS,
-                 "Vertical load in kN/m^2 on the surface, a third of each triangle per corner"),
-            Prop("App::PropertyIntegerList", "PointLoadNodes", LOADS, "Nodes of point loads"),
+                 QT_TRANSLATE_NOOP("App::Property", "Vertical load in kN/m^2 on the surface, a "
+                                                    "third of each triangle per corner")),
+            Prop("App::PropertyIntegerList", "PointLoadNodes", LOADS,
+                 QT_TRANSLATE_NOOP("App::Property", "Nodes of point loads")),
             Prop("App::PropertyVectorList", "PointLoadForces", LOADS,
-                 "Point loads in kN, one per node of PointLoadNodes"),
+                 QT_TRANSLATE_NOOP("App::Property", "Point loads in kN, one per node of "
+                                                    "PointLoadNodes")),
             Prop("App::PropertyFloatConstraint", "LoadFactor", LOADS,
-                 "Every load times this (1.5: EN 1990 variable actions)", (1.0, 0.0, 1e3, 0.05)),
+                 QT_TRANSLATE_NOOP("App::Property", "Every load times this (1.5: EN 1990 variable "
+                                                    "actions)"), (1.0, 0.0, 1e3, 0.05)),
             Prop("App::PropertyLink", "Table", "Inputs",
-                 "The Spreadsheet filled with one row per member"),
-            Prop("App::PropertyLength", "MaxDeflection", RESULTS, "Largest node displacement"),
+                 QT_TRANSLATE_NOOP("App::Property", "The Spreadsheet filled with one row per "
+                                                    "member")),
+            Prop("App::PropertyLength", "MaxDeflection", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Largest node displacement")),
             Prop("App::PropertyFloat", "MaxUtilisation", RESULTS,
-                 "Largest member utilisation (EN 1993-1-1 6.2, 6.3.1)"),
-            Prop("App::PropertyInteger", "MembersOver1", RESULTS, "Members with utilisation > 1"),
-            Prop("App::PropertyFloat", "LoadTotal", RESULTS, "Total vertical load (kN)"),
-            Prop("App::PropertyFloat", "ReactionTotal", RESULTS, "Total vertical reaction (kN)"),
-            Prop("App::PropertyFloat", "MaxAxialForce", RESULTS, "Largest |axial force| (kN)"),
+                 QT_TRANSLATE_NOOP("App::Property", "Largest member utilisation (EN 1993-1-1 6.2, "
+                                                    "6.3.1)")),
+            Prop("App::PropertyInteger", "MembersOver1", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Members with utilisation > 1")),
+            Prop("App::PropertyFloat", "LoadTotal", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Total vertical load (kN)")),
+            Prop("App::PropertyFloat", "ReactionTotal", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Total vertical reaction (kN)")),
+            Prop("App::PropertyFloat", "MaxAxialForce", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Largest |axial force| (kN)")),
             Prop("App::PropertyFloat", "CalculixDifference", RESULTS,
-                 "solver calculix: largest axial difference to the frame / largest axial force"),
+                 QT_TRANSLATE_NOOP("App::Property", "solver calculix: largest axial difference to "
+                                                    "the frame / largest axial force")),
             Prop("App::PropertyFloatList", "AxialForces", RESULTS,
-                 "Per member, tension positive (kN)"),
-            Prop("App::PropertyFloatList", "Utilisations", RESULTS, "Per member"),
-            Prop("App::PropertyStringList", "Warnings", RESULTS, "What the check warns about"),
+                 QT_TRANSLATE_NOOP("App::Property", "Per member, tension positive (kN)")),
+            Prop("App::PropertyFloatList", "Utilisations", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Per member")),
+            Prop("App::PropertyStringList", "Warnings", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "What the check warns about")),
         ]
 
     def compute(self, obj):

@@ -7,9 +7,10 @@ The cut list and STEP come from the same ``fabrication_of`` (make.export_step/ex
 
 import numpy as np
 
-from ..fabrication.cutlist import coarse_grouping
+from ..core.catalog import PROFILES, QT_TRANSLATE_NOOP, TRUSS_DEFAULTS
 from ..core.errors import TrussError
 from ..core.mesh.surface_mesh import SurfaceMesh
+from ..fabrication.cutlist import coarse_grouping
 from .base import RESULTS, BaseProxy, Prop, require_link
 from .solving import vertices_and_faces
 
@@ -22,24 +23,35 @@ class Truss(BaseProxy):
     def properties(self):
         return super().properties() + [
             Prop("App::PropertyLink", "Surface", "Inputs",
-                 "The FormFinding or Remesh result (or any mesh) to build the truss on"),
-            Prop("App::PropertyEnumeration", "Profile", "Inputs",
-                 "tube: round hollow section; rod: solid round bar", ["tube", "rod"]),
-            Prop("App::PropertyLength", "Diameter", "Inputs", "Outer diameter of the members",
-                 20.0),
-            Prop("App::PropertyLength", "Wall", "Inputs", "Wall thickness of a tube", 2.0),
-            Prop("App::PropertyLength", "NodeDiameter", "Inputs", "Diameter of the node spheres",
-                 50.0),
+                 QT_TRANSLATE_NOOP("App::Property", "The FormFinding or Remesh result (or any "
+                                                    "mesh) to build the truss on")),
+            Prop("App::PropertyEnumeration", "Profile", "Inputs", PROFILES.tooltip(),
+                 list(PROFILES.names)),
+            Prop("App::PropertyLength", "Diameter", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "Outer diameter of the members"),
+                 TRUSS_DEFAULTS.diameter),
+            Prop("App::PropertyLength", "Wall", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "Wall thickness of a tube"),
+                 TRUSS_DEFAULTS.wall),
+            Prop("App::PropertyLength", "NodeDiameter", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "Diameter of the node spheres"),
+                 TRUSS_DEFAULTS.node_diameter),
             Prop("App::PropertyLength", "GroupTolerance", "Inputs",
-                 "Members closer in length than this share a cut-list group", 0.5),
-            Prop("App::PropertyBool", "Nodes", "Inputs", "Add the node spheres to the shape",
-                 True),
-            Prop("App::PropertyInteger", "MemberCount", RESULTS, "Members (mesh edges)"),
-            Prop("App::PropertyInteger", "NodeCount", RESULTS, "Nodes (mesh vertices)"),
-            Prop("App::PropertyInteger", "GroupCount", RESULTS, "Cut-list groups"),
+                 QT_TRANSLATE_NOOP("App::Property", "Members closer in length than this share a "
+                                                    "cut-list group"),
+                 TRUSS_DEFAULTS.group_tolerance),
+            Prop("App::PropertyBool", "Nodes", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "Add the node spheres to the shape"), True),
+            Prop("App::PropertyInteger", "MemberCount", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Members (mesh edges)")),
+            Prop("App::PropertyInteger", "NodeCount", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Nodes (mesh vertices)")),
+            Prop("App::PropertyInteger", "GroupCount", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Cut-list groups")),
             Prop("App::PropertyFloatList", "GroupLengths", RESULTS,
-                 "Nominal cut length of each group (mm)"),
-            Prop("App::PropertyIntegerList", "GroupCounts", RESULTS, "Members in each group"),
+                 QT_TRANSLATE_NOOP("App::Property", "Nominal cut length of each group (mm)")),
+            Prop("App::PropertyIntegerList", "GroupCounts", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Members in each group")),
         ]
 
     def compute(self, obj):

@@ -196,7 +196,7 @@ def test_maker_input_errors():
         diamond_patch(sides, (2.5, 3))
     with pytest.raises(MeshError, match="initial must be one of coons, origin"):
         diamond_patch(sides, (2, 2), initial="sphere")
-    with pytest.raises(MeshError, match="unknown pattern"):
+    with pytest.raises(MeshError, match="pattern = 'hexagon' must be one of grid, diamond"):
         refine_patch("hexagon", sides, (2, 2), 2)
     with pytest.raises(MeshError, match="refine must be an integer"):
         refine_patch("grid", sides, (2, 2), 0)

@@ -13,10 +13,10 @@ the reference surface.
 import numpy as np
 from scipy.special import comb
 
-from .boundary import MAX_COORDINATE, Side, polyline_side
+from ..catalog import PATTERNS
 from ..errors import SpecError
-from .lattices import diamond_lattice, grid_lattice
 from ..mesh.surface_mesh import SurfaceMesh
+from .boundary import MAX_COORDINATE, Side, polyline_side
 from .network import Curve
 from .patch import Patch
 
@@ -128,7 +128,7 @@ def grid_faces(a, b):
 
 # --------------------------------------------------------------------------- truss patch
 
-LATTICES = {"grid": (grid_lattice, 1), "diamond": (diamond_lattice, 2)}
+STATIC_PATTERNS = PATTERNS.where(static=True)     # the disk lattices a surface is remeshed by
 
 
 def exact_sides(surface, name="bezier"):
@@ -166,15 +166,14 @@ def bezier_patch(surface, divisions, pattern="grid", refine=8, name="bezier",
     """
     if not isinstance(surface, BezierSurface):
         surface = BezierSurface(surface)
-    if pattern not in LATTICES:
-        raise SpecError(f"{name}: pattern {pattern!r} is unknown; use one of "
-                        f"{', '.join(LATTICES)}")
+    row = PATTERNS.get(pattern, f"{name}: pattern", SpecError)
+    PATTERNS.check(pattern, f"{name}: pattern", SpecError, allowed=STATIC_PATTERNS)
     n, m = _divisions(divisions)
     refine = int(refine)
     if refine < 1:
         raise SpecError(f"{name}: reference refinement {refine} must be at least 1")
-    lattice, per_division = LATTICES[pattern]
-    uv, F, families_ij = lattice(n, m)
+    per_division = row.steps_per_division
+    uv, F, families_ij = row.lattice(n, m)
     A, B = n * per_division * refine, m * per_division * refine
     V_ref, F_ref, _ = surface.triangulate((A, B))
     ref_index = lambda i, j: np.asarray(i) * (B + 1) + np.asarray(j)  # noqa: E731

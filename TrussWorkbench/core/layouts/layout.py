@@ -16,9 +16,8 @@ Lengths are in the sides' units.
 
 import numpy as np
 
+from ..catalog import PATTERNS
 from ..errors import MeshError
-
-LATTICES = ("structured", "clipped")
 MIN_SIDES, MAX_SIDES = 3, 8
 MAX_DIVISIONS = 2000
 RING_SAMPLES = 256
@@ -59,7 +58,7 @@ def divisions_for_spacing(sides, topology, pattern, spacing):
         cells = (max(3, round(lengths.mean() / spacing)), max(1, round(gaps.mean() / spacing)))
     else:
         width, height = 0.5 * (lengths[1] + lengths[3]), 0.5 * (lengths[0] + lengths[2])
-        member = spacing * np.sqrt(2.0) if pattern == "diamond" else spacing
+        member = spacing * PATTERNS.get(pattern, "mesh.pattern", MeshError).cell_per_member
         cells = (max(1, round(width / member)), max(1, round(height / member)))
     if max(cells) > MAX_DIVISIONS:
         raise MeshError(f"mesh.spacing = {spacing:g} needs {cells[0]} x {cells[1]} cells (at "
@@ -108,9 +107,7 @@ def layout_patch(sides, topology, pattern, divisions, initial, spacing=None, lat
                              pattern=pattern)
     if topology == "annulus":
         return makers.annulus_patch(sides, divisions=tuple(divisions), initial=initial)
-    if pattern == "diamond":
-        return makers.diamond_patch(sides, divisions=tuple(divisions), initial=initial)
-    return makers.grid_patch(sides, divisions=tuple(divisions), initial=initial)
+    return makers.pattern_patch(pattern, sides, divisions=tuple(divisions), initial=initial)
 
 
 def _positive_spacing(spacing):

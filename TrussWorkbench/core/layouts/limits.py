@@ -15,6 +15,7 @@ with one line naming the keys and the largest divisions that fit.
 
 import math
 
+from ..catalog import PATTERNS
 from ..errors import TrussError
 
 MAX_VERTICES = 500_000
@@ -24,10 +25,11 @@ BYTES_PER_VERTEX = 4000
 
 
 def patch_vertices(divisions, pattern):
-    """Vertices of a patch of ``divisions`` (n, m) cells: (n + 1)(m + 1), twice that (an upper
-    bound) for the diamond lattice's cell centres."""
+    """Vertices of a patch of ``divisions`` (n, m) cells, as the pattern's row of the catalog
+    counts them (core/catalog.py ``Pattern.vertices``; by default (n + 1)(m + 1))."""
     n, m = (int(d) for d in divisions)
-    return (n + 1) * (m + 1) * (2 if pattern == "diamond" else 1)
+    count = PATTERNS.get(pattern, "mesh.pattern").vertices
+    return count(n, m) if count is not None else (n + 1) * (m + 1)
 
 
 def check_problem_size(divisions, pattern, steps, refine=None, tolerance=0.0, keys=None,

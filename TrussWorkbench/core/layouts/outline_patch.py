@@ -15,6 +15,7 @@ corner).  The same sides and spacing give the same arrays bit for bit.
 
 import numpy as np
 
+from ..catalog import INITIALS, PATTERNS
 from .boundary import DISK_SIDES, chain_sides
 from .clipped_lattice import clipped_lattice
 from ..errors import MeshError
@@ -23,7 +24,7 @@ from .network import Curve
 from .outline_domain import (MeanValueMap, check_simple_polygon, domain_polygon, outline_frame,
                              polygon_perimeter)
 
-INITIAL_SHAPES = ("coons", "origin")
+CLIPPED_PATTERNS = PATTERNS.where(clipped=True)    # the lattices an outline is clipped from
 MAX_VERTICES = 200_000
 CALIBRATION_TOLERANCE = 0.02
 
@@ -37,12 +38,11 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
         MeshError: a pattern other than diamond, a bad initial, a spacing that is not positive
             or gives too many nodes.
     """
-    if pattern != "diamond":
-        raise MeshError(f"{name}: a disk of {len(list(sides))} sides takes the diamond "
-                        f'lattice; set pattern = "diamond"')
-    if initial not in INITIAL_SHAPES:
-        raise MeshError(f"{name}: initial must be one of {', '.join(INITIAL_SHAPES)}, got "
-                        f"{initial!r}")
+    if pattern not in CLIPPED_PATTERNS:
+        raise MeshError(f"{name}: a disk of {len(list(sides))} sides takes the "
+                        f"{' or '.join(CLIPPED_PATTERNS)} lattice; set pattern = "
+                        f'"{CLIPPED_PATTERNS[0]}"')
+    INITIALS.check(initial, f"{name}: initial", MeshError)
     spacing = float(spacing)
     if not (np.isfinite(spacing) and spacing > 0):
         raise MeshError(f"mesh.spacing must be a positive length, got {spacing!r}")

@@ -19,16 +19,18 @@ the paper's S = 0).
 """
 
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
-from .boundary import chain_rings, chain_sides
+from ..catalog import INITIALS, PATTERNS
 from ..errors import MeshError
-from .lattices import annulus_lattice, diamond_lattice, grid_lattice
 from ..mesh.surface_mesh import SurfaceMesh
+from .boundary import chain_rings, chain_sides
+from .lattices import annulus_lattice
 from .network import Curve
 
-INITIAL_SHAPES = ("coons", "origin")
+INITIAL_SHAPES = INITIALS.names
 SPACINGS = ("arclength", "parameter")
 
 
@@ -63,9 +65,7 @@ def grid_patch(sides, divisions=(10, 10), initial="coons", spacing="arclength", 
     Families: rows (constant v, inner), columns (constant u, inner), diagonals (i - j constant,
     all with two or more vertices), boundary.  (n+1)(m+1) vertices, 2nm faces.
     """
-    n, m = _divisions(divisions, name, minimum=(1, 1))
-    lattice = grid_lattice(n, m)
-    return _disk_patch(sides, lattice, initial, spacing, name, "grid")
+    return pattern_patch("grid", sides, divisions, initial, spacing, name)
 
 
 def diamond_patch(sides, divisions=(11, 6), initial="coons", spacing="arclength",
@@ -80,9 +80,19 @@ def diamond_patch(sides, divisions=(11, 6), initial="coons", spacing="arclength"
     Families: diagonals (i - j constant), antidiagonals (i + j constant), rows (j constant,
     inner), boundary.  Vertex count (2n+1)(2m+1) // 2 + 2(m + 1).
     """
+    return pattern_patch("diamond", sides, divisions, initial, spacing, name)
+
+
+def pattern_patch(pattern, sides, divisions=(10, 10), initial="coons", spacing="arclength",
+                  name=None):
+    """The patch of any pattern of the catalog (core/catalog.py ``PATTERNS``): a disk's lattice
+    on four chained sides, or the annulus between two rings."""
+    row = PATTERNS.get(pattern, "mesh.pattern", MeshError)
+    name = name or pattern
+    if row.topology == "annulus":
+        return annulus_patch(sides, divisions, initial, spacing, name)
     n, m = _divisions(divisions, name, minimum=(1, 1))
-    lattice = diamond_lattice(n, m)
-    return _disk_patch(sides, lattice, initial, spacing, name, "diamond")
+    return _disk_patch(sides, row.lattice(n, m), initial, spacing, name, pattern)
 
 
 def annulus_patch(rings, divisions=(24, 6), initial="coons", spacing="arclength",
@@ -129,7 +139,8 @@ def annulus_patch(rings, divisions=(24, 6), initial="coons", spacing="arclength"
                  topology="annulus", pattern="annulus")
 
 
-MAKERS = {"grid": grid_patch, "diamond": diamond_patch, "annulus": annulus_patch}
+# maker(sides, divisions, initial, ...) of every pattern, by name
+MAKERS = {row.name: partial(pattern_patch, row.name) for row in PATTERNS}
 
 
 def refine_patch(maker_name=None, sides=None, divisions=None, refine=1, initial="coons",
@@ -148,8 +159,7 @@ def refine_patch(maker_name=None, sides=None, divisions=None, refine=1, initial=
     """
     if not isinstance(maker_name, str):
         maker_name, sides = pattern, maker_name if sides is None else sides
-    if maker_name not in MAKERS:
-        raise MeshError(f"patch: unknown pattern {maker_name!r}; use one of {sorted(MAKERS)}")
+    PATTERNS.check(maker_name, "patch: pattern", MeshError)
     refine = _positive_int(refine, "patch: refine")
     n, m = _divisions(divisions, maker_name, minimum=(1, 1))
     return MAKERS[maker_name](sides, (n * refine, m * refine), initial, **options)

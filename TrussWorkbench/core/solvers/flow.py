@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from ..catalog import MODELS, MODES, STEPS, TIME_STEP
 from ..errors import NetworkError, SolveCancelled, SolverError
 from .linsolve import FreeBlockSystem, spmm
 from ..mesh.surface_mesh import SurfaceMesh
@@ -44,16 +45,13 @@ RECOVERY_STEPS = 20     # steps that keep the sub-steps of a recovery
 FLAT_STEPS = 10         # steps with the parameter-domain Laplacian after an S = 0 start
 MAX_MOVE = 0.25         # a step moves a vertex by at most this fraction of its altitudes
 COLLAPSE = 1e-10        # a face smaller than this fraction of its initial area has collapsed
-MODELS = ("mean-curvature", "static")
-MODES = ("none", "uniform", "length")
-MINIMAL_SURFACES = ("newton", "flow")
 
 
 @dataclass
 class FlowSettings:
     model: str = "mean-curvature"   # "mean-curvature" | "static"
-    time_step: float = 6.25e-3      # dimensionless (geometry scaled to unit size)
-    steps: int = 800
+    time_step: float = TIME_STEP    # dimensionless (geometry scaled to unit size)
+    steps: int = STEPS
     tolerance: float = 0.0
     mode: str = "none"              # "none" | "uniform" | "length"
     omega: float = 0.0
@@ -76,11 +74,8 @@ class FlowResult:
 
 
 def _check_settings(s, network):
-    if s.model not in MODELS:
-        raise SolverError(f"flow.model '{s.model}' is unknown; use one of {', '.join(MODELS)}")
-    if s.mode not in MODES:
-        raise SolverError(f"redistribution.mode '{s.mode}' is unknown; use one of "
-                          f"{', '.join(MODES)}")
+    MODELS.check(s.model, "flow.model", SolverError)
+    MODES.check(s.mode, "redistribution.mode", SolverError)
     if not (s.time_step > 0 and math.isfinite(s.time_step)):
         raise SolverError(f"flow.time_step {s.time_step} must be a positive number")
     if not math.isfinite(1e3 / s.time_step):

@@ -43,6 +43,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
+from ..catalog import MINIMAL_SURFACES
 from ..errors import SolveCancelled, SolverError
 from ..mesh.surface_mesh import SurfaceMesh
 from ..mesh.operators import cotangent_weights, cross, laplacian_from_weights, vertex_normals
@@ -321,12 +322,10 @@ def form_finding_solver(patch_or_mesh, network=None, settings=None, reference=No
     """The solver a form-finding run uses: MinimalSurfaceSolver for a pure minimal surface
     (mode "none", model "mean-curvature", ``settings.minimal_surface`` "newton"), else the
     paper's FlowSolver.  Both have ``run(progress, cancel) -> FlowResult``."""
-    from .flow import MINIMAL_SURFACES, FlowSettings, FlowSolver
+    from .flow import FlowSettings, FlowSolver
     s = settings or FlowSettings()
-    choice = getattr(s, "minimal_surface", "newton")
-    if choice not in MINIMAL_SURFACES:
-        raise SolverError(f"flow.minimal_surface '{choice}' is unknown; use one of "
-                          f"{', '.join(MINIMAL_SURFACES)}")
+    choice = MINIMAL_SURFACES.check(getattr(s, "minimal_surface", MINIMAL_SURFACES.default),
+                                    "flow.minimal_surface", SolverError)
     if s.mode == "none" and s.model == "mean-curvature" and choice == "newton":
         return MinimalSurfaceSolver(patch_or_mesh, s)
     return FlowSolver(patch_or_mesh, network, s, reference=reference)

@@ -1,0 +1,233 @@
+"""Every choice of the workbench, declared once: its name, label, tooltip and, for a lattice
+pattern, the function that lays it out.
+
+The spec (``spec.py``), the FreeCAD enumeration properties (``objects/``), the ``make_*``
+factories, the task panels and ``docs/choices.md`` (``tools/write_choices_doc.py``) read these
+tables; nothing else spells the list of names.  An unknown name is refused by
+:meth:`Choices.check` with one line naming the key, the value and the names allowed.
+
+The catalog lives in ``core/`` because the core dispatches on the same names (the patch makers,
+the size limits, the Bezier lattices) and may import nothing above itself.  It imports only
+``core/errors.py`` and ``core/layouts/lattices.py`` (pure numpy).
+
+Adding a lattice pattern: its index lattice in ``core/layouts/lattices.py`` (``(uv, F,
+families)``, see ``grid_lattice``) and one ``Pattern`` row in ``PATTERNS`` below.
+"""
+
+import builtins
+import math
+from dataclasses import dataclass
+
+from .errors import TrussError
+from .layouts.lattices import annulus_lattice, diamond_lattice, grid_lattice
+
+# Marks a string for Qt's lupdate (context "App::Property"); FreeCAD's GUI defines it as a
+# builtin, plain python does not: there it is the identity.
+QT_TRANSLATE_NOOP = getattr(builtins, "QT_TRANSLATE_NOOP", lambda context, text: text)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """One value of a choice: ``name`` as written in a spec, a property and a make_* keyword."""
+    name: str
+    label: str
+    tooltip: str
+
+
+@dataclass(frozen=True)
+class Pattern(Choice):
+    """A lattice pattern of the structured patch.
+
+    ``lattice(n, m) -> (uv, F, families)`` (core/layouts/lattices.py) lays it out;
+    ``families`` are those a spec or a CurveNetwork may choose, ``default_families`` the ones
+    used when none are given.  ``steps_per_division``: lattice index steps per division (the
+    Bezier reference is refined by it); ``vertices(n, m)``: the vertex count of n x m
+    divisions, for the size check before anything is built (at least the count; the
+    annulus's is (n + 1)(m + 1), n + 1 more than it has); ``cell_per_member``: the cell width
+    over the member length a
+    spacing sets (a diamond's members are the diagonals of its half cells).  ``clipped``: the
+    clipped lattice of an n-sided outline takes it; ``static``: remeshing a surface takes it.
+    """
+    topology: str = "disk"
+    lattice: object = None
+    families: tuple = ()
+    default_families: tuple = ()
+    steps_per_division: int = 1
+    vertices: object = None            # callable(n, m) -> int; None: (n + 1)(m + 1)
+    cell_per_member: float = 1.0
+    clipped: bool = False
+    static: bool = True
+
+
+class Choices:
+    """An ordered table of ``Choice`` rows for one key (``key`` names it in messages)."""
+
+    def __init__(self, key, rows, default=None):
+        self.key = key
+        self.rows = {row.name: row for row in rows}
+        self.default = default if default is not None else rows[0].name
+        assert self.default in self.rows, (key, self.default)
+
+    @property
+    def names(self):
+        return tuple(self.rows)
+
+    def __iter__(self):
+        return iter(self.rows.values())
+
+    def __contains__(self, name):
+        return name in self.rows
+
+    def __len__(self):
+        return len(self.rows)
+
+    def check(self, value, where=None, error=TrussError, allowed=None):
+        """``value`` when it is one of the names (or of ``allowed``, a subset), else ``error``
+        with one line: where, the value and the names to use."""
+        names = tuple(allowed) if allowed is not None else self.names
+        if isinstance(value, str) and value in names:
+            return value
+        raise error(f"{where or self.key} = {value!r} must be one of {', '.join(names)}")
+
+    def __getitem__(self, name):
+        return self.rows[self.check(name)]
+
+    def get(self, name, where=None, error=TrussError):
+        """The row of ``name``; an unknown one raises ``error`` (see ``check``)."""
+        return self.rows[self.check(name, where, error)]
+
+    def tooltip(self, intro=""):
+        """"name: tooltip; ..." for a property's documentation."""
+        text = "; ".join(f"{row.name}: {row.tooltip}" for row in self)
+        return f"{intro}{text}" if intro else text
+
+    def where(self, **attributes):
+        """The names whose rows have all the given attribute values, in order."""
+        return tuple(row.name for row in self
+                     if all(getattr(row, k) == v for k, v in attributes.items()))
+
+
+def _t(text):
+    return QT_TRANSLATE_NOOP("App::Property", text)
+
+
+# ------------------------------------------------------------------------------ the layout
+
+TOPOLOGIES = Choices("boundary.topology", [
+    Choice("disk", "Disk", _t("one loop of 3 to 8 sides")),
+    Choice("annulus", "Annulus", _t("two closed rings")),
+])
+
+PATTERNS = Choices("mesh.pattern", [
+    Pattern("grid", "Grid", _t("quads split by one diagonal"), lattice=grid_lattice,
+            families=("rows", "columns", "diagonals", "boundary"),
+            default_families=("rows", "columns", "boundary")),
+    Pattern("diamond", "Diamond", _t("the paper's checkerboard lattice of diamonds"),
+            lattice=diamond_lattice, families=("diagonals", "antidiagonals", "boundary"),
+            default_families=("diagonals", "antidiagonals", "boundary"),
+            steps_per_division=2, cell_per_member=math.sqrt(2.0), clipped=True,
+            vertices=lambda n, m: (2 * n + 1) * (2 * m + 1) // 2 + 2 * (m + 1)),
+    Pattern("annulus", "Annulus", _t("rings and meridians (annulus only)"), topology="annulus",
+            lattice=annulus_lattice, families=("rings", "meridians", "boundary"),
+            default_families=("rings", "meridians"), static=False),
+])
+
+LATTICES = Choices("mesh.lattice", [
+    Choice("structured", "Structured", _t("the four-sided patches")),
+    Choice("clipped", "Clipped", _t("the diamond lattice clipped at the outline (always for 3 "
+                                    "or 5 to 8 sides; needs a spacing)")),
+])
+
+INITIALS = Choices("mesh.initial", [
+    Choice("coons", "Coons patch", _t("the Coons patch of the sides")),
+    Choice("origin", "Origin", _t("the paper's S = 0: every inner vertex at the origin")),
+])
+
+
+def patterns_for(topology):
+    """The pattern names a boundary of ``topology`` takes (its first is the default)."""
+    return PATTERNS.where(topology=TOPOLOGIES.check(topology))
+
+
+# ------------------------------------------------------------------------------ the solver
+
+MODELS = Choices("flow.model", [
+    Choice("mean-curvature", "Mean curvature flow",
+           _t("the paper's flow towards a minimal surface")),
+    Choice("static", "Static remeshing", _t("remesh onto a given surface (paper section 5)")),
+])
+
+METHODS = Choices("flow.method", [
+    Choice("coupled", "Coupled", _t("flow and redistribution together (the paper)")),
+    Choice("two-phase", "Two-phase", _t("the flow on a refined patch, then static remeshing of "
+                                       "the truss patch onto it")),
+])
+
+MODES = Choices("redistribution.mode", [
+    Choice("none", "None", _t("no tangential redistribution")),
+    Choice("uniform", "Uniform", _t("equal lengths along each curve (eq. 6)")),
+    Choice("length", "Length", _t("the prescribed member length (eq. 7)")),
+])
+
+MINIMAL_SURFACES = Choices("flow.minimal_surface", [
+    Choice("newton", "Newton", _t("Newton on the area, stops by itself")),
+    Choice("flow", "Flow", _t("the paper's mean curvature flow in time")),
+])
+
+# The solver's defaults where a caller gives none (the spec, make_*, the properties).
+TIME_STEP = 6.25e-3          # dimensionless, the paper's tau
+STEPS = 800
+MIN_TIME_STEP, MAX_TIME_STEP = 1e-9, 1.0
+
+
+# ------------------------------------------------------------------------------ the truss
+
+UNITS = Choices("units", [
+    Choice("mm", "Millimetre", _t("lengths in mm")),
+    Choice("cm", "Centimetre", _t("lengths in cm")),
+    Choice("m", "Metre", _t("lengths in m")),
+])
+MM_PER_UNIT = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
+
+PROFILES = Choices("truss.profile", [
+    Choice("tube", "Tube", _t("round hollow section")),
+    Choice("rod", "Rod", _t("solid round bar")),
+])
+
+
+@dataclass(frozen=True)
+class TrussDefaults:
+    """Member and node sizes (mm) when none are given; the spec converts them to its units."""
+    diameter: float = 20.0
+    wall: float = 2.0
+    node_diameter: float = 50.0
+    group_tolerance: float = 0.5
+
+    def as_dict(self):
+        return {"diameter": self.diameter, "wall": self.wall,
+                "node_diameter": self.node_diameter, "group_tolerance": self.group_tolerance}
+
+
+TRUSS_DEFAULTS = TrussDefaults()
+
+
+# ------------------------------------------------------------------------------ [analysis]
+
+SUPPORTS = Choices("analysis.supports", [
+    Choice("fixed", "Fixed", _t("all six degrees of freedom held")),
+    Choice("pinned", "Pinned", _t("translations held")),
+])
+
+JOINTS = Choices("analysis.joints", [
+    Choice("rigid", "Rigid", _t("a 3-D frame")),
+    Choice("pinned", "Pinned", _t("an axial-only truss (warns when nearly a mechanism)")),
+])
+
+SOLVERS = Choices("analysis.solver", [
+    Choice("frame", "Frame", _t("the built-in solver")),
+    Choice("calculix", "CalculiX", _t("ccx (must be installed)")),
+])
+
+# The tables a reader or docs/choices.md lists, in order.
+ALL = (TOPOLOGIES, PATTERNS, LATTICES, INITIALS, MODELS, METHODS, MODES, MINIMAL_SURFACES,
+       UNITS, PROFILES, SUPPORTS, JOINTS, SOLVERS)

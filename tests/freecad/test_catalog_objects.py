@@ -1,0 +1,58 @@
+"""The document objects read their choices and defaults from the catalog (core/catalog.py):
+every enumeration offers the catalog's names, make_* defaults are the catalog's, and a name
+the catalog does not know is refused whether it comes through make_* or a script."""
+
+import pytest
+
+import TrussWorkbench as tw
+from TrussWorkbench.core import catalog
+from TrussWorkbench.core.errors import TrussError
+
+SQUARE = [(0, 0, 0), (100, 0, 0), (100, 100, 0), (0, 100, 0)]
+
+
+def chain(doc):
+    sides = [[list(a), list(b)] for a, b in zip(SQUARE, SQUARE[1:] + SQUARE[:1])]
+    boundary = tw.make_boundary(doc, sides)
+    patch = tw.make_patch(boundary, divisions=(2, 2))
+    network = tw.make_network(patch)
+    surface = tw.make_form_finding(patch, network, mode="uniform", steps=2)
+    return boundary, patch, network, surface, tw.make_truss(surface)
+
+
+def test_enumerations_are_the_catalog(doc):
+    boundary, patch, network, surface, truss = chain(doc)
+    expected = {(boundary, "Topology"): catalog.TOPOLOGIES, (patch, "Pattern"): catalog.PATTERNS,
+                (patch, "Lattice"): catalog.LATTICES, (patch, "Initial"): catalog.INITIALS,
+                (surface, "Model"): catalog.MODELS, (surface, "Method"): catalog.METHODS,
+                (surface, "Mode"): catalog.MODES,
+                (surface, "MinimalSurface"): catalog.MINIMAL_SURFACES,
+                (truss, "Profile"): catalog.PROFILES}
+    for (obj, name), table in expected.items():
+        assert tuple(obj.getEnumerationsOfProperty(name)) == table.names, name
+        for row in table:      # the property's documentation tells every choice
+            assert f"{row.name}: {row.tooltip}" in obj.getDocumentationOfProperty(name), name
+
+
+def test_defaults_are_the_catalog(doc):
+    _, patch, network, surface, truss = chain(doc)
+    assert list(network.Families) == list(catalog.PATTERNS["grid"].default_families)
+    defaults = catalog.TRUSS_DEFAULTS
+    assert (truss.Diameter.Value, truss.Wall.Value, truss.NodeDiameter.Value,
+            truss.GroupTolerance.Value) == (defaults.diameter, defaults.wall,
+                                            defaults.node_diameter, defaults.group_tolerance)
+    assert (surface.TimeStep, surface.Steps) == (catalog.TIME_STEP, 2)
+    assert truss.Profile == catalog.PROFILES.default
+
+
+def test_unknown_names_are_one_line_errors(doc):
+    _, patch, _, surface, _ = chain(doc)
+    names = sorted(o.Name for o in doc.Objects)
+    with pytest.raises(TrussError) as raised:
+        tw.make_remesh(patch, pattern="annulus")
+    assert str(raised.value) == "make_remesh: pattern = 'annulus' must be one of " + \
+        ", ".join(catalog.PATTERNS.where(static=True))
+    assert sorted(o.Name for o in doc.Objects) == names       # nothing half-made is left
+    with pytest.raises(ValueError, match="'hexagon' is not part of the enumeration"):
+        patch.Pattern = "hexagon"          # a script: FreeCAD's enumeration refuses it
+    assert patch.Pattern == "grid"
