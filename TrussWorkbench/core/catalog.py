@@ -19,7 +19,8 @@ import math
 from dataclasses import dataclass
 
 from .errors import TrussError
-from .layouts.lattices import annulus_lattice, diamond_lattice, grid_lattice
+from .layouts.lattices import (annulus_lattice, diamond_lattice, grid_alternating_lattice,
+                               grid_lattice)
 
 # Marks a string for Qt's lupdate (context "App::Property"); FreeCAD's GUI defines it as a
 # builtin, plain python does not: there it is the identity.
@@ -127,6 +128,11 @@ PATTERNS = Choices("mesh.pattern", [
             default_families=("diagonals", "antidiagonals", "boundary"),
             steps_per_division=2, cell_per_member=math.sqrt(2.0), clipped=True,
             vertices=lambda n, m: (2 * n + 1) * (2 * m + 1) // 2 + 2 * (m + 1)),
+    Pattern("grid-alternating", "Grid, alternating diagonals",
+            _t("quads split by diagonals that alternate direction cell by cell, like a "
+               "checkerboard"), lattice=grid_alternating_lattice,
+            families=("rows", "columns", "diagonals", "antidiagonals", "boundary"),
+            default_families=("rows", "columns", "boundary")),
     Pattern("annulus", "Annulus", _t("rings and meridians (annulus only)"), topology="annulus",
             lattice=annulus_lattice, families=("rings", "meridians", "boundary"),
             default_families=("rings", "meridians"), static=False),

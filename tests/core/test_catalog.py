@@ -82,7 +82,8 @@ def test_spec_reads_defaults_and_choices_from_the_catalog():
     assert spec.truss.node_diameter == pytest.approx(defaults.node_diameter / 1000, rel=1e-15)
     assert spec.truss.group_tolerance == pytest.approx(defaults.group_tolerance / 1000,
                                                        rel=1e-15)
-    with pytest.raises(SpecError, match="mesh.pattern must be one of grid, diamond"):
+    with pytest.raises(SpecError, match="mesh.pattern must be one of grid, diamond, "
+                                        "grid-alternating;"):
         spec_of("hexagon")
 
 

@@ -197,7 +197,7 @@ def test_missing_file():
     ("steps = 40", "steps = 4.5", "flow.steps must be an integer >= 1, got 4.5"),
     ('units = "m"', 'units = "inch"', "units must be one of mm, cm, m; got 'inch'"),
     ('pattern = "diamond"', 'pattern = "hexagon"',
-     "mesh.pattern must be one of grid, diamond; got 'hexagon'"),
+     "mesh.pattern must be one of grid, diamond, grid-alternating; got 'hexagon'"),
     ('mode = "length"', 'mode = "fast"',
      "redistribution.mode must be one of none, uniform, length; got 'fast'"),
     ('topology = "disk"', 'topology = "torus"', "boundary.topology must be one of disk, annulus"),

@@ -2,6 +2,8 @@
 every enumeration offers the catalog's names, make_* defaults are the catalog's, and a name
 the catalog does not know is refused whether it comes through make_* or a script."""
 
+import os
+
 import pytest
 
 import TrussWorkbench as tw
@@ -56,3 +58,29 @@ def test_unknown_names_are_one_line_errors(doc):
     with pytest.raises(ValueError, match="'hexagon' is not part of the enumeration"):
         patch.Pattern = "hexagon"          # a script: FreeCAD's enumeration refuses it
     assert patch.Pattern == "grid"
+
+
+def test_grid_alternating_pattern_in_a_document_and_a_run(doc, tmp_path):
+    """The pattern added through the catalog alone works in the document and in `run`: 3 x 2
+    cells by hand are 12 vertices, 12 triangles, 23 members; the run of a flat square at 4 x 4
+    reports 25 / 32 / 56, 40 members of 0.25 m and 16 of sqrt(2) / 4 m."""
+    from TrussWorkbench.run_document import run_spec
+    from TrussWorkbench.spec import parse_spec
+    boundary = chain(doc)[0]
+    patch = tw.make_patch(boundary, divisions=(3, 2), pattern="grid-alternating")
+    doc.recompute()
+    assert patch.isValid(), patch.Status
+    assert (patch.VertexCount, patch.FaceCount, patch.EdgeCount) == (12, 12, 23)
+    assert sorted(patch.Families) == sorted(catalog.PATTERNS["grid-alternating"].families)
+    sides = [{"x": x, "y": y, "z": "0", "range": [0, 1]}
+             for x, y in (("0", "t"), ("t", "1"), ("1", "1-t"), ("1-t", "0"))]
+    spec = parse_spec({"name": "alternating", "units": "m", "boundary": {"sides": sides},
+                       "mesh": {"divisions": [4, 4], "pattern": "grid-alternating"},
+                       "flow": {"steps": 5}, "redistribution": {"mode": "uniform",
+                                                                "omega": 100}}, "t.toml")
+    files, report = run_spec(spec, str(tmp_path))
+    assert report["mesh"] == {"vertices": 25, "faces": 32, "edges": 56}
+    groups = [(g["count"], g["length"]) for g in report["members"]["groups"]]
+    assert groups == [(40, pytest.approx(0.25, abs=1e-9)),
+                      (16, pytest.approx(2 ** 0.5 / 4, abs=1e-9))]
+    assert os.path.getsize(files["step"]) > 0

@@ -154,7 +154,8 @@ def test_run_bad_spec_exits_2(tmp_path):
     done = run_cli("run", str(path), "--out", str(tmp_path / "out"))
     assert done.returncode == 2
     assert done.stderr.splitlines() == [
-        "error: bad.toml: mesh.pattern must be one of grid, diamond; got 'hexagon'"]
+        "error: bad.toml: mesh.pattern must be one of grid, diamond, grid-alternating; got "
+        "'hexagon'"]
     assert not (tmp_path / "out").exists()
 
 

@@ -199,7 +199,8 @@ def test_make_functions_refuse_values_freecad_would_clamp(doc):
         (lambda: tw.make_patch(boundary, divisions=4),
          "make_patch: divisions = 4 must be two whole numbers (n, m)"),
         (lambda: tw.make_patch(boundary, pattern="hexagon"),
-         "make_patch: pattern = 'hexagon' must be one of grid, diamond, annulus"),
+         "make_patch: pattern = 'hexagon' must be one of grid, diamond, grid-alternating, "
+         "annulus"),
         (lambda: tw.make_form_finding(patch, None, mode="none", steps=-5),
          "make_form_finding: steps = -5 must be from 0 to 1e+06"),
         (lambda: tw.make_form_finding(patch, None, mode="none", time_step=0),

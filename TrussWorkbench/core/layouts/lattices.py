@@ -57,6 +57,41 @@ def grid_lattice(n, m):
     return uv, F, families
 
 
+def grid_alternating_lattice(n, m):
+    """(n+1) x (m+1) grid whose quads are split by diagonals that alternate like a
+    checkerboard: cell (i, j) with i + j even from (i, j) to (i+1, j+1), with i + j odd from
+    (i+1, j) to (i, j+1).  A vertex with i + j even meets 8 members, the others 4 (inner).
+
+    Families: rows (j = 1..m-1), columns (i = 1..n-1), diagonals (i - j = d even, through the
+    even cells), antidiagonals (i + j = s even, through the odd cells; two or more vertices
+    each), boundary.
+    """
+    j, i = np.divmod(np.arange((n + 1) * (m + 1)), n + 1)
+    uv = np.stack([i / n, j / m], axis=1)
+    table = _index_table(i, j, (n + 1, m + 1))
+    qi, qj = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
+    qi, qj = qi.ravel(), qj.ravel()
+    a, b = table[qi, qj], table[qi + 1, qj]
+    c, d = table[qi + 1, qj + 1], table[qi, qj + 1]
+    even = (qi + qj) % 2 == 0
+    F = np.concatenate([np.stack([a, b, c], 1)[even], np.stack([a, c, d], 1)[even],
+                        np.stack([a, b, d], 1)[~even], np.stack([b, c, d], 1)[~even]])
+    rows = [(table[:, r], False, -1) for r in range(1, m)]
+    columns = [(table[col, :], False, -1) for col in range(1, n)]
+    diagonals = []
+    for offset in range(-m + 1, n):
+        if offset % 2 == 0:
+            steps = np.arange(max(0, offset), min(n, m + offset) + 1)
+            diagonals.append((table[steps, steps - offset], False, -1))
+    antidiagonals = []
+    for total in range(2, n + m, 2):
+        steps = np.arange(max(0, total - m), min(n, total) + 1)
+        antidiagonals.append((table[steps, total - steps], False, -1))
+    families = {"rows": rows, "columns": columns, "diagonals": diagonals,
+                "antidiagonals": antidiagonals, "boundary": _disk_boundary(table, n, m)}
+    return uv, F, families
+
+
 def diamond_lattice(n, m):
     """The checkerboard diamond lattice of n x m diamonds (the paper's Example 2 for (11, 6)).
 
