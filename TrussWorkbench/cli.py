@@ -11,12 +11,23 @@ one line per 10 %; results and summaries go to stdout.
 """
 
 import argparse
-import json
+import contextlib
 import os
 import sys
 import time
+import traceback
+import warnings
 
-from .core.errors import TrussError
+from .analysis import outputs as analysis_outputs
+from .analysis.spec_table import check_before_solve
+from .core import pipeline
+from .core.errors import SolveCancelled, TrussError
+from .core.results.report import report_json
+from .economy import step as economy_step
+from .fabrication.members import Profile, fabricate
+from .freecad_path import ensure_freecad
+from .output_set import OutputSet, check_target, probe_writable, spec_inputs, write_text_atomic
+from .spec import load_spec
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -31,8 +42,6 @@ def main(argv=None):
     if args.command is None:
         parser.print_help(sys.stderr)
         return EXIT_INPUT
-    from .core.errors import SolveCancelled
-    import warnings
     try:
         # stderr holds progress and one error line: a numpy RuntimeWarning (an overflow in an
         # intermediate, checked for finiteness where it matters) is not printed
@@ -51,7 +60,6 @@ def main(argv=None):
         return EXIT_INTERRUPTED
     except Exception as error:  # an internal bug: short message, traceback on request
         if args.debug:
-            import traceback
             traceback.print_exc()
         _error(f"internal error: {type(error).__name__}: {_one_line(error)} "
                "(rerun with --debug for the traceback)")
@@ -98,7 +106,6 @@ def check_outputs(args):
     """Refuse output paths that cannot be written before any work (a long solve must not end
     in an error about its report file): a folder, device, FIFO or link as --report, a file as
     --out (output_set.py has the rules)."""
-    from .output_set import check_target
     report = getattr(args, "report", None)
     if report:
         check_target(report, f"--report {report}")
@@ -112,15 +119,9 @@ SOLVE_LABELS = ("cutlist", "nodes", "picture", "convergence", "analysis", "analy
                 "report")   # no FreeCAD files
 
 
-def spec_inputs(spec):
-    """The files a spec reads (never to be overwritten by an output)."""
-    return [path for path in (spec.path, spec.surface.file if spec.surface else None) if path]
-
-
 def _prepared_outputs(args, spec, labels=None):
     """The OutputSet of --out (or None) and the --report path, checked against the inputs
     and for writability before the solve."""
-    from .output_set import OutputSet, check_target, probe_writable
     inputs = spec_inputs(spec)
     outputs = OutputSet(args.out, spec.name, inputs, labels) if getattr(args, "out", None) \
         else None
@@ -138,16 +139,13 @@ def _prepared_outputs(args, spec, labels=None):
 
 
 def cmd_solve(args):
-    import contextlib
-    from .economy.step import solve as solve_spec      # the core's solve, then [economy]
-    from .output_set import write_text_atomic
-    from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
     _check_analysis(spec)
     outputs, report = _prepared_outputs(args, spec, SOLVE_LABELS)
     with outputs if outputs is not None else contextlib.nullcontext():
-        solution = solve_spec(spec, progress=None if args.quiet else Progress(spec.name))
+        # the core's solve, then [economy]
+        solution = economy_step.solve(spec, progress=None if args.quiet else Progress(spec.name))
         analysis = _analysis_of(solution) if spec.analysis is not None else None
         _warn(solution.report)
         text = report_json(solution.report)
@@ -155,9 +153,8 @@ def cmd_solve(args):
         if outputs is not None:
             write_core_outputs(solution, outputs.staging)
             if analysis is not None:
-                from .analysis.outputs import write_analysis_files
-                write_analysis_files(analysis, solution.V, outputs.staging, spec.name,
-                                     spec.mm_per_unit)
+                analysis_outputs.write_analysis_files(analysis, solution.V, outputs.staging,
+                                                      spec.name, spec.mm_per_unit)
             if not report:
                 with open(outputs.path("report"), "w", encoding="utf-8") as stream:
                     stream.write(text)
@@ -177,16 +174,14 @@ def cmd_solve(args):
 def _check_analysis(spec):
     """[analysis] node numbers and loads against the patch, before the solve."""
     if spec.analysis is not None:
-        from .analysis.spec_table import check_before_solve
         check_before_solve(spec)
 
 
 def _analysis_of(solution):
     """The structural check of a core solve; its section goes into the report."""
-    from .analysis.outputs import check_spec_truss, report_section
     spec = solution.spec
-    result = check_spec_truss(spec, solution.V, solution.edges, solution.F)
-    solution.report["analysis"] = report_section(result, spec.mm_per_unit)
+    result = analysis_outputs.check_spec_truss(spec, solution.V, solution.edges, solution.F)
+    solution.report["analysis"] = analysis_outputs.report_section(result, spec.mm_per_unit)
     solution.report["warnings"] += result.warnings
     return result
 
@@ -194,8 +189,7 @@ def _analysis_of(solution):
 def write_core_outputs(solution, out):
     """Cut list, node schedule, structure picture and convergence plot of a core solve, in the
     spec's units (the FreeCAD-free part of what `run` writes)."""
-    from .fabrication.members import Profile, fabricate
-    from .fabrication.outputs import write_outputs
+    from .fabrication.outputs import write_outputs    # matplotlib: only when files are written
     truss = solution.spec.truss
     profile = Profile(kind=truss.profile, diameter=truss.diameter,
                       wall=truss.wall if truss.profile == "tube" else 0.0)
@@ -211,13 +205,12 @@ def write_core_outputs(solution, out):
 
 
 def cmd_run(args):
-    from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
     _check_analysis(spec)
     _prepared_outputs(args, spec)
     _require_freecad()
-    from . import run_document
+    from . import run_document        # FreeCAD: importable only after _require_freecad
     files, report = run_document.run_spec(spec, args.out,
                                           progress=None if args.quiet else Progress(spec.name))
     _warn(report)
@@ -228,22 +221,20 @@ def cmd_run(args):
 
 
 def cmd_demo(args):
-    from .spec import load_spec
     check_outputs(args)
     spec = load_spec(args.spec)
     with_freecad = _make_api_available()
     outputs, _ = _prepared_outputs(args, spec, None if with_freecad else ("report",))
     progress = None if args.quiet else Progress(spec.name)
     if with_freecad:
-        from . import run_document
+        from . import run_document    # FreeCAD: importable only after _make_api_available
         files, report = run_document.run_spec(spec, args.out, progress=progress)
         print(f"demo: {spec.name} ({_span_text(spec)}), outputs in {os.path.abspath(args.out)}")
         for label, path in files.items():
             print(f"  {label}: {path}")
     else:
-        from .core.pipeline import solve_spec
         with outputs:
-            solution = solve_spec(spec, progress=progress)
+            solution = pipeline.solve_spec(spec, progress=progress)
             report = solution.report
             with open(outputs.path("report"), "w", encoding="utf-8") as stream:
                 stream.write(report_json(report))
@@ -268,7 +259,6 @@ def _make_api_available():
 
 
 def _require_freecad():
-    from .freecad_path import ensure_freecad
     try:
         ensure_freecad()
     except ImportError as error:
@@ -302,12 +292,6 @@ class Progress:
               file=self.stream, flush=True)
 
 
-def report_json(report):
-    from .core.results.report import check_finite, to_json_ready
-    check_finite(report)
-    return json.dumps(to_json_ready(report), indent=2, allow_nan=False) + "\n"
-
-
 def summary(report):
     """A few lines: members, groups, share of equal members, the largest group's spread."""
     members = report["members"]
@@ -328,11 +312,9 @@ def summary(report):
                  f"({1000 * solver['seconds_per_step']:.1f} ms/step); surface area "
                  f"{report['surface']['area']:.6g} {units}^2")
     if "economy" in report:
-        from .economy.step import summary_line
-        lines.append(summary_line(report))
+        lines.append(economy_step.summary_line(report))
     if "analysis" in report:
-        from .analysis.outputs import summary_line
-        lines.append(summary_line(report["analysis"], units))
+        lines.append(analysis_outputs.summary_line(report["analysis"], units))
     lines += [f"  warning: {w}" for w in report["warnings"]]
     return "\n".join(lines)
 
@@ -350,7 +332,6 @@ def lengths_table(report):
 
 
 def _write_text(path, text):
-    from .output_set import write_text_atomic
     write_text_atomic(path, text)
 
 

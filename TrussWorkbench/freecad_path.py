@@ -26,7 +26,7 @@ def ensure_freecad():
         if folder and os.path.isdir(folder) and folder not in sys.path:
             sys.path.append(folder)
     try:
-        import FreeCAD
+        import FreeCAD  # found only once its folder is on sys.path (above)
     except ImportError as error:
         raise ImportError("FreeCAD is not importable; install Debian's freecad-python3 "
                           f"(run `make setup`) or set FREECAD_LIB (tried {FREECAD_LIB_DIRS})") from error

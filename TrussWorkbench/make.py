@@ -22,6 +22,18 @@ from .core import catalog  # noqa: E402
 from .core.catalog import PATTERNS, TRUSS_DEFAULTS  # noqa: E402
 from .core.errors import TrussError  # noqa: E402
 from .objects.base import set_inputs  # noqa: E402
+from . import geometry
+from .core.layouts.boundary import polyline_side
+from .fabrication.schedules import write_cutlist_csv
+from .objects.boundary import Boundary
+from .objects.cutlist_sheet import add_cutlist_sheet
+from .objects.economy import Economy
+from .objects.form_finding import FormFinding
+from .objects.network import CurveNetwork
+from .objects.patch import Patch
+from .objects.remesh import Remesh
+from .objects.structural_check import StructuralCheck
+from .objects.truss import fabrication_of, Truss
 
 
 def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tolerance=0.0,
@@ -42,7 +54,6 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
         first_side: which side is side 1 (default: the first item given).
         formula_scale: mm per formula unit.
     """
-    from .objects.boundary import Boundary
     links, formula_list, first_formula, made = [], [], None, []
 
     def discard():            # the polyline sides made below, when the boundary is refused
@@ -95,7 +106,6 @@ def make_patch(boundary, divisions=(10, 10), pattern="grid", initial="coons", na
     (mm), the member length that sets the cells instead (a disk of 3 or 5 to 8 sides needs it:
     its clipped diamond lattice has members of that length); lattice "clipped" lays a
     four-sided disk out the same way."""
-    from .objects.patch import Patch
     divisions = _pair(divisions, "make_patch")
     obj = boundary.Document.addObject("Mesh::FeaturePython", name)
     Patch(obj)
@@ -119,7 +129,6 @@ def make_network(patch, families=None, name="CurveNetwork"):
     """The CurveNetwork of the named curve families of a Patch; by default the families the
     spec uses for the patch's pattern (grid: rows, columns, boundary; diamond: diagonals,
     antidiagonals, boundary; annulus: rings, meridians)."""
-    from .objects.network import CurveNetwork
     if families is None:
         families = PATTERNS.get(patch.Pattern, f"make_network: {patch.Label}.Pattern"
                                 ).default_families
@@ -140,7 +149,6 @@ def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
     a length is given, uniform with a network, none without.  minimal_surface newton | flow:
     how mode none and the two-phase method's first phase find the minimal surface (Newton on
     the area, stopping by itself, or the paper's flow in time)."""
-    from .objects.form_finding import FormFinding
     if mode is None:
         mode = "length" if length else ("uniform" if network is not None else "none")
     if mode == "length" and not length:
@@ -162,7 +170,6 @@ def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode=
                 reference_divisions=64, name="Remesh"):
     """Static remeshing of an existing surface: ``source`` a Part object with one face, a pair
     (object, "FaceN"), or a Mesh object."""
-    from .objects.remesh import Remesh
     target, subs = (source if isinstance(source, (tuple, list)) else (source, None))
     divisions = _pair(divisions, "make_remesh")
     if mode == "length" and not length:
@@ -188,7 +195,6 @@ def make_truss(surface, profile=catalog.PROFILES.default, diameter=TRUSS_DEFAULT
                wall=TRUSS_DEFAULTS.wall, node_diameter=TRUSS_DEFAULTS.node_diameter,
                group_tolerance=TRUSS_DEFAULTS.group_tolerance, nodes=True, name="Truss"):
     """Member and node solids on the edges and vertices of a FormFinding/Remesh/Mesh object."""
-    from .objects.truss import Truss
     obj = surface.Document.addObject("Part::FeaturePython", name)
     Truss(obj)
     obj.Surface = surface
@@ -198,7 +204,6 @@ def make_truss(surface, profile=catalog.PROFILES.default, diameter=TRUSS_DEFAULT
         ("GroupTolerance", "group_tolerance", group_tolerance)])
     obj.Nodes = bool(nodes)
     _attach(obj, "truss")
-    from .objects.cutlist_sheet import add_cutlist_sheet
     add_cutlist_sheet(obj)          # filled at the truss's recompute
     return obj
 
@@ -213,7 +218,6 @@ def make_structural_check(truss, material="S355", supports="fixed", support_node
     MPa and density in kg/m^3 override the material preset when non-zero; ``threads`` for
     ccx.  ``table``: a
     Spreadsheet of the members, linked as ``Table``."""
-    from .objects.structural_check import StructuralCheck
     doc = truss.Document
     obj = doc.addObject("Part::FeaturePython", name)
     StructuralCheck(obj)
@@ -247,7 +251,6 @@ def make_economy(surface, max_groups="auto", tolerance=2.5, max_shape_change=5.0
     fall into the fewest cut-list groups (max_groups "auto") or into max_groups groups, every
     member within +-tolerance (mm) of its group's cut length and every inner node within
     max_shape_change (mm) of the surface.  Link a Truss to it (make_truss(economy, ...))."""
-    from .objects.economy import Economy
     if max_groups != "auto" and (isinstance(max_groups, bool) or not isinstance(max_groups, int)
                                  or max_groups < 1):
         raise TrussError(f'make_economy: max_groups = {max_groups!r} must be "auto" or a whole '
@@ -270,8 +273,7 @@ def export_step(truss, path, nodes=True):
     Returns:
         dict {"path", "bytes", "seconds", "parts", "instances"}.
     """
-    from .fabrication.step_export import export_step as write_step
-    from .objects.truss import fabrication_of
+    from .fabrication.step_export import export_step as write_step    # Part, Import: heavy
     _check_valid(truss, "export_step")
     return write_step(fabrication_of(truss), str(path), name=truss.Label, nodes=nodes)
 
@@ -282,8 +284,6 @@ def export_cutlist(truss, path, decimals=6):
     Returns:
         the path written.
     """
-    from .fabrication.schedules import write_cutlist_csv
-    from .objects.truss import fabrication_of
     _check_valid(truss, "export_cutlist")
     write_cutlist_csv(fabrication_of(truss), str(path), decimals=decimals)
     return str(path)
@@ -324,9 +324,7 @@ def _is_points(item):
 
 
 def _polyline_feature(doc, points, name, label):
-    import Part
-    from . import geometry
-    from .core.layouts.boundary import polyline_side
+    import Part    # OCC: heavy, only for a polyline side
     polyline_side(points, label)   # the core's checks (coincident points, NaN) before OCC's
     feature = doc.addObject("Part::Feature", name)
     feature.Shape = Part.makePolygon(geometry.vectors(points))
@@ -337,5 +335,5 @@ def _attach(obj, kind):
     """Give the object its view provider in the GUI (never imported without it); the GUI reads
     the kind from the proxy's Type ("Truss" + kind)."""
     if FreeCAD.GuiUp:
-        from .gui import view_providers
+        from .gui import view_providers    # GUI only (FreeCAD.GuiUp)
         view_providers.attach(obj)

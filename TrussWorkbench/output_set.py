@@ -26,6 +26,11 @@ import zipfile
 
 from .core.errors import TrussError
 
+
+def spec_inputs(spec):
+    """The files a spec reads (never to be overwritten by an output)."""
+    return [path for path in (spec.path, spec.surface.file if spec.surface else None) if path]
+
 LOCK_NAME = ".trussworkbench.lock"
 STAGING_PREFIX = ".trussworkbench-staging-"
 

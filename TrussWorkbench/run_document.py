@@ -14,9 +14,25 @@ import signal
 
 import numpy as np
 
+from . import make    # first: it makes FreeCAD importable (ensure_freecad) for what follows
+from . import geometry
 from .core.catalog import PATTERNS
 from .core.errors import SolveCancelled, SolverError, TrussError
+from .core.results.report import build_report, report_json
 from .freecad_path import ensure_freecad
+from .output_set import OutputSet, spec_inputs, verify_fcstd
+from .analysis.outputs import report_section, write_analysis_files
+from .core.layouts.network import network_from_patch
+from .core.mesh.surface_mesh import SurfaceMesh
+from .economy.step import with_moved_nodes
+from .fabrication.outputs import write_outputs
+from .objects import solving
+from .objects.economy import report_section as economy_section
+from .objects.network import build_network
+from .objects.remesh import build_remesh_patch
+from .objects.solving import request_cancel, vertices_and_faces
+from .objects.structural_check import check_of
+from .objects.truss import fabrication_of
 
 
 def run_spec(spec, out, progress=None):
@@ -34,10 +50,6 @@ def run_spec(spec, out, progress=None):
         TrussError: bad input or an object that failed (its Status); KeyboardInterrupt on Ctrl-C.
     """
     FreeCAD = ensure_freecad()
-    from . import make
-    from .cli import spec_inputs
-    from .objects import solving
-    from .output_set import OutputSet
     with OutputSet(out, spec.name, spec_inputs(spec)) as outputs:
         return _run_in(FreeCAD, make, solving, spec, outputs, progress)
 
@@ -76,7 +88,6 @@ def _run_in(FreeCAD, make, solving, spec, outputs, progress):
 
 def build_document(doc, spec):
     """The parametric chain of ``spec`` in ``doc`` -> (solver object, CurveNetwork or None)."""
-    from . import make
     k = spec.mm_per_unit
     r = spec.redistribution
     length = r.length * k if r.length else None
@@ -119,7 +130,7 @@ def _reference_divisions(spec):
 
 def _surface_source(doc, spec):
     """The static surface as a document object: a Bezier face, a STEP face or a mesh."""
-    import Part
+    import Part    # OCC: heavy, only for a Bezier or STEP source
     FreeCAD = ensure_freecad()
     surface, k = spec.surface, spec.mm_per_unit
     if surface.kind == "bezier":
@@ -148,7 +159,6 @@ def _surface_source(doc, spec):
         feature.Shape = shape.Faces[0]
         return feature
     V, F = surface.read_mesh()
-    from . import geometry
     feature = doc.addObject("Mesh::Feature", "SurfaceMesh")
     feature.Mesh = geometry.make_mesh(np.asarray(V) * k, F)
     return feature
@@ -157,12 +167,6 @@ def _surface_source(doc, spec):
 def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     """Save the document and write every output into ``outputs`` (an output_set.OutputSet,
     committed here once all are complete); returns label -> final path (+ "_report")."""
-    from .core.results.report import build_report
-    from .fabrication.outputs import write_outputs
-    from .objects.solving import vertices_and_faces
-    from .objects.truss import fabrication_of
-    from .cli import report_json
-    from .output_set import verify_fcstd
     k = spec.mm_per_unit
     out = outputs.staging
     doc.saveAs(outputs.path("document"))
@@ -177,14 +181,10 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     V_mm, F = vertices_and_faces(surface)
     network = None
     if network_obj is not None:
-        from .objects.network import build_network
         network = build_network(network_obj)[1]
     elif spec.redistribution.mode != "none" and spec.flow.model == "static":
-        from .objects.remesh import build_remesh_patch
-        from .core.layouts.network import network_from_patch
         patch = build_remesh_patch(surface)[0]
         network = network_from_patch(patch, list(spec.redistribution.families))
-    from .core.mesh.surface_mesh import SurfaceMesh
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
     report = build_report(
         name=spec.name, units=spec.units, V=mesh.V, F=mesh.F, edges=mesh.edges, network=network,
@@ -201,8 +201,6 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
         spec.flow.method == "two-phase" else "none"
     if spec.economy is not None:       # the members (cut list) of the moved nodes
-        from .economy.step import with_moved_nodes
-        from .objects.economy import report_section as economy_section
         economy = truss.Surface
         report["economy"] = economy_section(economy, k)
         if "; warning: " in economy.Status:
@@ -213,8 +211,6 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
                   == "TrussStructuralCheck"), None)
     if check is not None:
-        from .analysis.outputs import report_section, write_analysis_files
-        from .objects.structural_check import check_of
         result = check_of(check)            # the object's own inputs: the numbers it shows
         report["analysis"] = report_section(result, k)
         report["warnings"] += result.warnings
@@ -306,7 +302,6 @@ def _hooks(solving, progress, histories):
 def _interruptible():
     """Ctrl-C during the recompute asks the solver to stop (FreeCAD would swallow a
     KeyboardInterrupt raised inside an object's execute)."""
-    from .objects.solving import request_cancel
     state = {"hit": False}
 
     def handler(signum, frame):

@@ -14,8 +14,8 @@ Keys (defaults in brackets; examples/*.toml use them all):
     [surface]   (flow.model = static, instead of [boundary]) bezier = rows of [x, y, z]
                 control points, or file = *.obj|off|ply|stl (a mesh, meshing/mesh_files.py) or
                 *.step|stp (a face; `run` only: STEP carries its own unit); samples [4]
-    [mesh]      divisions = [n, m] or spacing = L (spec_layout.py), pattern = grid | diamond
-                (annulus: annulus) [grid], initial = coons | origin [coons], lattice
+    [mesh]      divisions = [n, m] or spacing = L (spec_layout.py), pattern [grid] (the
+                choices of every key: core/catalog.py, docs/choices.md), initial [coons], lattice
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
                 (two-phase only), time_step [6.25e-3], steps [800], tolerance [0],
                 minimal_surface = newton | flow [newton] (mode none, two-phase's first phase)
@@ -38,13 +38,21 @@ import stat
 import tomllib
 from dataclasses import dataclass
 
+import numpy as np
+
+from .analysis.spec_table import read_analysis_table
 from .core import catalog
 from .core.catalog import (INITIALS, METHODS, MINIMAL_SURFACES, MM_PER_UNIT, MODELS, MODES,
                            PATTERNS, PROFILES, TOPOLOGIES, TRUSS_DEFAULTS, patterns_for)
 from .core.errors import SpecError, TrussError
+from .core.layouts import expressions
 from .core.layouts.limits import check_problem_size
 from .economy.spec_table import economy_spec
+from .fabrication.members import check_sizes
+from .meshing.mesh_files import read_mesh
 from .spec_layout import check_layout_pattern, check_side_count, layout_keys
+from .spec_reader import REQUIRED as _REQUIRED, Reader as _Reader, is_finite as _finite
+from .spec_reader import is_point as _point, short_repr as _short
 
 # The choices (names, defaults, families per pattern) are core/catalog.py's.
 MESH_FILES = (".obj", ".off", ".ply", ".stl")
@@ -112,7 +120,6 @@ class SurfaceSpec:
     def read_mesh(self):
         """(V (n, 3) in the spec's units, F (m, 3)) of a mesh file, read by the numpy readers
         (meshing/mesh_files.py; OpenMesh checks it too where it is installed)."""
-        from .meshing.mesh_files import read_mesh
         mesh = read_mesh(self.file, name=f"surface.file {os.path.basename(self.file)!r}")
         return mesh.V, mesh.F
 
@@ -163,106 +170,6 @@ class Spec:
     @property
     def mm_per_unit(self):
         return MM_PER_UNIT[self.units]
-
-
-_REQUIRED = object()
-
-
-class _Reader:
-    """Typed access to one TOML table; every error names the dotted key and the file."""
-
-    def __init__(self, table, prefix, where, allowed):
-        self.table, self.prefix, self.where = table, prefix, where
-        unknown = sorted(set(table) - set(allowed))
-        if unknown:
-            self.fail(f"unknown key `{self.key(unknown[0])}`; allowed keys in "
-                      f"{self.scope()}: {', '.join(allowed)}")
-
-    def scope(self):
-        return f"[{self.prefix}]" if self.prefix else "the top level"
-
-    def key(self, name):
-        return f"{self.prefix}.{name}" if self.prefix else name
-
-    def fail(self, message):
-        raise SpecError(f"{self.where}: {message}")
-
-    def has(self, name):
-        return name in self.table
-
-    def raw(self, name, default):
-        if name in self.table:
-            return self.table[name]
-        if default is _REQUIRED:
-            self.fail(f"missing required key `{self.key(name)}`")
-        return default
-
-    def string(self, name, default=None, required=False):
-        if not required and name not in self.table:
-            return default
-        value = self.raw(name, _REQUIRED)
-        if not isinstance(value, str) or not value.strip():
-            self.fail(f"{self.key(name)} must be a non-empty string, got {value!r}")
-        return value
-
-    def choice(self, name, allowed, default=None):
-        value = self.raw(name, _REQUIRED if default is None else default)
-        if value not in allowed:
-            self.fail(f"{self.key(name)} must be one of {', '.join(allowed)}; got {value!r}")
-        return value
-
-    def number(self, name, default=None, positive=False, minimum=None, maximum=None,
-               required=False):
-        value = self.raw(name, _REQUIRED if required else default)
-        if value is None:
-            return None
-        if not _finite(value):
-            self.fail(f"{self.key(name)} must be a finite number, got {_short(value)}")
-        if positive and not value > 0:
-            self.fail(f"{self.key(name)} must be positive, got {value!r}")
-        if minimum is not None and value < minimum:
-            self.fail(f"{self.key(name)} must be at least {minimum}, got {value!r}")
-        if maximum is not None and value > maximum:
-            self.fail(f"{self.key(name)} must be at most {maximum}, got {value!r}")
-        return float(value)
-
-    def integer(self, name, default=None, minimum=1, maximum=None):
-        value = self.raw(name, _REQUIRED if default is None else default)
-        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-            self.fail(f"{self.key(name)} must be an integer >= {minimum}, got {_short(value)}")
-        if maximum is not None and value > maximum:
-            self.fail(f"{self.key(name)} must be at most {maximum}, got {_short(value)}")
-        return value
-
-    def table_of(self, name, required=False):
-        value = self.raw(name, _REQUIRED if required else None)
-        if value is not None and not isinstance(value, dict):
-            self.fail(f"`{self.key(name)}` must be a table ([{self.key(name)}]), "
-                      f"got {type(value).__name__}")
-        return value
-
-
-def _is_number(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
-def _finite(value):
-    """A finite number; an integer beyond the float range (``1`` and 400 zeros) is not one."""
-    try:
-        return _is_number(value) and math.isfinite(value)
-    except OverflowError:
-        return False
-
-
-def _short(value):
-    """repr of a value for a message, at most 60 characters (a 400-digit integer is not)."""
-    text = repr(value)
-    return text if len(text) <= 40 else f"{text[:12]}...{text[-6:]} ({len(text)} characters)"
-
-
-def _point(value, length=3):
-    return (isinstance(value, list) and len(value) == length
-            and all(_finite(c) for c in value))
 
 
 def load_spec(path):
@@ -351,7 +258,6 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
                                tolerance=flow.tolerance)
     except TrussError as error:
         top.fail(str(error))
-    from .analysis.spec_table import read_analysis_table      # it reads with _Reader
     analysis = read_analysis_table(top.table_of("analysis"), where)
     economy = economy_spec(top.table_of("economy"), where, truss, _Reader)
     return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
@@ -424,11 +330,9 @@ def _side(table, index, where):
 def _checked_formula(text, key, where, t_range=None):
     """Parse (and, given the range, sample) a formula with the safe evaluator, so that a typo or
     a formula undefined on its range stops at load time."""
-    from .core.layouts import expressions
     try:
         function = expressions.compile_expression(text, name=key)
         if t_range is not None:
-            import numpy as np
             expressions.evaluate_checked(function, np.linspace(t_range[0], t_range[1], 129),
                                          name=key)
             expressions.check_no_pole(function, t_range, name=key)
@@ -520,7 +424,6 @@ def _truss(table, where, mm_per_unit):
         r.fail('truss.wall is only used with profile = "tube"; remove it')
     node_diameter = r.number("node_diameter", max(defaults["node_diameter"], 2.5 * diameter),
                              positive=True)
-    from .fabrication.members import check_sizes
     try:
         check_sizes(profile, diameter, wall, node_diameter, mm_per_unit,
                     next(u for u, k in MM_PER_UNIT.items() if k == mm_per_unit))

@@ -77,7 +77,7 @@ def _alarm(signum, frame):
 
 def check_spec(text, folder):
     """Load and, if valid, solve one spec text; returns the outcome name."""
-    from TrussWorkbench.cli import report_json
+    from TrussWorkbench.core.results.report import report_json
     from TrussWorkbench.core.pipeline import solve_spec
     from TrussWorkbench.spec import load_spec
     path = os.path.join(folder, "fuzz.toml")

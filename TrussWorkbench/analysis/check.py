@@ -17,8 +17,8 @@ from ..core.errors import TrussError
 from . import calculix
 from .design import member_checks
 from .frame import JOINTS, FrameSolver
-from .loads import total_loads
 from .materials import material as make_material
+from .loads import point_loads, total_loads
 
 SUPPORTS, SOLVERS = catalog.SUPPORTS.names, catalog.SOLVERS.names   # declared in the catalog
 
@@ -110,7 +110,6 @@ def _support_only(name):
 def check_topology(n, F, settings, name="structure"):
     """The checks that need only the node count and the triangles (before any form finding):
     support and point-load node numbers, no supports, no load, every load on a support."""
-    from .loads import point_loads
     supported = support_mask(n, F, settings, name).any(axis=1)
     if not supported.any():
         raise TrussError(f"{name}: no supports; fix some nodes (supports on the boundary nodes "

@@ -5,7 +5,13 @@ utilisation`` with lengths in the spec's units, force kN (tension positive), mom
 stress MPa, names as in the cut list and node schedule (M0000, N0000).
 """
 
+import os
+
 import numpy as np
+
+from ..fabrication.schedules import write_csv
+from .check import structural_check
+from .sections import section_of_profile
 
 ANALYSIS_HEADER = ["member", "node_a", "node_b", "length", "axial_force", "moment", "stress",
                    "utilisation"]
@@ -19,8 +25,6 @@ BAND_NAMES = ("utilisation < 0.1", "0.1 - 0.25", "0.25 - 0.5", "0.5 - 0.8", "0.8
 
 def check_spec_truss(spec, V, E, F, cancel=None):
     """The structural check of a spec's truss: V (n, 3) in the spec's units, E, F."""
-    from .check import structural_check
-    from .sections import section_of_profile
     k = spec.mm_per_unit
     truss = spec.truss
     section = section_of_profile(truss.profile, truss.diameter * k, (truss.wall or 0.0) * k)
@@ -30,7 +34,6 @@ def check_spec_truss(spec, V, E, F, cancel=None):
 
 def write_analysis_files(result, V, folder, name, mm_per_unit=1.0):
     """<name>-analysis.csv and <name>-analysis.png in ``folder``; V in the spec's units."""
-    import os
     base = os.path.join(os.fspath(folder), name)
     csv_path = write_analysis_csv(result, base + "-analysis.csv", mm_per_unit)
     png = deformed_png(V, result, base + "-analysis.png", f"{name}: structural check",
@@ -78,8 +81,7 @@ def analysis_rows(result, mm_per_unit=1.0, decimals=6):
 
 
 def write_analysis_csv(result, path, mm_per_unit=1.0):
-    from ..fabrication.schedules import _write_csv
-    return _write_csv(path, ANALYSIS_HEADER, analysis_rows(result, mm_per_unit))
+    return write_csv(path, ANALYSIS_HEADER, analysis_rows(result, mm_per_unit))
 
 
 def deformed_png(V, result, path, title="", mm_per_unit=1.0, width=10.0, dpi=120):
@@ -88,10 +90,11 @@ def deformed_png(V, result, path, title="", mm_per_unit=1.0, width=10.0, dpi=120
 
     V: (n, 3) node positions in units of ``mm_per_unit`` mm.
     """
+    # matplotlib (and picture.py, which imports it) only when a picture is drawn: heavy
     from matplotlib.collections import LineCollection
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
-    from ..fabrication.picture import _figure_height, _save, axonometric
+    from ..fabrication.picture import figure_height, save_figure, axonometric
     V = np.asarray(V, dtype=np.float64)
     E = result.E
     displacement = result.displacement
@@ -103,7 +106,7 @@ def deformed_png(V, result, path, title="", mm_per_unit=1.0, width=10.0, dpi=120
     screen, depth = axonometric(V)
     screen_moved, _ = axonometric(moved)
     order = np.argsort(depth[E].mean(axis=1))
-    figure = Figure(figsize=(width, _figure_height(screen, width, 9)), dpi=dpi)
+    figure = Figure(figsize=(width, figure_height(screen, width, 9)), dpi=dpi)
     axes = figure.add_axes([0.02, 0.02, 0.72, 0.88])
     axes.add_collection(LineCollection(screen[E[order]], colors="0.8", linewidths=0.8))
     colours = np.array(BAND_COLOURS)[utilisation_band(result.utilisation)]
@@ -127,4 +130,4 @@ def deformed_png(V, result, path, title="", mm_per_unit=1.0, width=10.0, dpi=120
                 f"(drawn x {magnify * mm_per_unit:.3g})\nmax utilisation {s['max_utilisation']:.3g}\n"
                 f"members over 1: {s['members_over_1']}\nload {s['load_total']:.4g} kN",
                 fontsize="small", va="top")
-    return _save(figure, path)
+    return save_figure(figure, path)

@@ -8,11 +8,12 @@ AnalysisSettings of check.py with the spec's one-line errors.
     (buckling length / member length) [1]; solver = frame | calculix [frame]; threads [1]
 """
 
-from ..spec import _point, _Reader
+from ..spec_reader import Reader, is_point
 from . import calculix
-from .check import SOLVERS, SUPPORTS, AnalysisSettings
 from .frame import JOINTS
 from .materials import MATERIAL_NAMES
+from ..core import pipeline
+from .check import AnalysisSettings, check_topology, SOLVERS, SUPPORTS
 
 ANALYSIS_KEYS = ("material", "E", "G", "density", "fy", "supports", "support_nodes", "joints",
                  "self_weight", "area_load", "point_loads", "load_factor", "buckling_factor",
@@ -23,7 +24,7 @@ def read_analysis_table(table, where):
     """AnalysisSettings of the [analysis] table, or None without one."""
     if table is None:
         return None
-    r = _Reader(table, "analysis", where, ANALYSIS_KEYS)
+    r = Reader(table, "analysis", where, ANALYSIS_KEYS)
     material = r.choice("material", MATERIAL_NAMES, "S355")
     values = {key: r.number(key, None, positive=True) for key in ("E", "G", "fy")}
     values["density"] = r.number("density", None, minimum=0.0)
@@ -39,7 +40,7 @@ def read_analysis_table(table, where):
                f"N0001 in the node schedule), got {nodes!r}")
     loads = r.raw("point_loads", [])
     if not isinstance(loads, list) or not all(
-            _point(row, 4) and isinstance(row[0], int) and row[0] >= 0 for row in loads):
+            is_point(row, 4) and isinstance(row[0], int) and row[0] >= 0 for row in loads):
         r.fail(f"analysis.point_loads must be rows [node, fx, fy, fz] (forces in kN), got "
                f"{loads!r}")
     self_weight = r.raw("self_weight", True)
@@ -64,8 +65,6 @@ def check_before_solve(spec):
     file surface is left to the check after the solve."""
     if spec.analysis is None:
         return
-    from ..core import pipeline
-    from .check import check_topology
     if spec.flow.model == "static":
         if spec.surface.kind != "bezier":
             return

@@ -7,11 +7,26 @@ Shapes follow the core: V (n, 3) float64, F (m, 3) int64, edges (e, 2) int64.
 """
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .errors import SolverError, SpecError, TrussError
+from .layouts.bezier import bezier_patch
+from .layouts.boundary import (DISK_SIDES, Side, chain_rings, chain_sides, formula_side,
+                               polyline_side)
+from .layouts.layout import layout_patch, resolve_divisions, size_divisions
+from .layouts.limits import check_problem_size
+from .layouts.network import network_from_patch
+from .layouts.outline_patch import settle_cell_splits
+from .mesh.loops import sharpest_corners, split_loop
+from .mesh.projection import ReferenceSurface
+from .mesh.surface_mesh import SurfaceMesh
+from .results.metrics import curve_segments
+from .results.report import build_report
+from .solvers.flow import FlowSettings
+from .solvers.minimal_surface import form_finding_solver
+from .solvers.two_phase import two_phase_form_finding
 
 # Outside this band of the natural member length (the median inner member of the Coons start)
 # a prescribed length folds the mesh: measured on Example 2 (natural 0.107), 0.065 ran and
@@ -55,7 +70,6 @@ class Solution:
 
 def build_sides(boundary):
     """The boundary spec's sides as core ``Side`` objects, chained (disk) or paired (annulus)."""
-    from .layouts.boundary import DISK_SIDES, chain_rings, chain_sides, formula_side, polyline_side
     sides = []
     for side in boundary.sides:
         if side.kind == "polyline":
@@ -64,7 +78,7 @@ def build_sides(boundary):
             sides.append(formula_side(side.x, side.y, side.z, side.range, name=side.name))
     if boundary.topology == "annulus":
         return chain_rings(sides) if boundary.tolerance is None else \
-            [_snapped(side, side.start, side.start)
+            [snapped(side, side.start, side.start)
              for side in chain_rings(sides, tolerance=boundary.tolerance)]
     if boundary.tolerance is None:
         return chain_sides(sides, count=DISK_SIDES)
@@ -76,12 +90,11 @@ def snap_loop(sides):
     midpoint of the two ends, each side blended linearly in its parameter towards its new ends,
     so that the patch makers' exact chaining accepts the loop."""
     joints = [0.5 * (sides[k - 1].end + sides[k].start) for k in range(len(sides))]
-    return [_snapped(side, joints[k], joints[(k + 1) % len(sides)])
+    return [snapped(side, joints[k], joints[(k + 1) % len(sides)])
             for k, side in enumerate(sides)]
 
 
-def _snapped(side, start, end):
-    from .layouts.boundary import Side
+def snapped(side, start, end):
     shift0, shift1 = start - side.start, end - side.end
     if not (shift0.any() or shift1.any()):
         return side
@@ -96,7 +109,6 @@ def _snapped(side, start, end):
 def make_patch(sides, topology, pattern, divisions, initial, spacing=None, lattice=None):
     """Dispatch to the patch maker of a pattern (core/layouts/patch.py), or to the clipped lattice of a
     disk that is not four-sided (core/layouts/layout.py)."""
-    from .layouts.layout import layout_patch
     return layout_patch(sides, topology, pattern, divisions, initial, spacing=spacing,
                         lattice=lattice)
 
@@ -104,8 +116,6 @@ def make_patch(sides, topology, pattern, divisions, initial, spacing=None, latti
 def resolved_mesh_spec(spec, sides):
     """The spec with ``mesh.divisions`` set from ``mesh.spacing`` (core/layouts/layout.py) when the
     spacing is given; otherwise the spec itself."""
-    from dataclasses import replace
-    from .layouts.layout import resolve_divisions
     mesh = spec.mesh
     spacing, lattice = getattr(mesh, "spacing", None), getattr(mesh, "lattice", None)
     if spacing is None and lattice is None and len(sides) == 4:
@@ -129,13 +139,11 @@ def build_network(patch, redistribution):
     """The CurveNetwork of the chosen families, or None when nothing is redistributed."""
     if redistribution.mode == "none":
         return None
-    from .layouts.network import network_from_patch
     return network_from_patch(patch, list(redistribution.families))
 
 
 def flow_settings(spec, model=None, mode=None):
     """FlowSettings from the spec's [flow] and [redistribution] tables."""
-    from .solvers.flow import FlowSettings
     r = spec.redistribution
     mode = r.mode if mode is None else mode
     return FlowSettings(model=model or spec.flow.model, time_step=spec.flow.time_step,
@@ -157,7 +165,6 @@ def check_reachable_length(patch, network, target, units=""):
     Raises:
         SpecError naming the curve or the band that can be reached.
     """
-    from .results.metrics import curve_segments
     segments = curve_segments(network)
     curve = segments["curve"]
     V = patch.mesh.V
@@ -231,8 +238,6 @@ def solve_spec(spec, progress=None, cancel=None):
 
 def _check_spacing_size(spec, sides):
     """The size limits (core/layouts/limits.py) of a layout set by mesh.spacing, before it is built."""
-    from .layouts.layout import size_divisions
-    from .layouts.limits import check_problem_size
     mesh, flow = spec.mesh, spec.flow
     cells = size_divisions(sides, spec.boundary.topology, mesh.pattern, mesh.divisions,
                            mesh.spacing, getattr(mesh, "lattice", None))
@@ -245,7 +250,6 @@ def _check_spacing_size(spec, sides):
 
 
 def _solve(spec, patch, reference, progress, cancel):
-    from .solvers.minimal_surface import form_finding_solver
     network = build_network(patch, spec.redistribution)
     _check_length(spec, patch, network)
     settings = flow_settings(spec)
@@ -258,7 +262,6 @@ def _solve(spec, patch, reference, progress, cancel):
 def _solve_two_phase(spec, sides, patch, progress, cancel):
     """Minimal surface on the patch refined ``flow.refine`` times, then the truss patch
     remeshed statically onto it (core/solvers/two_phase.py; DESIGN.md section 4)."""
-    from .solvers.two_phase import two_phase_form_finding
     network = build_network(patch, spec.redistribution)
     _check_length(spec, patch, network)
 
@@ -291,11 +294,9 @@ def _check_length(spec, patch, network):
 
 
 def _solution(spec, patch, network, result, reference, model, progress):
-    from .results.report import build_report
     if not np.isfinite(result.V).all():
         raise SolverError(f"{spec.name}: the solver diverged (non-finite vertices); lower "
                           "flow.time_step or redistribution.omega")
-    from .layouts.outline_patch import settle_cell_splits
     mesh = settle_cell_splits(patch, result.V, network).mesh
     report = build_report(
         name=spec.name, units=spec.units, V=result.V, F=mesh.F, edges=mesh.edges,
@@ -317,10 +318,8 @@ def static_patch(spec, surface_mesh=None):
             tessellated by FreeCAD, a mesh file already read); otherwise a mesh file is read
             through ``spec.surface.read_mesh()`` (meshing/mesh_files.py, outside the core).
     """
-    from .mesh.projection import ReferenceSurface
     surface = spec.surface
     if surface.kind == "bezier":
-        from .layouts.bezier import bezier_patch
         patch, (V_ref, F_ref) = bezier_patch(surface.bezier, spec.mesh.divisions,
                                              pattern=spec.mesh.pattern, refine=surface.samples)
         return patch, ReferenceSurface(V_ref, F_ref, name="surface.bezier")
@@ -345,10 +344,6 @@ def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
     Returns:
         (Patch, ReferenceSurface).
     """
-    from .layouts.boundary import polyline_side
-    from .mesh.loops import sharpest_corners, split_loop
-    from .mesh.surface_mesh import SurfaceMesh
-    from .mesh.projection import ReferenceSurface
     mesh = SurfaceMesh(V_ref, F_ref, name=name)
     loops = mesh.boundary_loops()
     if len(loops) != 1:

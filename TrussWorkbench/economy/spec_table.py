@@ -1,6 +1,7 @@
 """The spec's [economy] table (read by spec.parse_spec through its typed reader)."""
 
 from dataclasses import dataclass
+from .optimise import EconomySettings
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,6 @@ class EconomySpec:
 
     def settings(self):
         """The core's EconomySettings."""
-        from .optimise import EconomySettings
         return EconomySettings(self.max_groups, self.tolerance, self.max_shape_change,
                                self.symmetry, self.exact_prescribed)
 

@@ -14,6 +14,7 @@ import numpy as np
 from ..core.results import metrics
 from ..core.results.report import check_finite
 from .optimise import EconomySolver
+from ..core import pipeline
 
 
 def prescribed_members(network, edges, mode):
@@ -103,12 +104,11 @@ def economise_solution(solution, progress=None, cancel=None):
 def solve(spec, progress=None, cancel=None):
     """``core.pipeline.solve_spec`` followed by the economy step when the spec has [economy]
     (the core knows nothing of this package) -> Solution."""
-    from ..core.pipeline import solve_spec
     if getattr(spec, "economy", None) is None:
-        return solve_spec(spec, progress=progress, cancel=cancel)
+        return pipeline.solve_spec(spec, progress=progress, cancel=cancel)
     halves = [None, None] if progress is None else \
         [lambda f, m: progress(0.5 * f, m), lambda f, m: progress(0.5 + 0.5 * f, m)]
-    solution = solve_spec(spec, progress=halves[0], cancel=cancel)
+    solution = pipeline.solve_spec(spec, progress=halves[0], cancel=cancel)
     return economise_solution(solution, halves[1], cancel)[0]
 
 

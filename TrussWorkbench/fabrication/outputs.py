@@ -46,6 +46,6 @@ def write_outputs(fab, folder, name, history=None, step=True, scale=1.0, title="
     if history is not None:
         written["convergence"] = convergence_png(history, paths["convergence"], f"{name}: convergence")
     if step:
-        from .step_export import export_step
+        from .step_export import export_step    # Part, Import: heavy, only with STEP
         written["step"] = export_step(fab, paths["step"], name=name, scale=scale)
     return written

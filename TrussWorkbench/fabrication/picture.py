@@ -31,7 +31,7 @@ def axonometric(V, azimuth=-60.0, elevation=30.0):
 
 def group_colours(count):
     """(count, 4) RGBA, distinct for up to 20 groups, a sampled colour ramp beyond."""
-    from matplotlib import colormaps
+    from matplotlib import colormaps    # heavy: only when a picture is drawn
     if count <= 10:
         return colormaps["tab10"](np.arange(count))
     if count <= 20:
@@ -39,13 +39,13 @@ def group_colours(count):
     return colormaps["turbo"](np.linspace(0.05, 0.95, count))
 
 
-def _save(figure, path):
+def save_figure(figure, path):
     FigureCanvasAgg(figure)
     figure.savefig(path, format="png")
     return path
 
 
-def _figure_height(screen, width, legend_rows):
+def figure_height(screen, width, legend_rows):
     """Inches of height that fit the drawing's aspect at ``width`` and the legend's rows."""
     extent = np.ptp(screen, axis=0) if len(screen) else np.ones(2)
     drawing = 0.70 * width * extent[1] / max(extent[0], 1e-12) / 0.90
@@ -77,7 +77,7 @@ def structure_png(V, E, group_of_member, groups, path, title="", width=10.0, dpi
     order = np.argsort(depth[E].mean(axis=1))
     colours = group_colours(len(groups))
     legend_rows = min(len(groups), LEGEND_ROWS)
-    figure = Figure(figsize=(width, _figure_height(screen, width, legend_rows)), dpi=dpi)
+    figure = Figure(figsize=(width, figure_height(screen, width, legend_rows)), dpi=dpi)
     axes = figure.add_axes([0.02, 0.02, 0.70, 0.90] if groups else [0.02, 0.02, 0.96, 0.90])
     width = 2.0 if len(E) < 500 else 1.0
     axes.add_collection(LineCollection(screen[E[order]], colors=colours[group_of_member[order]],
@@ -97,7 +97,7 @@ def structure_png(V, E, group_of_member, groups, path, title="", width=10.0, dpi
     if handles:
         figure.legend(handles, names, loc="upper left", bbox_to_anchor=(0.73, 0.92),
                       fontsize="small", frameon=False, title="cut-list groups")
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
 def convergence_png(history, path, title="", size=(8, 5), dpi=110):
@@ -131,4 +131,4 @@ def convergence_png(history, path, title="", size=(8, 5), dpi=110):
     axes.set_ylabel("value")
     axes.grid(True, which="both", alpha=0.3)
     axes.set_title(title or "convergence")
-    return _save(figure, path)
+    return save_figure(figure, path)

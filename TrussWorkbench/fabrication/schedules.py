@@ -50,7 +50,7 @@ def node_rows(fab, decimals=6):
     return rows
 
 
-def _write_csv(path, header, rows):
+def write_csv(path, header, rows):
     with open(path, "w", newline="", encoding="utf-8") as handle:
         csv.writer(handle, lineterminator="\n").writerow(header)
         csv.writer(handle, quoting=csv.QUOTE_NONNUMERIC, lineterminator="\n").writerows(rows)
@@ -59,12 +59,12 @@ def _write_csv(path, header, rows):
 
 def write_cutlist_csv(fab, path, decimals=6):
     """Write the cut list (one row per length group) to ``path``; returns ``path``."""
-    return _write_csv(path, CUTLIST_HEADER, cutlist_rows(fab, decimals))
+    return write_csv(path, CUTLIST_HEADER, cutlist_rows(fab, decimals))
 
 
 def write_node_csv(fab, path, decimals=6):
     """Write the node schedule (one row per node) to ``path`` (``<name>-nodes.csv``)."""
-    return _write_csv(path, NODE_HEADER, node_rows(fab, decimals))
+    return write_csv(path, NODE_HEADER, node_rows(fab, decimals))
 
 
 def column_name(index):

@@ -8,6 +8,8 @@ it is dropped without a word.  Every view provider colours its shape through thi
 
 import FreeCAD
 
+NODE_COLOUR = (0.33, 0.34, 0.33)     # the node spheres (view providers and the legend)
+
 
 def set_face_colours(vobj, colours):
     """Give a view object opaque colours: one (r, g, b) for the whole shape, or one per face.

@@ -4,7 +4,7 @@
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from .view_providers import NODE_COLOUR
+from .appearance import NODE_COLOUR
 
 
 def member_faces(shape, members):
@@ -81,3 +81,16 @@ def _swatch(colour):
 def _length_text(mm):
     import FreeCAD
     return FreeCAD.Units.Quantity(float(mm), FreeCAD.Units.Length).UserString
+
+
+def utilisation_legend_html(obj):
+    """The StructuralCheck's legend: each band's colour, range and member count."""
+    from ..analysis.outputs import BAND_COLOURS, BAND_NAMES, utilisation_band
+    import numpy as np
+    counts = np.bincount(utilisation_band(list(obj.Utilisations)), minlength=len(BAND_NAMES))
+    rows = []
+    for colour, name, count in zip(BAND_COLOURS, BAND_NAMES, counts):
+        hex_colour = "#" + "".join(f"{int(round(255 * c)):02x}" for c in colour)
+        rows.append(f"<tr><td style='background-color:{hex_colour}'>&nbsp;&nbsp;&nbsp;&nbsp;"
+                    f"</td><td>&nbsp;{name}</td><td align='right'>&nbsp;{count}</td></tr>")
+    return "<b>Members by utilisation</b><table>" + "".join(rows) + "</table>"

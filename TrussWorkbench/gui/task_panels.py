@@ -295,7 +295,7 @@ class ParameterPanel:
             label.setText(status)
         legend = self.form.findChild(QtGui.QLabel, "legend")
         if legend is not None:
-            from .view_providers import utilisation_legend_html
+            from .legend import utilisation_legend_html
             legend.setText(utilisation_legend_html(self.obj))
 
         sides = self.form.findChild(QtGui.QLabel, "sides")

@@ -13,7 +13,7 @@ import FreeCAD
 import FreeCADGui
 
 from ..objects.base import Stateless
-from .appearance import set_face_colours
+from .appearance import NODE_COLOUR, set_face_colours
 from .resources import icon_path
 from .selection import kind
 
@@ -21,7 +21,6 @@ SURFACE_COLOUR = (0.62, 0.74, 0.86)
 EVOLVED_COLOUR = (0.45, 0.62, 0.80)
 BOUNDARY_COLOUR = (0.13, 0.29, 0.53)
 NETWORK_COLOUR = (0.96, 0.47, 0.0)
-NODE_COLOUR = (0.33, 0.34, 0.33)
 NETWORK_LINE_WIDTH = 4.0
 BOUNDARY_LINE_WIDTH = 3.0
 
@@ -225,19 +224,6 @@ def colour_by_utilisation(obj):
         return
     if "LineColorArray" in vobj.PropertiesList:
         vobj.LineColorArray = utilisation_colours(utilisations)
-
-
-def utilisation_legend_html(obj):
-    """The legend: each band's colour, range and member count."""
-    from ..analysis.outputs import BAND_COLOURS, BAND_NAMES, utilisation_band
-    import numpy as np
-    counts = np.bincount(utilisation_band(list(obj.Utilisations)), minlength=len(BAND_NAMES))
-    rows = []
-    for colour, name, count in zip(BAND_COLOURS, BAND_NAMES, counts):
-        hex_colour = "#" + "".join(f"{int(round(255 * c)):02x}" for c in colour)
-        rows.append(f"<tr><td style='background-color:{hex_colour}'>&nbsp;&nbsp;&nbsp;&nbsp;"
-                    f"</td><td>&nbsp;{name}</td><td align='right'>&nbsp;{count}</td></tr>")
-    return "<b>Members by utilisation</b><table>" + "".join(rows) + "</table>"
 
 
 VIEW_PROVIDERS = {

@@ -10,6 +10,7 @@ is allocated (a PLY header declaring 1e9 vertices in a small file is refused at 
 
 import os
 import re
+import warnings
 
 import numpy as np
 
@@ -68,7 +69,7 @@ def read_mesh(path, name=None, second_opinion=True):
         remap = np.cumsum(used) - 1
         mesh = SurfaceMesh(mesh.V[used], remap[mesh.F], name, validate=False)
     if second_opinion:
-        from . import openmesh_adapter
+        from . import openmesh_adapter      # optional: imports openmesh when installed
         openmesh_adapter.second_opinion(mesh)
     return mesh
 
@@ -167,7 +168,6 @@ class _Lines:
         word_start = np.flatnonzero(~blank & np.concatenate([[True], blank[:-1]]))
         line_of_word = np.searchsorted(starts, word_start, side="right") - 1
         counts = np.bincount(line_of_word, minlength=len(starts))
-        import warnings
         with warnings.catch_warnings():
             warnings.simplefilter("error")               # numpy warns on an unparsed word
             try:

@@ -21,15 +21,15 @@ from scipy.sparse.csgraph import dijkstra
 
 from ..core.errors import MeshError
 from ..core.mesh.surface_mesh import SurfaceMesh, validate_faces
-from .half_edges import check_surface
 from .text_formats import declared_counts, parse_text, write_text
+from .half_edges import check_surface, topology as numpy_topology
 
 FORMATS = (".obj", ".off", ".ply", ".stl")
 
 
 def _openmesh():
     try:
-        import openmesh
+        import openmesh  # optional: a second opinion where installed
     except ImportError:
         raise MeshError("openmesh is not installed; run `bash tools/setup.sh` (or `make setup`)") \
             from None
@@ -210,7 +210,6 @@ def topology(mesh):
         non_manifold_vertices (list of ids), isolated_vertices (list of ids).
     """
     if not available():
-        from .half_edges import topology as numpy_topology
         return numpy_topology(mesh)
     trimesh = to_trimesh(mesh.V, mesh.F, mesh.name)
     face_of = trimesh.halfedge_face_indices()

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import FreeCAD
 
 from ..core.errors import SolveCancelled, TrussError
+from . import upstream
+from .upstream import UpstreamFailed, root_failure
 
 RESULTS = "Results"
 
@@ -136,12 +138,12 @@ class BaseProxy(Stateless):
     valid)."""
 
     Type = "TrussBase"
+    is_truss_proxy = True      # what upstream.py recognises our objects by
 
     def __init__(self, obj):
         obj.Proxy = self
         add_properties(obj, self.properties())
         obj.Status = "Not computed yet: recompute the document"
-        from . import upstream
         upstream.install()
 
     def properties(self):
@@ -156,7 +158,6 @@ class BaseProxy(Stateless):
             obj.Status = f"Cancelled: {cancelled or 'by the user'}; the previous result is kept"
             raise
         except TrussError as error:
-            from .upstream import UpstreamFailed
             if isinstance(error, UpstreamFailed):
                 # the input that failed has printed its error: say nothing more here
                 obj.Status = _one_line(error)
@@ -191,7 +192,6 @@ class BaseProxy(Stateless):
         of constrained properties are set again."""
         add_properties(obj, self.properties())
         reapply_constraints(obj, self.properties())
-        from . import upstream
         upstream.install()
 
 
@@ -229,7 +229,6 @@ def require_link(obj, name, what):
     if target is None:
         raise TrussError(f"{obj.Label}: no {what} linked; set the {name} property")
     if hasattr(target, "isValid") and not target.isValid():
-        from .upstream import UpstreamFailed, root_failure
         raise UpstreamFailed(root_failure(target))
     return target
 

@@ -20,7 +20,7 @@ from ..core.layouts.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings
 from ..core.catalog import QT_TRANSLATE_NOOP, TOPOLOGIES
 from ..core.errors import BoundaryError
 from ..core.mesh.loops import sharpest_corners, split_loop, turning_angles
-from ..core.pipeline import _snapped, snap_loop
+from ..core.pipeline import snapped, snap_loop
 from .base import RESULTS, BaseProxy, Prop
 
 TYPE = "TrussBoundary"
@@ -139,7 +139,7 @@ def boundary_sides(obj):
     tolerance = _tolerance(obj)
     if obj.Topology == "annulus":
         rings = chain_rings(sides, tolerance=tolerance)
-        return rings if tolerance is None else [_snapped(s, s.start, s.start) for s in rings]
+        return rings if tolerance is None else [snapped(s, s.start, s.start) for s in rings]
     loop = chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
     return loop if tolerance is None else snap_loop(loop)
 

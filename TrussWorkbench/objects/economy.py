@@ -12,10 +12,17 @@ inner nodes in 3-D, boundary nodes along their side curves, corners fixed (econo
 
 import numpy as np
 
-from ..core.errors import TrussError
 from .. import geometry
-from .base import RESULTS, BaseProxy, Prop, check_type, require_link
+from ..core.errors import TrussError
+from ..core.layouts.network import network_from_patch
+from ..core.mesh.surface_mesh import SurfaceMesh
+from ..economy.optimise import EconomySettings
+from ..economy.step import outcome_warning, solver_for
 from . import solving
+from .base import RESULTS, BaseProxy, Prop, check_type, require_link
+from .network import build_network
+from .patch import build_patch
+from .remesh import build_remesh_patch
 
 TYPE = "TrussEconomy"
 SOURCE_TYPES = ("TrussFormFinding", "TrussRemesh")
@@ -74,12 +81,10 @@ class Economy(BaseProxy):
         if obj.InputHash == key and len(obj.Vertices):
             return obj.Status
         patch, network = patch_and_network(source)
-        from ..core.mesh.surface_mesh import SurfaceMesh
-        from ..economy.step import outcome_warning, solver_for
         edges = SurfaceMesh(V, F, name=source.Label).edges
         solver = solver_for(V, F, edges, settings, patch, network, source.Mode)
         step, cancel = solving.hooks(obj, "economy")
-        result = solving._cancellable(lambda: solver.run(
+        result = solving.cancellable(lambda: solver.run(
             progress=lambda fraction, message: step(int(1000 * fraction), 1000),
             cancel=cancel))
         write_results(obj, result, F, key)
@@ -92,7 +97,6 @@ class Economy(BaseProxy):
 
 
 def settings_of(obj):
-    from ..economy.optimise import EconomySettings
     if not float(obj.Tolerance.Value) > 0:
         raise TrussError(f"{obj.Label}: Tolerance must be positive (the shop tolerance of a "
                          "cut length, e.g. 2.5 mm)")
@@ -106,14 +110,10 @@ def settings_of(obj):
 def patch_and_network(source):
     """(core Patch with the sides and vertex_side, CurveNetwork or None) of the solver."""
     if source.Proxy.Type == "TrussRemesh":
-        from ..core.layouts.network import network_from_patch
-        from .remesh import build_remesh_patch
         patch = build_remesh_patch(source)[0]
         network = network_from_patch(patch, list(source.Families), name=source.Label) \
             if source.Mode != "none" else None
         return patch, network
-    from .network import build_network
-    from .patch import build_patch
     if source.Network is not None and source.Mode != "none":
         return build_network(source.Network)
     return build_patch(source.Patch), None

@@ -21,6 +21,8 @@ from ..core.results.metrics import family_statistics, member_lengths
 from ..core.solvers.flow import FlowSettings
 from ..core.solvers.minimal_surface import form_finding_solver
 from .base import RESULTS, Prop
+from ..core.mesh.surface_mesh import SurfaceMesh
+from ..core.solvers.two_phase import two_phase_form_finding
 
 SOLVER_VERSION = "2"      # part of the fingerprint: bump when the solver's output changes
 
@@ -170,13 +172,12 @@ def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
     none, the flow otherwise) with the progress and cancel hooks -> FlowResult."""
     progress, cancel = hooks(obj, label)
     solver = form_finding_solver(patch_or_mesh, network, settings, reference=reference)
-    return _cancellable(lambda: solver.run(progress=progress, cancel=cancel))
+    return cancellable(lambda: solver.run(progress=progress, cancel=cancel))
 
 
 def run_two_phase(obj, make_patch, divisions, refine, families, settings):
     """core.solvers.two_phase.two_phase_form_finding with the hooks: the fine flow reports the first
     half of the progress, the remeshing the second -> TwoPhaseResult."""
-    from ..core.solvers.two_phase import two_phase_form_finding
     fine, _ = hooks(obj, "fine flow", span=(0.0, 0.5))
     remesh, cancel = hooks(obj, "remesh", span=(0.5, 1.0))
 
@@ -184,7 +185,7 @@ def run_two_phase(obj, make_patch, divisions, refine, families, settings):
         fine_phase = info and ("decrement" in info or "normal_speed" in info)
         (fine if fine_phase else remesh)(step, steps, info)
 
-    return _cancellable(lambda: two_phase_form_finding(
+    return cancellable(lambda: two_phase_form_finding(
         make_patch, divisions, refine, families, settings, progress=progress, cancel=cancel))
 
 
@@ -209,7 +210,12 @@ def hooks(obj, label, span=(0.0, 1.0)):
     return progress, cancel
 
 
-def _cancellable(solve):
+def report_progress(obj, fraction, message):
+    """Tell the installed progress handler (``set_progress_handler``), or the Console."""
+    (_handlers["progress"] or _console_progress)(obj, fraction, message)
+
+
+def cancellable(solve):
     try:
         return solve()
     except SolveCancelled:
@@ -242,7 +248,6 @@ def write_results(obj, result, F, network, settings, key, reference=None, second
     obj.Seconds = round(float(result.seconds if seconds is None else seconds), 6)
     obj.Converged = bool(result.converged)
     obj.Warnings = list(warnings) + list(result.warnings)
-    from ..core.mesh.surface_mesh import SurfaceMesh
     lengths = member_lengths(V, SurfaceMesh(V, F, validate=False).edges)
     obj.LengthsMin, obj.LengthsMax = float(lengths.min()), float(lengths.max())
     obj.LengthsMean = float(lengths.mean())

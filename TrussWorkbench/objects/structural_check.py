@@ -15,7 +15,11 @@ from ..core.catalog import JOINTS, QT_TRANSLATE_NOOP, SOLVERS, SUPPORTS
 from ..core.errors import TrussError
 from ..core.mesh.surface_mesh import SurfaceMesh
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
-from .solving import vertices_and_faces
+from .solving import cancellable, hooks, report_progress, vertices_and_faces
+from .. import geometry
+from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows
+from ..analysis.sections import section_of_profile
+from ..fabrication.schedules import write_cells
 
 TYPE = "TrussStructuralCheck"
 TRUSS_TYPE = "TrussTruss"
@@ -123,7 +127,6 @@ class StructuralCheck(BaseProxy):
 
 def truss_geometry(obj):
     """(V (n, 3) mm, E (m, 2), F (f, 3), Section) of the linked Truss."""
-    from ..analysis.sections import section_of_profile
     truss = check_type(obj, require_link(obj, "Truss", "Truss"), (TRUSS_TYPE,), "Truss")
     surface = require_link(truss, "Surface", "surface")
     V, F = vertices_and_faces(surface)
@@ -157,15 +160,14 @@ def settings_of(obj):
 
 def check_of(obj, cancel=None):
     """The CheckResult of the object's inputs (what execute shows; `run` writes its files)."""
-    from .solving import _cancellable, _console_progress, _handlers, hooks
     if obj.LoadFactor <= 0:
         raise TrussError(f"{obj.Label}: LoadFactor must be positive")
     V, E, F, section = truss_geometry(obj)
     cancel = cancel or hooks(obj, "structural check")[1]    # the GUI's Cancel stops ccx
 
     def progress(fraction, message):                         # the GUI's progress dialog
-        (_handlers["progress"] or _console_progress)(obj, fraction, message)
-    return _cancellable(lambda: structural_check(V, E, F, section, settings_of(obj),
+        report_progress(obj, fraction, message)
+    return cancellable(lambda: structural_check(V, E, F, section, settings_of(obj),
                                                  name=obj.Label, cancel=cancel,
                                                  progress=progress))
 
@@ -188,8 +190,7 @@ def nodes_at(obj, points):
 
 def member_lines(obj):
     """Part.Compound of one line edge per member (in member order)."""
-    import Part
-    from .. import geometry
+    import Part    # OCC: heavy, only for the check's lines
     V, E, _, _ = truss_geometry(obj)
     points = geometry.vectors(V)
     return Part.Compound([Part.LineSegment(points[a], points[b]).toShape() for a, b in E])
@@ -197,8 +198,6 @@ def member_lines(obj):
 
 def fill_table(sheet, result):
     """One row per member, as <name>-analysis.csv (lengths in mm)."""
-    from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows
-    from ..fabrication.schedules import write_cells
     sheet.clearAll()
     write_cells(sheet, ANALYSIS_HEADER, analysis_rows(result))
     sheet.recompute()      # it is an input of the check (a link), recomputed before it: now

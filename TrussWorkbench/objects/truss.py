@@ -13,6 +13,8 @@ from ..core.mesh.surface_mesh import SurfaceMesh
 from ..fabrication.cutlist import coarse_grouping
 from .base import RESULTS, BaseProxy, Prop, require_link
 from .solving import vertices_and_faces
+from ..fabrication.members import check_sizes, fabricate, Profile
+from .cutlist_sheet import fill_cutlist_sheets
 
 TYPE = "TrussTruss"
 
@@ -62,8 +64,7 @@ class Truss(BaseProxy):
         obj.GroupCount = len(fab.groups)
         obj.GroupLengths = [float(g.length) for g in fab.groups]
         obj.GroupCounts = [int(g.count) for g in fab.groups]
-        from ..fabrication.picture import group_colours
-        from .cutlist_sheet import fill_cutlist_sheets
+        from ..fabrication.picture import group_colours    # matplotlib: heavy, only here
         fill_cutlist_sheets(obj, fab, group_colours(len(fab.groups)))
         status = (f"OK: {obj.MemberCount} members in {obj.GroupCount} length groups, "
                   f"{obj.NodeCount} nodes")
@@ -87,7 +88,6 @@ def surface_arrays(obj):
 
 def fabrication_of(obj):
     """The fabrication tables (members, nodes, cut-list groups) of a Truss object."""
-    from ..fabrication.members import Profile, check_sizes, fabricate
     profile = Profile(kind=obj.Profile, diameter=float(obj.Diameter.Value),
                       wall=float(obj.Wall.Value) if obj.Profile == "tube" else 0.0)
     check_sizes(obj.Profile, float(obj.Diameter.Value), float(obj.Wall.Value),
@@ -100,5 +100,5 @@ def fabrication_of(obj):
 
 def build_truss_shape(fab, nodes=True):
     """Part.Compound of member and node solids (fabrication/solids.py)."""
-    from ..fabrication.solids import truss_shape
+    from ..fabrication.solids import truss_shape    # Part (OCC): heavy, only to build the shape
     return truss_shape(fab, nodes=nodes)

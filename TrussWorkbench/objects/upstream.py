@@ -38,8 +38,9 @@ def root_failure(target):
 
 
 def _is_ours(obj):
-    from .base import BaseProxy
-    return isinstance(getattr(obj, "Proxy", None), BaseProxy)
+    # base.BaseProxy sets the marker; checking it keeps this module free of base (which
+    # imports this one)
+    return getattr(getattr(obj, "Proxy", None), "is_truss_proxy", False) is True
 
 
 def _has_invalid_input(obj):

@@ -203,7 +203,3 @@ def test_maker_input_errors():
     with pytest.raises(MeshError, match="at least"):
         annulus_patch(catenoid_rings(), (2, 2))
 
-
-def test_sphere_patch_is_re_exported():
-    from TrussWorkbench.core.layouts import patch, sphere
-    assert patch.sphere_patch is sphere.sphere_patch

@@ -4,6 +4,7 @@
 import pytest
 
 from gui_harness import run_gui
+from TrussWorkbench.core.catalog import PATTERNS
 
 
 @pytest.fixture(scope="module")
@@ -27,9 +28,10 @@ def test_double_click_opens_the_solver_panel_apply_writes_and_cancel_restores(pa
 
 
 def test_patch_and_network_panels(panels):
-    assert panels["patch_panel_loaded"] == {"Pattern": "grid",
-                                            "Patterns": ["grid", "diamond", "annulus"],
+    # the combo box offers the catalog's patterns (grid-alternating too: no GUI edit needed)
+    assert panels["patch_panel_loaded"] == {"Pattern": "grid", "Patterns": list(PATTERNS.names),
                                             "DivisionsU": 6}
+    assert "grid-alternating" in panels["patch_panel_loaded"]["Patterns"]
     # 7 x 6 cells: 8 x 7 vertices, and the form finding downstream follows.
     assert panels["patch_after_apply"] == {"VertexCount": 56, "form_vertices": 56}
     assert panels["patch_after_cancel"] == {"DivisionsU": 6, "VertexCount": 49,

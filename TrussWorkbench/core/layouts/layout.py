@@ -18,6 +18,8 @@ import numpy as np
 
 from ..catalog import PATTERNS
 from ..errors import MeshError
+from . import patch as makers
+from .outline_patch import outline_patch
 MIN_SIDES, MAX_SIDES = 3, 8
 MAX_DIVISIONS = 2000
 RING_SAMPLES = 256
@@ -97,9 +99,7 @@ def size_divisions(sides, topology, pattern, divisions, spacing=None, lattice=No
 def layout_patch(sides, topology, pattern, divisions, initial, spacing=None, lattice=None):
     """The Patch of a boundary: structured at ``divisions``, or the clipped lattice at
     ``spacing / divisions[0]`` (see the module docstring)."""
-    from . import patch as makers
     if uses_clipped_lattice(topology, len(sides), lattice):
-        from .outline_patch import outline_patch
         if spacing is None:
             raise MeshError(f"mesh: a disk of {len(sides)} sides needs mesh.spacing = L")
         refine = int(divisions[0]) if divisions is not None else 1

@@ -23,6 +23,8 @@ from ..mesh.surface_mesh import SurfaceMesh
 from .network import Curve
 from .outline_domain import (MeanValueMap, check_simple_polygon, domain_polygon, outline_frame,
                              polygon_perimeter)
+from ..mesh.cell_flips import flip_free_edges
+from .patch import Patch
 
 CLIPPED_PATTERNS = PATTERNS.where(clipped=True)    # the lattices an outline is clipped from
 MAX_VERTICES = 200_000
@@ -90,7 +92,6 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
                 for family in ("diagonals", "antidiagonals")}
     families["boundary"] = [Curve(ids, False, "boundary", k)
                             for k, ids in enumerate(lattice.boundary)]
-    from .patch import Patch
     patch = Patch(SurfaceMesh(V, lattice.faces, name), lattice.points.copy(), families,
                   list(sides), side_parameter, vertex_side, topology="disk", pattern="diamond")
     patch.spacing = spacing
@@ -104,7 +105,6 @@ def settle_cell_splits(patch, V, network=None):
     ``patch.mesh``.  Any other patch is left as it is."""
     if not getattr(patch, "clipped", False):
         return patch
-    from ..mesh.cell_flips import flip_free_edges
     fixed = np.zeros((0, 2), dtype=np.int64)
     if network is not None:
         fixed = np.asarray(network.nodes)[np.asarray(network.segments)]

@@ -172,15 +172,6 @@ def coarse_vertex_map(coarse, fine, decimals=9):
                      for p in np.round(np.asarray(coarse.uv), decimals).tolist()], dtype=np.int64)
 
 
-def __getattr__(attribute):
-    # sphere_patch lives in core/layouts/sphere.py (another part); re-exported lazily so that this module
-    # imports before that one exists.
-    if attribute == "sphere_patch":
-        from .sphere import sphere_patch
-        return sphere_patch
-    raise AttributeError(f"module {__name__!r} has no attribute {attribute!r}")
-
-
 def _disk_patch(sides, lattice, initial, spacing, name, pattern):
     _choice(initial, INITIAL_SHAPES, f"{name}: initial")
     _choice(spacing, SPACINGS, f"{name}: spacing")

@@ -5,6 +5,7 @@ finite: a NaN or an infinity here is a bug upstream, so ``check_finite`` raises 
 naming the entry instead of writing a report that lies.
 """
 
+import json
 import math
 
 import numpy as np
@@ -128,3 +129,9 @@ def to_json_ready(value):
     if isinstance(value, np.floating):
         return float(value)
     return value
+
+
+def report_json(report):
+    """The report as JSON text (every number checked finite first: ``check_finite``)."""
+    check_finite(report)
+    return json.dumps(to_json_ready(report), indent=2, allow_nan=False) + "\n"

@@ -1,7 +1,7 @@
 """The solver: semi-implicit mean curvature flow with tangential redistribution (paper eq. 13-30),
 or the static remeshing of section 5 (beta = 0, projection after every step).
 
-Per step n (geometry scaled to unit size, see ``_normalisation``):
+Per step n (geometry scaled to unit size, see ``normalisation``):
 1. cotangent weights W and lumped areas M from S^(n-1); v = Delta S = -L S / M on free vertices;
 2. the explicit tangential update is stable only up to omega tau of about 1.2 (static) to 1.6
    (flow) and the paper's settings have 5 (omega 800, tau 6.25e-3) and 4.7 (1500, 3.125e-3), so
@@ -103,7 +103,7 @@ def _check_settings(s, network):
                           "choose mode 'uniform' or 'length'")
 
 
-def _normalisation(V, boundary, reference_length):
+def normalisation(V, boundary, reference_length):
     """(center (3,), scale) mapping the caller's geometry to unit size: X = (V - center) / scale."""
     anchor = V[boundary] if boundary.any() else V
     low, high = anchor.min(axis=0), anchor.max(axis=0)
@@ -136,7 +136,7 @@ class FlowSolver:
         F = self.F = mesh.F
         n = mesh.vertex_count
         boundary = mesh.boundary_mask
-        self.center, self.scale = _normalisation(mesh.V, boundary, s.reference_length)
+        self.center, self.scale = normalisation(mesh.V, boundary, s.reference_length)
         self.X = (mesh.V - self.center) / self.scale
         self.tau = float(s.time_step)
         self.sweep = None

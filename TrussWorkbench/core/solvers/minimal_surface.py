@@ -33,7 +33,7 @@ The paper's S = 0 start (all interior vertices at one point) has no normals; it 
 the discrete harmonic map of the boundary with the parameter domain's cotangent weights.
 
 Shapes: V (n, 3) float64, F (m, 3) int64; geometry is scaled to unit size internally (the
-flow's ``_normalisation``), so the tolerance and the result do not depend on units.
+flow's ``normalisation``), so the tolerance and the result do not depend on units.
 """
 
 import math
@@ -47,6 +47,7 @@ from ..catalog import MINIMAL_SURFACES
 from ..errors import SolveCancelled, SolverError
 from ..mesh.surface_mesh import SurfaceMesh
 from ..mesh.operators import cotangent_weights, cross, laplacian_from_weights, vertex_normals
+from .flow import FlowResult, FlowSettings, FlowSolver, normalisation
 
 STATIONARITY = 1e-12    # relative Newton decrement that ends a run with tolerance 0
 ARMIJO = 1e-4           # a step must gain this fraction of the area its model predicts
@@ -114,7 +115,6 @@ class MinimalSurfaceSolver:
     """
 
     def __init__(self, patch_or_mesh, settings=None):
-        from .flow import FlowSettings, _normalisation
         self.settings = s = settings or FlowSettings()
         if int(s.steps) < 0:
             raise SolverError(f"flow.steps {s.steps} must be zero or more")
@@ -128,7 +128,7 @@ class MinimalSurfaceSolver:
             raise SolverError(f"mesh '{mesh.name}' is closed: its area has no minimum but a "
                               "point; use the mean curvature flow (flow.minimal_surface = "
                               "'flow') for its time evolution")
-        self.center, self.scale = _normalisation(mesh.V, boundary, s.reference_length)
+        self.center, self.scale = normalisation(mesh.V, boundary, s.reference_length)
         self.free = ~boundary
         self.free_ids = np.flatnonzero(self.free)
         X = (mesh.V - self.center) / self.scale
@@ -272,7 +272,6 @@ class MinimalSurfaceSolver:
 
         progress(iteration, steps, {"area", "decrement"}) after each iteration; cancel()
         polled before each (SolveCancelled when true)."""
-        from .flow import FlowResult
         s = self.settings
         steps = int(s.steps)
         tolerance = s.tolerance if s.tolerance > 0 else STATIONARITY
@@ -322,7 +321,6 @@ def form_finding_solver(patch_or_mesh, network=None, settings=None, reference=No
     """The solver a form-finding run uses: MinimalSurfaceSolver for a pure minimal surface
     (mode "none", model "mean-curvature", ``settings.minimal_surface`` "newton"), else the
     paper's FlowSolver.  Both have ``run(progress, cancel) -> FlowResult``."""
-    from .flow import FlowSettings, FlowSolver
     s = settings or FlowSettings()
     choice = MINIMAL_SURFACES.check(getattr(s, "minimal_surface", MINIMAL_SURFACES.default),
                                     "flow.minimal_surface", SolverError)
