@@ -9,7 +9,6 @@ report, cut list, node schedule and picture are in the spec's units.
 
 import contextlib
 import os
-import re
 import signal
 
 import numpy as np
@@ -73,7 +72,8 @@ def _run_in(FreeCAD, make, solving, spec, outputs, progress):
         if spec.analysis is not None:
             make.make_structural_check(truss, **check_keywords(spec.analysis))
         histories = []
-        with _interruptible() as interrupted, _hooks(solving, progress, histories):
+        with _interruptible() as interrupted, \
+                solving.listening(_RunListener(progress, histories)):
             doc.recompute()
         if interrupted():
             raise KeyboardInterrupt
@@ -240,22 +240,19 @@ def _check_objects(doc):
     """Raise the first failed object's Status (objects raise in execute, recompute swallows)."""
     for obj in doc.Objects:
         status = getattr(obj, "Status", "")
-        if isinstance(status, str) and status.startswith("Cancelled"):
+        kind = getattr(obj, "ErrorKind", "")      # objects/base.py stores what failed
+        if kind == "cancelled":
             raise SolveCancelled(status)
         if not obj.isValid() or "Invalid" in obj.State:
             message = status[len("Error: "):] if status.startswith("Error: ") else status
-            bug = re.match(r"([A-Z]\w*(?:Error|Exception)): ", message)
-            if bug and bug.group(1) not in _INPUT_ERRORS:
-                # objects/base.py writes "Error: <Type>: ..." for exceptions that are not bad
-                # input: an internal error (exit 1), not the user's (exit 2)
+            if kind == "internal":
+                # an exception that is not bad input: an internal error (exit 1), not the
+                # user's (exit 2)
                 raise RuntimeError(f"{obj.Label}: {message}")
             message = message or "failed to recompute"
             raise SolverError(message if message.startswith(f"{obj.Label}:")
                               else f"{obj.Label}: {message}")
 
-
-_INPUT_ERRORS = {"TrussError", "ExpressionError", "BoundaryError", "MeshError", "NetworkError",
-                 "SpecError", "SolverError"}
 
 
 def _merged_history(histories):
@@ -268,34 +265,20 @@ def _merged_history(histories):
     return merged or None
 
 
-@contextlib.contextmanager
-def _hooks(solving, progress, histories):
-    """Progress to ``progress``; the solver histories collected from objects.solving.
+class _RunListener(solving.SolveListener):
+    """Progress to ``progress`` (or the Console); every solver history of the recompute kept
+    (the document stores none; a two-phase result's history is the remeshing's)."""
 
-    (The document stores no per-step history; ``run`` and ``run_two_phase`` of objects.solving
-    are the one place that sees every result of the recompute, so they are wrapped for its
-    duration.  A two-phase result's history is the remeshing's.)"""
-    originals = {name: getattr(solving, name) for name in ("run", "run_two_phase")
-                 if hasattr(solving, name)}
+    def __init__(self, progress, histories):
+        self.report, self.histories = progress, histories
 
-    def recording(function):
-        def wrapper(*args, **kwargs):
-            result = function(*args, **kwargs)
-            histories.append(dict(result.history))
-            return result
-        return wrapper
+    def progress(self, obj, fraction, message):
+        if self.report is None:
+            return super().progress(obj, fraction, message)
+        self.report(fraction, f"{obj.Label}: {message}")
 
-    for name, function in originals.items():
-        setattr(solving, name, recording(function))
-    if progress is not None:
-        solving.set_progress_handler(lambda obj, fraction, message:
-                                     progress(fraction, f"{obj.Label}: {message}"))
-    try:
-        yield
-    finally:
-        for name, function in originals.items():
-            setattr(solving, name, function)
-        solving.set_progress_handler(None)
+    def finished(self, obj, result):
+        self.histories.append(dict(result.history))
 
 
 @contextlib.contextmanager

@@ -148,7 +148,10 @@ class BaseProxy(Stateless):
 
     def properties(self):
         return [Prop("App::PropertyString", "Status", RESULTS,
-                     "The last recompute's outcome: OK with a summary, or the reason it failed")]
+                     "The last recompute's outcome: OK with a summary, or the reason it failed"),
+                Prop("App::PropertyString", "ErrorKind", RESULTS,
+                     "What the last failure was, as data: '' (none), input, upstream, "
+                     "cancelled or internal (a bug)", hidden=True)]
 
     def execute(self, obj):
         try:
@@ -156,12 +159,15 @@ class BaseProxy(Stateless):
             status = self.compute(obj)
         except SolveCancelled as cancelled:
             obj.Status = f"Cancelled: {cancelled or 'by the user'}; the previous result is kept"
+            _set_kind(obj, "cancelled")
             raise
         except TrussError as error:
             if isinstance(error, UpstreamFailed):
                 # the input that failed has printed its error: say nothing more here
                 obj.Status = _one_line(error)
+                _set_kind(obj, "upstream")
                 raise
+            _set_kind(obj, "input")
             previous = obj.Status
             message = _one_line(error)
             for key, name in SPEC_KEYS_AS_PROPERTIES:
@@ -177,12 +183,14 @@ class BaseProxy(Stateless):
                 FreeCAD.Console.PrintError(message + "\n")
             raise
         except Exception as error:  # a bug, not bad input: keep the traceback in the report
+            _set_kind(obj, "internal")
             previous = obj.Status
             obj.Status = f"Error: {type(error).__name__}: {_one_line(error)}"
             if obj.Status != previous:
                 FreeCAD.Console.PrintError(f"{obj.Label}: {traceback.format_exc()}\n")
             raise
         obj.Status = status or "OK"
+        _set_kind(obj, "")
 
     def compute(self, obj):
         raise NotImplementedError
@@ -217,6 +225,12 @@ def check_ranges(obj, props):
             if not low <= current <= high:
                 raise TrussError(f"{obj.Label}: {prop.name} = {current:g} must be from {low:g} "
                                  f"to {high:g}")
+
+
+def _set_kind(obj, kind):
+    """ErrorKind (a file saved before it existed gets it on restore: add_properties)."""
+    if "ErrorKind" in obj.PropertiesList and obj.ErrorKind != kind:
+        obj.ErrorKind = kind
 
 
 def _one_line(error):

@@ -6,6 +6,7 @@ Results are stored exactly: the evolved vertices in a PropertyVectorList (double
 property keeps float32 points) and the faces in the Mesh property (indices are kept).
 """
 
+import contextlib
 import hashlib
 
 import numpy as np
@@ -26,15 +27,61 @@ from ..core.solvers.two_phase import two_phase_form_finding
 
 SOLVER_VERSION = "2"      # part of the fingerprint: bump when the solver's output changes
 
-_handlers = {"progress": None}
 _cancel = {"requested": False}
+
+
+class SolveListener:
+    """What hears the solves the document objects run: one interface for progress, cancel and
+    results, installed with ``listening`` or ``set_listener`` (nothing is monkeypatched).
+
+    ``progress(obj, fraction, message)`` about every 1 % of a solve (the default: a Console
+    line every 10 %); ``cancelled()`` asked at every step (``request_cancel`` also stops the
+    solve); ``finished(obj, result)`` after each FlowResult / TwoPhaseResult of ``run`` and
+    ``run_two_phase`` (the ``run`` command collects the histories there)."""
+
+    def progress(self, obj, fraction, message):
+        _console_progress(obj, fraction, message)
+
+    def cancelled(self):
+        return False
+
+    def finished(self, obj, result):
+        pass
+
+
+class _HandlerListener(SolveListener):
+    def __init__(self, handler):
+        self.handler = handler
+
+    def progress(self, obj, fraction, message):
+        self.handler(obj, fraction, message)
+
+
+_listener = {"current": SolveListener()}
+
+
+def set_listener(listener):
+    """Install ``listener`` (a SolveListener; None: the default); returns the previous one."""
+    previous = _listener["current"]
+    _listener["current"] = listener if listener is not None else SolveListener()
+    return previous
+
+
+@contextlib.contextmanager
+def listening(listener):
+    """``listener`` for the duration of the block, the previous one restored after."""
+    previous = set_listener(listener)
+    try:
+        yield listener
+    finally:
+        set_listener(previous)
 
 
 def set_progress_handler(handler):
     """Install ``handler(obj, fraction, message)`` called about every 1 % of a solve (the GUI's
     progress bar; it may process events so that a Cancel button can call request_cancel).
     None restores the default: a Console message every 10 %."""
-    _handlers["progress"] = handler
+    set_listener(_HandlerListener(handler) if handler is not None else None)
 
 
 def request_cancel():
@@ -172,7 +219,9 @@ def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
     none, the flow otherwise) with the progress and cancel hooks -> FlowResult."""
     progress, cancel = hooks(obj, label)
     solver = form_finding_solver(patch_or_mesh, network, settings, reference=reference)
-    return cancellable(lambda: solver.run(progress=progress, cancel=cancel))
+    result = cancellable(lambda: solver.run(progress=progress, cancel=cancel))
+    _listener["current"].finished(obj, result)
+    return result
 
 
 def run_two_phase(obj, make_patch, divisions, refine, families, settings):
@@ -185,8 +234,10 @@ def run_two_phase(obj, make_patch, divisions, refine, families, settings):
         fine_phase = info and ("decrement" in info or "normal_speed" in info)
         (fine if fine_phase else remesh)(step, steps, info)
 
-    return cancellable(lambda: two_phase_form_finding(
+    result = cancellable(lambda: two_phase_form_finding(
         make_patch, divisions, refine, families, settings, progress=progress, cancel=cancel))
+    _listener["current"].finished(obj, result)
+    return result
 
 
 def hooks(obj, label, span=(0.0, 1.0)):
@@ -194,7 +245,7 @@ def hooks(obj, label, span=(0.0, 1.0)):
     solve forgets an old cancel request."""
     if span[0] == 0.0:
         _cancel["requested"] = False
-    handler = _handlers["progress"] or _console_progress
+    listener = _listener["current"]
     low, high = span
 
     def progress(step, steps, info=None):
@@ -202,17 +253,17 @@ def hooks(obj, label, span=(0.0, 1.0)):
         message = f"{label} step {step}/{steps}"
         if info and "area" in info:
             message += f", area {float(info['area']):.6g}"
-        handler(obj, fraction, message)
+        listener.progress(obj, fraction, message)
 
     def cancel():
-        return _cancel["requested"]
+        return _cancel["requested"] or listener.cancelled()
 
     return progress, cancel
 
 
 def report_progress(obj, fraction, message):
     """Tell the installed progress handler (``set_progress_handler``), or the Console."""
-    (_handlers["progress"] or _console_progress)(obj, fraction, message)
+    _listener["current"].progress(obj, fraction, message)
 
 
 def cancellable(solve):
