@@ -107,7 +107,8 @@ def snapped(side, start, end):
 
 
 def make_patch(sides, topology, pattern, divisions, initial, spacing=None, lattice=None):
-    """Dispatch to the patch maker of a pattern (core/layouts/patch.py), or to the clipped lattice of a
+    """Dispatch to the patch maker of a pattern (core/layouts/patch.py), or to the clipped
+    lattice of a
     disk that is not four-sided (core/layouts/layout.py)."""
     return layout_patch(sides, topology, pattern, divisions, initial, spacing=spacing,
                         lattice=lattice)
@@ -237,7 +238,8 @@ def solve_spec(spec, progress=None, cancel=None):
 
 
 def _check_spacing_size(spec, sides):
-    """The size limits (core/layouts/limits.py) of a layout set by mesh.spacing, before it is built."""
+    """The size limits (core/layouts/limits.py) of a layout set by mesh.spacing, before it is
+    built."""
     mesh, flow = spec.mesh, spec.flow
     cells = size_divisions(sides, spec.boundary.topology, mesh.pattern, mesh.divisions,
                            mesh.spacing, getattr(mesh, "lattice", None))

@@ -42,7 +42,8 @@ def read_mesh(path, name=None, second_opinion=True):
 
     Text is parsed in double precision, binary PLY with its declared types, STL in single
     precision with equal points merged into shared vertices.  Then: finite vertices, faces
-    (core.mesh.surface_mesh.validate_faces), half-edge checks (half_edges.check_half_edges: what OpenMesh
+    (core.mesh.surface_mesh.validate_faces), half-edge checks (half_edges.check_half_edges:
+    what OpenMesh
     would drop), vertices used by no face dropped.  With openmesh installed and
     ``second_opinion``, OpenMesh must keep every face too.
 

@@ -103,7 +103,8 @@ def _check_length(obj, patch_obj, patch, network, settings):
 
 
 def _two_phase(obj, patch_obj, patch, network, settings):
-    """core.solvers.two_phase: the minimal surface on the patch refined ``Refine`` times, then the truss
+    """core.solvers.two_phase: the minimal surface on the patch refined ``Refine`` times, then
+    the truss
     patch remeshed statically onto it (the same call as ``python3 -m TrussWorkbench solve``)."""
     if settings.mode == "none":
         raise SolverError(f"{obj.Label}: the two-phase method remeshes along a network; set "

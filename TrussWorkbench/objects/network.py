@@ -1,6 +1,7 @@
 """CurveNetwork: the curve families of a Patch the solver redistributes along.
 
-Validated by ``core.layouts.network.network_from_patch`` (a node on three curves, crossing curves with
+Validated by ``core.layouts.network.network_from_patch`` (a node on three curves, crossing
+curves with
 parallel tangents, ...); its Shape shows the curves as polylines on the patch's initial surface.
 """
 

@@ -101,7 +101,8 @@ def solver_properties(defaults):
         Prop("App::PropertyFloatConstraint", "TimeStep", "Solver",
              QT_TRANSLATE_NOOP("App::Property", "Time step tau (dimensionless: geometry scaled to "
                                                 "unit size)"),
-             (float(defaults.get("TimeStep", catalog.TIME_STEP)), catalog.MIN_TIME_STEP, 1e3, 1e-3)),
+             (float(defaults.get("TimeStep", catalog.TIME_STEP)), catalog.MIN_TIME_STEP, 1e3,
+              1e-3)),
         Prop("App::PropertyIntegerConstraint", "Steps", "Solver",
              QT_TRANSLATE_NOOP("App::Property", "Time steps at most (Newton iterations for mode "
                                                 "none)"),

@@ -144,7 +144,8 @@ def bezier_patch(surface, divisions, pattern="grid", refine=8, name="bezier",
                  sides="reference"):
     """The truss patch of a Bezier surface and its reference triangulation.
 
-    The truss uses the shared lattices (core/layouts/lattices.py, the conventions of core/layouts/patch.py:
+    The truss uses the shared lattices (core/layouts/lattices.py, the conventions of
+    core/layouts/patch.py:
     side 0 is u = 0 with v rising, side 1 is v = 1, side 2 is u = 1, side 3 is v = 0), its
     vertices on the Bezier surface at their (u, v).  The reference is a uniform grid whose
     parameter step divides the lattice's ``refine`` times, so every truss vertex is a

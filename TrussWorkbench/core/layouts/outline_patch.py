@@ -1,6 +1,7 @@
 """The patch of a disk of any 3 to 8 sides: a clipped diamond lattice in a polygon domain.
 
-The outline's corners in plan make the parameter polygon (core/layouts/outline_domain.py); the lattice
+The outline's corners in plan make the parameter polygon (core/layouts/outline_domain.py); the
+lattice
 of members ``spacing`` long (scaled by the polygon's perimeter over the outline's, so that the
 boundary nodes come about ``spacing`` apart) is laid in it with its rows along side 1 and a
 node on corner 1, and clipped at the edges (core/layouts/clipped_lattice.py).  Boundary nodes sit on

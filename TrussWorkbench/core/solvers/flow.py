@@ -58,8 +58,9 @@ class FlowSettings:
     length: float = None            # target member length in the caller's units
     reference_length: float = None  # caller length that becomes 1; None: largest extent
     #                                 of the boundary's bounding box (all vertices if closed)
-    minimal_surface: str = "newton"  # mode "none": "newton" (core/solvers/minimal_surface.py: Newton
-    #                                 on the area, stops by itself) | "flow" (this flow in time)
+    # mode "none": "newton" (core/solvers/minimal_surface.py: Newton on the area, stops by
+    # itself) | "flow" (this flow in time)
+    minimal_surface: str = "newton"
 
 
 @dataclass

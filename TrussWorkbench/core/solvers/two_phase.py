@@ -4,7 +4,8 @@ Coupled flow and redistribution degrade with refinement at fixed omega and tau (
 section 4).  Splitting the two concerns removes that coupling:
 
 1. the minimal surface of the patch refined ``refine`` times: Newton's method on the discrete
-   area with the vertices on fixed lines (core/solvers/minimal_surface.py), to its stationarity test;
+   area with the vertices on fixed lines (core/solvers/minimal_surface.py), to its stationarity
+   test;
    or, with ``settings.minimal_surface == "flow"``, the paper's mean curvature flow without
    redistribution until the normal speed of every free vertex falls below FLOW_TOLERANCE.  (A
    flowing discrete minimal surface keeps sliding its vertices tangentially, so neither the
