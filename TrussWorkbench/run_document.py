@@ -9,13 +9,29 @@ report, cut list, node schedule and picture are in the spec's units.
 
 import contextlib
 import os
-import re
 import signal
 
 import numpy as np
 
+from . import make    # first: it makes FreeCAD importable (ensure_freecad) for what follows
+from . import geometry
+from .core.catalog import PATTERNS
 from .core.errors import SolveCancelled, SolverError, TrussError
+from .core.results.report import build_report, report_json
 from .freecad_path import ensure_freecad
+from .output_set import OutputSet, spec_inputs, verify_fcstd
+from .analysis.outputs import report_section, write_analysis_files
+from .core.layouts.network import network_from_patch
+from .core.mesh.surface_mesh import SurfaceMesh
+from .economy.step import with_moved_nodes
+from .fabrication.outputs import write_outputs
+from .objects import solving
+from .objects.economy import report_section as economy_section
+from .objects.network import build_network
+from .objects.remesh import build_remesh_patch
+from .objects.solving import request_cancel, vertices_and_faces
+from .objects.structural_check import check_of
+from .objects.truss import fabrication_of
 
 
 def run_spec(spec, out, progress=None):
@@ -33,10 +49,6 @@ def run_spec(spec, out, progress=None):
         TrussError: bad input or an object that failed (its Status); KeyboardInterrupt on Ctrl-C.
     """
     FreeCAD = ensure_freecad()
-    from . import make
-    from .cli import spec_inputs
-    from .objects import solving
-    from .output_set import OutputSet
     with OutputSet(out, spec.name, spec_inputs(spec)) as outputs:
         return _run_in(FreeCAD, make, solving, spec, outputs, progress)
 
@@ -60,7 +72,8 @@ def _run_in(FreeCAD, make, solving, spec, outputs, progress):
         if spec.analysis is not None:
             make.make_structural_check(truss, **check_keywords(spec.analysis))
         histories = []
-        with _interruptible() as interrupted, _hooks(solving, progress, histories):
+        with _interruptible() as interrupted, \
+                solving.listening(_RunListener(progress, histories)):
             doc.recompute()
         if interrupted():
             raise KeyboardInterrupt
@@ -75,7 +88,6 @@ def _run_in(FreeCAD, make, solving, spec, outputs, progress):
 
 def build_document(doc, spec):
     """The parametric chain of ``spec`` in ``doc`` -> (solver object, CurveNetwork or None)."""
-    from . import make
     k = spec.mm_per_unit
     r = spec.redistribution
     length = r.length * k if r.length else None
@@ -112,17 +124,17 @@ def build_document(doc, spec):
 
 
 def _reference_divisions(spec):
-    per_division = 2 if spec.mesh.pattern == "diamond" else 1
+    per_division = PATTERNS[spec.mesh.pattern].steps_per_division
     return int(max(16, min(512, spec.surface.samples * per_division * max(spec.mesh.divisions))))
 
 
 def _surface_source(doc, spec):
     """The static surface as a document object: a Bezier face, a STEP face or a mesh."""
-    import Part
+    import Part    # OCC: heavy, only for a Bezier or STEP source
     FreeCAD = ensure_freecad()
     surface, k = spec.surface, spec.mm_per_unit
     if surface.kind == "bezier":
-        # Remesh maps a face's (u, v) to the patch's (v, u), core/bezier.py takes the spec's
+        # Remesh maps a face's (u, v) to the patch's (v, u), core/layouts/bezier.py takes the spec's
         # rows as u: the face gets the transposed net so that both read divisions alike.
         net = np.asarray(surface.bezier, dtype=np.float64).transpose(1, 0, 2) * k
         bezier = Part.BezierSurface()
@@ -147,7 +159,6 @@ def _surface_source(doc, spec):
         feature.Shape = shape.Faces[0]
         return feature
     V, F = surface.read_mesh()
-    from . import geometry
     feature = doc.addObject("Mesh::Feature", "SurfaceMesh")
     feature.Mesh = geometry.make_mesh(np.asarray(V) * k, F)
     return feature
@@ -156,12 +167,6 @@ def _surface_source(doc, spec):
 def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     """Save the document and write every output into ``outputs`` (an output_set.OutputSet,
     committed here once all are complete); returns label -> final path (+ "_report")."""
-    from .core.report import build_report
-    from .fabrication.outputs import write_outputs
-    from .objects.solving import vertices_and_faces
-    from .objects.truss import fabrication_of
-    from .cli import report_json
-    from .output_set import verify_fcstd
     k = spec.mm_per_unit
     out = outputs.staging
     doc.saveAs(outputs.path("document"))
@@ -176,14 +181,10 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     V_mm, F = vertices_and_faces(surface)
     network = None
     if network_obj is not None:
-        from .objects.network import build_network
         network = build_network(network_obj)[1]
     elif spec.redistribution.mode != "none" and spec.flow.model == "static":
-        from .objects.remesh import build_remesh_patch
-        from .core.network import network_from_patch
         patch = build_remesh_patch(surface)[0]
         network = network_from_patch(patch, list(spec.redistribution.families))
-    from .core.mesh import SurfaceMesh
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
     report = build_report(
         name=spec.name, units=spec.units, V=mesh.V, F=mesh.F, edges=mesh.edges, network=network,
@@ -200,8 +201,6 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
         spec.flow.method == "two-phase" else "none"
     if spec.economy is not None:       # the members (cut list) of the moved nodes
-        from .economy.step import with_moved_nodes
-        from .objects.economy import report_section as economy_section
         economy = truss.Surface
         report["economy"] = economy_section(economy, k)
         if "; warning: " in economy.Status:
@@ -212,8 +211,6 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
                   == "TrussStructuralCheck"), None)
     if check is not None:
-        from .analysis.outputs import report_section, write_analysis_files
-        from .objects.structural_check import check_of
         result = check_of(check)            # the object's own inputs: the numbers it shows
         report["analysis"] = report_section(result, k)
         report["warnings"] += result.warnings
@@ -243,22 +240,19 @@ def _check_objects(doc):
     """Raise the first failed object's Status (objects raise in execute, recompute swallows)."""
     for obj in doc.Objects:
         status = getattr(obj, "Status", "")
-        if isinstance(status, str) and status.startswith("Cancelled"):
+        kind = getattr(obj, "ErrorKind", "")      # objects/base.py stores what failed
+        if kind == "cancelled":
             raise SolveCancelled(status)
         if not obj.isValid() or "Invalid" in obj.State:
             message = status[len("Error: "):] if status.startswith("Error: ") else status
-            bug = re.match(r"([A-Z]\w*(?:Error|Exception)): ", message)
-            if bug and bug.group(1) not in _INPUT_ERRORS:
-                # objects/base.py writes "Error: <Type>: ..." for exceptions that are not bad
-                # input: an internal error (exit 1), not the user's (exit 2)
+            if kind == "internal":
+                # an exception that is not bad input: an internal error (exit 1), not the
+                # user's (exit 2)
                 raise RuntimeError(f"{obj.Label}: {message}")
             message = message or "failed to recompute"
             raise SolverError(message if message.startswith(f"{obj.Label}:")
                               else f"{obj.Label}: {message}")
 
-
-_INPUT_ERRORS = {"TrussError", "ExpressionError", "BoundaryError", "MeshError", "NetworkError",
-                 "SpecError", "SolverError"}
 
 
 def _merged_history(histories):
@@ -271,41 +265,26 @@ def _merged_history(histories):
     return merged or None
 
 
-@contextlib.contextmanager
-def _hooks(solving, progress, histories):
-    """Progress to ``progress``; the solver histories collected from objects.solving.
+class _RunListener(solving.SolveListener):
+    """Progress to ``progress`` (or the Console); every solver history of the recompute kept
+    (the document stores none; a two-phase result's history is the remeshing's)."""
 
-    (The document stores no per-step history; ``run`` and ``run_two_phase`` of objects.solving
-    are the one place that sees every result of the recompute, so they are wrapped for its
-    duration.  A two-phase result's history is the remeshing's.)"""
-    originals = {name: getattr(solving, name) for name in ("run", "run_two_phase")
-                 if hasattr(solving, name)}
+    def __init__(self, progress, histories):
+        self.report, self.histories = progress, histories
 
-    def recording(function):
-        def wrapper(*args, **kwargs):
-            result = function(*args, **kwargs)
-            histories.append(dict(result.history))
-            return result
-        return wrapper
+    def progress(self, obj, fraction, message):
+        if self.report is None:
+            return super().progress(obj, fraction, message)
+        self.report(fraction, f"{obj.Label}: {message}")
 
-    for name, function in originals.items():
-        setattr(solving, name, recording(function))
-    if progress is not None:
-        solving.set_progress_handler(lambda obj, fraction, message:
-                                     progress(fraction, f"{obj.Label}: {message}"))
-    try:
-        yield
-    finally:
-        for name, function in originals.items():
-            setattr(solving, name, function)
-        solving.set_progress_handler(None)
+    def finished(self, obj, result):
+        self.histories.append(dict(result.history))
 
 
 @contextlib.contextmanager
 def _interruptible():
     """Ctrl-C during the recompute asks the solver to stop (FreeCAD would swallow a
     KeyboardInterrupt raised inside an object's execute)."""
-    from .objects.solving import request_cancel
     state = {"hit": False}
 
     def handler(signum, frame):

@@ -3,7 +3,7 @@
 Every key, type and range is checked here so that a bad spec stops before any work with one line
 naming the file, the key and the fix (``SpecError``).  Lengths stay in the spec's ``units``; the
 core is scale invariant and the FreeCAD path converts with ``Spec.mm_per_unit``.  Formulas are
-only parsed by ``core/expressions.py`` (an ast whitelist), never evaluated as Python.
+only parsed by ``core/layouts/expressions.py`` (an ast whitelist), never evaluated as Python.
 
 Keys (defaults in brackets; examples/*.toml use them all):
 
@@ -15,8 +15,8 @@ Keys (defaults in brackets; examples/*.toml use them all):
     [surface]   (flow.model = static, instead of [boundary]) bezier = rows of [x, y, z]
                 control points, or file = *.obj|off|ply|stl (a mesh, meshing/mesh_files.py) or
                 *.step|stp (a face; `run` only: STEP carries its own unit); samples [4]
-    [mesh]      divisions = [n, m] or spacing = L (spec_layout.py), pattern = grid | diamond
-                (annulus: annulus) [grid], initial = coons | origin [coons], lattice
+    [mesh]      divisions = [n, m] or spacing = L (spec_layout.py), pattern [grid] (the
+                choices of every key: core/catalog.py, docs/choices.md), initial [coons], lattice
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
                 (two-phase only), time_step [6.25e-3], steps [800], tolerance [0],
                 minimal_surface = newton | flow [newton] (mode none, two-phase's first phase)
@@ -39,33 +39,27 @@ import stat
 import tomllib
 from dataclasses import dataclass
 
-from .core.errors import SpecError, TrussError
-from .core.limits import check_problem_size
-from .economy.spec_table import economy_spec
-from .spec_layout import boundary_split, check_layout_pattern, check_side_count, layout_keys
+import numpy as np
 
-UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
-TOPOLOGIES = ("disk", "annulus")
-PATTERNS = {"disk": ("grid", "diamond"), "annulus": ("annulus",)}
-FAMILIES = {"grid": ("rows", "columns", "diagonals", "boundary"),
-            "diamond": ("diagonals", "antidiagonals", "boundary"),
-            "annulus": ("rings", "meridians", "boundary")}
-DEFAULT_FAMILIES = {"grid": ("rows", "columns", "boundary"),
-                    "diamond": ("diagonals", "antidiagonals", "boundary"),
-                    "annulus": ("rings", "meridians")}
-INITIALS = ("coons", "origin")
-MODELS = ("mean-curvature", "static")
-METHODS = ("coupled", "two-phase")
-MODES = ("none", "uniform", "length")
-PROFILES = ("tube", "rod")
+from .analysis.spec_table import read_analysis_table
+from .core import catalog
+from .core.catalog import (INITIALS, METHODS, MINIMAL_SURFACES, MM_PER_UNIT, MODELS, MODES,
+                           PATTERNS, PROFILES, TOPOLOGIES, TRUSS_DEFAULTS, patterns_for)
+from .core.errors import SpecError, TrussError
+from .core.layouts import expressions
+from .core.layouts.limits import check_problem_size
+from .economy.spec_table import economy_spec
+from .fabrication.members import check_sizes
+from .meshing.mesh_files import read_mesh
+from .spec_layout import boundary_split, check_layout_pattern, check_side_count, layout_keys
+from .spec_reader import REQUIRED as _REQUIRED, Reader as _Reader, is_finite as _finite
+from .spec_reader import is_point as _point, short_repr as _short
+
+# The choices (names, defaults, families per pattern) are core/catalog.py's.
 MESH_FILES = (".obj", ".off", ".ply", ".stl")
 STEP_FILES = (".step", ".stp")
 MAX_DIVISIONS = 2000
 MAX_SPEC_BYTES = 10_000_000       # a spec is text; meshes are read from surface.file
-MAX_TIME_STEP = 1.0
-MIN_TIME_STEP = 1e-9
-# Truss defaults are physical sizes (mm), converted to the spec's units.
-TRUSS_DEFAULTS_MM = {"diameter": 20.0, "wall": 2.0, "node_diameter": 50.0, "group_tolerance": 0.5}
 
 TOP_KEYS = ("name", "description", "units", "boundary", "mesh", "surface", "flow",
             "redistribution", "truss", "analysis", "economy")
@@ -114,7 +108,7 @@ class BoundarySpec:
 
 @dataclass(frozen=True)
 class MeshSpec:
-    divisions: tuple               # (n, m); None when spacing sets them (core/layout.py)
+    divisions: tuple               # (n, m); None when spacing sets them (core/layouts/layout.py)
     pattern: str
     initial: str
     spacing: float = None          # member length in units, instead of divisions
@@ -137,7 +131,6 @@ class SurfaceSpec:
     def read_mesh(self):
         """(V (n, 3) in the spec's units, F (m, 3)) of a mesh file, read by the numpy readers
         (meshing/mesh_files.py; OpenMesh checks it too where it is installed)."""
-        from .meshing.mesh_files import read_mesh
         mesh = read_mesh(self.file, name=f"surface.file {os.path.basename(self.file)!r}")
         return mesh.V, mesh.F
 
@@ -187,107 +180,7 @@ class Spec:
 
     @property
     def mm_per_unit(self):
-        return UNITS[self.units]
-
-
-_REQUIRED = object()
-
-
-class _Reader:
-    """Typed access to one TOML table; every error names the dotted key and the file."""
-
-    def __init__(self, table, prefix, where, allowed):
-        self.table, self.prefix, self.where = table, prefix, where
-        unknown = sorted(set(table) - set(allowed))
-        if unknown:
-            self.fail(f"unknown key `{self.key(unknown[0])}`; allowed keys in "
-                      f"{self.scope()}: {', '.join(allowed)}")
-
-    def scope(self):
-        return f"[{self.prefix}]" if self.prefix else "the top level"
-
-    def key(self, name):
-        return f"{self.prefix}.{name}" if self.prefix else name
-
-    def fail(self, message):
-        raise SpecError(f"{self.where}: {message}")
-
-    def has(self, name):
-        return name in self.table
-
-    def raw(self, name, default):
-        if name in self.table:
-            return self.table[name]
-        if default is _REQUIRED:
-            self.fail(f"missing required key `{self.key(name)}`")
-        return default
-
-    def string(self, name, default=None, required=False):
-        if not required and name not in self.table:
-            return default
-        value = self.raw(name, _REQUIRED)
-        if not isinstance(value, str) or not value.strip():
-            self.fail(f"{self.key(name)} must be a non-empty string, got {value!r}")
-        return value
-
-    def choice(self, name, allowed, default=None):
-        value = self.raw(name, _REQUIRED if default is None else default)
-        if value not in allowed:
-            self.fail(f"{self.key(name)} must be one of {', '.join(allowed)}; got {value!r}")
-        return value
-
-    def number(self, name, default=None, positive=False, minimum=None, maximum=None,
-               required=False):
-        value = self.raw(name, _REQUIRED if required else default)
-        if value is None:
-            return None
-        if not _finite(value):
-            self.fail(f"{self.key(name)} must be a finite number, got {_short(value)}")
-        if positive and not value > 0:
-            self.fail(f"{self.key(name)} must be positive, got {value!r}")
-        if minimum is not None and value < minimum:
-            self.fail(f"{self.key(name)} must be at least {minimum}, got {value!r}")
-        if maximum is not None and value > maximum:
-            self.fail(f"{self.key(name)} must be at most {maximum}, got {value!r}")
-        return float(value)
-
-    def integer(self, name, default=None, minimum=1, maximum=None):
-        value = self.raw(name, _REQUIRED if default is None else default)
-        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-            self.fail(f"{self.key(name)} must be an integer >= {minimum}, got {_short(value)}")
-        if maximum is not None and value > maximum:
-            self.fail(f"{self.key(name)} must be at most {maximum}, got {_short(value)}")
-        return value
-
-    def table_of(self, name, required=False):
-        value = self.raw(name, _REQUIRED if required else None)
-        if value is not None and not isinstance(value, dict):
-            self.fail(f"`{self.key(name)}` must be a table ([{self.key(name)}]), "
-                      f"got {type(value).__name__}")
-        return value
-
-
-def _is_number(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
-def _finite(value):
-    """A finite number; an integer beyond the float range (``1`` and 400 zeros) is not one."""
-    try:
-        return _is_number(value) and math.isfinite(value)
-    except OverflowError:
-        return False
-
-
-def _short(value):
-    """repr of a value for a message, at most 60 characters (a 400-digit integer is not)."""
-    text = repr(value)
-    return text if len(text) <= 40 else f"{text[:12]}...{text[-6:]} ({len(text)} characters)"
-
-
-def _point(value, length=3):
-    return (isinstance(value, list) and len(value) == length
-            and all(_finite(c) for c in value))
+        return MM_PER_UNIT[self.units]
 
 
 def load_spec(path):
@@ -334,7 +227,7 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail(f"name must be letters, digits, '_', '-' or '.' (it names the output files), "
                  f"got {name!r}")
     description = top.string("description", "")
-    units = top.choice("units", tuple(UNITS), "mm")
+    units = top.choice("units", catalog.UNITS.names, catalog.UNITS.default)
     flow = _flow(top.table_of("flow") or {}, where)
     surface_table, boundary_table = top.table_of("surface"), top.table_of("boundary")
     boundary = surface = None
@@ -368,7 +261,7 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail('flow.minimal_surface chooses how mode "none" and the two-phase method\'s '
                  'first phase find the minimal surface; remove it (the coupled flow is the '
                  'paper\'s)')
-    truss = _truss(top.table_of("truss") or {}, where, UNITS[units])
+    truss = _truss(top.table_of("truss") or {}, where, MM_PER_UNIT[units])
     try:
         if mesh.divisions is not None:   # a spacing: core/pipeline.py checks once it has sides
             check_problem_size(mesh.divisions, mesh.pattern, flow.steps,
@@ -376,7 +269,6 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
                                tolerance=flow.tolerance)
     except TrussError as error:
         top.fail(str(error))
-    from .analysis.spec_table import read_analysis_table      # it reads with _Reader
     analysis = read_analysis_table(top.table_of("analysis"), where)
     economy = economy_spec(top.table_of("economy"), where, truss, _Reader)
     return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
@@ -386,30 +278,31 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
 
 def _flow(table, where):
     r = _Reader(table, "flow", where, FLOW_KEYS)
-    model = r.choice("model", MODELS, "mean-curvature")
-    method = r.choice("method", METHODS, "coupled")
+    model = r.choice("model", MODELS.names, MODELS.default)
+    method = r.choice("method", METHODS.names, METHODS.default)
     if method == "two-phase" and model == "static":
         r.fail('flow.method = "two-phase" runs a flow first; a static model has none: use '
                'method = "coupled"')
     if r.has("refine") and method != "two-phase":
         r.fail('flow.refine is only used with flow.method = "two-phase"; remove it')
     refine = r.integer("refine", 4, minimum=2, maximum=16)
-    time_step = r.number("time_step", 6.25e-3, positive=True)
-    if time_step < MIN_TIME_STEP:   # the FreeCAD TimeStep property's floor: run and solve agree
-        r.fail(f"flow.time_step must be at least {MIN_TIME_STEP:g}, got {time_step!r}; the "
-               "paper uses 6.25e-3 (it is dimensionless)")
-    if time_step > MAX_TIME_STEP:
+    time_step = r.number("time_step", catalog.TIME_STEP, positive=True)
+    if time_step < catalog.MIN_TIME_STEP:   # the TimeStep property's floor: run and solve agree
+        r.fail(f"flow.time_step must be at least {catalog.MIN_TIME_STEP:g}, got {time_step!r}; "
+               "the paper uses 6.25e-3 (it is dimensionless)")
+    if time_step > catalog.MAX_TIME_STEP:
         r.fail(f"flow.time_step is dimensionless (geometry scaled to unit size) and must be at "
-               f"most {MAX_TIME_STEP}, got {time_step!r}; the paper uses 6.25e-3")
-    steps = r.integer("steps", 800, maximum=1_000_000)
+               f"most {catalog.MAX_TIME_STEP}, got {time_step!r}; the paper uses 6.25e-3")
+    steps = r.integer("steps", catalog.STEPS, maximum=1_000_000)
     tolerance = r.number("tolerance", 0.0, minimum=0.0, maximum=0.5)
-    minimal_surface = r.choice("minimal_surface", ("newton", "flow"), "newton")
+    minimal_surface = r.choice("minimal_surface", MINIMAL_SURFACES.names,
+                               MINIMAL_SURFACES.default)
     return FlowSpec(model, method, refine, time_step, steps, tolerance, minimal_surface)
 
 
 def _boundary(table, where):
     r = _Reader(table, "boundary", where, BOUNDARY_KEYS)
-    topology = r.choice("topology", TOPOLOGIES, "disk")
+    topology = r.choice("topology", TOPOLOGIES.names, TOPOLOGIES.default)
     tolerance = r.number("tolerance", None, positive=True)
     raw = r.raw("sides", _REQUIRED)
     if not isinstance(raw, list) or not all(isinstance(s, dict) for s in raw):
@@ -450,11 +343,9 @@ def _side(table, index, where):
 def _checked_formula(text, key, where, t_range=None):
     """Parse (and, given the range, sample) a formula with the safe evaluator, so that a typo or
     a formula undefined on its range stops at load time."""
-    from .core import expressions
     try:
         function = expressions.compile_expression(text, name=key)
         if t_range is not None:
-            import numpy as np
             expressions.evaluate_checked(function, np.linspace(t_range[0], t_range[1], 129),
                                          name=key)
             expressions.check_no_pole(function, t_range, name=key)
@@ -467,10 +358,10 @@ def _mesh(table, where, topology, side_count=4, static=False):
     r = _Reader(table, "mesh", where, MESH_KEYS)
     divisions, spacing, lattice, clipped = layout_keys(r, topology, side_count, static,
                                                        MAX_DIVISIONS, _REQUIRED)
-    patterns = PATTERNS[topology]
+    patterns = patterns_for(topology)
     pattern = r.choice("pattern", patterns, patterns[0])
     check_layout_pattern(r, clipped, side_count, pattern)
-    initial = r.choice("initial", INITIALS, "coons")
+    initial = r.choice("initial", INITIALS.names, INITIALS.default)
     return MeshSpec(divisions, pattern, initial, spacing, lattice)
 
 
@@ -504,7 +395,7 @@ def _surface(table, where, folder):
 
 def _redistribution(table, where, pattern):
     r = _Reader(table, "redistribution", where, REDISTRIBUTION_KEYS)
-    mode = r.choice("mode", MODES, "none")
+    mode = r.choice("mode", MODES.names, MODES.default)
     if mode == "none":
         for key in ("omega", "length"):
             if r.has(key):
@@ -518,8 +409,8 @@ def _redistribution(table, where, pattern):
                'remove it')
     else:
         length = None
-    allowed = FAMILIES[pattern]
-    families = r.raw("families", list(DEFAULT_FAMILIES[pattern]))
+    allowed = PATTERNS[pattern].families
+    families = r.raw("families", list(PATTERNS[pattern].default_families))
     if not isinstance(families, list) or not all(isinstance(f, str) for f in families):
         r.fail(f"redistribution.families must be a list of names, got {families!r}")
     for family in families:
@@ -535,8 +426,8 @@ def _redistribution(table, where, pattern):
 
 def _truss(table, where, mm_per_unit):
     r = _Reader(table, "truss", where, TRUSS_KEYS)
-    defaults = {key: value / mm_per_unit for key, value in TRUSS_DEFAULTS_MM.items()}
-    profile = r.choice("profile", PROFILES, "tube")
+    defaults = {key: value / mm_per_unit for key, value in TRUSS_DEFAULTS.as_dict().items()}
+    profile = r.choice("profile", PROFILES.names, PROFILES.default)
     diameter = r.number("diameter", defaults["diameter"], positive=True)
     wall = None
     if profile == "tube":
@@ -546,10 +437,9 @@ def _truss(table, where, mm_per_unit):
         r.fail('truss.wall is only used with profile = "tube"; remove it')
     node_diameter = r.number("node_diameter", max(defaults["node_diameter"], 2.5 * diameter),
                              positive=True)
-    from .fabrication.members import check_sizes
     try:
         check_sizes(profile, diameter, wall, node_diameter, mm_per_unit,
-                    next(u for u, k in UNITS.items() if k == mm_per_unit))
+                    next(u for u, k in MM_PER_UNIT.items() if k == mm_per_unit))
     except TrussError as error:
         r.fail(str(error))
     group_tolerance = r.number("group_tolerance", defaults["group_tolerance"], positive=True)

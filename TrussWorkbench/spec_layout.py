@@ -1,19 +1,19 @@
 """The [mesh] keys that choose a layout by member length (issue 16), checked for spec.py.
 
-``spacing = L`` replaces ``divisions`` (core/layout.py turns it into divisions for the
+``spacing = L`` replaces ``divisions`` (core/layouts/layout.py turns it into divisions for the
 structured patches); a disk that is not four-sided, or ``lattice = "clipped"``, is laid out by
 the clipped lattice (diamond or grid) and needs the spacing.
 """
 
-from .core.boundary import DISK_SIDES
-from .core.layout import LATTICES
+from .core.catalog import LATTICES, PATTERNS
+from .core.layouts.boundary import DISK_SIDES
 
 
 def layout_keys(reader, topology, side_count, static, max_divisions, required):
     """(divisions or None, spacing or None, lattice or None, clipped) of a [mesh] table;
     ``reader`` is spec.py's _Reader of that table (its ``fail`` raises the SpecError),
     ``required`` its marker of a required key."""
-    lattice = reader.choice("lattice", LATTICES, None) if reader.has("lattice") else None
+    lattice = reader.choice("lattice", LATTICES.names, None) if reader.has("lattice") else None
     clipped = topology == "disk" and (side_count != 4 or lattice == "clipped")
     if reader.has("spacing") and reader.has("divisions"):
         reader.fail("mesh: give either mesh.divisions = [n, m] or mesh.spacing = L (the member "
@@ -70,9 +70,11 @@ def check_side_count(reader, topology, count):
 
 
 def check_layout_pattern(reader, clipped, side_count, pattern):
-    """A clipped lattice takes the diamond or the grid pattern (a clipped grid's cell splits
-    lie on no curve: it has no "diagonals" family)."""
-    if clipped and pattern not in ("diamond", "grid"):
+    """A clipped lattice takes the patterns the catalog marks clipped (diamond, grid; a clipped
+    grid's cell splits lie on no curve: it has no "diagonals" family)."""
+    clipped_patterns = PATTERNS.where(clipped=True)
+    if clipped and pattern not in clipped_patterns:
         what = "a closed curve" if side_count == 1 else f"a disk of {side_count} sides"
-        reader.fail(f'mesh.pattern: {what} (or lattice = "clipped") takes the diamond or the '
-                    'grid lattice; set pattern = "diamond" or "grid"')
+        reader.fail(f'mesh.pattern: {what} (or lattice = "clipped") takes the '
+                    f"{' or '.join(clipped_patterns)} lattice; set pattern = "
+                    f'"{clipped_patterns[0]}"')

@@ -10,11 +10,12 @@ is allocated (a PLY header declaring 1e9 vertices in a small file is refused at 
 
 import os
 import re
+import warnings
 
 import numpy as np
 
 from ..core.errors import MeshError
-from ..core.mesh import SurfaceMesh
+from ..core.mesh.surface_mesh import SurfaceMesh
 from .half_edges import check_half_edges
 from .text_formats import parse_text, write_text
 
@@ -41,7 +42,8 @@ def read_mesh(path, name=None, second_opinion=True):
 
     Text is parsed in double precision, binary PLY with its declared types, STL in single
     precision with equal points merged into shared vertices.  Then: finite vertices, faces
-    (core.mesh.validate_faces), half-edge checks (half_edges.check_half_edges: what OpenMesh
+    (core.mesh.surface_mesh.validate_faces), half-edge checks (half_edges.check_half_edges:
+    what OpenMesh
     would drop), vertices used by no face dropped.  With openmesh installed and
     ``second_opinion``, OpenMesh must keep every face too.
 
@@ -68,7 +70,7 @@ def read_mesh(path, name=None, second_opinion=True):
         remap = np.cumsum(used) - 1
         mesh = SurfaceMesh(mesh.V[used], remap[mesh.F], name, validate=False)
     if second_opinion:
-        from . import openmesh_adapter
+        from . import openmesh_adapter      # optional: imports openmesh when installed
         openmesh_adapter.second_opinion(mesh)
     return mesh
 
@@ -167,7 +169,6 @@ class _Lines:
         word_start = np.flatnonzero(~blank & np.concatenate([[True], blank[:-1]]))
         line_of_word = np.searchsorted(starts, word_start, side="right") - 1
         counts = np.bincount(line_of_word, minlength=len(starts))
-        import warnings
         with warnings.catch_warnings():
             warnings.simplefilter("error")               # numpy warns on an unparsed word
             try:

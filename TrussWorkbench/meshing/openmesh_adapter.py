@@ -6,7 +6,7 @@ for a second opinion where it is installed (``second_opinion``); this module's `
 the OpenMesh reader, kept as the peer of the benchmark (benchmarks/bench_mesh_reading.py).  OpenMesh 1.2.1 segfaults on a face that repeats a
 vertex and silently drops non-manifold, duplicate and inconsistently oriented faces (and faces
 with out-of-range indices when reading), so faces are validated in numpy first
-(``core.mesh.validate_faces``) and face counts are compared after every build or read.
+(``core.mesh.surface_mesh.validate_faces``) and face counts are compared after every build or read.
 ``write_mesh`` returns nothing in OpenMesh: the written file is checked instead.
 """
 
@@ -20,16 +20,16 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import dijkstra
 
 from ..core.errors import MeshError
-from ..core.mesh import SurfaceMesh, validate_faces
-from .half_edges import check_surface
+from ..core.mesh.surface_mesh import SurfaceMesh, validate_faces
 from .text_formats import declared_counts, parse_text, write_text
+from .half_edges import check_surface, topology as numpy_topology
 
 FORMATS = (".obj", ".off", ".ply", ".stl")
 
 
 def _openmesh():
     try:
-        import openmesh
+        import openmesh  # optional: a second opinion where installed
     except ImportError:
         raise MeshError("openmesh is not installed; run `bash tools/setup.sh` (or `make setup`)") \
             from None
@@ -210,7 +210,6 @@ def topology(mesh):
         non_manifold_vertices (list of ids), isolated_vertices (list of ids).
     """
     if not available():
-        from .half_edges import topology as numpy_topology
         return numpy_topology(mesh)
     trimesh = to_trimesh(mesh.V, mesh.F, mesh.name)
     face_of = trimesh.halfedge_face_indices()

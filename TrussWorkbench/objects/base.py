@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import FreeCAD
 
 from ..core.errors import SolveCancelled, TrussError
+from . import upstream
+from .upstream import UpstreamFailed, root_failure
 
 RESULTS = "Results"
 
@@ -136,17 +138,20 @@ class BaseProxy(Stateless):
     valid)."""
 
     Type = "TrussBase"
+    is_truss_proxy = True      # what upstream.py recognises our objects by
 
     def __init__(self, obj):
         obj.Proxy = self
         add_properties(obj, self.properties())
         obj.Status = "Not computed yet: recompute the document"
-        from . import upstream
         upstream.install()
 
     def properties(self):
         return [Prop("App::PropertyString", "Status", RESULTS,
-                     "The last recompute's outcome: OK with a summary, or the reason it failed")]
+                     "The last recompute's outcome: OK with a summary, or the reason it failed"),
+                Prop("App::PropertyString", "ErrorKind", RESULTS,
+                     "What the last failure was, as data: '' (none), input, upstream, "
+                     "cancelled or internal (a bug)", hidden=True)]
 
     def execute(self, obj):
         try:
@@ -154,13 +159,15 @@ class BaseProxy(Stateless):
             status = self.compute(obj)
         except SolveCancelled as cancelled:
             obj.Status = f"Cancelled: {cancelled or 'by the user'}; the previous result is kept"
+            _set_kind(obj, "cancelled")
             raise
         except TrussError as error:
-            from .upstream import UpstreamFailed
             if isinstance(error, UpstreamFailed):
                 # the input that failed has printed its error: say nothing more here
                 obj.Status = _one_line(error)
+                _set_kind(obj, "upstream")
                 raise
+            _set_kind(obj, "input")
             previous = obj.Status
             message = _one_line(error)
             for key, name in SPEC_KEYS_AS_PROPERTIES:
@@ -176,12 +183,14 @@ class BaseProxy(Stateless):
                 FreeCAD.Console.PrintError(message + "\n")
             raise
         except Exception as error:  # a bug, not bad input: keep the traceback in the report
+            _set_kind(obj, "internal")
             previous = obj.Status
             obj.Status = f"Error: {type(error).__name__}: {_one_line(error)}"
             if obj.Status != previous:
                 FreeCAD.Console.PrintError(f"{obj.Label}: {traceback.format_exc()}\n")
             raise
         obj.Status = status or "OK"
+        _set_kind(obj, "")
 
     def compute(self, obj):
         raise NotImplementedError
@@ -191,7 +200,6 @@ class BaseProxy(Stateless):
         of constrained properties are set again."""
         add_properties(obj, self.properties())
         reapply_constraints(obj, self.properties())
-        from . import upstream
         upstream.install()
 
 
@@ -219,6 +227,12 @@ def check_ranges(obj, props):
                                  f"to {high:g}")
 
 
+def _set_kind(obj, kind):
+    """ErrorKind (a file saved before it existed gets it on restore: add_properties)."""
+    if "ErrorKind" in obj.PropertiesList and obj.ErrorKind != kind:
+        obj.ErrorKind = kind
+
+
 def _one_line(error):
     return " ".join(str(error).split()) or type(error).__name__
 
@@ -229,7 +243,6 @@ def require_link(obj, name, what):
     if target is None:
         raise TrussError(f"{obj.Label}: no {what} linked; set the {name} property")
     if hasattr(target, "isValid") and not target.isValid():
-        from .upstream import UpstreamFailed, root_failure
         raise UpstreamFailed(root_failure(target))
     return target
 

@@ -3,12 +3,12 @@
 Each linked object (a Sketch, a Draft wire, a Part feature, or chosen sub-edges of one) gives
 its edges, sampled with ``edge.discretize`` at a fine deflection and joined end to end into
 pieces.  Four open pieces (or pieces and formula sides, 3 to 8 in all) are the sides of a disk,
-chained in any order and direction by ``core.boundary.chain_sides``; any other set of pieces
+chained in any order and direction by ``core.layouts.boundary.chain_sides``; any other set of pieces
 must join into one closed loop, which is split at its corners (the ``Corners`` the user lists, or
-core/loops.loop_corners, the rule of a spec's ``boundary.split``: the ``Sides`` sharpest turns,
+core/mesh/loops.loop_corners, the rule of a spec's ``boundary.split``: the ``Sides`` sharpest turns,
 equal arcs for a smooth loop, every sharp turn for Sides = 0), or kept whole as one loop with
 ``Sides = 1``; one closed formula side is cut (or kept) the same way.  Sides cut at equal arcs
-are stored with the flag "loop" (laid out in the loop's fine polygon, core/loop_patch.py).
+are stored with the flag "loop" (laid out in the loop's fine polygon, core/layouts/loop_patch.py).
 An annulus takes two closed rings.
 
 The sampled sides are stored (``SidePoints``, doubles) so that everything downstream rebuilds
@@ -18,11 +18,12 @@ the same core ``Side`` objects bit for bit, before and after a save: see ``bound
 import numpy as np
 
 from .. import geometry
-from ..core.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings, chain_sides,
+from ..core.layouts.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings, chain_sides,
                              formula_side, polyline_side)
+from ..core.catalog import QT_TRANSLATE_NOOP, TOPOLOGIES
 from ..core.errors import BoundaryError
-from ..core.loops import ONE_LOOP, is_smooth_cut, loop_corners, split_loop
-from ..core.pipeline import _snapped, snap_loop
+from ..core.mesh.loops import ONE_LOOP, is_smooth_cut, loop_corners, split_loop
+from ..core.pipeline import snapped, snap_loop
 from .base import RESULTS, BaseProxy, Prop
 
 TYPE = "TrussBoundary"
@@ -36,44 +37,66 @@ class Boundary(BaseProxy):
     def properties(self):
         return super().properties() + [
             Prop("App::PropertyLinkSubList", "Links", "Inputs",
-                 "Sketches, Draft wires, Part edges or sub-edges forming the boundary"),
+                 QT_TRANSLATE_NOOP("App::Property", "Sketches, Draft wires, Part edges or "
+                                                    "sub-edges forming the boundary")),
             Prop("App::PropertyStringList", "FormulaX", "Inputs",
-                 "x(t) of each formula side (plain arithmetic in t: + - * / ^, sin, cos, pi, ...)"),
-            Prop("App::PropertyStringList", "FormulaY", "Inputs", "y(t) of each formula side"),
-            Prop("App::PropertyStringList", "FormulaZ", "Inputs", "z(t) of each formula side"),
+                 QT_TRANSLATE_NOOP("App::Property", "x(t) of each formula side (plain arithmetic "
+                                                    "in t: + - * / ^, sin, cos, pi, ...)")),
+            Prop("App::PropertyStringList", "FormulaY", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "y(t) of each formula side")),
+            Prop("App::PropertyStringList", "FormulaZ", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "z(t) of each formula side")),
             Prop("App::PropertyFloatList", "FormulaRange", "Inputs",
-                 "Parameter range of each formula side: start, end, start, end, ..."),
+                 QT_TRANSLATE_NOOP("App::Property", "Parameter range of each formula side: start, "
+                                                    "end, start, end, ...")),
             Prop("App::PropertyFloat", "FormulaScale", "Inputs",
-                 "Millimetres per formula unit (1000 when the formulas are in metres)", 1.0),
-            Prop("App::PropertyEnumeration", "Topology", "Inputs",
-                 "disk: one loop of 3 to 8 sides; annulus: two closed rings", ["disk", "annulus"]),
+                 QT_TRANSLATE_NOOP("App::Property", "Millimetres per formula unit (1000 when the "
+                                                    "formulas are in metres)"), 1.0),
+            Prop("App::PropertyEnumeration", "Topology", "Inputs", TOPOLOGIES.tooltip(),
+                 list(TOPOLOGIES.names)),
             Prop("App::PropertyIntegerList", "Corners", "Inputs",
-                 "Corner vertices (0-based, in loop order, 0 = the first linked edge's start) "
-                 "where one closed loop is split into 3 to 8 sides; empty: its sharp turns"),
+                 QT_TRANSLATE_NOOP("App::Property", "Corner vertices (0-based, in loop order, 0 = "
+                                                    "the first linked edge's start) where one "
+                                                    "closed loop is split into 3 to 8 sides; "
+                                                    "empty: its sharp turns")),
             Prop("App::PropertyInteger", "Sides", "Inputs",
-                 "Sides to split one closed loop into at its sharpest turns, or equal arcs "
-                 "from its sharpest turn when it is smooth (3 to 8; 1: one loop with no "
-                 "corners; 0: one side per sharp turn, four equal arcs for a smooth loop)", 0),
+                 QT_TRANSLATE_NOOP("App::Property", "Sides to split one closed loop into at its "
+                                                    "sharpest turns, or equal arcs from its "
+                                                    "sharpest turn when it is smooth (3 to 8; 1: "
+                                                    "one loop with no corners; 0: one side per "
+                                                    "sharp turn, four equal arcs for a smooth "
+                                                    "loop)"), 0),
             Prop("App::PropertyInteger", "FirstSide", "Inputs",
-                 "Which side is side 1 (0-based: linked pieces first, then formula sides)", 0),
+                 QT_TRANSLATE_NOOP("App::Property", "Which side is side 1 (0-based: linked pieces "
+                                                    "first, then formula sides)"), 0),
             Prop("App::PropertyBool", "Reversed", "Inputs",
-                 "Run a disk's loop the other way: side 1 keeps its place, reversed, and the "
-                 "side before it becomes side 2", False),
+                 QT_TRANSLATE_NOOP("App::Property", "Run a disk's loop the other way: side 1 "
+                                                    "keeps its place, reversed, and the side "
+                                                    "before it becomes side 2"), False),
             Prop("App::PropertyLength", "Tolerance", "Inputs",
-                 "Largest gap between joined ends; 0: 1e-6 of the boundary's size", 0.0),
+                 QT_TRANSLATE_NOOP("App::Property", "Largest gap between joined ends; 0: 1e-6 of "
+                                                    "the boundary's size"), 0.0),
             Prop("App::PropertyLength", "Deflection", "Inputs",
-                 "Largest distance between an edge and its sampled polyline; 0: automatic", 0.0),
+                 QT_TRANSLATE_NOOP("App::Property", "Largest distance between an edge and its "
+                                                    "sampled polyline; 0: automatic"), 0.0),
             Prop("App::PropertyVectorList", "SidePoints", RESULTS,
-                 "Sampled points of the polyline sides, concatenated (document coordinates)"),
+                 QT_TRANSLATE_NOOP("App::Property", "Sampled points of the polyline sides, "
+                                                    "concatenated (document coordinates)")),
             Prop("App::PropertyIntegerList", "SideOffsets", RESULTS,
-                 "Start of each polyline side in SidePoints, then the end"),
+                 QT_TRANSLATE_NOOP("App::Property", "Start of each polyline side in SidePoints, "
+                                                    "then the end")),
             Prop("App::PropertyStringList", "SideKinds", RESULTS,
-                 "For each side in order: 'points k' (k-th polyline) or 'formula k'"),
-            Prop("App::PropertyStringList", "SideNames", RESULTS, "Where each side came from"),
-            Prop("App::PropertyInteger", "SideCount", RESULTS, "Number of sides (rings)"),
-            Prop("App::PropertyLength", "BoundaryLength", RESULTS, "Total length of the loop(s)"),
+                 QT_TRANSLATE_NOOP("App::Property", "For each side in order: 'points k' (k-th "
+                                                    "polyline) or 'formula k'")),
+            Prop("App::PropertyStringList", "SideNames", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Where each side came from")),
+            Prop("App::PropertyInteger", "SideCount", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Number of sides (rings)")),
+            Prop("App::PropertyLength", "BoundaryLength", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Total length of the loop(s)")),
             Prop("App::PropertyVectorList", "CornerPoints", RESULTS,
-                 "The corners between the sides, in loop order"),
+                 QT_TRANSLATE_NOOP("App::Property", "The corners between the sides, in loop order"),
+                 ),
         ]
 
     def compute(self, obj):
@@ -126,7 +149,7 @@ def boundary_sides(obj):
     tolerance = _tolerance(obj)
     if obj.Topology == "annulus":
         rings = chain_rings(sides, tolerance=tolerance)
-        return rings if tolerance is None else [_snapped(s, s.start, s.start) for s in rings]
+        return rings if tolerance is None else [snapped(s, s.start, s.start) for s in rings]
     loop = _chained_disk(obj, sides, tolerance)
     return loop if tolerance is None or len(loop) == 1 else snap_loop(loop)
 
@@ -153,7 +176,7 @@ def _side(obj, kind, name, polylines):
     side = polyline_side(polylines[index], name=name) if what == "points" else \
         _formula(obj, index, name)
     side = side.reversed() if "reversed" in flags else side
-    if "loop" in flags:        # cut at equal arcs of a smooth loop (core/loop_patch.py)
+    if "loop" in flags:        # cut at equal arcs of a smooth loop (core/layouts/loop_patch.py)
         side.cut_from_loop = True
     return side
 
@@ -322,7 +345,7 @@ def _disk_sides(obj, pieces, formula_count, tolerance):
 
 def _cut_formula_loop(obj):
     """One closed formula side cut into Sides polyline sides by the rule of a spec's
-    ``boundary.split`` (core/loops.py), on the same samples: `run` and `solve` cut alike."""
+    ``boundary.split`` (core/mesh/loops.py), on the same samples: `run` and `solve` cut alike."""
     side = _formula(obj, 0, "formula 1")
     if not side.closed:
         raise BoundaryError(f"{obj.Label}: Sides = {obj.Sides} cuts one closed curve, but "

@@ -6,33 +6,82 @@ Results are stored exactly: the evolved vertices in a PropertyVectorList (double
 property keeps float32 points) and the faces in the Mesh property (indices are kept).
 """
 
+import contextlib
 import hashlib
 
 import numpy as np
 
 import FreeCAD
 
-from ..core.errors import SolveCancelled, TrussError
-from ..core.flow import FlowSettings
-from ..core.minimal_surface import form_finding_solver
-from ..core.metrics import family_statistics, member_lengths
-from ..core.operators import total_area
 from .. import geometry
-from ..spec import MAX_TIME_STEP
+from ..core import catalog
+from ..core.catalog import MAX_TIME_STEP, MODES, QT_TRANSLATE_NOOP
+from ..core.errors import SolveCancelled, TrussError
+from ..core.mesh.operators import total_area
+from ..core.results.metrics import family_statistics, member_lengths
+from ..core.solvers.flow import FlowSettings
+from ..core.solvers.minimal_surface import form_finding_solver
 from .base import RESULTS, Prop
+from ..core.mesh.surface_mesh import SurfaceMesh
+from ..core.solvers.two_phase import two_phase_form_finding
 
 SOLVER_VERSION = "2"      # part of the fingerprint: bump when the solver's output changes
-MODES = ["none", "uniform", "length"]
 
-_handlers = {"progress": None}
 _cancel = {"requested": False}
+
+
+class SolveListener:
+    """What hears the solves the document objects run: one interface for progress, cancel and
+    results, installed with ``listening`` or ``set_listener`` (nothing is monkeypatched).
+
+    ``progress(obj, fraction, message)`` about every 1 % of a solve (the default: a Console
+    line every 10 %); ``cancelled()`` asked at every step (``request_cancel`` also stops the
+    solve); ``finished(obj, result)`` after each FlowResult / TwoPhaseResult of ``run`` and
+    ``run_two_phase`` (the ``run`` command collects the histories there)."""
+
+    def progress(self, obj, fraction, message):
+        _console_progress(obj, fraction, message)
+
+    def cancelled(self):
+        return False
+
+    def finished(self, obj, result):
+        pass
+
+
+class _HandlerListener(SolveListener):
+    def __init__(self, handler):
+        self.handler = handler
+
+    def progress(self, obj, fraction, message):
+        self.handler(obj, fraction, message)
+
+
+_listener = {"current": SolveListener()}
+
+
+def set_listener(listener):
+    """Install ``listener`` (a SolveListener; None: the default); returns the previous one."""
+    previous = _listener["current"]
+    _listener["current"] = listener if listener is not None else SolveListener()
+    return previous
+
+
+@contextlib.contextmanager
+def listening(listener):
+    """``listener`` for the duration of the block, the previous one restored after."""
+    previous = set_listener(listener)
+    try:
+        yield listener
+    finally:
+        set_listener(previous)
 
 
 def set_progress_handler(handler):
     """Install ``handler(obj, fraction, message)`` called about every 1 % of a solve (the GUI's
     progress bar; it may process events so that a Cancel button can call request_cancel).
     None restores the default: a Console message every 10 %."""
-    _handlers["progress"] = handler
+    set_listener(_HandlerListener(handler) if handler is not None else None)
 
 
 def request_cancel():
@@ -44,52 +93,76 @@ def solver_properties(defaults):
     """Solver-group properties shared by FormFinding and Remesh (``defaults`` by name)."""
     return [
         Prop("App::PropertyEnumeration", "Mode", "Solver",
-             "Tangential redistribution: none, uniform (eq. 6), length (eq. 7)",
-             MODES, initial=defaults.get("Mode", "none")),
+             MODES.tooltip("Tangential redistribution: "), list(MODES.names),
+             initial=defaults.get("Mode", MODES.default)),
         Prop("App::PropertyFloatConstraint", "Omega", "Solver",
-             "Redistribution speed omega (dimensionless)",
+             QT_TRANSLATE_NOOP("App::Property", "Redistribution speed omega (dimensionless)"),
              (float(defaults.get("Omega", 0.0)), 0.0, 1e9, 10.0)),
         Prop("App::PropertyFloatConstraint", "TimeStep", "Solver",
-             "Time step tau (dimensionless: geometry scaled to unit size)",
-             (float(defaults.get("TimeStep", 6.25e-3)), 1e-9, 1e3, 1e-3)),
+             QT_TRANSLATE_NOOP("App::Property", "Time step tau (dimensionless: geometry scaled to "
+                                                "unit size)"),
+             (float(defaults.get("TimeStep", catalog.TIME_STEP)), catalog.MIN_TIME_STEP, 1e3,
+              1e-3)),
         Prop("App::PropertyIntegerConstraint", "Steps", "Solver",
-             "Time steps at most (Newton iterations for mode none)",
-             (int(defaults.get("Steps", 800)), 0, 10 ** 6, 10)),
+             QT_TRANSLATE_NOOP("App::Property", "Time steps at most (Newton iterations for mode "
+                                                "none)"),
+             (int(defaults.get("Steps", catalog.STEPS)), 0, 10 ** 6, 10)),
         Prop("App::PropertyFloatConstraint", "Tolerance", "Solver",
-             "Stop when the relative change of area and of lengths per step is below it "
-             "(0: run all steps); mode none with MinimalSurface newton: when the area the "
-             "next Newton step would gain, relative, is below it (0: 1e-12)", (float(defaults.get("Tolerance", 0.0)), 0.0, 1.0, 1e-6)),
+             QT_TRANSLATE_NOOP("App::Property", "Stop when the relative change of area and of "
+                                                "lengths per step is below it (0: run all steps); "
+                                                "mode none with MinimalSurface newton: when the "
+                                                "area the next Newton step would gain, relative, "
+                                                "is below it (0: 1e-12)"),
+             (float(defaults.get("Tolerance", 0.0)), 0.0, 1.0, 1e-6)),
         Prop("App::PropertyLength", "Length", "Solver",
-             "Target member length (mode length)", float(defaults.get("Length", 0.0))),
+             QT_TRANSLATE_NOOP("App::Property", "Target member length (mode length)"),
+             float(defaults.get("Length", 0.0))),
     ]
 
 
 def result_properties():
     return [
         Prop("App::PropertyVectorList", "Vertices", RESULTS,
-             "Evolved vertices, exact doubles in the object's own coordinates"),
-        Prop("App::PropertyArea", "Area", RESULTS, "Area of the evolved surface"),
-        Prop("App::PropertyInteger", "StepsTaken", RESULTS, "Time steps the solver took"),
-        Prop("App::PropertyFloat", "Seconds", RESULTS, "Solver time in seconds"),
-        Prop("App::PropertyBool", "Converged", RESULTS, "The tolerance stopped the solver"),
-        Prop("App::PropertyInteger", "Runs", RESULTS, "How many times the solver ran", 0),
+             QT_TRANSLATE_NOOP("App::Property", "Evolved vertices, exact doubles in the object's "
+                                                "own coordinates")),
+        Prop("App::PropertyArea", "Area", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Area of the evolved surface")),
+        Prop("App::PropertyInteger", "StepsTaken", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Time steps the solver took")),
+        Prop("App::PropertyFloat", "Seconds", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Solver time in seconds")),
+        Prop("App::PropertyBool", "Converged", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "The tolerance stopped the solver")),
+        Prop("App::PropertyInteger", "Runs", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "How many times the solver ran"), 0),
         Prop("App::PropertyStringList", "Warnings", RESULTS,
-             "What the run missed (lengths not reached, ...)"),
-        Prop("App::PropertyLength", "LengthsMin", RESULTS, "Shortest member (mesh edge)"),
-        Prop("App::PropertyLength", "LengthsMax", RESULTS, "Longest member"),
-        Prop("App::PropertyLength", "LengthsMean", RESULTS, "Mean member length"),
-        Prop("App::PropertyStringList", "FamilyNames", RESULTS, "Curve families, in order"),
+             QT_TRANSLATE_NOOP("App::Property", "What the run missed (lengths not reached, ...)")),
+        Prop("App::PropertyLength", "LengthsMin", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Shortest member (mesh edge)")),
+        Prop("App::PropertyLength", "LengthsMax", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Longest member")),
+        Prop("App::PropertyLength", "LengthsMean", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Mean member length")),
+        Prop("App::PropertyStringList", "FamilyNames", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Curve families, in order")),
         Prop("App::PropertyIntegerList", "FamilyMembers", RESULTS,
-             "Members whose length the method sets, per family"),
-        Prop("App::PropertyFloatList", "FamilyMin", RESULTS, "Shortest of them (mm)"),
-        Prop("App::PropertyFloatList", "FamilyMax", RESULTS, "Longest of them (mm)"),
-        Prop("App::PropertyFloatList", "FamilyMean", RESULTS, "Their mean (mm)"),
+             QT_TRANSLATE_NOOP("App::Property", "Members whose length the method sets, per family"),
+             ),
+        Prop("App::PropertyFloatList", "FamilyMin", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Shortest of them (mm)")),
+        Prop("App::PropertyFloatList", "FamilyMax", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Longest of them (mm)")),
+        Prop("App::PropertyFloatList", "FamilyMean", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "Their mean (mm)")),
         Prop("App::PropertyFloatList", "FamilyMaxRelDev", RESULTS,
-             "Largest relative deviation from the target (or the curve's mean)"),
+             QT_TRANSLATE_NOOP("App::Property", "Largest relative deviation from the target (or "
+                                                "the curve's mean)")),
         Prop("App::PropertyLength", "MaxDistance", RESULTS,
-             "Largest distance of a vertex from the reference surface (static, two-phase)"),
+             QT_TRANSLATE_NOOP("App::Property", "Largest distance of a vertex from the reference "
+                                                "surface (static, two-phase)")),
         Prop("App::PropertyString", "InputHash", RESULTS,
-             "Fingerprint of the solver's inputs (unchanged: no rerun)", hidden=True),
+             QT_TRANSLATE_NOOP("App::Property", "Fingerprint of the solver's inputs (unchanged: "
+                                                "no rerun)"), hidden=True),
     ]
 
 
@@ -143,17 +216,18 @@ def up_to_date(obj, key):
 
 
 def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
-    """One solver run (core.minimal_surface.form_finding_solver: Newton on the area for mode
+    """One solver run (core.solvers.minimal_surface.form_finding_solver: Newton on the area for mode
     none, the flow otherwise) with the progress and cancel hooks -> FlowResult."""
     progress, cancel = hooks(obj, label)
     solver = form_finding_solver(patch_or_mesh, network, settings, reference=reference)
-    return _cancellable(lambda: solver.run(progress=progress, cancel=cancel))
+    result = cancellable(lambda: solver.run(progress=progress, cancel=cancel))
+    _listener["current"].finished(obj, result)
+    return result
 
 
 def run_two_phase(obj, make_patch, divisions, refine, families, settings):
-    """core.two_phase.two_phase_form_finding with the hooks: the fine flow reports the first
+    """core.solvers.two_phase.two_phase_form_finding with the hooks: the fine flow reports the first
     half of the progress, the remeshing the second -> TwoPhaseResult."""
-    from ..core.two_phase import two_phase_form_finding
     fine, _ = hooks(obj, "fine flow", span=(0.0, 0.5))
     remesh, cancel = hooks(obj, "remesh", span=(0.5, 1.0))
 
@@ -161,8 +235,10 @@ def run_two_phase(obj, make_patch, divisions, refine, families, settings):
         fine_phase = info and ("decrement" in info or "normal_speed" in info)
         (fine if fine_phase else remesh)(step, steps, info)
 
-    return _cancellable(lambda: two_phase_form_finding(
+    result = cancellable(lambda: two_phase_form_finding(
         make_patch, divisions, refine, families, settings, progress=progress, cancel=cancel))
+    _listener["current"].finished(obj, result)
+    return result
 
 
 def hooks(obj, label, span=(0.0, 1.0)):
@@ -170,7 +246,7 @@ def hooks(obj, label, span=(0.0, 1.0)):
     solve forgets an old cancel request."""
     if span[0] == 0.0:
         _cancel["requested"] = False
-    handler = _handlers["progress"] or _console_progress
+    listener = _listener["current"]
     low, high = span
 
     def progress(step, steps, info=None):
@@ -178,15 +254,20 @@ def hooks(obj, label, span=(0.0, 1.0)):
         message = f"{label} step {step}/{steps}"
         if info and "area" in info:
             message += f", area {float(info['area']):.6g}"
-        handler(obj, fraction, message)
+        listener.progress(obj, fraction, message)
 
     def cancel():
-        return _cancel["requested"]
+        return _cancel["requested"] or listener.cancelled()
 
     return progress, cancel
 
 
-def _cancellable(solve):
+def report_progress(obj, fraction, message):
+    """Tell the installed progress handler (``set_progress_handler``), or the Console."""
+    _listener["current"].progress(obj, fraction, message)
+
+
+def cancellable(solve):
     try:
         return solve()
     except SolveCancelled:
@@ -219,7 +300,6 @@ def write_results(obj, result, F, network, settings, key, reference=None, second
     obj.Seconds = round(float(result.seconds if seconds is None else seconds), 6)
     obj.Converged = bool(result.converged)
     obj.Warnings = list(warnings) + list(result.warnings)
-    from ..core.mesh import SurfaceMesh
     lengths = member_lengths(V, SurfaceMesh(V, F, validate=False).edges)
     obj.LengthsMin, obj.LengthsMax = float(lengths.min()), float(lengths.max())
     obj.LengthsMean = float(lengths.mean())

@@ -9,13 +9,17 @@ Units: lengths mm (FreeCAD's), forces kN, stresses MPa.
 
 import numpy as np
 
-from ..analysis.check import SOLVERS, SUPPORTS, AnalysisSettings, structural_check
-from ..analysis.frame import JOINTS
+from ..analysis.check import AnalysisSettings, structural_check
 from ..analysis.materials import MATERIAL_NAMES
+from ..core.catalog import JOINTS, QT_TRANSLATE_NOOP, SOLVERS, SUPPORTS
 from ..core.errors import TrussError
-from ..core.mesh import SurfaceMesh
+from ..core.mesh.surface_mesh import SurfaceMesh
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
-from .solving import vertices_and_faces
+from .solving import cancellable, hooks, report_progress, vertices_and_faces
+from .. import geometry
+from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows
+from ..analysis.sections import section_of_profile
+from ..fabrication.schedules import write_cells
 
 TYPE = "TrussStructuralCheck"
 TRUSS_TYPE = "TrussTruss"
@@ -28,51 +32,74 @@ class StructuralCheck(BaseProxy):
 
     def properties(self):
         return super().properties() + [
-            Prop("App::PropertyLink", "Truss", "Inputs", "The Truss to check"),
+            Prop("App::PropertyLink", "Truss", "Inputs",
+                 QT_TRANSLATE_NOOP("App::Property", "The Truss to check")),
             Prop("App::PropertyEnumeration", "Supports", "Inputs",
-                 "fixed: all six dofs held; pinned: translations held", list(SUPPORTS)),
+                 SUPPORTS.tooltip(), list(SUPPORTS.names)),
             Prop("App::PropertyIntegerList", "SupportNodes", "Inputs",
-                 "Supported node numbers (N0000 = 0); empty: every boundary node"),
+                 QT_TRANSLATE_NOOP("App::Property", "Supported node numbers (N0000 = 0); empty: "
+                                                    "every boundary node")),
             Prop("App::PropertyEnumeration", "Joints", "Inputs",
-                 "rigid: a 3-D frame; pinned: an axial-only truss (warns when nearly a "
-                 "mechanism)", list(JOINTS)),
+                 JOINTS.tooltip(), list(JOINTS.names)),
             Prop("App::PropertyEnumeration", "Solver", "Inputs",
-                 "frame: the built-in solver; calculix: ccx (must be installed)", list(SOLVERS)),
+                 SOLVERS.tooltip(), list(SOLVERS.names)),
             Prop("App::PropertyIntegerConstraint", "Threads", "Inputs",
-                 "OMP_NUM_THREADS of ccx (solver calculix)", (1, 1, 64, 1)),
+                 QT_TRANSLATE_NOOP("App::Property", "OMP_NUM_THREADS of ccx (solver calculix)"),
+                 (1, 1, 64, 1)),
             Prop("App::PropertyFloatConstraint", "BucklingFactor", "Inputs",
-                 "Buckling length / member length", (1.0, 0.01, 100.0, 0.1)),
+                 QT_TRANSLATE_NOOP("App::Property", "Buckling length / member length"),
+                 (1.0, 0.01, 100.0, 0.1)),
             Prop("App::PropertyEnumeration", "Material", MATERIAL,
-                 "A preset (EN 10025 steels, EN AW-6061 T6) or custom", list(MATERIAL_NAMES),
-                 initial="S355"),
-            Prop("App::PropertyFloat", "YoungsModulus", MATERIAL, "E in MPa (0: the preset's)"),
-            Prop("App::PropertyFloat", "ShearModulus", MATERIAL, "G in MPa (0: the preset's)"),
+                 QT_TRANSLATE_NOOP("App::Property", "A preset (EN 10025 steels, EN AW-6061 T6) or "
+                                                    "custom"),
+                 list(MATERIAL_NAMES), initial="S355"),
+            Prop("App::PropertyFloat", "YoungsModulus", MATERIAL,
+                 QT_TRANSLATE_NOOP("App::Property", "E in MPa (0: the preset's)")),
+            Prop("App::PropertyFloat", "ShearModulus", MATERIAL,
+                 QT_TRANSLATE_NOOP("App::Property", "G in MPa (0: the preset's)")),
             Prop("App::PropertyFloat", "Density", MATERIAL,
-                 "kg/m^3 (0: the preset's; custom: 0 is weightless)"),
-            Prop("App::PropertyFloat", "YieldStrength", MATERIAL, "fy in MPa (0: the preset's)"),
-            Prop("App::PropertyBool", "SelfWeight", LOADS, "Add the members' weight", True),
+                 QT_TRANSLATE_NOOP("App::Property", "kg/m^3 (0: the preset's; custom: 0 is "
+                                                    "weightless)")),
+            Prop("App::PropertyFloat", "YieldStrength", MATERIAL,
+                 QT_TRANSLATE_NOOP("App::Property", "fy in MPa (0: the preset's)")),
+            Prop("App::PropertyBool", "SelfWeight", LOADS,
+                 QT_TRANSLATE_NOOP("App::Property", "Add the members' weight"), True),
             Prop("App::PropertyFloat", "AreaLoad", LOADS,
-                 "Vertical load in kN/m^2 on the surface, a third of each triangle per corner"),
-            Prop("App::PropertyIntegerList", "PointLoadNodes", LOADS, "Nodes of point loads"),
+                 QT_TRANSLATE_NOOP("App::Property", "Vertical load in kN/m^2 on the surface, a "
+                                                    "third of each triangle per corner")),
+            Prop("App::PropertyIntegerList", "PointLoadNodes", LOADS,
+                 QT_TRANSLATE_NOOP("App::Property", "Nodes of point loads")),
             Prop("App::PropertyVectorList", "PointLoadForces", LOADS,
-                 "Point loads in kN, one per node of PointLoadNodes"),
+                 QT_TRANSLATE_NOOP("App::Property", "Point loads in kN, one per node of "
+                                                    "PointLoadNodes")),
             Prop("App::PropertyFloatConstraint", "LoadFactor", LOADS,
-                 "Every load times this (1.5: EN 1990 variable actions)", (1.0, 0.0, 1e3, 0.05)),
+                 QT_TRANSLATE_NOOP("App::Property", "Every load times this (1.5: EN 1990 variable "
+                                                    "actions)"), (1.0, 0.0, 1e3, 0.05)),
             Prop("App::PropertyLink", "Table", "Inputs",
-                 "The Spreadsheet filled with one row per member"),
-            Prop("App::PropertyLength", "MaxDeflection", RESULTS, "Largest node displacement"),
+                 QT_TRANSLATE_NOOP("App::Property", "The Spreadsheet filled with one row per "
+                                                    "member")),
+            Prop("App::PropertyLength", "MaxDeflection", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Largest node displacement")),
             Prop("App::PropertyFloat", "MaxUtilisation", RESULTS,
-                 "Largest member utilisation (EN 1993-1-1 6.2, 6.3.1)"),
-            Prop("App::PropertyInteger", "MembersOver1", RESULTS, "Members with utilisation > 1"),
-            Prop("App::PropertyFloat", "LoadTotal", RESULTS, "Total vertical load (kN)"),
-            Prop("App::PropertyFloat", "ReactionTotal", RESULTS, "Total vertical reaction (kN)"),
-            Prop("App::PropertyFloat", "MaxAxialForce", RESULTS, "Largest |axial force| (kN)"),
+                 QT_TRANSLATE_NOOP("App::Property", "Largest member utilisation (EN 1993-1-1 6.2, "
+                                                    "6.3.1)")),
+            Prop("App::PropertyInteger", "MembersOver1", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Members with utilisation > 1")),
+            Prop("App::PropertyFloat", "LoadTotal", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Total vertical load (kN)")),
+            Prop("App::PropertyFloat", "ReactionTotal", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Total vertical reaction (kN)")),
+            Prop("App::PropertyFloat", "MaxAxialForce", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Largest |axial force| (kN)")),
             Prop("App::PropertyFloat", "CalculixDifference", RESULTS,
-                 "solver calculix: largest axial difference to the frame / largest axial force"),
+                 QT_TRANSLATE_NOOP("App::Property", "solver calculix: largest axial difference to "
+                                                    "the frame / largest axial force")),
             Prop("App::PropertyFloatList", "AxialForces", RESULTS,
-                 "Per member, tension positive (kN)"),
-            Prop("App::PropertyFloatList", "Utilisations", RESULTS, "Per member"),
-            Prop("App::PropertyStringList", "Warnings", RESULTS, "What the check warns about"),
+                 QT_TRANSLATE_NOOP("App::Property", "Per member, tension positive (kN)")),
+            Prop("App::PropertyFloatList", "Utilisations", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Per member")),
+            Prop("App::PropertyStringList", "Warnings", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "What the check warns about")),
         ]
 
     def compute(self, obj):
@@ -100,7 +127,6 @@ class StructuralCheck(BaseProxy):
 
 def truss_geometry(obj):
     """(V (n, 3) mm, E (m, 2), F (f, 3), Section) of the linked Truss."""
-    from ..analysis.sections import section_of_profile
     truss = check_type(obj, require_link(obj, "Truss", "Truss"), (TRUSS_TYPE,), "Truss")
     surface = require_link(truss, "Surface", "surface")
     V, F = vertices_and_faces(surface)
@@ -134,15 +160,14 @@ def settings_of(obj):
 
 def check_of(obj, cancel=None):
     """The CheckResult of the object's inputs (what execute shows; `run` writes its files)."""
-    from .solving import _cancellable, _console_progress, _handlers, hooks
     if obj.LoadFactor <= 0:
         raise TrussError(f"{obj.Label}: LoadFactor must be positive")
     V, E, F, section = truss_geometry(obj)
     cancel = cancel or hooks(obj, "structural check")[1]    # the GUI's Cancel stops ccx
 
     def progress(fraction, message):                         # the GUI's progress dialog
-        (_handlers["progress"] or _console_progress)(obj, fraction, message)
-    return _cancellable(lambda: structural_check(V, E, F, section, settings_of(obj),
+        report_progress(obj, fraction, message)
+    return cancellable(lambda: structural_check(V, E, F, section, settings_of(obj),
                                                  name=obj.Label, cancel=cancel,
                                                  progress=progress))
 
@@ -165,8 +190,7 @@ def nodes_at(obj, points):
 
 def member_lines(obj):
     """Part.Compound of one line edge per member (in member order)."""
-    import Part
-    from .. import geometry
+    import Part    # OCC: heavy, only for the check's lines
     V, E, _, _ = truss_geometry(obj)
     points = geometry.vectors(V)
     return Part.Compound([Part.LineSegment(points[a], points[b]).toShape() for a, b in E])
@@ -174,8 +198,6 @@ def member_lines(obj):
 
 def fill_table(sheet, result):
     """One row per member, as <name>-analysis.csv (lengths in mm)."""
-    from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows
-    from ..fabrication.schedules import write_cells
     sheet.clearAll()
     write_cells(sheet, ANALYSIS_HEADER, analysis_rows(result))
     sheet.recompute()      # it is an input of the check (a link), recomputed before it: now

@@ -3,7 +3,7 @@ the diagonals are prescribed.
 
 Measured before the fix: the large pentagon example with "boundary" added stalled at 1.04 %
 (800 and 4000 steps alike, omega 800 and tau 6.25e-3: five sub-steps of omega dt = 1.0), and
-was exact at omega dt 0.94 or below (core/flow.py GLIDE_SUBSTEP_LIMIT, docs/numerics.md).
+was exact at omega dt 0.94 or below (core/solvers/flow.py GLIDE_SUBSTEP_LIMIT, docs/numerics.md).
 Truths: the prescribed members equal the target; the boundary members, whose count per side
 the lattice fixes, are equal along each side (the uniform share of the side's length).
 """

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from TrussWorkbench.core.errors import TrussError
-from TrussWorkbench.core.outline_patch import smallest_angles
+from TrussWorkbench.core.layouts.outline_patch import smallest_angles
 from TrussWorkbench.core.pipeline import solve_spec
 from TrussWorkbench.spec import load_spec
 
@@ -64,7 +64,7 @@ def test_the_grid_area_matches_the_fine_reference(solved):
 
 
 def test_rows_run_along_side_one():
-    from TrussWorkbench.core.layout import layout_patch
+    from TrussWorkbench.core.layouts.layout import layout_patch
     from TrussWorkbench.core.pipeline import build_sides
     spec = grid_spec("l_shape")
     sides = build_sides(spec.boundary)

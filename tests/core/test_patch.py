@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import formula_side, polyline_side
+from TrussWorkbench.core.layouts.boundary import formula_side, polyline_side
 from TrussWorkbench.core.errors import MeshError
-from TrussWorkbench.core.patch import (annulus_patch, coarse_vertex_map, diamond_patch,
+from TrussWorkbench.core.layouts.patch import (annulus_patch, coarse_vertex_map, diamond_patch,
                                        grid_patch, refine_patch)
 
 
@@ -196,14 +196,10 @@ def test_maker_input_errors():
         diamond_patch(sides, (2.5, 3))
     with pytest.raises(MeshError, match="initial must be one of coons, origin"):
         diamond_patch(sides, (2, 2), initial="sphere")
-    with pytest.raises(MeshError, match="unknown pattern"):
+    with pytest.raises(MeshError, match="pattern = 'hexagon' must be one of grid, diamond"):
         refine_patch("hexagon", sides, (2, 2), 2)
     with pytest.raises(MeshError, match="refine must be an integer"):
         refine_patch("grid", sides, (2, 2), 0)
     with pytest.raises(MeshError, match="at least"):
         annulus_patch(catenoid_rings(), (2, 2))
 
-
-def test_sphere_patch_is_re_exported():
-    from TrussWorkbench.core import patch, sphere
-    assert patch.sphere_patch is sphere.sphere_patch

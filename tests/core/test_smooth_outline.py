@@ -12,11 +12,11 @@ import os
 import numpy as np
 import pytest
 
-from TrussWorkbench.core.boundary import formula_side
+from TrussWorkbench.core.layouts.boundary import formula_side
 from TrussWorkbench.core.errors import SpecError
-from TrussWorkbench.core.loop_patch import loop_patch
-from TrussWorkbench.core.loops import split_closed_side
-from TrussWorkbench.core.outline_patch import smallest_angles
+from TrussWorkbench.core.layouts.loop_patch import loop_patch
+from TrussWorkbench.core.mesh.loops import split_closed_side
+from TrussWorkbench.core.layouts.outline_patch import smallest_angles
 from TrussWorkbench.core.pipeline import build_sides, solve_spec
 from TrussWorkbench.spec import load_spec, parse_spec
 
