@@ -93,7 +93,7 @@ def test_a_circle_sketch_as_one_loop_is_a_flat_disk(doc):
     radius = np.linalg.norm(V[loop, :2], axis=1)
     deflection = 1e-5 * np.hypot(12000.0, 12000.0)
     assert (radius <= 6000.0 * (1 + 1e-9)).all() and (radius >= 6000.0 - deflection).all()
-    assert smallest_angles(V, core.mesh.surface_mesh.F).min() >= 15.0
+    assert smallest_angles(V, core.mesh.F).min() >= 15.0
 
 
 def test_sides_one_on_an_open_curve_is_refused(doc, build):
