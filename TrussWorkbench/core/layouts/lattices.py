@@ -31,22 +31,33 @@ def _disk_boundary(table, I, J):
             (_line(table, i[::-1], np.zeros_like(i)), False, 3)]
 
 
+def _grid_cells(n, m):
+    """The (n+1) x (m+1) grid: uv (V, 2), the index table (n+1, m+1), each cell's (i, j) and
+    its corners a = (i, j), b = (i+1, j), c = (i+1, j+1), d = (i, j+1), cells in i-major order."""
+    j, i = np.divmod(np.arange((n + 1) * (m + 1)), n + 1)
+    uv = np.stack([i / n, j / m], axis=1)
+    table = _index_table(i, j, (n + 1, m + 1))
+    qi, qj = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
+    qi, qj = qi.ravel(), qj.ravel()
+    corners = (table[qi, qj], table[qi + 1, qj], table[qi + 1, qj + 1], table[qi, qj + 1])
+    return uv, table, (qi, qj), corners
+
+
+def _rows_and_columns(table, n, m):
+    """The inner rows (j = 1..m-1) and columns (i = 1..n-1) of a grid as open curves."""
+    return ([(table[:, r], False, -1) for r in range(1, m)],
+            [(table[col, :], False, -1) for col in range(1, n)])
+
+
 def grid_lattice(n, m):
     """(n+1) x (m+1) grid, each quad split from (i, j) to (i+1, j+1).
 
     Families: rows (j = 1..m-1), columns (i = 1..n-1), diagonals (i - j = d, two or more
     vertices), boundary.
     """
-    j, i = np.divmod(np.arange((n + 1) * (m + 1)), n + 1)
-    uv = np.stack([i / n, j / m], axis=1)
-    table = _index_table(i, j, (n + 1, m + 1))
-    qi, qj = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
-    qi, qj = qi.ravel(), qj.ravel()
-    a, b = table[qi, qj], table[qi + 1, qj]
-    c, d = table[qi + 1, qj + 1], table[qi, qj + 1]
+    uv, table, (qi, qj), (a, b, c, d) = _grid_cells(n, m)
     F = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
-    rows = [(table[:, r], False, -1) for r in range(1, m)]
-    columns = [(table[col, :], False, -1) for col in range(1, n)]
+    rows, columns = _rows_and_columns(table, n, m)
     diagonals = []
     for offset in range(-m + 1, n):
         start, stop = max(0, offset), min(n, m + offset)
@@ -66,18 +77,11 @@ def grid_alternating_lattice(n, m):
     even cells), antidiagonals (i + j = s even, through the odd cells; two or more vertices
     each), boundary.
     """
-    j, i = np.divmod(np.arange((n + 1) * (m + 1)), n + 1)
-    uv = np.stack([i / n, j / m], axis=1)
-    table = _index_table(i, j, (n + 1, m + 1))
-    qi, qj = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
-    qi, qj = qi.ravel(), qj.ravel()
-    a, b = table[qi, qj], table[qi + 1, qj]
-    c, d = table[qi + 1, qj + 1], table[qi, qj + 1]
+    uv, table, (qi, qj), (a, b, c, d) = _grid_cells(n, m)
     even = (qi + qj) % 2 == 0
     F = np.concatenate([np.stack([a, b, c], 1)[even], np.stack([a, c, d], 1)[even],
                         np.stack([a, b, d], 1)[~even], np.stack([b, c, d], 1)[~even]])
-    rows = [(table[:, r], False, -1) for r in range(1, m)]
-    columns = [(table[col, :], False, -1) for col in range(1, n)]
+    rows, columns = _rows_and_columns(table, n, m)
     diagonals = []
     for offset in range(-m + 1, n):
         if offset % 2 == 0:

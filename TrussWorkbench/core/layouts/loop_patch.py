@@ -23,7 +23,8 @@ from ..mesh.surface_mesh import SurfaceMesh
 from .clipped_lattice import LINE_FAMILIES, clipped_lattice, pattern_row_direction
 from .network import Curve
 from .outline_domain import MeanValueMap, outline_frame, polygon_perimeter
-from .outline_patch import median_inner_member
+from .outline_patch import line_families, median_inner_member
+from .patch import Patch
 
 LOOP_VERTICES = 256        # chord sagitta of a circle: R (1 - cos(pi / 256)) = 7.5e-5 R
 MAX_VERTICES = 200_000
@@ -93,21 +94,12 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
     inner = lattice.edge < 0
     if initial == "coons":
         V[inner] = mapping(lattice.points[inner])
-    uv = lattice.points
-
-    def line(ids, family):
-        # the ends keep their layout's ratio, as in core/layouts/outline_patch.py
-        first_step = np.linalg.norm(uv[ids[1]] - uv[ids[0]])
-        last_step = np.linalg.norm(uv[ids[-1]] - uv[ids[-2]])
-        return Curve(ids, False, family, -1, float(first_step / last_step))
-    families = {family: [line(ids, family) for ids in lattice.lines[key]]
-                for family, key in zip(LINE_FAMILIES[pattern], ("diagonals", "antidiagonals"))}
+    families = line_families(lattice, pattern)
     if len(sides) == 1:
         families["boundary"] = [Curve(lattice.boundary[0], True, "boundary", 0)]
     else:   # the runs start at the corner of polygon vertex 0, side 1's start
         families["boundary"] = [Curve(ids, False, "boundary", k)
                                 for k, ids in enumerate(lattice.boundary)]
-    from .patch import Patch
     patch = Patch(SurfaceMesh(V, lattice.faces, name), lattice.points.copy(), families,
                   sides, side_parameter, vertex_side, topology="disk", pattern=pattern)
     patch.spacing = spacing

@@ -84,16 +84,7 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
     inner = lattice.edge < 0
     if initial == "coons":
         V[inner] = MeanValueMap(sides, polygon)(lattice.points[inner])
-    uv = lattice.points
-
-    def line(ids, family):
-        # the ends keep their layout's ratio: eq. 31's equal ends would shift each line along
-        # itself by half the difference and shear the lattice between neighbouring lines
-        first = np.linalg.norm(uv[ids[1]] - uv[ids[0]])
-        last = np.linalg.norm(uv[ids[-1]] - uv[ids[-2]])
-        return Curve(ids, False, family, -1, float(first / last))
-    families = {family: [line(ids, family) for ids in lattice.lines[key]]
-                for family, key in zip(LINE_FAMILIES[pattern], ("diagonals", "antidiagonals"))}
+    families = line_families(lattice, pattern)
     families["boundary"] = [Curve(ids, False, "boundary", k)
                             for k, ids in enumerate(lattice.boundary)]
     patch = Patch(SurfaceMesh(V, lattice.faces, name), lattice.points.copy(), families,
@@ -115,6 +106,20 @@ def settle_cell_splits(patch, V, network=None):
     F = flip_free_edges(np.asarray(V, dtype=np.float64), patch.mesh.F, fixed)
     patch.mesh = SurfaceMesh(patch.mesh.V, F, patch.mesh.name)
     return patch
+
+
+def line_families(lattice, pattern):
+    """The clipped lattice's two line families as open curves: {family: [Curve]}."""
+    uv = lattice.points
+
+    def line(ids, family):
+        # the ends keep their layout's ratio: eq. 31's equal ends would shift each line along
+        # itself by half the difference and shear the lattice between neighbouring lines
+        first = np.linalg.norm(uv[ids[1]] - uv[ids[0]])
+        last = np.linalg.norm(uv[ids[-1]] - uv[ids[-2]])
+        return Curve(ids, False, family, -1, float(first / last))
+    return {family: [line(ids, family) for ids in lattice.lines[key]]
+            for family, key in zip(LINE_FAMILIES[pattern], ("diagonals", "antidiagonals"))}
 
 
 def median_inner_member(lattice, mapping):
