@@ -227,6 +227,11 @@ def _assemble(polygon, h, nodes, state, entries, pieces, shape, smooth=False):
 
     # a smooth loop's triangles fill the polygon of its boundary nodes, not the fine one
     region = points[len(kept):] if smooth else polygon
+    if len(region) < 3:     # a smooth loop with no corners: too few crossings for a triangle
+        width = float(np.ptp(polygon, axis=0).min())
+        raise MeshError(f"mesh.spacing {h:.3g} is too long for the outline (about {width:.3g} "
+                        f"across): only {len(region)} node(s) on the loop; choose a spacing "
+                        f"below {0.5 * width:.3g}")
 
     def inside(centroids):
         return points_in_polygon(centroids, region)
