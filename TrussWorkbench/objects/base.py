@@ -200,6 +200,7 @@ class BaseProxy(Stateless):
         of constrained properties are set again."""
         add_properties(obj, self.properties())
         reapply_constraints(obj, self.properties())
+        reapply_choices(obj, self.properties())
         upstream.install()
 
 
@@ -213,6 +214,24 @@ def reapply_constraints(obj, props):
             current = getattr(obj, prop.name)
             if not low <= current <= high:
                 setattr(obj, prop.name, (min(max(current, low), high), low, high, step))
+
+
+def reapply_choices(obj, props):
+    """A restored enumeration has the list of choices saved with the file, so a file older
+    than a catalog choice would never offer it: give it the catalog's list again, keeping
+    the selected choice and the touched state.  A saved choice the catalog does not know
+    (a newer file) is left for the recompute to refuse."""
+    for prop in props:
+        if prop.type != "App::PropertyEnumeration" or prop.name not in obj.PropertiesList:
+            continue
+        choices, current = list(prop.default), getattr(obj, prop.name)
+        if obj.getEnumerationsOfProperty(prop.name) == choices or current not in choices:
+            continue
+        touched = "Touched" in obj.State
+        setattr(obj, prop.name, choices)
+        setattr(obj, prop.name, current)
+        if not touched:
+            obj.purgeTouched()
 
 
 def check_ranges(obj, props):
