@@ -104,6 +104,7 @@ class Boundary(BaseProxy):
         sides = [_side(obj, kind, name, polylines) for kind, name in zip(kinds, names)]
         tolerance = _tolerance(obj)
         if obj.Topology == "annulus":
+            _refuse_loop_settings(obj)
             chained = chain_rings(sides, tolerance=tolerance)
         else:
             chained = _chained_disk(obj, sides, tolerance)
@@ -127,6 +128,17 @@ class Boundary(BaseProxy):
         obj.Shape = wires[0] if len(wires) == 1 else geometry.Part.Compound(wires)
         what = "rings" if obj.Topology == "annulus" else "sides"
         return f"OK: {len(sides)} {what}, length {obj.BoundaryLength.Value:.6g} mm"
+
+
+def _refuse_loop_settings(obj):
+    """Reversed and Sides shape a disk's one loop; an annulus's rings would silently ignore
+    them (a spec refuses boundary.split on an annulus too)."""
+    if getattr(obj, "Reversed", False):
+        raise BoundaryError(f"{obj.Label}: Reversed is for a disk's loop (an annulus's rings "
+                            "are oriented by themselves); clear Reversed")
+    if int(getattr(obj, "Sides", 0)):
+        raise BoundaryError(f"{obj.Label}: Sides is for a disk bounded by one closed loop (an "
+                            "annulus has two whole rings); set Sides to 0")
 
 
 def boundary_sides(obj):
