@@ -139,9 +139,15 @@ def split_closed_side(side, split, name="boundary"):
         gap = float(np.linalg.norm(side.end - side.start))
         raise BoundaryError(f"{name}: {side.name} is not closed (its ends are {gap:.6g} apart); "
                             "boundary.split needs one closed curve: make its ends meet")
+    loop = np.asarray(side._points, dtype=np.float64)[:-1]
+    relative = loop - loop.mean(axis=0)
+    area = 0.5 * np.cross(relative, np.roll(relative, -1, axis=0)).sum(axis=0)
+    if not np.linalg.norm(area) > 1e-9 * float(np.linalg.norm(np.ptp(loop, axis=0))) ** 2:
+        # cut first, its pieces would be called closed (a misleading hint at an annulus)
+        raise BoundaryError(f"{name}: {side.name} encloses no area (its vector area is zero); "
+                            "give a loop that goes around once")
     if split == ONE_LOOP:
         return [side]
-    loop = np.asarray(side._points, dtype=np.float64)[:-1]
     corners = loop_corners(loop, split, name)
     pieces = [polyline_side(piece, name=f"{side.name} {k + 1}/{len(corners)}")
               for k, piece in enumerate(split_loop(loop, corners))]
