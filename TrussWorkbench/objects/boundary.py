@@ -22,7 +22,8 @@ from ..core.layouts.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings
                              formula_side, polyline_side)
 from ..core.catalog import QT_TRANSLATE_NOOP, TOPOLOGIES
 from ..core.errors import BoundaryError
-from ..core.mesh.loops import ONE_LOOP, is_smooth_cut, loop_corners, split_loop
+from ..core.mesh.loops import (ONE_LOOP, check_encloses_area, is_smooth_cut, loop_corners,
+                               split_loop)
 from ..core.pipeline import snapped, snap_loop
 from .base import RESULTS, BaseProxy, Prop
 
@@ -172,6 +173,8 @@ def _chained_disk(obj, sides, tolerance):
         if not sides[0].closed:
             raise BoundaryError(f"{obj.Label}: Sides = 1 uses one closed curve as one loop, but "
                                 f"{sides[0].name} is open; close it or set Sides to 3 to 8")
+        check_encloses_area(np.asarray(sides[0]._points, dtype=np.float64)[:-1],
+                            f"{obj.Label}: {sides[0].name}")
         return sides
     return chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
 
@@ -363,6 +366,7 @@ def _cut_formula_loop(obj):
         raise BoundaryError(f"{obj.Label}: Sides = {obj.Sides} cuts one closed curve, but "
                             "formula 1 is open; make its ends meet or give the sides")
     loop = np.asarray(side._points, dtype=np.float64)[:-1]
+    check_encloses_area(loop, f"{obj.Label}: formula 1")
     corners = loop_corners(loop, int(obj.Sides), obj.Label)
     names = [f"formula 1 {k + 1}/{len(corners)}" for k in range(len(corners))]
     return split_loop(loop, corners), names, is_smooth_cut(loop, len(corners))

@@ -126,6 +126,21 @@ def loop_corners(loop, wanted=0, name="boundary"):
     return corners
 
 
+def check_encloses_area(loop, what):
+    """Refuse a closed polyline (k, 3) of zero vector area (out and back along a line, a figure
+    eight) before it is cut: its pieces would be called closed, a misleading hint at an
+    annulus.
+
+    Raises:
+        BoundaryError: "<what> encloses no area ...".
+    """
+    relative = loop - loop.mean(axis=0)
+    area = 0.5 * np.cross(relative, np.roll(relative, -1, axis=0)).sum(axis=0)
+    if not np.linalg.norm(area) > 1e-9 * float(np.linalg.norm(np.ptp(loop, axis=0))) ** 2:
+        raise BoundaryError(f"{what} encloses no area (its vector area is zero); give a loop "
+                            "that goes around once")
+
+
 def split_closed_side(side, split, name="boundary"):
     """The sides of a disk bounded by one closed ``Side``: itself for ``split = 1`` (one loop),
     else its samples (a formula's arclength table, a polyline's points) cut by
@@ -140,12 +155,7 @@ def split_closed_side(side, split, name="boundary"):
         raise BoundaryError(f"{name}: {side.name} is not closed (its ends are {gap:.6g} apart); "
                             "boundary.split needs one closed curve: make its ends meet")
     loop = np.asarray(side._points, dtype=np.float64)[:-1]
-    relative = loop - loop.mean(axis=0)
-    area = 0.5 * np.cross(relative, np.roll(relative, -1, axis=0)).sum(axis=0)
-    if not np.linalg.norm(area) > 1e-9 * float(np.linalg.norm(np.ptp(loop, axis=0))) ** 2:
-        # cut first, its pieces would be called closed (a misleading hint at an annulus)
-        raise BoundaryError(f"{name}: {side.name} encloses no area (its vector area is zero); "
-                            "give a loop that goes around once")
+    check_encloses_area(loop, f"{name}: {side.name}")
     if split == ONE_LOOP:
         return [side]
     corners = loop_corners(loop, split, name)

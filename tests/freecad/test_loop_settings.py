@@ -1,5 +1,7 @@
-"""An annulus's Boundary refuses the settings of a disk's one loop (Reversed, Sides) in one
-line instead of ignoring them, as a spec refuses boundary.split on an annulus."""
+"""The Boundary's settings of one closed loop, refused in one line where they cannot apply:
+on an annulus (Reversed, Sides were ignored; a spec refuses boundary.split there too), and a
+closed formula of zero area cut into sides (out and back along a line: its pieces were called
+closed, "use topology = annulus")."""
 
 import pytest
 
@@ -31,3 +33,14 @@ def test_an_annulus_refuses_the_loop_settings_instead_of_ignoring_them(doc, keyw
     setattr(boundary, named, type(value)(0))
     doc.recompute()
     assert boundary.isValid() and boundary.Status.startswith("OK: 2 rings"), boundary.Status
+
+
+@pytest.mark.parametrize("sides", [1, 3, 5])
+def test_a_closed_formula_of_no_area_is_refused_before_it_is_cut(doc, sides):
+    out_and_back = {"x": "6*cos(t)", "y": "0", "z": "0", "range": [0, 6.283185307179586]}
+    boundary = tw.make_boundary(doc, formulas=[out_and_back], sides=sides, formula_scale=1000)
+    doc.recompute()
+    assert not boundary.isValid()
+    assert boundary.ErrorKind == "input"
+    assert "encloses no area" in boundary.Status, boundary.Status
+    assert "annulus" not in boundary.Status
