@@ -27,7 +27,8 @@ SPEC_KEYS_AS_PROPERTIES = (
     ("flow.time_step", "TimeStep"), ("flow.steps", "Steps"), ("flow.tolerance", "Tolerance"),
     ("flow.model", "Model"), ("flow.method", "Method"), ("flow.refine", "Refine"),
     ("mesh.divisions", "DivisionsU/DivisionsV"), ("mesh.pattern", "Pattern"),
-    ("mesh.initial", "Initial"), ("boundary.tolerance", "Tolerance"),
+    ("mesh.initial", "Initial"), ("mesh.spacing", "Spacing"),
+    ("boundary.tolerance", "Tolerance"),
 )
 
 

@@ -44,3 +44,22 @@ def test_a_closed_formula_of_no_area_is_refused_before_it_is_cut(doc, sides):
     assert boundary.ErrorKind == "input"
     assert "encloses no area" in boundary.Status, boundary.Status
     assert "annulus" not in boundary.Status
+
+
+def test_one_loop_with_a_spacing_longer_than_it_is_wide_names_the_property(doc):
+    """A circle of radius 6000 mm as one loop: a spacing of 1e7 mm puts one node on it (it was
+    a QhullError); the Patch names its Spacing (mm) and a spacing that works (half the width)."""
+    circle = doc.addObject("Sketcher::SketchObject", "Circle")
+    circle.addGeometry(Part.Circle(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), 6000.0))
+    doc.recompute()
+    boundary = tw.make_boundary(doc, [circle], sides=1)
+    patch = tw.make_patch(boundary, pattern="diamond", spacing=1e7)
+    doc.recompute()
+    assert boundary.isValid() and not patch.isValid()
+    assert patch.ErrorKind == "input"
+    assert patch.Status.startswith("Error: Patch: Spacing 1e+07 is too long for the outline "
+                                   "(about 1.2e+04 across)"), patch.Status
+    assert patch.Status.endswith("choose a spacing below 6e+03"), patch.Status
+    patch.Spacing = 6000.0
+    doc.recompute()
+    assert patch.isValid(), patch.Status
