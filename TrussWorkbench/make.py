@@ -14,6 +14,8 @@ Keywords follow the spec keys (DESIGN.md section 5); lengths are in mm.  A view 
 attached only when the GUI is up (TrussWorkbench.gui.view_providers.attach).
 """
 
+import numpy as np
+
 from .freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
@@ -58,6 +60,8 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
         sides: for one closed loop (or one closed formula), the sides to cut it into (3 to 8,
             core/loops.loop_corners), 1: one loop with no corners, 0: automatic.
     """
+    if not isinstance(reverse, (bool, np.bool_)):     # "no" or 1 would silently reverse
+        raise TrussError(f"make_boundary: reverse = {reverse!r} must be True or False")
     links, formula_list, first_formula, made = [], [], None, []
 
     def discard():            # the polyline sides made below, when the boundary is refused
@@ -137,6 +141,8 @@ def make_network(patch, families=None, name="CurveNetwork"):
     if families is None:
         families = PATTERNS.get(patch.Pattern, f"make_network: {patch.Label}.Pattern"
                                 ).default_families
+    if isinstance(families, str):       # one family, as the core takes it (not its letters)
+        families = [families]
     obj = patch.Document.addObject("Part::FeaturePython", name)
     CurveNetwork(obj)
     obj.Patch = patch
