@@ -20,6 +20,10 @@ def layout_keys(reader, topology, side_count, static, max_divisions, required):
                     "length), not both")
     if lattice is not None and topology != "disk":
         reader.fail("mesh.lattice is for a disk; remove it")
+    if lattice == "structured" and side_count != 4:     # it would be clipped without a word
+        what = "a closed curve" if side_count == 1 else f"a disk of {side_count} sides"
+        reader.fail(f'mesh.lattice = "structured" needs a disk of 4 sides; {what} is always '
+                    "clipped: remove mesh.lattice")
     if static and reader.has("spacing"):
         reader.fail("mesh.spacing needs a [boundary]; give mesh.divisions = [n, m] for a "
                     "[surface]")
