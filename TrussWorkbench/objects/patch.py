@@ -116,6 +116,10 @@ def build_patch(obj, refine=1, initial=None):
     if pattern not in fitting:
         raise MeshError(f"{obj.Label}: pattern {pattern} does not fit the {boundary.Topology} "
                         f"boundary {boundary.Label}; use {' or '.join(fitting)}")
+    if boundary.Topology == "annulus" and _lattice(obj) == "clipped":   # it would be ignored
+        raise MeshError(f"{obj.Label}: Lattice clipped is for a disk; the annulus "
+                        f"{boundary.Label} is laid out by rings and meridians: set Lattice to "
+                        "structured")
     spacing = _spacing(obj)
     if clipped_layout(boundary.Topology, sides, _lattice(obj), spacing) and spacing is None:
         raise MeshError(f"{obj.Label}: the boundary {boundary.Label} has {len(sides)} sides "

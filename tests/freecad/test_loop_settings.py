@@ -63,3 +63,23 @@ def test_one_loop_with_a_spacing_longer_than_it_is_wide_names_the_property(doc):
     patch.Spacing = 6000.0
     doc.recompute()
     assert patch.isValid(), patch.Status
+
+
+def test_an_annulus_patch_refuses_the_clipped_lattice(doc):
+    """Lattice = clipped on an annulus was ignored (the rings-and-meridians patch was laid out
+    anyway); a spec refuses mesh.lattice on an annulus."""
+    rings = []
+    for radius, name in ((6000.0, "Outer"), (2000.0, "Inner")):
+        ring = doc.addObject("Sketcher::SketchObject", name)
+        ring.addGeometry(Part.Circle(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), radius))
+        rings.append(ring)
+    doc.recompute()
+    boundary = tw.make_boundary(doc, rings, topology="annulus")
+    patch = tw.make_patch(boundary, divisions=(12, 3), pattern="annulus")
+    doc.recompute()
+    assert patch.isValid() and patch.VertexCount == 12 * 4   # 12 around, 4 rings of nodes
+    patch.Lattice = "clipped"
+    doc.recompute()
+    assert not patch.isValid()
+    assert patch.ErrorKind == "input"
+    assert patch.Status.startswith("Error: Patch: Lattice clipped is for a disk"), patch.Status
