@@ -285,8 +285,11 @@ class ParameterPanel:
             if binding.hasExpression():
                 binding.apply(f"{target}.{name}")
         self.loaded = self.values()
+        status_before = str(getattr(self.obj, "Status", ""))
         if changes or "Touched" in self.obj.State or not self.obj.isValid():
             self.doc.recompute()
+        # a new Sides (or new links) changes how many sides FirstSide may pick from
+        _limit_first_side(self.fields.get("FirstSide"), self.obj)
         self.applied += 1
         if self.legend is not None:             # the groups may have changed
             from .legend import add_legend
@@ -294,8 +297,15 @@ class ParameterPanel:
             self.legend = add_legend(self.form, self.obj)
         self.show_status()
         status = str(getattr(self.obj, "Status", ""))
-        if not self.obj.isValid() and not status.startswith("Cancelled"):
-            FreeCAD.Console.PrintError(f"{self.obj.Label}: {status}\n")
+        # a new error of the object's own has printed its line (objects/base.py); the same
+        # error again, or a failed input, is said here so that Apply never passes in silence
+        printed = getattr(self.obj, "ErrorKind", "") in ("input", "internal") and \
+            status != status_before
+        if not self.obj.isValid() and not status.startswith("Cancelled") and not printed:
+            message = status[len("Error: "):] if status.startswith("Error: ") else status
+            if not message.startswith(self.obj.Label + ": "):
+                message = f"{self.obj.Label}: {message}"
+            FreeCAD.Console.PrintError(message + "\n")
         return changes
 
     def show_status(self):
@@ -379,7 +389,8 @@ def add_apply_button(form, apply):
 
 def _limit_first_side(field, obj):
     """A Boundary's FirstSide picks one of its sides: 0 to SideCount - 1 (the .ui's 3 is a
-    four-sided disk's), never below the value it has."""
+    four-sided disk's), never below the value it has (so that setting the range never
+    changes the field: the panel would see an edit the user did not make)."""
     if field is None or "SideCount" not in obj.PropertiesList:
         return
     field.setMaximum(max(int(obj.SideCount) - 1, int(obj.FirstSide), 0))

@@ -154,6 +154,7 @@ class BaseProxy(Stateless):
                      "cancelled or internal (a bug)", hidden=True)]
 
     def execute(self, obj):
+        upstream.errors_back()          # an earlier object's input error is over
         try:
             check_ranges(obj, self.properties())
             status = self.compute(obj)
@@ -166,6 +167,7 @@ class BaseProxy(Stateless):
                 # the input that failed has printed its error: say nothing more here
                 obj.Status = _one_line(error)
                 _set_kind(obj, "upstream")
+                upstream.quiet_until_recomputed()
                 raise
             _set_kind(obj, "input")
             previous = obj.Status
@@ -181,6 +183,7 @@ class BaseProxy(Stateless):
             obj.Status = f"Error: {message}"
             if obj.Status != previous:       # the same error again: printed once already
                 FreeCAD.Console.PrintError(message + "\n")
+            upstream.quiet_until_recomputed()   # the line says it all: no traceback
             raise
         except Exception as error:  # a bug, not bad input: keep the traceback in the report
             _set_kind(obj, "internal")

@@ -101,13 +101,38 @@ def _errors_back(saved):
         FreeCAD.Console.SetStatus(name, "Err", state)
 
 
+# Bad input is not a bug: base.execute prints its one line, then raises so that FreeCAD marks the
+# object invalid, and FreeCAD would print that exception's traceback too.  From the raise until
+# the object's recompute ends errors stay out of the Report view and the terminal.  FreeCAD
+# signals the end of obj.recompute() with slotRecomputedObject, but of a failed object in a
+# document recompute only with slotRecomputedDocument; the next of our objects to execute
+# turns errors back on as well, so that its own errors are printed.
+_quiet = {"saved": None}
+
+
+def quiet_until_recomputed():
+    if _quiet["saved"] is None:
+        _quiet["saved"] = _errors_off()
+
+
+def errors_back():
+    saved, _quiet["saved"] = _quiet["saved"], None
+    if saved:
+        _errors_back(saved)
+
+
 class UpstreamObserver:
-    """Runs ``mark_stale`` after each document recompute (not re-entrant)."""
+    """Runs ``mark_stale`` after each document recompute (not re-entrant); ends the quiet of an
+    input error (``quiet_until_recomputed``)."""
 
     def __init__(self):
         self.busy = False
 
+    def slotRecomputedObject(self, obj):
+        errors_back()
+
     def slotRecomputedDocument(self, doc):
+        errors_back()
         if self.busy:
             return
         self.busy = True
