@@ -156,9 +156,7 @@ def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
     the area, stopping by itself, or the paper's flow in time)."""
     if mode is None:
         mode = "length" if length else ("uniform" if network is not None else "none")
-    if mode == "length" and not length:
-        raise TrussError("make_form_finding: mode length needs length= (the target member "
-                         "length in mm)")
+    _check_length("make_form_finding", mode, length)
     obj = patch.Document.addObject("Mesh::FeaturePython", name)
     FormFinding(obj)
     obj.Patch, obj.Network = patch, network
@@ -177,9 +175,7 @@ def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode=
     (object, "FaceN"), or a Mesh object."""
     target, subs = (source if isinstance(source, (tuple, list)) else (source, None))
     divisions = _pair(divisions, "make_remesh")
-    if mode == "length" and not length:
-        raise TrussError("make_remesh: mode length needs length= (the target member length "
-                         "in mm)")
+    _check_length("make_remesh", mode, length)
     PATTERNS.check(pattern, "make_remesh: pattern", allowed=PATTERNS.where(static=True))
     obj = target.Document.addObject("Mesh::FeaturePython", name)
     Remesh(obj)
@@ -295,6 +291,14 @@ def export_cutlist(truss, path, decimals=6):
 
 
 # --------------------------------------------------------------------------- helpers
+
+
+def _check_length(caller, mode, length):
+    """A mode that prescribes the member length needs one (an unknown mode is left to
+    set_inputs, which names the modes)."""
+    if mode in catalog.MODES and catalog.MODES[mode].length and not length:
+        raise TrussError(f"{caller}: mode {mode} needs length= (the target member length "
+                         "in mm)")
 
 
 def _solver_inputs(mode, length, omega, time_step, steps, tolerance):

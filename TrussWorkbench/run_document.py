@@ -15,7 +15,7 @@ import numpy as np
 
 from . import make    # first: it makes FreeCAD importable (ensure_freecad) for what follows
 from . import geometry
-from .core.catalog import PATTERNS
+from .core.catalog import MODES, PATTERNS
 from .core.errors import SolveCancelled, SolverError, TrussError
 from .core.results.report import build_report, report_json
 from .freecad_path import ensure_freecad
@@ -113,10 +113,11 @@ def build_document(doc, spec):
                             pattern=spec.mesh.pattern, initial=spec.mesh.initial,
                             spacing=spacing, lattice=spec.mesh.lattice or "structured")
     network = None
-    if r.mode != "none":
+    mode = MODES[r.mode]
+    if mode.curves:
         network = make.make_network(patch, families=list(r.families))
     surface = make.make_form_finding(
-        patch, network, mode=r.mode, length=length, omega=r.omega if r.mode != "none" else 0.0,
+        patch, network, mode=r.mode, length=length, omega=mode.weight(r.omega),
         time_step=spec.flow.time_step, steps=spec.flow.steps, tolerance=spec.flow.tolerance,
         method=spec.flow.method, model=spec.flow.model, refine=spec.flow.refine,
         minimal_surface=spec.flow.minimal_surface)
@@ -182,7 +183,7 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     network = None
     if network_obj is not None:
         network = build_network(network_obj)[1]
-    elif spec.redistribution.mode != "none" and spec.flow.model == "static":
+    elif MODES[spec.redistribution.mode].curves and spec.flow.model == "static":
         patch = build_remesh_patch(surface)[0]
         network = network_from_patch(patch, list(spec.redistribution.families))
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)

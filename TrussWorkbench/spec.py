@@ -44,7 +44,8 @@ import numpy as np
 from .analysis.spec_table import read_analysis_table
 from .core import catalog
 from .core.catalog import (INITIALS, METHODS, MINIMAL_SURFACES, MM_PER_UNIT, MODELS, MODES,
-                           PATTERNS, PROFILES, TOPOLOGIES, TRUSS_DEFAULTS, patterns_for)
+                           PATTERNS, PROFILES, TOPOLOGIES, TRUSS_DEFAULTS, curve_modes,
+                           patterns_for)
 from .core.errors import SpecError, TrussError
 from .core.layouts import expressions
 from .core.layouts.limits import check_problem_size
@@ -250,12 +251,13 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail('mesh.initial = "origin" is for mean-curvature flow; a static surface starts '
                  'on itself: remove mesh.initial')
     redistribution = _redistribution(top.table_of("redistribution") or {}, where, mesh.pattern)
-    if redistribution.mode == "none" and (flow.method == "two-phase" or flow.model == "static"):
+    mode = MODES[redistribution.mode]
+    if not mode.curves and (flow.method == "two-phase" or flow.model == "static"):
         what = 'flow.method = "two-phase"' if flow.method == "two-phase" else \
             'flow.model = "static"'
-        top.fail(f'{what} remeshes along curves: set redistribution.mode = "uniform" or '
-                 '"length" (mode "none" would leave the mesh as it is)')
-    if flow.minimal_surface != "newton" and (redistribution.mode != "none" or
+        top.fail(f'{what} remeshes along curves: set redistribution.mode = {curve_modes()} '
+                 f'(mode "{redistribution.mode}" would leave the mesh as it is)')
+    if flow.minimal_surface != "newton" and (mode.curves or
                                              flow.model == "static") and \
             flow.method != "two-phase":
         top.fail('flow.minimal_surface chooses how mode "none" and the two-phase method\'s '
@@ -396,17 +398,19 @@ def _surface(table, where, folder):
 def _redistribution(table, where, pattern):
     r = _Reader(table, "redistribution", where, REDISTRIBUTION_KEYS)
     mode = r.choice("mode", MODES.names, MODES.default)
-    if mode == "none":
+    row = MODES[mode]
+    if not row.curves:
         for key in ("omega", "length"):
             if r.has(key):
-                r.fail(f'redistribution.{key} is not used with mode = "none"; remove it or '
-                       f'set mode = "uniform" or "length"')
-    omega = r.number("omega", None, positive=True, required=mode != "none")
-    if mode == "length":
+                r.fail(f'redistribution.{key} is not used with mode = "{mode}"; remove it or '
+                       f'set mode = {curve_modes()}')
+    omega = r.number("omega", None, positive=True, required=row.curves)
+    if row.length:
         length = r.number("length", None, positive=True, required=True)
     elif r.has("length"):
-        r.fail(f'redistribution.length is only used with mode = "length" (mode is "{mode}"); '
-               'remove it')
+        length_modes = " or ".join(f'"{name}"' for name in MODES.where(length=True))
+        r.fail(f'redistribution.length is only used with mode = {length_modes} (mode is '
+               f'"{mode}"); remove it')
     else:
         length = None
     allowed = PATTERNS[pattern].families
@@ -419,7 +423,7 @@ def _redistribution(table, where, pattern):
                    f"{pattern!r}; allowed: {', '.join(allowed)}")
     if len(set(families)) != len(families):
         r.fail(f"redistribution.families lists a family twice: {families!r}")
-    if mode != "none" and not families:
+    if row.curves and not families:
         r.fail(f'redistribution.families is empty; mode = "{mode}" needs at least one family')
     return RedistributionSpec(mode, omega or 0.0, length, tuple(families))
 

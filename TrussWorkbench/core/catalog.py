@@ -60,6 +60,32 @@ class Pattern(Choice):
     static: bool = True
 
 
+@dataclass(frozen=True)
+class Mode(Choice):
+    """A redistribution mode: what the code branches on is declared here, never its name.
+
+    ``curves``: the mode moves vertices along the curves of a CurveNetwork, so it needs one
+    (the chosen families) and a positive ``omega``; static remeshing and the two-phase method
+    take only such modes; without it the solver is the plain flow or Newton on the area and the
+    report has no family rows.  ``length``: the mode prescribes the member length, so it needs
+    a positive ``length``; the sweep relaxes the inner segments of open inner curves towards
+    it (eq. 29/31), the start is checked for reaching it, the report's family rows and the
+    economy step compare the members with it.  ``goal``: what the solver's warning says was
+    missed ("{length}" is replaced by the target).
+    """
+    curves: bool = True
+    length: bool = False
+    goal: str = "equal segments on every curve"
+
+    def target(self, length):
+        """The prescribed length when the mode takes one, else None."""
+        return length if self.length else None
+
+    def weight(self, omega):
+        """omega when the mode redistributes, else 0 (the solver then ignores it)."""
+        return omega if self.curves else 0.0
+
+
 class Choices:
     """An ordered table of ``Choice`` rows for one key (``key`` names it in messages)."""
 
@@ -170,10 +196,16 @@ METHODS = Choices("flow.method", [
 ])
 
 MODES = Choices("redistribution.mode", [
-    Choice("none", "None", _t("no tangential redistribution")),
-    Choice("uniform", "Uniform", _t("equal lengths along each curve (eq. 6)")),
-    Choice("length", "Length", _t("the prescribed member length (eq. 7)")),
+    Mode("none", "None", _t("no tangential redistribution"), curves=False, goal=""),
+    Mode("uniform", "Uniform", _t("equal lengths along each curve (eq. 6)")),
+    Mode("length", "Length", _t("the prescribed member length (eq. 7)"), length=True,
+         goal="prescribed length {length:g}"),
 ])
+
+
+def curve_modes(quote='"'):
+    """'"uniform" or "length"': the modes that redistribute along curves, for messages."""
+    return " or ".join(f"{quote}{name}{quote}" for name in MODES.where(curves=True))
 
 MINIMAL_SURFACES = Choices("flow.minimal_surface", [
     Choice("newton", "Newton", _t("Newton on the area, stops by itself")),

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .catalog import MODES
 from .errors import SolverError, SpecError, TrussError
 from .layouts.bezier import bezier_patch
 from .layouts.boundary import (DISK_SIDES, Side, chain_rings, chain_sides, formula_side,
@@ -142,7 +143,7 @@ def _patch_of(spec, sides, divisions, initial=None):
 
 def build_network(patch, redistribution):
     """The CurveNetwork of the chosen families, or None when nothing is redistributed."""
-    if redistribution.mode == "none":
+    if not MODES[redistribution.mode].curves:
         return None
     return network_from_patch(patch, list(redistribution.families))
 
@@ -151,10 +152,10 @@ def flow_settings(spec, model=None, mode=None):
     """FlowSettings from the spec's [flow] and [redistribution] tables."""
     r = spec.redistribution
     mode = r.mode if mode is None else mode
+    row = MODES[mode]
     return FlowSettings(model=model or spec.flow.model, time_step=spec.flow.time_step,
                         steps=spec.flow.steps, tolerance=spec.flow.tolerance, mode=mode,
-                        omega=r.omega if mode != "none" else 0.0,
-                        length=r.length if mode == "length" else None,
+                        omega=row.weight(r.omega), length=row.target(r.length),
                         minimal_surface=getattr(spec.flow, "minimal_surface", "newton"))
 
 
@@ -291,7 +292,7 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
 
 
 def _check_length(spec, patch, network):
-    if spec.redistribution.mode != "length":
+    if not MODES[spec.redistribution.mode].length:
         return
     start = patch
     if spec.mesh.initial == "origin" and patch.sides:

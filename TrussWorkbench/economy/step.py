@@ -15,6 +15,7 @@ from ..core.results import metrics
 from ..core.results.report import check_finite
 from .optimise import EconomySolver
 from ..core import pipeline
+from ..core.catalog import MODES
 
 
 def prescribed_members(network, edges, mode):
@@ -22,7 +23,7 @@ def prescribed_members(network, edges, mode):
     inner segments of the open inner curves, eq. 31); all False otherwise."""
     edges = np.asarray(edges, dtype=np.int64)
     mask = np.zeros(len(edges), dtype=bool)
-    if network is None or mode != "length":
+    if network is None or not MODES[mode].length:
         return mask
     segments = metrics.curve_segments(network)
     controlled = metrics._is_length_controlled(segments, network)
@@ -67,7 +68,7 @@ def with_moved_nodes(report, V, edges, network, mode, target, group_tolerance):
                              group_tolerance=float(group_tolerance))
     economy = report.setdefault("economy", {})
     economy["families"] = metrics.family_statistics(network, V, mode, target) \
-        if network is not None and mode != "none" else []
+        if network is not None and MODES[mode].curves else []
     check_finite(report)
     return report
 

@@ -16,7 +16,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from ..core.catalog import PATTERNS
+from ..core.catalog import MODES, PATTERNS
 from .qt_compat import enum_value, is_button, standard_buttons, translate
 from .resources import ui_path
 from .selection import kind
@@ -215,7 +215,7 @@ class ParameterPanel:
         """The target Length counts in mode length only: it must then be above zero (the
         field's minimum) and starts from the result's mean member length when unset."""
         length = self.fields["Length"]
-        in_use = self.fields["Mode"].currentText() == "length"
+        in_use = MODES.get(self.fields["Mode"].currentText()).length
         length.setEnabled(in_use)
         if not in_use:
             length.setProperty("minimum", 0.0)

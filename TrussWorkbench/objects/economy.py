@@ -13,6 +13,7 @@ inner nodes in 3-D, boundary nodes along their side curves, corners fixed (econo
 import numpy as np
 
 from .. import geometry
+from ..core.catalog import MODES
 from ..core.errors import TrussError
 from ..core.layouts.network import network_from_patch
 from ..core.mesh.surface_mesh import SurfaceMesh
@@ -112,9 +113,9 @@ def patch_and_network(source):
     if source.Proxy.Type == "TrussRemesh":
         patch = build_remesh_patch(source)[0]
         network = network_from_patch(patch, list(source.Families), name=source.Label) \
-            if source.Mode != "none" else None
+            if MODES[source.Mode].curves else None
         return patch, network
-    if source.Network is not None and source.Mode != "none":
+    if source.Network is not None and MODES[source.Mode].curves:
         return build_network(source.Network)
     return build_patch(source.Patch), None
 

@@ -11,7 +11,8 @@ sets ``set_progress_handler`` and calls ``request_cancel``; a cancelled run leav
 result untouched.
 """
 
-from ..core.catalog import METHODS, MINIMAL_SURFACES, MODELS, QT_TRANSLATE_NOOP
+from ..core.catalog import (METHODS, MINIMAL_SURFACES, MODELS, MODES, QT_TRANSLATE_NOOP,
+                            curve_modes)
 from ..core.errors import SolverError
 from ..core.layouts.limits import check_problem_size
 from ..core.layouts.outline_patch import settle_cell_splits
@@ -59,10 +60,10 @@ class FormFinding(BaseProxy):
                                         int(obj.Refine) if two_phase else 0)
         if solving.up_to_date(obj, key):
             return _summary(obj)      # the stored result's (the Status may say a failed input)
-        if settings.mode == "length":
+        if MODES[settings.mode].length:
             if not settings.length > 0:
-                raise SolverError(f"{obj.Label}: mode length needs a positive Length (the "
-                                  "target member length)")
+                raise SolverError(f"{obj.Label}: mode {settings.mode} needs a positive Length "
+                                  "(the target member length)")
             _check_length(obj, patch_obj, patch, network, settings)
         if two_phase:
             check_problem_size(divisions(patch_obj), patch_obj.Pattern, settings.steps,
@@ -84,7 +85,7 @@ class FormFinding(BaseProxy):
 def _patch_and_network(obj, patch_obj, settings):
     network_obj = obj.Network
     if network_obj is None:
-        if settings.mode != "none":
+        if MODES[settings.mode].curves:
             raise SolverError(f"{obj.Label}: mode {settings.mode} needs a CurveNetwork; link one "
                               "in Network or set Mode to none")
         return build_patch(patch_obj), None
@@ -106,9 +107,9 @@ def _two_phase(obj, patch_obj, patch, network, settings):
     """core.solvers.two_phase: the minimal surface on the patch refined ``Refine`` times, then
     the truss
     patch remeshed statically onto it (the same call as ``python3 -m TrussWorkbench solve``)."""
-    if settings.mode == "none":
+    if not MODES[settings.mode].curves:
         raise SolverError(f"{obj.Label}: the two-phase method remeshes along a network; set "
-                          "Mode to uniform or length")
+                          f"Mode to {curve_modes('')}")
     result = solving.run_two_phase(obj, patch_maker(patch_obj), divisions(patch_obj),
                                    int(obj.Refine), list(obj.Network.Families), settings)
     extra = {"warnings": []}

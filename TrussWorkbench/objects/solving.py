@@ -173,14 +173,15 @@ def settings_of(obj, model):
         raise TrussError(f"{obj.Label}: TimeStep {float(obj.TimeStep):g} is dimensionless "
                          f"(geometry scaled to unit size) and must be at most {MAX_TIME_STEP:g}; "
                          "the paper uses 6.25e-3")
-    if mode != "none" and not float(obj.Omega) > 0:
+    row = MODES[mode]
+    if row.curves and not float(obj.Omega) > 0:
         # the spec refuses omega <= 0 too: with omega 0 nothing is redistributed, silently
         raise TrussError(f"{obj.Label}: Omega must be positive for Mode {mode} (the paper "
                          "uses 800); raise Omega or set Mode to none")
     return FlowSettings(model=model, time_step=float(obj.TimeStep), steps=int(obj.Steps),
                         tolerance=float(obj.Tolerance), mode=mode,
-                        omega=float(obj.Omega) if mode != "none" else 0.0,
-                        length=float(obj.Length.Value) if mode == "length" else None)
+                        omega=row.weight(float(obj.Omega)),
+                        length=row.target(float(obj.Length.Value)))
 
 
 def fingerprint(*parts):

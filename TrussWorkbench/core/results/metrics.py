@@ -8,6 +8,7 @@ A network is a ``CurveNetwork``: its flat arrays ``nodes`` (N,), ``offsets`` (c+
 import numpy as np
 
 from ...fabrication.cutlist import group_lengths
+from ..catalog import MODES
 from ..mesh.operators import barycentric_areas, cotangent_laplacian, total_area
 
 # --------------------------------------------------------------------------- members
@@ -90,7 +91,7 @@ def family_statistics(network, V, mode, target=None):
     Args:
         network: a CurveNetwork.
         V: (n, 3) vertex positions (same units as target).
-        mode: "length" | "uniform" | "none".
+        mode: a catalog.MODES name ("length" | "uniform" | "none").
         target: the prescribed member length (mode "length").
 
     Returns:
@@ -105,7 +106,8 @@ def family_statistics(network, V, mode, target=None):
     curves = network.curves
     names = [c.family for c in curves]
     family_of_curve = np.array([names.index(name) for name in names], dtype=np.int64)
-    controlled = _is_length_controlled(segments, network) if mode == "length" else None
+    prescribes = MODES[mode].length
+    controlled = _is_length_controlled(segments, network) if prescribes else None
     curve_count = len(curves)
     curve_mean = (np.bincount(segments["curve"], weights=h, minlength=curve_count)
                   / np.maximum(np.bincount(segments["curve"], minlength=curve_count), 1))
@@ -113,7 +115,7 @@ def family_statistics(network, V, mode, target=None):
     for family_index in sorted(set(family_of_curve.tolist())):
         in_family = family_of_curve[segments["curve"]] == family_index
         name = names[family_index]
-        if mode == "length" and target is not None and (in_family & controlled).any():
+        if prescribes and target is not None and (in_family & controlled).any():
             chosen = in_family & controlled
             values = h[chosen]
             row_target = float(target)

@@ -12,6 +12,7 @@ import numpy as np
 
 from . import metrics
 from ...fabrication.cutlist import coarse_grouping
+from ..catalog import MODES
 from ..errors import SolverError
 
 # The paper's admissible tolerance for equal members (Example 1: "about 1 % of the truss length").
@@ -43,7 +44,7 @@ def build_report(*, name, units, V, F, edges, network, mode, target, group_toler
     _check_vertices(V, edges, name)
     warnings = list(warnings)
     families = []
-    if network is not None and mode != "none":
+    if network is not None and MODES[mode].curves:
         families = metrics.family_statistics(network, V, mode, target)
         warnings += missed_targets(families, mode)
     report = {
@@ -94,7 +95,7 @@ def missed_targets(families, mode, tolerance=LENGTH_TOLERANCE):
                 f"{row['min']:.6g}..{row['max']:.6g} for target {row['target']:.6g} "
                 f"(max deviation {100 * row['max_rel_dev']:.2f} % > {100 * tolerance:g} %); "
                 "run more steps or choose a target nearer the natural member length")
-        elif mode != "none":
+        elif MODES[mode].curves:
             messages.append(
                 f"members not uniform: family {row['name']!r} deviates up to "
                 f"{100 * row['max_rel_dev']:.2f} % from its curves' mean "

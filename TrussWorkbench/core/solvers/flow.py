@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from ..catalog import MODELS, MODES, STEPS, TIME_STEP
+from ..catalog import MODELS, MODES, STEPS, TIME_STEP, curve_modes
 from ..errors import NetworkError, SolveCancelled, SolverError
 from .linsolve import FreeBlockSystem, spmm
 from ..mesh.surface_mesh import SurfaceMesh
@@ -57,7 +57,7 @@ class FlowSettings:
     time_step: float = TIME_STEP    # dimensionless (geometry scaled to unit size)
     steps: int = STEPS
     tolerance: float = 0.0
-    mode: str = "none"              # "none" | "uniform" | "length"
+    mode: str = "none"              # a catalog.MODES name ("none" | "uniform" | "length")
     omega: float = 0.0
     length: float = None            # target member length in the caller's units
     reference_length: float = None  # caller length that becomes 1; None: largest extent
@@ -80,7 +80,7 @@ class FlowResult:
 
 def _check_settings(s, network):
     MODELS.check(s.model, "flow.model", SolverError)
-    MODES.check(s.mode, "redistribution.mode", SolverError)
+    mode = MODES.get(s.mode, "redistribution.mode", SolverError)
     if not (s.time_step > 0 and math.isfinite(s.time_step)):
         raise SolverError(f"flow.time_step {s.time_step} must be a positive number")
     if not math.isfinite(1e3 / s.time_step):
@@ -89,7 +89,7 @@ def _check_settings(s, network):
                           "a time step like the paper's 6.25e-3 (it is dimensionless)")
     if int(s.steps) < 0:
         raise SolverError(f"flow.steps {s.steps} must be zero or more")
-    if s.mode != "none":
+    if mode.curves:
         if network is None:
             raise SolverError(f"redistribution.mode '{s.mode}' needs a curve network; "
                               "choose families or set mode = 'none'")
@@ -101,11 +101,12 @@ def _check_settings(s, network):
                 f"redistribution.omega * flow.time_step = {s.omega * s.time_step:.4g} needs "
                 f"{substeps:.3g} tangential sub-steps per step (at most {MAX_SUBSTEPS}); lower "
                 "redistribution.omega or flow.time_step (the paper: omega 800, tau 6.25e-3)")
-    if s.mode == "length" and not (s.length is not None and s.length > 0):
-        raise SolverError("redistribution.length must be a positive length in mode 'length'")
-    if s.model == "static" and s.mode == "none":
-        raise SolverError("flow.model 'static' with redistribution.mode 'none' does nothing; "
-                          "choose mode 'uniform' or 'length'")
+    if mode.length and not (s.length is not None and s.length > 0):
+        raise SolverError(f"redistribution.length must be a positive length in mode "
+                          f"'{s.mode}'")
+    if s.model == "static" and not mode.curves:
+        raise SolverError(f"flow.model 'static' with redistribution.mode '{s.mode}' does "
+                          f"nothing; choose mode {curve_modes(chr(39))}")
 
 
 def normalisation(V, boundary, reference_length):
@@ -145,7 +146,7 @@ class FlowSolver:
         self.X = (mesh.V - self.center) / self.scale
         self.tau = float(s.time_step)
         self.sweep = None
-        if s.mode != "none":
+        if MODES[s.mode].curves:
             target = None if s.length is None else s.length / self.scale
             self.sweep = CurveSweep(network, n, s.mode, s.omega, target)
         sides = list(getattr(patch, "sides", None) or [])
@@ -471,16 +472,16 @@ class FlowSolver:
             self.warnings.append(
                 f"the tangential motion flipped triangles in {len(self._recovered)} step(s) "
                 f"(first at step {first}); they were redone with up to {most} sub-steps")
-        if s.mode == "none" and s.tolerance > 0 and not converged:
+        mode = MODES[s.mode]
+        if not mode.curves and s.tolerance > 0 and not converged:
             change = self.history["area_change"][-1] if self.history["area_change"] else 0.0
             self.warnings.append(
                 f"the flow did not settle to flow.tolerance {s.tolerance:g} in {steps} steps "
                 f"(the area still changed by {change:.3g} per step); raise flow.steps, or use "
                 "flow.minimal_surface = 'newton', which stops by itself")
         error = self.history["length_error"][-1] if self.history["length_error"] else 0.0
-        if s.mode != "none" and error > 0.01:
-            what = f"prescribed length {s.length:g}" if s.mode == "length" else \
-                "equal segments on every curve"
+        if mode.curves and error > 0.01:
+            what = mode.goal.format(length=s.length)
             self.warnings.append(f"{what} reached only within {100 * error:.2f} %")
         return FlowResult(V=self.V, F=self.F.copy(), steps=self.step_index, seconds=seconds,
                           history={k: np.asarray(v) for k, v in self.history.items()},

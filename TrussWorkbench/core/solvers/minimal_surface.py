@@ -43,7 +43,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from ..catalog import MINIMAL_SURFACES
+from ..catalog import MINIMAL_SURFACES, MODES
 from ..errors import SolveCancelled, SolverError
 from ..mesh.surface_mesh import SurfaceMesh
 from ..mesh.operators import cotangent_weights, cross, laplacian_from_weights, vertex_normals
@@ -324,6 +324,6 @@ def form_finding_solver(patch_or_mesh, network=None, settings=None, reference=No
     s = settings or FlowSettings()
     choice = MINIMAL_SURFACES.check(getattr(s, "minimal_surface", MINIMAL_SURFACES.default),
                                     "flow.minimal_surface", SolverError)
-    if s.mode == "none" and s.model == "mean-curvature" and choice == "newton":
+    if not MODES[s.mode].curves and s.model == "mean-curvature" and choice == "newton":
         return MinimalSurfaceSolver(patch_or_mesh, s)
     return FlowSolver(patch_or_mesh, network, s, reference=reference)

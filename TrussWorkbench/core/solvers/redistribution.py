@@ -24,6 +24,7 @@ The formulas as implemented (DESIGN.md section 4, checked here):
 import numpy as np
 import scipy.sparse as sp
 
+from ..catalog import MODES
 from ..errors import NetworkError
 from .linsolve import spmm
 from ..mesh.operators import cross
@@ -122,7 +123,7 @@ class CurveSweep:
         # eq. 28/29 recursion: alpha at node p = sum of the increments of segments 0..p-1
         self.alpha_hi = seg_offsets[curve_of_node] + position
         self.alpha_lo = seg_offsets[curve_of_node]
-        prescribed = (mode == "length") & ~closed & (side < 0)
+        prescribed = MODES[mode].length & ~closed & (side < 0)
         self.prescribed = prescribed
         self.uniform_curve = ~prescribed
         seg_prescribed = prescribed[seg_curve]

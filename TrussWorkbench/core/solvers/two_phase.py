@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..catalog import MODES, curve_modes
 from ..errors import SolveCancelled, SolverError
 from .flow import FlowResult, FlowSettings, FlowSolver
 from .minimal_surface import MinimalSurfaceSolver
@@ -148,9 +149,9 @@ def two_phase_form_finding(make_patch, divisions, refine, families, settings,
     refine = int(refine)
     if refine < 1:
         raise SolverError(f"flow.refine {refine} must be an integer >= 1")
-    if settings.mode == "none":
-        raise SolverError("two-phase form finding with redistribution.mode 'none' is the "
-                          "plain flow; choose mode 'uniform' or 'length'")
+    if not MODES[settings.mode].curves:
+        raise SolverError(f"two-phase form finding with redistribution.mode '{settings.mode}' "
+                          f"is the plain flow; choose mode {curve_modes(chr(39))}")
     n, m = (int(d) for d in divisions)
     started = time.perf_counter()
     fine_patch = make_patch((refine * n, refine * m))
