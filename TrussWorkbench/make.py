@@ -169,8 +169,8 @@ def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
 
 
 def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode="uniform",
-                length=None, omega=100.0, time_step=catalog.TIME_STEP, steps=200, tolerance=0.0,
-                reference_divisions=64, name="Remesh"):
+                length=None, omega=100.0, time_step=catalog.TIME_STEP, steps=catalog.STEPS,
+                tolerance=0.0, reference_divisions=64, name="Remesh"):
     """Static remeshing of an existing surface: ``source`` a Part object with one face, a pair
     (object, "FaceN"), or a Mesh object."""
     target, subs = (source if isinstance(source, (tuple, list)) else (source, None))

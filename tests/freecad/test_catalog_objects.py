@@ -47,6 +47,17 @@ def test_defaults_are_the_catalog(doc):
     assert truss.Profile == catalog.PROFILES.default
 
 
+def test_remesh_steps_default_is_the_catalog_one(doc):
+    # make_remesh once defaulted to 200 steps while the Remesh property said 800
+    _, _, _, surface, _ = chain(doc)
+    doc.recompute()
+    remesh = tw.make_remesh(surface)          # no recompute: only its inputs are read
+    bare = doc.addObject("Mesh::FeaturePython", "BareRemesh")
+    type(remesh.Proxy)(bare)
+    assert remesh.Steps == bare.Steps == catalog.STEPS == 800
+    assert remesh.TimeStep == bare.TimeStep == catalog.TIME_STEP
+
+
 def test_unknown_names_are_one_line_errors(doc):
     _, patch, _, surface, _ = chain(doc)
     names = sorted(o.Name for o in doc.Objects)
