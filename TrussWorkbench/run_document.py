@@ -17,7 +17,8 @@ from . import make    # first: it makes FreeCAD importable (ensure_freecad) for 
 from . import geometry
 from .core.catalog import MODES, PATTERNS
 from .core.errors import SolveCancelled, SolverError, TrussError
-from .core.results.report import build_report, report_json
+from .core.pipeline import spec_report
+from .core.results.report import report_json
 from .freecad_path import ensure_freecad
 from .output_set import OutputSet, spec_inputs, verify_fcstd
 from .analysis.outputs import report_section, write_analysis_files
@@ -187,17 +188,13 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
         patch = build_remesh_patch(surface)[0]
         network = network_from_patch(patch, list(spec.redistribution.families))
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
-    report = build_report(
-        name=spec.name, units=spec.units, V=mesh.V, F=mesh.F, edges=mesh.edges, network=network,
-        mode=spec.redistribution.mode, target=spec.redistribution.length,
-        group_tolerance=spec.truss.group_tolerance, steps=surface.StepsTaken,
-        seconds=surface.Seconds, warnings=list(surface.Warnings),
-        extra={"model": spec.flow.model, "method": spec.flow.method,
-               "converged": bool(surface.Converged),
-               "truss": {"members": int(truss.MemberCount), "nodes": int(truss.NodeCount),
-                         "groups": int(truss.GroupCount), "profile": spec.truss.profile,
-                         "setback": float(fab.members.setback),
-                         "step_bytes": int(written["step"]["bytes"])}})
+    report = spec_report(
+        spec, mesh.V, mesh, network, model=spec.flow.model, steps=surface.StepsTaken,
+        seconds=surface.Seconds, warnings=surface.Warnings, converged=surface.Converged,
+        more={"truss": {"members": int(truss.MemberCount), "nodes": int(truss.NodeCount),
+                        "groups": int(truss.GroupCount), "profile": spec.truss.profile,
+                        "setback": float(fab.members.setback),
+                        "step_bytes": int(written["step"]["bytes"])}})
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
     report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
         spec.flow.method == "two-phase" else "none"

@@ -27,7 +27,7 @@ from .results.metrics import curve_segments
 from .results.report import build_report
 from .solvers.flow import FlowSettings
 from .solvers.minimal_surface import form_finding_solver
-from .solvers.two_phase import two_phase_form_finding
+from .solvers.two_phase import PHASES, phase_router, two_phase_form_finding
 
 # Outside this band of the natural member length (the median inner member of the Coons start)
 # a prescribed length folds the mesh: measured on Example 2 (natural 0.107), 0.065 ran and
@@ -291,6 +291,27 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     return solution
 
 
+def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, converged,
+                reference=None, more=None):
+    """The report of a solved spec (core.results.report.build_report), the one place both
+    paths build it: ``solve`` from the Solution, ``run`` from the document's objects.
+
+    Args:
+        V: (n, 3) vertices in the spec's units; mesh: a SurfaceMesh with the final faces and
+            members.
+        network: the CurveNetwork redistributed along, or None.
+        model: the model that ran ("mean-curvature" | "static").
+        more: entries added after model, method and converged (``run``: the truss).
+    """
+    extra = {"model": model, "method": spec.flow.method, "converged": bool(converged)}
+    extra.update(more or {})
+    return build_report(
+        name=spec.name, units=spec.units, V=V, F=mesh.F, edges=mesh.edges, network=network,
+        mode=spec.redistribution.mode, target=spec.redistribution.length,
+        group_tolerance=spec.truss.group_tolerance, steps=steps, seconds=seconds,
+        reference=reference, warnings=list(warnings), extra=extra)
+
+
 def _check_length(spec, patch, network):
     if not MODES[spec.redistribution.mode].length:
         return
@@ -305,12 +326,9 @@ def _solution(spec, patch, network, result, reference, model, progress):
         raise SolverError(f"{spec.name}: the solver diverged (non-finite vertices); lower "
                           "flow.time_step or redistribution.omega")
     mesh = settle_cell_splits(patch, result.V, network).mesh
-    report = build_report(
-        name=spec.name, units=spec.units, V=result.V, F=mesh.F, edges=mesh.edges,
-        network=network, mode=spec.redistribution.mode, target=spec.redistribution.length,
-        group_tolerance=spec.truss.group_tolerance, steps=result.steps, seconds=result.seconds,
-        reference=reference, warnings=list(result.warnings),
-        extra={"model": model, "method": spec.flow.method, "converged": bool(result.converged)})
+    report = spec_report(spec, result.V, mesh, network, model=model, steps=result.steps,
+                         seconds=result.seconds, warnings=result.warnings,
+                         converged=result.converged, reference=reference)
     if progress is not None:
         progress(1.0, "done")
     return Solution(spec, patch, network, result, report, reference)
@@ -341,12 +359,13 @@ def static_patch(spec, surface_mesh=None):
                       else "surface")
 
 
-def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
-    """A truss patch spanning a triangle mesh with one boundary loop.
+def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface", error=SpecError):
+    """A truss patch spanning a triangle mesh with one boundary loop (``solve``'s
+    ``[surface] file`` and the Remesh object of a mesh feature).
 
     The loop is split at its four sharpest corners into polyline sides (they run through the
     mesh's own boundary vertices, so gliding boundary nodes stay on it); the Coons start is
-    projected onto the mesh.
+    projected onto the mesh.  ``error``: the TrussError class of a mesh that is not a disk.
 
     Returns:
         (Patch, ReferenceSurface).
@@ -354,7 +373,7 @@ def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
     mesh = SurfaceMesh(V_ref, F_ref, name=name)
     loops = mesh.boundary_loops()
     if len(loops) != 1:
-        raise SpecError(f"{name}: a surface to remesh needs exactly one boundary loop (a disk), "
+        raise error(f"{name}: a surface to remesh needs exactly one boundary loop (a disk), "
                         f"it has {len(loops)}; cut it open or fill the holes")
     loop = mesh.V[loops[0]]
     corners = sharpest_corners(loop, 4, name)
@@ -391,14 +410,9 @@ def _two_phase_progress(progress):
     "normal_speed" from the flow) is the first half of the progress, the remeshing the second."""
     if progress is None:
         return None
-    fine = _phase_progress(progress, "fine flow", (0.0, 0.5))
-    remesh = _phase_progress(progress, "remesh", (0.5, 1.0))
-
-    def report(step, steps, info=None):
-        fine_phase = info and ("decrement" in info or "normal_speed" in info)
-        (fine if fine_phase else remesh)(step, steps, info)
-    return report
+    return phase_router(*(_phase_progress(progress, label, span) for label, span in PHASES))
 
 
 __all__ = ["Solution", "solve_spec", "build_sides", "make_patch", "build_network",
-           "flow_settings", "check_reachable_length", "static_patch", "mesh_patch"]
+           "flow_settings", "check_reachable_length", "static_patch", "mesh_patch",
+           "spec_report"]

@@ -17,9 +17,9 @@ from ..core.layouts import patch as makers
 from ..core.layouts.boundary import chain_sides, polyline_side
 from ..core.layouts.limits import check_problem_size
 from ..core.layouts.network import network_from_patch
-from ..core.mesh.loops import sharpest_corners, split_loop
 from ..core.mesh.projection import ReferenceSurface
 from ..core.mesh.surface_mesh import SurfaceMesh
+from ..core.pipeline import mesh_patch
 from .base import BaseProxy, Prop
 from . import solving
 
@@ -81,7 +81,7 @@ def build_remesh_patch(obj):
                              "steps": "Steps", "tolerance": "Tolerance"})
     maker = makers.MAKERS[obj.Pattern]
     if hasattr(source, "Mesh") and not hasattr(source, "Shape"):
-        return _mesh_patch(obj, source, maker, divisions)
+        return _mesh_patch(obj, source, divisions)
     face = _source_face(obj, source)
     cells = int(obj.ReferenceDivisions)
     check_problem_size((cells, cells), "grid", 0, keys={"divisions": f"{obj.Label}: "
@@ -112,21 +112,10 @@ def _source_face(obj, source):
     return shape.Faces[0]
 
 
-def _mesh_patch(obj, source, maker, divisions):
+def _mesh_patch(obj, source, divisions):
+    """The headless pipeline's mesh_patch on the mesh feature's triangles."""
     V, F = geometry.mesh_arrays(source.Mesh)
     mesh = SurfaceMesh(V, F, name=source.Label)
-    loops = mesh.boundary_loops()
-    if len(loops) != 1:
-        raise MeshError(f"{obj.Label}: the mesh {source.Label} has {len(loops)} boundary loops; "
-                        "remeshing needs a disk (one boundary loop)")
-    loop = mesh.V[loops[0]]
-    corners = sharpest_corners(loop, 4, name=f"{obj.Label}: the mesh {source.Label}")
-    sides = [polyline_side(points, name=f"mesh side {k + 1}")
-             for k, points in enumerate(split_loop(loop, corners))]
-    reference = ReferenceSurface(mesh.V, mesh.F, name=f"{obj.Label} reference")
-    patch = maker(chain_sides(sides), divisions, "coons")
-    inside = np.asarray(patch.vertex_side) == -1
-    start = np.array(patch.mesh.V)
-    start[inside] = reference.project(start[inside])[0]
-    patch.mesh = patch.mesh.with_vertices(start)
+    patch, reference = mesh_patch(mesh.V, mesh.F, obj.Pattern, divisions,
+                                  name=f"{obj.Label}: the mesh {source.Label}", error=MeshError)
     return patch, reference, solving.fingerprint(mesh.V, mesh.F)

@@ -23,7 +23,7 @@ from ..core.solvers.flow import FlowSettings
 from ..core.solvers.minimal_surface import form_finding_solver
 from .base import RESULTS, Prop
 from ..core.mesh.surface_mesh import SurfaceMesh
-from ..core.solvers.two_phase import two_phase_form_finding
+from ..core.solvers.two_phase import PHASES, phase_router, two_phase_form_finding
 
 SOLVER_VERSION = "2"      # part of the fingerprint: bump when the solver's output changes
 
@@ -229,13 +229,8 @@ def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
 def run_two_phase(obj, make_patch, divisions, refine, families, settings):
     """core.solvers.two_phase.two_phase_form_finding with the hooks: the fine flow reports the first
     half of the progress, the remeshing the second -> TwoPhaseResult."""
-    fine, _ = hooks(obj, "fine flow", span=(0.0, 0.5))
-    remesh, cancel = hooks(obj, "remesh", span=(0.5, 1.0))
-
-    def progress(step, steps, info=None):
-        fine_phase = info and ("decrement" in info or "normal_speed" in info)
-        (fine if fine_phase else remesh)(step, steps, info)
-
+    (fine, _), (remesh, cancel) = (hooks(obj, label, span) for label, span in PHASES)
+    progress = phase_router(fine, remesh)
     result = cancellable(lambda: two_phase_form_finding(
         make_patch, divisions, refine, families, settings, progress=progress, cancel=cancel))
     _listener["current"].finished(obj, result)

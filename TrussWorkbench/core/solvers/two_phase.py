@@ -95,6 +95,20 @@ def minimal_surface_flow(patch, settings, tolerance, progress=None, cancel=None)
                       warnings=list(solver.warnings), converged=converged)
 
 
+# The two phases' labels and their share of the progress (0 to 1), for every caller.
+PHASES = (("fine flow", (0.0, 0.5)), ("remesh", (0.5, 1.0)))
+
+
+def phase_router(fine, remesh):
+    """progress(step, steps, info) for two_phase_form_finding that passes each step to the
+    phase's own callable: the fine minimal surface's info has "decrement" (Newton) or
+    "normal_speed" (the flow), the remeshing's has neither."""
+    def progress(step, steps, info=None):
+        fine_phase = info and ("decrement" in info or "normal_speed" in info)
+        (fine if fine_phase else remesh)(step, steps, info)
+    return progress
+
+
 def fine_minimal_surface(fine_patch, settings, fine_tolerance=None, fine_steps=None,
                          progress=None, cancel=None):
     """The first phase -> (FlowResult, warning or None): Newton on the area (the default) or
