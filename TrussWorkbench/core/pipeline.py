@@ -151,12 +151,20 @@ def build_network(patch, redistribution):
 def flow_settings(spec, model=None, mode=None):
     """FlowSettings from the spec's [flow] and [redistribution] tables."""
     r = spec.redistribution
-    mode = r.mode if mode is None else mode
+    return solver_settings(model or spec.flow.model, spec.flow.time_step, spec.flow.steps,
+                           spec.flow.tolerance, r.mode if mode is None else mode, r.omega,
+                           r.length, getattr(spec.flow, "minimal_surface", "newton"))
+
+
+def solver_settings(model, time_step, steps, tolerance, mode, omega, length,
+                    minimal_surface="newton"):
+    """FlowSettings of a solve, whichever path gave the values (the spec's tables, or a
+    FormFinding's or Remesh's properties): the mode's catalog row decides whether the solver
+    receives omega and the length."""
     row = MODES[mode]
-    return FlowSettings(model=model or spec.flow.model, time_step=spec.flow.time_step,
-                        steps=spec.flow.steps, tolerance=spec.flow.tolerance, mode=mode,
-                        omega=row.weight(r.omega), length=row.target(r.length),
-                        minimal_surface=getattr(spec.flow, "minimal_surface", "newton"))
+    return FlowSettings(model=model, time_step=time_step, steps=steps, tolerance=tolerance,
+                        mode=mode, omega=row.weight(omega), length=row.target(length),
+                        minimal_surface=minimal_surface)
 
 
 def check_reachable_length(patch, network, target, units=""):
@@ -415,4 +423,4 @@ def _two_phase_progress(progress):
 
 __all__ = ["Solution", "solve_spec", "build_sides", "make_patch", "build_network",
            "flow_settings", "check_reachable_length", "static_patch", "mesh_patch",
-           "spec_report"]
+           "spec_report", "solver_settings"]

@@ -19,7 +19,7 @@ from ..core.catalog import MAX_TIME_STEP, MODES, QT_TRANSLATE_NOOP
 from ..core.errors import SolveCancelled, TrussError
 from ..core.mesh.operators import total_area
 from ..core.results.metrics import family_statistics, member_lengths
-from ..core.solvers.flow import FlowSettings
+from ..core.pipeline import solver_settings
 from ..core.solvers.minimal_surface import form_finding_solver
 from .base import RESULTS, Prop
 from ..core.mesh.surface_mesh import SurfaceMesh
@@ -178,10 +178,8 @@ def settings_of(obj, model):
         # the spec refuses omega <= 0 too: with omega 0 nothing is redistributed, silently
         raise TrussError(f"{obj.Label}: Omega must be positive for Mode {mode} (the paper "
                          "uses 800); raise Omega or set Mode to none")
-    return FlowSettings(model=model, time_step=float(obj.TimeStep), steps=int(obj.Steps),
-                        tolerance=float(obj.Tolerance), mode=mode,
-                        omega=row.weight(float(obj.Omega)),
-                        length=row.target(float(obj.Length.Value)))
+    return solver_settings(model, float(obj.TimeStep), int(obj.Steps), float(obj.Tolerance),
+                           mode, float(obj.Omega), float(obj.Length.Value))
 
 
 def fingerprint(*parts):
