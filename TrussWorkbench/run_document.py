@@ -15,9 +15,10 @@ import numpy as np
 
 from . import make    # first: it makes FreeCAD importable (ensure_freecad) for what follows
 from . import geometry
-from .core.catalog import PATTERNS
+from .core.catalog import MODES, PATTERNS
 from .core.errors import SolveCancelled, SolverError, TrussError
-from .core.results.report import build_report, report_json
+from .core.pipeline import spec_report
+from .core.results.report import report_json
 from .freecad_path import ensure_freecad
 from .output_set import OutputSet, spec_inputs, verify_fcstd
 from .analysis.outputs import report_section, write_analysis_files
@@ -113,10 +114,11 @@ def build_document(doc, spec):
                             pattern=spec.mesh.pattern, initial=spec.mesh.initial,
                             spacing=spacing, lattice=spec.mesh.lattice or "structured")
     network = None
-    if r.mode != "none":
+    mode = MODES[r.mode]
+    if mode.curves:
         network = make.make_network(patch, families=list(r.families))
     surface = make.make_form_finding(
-        patch, network, mode=r.mode, length=length, omega=r.omega if r.mode != "none" else 0.0,
+        patch, network, mode=r.mode, length=length, omega=mode.weight(r.omega),
         time_step=spec.flow.time_step, steps=spec.flow.steps, tolerance=spec.flow.tolerance,
         method=spec.flow.method, model=spec.flow.model, refine=spec.flow.refine,
         minimal_surface=spec.flow.minimal_surface)
@@ -182,21 +184,17 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     network = None
     if network_obj is not None:
         network = build_network(network_obj)[1]
-    elif spec.redistribution.mode != "none" and spec.flow.model == "static":
+    elif MODES[spec.redistribution.mode].curves and spec.flow.model == "static":
         patch = build_remesh_patch(surface)[0]
         network = network_from_patch(patch, list(spec.redistribution.families))
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
-    report = build_report(
-        name=spec.name, units=spec.units, V=mesh.V, F=mesh.F, edges=mesh.edges, network=network,
-        mode=spec.redistribution.mode, target=spec.redistribution.length,
-        group_tolerance=spec.truss.group_tolerance, steps=surface.StepsTaken,
-        seconds=surface.Seconds, warnings=list(surface.Warnings),
-        extra={"model": spec.flow.model, "method": spec.flow.method,
-               "converged": bool(surface.Converged),
-               "truss": {"members": int(truss.MemberCount), "nodes": int(truss.NodeCount),
-                         "groups": int(truss.GroupCount), "profile": spec.truss.profile,
-                         "setback": float(fab.members.setback),
-                         "step_bytes": int(written["step"]["bytes"])}})
+    report = spec_report(
+        spec, mesh.V, mesh, network, model=spec.flow.model, steps=surface.StepsTaken,
+        seconds=surface.Seconds, warnings=surface.Warnings, converged=surface.Converged,
+        more={"truss": {"members": int(truss.MemberCount), "nodes": int(truss.NodeCount),
+                        "groups": int(truss.GroupCount), "profile": spec.truss.profile,
+                        "setback": float(fab.members.setback),
+                        "step_bytes": int(written["step"]["bytes"])}})
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
     report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
         spec.flow.method == "two-phase" else "none"

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .catalog import MODES
 from .errors import SolverError, SpecError, TrussError
 from .layouts.bezier import bezier_patch
 from .layouts.boundary import (DISK_SIDES, Side, chain_rings, chain_sides, formula_side,
@@ -26,7 +27,7 @@ from .results.metrics import curve_segments
 from .results.report import build_report
 from .solvers.flow import FlowSettings
 from .solvers.minimal_surface import form_finding_solver
-from .solvers.two_phase import two_phase_form_finding
+from .solvers.two_phase import PHASES, phase_router, two_phase_form_finding
 
 # Outside this band of the natural member length (the median inner member of the Coons start)
 # a prescribed length folds the mesh: measured on Example 2 (natural 0.107), 0.065 ran and
@@ -142,7 +143,7 @@ def _patch_of(spec, sides, divisions, initial=None):
 
 def build_network(patch, redistribution):
     """The CurveNetwork of the chosen families, or None when nothing is redistributed."""
-    if redistribution.mode == "none":
+    if not MODES[redistribution.mode].curves:
         return None
     return network_from_patch(patch, list(redistribution.families))
 
@@ -150,12 +151,20 @@ def build_network(patch, redistribution):
 def flow_settings(spec, model=None, mode=None):
     """FlowSettings from the spec's [flow] and [redistribution] tables."""
     r = spec.redistribution
-    mode = r.mode if mode is None else mode
-    return FlowSettings(model=model or spec.flow.model, time_step=spec.flow.time_step,
-                        steps=spec.flow.steps, tolerance=spec.flow.tolerance, mode=mode,
-                        omega=r.omega if mode != "none" else 0.0,
-                        length=r.length if mode == "length" else None,
-                        minimal_surface=getattr(spec.flow, "minimal_surface", "newton"))
+    return solver_settings(model or spec.flow.model, spec.flow.time_step, spec.flow.steps,
+                           spec.flow.tolerance, r.mode if mode is None else mode, r.omega,
+                           r.length, getattr(spec.flow, "minimal_surface", "newton"))
+
+
+def solver_settings(model, time_step, steps, tolerance, mode, omega, length,
+                    minimal_surface="newton"):
+    """FlowSettings of a solve, whichever path gave the values (the spec's tables, or a
+    FormFinding's or Remesh's properties): the mode's catalog row decides whether the solver
+    receives omega and the length."""
+    row = MODES[mode]
+    return FlowSettings(model=model, time_step=time_step, steps=steps, tolerance=tolerance,
+                        mode=mode, omega=row.weight(omega), length=row.target(length),
+                        minimal_surface=minimal_surface)
 
 
 def check_reachable_length(patch, network, target, units=""):
@@ -290,8 +299,29 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     return solution
 
 
+def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, converged,
+                reference=None, more=None):
+    """The report of a solved spec (core.results.report.build_report), the one place both
+    paths build it: ``solve`` from the Solution, ``run`` from the document's objects.
+
+    Args:
+        V: (n, 3) vertices in the spec's units; mesh: a SurfaceMesh with the final faces and
+            members.
+        network: the CurveNetwork redistributed along, or None.
+        model: the model that ran ("mean-curvature" | "static").
+        more: entries added after model, method and converged (``run``: the truss).
+    """
+    extra = {"model": model, "method": spec.flow.method, "converged": bool(converged)}
+    extra.update(more or {})
+    return build_report(
+        name=spec.name, units=spec.units, V=V, F=mesh.F, edges=mesh.edges, network=network,
+        mode=spec.redistribution.mode, target=spec.redistribution.length,
+        group_tolerance=spec.truss.group_tolerance, steps=steps, seconds=seconds,
+        reference=reference, warnings=list(warnings), extra=extra)
+
+
 def _check_length(spec, patch, network):
-    if spec.redistribution.mode != "length":
+    if not MODES[spec.redistribution.mode].length:
         return
     start = patch
     if spec.mesh.initial == "origin" and patch.sides:
@@ -304,12 +334,9 @@ def _solution(spec, patch, network, result, reference, model, progress):
         raise SolverError(f"{spec.name}: the solver diverged (non-finite vertices); lower "
                           "flow.time_step or redistribution.omega")
     mesh = settle_cell_splits(patch, result.V, network).mesh
-    report = build_report(
-        name=spec.name, units=spec.units, V=result.V, F=mesh.F, edges=mesh.edges,
-        network=network, mode=spec.redistribution.mode, target=spec.redistribution.length,
-        group_tolerance=spec.truss.group_tolerance, steps=result.steps, seconds=result.seconds,
-        reference=reference, warnings=list(result.warnings),
-        extra={"model": model, "method": spec.flow.method, "converged": bool(result.converged)})
+    report = spec_report(spec, result.V, mesh, network, model=model, steps=result.steps,
+                         seconds=result.seconds, warnings=result.warnings,
+                         converged=result.converged, reference=reference)
     if progress is not None:
         progress(1.0, "done")
     return Solution(spec, patch, network, result, report, reference)
@@ -340,12 +367,13 @@ def static_patch(spec, surface_mesh=None):
                       else "surface")
 
 
-def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
-    """A truss patch spanning a triangle mesh with one boundary loop.
+def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface", error=SpecError):
+    """A truss patch spanning a triangle mesh with one boundary loop (``solve``'s
+    ``[surface] file`` and the Remesh object of a mesh feature).
 
     The loop is split at its four sharpest corners into polyline sides (they run through the
     mesh's own boundary vertices, so gliding boundary nodes stay on it); the Coons start is
-    projected onto the mesh.
+    projected onto the mesh.  ``error``: the TrussError class of a mesh that is not a disk.
 
     Returns:
         (Patch, ReferenceSurface).
@@ -353,7 +381,7 @@ def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface"):
     mesh = SurfaceMesh(V_ref, F_ref, name=name)
     loops = mesh.boundary_loops()
     if len(loops) != 1:
-        raise SpecError(f"{name}: a surface to remesh needs exactly one boundary loop (a disk), "
+        raise error(f"{name}: a surface to remesh needs exactly one boundary loop (a disk), "
                         f"it has {len(loops)}; cut it open or fill the holes")
     loop = mesh.V[loops[0]]
     corners = sharpest_corners(loop, 4, name)
@@ -390,14 +418,9 @@ def _two_phase_progress(progress):
     "normal_speed" from the flow) is the first half of the progress, the remeshing the second."""
     if progress is None:
         return None
-    fine = _phase_progress(progress, "fine flow", (0.0, 0.5))
-    remesh = _phase_progress(progress, "remesh", (0.5, 1.0))
-
-    def report(step, steps, info=None):
-        fine_phase = info and ("decrement" in info or "normal_speed" in info)
-        (fine if fine_phase else remesh)(step, steps, info)
-    return report
+    return phase_router(*(_phase_progress(progress, label, span) for label, span in PHASES))
 
 
 __all__ = ["Solution", "solve_spec", "build_sides", "make_patch", "build_network",
-           "flow_settings", "check_reachable_length", "static_patch", "mesh_patch"]
+           "flow_settings", "check_reachable_length", "static_patch", "mesh_patch",
+           "spec_report", "solver_settings"]

@@ -19,11 +19,11 @@ from ..core.catalog import MAX_TIME_STEP, MODES, QT_TRANSLATE_NOOP
 from ..core.errors import SolveCancelled, TrussError
 from ..core.mesh.operators import total_area
 from ..core.results.metrics import family_statistics, member_lengths
-from ..core.solvers.flow import FlowSettings
+from ..core.pipeline import solver_settings
 from ..core.solvers.minimal_surface import form_finding_solver
 from .base import RESULTS, Prop
 from ..core.mesh.surface_mesh import SurfaceMesh
-from ..core.solvers.two_phase import two_phase_form_finding
+from ..core.solvers.two_phase import PHASES, phase_router, two_phase_form_finding
 
 SOLVER_VERSION = "2"      # part of the fingerprint: bump when the solver's output changes
 
@@ -173,14 +173,13 @@ def settings_of(obj, model):
         raise TrussError(f"{obj.Label}: TimeStep {float(obj.TimeStep):g} is dimensionless "
                          f"(geometry scaled to unit size) and must be at most {MAX_TIME_STEP:g}; "
                          "the paper uses 6.25e-3")
-    if mode != "none" and not float(obj.Omega) > 0:
+    row = MODES[mode]
+    if row.curves and not float(obj.Omega) > 0:
         # the spec refuses omega <= 0 too: with omega 0 nothing is redistributed, silently
         raise TrussError(f"{obj.Label}: Omega must be positive for Mode {mode} (the paper "
                          "uses 800); raise Omega or set Mode to none")
-    return FlowSettings(model=model, time_step=float(obj.TimeStep), steps=int(obj.Steps),
-                        tolerance=float(obj.Tolerance), mode=mode,
-                        omega=float(obj.Omega) if mode != "none" else 0.0,
-                        length=float(obj.Length.Value) if mode == "length" else None)
+    return solver_settings(model, float(obj.TimeStep), int(obj.Steps), float(obj.Tolerance),
+                           mode, float(obj.Omega), float(obj.Length.Value))
 
 
 def fingerprint(*parts):
@@ -228,13 +227,8 @@ def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
 def run_two_phase(obj, make_patch, divisions, refine, families, settings):
     """core.solvers.two_phase.two_phase_form_finding with the hooks: the fine flow reports the first
     half of the progress, the remeshing the second -> TwoPhaseResult."""
-    fine, _ = hooks(obj, "fine flow", span=(0.0, 0.5))
-    remesh, cancel = hooks(obj, "remesh", span=(0.5, 1.0))
-
-    def progress(step, steps, info=None):
-        fine_phase = info and ("decrement" in info or "normal_speed" in info)
-        (fine if fine_phase else remesh)(step, steps, info)
-
+    (fine, _), (remesh, cancel) = (hooks(obj, label, span) for label, span in PHASES)
+    progress = phase_router(fine, remesh)
     result = cancellable(lambda: two_phase_form_finding(
         make_patch, divisions, refine, families, settings, progress=progress, cancel=cancel))
     _listener["current"].finished(obj, result)
