@@ -27,7 +27,7 @@ from .results.metrics import curve_segments
 from .results.report import build_report
 from .solvers.flow import FlowSettings
 from .solvers.minimal_surface import form_finding_solver
-from .solvers.two_phase import PHASES, phase_router, two_phase_form_finding
+from .solvers.two_phase import phase_router, phases, two_phase_form_finding
 
 # Outside this band of the natural member length (the median inner member of the Coons start)
 # a prescribed length folds the mesh: measured on Example 2 (natural 0.107), 0.065 ran and
@@ -284,12 +284,13 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
         return _patch_of(spec, sides, divisions)
     result = two_phase_form_finding(maker, spec.mesh.divisions, spec.flow.refine,
                                     list(spec.redistribution.families), flow_settings(spec),
-                                    progress=_two_phase_progress(progress), cancel=cancel)
+                                    progress=_two_phase_progress(
+                                        progress, spec.flow.minimal_surface), cancel=cancel)
     solution = _solution(spec, result.patch, result.network, result, result.reference,
                          spec.flow.model, progress)
     solution.phases = [result.fine_result]
     solution.report["phases"] = [
-        {"name": "fine flow", "steps": int(result.fine_result.steps),
+        {"name": phases(spec.flow.minimal_surface)[0][0], "steps": int(result.fine_result.steps),
          "seconds": float(result.fine_result.seconds),
          "converged": bool(result.fine_result.converged),
          "vertices": int(result.fine_patch.mesh.vertex_count)},
@@ -413,12 +414,13 @@ def _phase_progress(progress, label, span=(0.0, 1.0)):
     return report
 
 
-def _two_phase_progress(progress):
+def _two_phase_progress(progress, minimal_surface):
     """The two phases report in turn: the fine minimal surface (its info has "decrement", or
     "normal_speed" from the flow) is the first half of the progress, the remeshing the second."""
     if progress is None:
         return None
-    return phase_router(*(_phase_progress(progress, label, span) for label, span in PHASES))
+    return phase_router(*(_phase_progress(progress, label, span)
+                          for label, span in phases(minimal_surface)))
 
 
 __all__ = ["Solution", "solve_spec", "build_sides", "make_patch", "build_network",

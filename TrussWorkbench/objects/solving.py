@@ -23,7 +23,7 @@ from ..core.pipeline import solver_settings
 from ..core.solvers.minimal_surface import form_finding_solver
 from .base import RESULTS, Prop
 from ..core.mesh.surface_mesh import SurfaceMesh
-from ..core.solvers.two_phase import PHASES, phase_router, two_phase_form_finding
+from ..core.solvers.two_phase import phase_router, phases, two_phase_form_finding
 
 SOLVER_VERSION = "2"      # part of the fingerprint: bump when the solver's output changes
 
@@ -225,9 +225,10 @@ def run(obj, patch_or_mesh, network, settings, reference=None, label="flow"):
 
 
 def run_two_phase(obj, make_patch, divisions, refine, families, settings):
-    """core.solvers.two_phase.two_phase_form_finding with the hooks: the fine flow reports the first
-    half of the progress, the remeshing the second -> TwoPhaseResult."""
-    (fine, _), (remesh, cancel) = (hooks(obj, label, span) for label, span in PHASES)
+    """core.solvers.two_phase.two_phase_form_finding with the hooks: the fine minimal surface
+    reports the first half of the progress, the remeshing the second -> TwoPhaseResult."""
+    labels = phases(getattr(settings, "minimal_surface", "newton"))
+    (fine, _), (remesh, cancel) = (hooks(obj, label, span) for label, span in labels)
     progress = phase_router(fine, remesh)
     result = cancellable(lambda: two_phase_form_finding(
         make_patch, divisions, refine, families, settings, progress=progress, cancel=cancel))

@@ -92,3 +92,29 @@ def test_two_phase_needs_a_redistribution_mode():
         two_phase_form_finding(make_patch, (11, 6), 2, FAMILIES, FlowSettings())
     with pytest.raises(SolverError, match="refine"):
         two_phase_form_finding(make_patch, (11, 6), 0, FAMILIES, settings(0.1))
+
+
+@pytest.mark.parametrize("minimal_surface", ["newton", "flow"])
+def test_the_first_phase_is_named_by_what_ran(minimal_surface, tmp_path):
+    """The report's phases and the progress messages name the first phase by its method
+    (Newton on the area by default, the paper's flow with minimal_surface = "flow"), not
+    "fine flow" whatever ran; Newton stops in a few iterations, the flow takes many steps."""
+    import os
+    from TrussWorkbench.core import pipeline
+    from TrussWorkbench.spec import load_spec
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    text = open(os.path.join(root, "examples", "example2.toml")).read() \
+        .replace('method = "coupled"', 'method = "two-phase"\nrefine = 2\n'
+                 f'minimal_surface = "{minimal_surface}"') \
+        .replace("steps = 800", "steps = 200\ntolerance = 1e-12")
+    path = tmp_path / "two-phase.toml"
+    path.write_text(text)
+    messages = []
+    report = pipeline.solve_spec(load_spec(str(path)),
+                                 progress=lambda f, message: messages.append(message)).report
+    fine, remesh = report["phases"]
+    name = f"fine minimal surface ({minimal_surface})"
+    assert (fine["name"], remesh["name"]) == (name, "remesh")
+    assert fine["converged"] and (fine["steps"] <= 8) == (minimal_surface == "newton")
+    first = [m for m in messages if not m.startswith(("remesh", "done"))]
+    assert first and all(m.startswith(f"{name} step ") for m in first)

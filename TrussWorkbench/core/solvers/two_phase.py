@@ -95,8 +95,11 @@ def minimal_surface_flow(patch, settings, tolerance, progress=None, cancel=None)
                       warnings=list(solver.warnings), converged=converged)
 
 
-# The two phases' labels and their share of the progress (0 to 1), for every caller.
-PHASES = (("fine flow", (0.0, 0.5)), ("remesh", (0.5, 1.0)))
+def phases(minimal_surface="newton"):
+    """The two phases' labels and their share of the progress (0 to 1), for every caller
+    (the report's ``phases`` and the progress messages): the first is named by what runs,
+    ``minimal_surface`` "newton" (the default) or "flow"."""
+    return ((f"fine minimal surface ({minimal_surface})", (0.0, 0.5)), ("remesh", (0.5, 1.0)))
 
 
 def phase_router(fine, remesh):
