@@ -65,6 +65,8 @@ class Economy(BaseProxy):
                  "Symmetries kept (1: none found)"),
             Prop("App::PropertyFloat", "SmallestAngle", RESULTS,
                  "Smallest triangle angle after the step (degrees)"),
+            Prop("App::PropertyInteger", "Flipped", RESULTS,
+                 "Triangles whose normal turned against the form-found surface's"),
             Prop("App::PropertyFloat", "Seconds", RESULTS, "Time of the step"),
             Prop("App::PropertyString", "InputHash", RESULTS,
                  "Fingerprint of the step's inputs (unchanged: no rerun)", hidden=True),
@@ -130,6 +132,7 @@ def write_results(obj, result, F, key):
     obj.MaxNodeDistance = float(result.max_node_distance)
     obj.SymmetryOrder = int(result.symmetry_order)
     obj.SmallestAngle = float(result.smallest_angle)
+    obj.Flipped = int(result.flipped)
     obj.Seconds = round(float(result.seconds), 6)
     obj.InputHash = key
 
@@ -142,4 +145,5 @@ def report_section(obj, mm_per_unit=1.0):
             "max_node_distance": float(obj.MaxNodeDistance.Value) / k, "met": bool(obj.Met),
             "max_groups": int(obj.MaxGroups) or "auto", "groups_met": int(obj.GroupsMet),
             "symmetry_order": int(obj.SymmetryOrder),
-            "smallest_angle": float(obj.SmallestAngle), "seconds": float(obj.Seconds)}
+            "smallest_angle": float(obj.SmallestAngle), "flipped": int(obj.Flipped),
+            "seconds": float(obj.Seconds)}

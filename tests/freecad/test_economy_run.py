@@ -95,7 +95,9 @@ def test_solve_gives_the_same_economy(runs):
     assert ran.returncode == 0 and solved.returncode == 0, (ran.stderr, solved.stderr)
     a = json.loads((folder / "run" / "saddle-report.json").read_text())["economy"]
     b = json.loads((folder / "solve" / "saddle-report.json").read_text())["economy"]
-    for key in ("groups_before", "groups_after", "met", "symmetry_order"):
+    # the same section: every key of solve's (the finer reference's distance aside) in run's
+    assert set(b) - {"max_distance_to_reference"} <= set(a), set(b) - set(a)
+    for key in ("groups_before", "groups_after", "met", "symmetry_order", "flipped"):
         assert a[key] == b[key], key
     # the document computes in mm, solve in m: the same optimum to far below the tolerance
     assert a["max_member_deviation"] == pytest.approx(b["max_member_deviation"], abs=1e-6)
