@@ -69,8 +69,9 @@ def total_loads(V, E, F, section, material, self_weight_on=True, area_q=0.0, poi
     weight = self_weight(V, E, section, material) if self_weight_on else np.zeros((len(V), 3))
     area = area_load(V, F, area_q)
     point = point_loads(len(V), list(points))
-    parts = {"self_weight": -weight[:, 2].sum() / 1e3, "area": -area[:, 2].sum() / 1e3,
-             "points": -point[:, 2].sum() / 1e3,
+    # 0.0 - x: a zero total is reported as 0.0, not the -0.0 of a negated zero
+    parts = {"self_weight": 0.0 - weight[:, 2].sum() / 1e3, "area": 0.0 - area[:, 2].sum() / 1e3,
+             "points": 0.0 - point[:, 2].sum() / 1e3,
              "area_m2": float(triangle_areas(V, np.asarray(F).reshape(-1, 3)).sum()) / 1e6
              if len(F) else 0.0}
     return factor * (weight + area + point), parts

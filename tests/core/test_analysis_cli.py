@@ -52,6 +52,8 @@ def test_solve_writes_the_analysis_section_and_files(tmp_path):
     assert analysis["reaction_total"] == pytest.approx(analysis["load_total"], rel=1e-9)
     # 1 kN/m^2 on the surface area plus the tubes' weight
     assert analysis["loads"]["area_load"] == pytest.approx(report["surface"]["area"], rel=1e-9)
+    # no point loads: their total is 0, not the "-0.0" of a negated zero sum
+    assert '"point_loads": 0.0' in (tmp_path / "out" / "vault-report.json").read_text()
     assert analysis["supports"] == "pinned" and analysis["max_deflection"] > 0
     assert (tmp_path / "out" / "vault-analysis.csv").exists()
     assert (tmp_path / "out" / "vault-analysis.png").exists()
