@@ -21,6 +21,7 @@ import bench_projection  # noqa: E402
 import bench_scaling  # noqa: E402
 import bench_solver  # noqa: E402
 import bench_structural  # noqa: E402
+import bench_two_phase  # noqa: E402
 import common  # noqa: E402
 
 
@@ -41,6 +42,9 @@ def main(quick=False):
     bench_projection.main(((64, 64),) if quick else ((64, 64), (256, 256)))
     print()
     bench_minimal.main(bench_minimal.CELLS[:2] if quick else bench_minimal.CELLS)
+    print()
+    bench_two_phase.main()
+    print()
     print("# structural check: frame beside CalculiX (benchmarks/bench_structural.py)")
     bench_structural.main((1, 4) if quick else (1, 4, 9), (1,) if quick else (1, 4))
     bench_mesh_reading.main(100_000 if quick else 1_000_000)
