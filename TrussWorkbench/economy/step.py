@@ -26,7 +26,7 @@ def prescribed_members(network, edges, mode):
     if network is None or not MODES[mode].length:
         return mask
     segments = metrics.curve_segments(network)
-    controlled = metrics._is_length_controlled(segments, network)
+    controlled = metrics.is_length_controlled(segments, network)
     n = int(edges.max()) + 1 if len(edges) else 0
     keys = np.minimum(edges[:, 0], edges[:, 1]) * n + np.maximum(edges[:, 0], edges[:, 1])
     a, b = segments["start"][controlled], segments["end"][controlled]

@@ -1,5 +1,5 @@
-"""The import graph of TrussWorkbench/ has no cycle and no module imports another's private
-name (issue 11).  The same walk as docs/architecture.md's cycle check: every import counts,
+"""The import graph of TrussWorkbench/ has no cycle and no module imports (or reaches through
+an imported module) another's private name (issue 11).  The same walk as docs/architecture.md's cycle check: every import counts,
 function-local ones too; an import of a parent package's __init__ does not (it is always
 imported first)."""
 
@@ -20,7 +20,9 @@ def import_graph():
     private = []
     for m, p in mods.items():
         package = m if p.name == "__init__.py" else m.rpartition(".")[0]
-        for node in ast.walk(ast.parse(p.read_text(encoding="utf-8"))):
+        tree = ast.parse(p.read_text(encoding="utf-8"))
+        bound = set()       # names bound to one of the package's modules in this file
+        for node in ast.walk(tree):
             targets = []
             if isinstance(node, ast.Import):
                 targets = [a.name for a in node.names]
@@ -35,9 +37,16 @@ def import_graph():
                 private += [f"{p.relative_to(ROOT.parent)}:{node.lineno} {a.name}"
                             for a in node.names
                             if a.name.startswith("_") and not a.name.startswith("__")]
+                bound |= {a.asname or a.name for a in node.names if f"{base}.{a.name}" in mods}
             for t in targets:
                 if t in mods and t != m and not m.startswith(t + "."):
                     graph[m].add(t)
+        # module.private_name through an imported module counts as importing it
+        private += [f"{p.relative_to(ROOT.parent)}:{node.lineno} {node.value.id}.{node.attr}"
+                    for node in ast.walk(tree)
+                    if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
+                    and node.value.id in bound and node.attr.startswith("_")
+                    and not node.attr.startswith("__")]
     return graph, private
 
 

@@ -74,7 +74,7 @@ def curve_segments(network):
             "count": seg_per_curve[curve]}
 
 
-def _is_length_controlled(segments, network):
+def is_length_controlled(segments, network):
     """(S,) True on the segments whose length eq. 31 prescribes: the inner segments
     h_1 .. h_(np-2) of an open inner curve.  Curves on a
     boundary side have a fixed total length and closed curves have no ends: both are only
@@ -107,7 +107,7 @@ def family_statistics(network, V, mode, target=None):
     names = [c.family for c in curves]
     family_of_curve = np.array([names.index(name) for name in names], dtype=np.int64)
     prescribes = MODES[mode].length
-    controlled = _is_length_controlled(segments, network) if prescribes else None
+    controlled = is_length_controlled(segments, network) if prescribes else None
     curve_count = len(curves)
     curve_mean = (np.bincount(segments["curve"], weights=h, minlength=curve_count)
                   / np.maximum(np.bincount(segments["curve"], minlength=curve_count), 1))
