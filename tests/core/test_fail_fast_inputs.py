@@ -70,6 +70,43 @@ def test_a_pole_between_samples_is_found_and_smooth_formulas_pass():
     assert np.isfinite(expressions.compile_expression("t")(np.array([0.5]))).all()
 
 
+@pytest.mark.parametrize("text, near", [
+    ("1/((t-0.3)*(t-0.3))", 0.3),            # even: no sign change between the samples
+    ("0.001*t*(1 - t)/((t - 0.3)^2)", 0.3),  # zero at both ends, so the side still closes
+    ("1e-9/(t - 0.3001)^2", 0.3001),          # 0.38 at the nearest sample: below any ratio
+    ("1 + 1e-9/(t - 0.3001)", 0.3001),        # odd, but no sign change and no large value
+    ("1/sqrt(abs(t - 0.7001))", 0.7001),      # order 1/2
+    ("log(abs(t - 0.7001))", 0.7001),         # a logarithm grows without bound too
+])
+def test_a_pole_that_keeps_its_sign_is_found(text, near):
+    """The samples step over these (0.3 and 0.3001 are no multiple of 1/4096): the first
+    test, a sign change between large values, misses them; they were a side that "crosses
+    itself" 3e13 away or, with a small coefficient, a solved truss with a spike (the pole
+    sits between two samples whatever the coefficient: it is refused as a pole)."""
+    with pytest.raises(ExpressionError, match=rf"a pole near t = {near} \(its values grow "
+                                              "without bound between the sample points"):
+        expressions.check_no_pole(expressions.compile_expression(text), (0, 1))
+
+
+@pytest.mark.parametrize("text", [
+    "1/((t - 0.3)^2 + 1e-18)",      # a peak of 1e18, 1e-9 wide: finite, refined to its top
+    "1/(abs(t - 0.3) + 1e-3)",      # a kink at the top of a peak of 1000
+    "exp(-1e6*(t - 0.3)^2)",        # narrower than ten samples
+    "sin(1/(t - 0.3001))",          # wild but bounded
+    "sin(3000*t)",                  # 955 peaks, each refined
+    "1e6*(t - 0.5)^3", "0.25*sin(pi*t)", "sqrt(t)", "abs(t - 0.5)",
+])
+def test_bounded_peaks_pass(text):
+    expressions.check_no_pole(expressions.compile_expression(text), (0, 1))
+
+
+def test_a_pole_hit_by_the_refinement_is_named():
+    """1/(t - 1/3)^2 on [0, 1]: 1/3 is no sample, the refinement around it comes within
+    round-off and meets the infinite value itself or its growth; either way a pole."""
+    with pytest.raises(ExpressionError, match=r"pole"):
+        expressions.check_no_pole(expressions.compile_expression("1/(t - 1/3)^2"), (0, 1))
+
+
 def test_a_spacing_far_too_fine_is_refused_before_the_lattice_is_laid(tmp_path):
     """The pentagon's arches span about 13 m: a 0.1 mm spacing would lay about 1.7e10 cells
     (refined 3 times for two-phase), so the advice is the spacing that fits 500,000 vertices,

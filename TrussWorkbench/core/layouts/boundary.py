@@ -11,7 +11,7 @@ Shapes: parameters and arclengths are (k,) float64, points (k, 3) float64.
 import numpy as np
 
 from ..errors import BoundaryError
-from .expressions import compile_expression, evaluate_checked
+from .expressions import check_no_pole, compile_expression, evaluate_checked
 
 TABLE_SAMPLES = 4097          # arclength table of a formula side (odd: Richardson on pairs)
 RELATIVE_TOLERANCE = 1e-6     # default gap tolerance, times the loop's bounding-box diagonal
@@ -184,6 +184,8 @@ def formula_side(x, y, z, t_range=(0.0, 1.0), name="side"):
     probe = np.linspace(t0, t1, TABLE_SAMPLES) if t1 > t0 else np.array([t0])
     for axis, function in zip("xyz", coordinates):
         evaluate_checked(function, probe, f"{name} {axis}")
+        if t1 > t0:        # a pole between the samples: the spec and the FreeCAD Boundary alike
+            check_no_pole(function, (t0, t1), f"{name} {axis}")
 
     def function(t):
         return np.stack([f(t) for f in coordinates], axis=-1)

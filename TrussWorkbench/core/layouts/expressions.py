@@ -110,33 +110,83 @@ def evaluate_checked(function, t, name="expression"):
 
 POLE_SAMPLES = 4097
 POLE_RATIO = 100.0
+REFINE_SAMPLES = 129         # per bracket and round: the step shrinks 64 times a round
+REFINE_ROUNDS = 5            # 64^5 ~ 1e9: down to about 2e-13 of the range
+GROWTH_KEPT = 0.25           # a bounded peak's growth shrinks >= 64 times a round (a kink's)
+GROWTH_NOISE = 1e-9          # growth below this share of |f| is round-off
 
 
 def check_no_pole(function, t_range, name="expression"):
-    """Refuse a formula with a pole inside its range that the samples step over (f jumps
-    from a large value of one sign to one of the other: 0.001/(t - 0.3001) on [0, 1]); such a
-    side would otherwise fail later with a message about its ends.
+    """Refuse a formula with a pole inside its range that the samples step over; such a side
+    would otherwise fail later with a message about its ends, or bend the truss over a spike.
 
-    A jump counts when both neighbours exceed POLE_RATIO times the median |f| on
-    POLE_SAMPLES points.
+    Two tests on POLE_SAMPLES points:
+
+    - a sign change between two large values (both above POLE_RATIO times the median |f|):
+      an odd pole, 0.001/(t - 0.3001) on [0, 1];
+    - |f| growing without bound between the samples, an even pole (1/((t-0.3)*(t-0.3)),
+      which keeps its sign) or any other singularity (log(abs(t - 0.3))): every local
+      maximum of |f| is refined REFINE_ROUNDS times around its largest value.  Near a
+      bounded peak the growth from one round to the next shrinks at least 64 times (by the
+      step ratio for a kink, its square for a smooth peak) and soon is round-off; near a pole
+      of order p it grows 64^p times a round, near a logarithm it stays the same.  So a
+      growth that still exceeds GROWTH_NOISE of |f| in the last round and kept at least
+      GROWTH_KEPT of itself over the last two rounds is a pole.
 
     Raises:
-        ExpressionError: naming the two parameters the pole lies between.
+        ExpressionError: naming the parameters the pole lies between or near.
     """
-    t = np.linspace(float(t_range[0]), float(t_range[1]), POLE_SAMPLES)
+    t0, t1 = float(t_range[0]), float(t_range[1])
+    t = np.linspace(t0, t1, POLE_SAMPLES)
     with np.errstate(all="ignore"):
         values = evaluate_checked(function, t, name)
+    text = getattr(function, "text", "")
     scale = float(np.median(np.abs(values)))
-    if not scale > 0:
+    if scale > 0:
+        big = np.abs(values) > POLE_RATIO * scale
+        jump = np.flatnonzero(big[:-1] & big[1:] & (np.sign(values[:-1]) != np.sign(values[1:])))
+        if jump.size:
+            k = int(jump[0])
+            raise ExpressionError(f"{name} {_shown(text)}: a pole between t = {t[k]:.6g} and "
+                                  f"t = {t[k + 1]:.6g} (it jumps from {values[k]:.3g} to "
+                                  f"{values[k + 1]:.3g}); change the formula or its range")
+    _check_bounded_peaks(function, t, np.abs(values), name, text)
+
+
+def _check_bounded_peaks(function, t, size, name, text):
+    """The second test of check_no_pole: refine every local maximum of |f| (``size`` on the
+    samples ``t``) and refuse one that grows without bound."""
+    peaks = np.flatnonzero((size[1:-1] > size[:-2]) & (size[1:-1] >= size[2:])) + 1
+    if not peaks.size:
         return
-    big = np.abs(values) > POLE_RATIO * scale
-    jump = np.flatnonzero(big[:-1] & big[1:] & (np.sign(values[:-1]) != np.sign(values[1:])))
-    if jump.size:
-        k = int(jump[0])
-        text = getattr(function, "text", "")
-        raise ExpressionError(f"{name} {_shown(text)}: a pole between t = {t[k]:.6g} and "
-                              f"t = {t[k + 1]:.6g} (it jumps from {values[k]:.3g} to "
-                              f"{values[k + 1]:.3g}); change the formula or its range")
+    t0, t1 = t[0], t[-1]
+    centre, step = t[peaks], np.full(peaks.size, t[1] - t[0])
+    largest = [size[peaks]]
+    fractions = np.linspace(-1.0, 1.0, REFINE_SAMPLES)
+    rows = np.arange(peaks.size)
+    for _ in range(REFINE_ROUNDS):
+        grid = np.clip(centre[:, None] + step[:, None] * fractions[None, :], t0, t1)
+        with np.errstate(all="ignore"):
+            refined = np.abs(function(grid.ravel())).reshape(grid.shape)
+        bad = ~np.isfinite(refined)
+        if bad.any():
+            where = float(grid[bad][0])
+            raise ExpressionError(f"{name} {_shown(text)}: not finite at t = {where:.6g} "
+                                  "(a pole between the sample points); change the formula or "
+                                  "its range")
+        best = np.argmax(refined, axis=1)
+        centre, step = grid[rows, best], step * (2.0 / (REFINE_SAMPLES - 1))
+        largest.append(np.maximum(refined[rows, best], largest[-1]))
+    growth = np.diff(np.array(largest), axis=0)
+    unbounded = (growth[-1] > GROWTH_NOISE * largest[-1]) & \
+        (growth[-1] >= GROWTH_KEPT * growth[-2]) & (growth[-2] >= GROWTH_KEPT * growth[-3])
+    if unbounded.any():
+        k = int(np.flatnonzero(unbounded)[np.argmax(largest[-1][unbounded])])
+        raise ExpressionError(
+            f"{name} {_shown(text)}: a pole near t = {centre[k]:.6g} (its values grow without "
+            f"bound between the sample points: |f| = {largest[0][k]:.3g} at the nearest "
+            f"sample, {largest[-1][k]:.3g} within {step[k]:.1e} of the pole); change the "
+            "formula or its range so that it avoids the pole")
 
 
 class _Compiled:
