@@ -6,13 +6,17 @@
     /usr/bin/python3 -m TrussWorkbench demo [--out DIR]                       (Example 2, 10 m)
 
 Exit codes: 0 done, 2 bad input (one line ``error: ...`` on stderr), 130 interrupted (Ctrl-C),
-1 an internal error (a short message; the traceback with --debug).  Progress goes to stderr as
+141 quietly when the reader of stdout or stderr went away (``demo | head -1``: what a shell
+reports for a tool stopped by SIGPIPE), 1 an internal error (a short message; the traceback
+with --debug).  Progress goes to stderr as
 one line per 10 %; results and summaries go to stdout.
 """
 
 import argparse
 import contextlib
 import os
+import select
+import signal
 import sys
 import time
 import traceback
@@ -30,6 +34,7 @@ from .output_set import OutputSet, check_target, probe_writable, spec_inputs, wr
 from .spec import load_spec
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_BROKEN_PIPE = 128 + signal.SIGPIPE      # 141, as a shell reports a tool killed by SIGPIPE
 HERE = os.path.dirname(os.path.abspath(__file__))
 EXAMPLES = os.path.join(os.path.dirname(HERE), "examples")
 DEMO_SPEC = os.path.join(EXAMPLES, "demo.toml")
@@ -47,14 +52,23 @@ def main(argv=None):
         # intermediate, checked for finiteness where it matters) is not printed
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            return args.handler(args)
+            code = args.handler(args)
+            sys.stdout.flush()       # a closed pipe shows here, not at the interpreter's exit
+            return code
+    except BrokenPipeError as error:
+        # `demo | head -1`: the reader is gone.  Stop quietly like a tool killed by SIGPIPE
+        # (the output set was committed whole or not at all); anything else is an OSError
+        closed = _closed_standard_streams()
+        if not closed:
+            return _os_error(error)
+        for stream in closed:        # the interpreter's last flush must not complain either
+            os.dup2(os.open(os.devnull, os.O_WRONLY), stream.fileno())
+        return EXIT_BROKEN_PIPE
     except TrussError as error:
         _error(_one_line(error))
         return EXIT_INPUT
     except OSError as error:            # an output path that cannot be written
-        where = f"{error.filename}: " if getattr(error, "filename", None) else ""
-        _error(f"{where}{error.strerror or _one_line(error)}; choose a writable path")
-        return EXIT_INPUT
+        return _os_error(error)
     except (KeyboardInterrupt, SolveCancelled):
         _error("interrupted (Ctrl-C); stopped")
         return EXIT_INTERRUPTED
@@ -64,6 +78,28 @@ def main(argv=None):
         _error(f"internal error: {type(error).__name__}: {_one_line(error)} "
                "(rerun with --debug for the traceback)")
         return EXIT_INTERNAL
+
+
+def _os_error(error):
+    where = f"{error.filename}: " if getattr(error, "filename", None) else ""
+    _error(f"{where}{error.strerror or _one_line(error)}; choose a writable path")
+    return EXIT_INPUT
+
+
+def _closed_standard_streams():
+    """stdout and stderr where they are pipes whose reader has gone (poll reports POLLERR on
+    the writing end of such a pipe)."""
+    closed = []
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            descriptor = stream.fileno()
+        except (AttributeError, OSError, ValueError):    # replaced by a test's capture
+            continue
+        poller = select.poll()
+        poller.register(descriptor, select.POLLOUT)
+        if any(events & select.POLLERR for _, events in poller.poll(0)):
+            closed.append(stream)
+    return closed
 
 
 def _parser():

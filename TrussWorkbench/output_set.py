@@ -194,7 +194,9 @@ class OutputSet:
         if self.staging is not None:
             shutil.rmtree(self.staging, ignore_errors=True)
         self._release()
-        if kind is not None and issubclass(kind, OSError):       # a full disk, a lost folder
+        # a full disk, a lost folder; not a closed stdout or stderr (no file is a pipe here)
+        if kind is not None and issubclass(kind, OSError) and \
+                not issubclass(kind, BrokenPipeError):
             text = getattr(value, "strerror", None) or " ".join(str(value).split())
             text = text.replace(self.staging or "\0", self.out).replace("'", "")
             state = ("the folder holds part of the new files and no report: rerun"

@@ -214,3 +214,53 @@ def test_solve_replaces_its_own_files_and_leaves_a_runs_document_alone(tmp_path)
     assert sorted(p.name for p in out.iterdir()) == ["x-cutlist.csv", "x-nodes.csv",
                                                      "x-report.json", "x.FCStd", "x.step"]
     assert (out / "x.FCStd").read_text() == "old" and (out / "x-report.json").read_text() == "new"
+
+
+def _solve_with_a_closed_pipe(tmp_path, stream, *args):
+    """`solve` whose stdout or stderr is a pipe that nobody reads any more (``| head -1``)."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)                   # the reader has gone before the first write
+    other = subprocess.PIPE
+    process = subprocess.run(["/usr/bin/python3", "-m", "TrussWorkbench", "solve",
+                              small_spec(tmp_path, steps=2), *args],
+                             cwd=os.path.dirname(os.path.dirname(os.path.dirname(__file__))),
+                             stdout=write_end if stream == "stdout" else other,
+                             stderr=write_end if stream == "stderr" else other, timeout=120)
+    os.close(write_end)
+    return process
+
+
+def test_a_closed_stdout_ends_quietly_like_sigpipe(tmp_path):
+    """`demo | head -1` said `error: Broken pipe; choose a writable path` and exit 2 after
+    every file was written.  Now exit 141 (128 + SIGPIPE, what the shell reports for a tool
+    that SIGPIPE stopped) and nothing on stderr; the set is committed whole."""
+    out = tmp_path / "out"
+    done = _solve_with_a_closed_pipe(tmp_path, "stdout", "--quiet", "--out", str(out))
+    assert (done.returncode, done.stderr) == (141, b"")
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        ["small-cutlist.csv", "small-nodes.csv", "small.png", "small-convergence.png",
+         "small-report.json"])
+    done = _solve_with_a_closed_pipe(tmp_path, "stdout", "--quiet")      # the JSON report
+    assert (done.returncode, done.stderr) == (141, b"")
+
+
+def test_a_closed_stderr_stops_the_run_and_leaves_out_as_it_was(tmp_path):
+    """Progress lines into a closed pipe (`solve ... 2>&1 | head -1`): the run stops at the
+    first one, quietly, and --out keeps no staging folder, lock or part of a set."""
+    out = tmp_path / "out"
+    done = _solve_with_a_closed_pipe(tmp_path, "stderr", "--out", str(out))
+    assert (done.returncode, done.stdout) == (141, b"")
+    assert list(out.iterdir()) == []
+
+
+def test_a_broken_pipe_elsewhere_is_still_an_error(tmp_path, monkeypatch, capsys):
+    """Only a closed stdout or stderr is quiet: a BrokenPipeError from anything else (here a
+    solve that raises one, with both streams open) is the one error line and exit 2."""
+    from TrussWorkbench import cli
+    from TrussWorkbench.core import pipeline
+
+    def broken(*args, **kwargs):
+        raise BrokenPipeError(32, "Broken pipe")
+    monkeypatch.setattr(pipeline, "solve_spec", broken)
+    assert cli.main(["solve", small_spec(tmp_path, steps=2), "--quiet"]) == 2
+    assert capsys.readouterr().err == "error: Broken pipe; choose a writable path\n"

@@ -118,3 +118,32 @@ def test_a_garbage_step_surface_is_bad_input(tmp_path):
     (line,) = done.stderr.splitlines()
     assert line.startswith("error: surface.file 'bad.step': not a readable STEP file (")
     assert line.endswith("); export the face again as STEP (AP203/AP214)")
+
+
+def _demo_into(tmp_path, reader, name):
+    out, err = tmp_path / name, tmp_path / f"{name}.err"
+    script = (f"{PYTHON} -m TrussWorkbench demo --quiet --out {out} 2>{err} | {reader}; "
+              "echo \"exit ${PIPESTATUS[0]}\"")
+    done = subprocess.run(["bash", "-c", script], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300)
+    return out, done.stdout.splitlines(), err.read_text()
+
+
+DEMO_SET = ["demo.FCStd", "demo.step", "demo-cutlist.csv", "demo-nodes.csv", "demo.png",
+            "demo-convergence.png", "demo-analysis.csv", "demo-analysis.png", "demo-report.json"]
+
+
+def test_demo_into_a_closed_pipe_ends_quietly(tmp_path):
+    """`demo | head -1` said `error: Broken pipe; choose a writable path` and exit 2 after
+    writing everything.  `| true` has gone before demo prints (a broken pipe every time):
+    demo stops quietly with 141 (128 + SIGPIPE, as for any tool SIGPIPE stops) and its --out
+    holds the whole set (committed before the summary is printed).  With `| head -1` the
+    rest of the summary may still fit into the pipe before head leaves (then exit 0): either
+    way the first line is shown and stderr stays empty."""
+    out, lines, err = _demo_into(tmp_path, "true", "closed")
+    assert (lines, err) == (["exit 141"], "")
+    assert sorted(os.listdir(out)) == sorted(DEMO_SET)
+    out, lines, err = _demo_into(tmp_path, "head -1", "head")
+    assert lines[0] == f"demo: demo (units m, target 1.0 m), outputs in {out}"
+    assert lines[1] in ("exit 0", "exit 141") and err == ""
+    assert sorted(os.listdir(out)) == sorted(DEMO_SET)
