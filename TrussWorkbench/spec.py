@@ -336,7 +336,8 @@ def _side(table, index, where):
         formulas[axis] = value
     t_range = r.raw("range", _REQUIRED)
     if not _point(t_range, 2) or not t_range[0] < t_range[1]:
-        r.fail(f"{prefix}.range must be two finite numbers [t0, t1] with t0 < t1, got {t_range!r}")
+        r.fail(f"{prefix}.range must be two finite numbers [t0, t1] with t0 < t1, got "
+               f"{_short(t_range)}")
     for axis in "xyz":
         _checked_formula(formulas[axis], f"{prefix}.{axis}", where, t_range)
     return SideSpec(index, name, range=(float(t_range[0]), float(t_range[1])), **formulas)
@@ -416,13 +417,13 @@ def _redistribution(table, where, pattern):
     allowed = PATTERNS[pattern].families
     families = r.raw("families", list(PATTERNS[pattern].default_families))
     if not isinstance(families, list) or not all(isinstance(f, str) for f in families):
-        r.fail(f"redistribution.families must be a list of names, got {families!r}")
+        r.fail(f"redistribution.families must be a list of names, got {_short(families)}")
     for family in families:
         if family not in allowed:
             r.fail(f"redistribution.families: unknown family {family!r} for pattern "
                    f"{pattern!r}; allowed: {', '.join(allowed)}")
     if len(set(families)) != len(families):
-        r.fail(f"redistribution.families lists a family twice: {families!r}")
+        r.fail(f"redistribution.families lists a family twice: {_short(families)}")
     if row.curves and not families:
         r.fail(f'redistribution.families is empty; mode = "{mode}" needs at least one family')
     return RedistributionSpec(mode, omega or 0.0, length, tuple(families))

@@ -7,6 +7,7 @@ the clipped lattice (diamond or grid) and needs the spacing.
 
 from .core.catalog import LATTICES, PATTERNS
 from .core.layouts.boundary import DISK_SIDES
+from .spec_reader import short_repr
 
 
 def layout_keys(reader, topology, side_count, static, max_divisions, required):
@@ -37,9 +38,10 @@ def layout_keys(reader, topology, side_count, static, max_divisions, required):
     if (not isinstance(divisions, list) or len(divisions) != 2
             or not all(isinstance(d, int) and not isinstance(d, bool) and d > 0
                        for d in divisions)):
-        reader.fail(f"mesh.divisions must be two positive integers, got {divisions!r}")
+        reader.fail(f"mesh.divisions must be two positive integers, got {short_repr(divisions)}")
     if max(divisions) > max_divisions:
-        reader.fail(f"mesh.divisions must be at most {max_divisions} each, got {divisions!r}")
+        reader.fail(f"mesh.divisions must be at most {max_divisions} each, got "
+                    f"{short_repr(divisions)}")
     return tuple(divisions), None, lattice, clipped
 
 
@@ -55,7 +57,7 @@ def boundary_split(reader, topology, count):
     if isinstance(value, bool) or not isinstance(value, int) or \
             not (value == 1 or low <= value <= high):
         reader.fail(f"boundary.split must be 1 (one loop, no corners) or {low} to {high} (the "
-                    f"sides to cut the closed curve into), got {value!r}")
+                    f"sides to cut the closed curve into), got {short_repr(value)}")
     if count != 1:
         reader.fail(f"boundary.split cuts one closed curve into sides; give exactly one "
                     f"[[boundary.sides]] (got {count}) or remove boundary.split")

@@ -45,13 +45,13 @@ class Reader:
             return default
         value = self.raw(name, REQUIRED)
         if not isinstance(value, str) or not value.strip():
-            self.fail(f"{self.key(name)} must be a non-empty string, got {value!r}")
+            self.fail(f"{self.key(name)} must be a non-empty string, got {short_repr(value)}")
         return value
 
     def choice(self, name, allowed, default=None):
         value = self.raw(name, REQUIRED if default is None else default)
         if value not in allowed:
-            self.fail(f"{self.key(name)} must be one of {', '.join(allowed)}; got {value!r}")
+            self.fail(f"{self.key(name)} must be one of {', '.join(allowed)}; got {short_repr(value)}")
         return value
 
     def number(self, name, default=None, positive=False, minimum=None, maximum=None,
@@ -62,11 +62,11 @@ class Reader:
         if not is_finite(value):
             self.fail(f"{self.key(name)} must be a finite number, got {short_repr(value)}")
         if positive and not value > 0:
-            self.fail(f"{self.key(name)} must be positive, got {value!r}")
+            self.fail(f"{self.key(name)} must be positive, got {short_repr(value)}")
         if minimum is not None and value < minimum:
-            self.fail(f"{self.key(name)} must be at least {minimum}, got {value!r}")
+            self.fail(f"{self.key(name)} must be at least {minimum}, got {short_repr(value)}")
         if maximum is not None and value > maximum:
-            self.fail(f"{self.key(name)} must be at most {maximum}, got {value!r}")
+            self.fail(f"{self.key(name)} must be at most {maximum}, got {short_repr(value)}")
         return float(value)
 
     def integer(self, name, default=None, minimum=1, maximum=None):
@@ -97,8 +97,18 @@ def is_finite(value):
         return False
 
 
+SHOWN_ITEMS = 8
+
+
 def short_repr(value):
-    """repr of a value for a message, at most 60 characters (a 400-digit integer is not)."""
+    """repr of a value for a message: a number or text up to 40 characters as it is, a longer
+    one cut (a 400-digit integer is ``100000000000...000000 (401 characters)``), a list item by
+    item (its first SHOWN_ITEMS), so that no message holds a number nobody can read."""
+    if isinstance(value, (list, tuple)):
+        items = [short_repr(item) for item in value[:SHOWN_ITEMS]]
+        if len(value) > SHOWN_ITEMS:
+            items.append(f"... ({len(value)} items)")
+        return "[" + ", ".join(items) + "]"
     text = repr(value)
     return text if len(text) <= 40 else f"{text[:12]}...{text[-6:]} ({len(text)} characters)"
 

@@ -8,7 +8,7 @@ AnalysisSettings of check.py with the spec's one-line errors.
     (buckling length / member length) [1]; solver = frame | calculix [frame]; threads [1]
 """
 
-from ..spec_reader import Reader, is_point
+from ..spec_reader import Reader, is_point, short_repr
 from . import calculix
 from .frame import JOINTS
 from .materials import MATERIAL_NAMES
@@ -18,6 +18,12 @@ from .check import AnalysisSettings, check_topology, SOLVERS, SUPPORTS
 ANALYSIS_KEYS = ("material", "E", "G", "density", "fy", "supports", "support_nodes", "joints",
                  "self_weight", "area_load", "point_loads", "load_factor", "buckling_factor",
                  "solver", "threads")
+
+
+def _node_number(value):
+    """A whole number >= 0 that a float holds exactly (below 2^53): the node checks compare
+    it with the truss's nodes in floating point (a 400-digit one raised OverflowError)."""
+    return isinstance(value, int) and not isinstance(value, bool) and 0 <= value < 2 ** 53
 
 
 def read_analysis_table(table, where):
@@ -34,18 +40,17 @@ def read_analysis_table(table, where):
             r.fail(f'analysis.material = "custom" needs analysis.{missing[0]} (E, G, fy in MPa, '
                    "density in kg/m^3)")
     nodes = r.raw("support_nodes", [])
-    if not isinstance(nodes, list) or not all(
-            isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in nodes):
+    if not isinstance(nodes, list) or not all(_node_number(v) for v in nodes):
         r.fail(f"analysis.support_nodes must be a list of node numbers (0, 1, ... as N0000, "
-               f"N0001 in the node schedule), got {nodes!r}")
+               f"N0001 in the node schedule), got {short_repr(nodes)}")
     loads = r.raw("point_loads", [])
     if not isinstance(loads, list) or not all(
-            is_point(row, 4) and isinstance(row[0], int) and row[0] >= 0 for row in loads):
+            is_point(row, 4) and _node_number(row[0]) for row in loads):
         r.fail(f"analysis.point_loads must be rows [node, fx, fy, fz] (forces in kN), got "
-               f"{loads!r}")
+               f"{short_repr(loads)}")
     self_weight = r.raw("self_weight", True)
     if not isinstance(self_weight, bool):
-        r.fail(f"analysis.self_weight must be true or false, got {self_weight!r}")
+        r.fail(f"analysis.self_weight must be true or false, got {short_repr(self_weight)}")
     solver = r.choice("solver", SOLVERS, "frame")
     if solver == "calculix" and calculix.ccx_path() is None:
         r.fail(f"analysis.{calculix.MISSING}")

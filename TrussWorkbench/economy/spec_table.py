@@ -2,6 +2,7 @@
 
 from dataclasses import dataclass
 from .optimise import EconomySettings
+from ..spec_reader import is_finite, short_repr
 
 
 @dataclass(frozen=True)
@@ -46,15 +47,15 @@ def economy_spec(table, where, truss, reader_class):
     reader = reader_class(table, "economy", where, KEYS)
     max_groups = reader.raw("max_groups", "auto")
     if max_groups != "auto" and (isinstance(max_groups, bool) or not isinstance(max_groups, int)
-                                 or max_groups < 1):
+                                 or not is_finite(max_groups) or max_groups < 1):
         reader.fail(f'economy.max_groups must be "auto" or a whole number >= 1, got '
-                    f"{max_groups!r}")
+                    f"{short_repr(max_groups)}")
     tolerance = reader.number("tolerance", truss.group_tolerance / 2, positive=True)
     max_shape_change = reader.number("max_shape_change", truss.group_tolerance, minimum=0.0)
     flags = {}
     for key, default in (("symmetry", True), ("exact_prescribed", False)):
         value = reader.raw(key, default)
         if not isinstance(value, bool):
-            reader.fail(f"economy.{key} must be true or false, got {value!r}")
+            reader.fail(f"economy.{key} must be true or false, got {short_repr(value)}")
         flags[key] = value
     return EconomySpec(max_groups, tolerance, max_shape_change, **flags)

@@ -123,3 +123,54 @@ def test_a_spacing_far_too_fine_is_refused_before_the_lattice_is_laid(tmp_path):
     vertices = int(line.split("make about ")[1].split(" vertices")[0].replace(",", ""))
     advised = float(line.split("use mesh.spacing of at least about ")[1].split(" ")[0])
     assert advised == pytest.approx(1e-4 * np.sqrt(vertices / limits.MAX_VERTICES), rel=2e-3)
+
+
+def _numeric_keys(node, path=()):
+    """Paths to every number in a parsed spec (list positions included)."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from _numeric_keys(value, path + (key,))
+    elif isinstance(node, list):
+        for index, value in enumerate(node):
+            yield from _numeric_keys(value, path + (index,))
+    elif isinstance(node, (int, float)) and not isinstance(node, bool):
+        yield path
+
+
+def _every_numeric_key_spec():
+    import tomllib
+    with open(os.path.join(ROOT, "examples", "example2.toml"), "rb") as stream:
+        data = tomllib.load(stream)
+    data["boundary"]["tolerance"] = 1e-6
+    data["analysis"] = {"material": "custom", "E": 210000.0, "G": 81000.0, "density": 7850.0,
+                        "fy": 355.0, "support_nodes": [0, 1], "area_load": 1.0,
+                        "point_loads": [[40, 0.0, 0.0, -1.0]], "load_factor": 1.5,
+                        "buckling_factor": 1.0, "threads": 1}
+    data["economy"] = {"max_groups": 8, "tolerance": 0.001, "max_shape_change": 0.01}
+    return data
+
+
+SPEC_WITH_EVERY_TABLE = _every_numeric_key_spec()
+NUMERIC_KEYS = list(_numeric_keys(SPEC_WITH_EVERY_TABLE))
+
+
+@pytest.mark.parametrize("sign", [1, -1])
+@pytest.mark.parametrize("path", NUMERIC_KEYS, ids=[".".join(map(str, p)) for p in NUMERIC_KEYS])
+def test_an_integer_beyond_the_float_range_in_any_numeric_key(path, sign):
+    """1 and 400 zeros, written as digits, in each number of a spec with every table (36):
+    refused before the solve with one readable line.  analysis.support_nodes raised
+    OverflowError (exit 1), economy.max_groups was taken (exit 0), and mesh.divisions,
+    ranges and point loads repeated all 401 digits in the message."""
+    import copy
+    from TrussWorkbench.analysis.spec_table import check_before_solve
+    from TrussWorkbench.spec import parse_spec
+    data = copy.deepcopy(SPEC_WITH_EVERY_TABLE)
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = sign * 10 ** 400
+    with pytest.raises(TrussError) as refused:
+        check_before_solve(parse_spec(data, where="big.toml"))
+    message = str(refused.value)
+    assert message.startswith("big.toml: ") and "\n" not in message
+    assert "0" * 25 not in message, message
