@@ -82,9 +82,36 @@ def test_no_output_leaves_out_through_a_link_inside_it(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["small-cutlist.csv", "small.png"]
 
 
-@pytest.mark.parametrize("where", ["proc", "folder-named-like-an-output", "report-in-proc"])
+def _read_only_folder(tmp_path):
+    """A folder nobody may write in: chmod for a user, a read-only tmpfs for root (whom
+    permissions do not stop); None where neither is possible."""
+    folder = tmp_path / "read-only"
+    folder.mkdir()
+    if os.geteuid() != 0:
+        folder.chmod(0o555)
+        return folder
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=64k", "tmpfs", str(folder)],
+                          capture_output=True)
+    return folder if done.returncode == 0 else None
+
+
+@pytest.mark.parametrize("where", ["proc", "folder-named-like-an-output", "report-in-proc",
+                                   "read-only"])
 def test_output_paths_are_checked_before_any_work(tmp_path, where):
     spec = small_spec(tmp_path, steps=100000)          # minutes of work if it started
+    if where == "read-only":
+        folder = _read_only_folder(tmp_path)
+        if folder is None:
+            pytest.skip("root without mount: no folder root cannot write in")
+        try:
+            line = one_error_line(run_cli("solve", spec, "--out", str(folder / "out")))
+            assert line.startswith(f"error: --out {folder / 'out'}: cannot create the folder ")
+            line = one_error_line(run_cli("solve", spec, "--report", str(folder / "r.json")))
+            assert line.startswith(f"error: --report {folder / 'r.json'}: cannot write in ")
+        finally:
+            if os.geteuid() == 0:
+                subprocess.run(["umount", str(folder)], check=True)
+        return
     if where == "proc":
         args, words = ["--out", "/proc/trussworkbench-out"], "--out /proc/trussworkbench-out: " \
             "cannot create the folder"
