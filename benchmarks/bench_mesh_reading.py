@@ -2,7 +2,8 @@
 (``openmesh.read_trimesh``, C++) on the same files in the same run: a bump surface of about one
 million triangles written as OBJ, OFF, binary PLY and binary STL.  Each read runs in a fresh
 process so that its peak memory (ru_maxrss above the resident size after the imports) is its
-own.
+own; the seconds are wall time, with the process's CPU time beside them (the machine
+may be shared: the load average is printed).
 The numpy reader also checks everything (finite vertices, faces, orientation, non-manifold
 vertices); OpenMesh's reader checks nothing and reads single precision.
 
@@ -33,7 +34,7 @@ if reader == "openmesh":
     import openmesh
 with open("/proc/self/statm") as statm:          # resident pages now (not the import peak)
     before = int(statm.read().split()[1]) * resource.getpagesize() / 1024
-started = time.perf_counter()
+started, cpu_started = time.perf_counter(), time.process_time()
 if reader == "numpy":
     mesh = mesh_files.read_mesh({path!r}, second_opinion=False)
     faces = mesh.face_count
@@ -42,9 +43,9 @@ elif reader == "numpy+openmesh check":
     faces = mesh.face_count
 else:
     faces = openmesh.read_trimesh({path!r}).n_faces()
-seconds = time.perf_counter() - started
+seconds, cpu = time.perf_counter() - started, time.process_time() - cpu_started
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before
-print(seconds, peak * 1024, faces)
+print(seconds, cpu, peak * 1024, faces)
 """
 
 
@@ -78,8 +79,8 @@ def measure(reader, path):
                           timeout=900)
     if done.returncode != 0:
         return None
-    seconds, peak, faces = done.stdout.split()
-    return float(seconds), float(peak), int(faces)
+    seconds, cpu, peak, faces = done.stdout.split()
+    return float(seconds), float(cpu), float(peak), int(faces)
 
 
 def openmesh_installed():
@@ -92,7 +93,7 @@ def main(triangles=1_000_000):
     readers = ["numpy", "numpy+openmesh check", "openmesh"] if openmesh_installed() \
         else ["numpy"]
     print(f"# mesh reading: {len(F):,} triangles, {len(V):,} vertices ({common.machine()})\n")
-    print("| file | MB | reader | seconds | peak memory MB (x file) | faces |")
+    print("| file | MB | reader | seconds (CPU) | peak memory MB (x file) | faces |")
     print("|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as folder:
         files = {}
@@ -110,8 +111,8 @@ def main(triangles=1_000_000):
                 if result is None:
                     print(f"| {label} | {size / 1e6:.1f} | {reader} | failed | | |")
                     continue
-                seconds, peak, faces = result
-                print(f"| {label} | {size / 1e6:.1f} | {reader} | {seconds:.2f} | "
+                seconds, cpu, peak, faces = result
+                print(f"| {label} | {size / 1e6:.1f} | {reader} | {seconds:.2f} ({cpu:.2f}) | "
                       f"{peak / 1e6:.0f} ({peak / size:.1f}x) | {faces:,} |")
 
 
