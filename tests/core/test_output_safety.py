@@ -82,9 +82,36 @@ def test_no_output_leaves_out_through_a_link_inside_it(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["small-cutlist.csv", "small.png"]
 
 
-@pytest.mark.parametrize("where", ["proc", "folder-named-like-an-output", "report-in-proc"])
+def _read_only_folder(tmp_path):
+    """A folder nobody may write in: chmod for a user, a read-only tmpfs for root (whom
+    permissions do not stop); None where neither is possible."""
+    folder = tmp_path / "read-only"
+    folder.mkdir()
+    if os.geteuid() != 0:
+        folder.chmod(0o555)
+        return folder
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=64k", "tmpfs", str(folder)],
+                          capture_output=True)
+    return folder if done.returncode == 0 else None
+
+
+@pytest.mark.parametrize("where", ["proc", "folder-named-like-an-output", "report-in-proc",
+                                   "read-only"])
 def test_output_paths_are_checked_before_any_work(tmp_path, where):
     spec = small_spec(tmp_path, steps=100000)          # minutes of work if it started
+    if where == "read-only":
+        folder = _read_only_folder(tmp_path)
+        if folder is None:
+            pytest.skip("root without mount: no folder root cannot write in")
+        try:
+            line = one_error_line(run_cli("solve", spec, "--out", str(folder / "out")))
+            assert line.startswith(f"error: --out {folder / 'out'}: cannot create the folder ")
+            line = one_error_line(run_cli("solve", spec, "--report", str(folder / "r.json")))
+            assert line.startswith(f"error: --report {folder / 'r.json'}: cannot write in ")
+        finally:
+            if os.geteuid() == 0:
+                subprocess.run(["umount", str(folder)], check=True)
+        return
     if where == "proc":
         args, words = ["--out", "/proc/trussworkbench-out"], "--out /proc/trussworkbench-out: " \
             "cannot create the folder"
@@ -214,3 +241,53 @@ def test_solve_replaces_its_own_files_and_leaves_a_runs_document_alone(tmp_path)
     assert sorted(p.name for p in out.iterdir()) == ["x-cutlist.csv", "x-nodes.csv",
                                                      "x-report.json", "x.FCStd", "x.step"]
     assert (out / "x.FCStd").read_text() == "old" and (out / "x-report.json").read_text() == "new"
+
+
+def _solve_with_a_closed_pipe(tmp_path, stream, *args):
+    """`solve` whose stdout or stderr is a pipe that nobody reads any more (``| head -1``)."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)                   # the reader has gone before the first write
+    other = subprocess.PIPE
+    process = subprocess.run(["/usr/bin/python3", "-m", "TrussWorkbench", "solve",
+                              small_spec(tmp_path, steps=2), *args],
+                             cwd=os.path.dirname(os.path.dirname(os.path.dirname(__file__))),
+                             stdout=write_end if stream == "stdout" else other,
+                             stderr=write_end if stream == "stderr" else other, timeout=120)
+    os.close(write_end)
+    return process
+
+
+def test_a_closed_stdout_ends_quietly_like_sigpipe(tmp_path):
+    """`demo | head -1` said `error: Broken pipe; choose a writable path` and exit 2 after
+    every file was written.  Now exit 141 (128 + SIGPIPE, what the shell reports for a tool
+    that SIGPIPE stopped) and nothing on stderr; the set is committed whole."""
+    out = tmp_path / "out"
+    done = _solve_with_a_closed_pipe(tmp_path, "stdout", "--quiet", "--out", str(out))
+    assert (done.returncode, done.stderr) == (141, b"")
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        ["small-cutlist.csv", "small-nodes.csv", "small.png", "small-convergence.png",
+         "small-report.json"])
+    done = _solve_with_a_closed_pipe(tmp_path, "stdout", "--quiet")      # the JSON report
+    assert (done.returncode, done.stderr) == (141, b"")
+
+
+def test_a_closed_stderr_stops_the_run_and_leaves_out_as_it_was(tmp_path):
+    """Progress lines into a closed pipe (`solve ... 2>&1 | head -1`): the run stops at the
+    first one, quietly, and --out keeps no staging folder, lock or part of a set."""
+    out = tmp_path / "out"
+    done = _solve_with_a_closed_pipe(tmp_path, "stderr", "--out", str(out))
+    assert (done.returncode, done.stdout) == (141, b"")
+    assert list(out.iterdir()) == []
+
+
+def test_a_broken_pipe_elsewhere_is_still_an_error(tmp_path, monkeypatch, capsys):
+    """Only a closed stdout or stderr is quiet: a BrokenPipeError from anything else (here a
+    solve that raises one, with both streams open) is the one error line and exit 2."""
+    from TrussWorkbench import cli
+    from TrussWorkbench.core import pipeline
+
+    def broken(*args, **kwargs):
+        raise BrokenPipeError(32, "Broken pipe")
+    monkeypatch.setattr(pipeline, "solve_spec", broken)
+    assert cli.main(["solve", small_spec(tmp_path, steps=2), "--quiet"]) == 2
+    assert capsys.readouterr().err == "error: Broken pipe; choose a writable path\n"
