@@ -289,12 +289,10 @@ def _flow(table, where):
         r.fail('flow.refine is only used with flow.method = "two-phase"; remove it')
     refine = r.integer("refine", 4, minimum=2, maximum=16)
     time_step = r.number("time_step", catalog.TIME_STEP, positive=True)
-    if time_step < catalog.MIN_TIME_STEP:   # the TimeStep property's floor: run and solve agree
-        r.fail(f"flow.time_step must be at least {catalog.MIN_TIME_STEP:g}, got {time_step!r}; "
-               "the paper uses 6.25e-3 (it is dimensionless)")
-    if time_step > catalog.MAX_TIME_STEP:
-        r.fail(f"flow.time_step is dimensionless (geometry scaled to unit size) and must be at "
-               f"most {catalog.MAX_TIME_STEP}, got {time_step!r}; the paper uses 6.25e-3")
+    try:
+        catalog.check_time_step(time_step)          # the one limit (run and solve agree)
+    except TrussError as error:
+        r.fail(str(error))
     steps = r.integer("steps", catalog.STEPS, maximum=1_000_000)
     tolerance = r.number("tolerance", 0.0, minimum=0.0, maximum=0.5)
     minimal_surface = r.choice("minimal_surface", MINIMAL_SURFACES.names,

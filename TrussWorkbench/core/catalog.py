@@ -215,7 +215,28 @@ MINIMAL_SURFACES = Choices("flow.minimal_surface", [
 # The solver's defaults where a caller gives none (the spec, make_*, the properties).
 TIME_STEP = 6.25e-3          # dimensionless, the paper's tau
 STEPS = 800
+# The one time-step limit: the spec, the TimeStep property and the solver all call
+# check_time_step.  Below MIN_TIME_STEP M / tau overflows in the linear system; above
+# MAX_TIME_STEP a step of geometry scaled to unit size is a typo (the paper uses 6.25e-3).
 MIN_TIME_STEP, MAX_TIME_STEP = 1e-9, 1.0
+# The TimeStep property takes values up to this, beyond MAX_TIME_STEP, so that a typo is
+# refused by check_time_step with its message instead of being clamped silently.
+TIME_STEP_PROPERTY_MAX = 1e3
+
+
+def check_time_step(value, key="flow.time_step", error=TrussError):
+    """``value`` when it is a time step the solver takes, else ``error`` with one line naming
+    ``key`` (the spec's key, or an object's property) and the limit."""
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise error(f"{key} {value!r} must be a positive number; the paper uses 6.25e-3 (it "
+                    "is dimensionless)")
+    if value < MIN_TIME_STEP:
+        raise error(f"{key} {value!r} must be at least {MIN_TIME_STEP:g}; the paper uses "
+                    "6.25e-3 (it is dimensionless)")
+    if value > MAX_TIME_STEP:
+        raise error(f"{key} {value:g} is dimensionless (geometry scaled to unit size) and must "
+                    f"be at most {MAX_TIME_STEP:g}; the paper uses 6.25e-3")
+    return value
 
 
 # ------------------------------------------------------------------------------ the truss

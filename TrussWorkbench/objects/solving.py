@@ -15,7 +15,7 @@ import FreeCAD
 
 from .. import geometry
 from ..core import catalog
-from ..core.catalog import MAX_TIME_STEP, MODES, QT_TRANSLATE_NOOP
+from ..core.catalog import MODES, QT_TRANSLATE_NOOP, check_time_step
 from ..core.errors import SolveCancelled, TrussError
 from ..core.mesh.operators import total_area
 from ..core.results.metrics import family_statistics, member_lengths
@@ -101,7 +101,8 @@ def solver_properties(defaults):
         Prop("App::PropertyFloatConstraint", "TimeStep", "Solver",
              QT_TRANSLATE_NOOP("App::Property", "Time step tau (dimensionless: geometry scaled to "
                                                 "unit size)"),
-             (float(defaults.get("TimeStep", catalog.TIME_STEP)), catalog.MIN_TIME_STEP, 1e3,
+             (float(defaults.get("TimeStep", catalog.TIME_STEP)), catalog.MIN_TIME_STEP,
+              catalog.TIME_STEP_PROPERTY_MAX,
               1e-3)),
         Prop("App::PropertyIntegerConstraint", "Steps", "Solver",
              QT_TRANSLATE_NOOP("App::Property", "Time steps at most (Newton iterations for mode "
@@ -168,11 +169,7 @@ def result_properties():
 
 def settings_of(obj, model):
     mode = obj.Mode
-    if float(obj.TimeStep) > MAX_TIME_STEP:
-        # the spec's limit: the property itself would take up to 1000
-        raise TrussError(f"{obj.Label}: TimeStep {float(obj.TimeStep):g} is dimensionless "
-                         f"(geometry scaled to unit size) and must be at most {MAX_TIME_STEP:g}; "
-                         "the paper uses 6.25e-3")
+    check_time_step(float(obj.TimeStep), f"{obj.Label}: TimeStep")   # the spec's limit
     row = MODES[mode]
     if row.curves and not float(obj.Omega) > 0:
         # the spec refuses omega <= 0 too: with omega 0 nothing is redistributed, silently

@@ -96,3 +96,27 @@ def test_every_spec_choice_is_a_catalog_name():
         assert spec_of(truss={"profile": profile}).truss.profile == profile
     with pytest.raises(SpecError, match="truss.profile must be one of tube, rod"):
         spec_of(truss={"profile": "I-beam"})
+
+
+@pytest.mark.parametrize("value, words", [
+    (5e-324, "5e-324 must be at least 1e-09"),
+    (1.5, "1.5 is dimensionless (geometry scaled to unit size) and must be at most 1;"),
+])
+def test_one_time_step_limit_for_the_spec_and_the_solver(value, words):
+    """The spec and the solver refuse a time step with the same line (catalog.check_time_step);
+    the TimeStep property's range reaches beyond the limit so that a typo meets that line
+    instead of a silent clamp (checked with FreeCAD in tests/freecad/test_bad_input_objects)."""
+    from TrussWorkbench.core.errors import SolverError
+    from TrussWorkbench.core.solvers.flow import FlowSettings, _check_settings
+    sides = [{"x": x, "y": y, "z": z, "range": [0, 1]} for x, y, z in SQUARE]
+    data = {"boundary": {"sides": sides}, "mesh": {"divisions": [3, 2]},
+            "flow": {"time_step": value}}
+    with pytest.raises(SpecError) as spec_error:
+        parse_spec(data, "t.toml")
+    with pytest.raises(SolverError) as solver_error:
+        _check_settings(FlowSettings(time_step=value), None)
+    assert f"flow.time_step {words}" in str(spec_error.value)
+    assert str(solver_error.value) in str(spec_error.value)
+    assert catalog.check_time_step(catalog.MAX_TIME_STEP) == 1.0
+    assert catalog.MIN_TIME_STEP < catalog.TIME_STEP < catalog.MAX_TIME_STEP \
+        < catalog.TIME_STEP_PROPERTY_MAX

@@ -190,7 +190,7 @@ def test_missing_file():
     ("group_tolerance = 0.0005", "group_tolerance = 0", "truss.group_tolerance must be positive"),
     ("time_step = 6.25e-3", "time_step = 0", "flow.time_step must be positive"),
     ("time_step = 6.25e-3", "time_step = -1e-3", "flow.time_step must be positive"),
-    ("time_step = 6.25e-3", "time_step = 2.5", "flow.time_step is dimensionless"),
+    ("time_step = 6.25e-3", "time_step = 2.5", "flow.time_step 2.5 is dimensionless"),
     ("time_step = 6.25e-3", "time_step = nan", "flow.time_step must be a finite number"),
     ("steps = 40", "steps = 0", "flow.steps must be an integer >= 1, got 0"),
     ("steps = 40", "steps = -5", "flow.steps must be an integer >= 1"),

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from ..catalog import MODELS, MODES, STEPS, TIME_STEP, curve_modes
+from ..catalog import MODELS, MODES, STEPS, TIME_STEP, check_time_step, curve_modes
 from ..errors import NetworkError, SolveCancelled, SolverError
 from .linsolve import FreeBlockSystem, spmm
 from ..mesh.surface_mesh import SurfaceMesh
@@ -81,12 +81,7 @@ class FlowResult:
 def _check_settings(s, network):
     MODELS.check(s.model, "flow.model", SolverError)
     mode = MODES.get(s.mode, "redistribution.mode", SolverError)
-    if not (s.time_step > 0 and math.isfinite(s.time_step)):
-        raise SolverError(f"flow.time_step {s.time_step} must be a positive number")
-    if not math.isfinite(1e3 / s.time_step):
-        # M / tau overflows in the linear system (and tau / k in the sub-steps)
-        raise SolverError(f"flow.time_step {s.time_step:g} is too small to compute with; use "
-                          "a time step like the paper's 6.25e-3 (it is dimensionless)")
+    check_time_step(s.time_step, "flow.time_step", SolverError)
     if int(s.steps) < 0:
         raise SolverError(f"flow.steps {s.steps} must be zero or more")
     if mode.curves:
