@@ -14,8 +14,7 @@ import numpy as np
 from .catalog import MODES
 from .errors import SolverError, SpecError, TrussError
 from .layouts.bezier import bezier_patch
-from .layouts.boundary import (DISK_SIDES, Side, chain_rings, chain_sides, formula_side,
-                               polyline_side)
+from .layouts.boundary import chained_boundary, formula_side, polyline_side
 from .layouts.layout import layout_patch, resolve_divisions, size_divisions
 from .layouts.limits import check_problem_size
 from .layouts.network import network_from_patch
@@ -77,38 +76,12 @@ def build_sides(boundary):
             sides.append(polyline_side(np.array(side.points, dtype=np.float64), name=side.name))
         else:
             sides.append(formula_side(side.x, side.y, side.z, side.range, name=side.name))
-    if boundary.topology == "annulus":
-        return chain_rings(sides) if boundary.tolerance is None else \
-            [snapped(side, side.start, side.start)
-             for side in chain_rings(sides, tolerance=boundary.tolerance)]
-    if getattr(boundary, "split", None):        # one closed curve (core/mesh/loops.py)
+    one_loop = False
+    if boundary.topology != "annulus" and getattr(boundary, "split", None):
+        # one closed curve cut into sides, or kept whole (core/mesh/loops.py)
         sides = split_closed_side(sides[0], boundary.split)
-        if len(sides) == 1:
-            return sides
-    if boundary.tolerance is None:
-        return chain_sides(sides, count=DISK_SIDES)
-    return snap_loop(chain_sides(sides, tolerance=boundary.tolerance, count=DISK_SIDES))
-
-
-def snap_loop(sides):
-    """Close the gaps (within the spec's tolerance) of a chained loop: each joint moves to the
-    midpoint of the two ends, each side blended linearly in its parameter towards its new ends,
-    so that the patch makers' exact chaining accepts the loop."""
-    joints = [0.5 * (sides[k - 1].end + sides[k].start) for k in range(len(sides))]
-    return [snapped(side, joints[k], joints[(k + 1) % len(sides)])
-            for k, side in enumerate(sides)]
-
-
-def snapped(side, start, end):
-    shift0, shift1 = start - side.start, end - side.end
-    if not (shift0.any() or shift1.any()):
-        return side
-    t0, t1, evaluate = side.t0, side.t1, side.evaluate
-
-    def function(t):
-        w = ((np.asarray(t, dtype=np.float64) - t0) / (t1 - t0))[:, None]
-        return evaluate(t) + (1.0 - w) * shift0 + w * shift1
-    return Side(function, t0, t1, name=side.name)
+        one_loop = len(sides) == 1
+    return chained_boundary(sides, boundary.topology, boundary.tolerance, one_loop=one_loop)
 
 
 def make_patch(sides, topology, pattern, divisions, initial, spacing=None, lattice=None):

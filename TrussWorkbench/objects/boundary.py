@@ -18,13 +18,12 @@ the same core ``Side`` objects bit for bit, before and after a save: see ``bound
 import numpy as np
 
 from .. import geometry
-from ..core.layouts.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chain_rings, chain_sides,
-                             formula_side, polyline_side)
+from ..core.layouts.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chained_boundary,
+                                     formula_side, polyline_side)
 from ..core.catalog import QT_TRANSLATE_NOOP, TOPOLOGIES
 from ..core.errors import BoundaryError
 from ..core.mesh.loops import (ONE_LOOP, check_encloses_area, is_smooth_cut, loop_corners,
                                split_loop)
-from ..core.pipeline import snapped, snap_loop
 from .base import RESULTS, BaseProxy, Prop
 
 TYPE = "TrussBoundary"
@@ -106,7 +105,7 @@ class Boundary(BaseProxy):
         tolerance = _tolerance(obj)
         if obj.Topology == "annulus":
             _refuse_loop_settings(obj)
-            chained = chain_rings(sides, tolerance=tolerance)
+            chained = chained_boundary(sides, "annulus", tolerance, snap=False)
         else:
             chained = _chained_disk(obj, sides, tolerance)
             if obj.Reversed:
@@ -160,23 +159,32 @@ def boundary_sides(obj):
     # does (joints at the midpoints) so that the patch makers' exact chaining holds and `run`
     # and `solve` see the same sides; without one the core's default tolerance applies.
     tolerance = _tolerance(obj)
-    if obj.Topology == "annulus":
-        rings = chain_rings(sides, tolerance=tolerance)
-        return rings if tolerance is None else [snapped(s, s.start, s.start) for s in rings]
-    loop = _chained_disk(obj, sides, tolerance)
-    return loop if tolerance is None or len(loop) == 1 else snap_loop(loop)
+    if obj.Topology != "annulus":
+        _check_one_loop(obj, sides)
+    return chained_boundary(sides, obj.Topology, tolerance, one_loop=_one_loop_side(obj, sides))
 
 
 def _chained_disk(obj, sides, tolerance):
-    """The disk's sides chained into one loop, or the one closed side of Sides = 1."""
-    if len(sides) == 1 and int(getattr(obj, "Sides", 0)) == ONE_LOOP:
-        if not sides[0].closed:
-            raise BoundaryError(f"{obj.Label}: Sides = 1 uses one closed curve as one loop, but "
-                                f"{sides[0].name} is open; close it or set Sides to 3 to 8")
-        check_encloses_area(np.asarray(sides[0]._points, dtype=np.float64)[:-1],
-                            f"{obj.Label}: {sides[0].name}")
-        return sides
-    return chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
+    """The disk's sides chained into one loop (not snapped: the stored polylines stay as
+    sampled), or the one closed side of Sides = 1."""
+    _check_one_loop(obj, sides)
+    return chained_boundary(sides, "disk", tolerance, one_loop=_one_loop_side(obj, sides),
+                            snap=False)
+
+
+def _one_loop_side(obj, sides):
+    return len(sides) == 1 and int(getattr(obj, "Sides", 0)) == ONE_LOOP
+
+
+def _check_one_loop(obj, sides):
+    """Sides = 1 keeps one closed curve whole: refuse an open one or one of no area."""
+    if not _one_loop_side(obj, sides):
+        return
+    if not sides[0].closed:
+        raise BoundaryError(f"{obj.Label}: Sides = 1 uses one closed curve as one loop, but "
+                            f"{sides[0].name} is open; close it or set Sides to 3 to 8")
+    check_encloses_area(np.asarray(sides[0]._points, dtype=np.float64)[:-1],
+                        f"{obj.Label}: {sides[0].name}")
 
 
 def reversed_loop(loop):

@@ -344,6 +344,47 @@ def chain_rings(sides, tolerance=None):
     return ordered
 
 
+
+def chained_boundary(sides, topology, tolerance=None, one_loop=False, snap=True):
+    """The sides of a boundary as a patch takes them: a disk's loop chained (any order and
+    direction, 3 to 8 sides), an annulus's two rings paired, or one closed side kept whole
+    (``one_loop``: a spec's ``boundary.split = 1``, a Boundary's ``Sides = 1``).  With a
+    ``tolerance`` the gaps it closes are snapped to their midpoints (``snap``) so that the
+    patch makers' exact chaining holds; without one the core's default (1e-6 of the size)
+    applies and nothing moves.  The one rule both paths use: ``pipeline.build_sides`` (a
+    spec) and ``objects/boundary.boundary_sides`` (a document), so that `run` and `solve`
+    see the same sides."""
+    if topology == "annulus":
+        rings = chain_rings(sides, tolerance=tolerance)
+        return rings if tolerance is None or not snap else \
+            [snapped(ring, ring.start, ring.start) for ring in rings]
+    if one_loop:
+        return list(sides)
+    loop = chain_sides(sides, tolerance=tolerance, count=DISK_SIDES)
+    return loop if tolerance is None or not snap else snap_loop(loop)
+
+
+def snap_loop(sides):
+    """Close the gaps (within the spec's tolerance) of a chained loop: each joint moves to the
+    midpoint of the two ends, each side blended linearly in its parameter towards its new ends,
+    so that the patch makers' exact chaining accepts the loop."""
+    joints = [0.5 * (sides[k - 1].end + sides[k].start) for k in range(len(sides))]
+    return [snapped(side, joints[k], joints[(k + 1) % len(sides)])
+            for k, side in enumerate(sides)]
+
+
+def snapped(side, start, end):
+    """``side`` with its ends moved to ``start`` and ``end``, blended linearly in t."""
+    shift0, shift1 = start - side.start, end - side.end
+    if not (shift0.any() or shift1.any()):
+        return side
+    t0, t1, evaluate = side.t0, side.t1, side.evaluate
+
+    def function(t):
+        w = ((np.asarray(t, dtype=np.float64) - t0) / (t1 - t0))[:, None]
+        return evaluate(t) + (1.0 - w) * shift0 + w * shift1
+    return Side(function, t0, t1, name=side.name)
+
 def _tolerance(sides, tolerance):
     if tolerance is None:
         return RELATIVE_TOLERANCE * _loop_size(sides)
