@@ -17,7 +17,7 @@ from . import make    # first: it makes FreeCAD importable (ensure_freecad) for 
 from . import geometry
 from .core.catalog import MODES, PATTERNS
 from .core.errors import SolveCancelled, SolverError, TrussError
-from .core.pipeline import spec_report
+from .core.pipeline import COUPLED, REMESH, spec_report, spec_route
 from .core.results.report import report_json
 from .freecad_path import ensure_freecad
 from .output_set import OutputSet, spec_inputs, verify_fcstd
@@ -92,7 +92,7 @@ def build_document(doc, spec):
     k = spec.mm_per_unit
     r = spec.redistribution
     length = r.length * k if r.length else None
-    if spec.flow.model == "static":
+    if spec_route(spec) == REMESH:
         source = _surface_source(doc, spec)
         surface = make.make_remesh(
             source, divisions=spec.mesh.divisions, pattern=spec.mesh.pattern,
@@ -184,7 +184,7 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     network = None
     if network_obj is not None:
         network = build_network(network_obj)[1]
-    elif MODES[spec.redistribution.mode].curves and spec.flow.model == "static":
+    elif MODES[spec.redistribution.mode].curves and spec_route(spec) == REMESH:
         patch = build_remesh_patch(surface)[0]
         network = network_from_patch(patch, list(spec.redistribution.families))
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
@@ -196,8 +196,7 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
                         "setback": float(fab.members.setback),
                         "step_bytes": int(written["step"]["bytes"])}})
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
-    report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
-        spec.flow.method == "two-phase" else "none"
+    report["surface"]["reference"] = "none" if spec_route(spec) == COUPLED else "projection"
     if spec.economy is not None:       # the members (cut list) of the moved nodes
         economy = truss.Surface
         report["economy"] = economy_section(economy, k)

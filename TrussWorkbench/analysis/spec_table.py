@@ -65,7 +65,7 @@ def check_before_solve(spec):
     file surface is left to the check after the solve."""
     if spec.analysis is None:
         return
-    if spec.flow.model == "static":
+    if pipeline.spec_route(spec) == pipeline.REMESH:
         if spec.surface.kind != "bezier":
             return
         patch = pipeline.static_patch(spec)[0]

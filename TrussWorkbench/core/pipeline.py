@@ -15,8 +15,7 @@ from .catalog import MODES
 from .errors import SolverError, SpecError, TrussError
 from .layouts.bezier import bezier_patch
 from .layouts.boundary import chained_boundary, formula_side, polyline_side
-from .layouts.layout import layout_patch, resolve_divisions, size_divisions
-from .layouts.limits import check_problem_size
+from .layouts.layout import check_layout_size, layout_patch, resolve_divisions
 from .layouts.network import network_from_patch
 from .layouts.outline_patch import settle_cell_splits
 from .mesh.loops import sharpest_corners, split_closed_side, split_loop
@@ -66,6 +65,27 @@ class Solution:
     @property
     def edges(self):
         return self.patch.mesh.edges
+
+
+# How a solve runs (solve_route): the one answer to what a model and method mean on each path.
+REMESH, TWO_PHASE, COUPLED = "remesh", "two-phase", "coupled"
+
+
+def solve_route(model, method, surface_given):
+    """``REMESH``: the static model onto a given surface (a spec's ``[surface]``, a Remesh
+    object); ``TWO_PHASE``: the two-phase method, or the static model on a boundary (a
+    FormFinding), which has no surface but the minimal surface of the refined flow;
+    ``COUPLED``: flow and redistribution together.  Every route but the coupled one ends by
+    projecting onto a reference surface."""
+    if model == "static":
+        return REMESH if surface_given else TWO_PHASE
+    return TWO_PHASE if method == "two-phase" else COUPLED
+
+
+def spec_route(spec):
+    """solve_route of a spec (a static spec has its ``[surface]``)."""
+    return solve_route(spec.flow.model, spec.flow.method, getattr(spec, "surface", None)
+                       is not None)
 
 
 def build_sides(boundary):
@@ -210,7 +230,8 @@ def solve_spec(spec, progress=None, cancel=None):
     Raises:
         TrussError subclasses for bad input or a failed solve; SolveCancelled.
     """
-    if spec.flow.model == "static":
+    route = spec_route(spec)
+    if route == REMESH:
         patch, reference = static_patch(spec)
         return _solve(spec, patch, reference, progress, cancel)
     sides = build_sides(spec.boundary)
@@ -218,21 +239,20 @@ def solve_spec(spec, progress=None, cancel=None):
     if getattr(spec.mesh, "spacing", None) is not None:
         _check_spacing_size(spec, sides)
     patch = _patch_of(spec, sides, spec.mesh.divisions)
-    if spec.flow.method == "two-phase":
+    if route == TWO_PHASE:
         return _solve_two_phase(spec, sides, patch, progress, cancel)
     return _solve(spec, patch, None, progress, cancel)
 
 
 def _check_spacing_size(spec, sides):
-    """The size limits (core/layouts/limits.py) of a layout set by mesh.spacing, before it is
-    built."""
+    """The size limits of a layout set by mesh.spacing, before it is built (without a spacing
+    the spec checked mesh.divisions when it was read)."""
     mesh, flow = spec.mesh, spec.flow
-    cells = size_divisions(sides, spec.boundary.topology, mesh.pattern, mesh.divisions,
-                           mesh.spacing, getattr(mesh, "lattice", None))
     try:
-        check_problem_size(cells, mesh.pattern, flow.steps,
-                           refine=flow.refine if flow.method == "two-phase" else None,
-                           tolerance=flow.tolerance, spacing=mesh.spacing)
+        check_layout_size(sides, spec.boundary.topology, mesh.pattern, mesh.divisions,
+                          mesh.spacing, getattr(mesh, "lattice", None), flow.steps,
+                          refine=flow.refine if flow.method == "two-phase" else None,
+                          tolerance=flow.tolerance)
     except TrussError as error:
         raise SpecError(str(error)) from None
 
@@ -294,12 +314,32 @@ def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, conv
 
 
 def _check_length(spec, patch, network):
-    if not MODES[spec.redistribution.mode].length:
-        return
-    start = patch
-    if spec.mesh.initial == "origin" and patch.sides:
-        start = _patch_of(spec, patch.sides, spec.mesh.divisions, "coons")
-    check_reachable_length(start, network, spec.redistribution.length, spec.units)
+    def coons_start():
+        if spec.mesh.initial == "origin" and patch.sides:
+            return _patch_of(spec, patch.sides, spec.mesh.divisions, "coons")
+        return patch
+    return prescribed_length(spec.redistribution.mode, spec.redistribution.length, network,
+                             coons_start, spec.units)
+
+
+def prescribed_length(mode, length, network, coons_start, units="", key="redistribution.length",
+                      where=""):
+    """The member length a solve prescribes, checked before it runs: None when the mode
+    prescribes none; else ``length``, which must be positive (``where`` and ``key`` name it:
+    the spec's key, or an object and its property) and reachable on the Coons start
+    (``check_reachable_length``; ``coons_start()`` builds that patch, only when needed).  The
+    one length check of both paths (the pipeline, the FormFinding object).
+
+    Raises:
+        SolverError (no positive length), SpecError (not reachable).
+    """
+    if not MODES[mode].length:
+        return None
+    if not (length is not None and length > 0):
+        raise SolverError(f"{where}mode {mode} needs a positive {key} (the target member "
+                          "length)")
+    check_reachable_length(coons_start(), network, length, units)
+    return length
 
 
 def _solution(spec, patch, network, result, reference, model, progress):
@@ -394,6 +434,7 @@ def _two_phase_progress(progress):
     return phase_router(*(_phase_progress(progress, label, span) for label, span in PHASES))
 
 
-__all__ = ["Solution", "solve_spec", "build_sides", "make_patch", "build_network",
+__all__ = ["Solution", "solve_spec", "prescribed_length", "build_sides", "make_patch", "build_network",
            "flow_settings", "check_reachable_length", "static_patch", "mesh_patch",
-           "spec_report", "solver_settings"]
+           "spec_report", "solver_settings", "solve_route", "spec_route", "REMESH", "TWO_PHASE",
+           "COUPLED"]

@@ -14,12 +14,11 @@ result untouched.
 from ..core.catalog import (METHODS, MINIMAL_SURFACES, MODELS, MODES, QT_TRANSLATE_NOOP,
                             curve_modes)
 from ..core.errors import SolverError
-from ..core.layouts.limits import check_problem_size
 from ..core.layouts.outline_patch import settle_cell_splits
-from ..core.pipeline import check_reachable_length
+from ..core.pipeline import TWO_PHASE, prescribed_length, solve_route
 from .base import BaseProxy, Prop, check_type, require_link
 from .network import TYPE as NETWORK_TYPE, build_network
-from .patch import TYPE as PATCH_TYPE, build_patch, divisions, patch_maker
+from .patch import TYPE as PATCH_TYPE, build_patch, check_size, divisions, patch_maker
 from . import solving
 from .solving import request_cancel, set_progress_handler  # noqa: F401  (the GUI's hooks)
 
@@ -55,22 +54,19 @@ class FormFinding(BaseProxy):
         settings = solving.settings_of(obj, "mean-curvature")
         settings.minimal_surface = str(getattr(obj, "MinimalSurface", MINIMAL_SURFACES.default))
         patch, network = _patch_and_network(obj, patch_obj, settings)
-        two_phase = obj.Method == "two-phase" or obj.Model == "static"
+        # a FormFinding has a boundary, no surface: static means onto the refined flow's
+        two_phase = solve_route(obj.Model, obj.Method, surface_given=False) == TWO_PHASE
         key = solving.patch_fingerprint(patch, network, settings, obj.Model, obj.Method,
                                         int(obj.Refine) if two_phase else 0)
         if solving.up_to_date(obj, key):
             return _summary(obj)      # the stored result's (the Status may say a failed input)
-        if MODES[settings.mode].length:
-            if not settings.length > 0:
-                raise SolverError(f"{obj.Label}: mode {settings.mode} needs a positive Length "
-                                  "(the target member length)")
-            _check_length(obj, patch_obj, patch, network, settings)
+        prescribed_length(settings.mode, settings.length, network,
+                          lambda: _coons_start(patch_obj, patch), "mm", key="Length",
+                          where=f"{obj.Label}: ")
         if two_phase:
-            check_problem_size(divisions(patch_obj), patch_obj.Pattern, settings.steps,
-                               refine=int(obj.Refine), tolerance=settings.tolerance,
-                               keys={"divisions": f"{obj.Label}: {patch_obj.Label} "
-                                     "DivisionsU/DivisionsV", "refine": "Refine",
-                                     "steps": "Steps", "tolerance": "Tolerance"})
+            check_size(patch_obj, settings.steps, refine=int(obj.Refine),
+                       tolerance=settings.tolerance,
+                       keys={"steps": "Steps", "tolerance": "Tolerance"})
             result, reference, extra = _two_phase(obj, patch_obj, patch, network, settings)
             patch = result.patch
         else:
@@ -98,9 +94,8 @@ def _patch_and_network(obj, patch_obj, settings):
     return patch, network
 
 
-def _check_length(obj, patch_obj, patch, network, settings):
-    start = patch if patch_obj.Initial == "coons" else build_patch(patch_obj, initial="coons")
-    check_reachable_length(start, network, settings.length, "mm")
+def _coons_start(patch_obj, patch):
+    return patch if patch_obj.Initial == "coons" else build_patch(patch_obj, initial="coons")
 
 
 def _two_phase(obj, patch_obj, patch, network, settings):

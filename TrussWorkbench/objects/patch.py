@@ -9,9 +9,8 @@ from .. import geometry
 from ..core.catalog import INITIALS, LATTICES, PATTERNS, QT_TRANSLATE_NOOP, patterns_for
 from ..core.errors import MeshError
 from ..core.layouts import patch as makers
-from ..core.layouts.layout import (clipped_layout, layout_patch, resolve_divisions,
-                                   size_divisions, uses_clipped_lattice)
-from ..core.layouts.limits import check_problem_size
+from ..core.layouts.layout import (check_layout_size, clipped_layout, layout_patch,
+                                   resolve_divisions)
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .boundary import TYPE as BOUNDARY_TYPE, boundary_sides
 
@@ -132,11 +131,7 @@ def build_patch(obj, refine=1, initial=None):
             pattern not in clipped:
         raise MeshError(f"{obj.Label}: a disk of {len(sides)} sides takes the "
                         f"{' or '.join(clipped)} lattice; set Pattern to {clipped[0]}")
-    check_problem_size(size_divisions(sides, boundary.Topology, pattern, cells, spacing,
-                                      _lattice(obj)), pattern, 0, refine=refine,
-                       keys={"divisions": f"{obj.Label}: DivisionsU/DivisionsV",
-                             "spacing": f"{obj.Label}: Spacing", "refine": "Refine"},
-                       spacing=spacing)
+    check_size(obj, 0, refine=refine)
     if spacing is None and refine <= 1:
         return makers.MAKERS[pattern](sides, cells, initial)
     if spacing is None:
@@ -144,3 +139,15 @@ def build_patch(obj, refine=1, initial=None):
     return layout_patch(sides, boundary.Topology, pattern,
                         (cells[0] * refine, cells[1] * refine), initial, spacing=spacing,
                         lattice=_lattice(obj))
+
+
+def check_size(obj, steps, refine=1, tolerance=0.0, keys=None):
+    """The core's size check of this Patch's layout (core/layouts/layout.check_layout_size),
+    refined ``refine`` times, with ``steps`` time steps; the properties named in the message."""
+    boundary, sides = _inputs(obj)
+    return check_layout_size(sides, boundary.Topology, obj.Pattern, divisions(obj),
+                             _spacing(obj),
+                             _lattice(obj), steps, refine=refine, tolerance=tolerance,
+                             keys={"divisions": f"{obj.Label}: DivisionsU/DivisionsV",
+                                   "spacing": f"{obj.Label}: Spacing", "refine": "Refine",
+                                   **(keys or {})})

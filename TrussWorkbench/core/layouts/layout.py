@@ -19,6 +19,7 @@ import numpy as np
 from ..catalog import PATTERNS
 from ..errors import MeshError
 from . import patch as makers
+from .limits import check_problem_size
 from .loop_patch import loop_patch
 from .outline_patch import outline_patch
 
@@ -117,6 +118,17 @@ def size_divisions(sides, topology, pattern, divisions, spacing=None, lattice=No
                              for side in sides])
     extents = np.sort(np.ptp(points, axis=0))[::-1][:2]
     return tuple(int(min(np.ceil(e / _positive_spacing(spacing)), 10 ** 9)) for e in extents)
+
+
+def check_layout_size(sides, topology, pattern, divisions, spacing=None, lattice=None, steps=0,
+                      refine=None, tolerance=0.0, keys=None):
+    """The size limits (core/layouts/limits.py) of a layout before it is built: the cells
+    ``size_divisions`` gives (a clipped lattice's upper bound), refined ``refine`` times for a
+    two-phase flow.  The one size check of a boundary's patch for both paths (the pipeline with
+    the spec's keys, the Patch and FormFinding objects with their property names)."""
+    cells = size_divisions(sides, topology, pattern, divisions, spacing, lattice)
+    return check_problem_size(cells, pattern, steps, refine=refine, tolerance=tolerance,
+                              keys=keys, spacing=spacing)
 
 
 def layout_patch(sides, topology, pattern, divisions, initial, spacing=None, lattice=None):
