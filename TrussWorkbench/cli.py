@@ -24,7 +24,7 @@ from .core import pipeline
 from .core.errors import SolveCancelled, TrussError
 from .core.results.report import report_json
 from .economy import step as economy_step
-from .fabrication.members import Profile, fabricate
+from .fabrication.members import fabricate_truss
 from .freecad_path import ensure_freecad
 from .output_set import OutputSet, check_target, probe_writable, spec_inputs, write_text_atomic
 from .spec import load_spec
@@ -181,27 +181,22 @@ def _analysis_of(solution):
     """The structural check of a core solve; its section goes into the report."""
     spec = solution.spec
     result = analysis_outputs.check_spec_truss(spec, solution.V, solution.edges, solution.F)
-    solution.report["analysis"] = analysis_outputs.report_section(result, spec.mm_per_unit)
-    solution.report["warnings"] += result.warnings
+    analysis_outputs.add_analysis(solution.report, result, spec.mm_per_unit)
     return result
 
 
 def write_core_outputs(solution, out):
     """Cut list, node schedule, structure picture and convergence plot of a core solve, in the
     spec's units (the FreeCAD-free part of what `run` writes)."""
-    from .fabrication.outputs import write_outputs    # matplotlib: only when files are written
+    # matplotlib: only when files are written
+    from .fabrication.outputs import files_written, write_outputs
     truss = solution.spec.truss
-    profile = Profile(kind=truss.profile, diameter=truss.diameter,
-                      wall=truss.wall if truss.profile == "tube" else 0.0)
-    fab = fabricate(solution.V, solution.edges, profile, truss.node_diameter,
-                    truss.group_tolerance)
+    fab = fabricate_truss(solution.V, solution.edges, truss.profile, truss.diameter,
+                          truss.wall, truss.node_diameter, truss.group_tolerance)
     os.makedirs(out, exist_ok=True)
     written = write_outputs(fab, out, solution.spec.name, history=solution.result.history,
                             step=False)
-    labels = {"cutlist": "cutlist", "nodes": "nodes", "png": "picture",
-              "convergence": "convergence"}
-    return {labels[key]: os.path.abspath(path) for key, path in written.items()
-            if key in labels and path}
+    return {label: os.path.abspath(path) for label, path in files_written(written).items()}
 
 
 def cmd_run(args):

@@ -21,11 +21,11 @@ from .core.pipeline import COUPLED, REMESH, spec_report, spec_route
 from .core.results.report import report_json
 from .freecad_path import ensure_freecad
 from .output_set import OutputSet, spec_inputs, verify_fcstd
-from .analysis.outputs import report_section, write_analysis_files
+from .analysis.outputs import add_analysis, write_analysis_files
 from .core.layouts.network import network_from_patch
 from .core.mesh.surface_mesh import SurfaceMesh
-from .economy.step import with_moved_nodes
-from .fabrication.outputs import write_outputs
+from .economy.step import add_economy
+from .fabrication.outputs import files_written, write_outputs
 from .objects import solving
 from .objects.economy import report_section as economy_section
 from .objects.network import build_network
@@ -177,9 +177,7 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     fab = fabrication_of(truss).scaled(1.0 / k)
     history = _merged_history(histories)
     written = write_outputs(fab, out, spec.name, history=history, step=True, scale=k)
-    files.update({label: outputs.final(label) for label in ("step", "cutlist", "nodes", "picture")})
-    if written["convergence"]:
-        files["convergence"] = outputs.final("convergence")
+    files.update({label: outputs.final(label) for label in files_written(written)})
     V_mm, F = vertices_and_faces(surface)
     network = None
     if network_obj is not None:
@@ -199,18 +197,17 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     report["surface"]["reference"] = "none" if spec_route(spec) == COUPLED else "projection"
     if spec.economy is not None:       # the members (cut list) of the moved nodes
         economy = truss.Surface
-        report["economy"] = economy_section(economy, k)
-        if "; warning: " in economy.Status:
-            report["warnings"].append(economy.Status.split("; warning: ", 1)[1])
-        with_moved_nodes(report, vertices_and_faces(economy)[0] / k, mesh.edges, network,
-                         spec.redistribution.mode, spec.redistribution.length,
-                         spec.truss.group_tolerance)
+        warning = economy.Status.split("; warning: ", 1)[1] if "; warning: " in \
+            economy.Status else None
+        add_economy(report, economy_section(economy, k), warning,
+                    vertices_and_faces(economy)[0] / k, mesh.edges, network,
+                    spec.redistribution.mode, spec.redistribution.length,
+                    spec.truss.group_tolerance)
     check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
                   == "TrussStructuralCheck"), None)
     if check is not None:
         result = check_of(check)            # the object's own inputs: the numbers it shows
-        report["analysis"] = report_section(result, k)
-        report["warnings"] += result.warnings
+        add_analysis(report, result, k)
         write_analysis_files(result, fab.nodes.V, out, spec.name, k)
         files.update({label: outputs.final(label) for label in ("analysis", "analysis_picture")})
     files["report"] = outputs.final("report")

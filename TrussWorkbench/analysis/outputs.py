@@ -23,13 +23,30 @@ BAND_NAMES = ("utilisation < 0.1", "0.1 - 0.25", "0.25 - 0.5", "0.5 - 0.8", "0.8
               "over 1.0")
 
 
+def check_truss(V, E, F, profile, diameter, wall, settings, name, cancel=None, progress=None):
+    """The structural check of a truss given as its inputs (lengths in mm: V (n, 3), the
+    profile's diameter and wall), the one both paths run: ``check_spec_truss`` for `solve`, the
+    StructuralCheck object for `run` and the GUI."""
+    section = section_of_profile(profile, float(diameter), float(wall or 0.0))
+    return structural_check(np.asarray(V, dtype=np.float64), E, F, section, settings,
+                            name=name, cancel=cancel, progress=progress)
+
+
 def check_spec_truss(spec, V, E, F, cancel=None):
     """The structural check of a spec's truss: V (n, 3) in the spec's units, E, F."""
     k = spec.mm_per_unit
     truss = spec.truss
-    section = section_of_profile(truss.profile, truss.diameter * k, (truss.wall or 0.0) * k)
-    return structural_check(np.asarray(V, dtype=np.float64) * k, E, F, section, spec.analysis,
-                            name=spec.name, cancel=cancel)
+    return check_truss(np.asarray(V, dtype=np.float64) * k, E, F, truss.profile,
+                       truss.diameter * k, (truss.wall or 0.0) * k, spec.analysis, spec.name,
+                       cancel=cancel)
+
+
+def add_analysis(report, result, mm_per_unit=1.0):
+    """The report with the check's ``analysis`` section and warnings (both paths).  Changes
+    ``report`` in place."""
+    report["analysis"] = report_section(result, mm_per_unit)
+    report["warnings"] += result.warnings
+    return report
 
 
 def write_analysis_files(result, V, folder, name, mm_per_unit=1.0):

@@ -73,6 +73,31 @@ def with_moved_nodes(report, V, edges, network, mode, target, group_tolerance):
     return report
 
 
+def economy_step(V, F, edges, settings, patch, network, mode, progress=None, cancel=None,
+                 units=""):
+    """The economy step of a form-found truss, the one both paths run (``economise_solution``
+    for `solve`, the Economy object for `run` and the GUI).
+
+    Returns:
+        (EconomySolver, EconomyResult, warning: str or None when a number of groups asked for
+        was not met).
+    """
+    solver = solver_for(V, F, edges, settings, patch, network, mode)
+    result = solver.run(progress=progress, cancel=cancel)
+    return solver, result, outcome_warning(result, settings.tolerance,
+                                           settings.max_shape_change, units)
+
+
+def add_economy(report, section, warning, V, edges, network, mode, target, group_tolerance):
+    """The report of a form finding with the economy step's ``section``, its ``warning`` (or
+    None) and the moved nodes V (``with_moved_nodes``): the one report of the step for both
+    paths.  Changes ``report`` in place."""
+    report["economy"] = dict(section)
+    if warning:
+        report["warnings"].append(warning)
+    return with_moved_nodes(report, V, edges, network, mode, target, group_tolerance)
+
+
 def economise_solution(solution, progress=None, cancel=None):
     """The solution with its nodes moved by the economy step of ``solution.spec.economy``.
 
@@ -82,22 +107,17 @@ def economise_solution(solution, progress=None, cancel=None):
     """
     spec = solution.spec
     settings = spec.economy.settings()
-    solver = solver_for(solution.V, solution.F, solution.edges, settings, solution.patch,
-                        solution.network, spec.redistribution.mode)
-    result = solver.run(progress=progress, cancel=cancel)
-    report = copy.deepcopy(solution.report)
-    report["economy"] = result.report()
+    solver, result, warning = economy_step(
+        solution.V, solution.F, solution.edges, settings, solution.patch, solution.network,
+        spec.redistribution.mode, progress=progress, cancel=cancel, units=spec.units)
+    section = result.report()
     if solution.reference is not None:
-        report["economy"]["max_distance_to_reference"] = float(
+        section["max_distance_to_reference"] = float(
             solution.reference.project(result.V[solver.measured])[2].max()) \
             if solver.measured.any() else 0.0
-    message = outcome_warning(result, settings.tolerance, settings.max_shape_change,
-                              spec.units)
-    if message:
-        report["warnings"].append(message)
-    with_moved_nodes(report, result.V, solution.edges, solution.network,
-                     spec.redistribution.mode, spec.redistribution.length,
-                     spec.truss.group_tolerance)
+    report = add_economy(copy.deepcopy(solution.report), section, warning, result.V,
+                         solution.edges, solution.network, spec.redistribution.mode,
+                         spec.redistribution.length, spec.truss.group_tolerance)
     moved = dataclasses.replace(solution.result, V=result.V)
     return dataclasses.replace(solution, result=moved, report=report), result
 

@@ -269,3 +269,12 @@ def fabricate(V, E, profile, node_diameter, tolerance):
     return Fabrication(profile=profile, node_diameter=float(node_diameter),
                        tolerance=float(tolerance), members=members, nodes=node_table(V, E),
                        groups=groups, group_of_member=group_index(groups, len(members.ids)))
+
+
+def fabricate_truss(V, E, profile, diameter, wall, node_diameter, group_tolerance):
+    """``fabricate`` of a truss given as its inputs (a spec's [truss] or a Truss object's
+    properties, lengths in one unit): a rod has no wall.  The one fabrication of both paths
+    (`solve --out` and the Truss object, whose tables `run` writes)."""
+    section = Profile(kind=profile, diameter=float(diameter),
+                      wall=float(wall or 0.0) if profile == "tube" else 0.0)
+    return fabricate(V, E, section, float(node_diameter), float(group_tolerance))

@@ -49,3 +49,15 @@ def write_outputs(fab, folder, name, history=None, step=True, scale=1.0, title="
         from .step_export import export_step    # Part, Import: heavy, only with STEP
         written["step"] = export_step(fab, paths["step"], name=name, scale=scale)
     return written
+
+
+# The output set's label (output_set.set_names) of each file write_outputs writes.
+SET_LABELS = {"cutlist": "cutlist", "nodes": "nodes", "png": "picture",
+              "convergence": "convergence", "step": "step"}
+
+
+def files_written(written):
+    """{output-set label: path} of the files ``write_outputs`` wrote (its dict): the one
+    mapping of `solve --out` and `run`."""
+    return {SET_LABELS[key]: value["path"] if isinstance(value, dict) else value
+            for key, value in written.items() if key in SET_LABELS and value}

@@ -18,7 +18,7 @@ from ..core.errors import TrussError
 from ..core.layouts.network import network_from_patch
 from ..core.mesh.surface_mesh import SurfaceMesh
 from ..economy.optimise import EconomySettings
-from ..economy.step import outcome_warning, solver_for
+from ..economy.step import economy_step
 from . import solving
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .network import build_network
@@ -83,17 +83,16 @@ class Economy(BaseProxy):
             return obj.Status
         patch, network = patch_and_network(source)
         edges = SurfaceMesh(V, F, name=source.Label).edges
-        solver = solver_for(V, F, edges, settings, patch, network, source.Mode)
         step, cancel = solving.hooks(obj, "economy")
-        result = solving.cancellable(lambda: solver.run(
+        _, result, warning = solving.cancellable(lambda: economy_step(
+            V, F, edges, settings, patch, network, source.Mode,
             progress=lambda fraction, message: step(int(1000 * fraction), 1000),
-            cancel=cancel))
+            cancel=cancel, units="mm"))
         write_results(obj, result, F, key)
         status = (f"OK: {result.groups_before} -> {result.groups_after} groups within +-"
                   f"{settings.tolerance:g} mm, members within {result.max_member_deviation:.3g}"
                   f" mm, nodes within {result.max_node_distance:.3g} mm of the surface, "
                   f"{result.seconds:.2f} s")
-        warning = outcome_warning(result, settings.tolerance, settings.max_shape_change, "mm")
         return f"{status}; warning: {warning}" if warning else status
 
 

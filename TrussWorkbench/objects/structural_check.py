@@ -9,7 +9,7 @@ Units: lengths mm (FreeCAD's), forces kN, stresses MPa.
 
 import numpy as np
 
-from ..analysis.check import AnalysisSettings, structural_check
+from ..analysis.check import AnalysisSettings
 from ..analysis.materials import MATERIAL_NAMES
 from ..core.catalog import JOINTS, QT_TRANSLATE_NOOP, SOLVERS, SUPPORTS
 from ..core.errors import TrussError
@@ -17,7 +17,7 @@ from ..core.mesh.surface_mesh import SurfaceMesh
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .solving import cancellable, hooks, report_progress, vertices_and_faces
 from .. import geometry
-from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows
+from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows, check_truss
 from ..analysis.sections import section_of_profile
 from ..fabrication.schedules import write_cells
 
@@ -162,14 +162,15 @@ def check_of(obj, cancel=None):
     """The CheckResult of the object's inputs (what execute shows; `run` writes its files)."""
     if obj.LoadFactor <= 0:
         raise TrussError(f"{obj.Label}: LoadFactor must be positive")
-    V, E, F, section = truss_geometry(obj)
+    truss = check_type(obj, require_link(obj, "Truss", "Truss"), (TRUSS_TYPE,), "Truss")
+    V, E, F, _ = truss_geometry(obj)
     cancel = cancel or hooks(obj, "structural check")[1]    # the GUI's Cancel stops ccx
 
     def progress(fraction, message):                         # the GUI's progress dialog
         report_progress(obj, fraction, message)
-    return cancellable(lambda: structural_check(V, E, F, section, settings_of(obj),
-                                                 name=obj.Label, cancel=cancel,
-                                                 progress=progress))
+    return cancellable(lambda: check_truss(V, E, F, truss.Profile, truss.Diameter.Value,
+                                           truss.Wall.Value, settings_of(obj), obj.Label,
+                                           cancel=cancel, progress=progress))
 
 
 def nodes_at(obj, points):
