@@ -302,7 +302,7 @@ def export_cutlist(truss, path, decimals=6):
 def _check_length(caller, mode, length):
     """A mode that prescribes the member length needs one (an unknown mode is left to
     set_inputs, which names the modes)."""
-    if mode in catalog.MODES and catalog.MODES[mode].length and not length:
+    if mode in catalog.MODES and catalog.MODES[mode].takes_length and not length:
         raise TrussError(f"{caller}: mode {mode} needs length= (the target member length "
                          "in mm)")
 

@@ -186,9 +186,11 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
         patch = build_remesh_patch(surface)[0]
         network = network_from_patch(patch, list(spec.redistribution.families))
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
+    target = _target(spec, surface)
     report = spec_report(
         spec, mesh.V, mesh, network, model=spec.flow.model, steps=surface.StepsTaken,
         seconds=surface.Seconds, warnings=surface.Warnings, converged=surface.Converged,
+        target=target,
         more={"truss": {"members": int(truss.MemberCount), "nodes": int(truss.NodeCount),
                         "groups": int(truss.GroupCount), "profile": spec.truss.profile,
                         "setback": float(fab.members.setback),
@@ -201,8 +203,7 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
             economy.Status else None
         add_economy(report, economy_section(economy, k), warning,
                     vertices_and_faces(economy)[0] / k, mesh.edges, network,
-                    spec.redistribution.mode, spec.redistribution.length,
-                    spec.truss.group_tolerance)
+                    spec.redistribution.mode, target, spec.truss.group_tolerance)
     check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
                   == "TrussStructuralCheck"), None)
     if check is not None:
@@ -217,6 +218,17 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     files = outputs.commit()
     files["_report"] = report
     return files
+
+
+def _target(spec, surface):
+    """The prescribed length in the spec's units: the spec's own when it gives one (exact, as
+    `solve` reports it), else the one the solver object resolved from the start."""
+    row = MODES[spec.redistribution.mode]
+    if not row.length:
+        return None
+    if row.takes_length:
+        return spec.redistribution.length
+    return float(surface.TargetLength.Value) / spec.mm_per_unit
 
 
 def check_keywords(settings):

@@ -403,10 +403,10 @@ def _redistribution(table, where, pattern):
                 r.fail(f'redistribution.{key} is not used with mode = "{mode}"; remove it or '
                        f'set mode = {curve_modes()}')
     omega = r.number("omega", None, positive=True, required=row.curves)
-    if row.length:
+    if row.takes_length:
         length = r.number("length", None, positive=True, required=True)
     elif r.has("length"):
-        length_modes = " or ".join(f'"{name}"' for name in MODES.where(length=True))
+        length_modes = " or ".join(f'"{name}"' for name in MODES.where(takes_length=True))
         r.fail(f'redistribution.length is only used with mode = {length_modes} (mode is '
                f'"{mode}"); remove it')
     else:

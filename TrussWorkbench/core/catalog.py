@@ -76,6 +76,15 @@ class Mode(Choice):
     curves: bool = True
     length: bool = False
     goal: str = "equal segments on every curve"
+    # callable(V (n, 3) of the Coons start, CurveNetwork) -> the prescribed length, for a mode
+    # whose target comes from the start geometry (core/pipeline.prescribed_length calls it for
+    # both paths); None: the length is given (redistribution.length, a Length property).
+    start_target: object = None
+
+    @property
+    def takes_length(self):
+        """The mode prescribes a length that the user gives (not one the start sets)."""
+        return self.length and self.start_target is None
 
     def target(self, length):
         """The prescribed length when the mode takes one, else None."""

@@ -45,6 +45,8 @@ class Solution:
         report: the report dict (DESIGN.md section 5).
         reference: the ReferenceSurface of a static or two-phase run, else None.
         phases: FlowResults of earlier phases (two-phase: the refined flow).
+        target: the member length prescribed (prescribed_length: given, or from the start),
+            or None when the mode prescribes none.
     """
     spec: object
     patch: object
@@ -53,6 +55,7 @@ class Solution:
     report: dict
     reference: object = None
     phases: list = field(default_factory=list)
+    target: float = None
 
     @property
     def V(self):
@@ -141,12 +144,14 @@ def build_network(patch, redistribution):
     return network_from_patch(patch, list(redistribution.families))
 
 
-def flow_settings(spec, model=None, mode=None):
-    """FlowSettings from the spec's [flow] and [redistribution] tables."""
+def flow_settings(spec, model=None, mode=None, length=None):
+    """FlowSettings from the spec's [flow] and [redistribution] tables (``length``: the
+    prescribed length when it was resolved, prescribed_length; else the spec's)."""
     r = spec.redistribution
     return solver_settings(model or spec.flow.model, spec.flow.time_step, spec.flow.steps,
                            spec.flow.tolerance, r.mode if mode is None else mode, r.omega,
-                           r.length, getattr(spec.flow, "minimal_surface", "newton"))
+                           r.length if length is None else length,
+                           getattr(spec.flow, "minimal_surface", "newton"))
 
 
 def solver_settings(model, time_step, steps, tolerance, mode, omega, length,
@@ -259,27 +264,28 @@ def _check_spacing_size(spec, sides):
 
 def _solve(spec, patch, reference, progress, cancel):
     network = build_network(patch, spec.redistribution)
-    _check_length(spec, patch, network)
-    settings = flow_settings(spec)
+    target = _check_length(spec, patch, network)
+    settings = flow_settings(spec, length=target)
     solver = form_finding_solver(patch, network, settings, reference=reference)
     result = solver.run(progress=_phase_progress(progress, "remesh" if reference else "flow"),
                         cancel=cancel)
-    return _solution(spec, patch, network, result, reference, settings.model, progress)
+    return _solution(spec, patch, network, result, reference, settings.model, progress, target)
 
 
 def _solve_two_phase(spec, sides, patch, progress, cancel):
     """Minimal surface on the patch refined ``flow.refine`` times, then the truss patch
     remeshed statically onto it (core/solvers/two_phase.py; DESIGN.md section 4)."""
     network = build_network(patch, spec.redistribution)
-    _check_length(spec, patch, network)
+    target = _check_length(spec, patch, network)
 
     def maker(divisions):
         return _patch_of(spec, sides, divisions)
     result = two_phase_form_finding(maker, spec.mesh.divisions, spec.flow.refine,
-                                    list(spec.redistribution.families), flow_settings(spec),
+                                    list(spec.redistribution.families),
+                                    flow_settings(spec, length=target),
                                     progress=_two_phase_progress(progress), cancel=cancel)
     solution = _solution(spec, result.patch, result.network, result, result.reference,
-                         spec.flow.model, progress)
+                         spec.flow.model, progress, target)
     solution.phases = [result.fine_result]
     solution.report["phases"] = [
         {"name": "fine flow", "steps": int(result.fine_result.steps),
@@ -292,7 +298,7 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     return solution
 
 
-def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, converged,
+def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, converged, target,
                 reference=None, more=None):
     """The report of a solved spec (core.results.report.build_report), the one place both
     paths build it: ``solve`` from the Solution, ``run`` from the document's objects.
@@ -302,13 +308,14 @@ def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, conv
             members.
         network: the CurveNetwork redistributed along, or None.
         model: the model that ran ("mean-curvature" | "static").
+        target: the prescribed member length (prescribed_length), or None.
         more: entries added after model, method and converged (``run``: the truss).
     """
     extra = {"model": model, "method": spec.flow.method, "converged": bool(converged)}
     extra.update(more or {})
     return build_report(
         name=spec.name, units=spec.units, V=V, F=mesh.F, edges=mesh.edges, network=network,
-        mode=spec.redistribution.mode, target=spec.redistribution.length,
+        mode=spec.redistribution.mode, target=target,
         group_tolerance=spec.truss.group_tolerance, steps=steps, seconds=seconds,
         reference=reference, warnings=list(warnings), extra=extra)
 
@@ -325,34 +332,40 @@ def _check_length(spec, patch, network):
 def prescribed_length(mode, length, network, coons_start, units="", key="redistribution.length",
                       where=""):
     """The member length a solve prescribes, checked before it runs: None when the mode
-    prescribes none; else ``length``, which must be positive (``where`` and ``key`` name it:
-    the spec's key, or an object and its property) and reachable on the Coons start
-    (``check_reachable_length``; ``coons_start()`` builds that patch, only when needed).  The
-    one length check of both paths (the pipeline, the FormFinding object).
+    prescribes none; the mode's ``start_target`` of the Coons start when it has one (a target
+    from the start geometry, core/catalog.py); else ``length``, which must be positive
+    (``where`` and ``key`` name it: the spec's key, or an object and its property).  Either is
+    checked for being reachable on the Coons start (``check_reachable_length``;
+    ``coons_start()`` builds that patch).  The one place both paths (the pipeline, the
+    FormFinding and Remesh objects) resolve and check the target.
 
     Raises:
         SolverError (no positive length), SpecError (not reachable).
     """
-    if not MODES[mode].length:
+    row = MODES[mode]
+    if not row.length:
         return None
-    if not (length is not None and length > 0):
+    if row.start_target is None and not (length is not None and length > 0):
         raise SolverError(f"{where}mode {mode} needs a positive {key} (the target member "
                           "length)")
-    check_reachable_length(coons_start(), network, length, units)
+    start = coons_start()
+    if row.start_target is not None:
+        length = float(row.start_target(start.mesh.V, network))
+    check_reachable_length(start, network, length, units)
     return length
 
 
-def _solution(spec, patch, network, result, reference, model, progress):
+def _solution(spec, patch, network, result, reference, model, progress, target):
     if not np.isfinite(result.V).all():
         raise SolverError(f"{spec.name}: the solver diverged (non-finite vertices); lower "
                           "flow.time_step or redistribution.omega")
     mesh = settle_cell_splits(patch, result.V, network).mesh
     report = spec_report(spec, result.V, mesh, network, model=model, steps=result.steps,
                          seconds=result.seconds, warnings=result.warnings,
-                         converged=result.converged, reference=reference)
+                         converged=result.converged, target=target, reference=reference)
     if progress is not None:
         progress(1.0, "done")
-    return Solution(spec, patch, network, result, report, reference)
+    return Solution(spec, patch, network, result, report, reference, target=target)
 
 
 def static_patch(spec, surface_mesh=None):

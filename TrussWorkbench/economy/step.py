@@ -117,7 +117,7 @@ def economise_solution(solution, progress=None, cancel=None):
             if solver.measured.any() else 0.0
     report = add_economy(copy.deepcopy(solution.report), section, warning, result.V,
                          solution.edges, solution.network, spec.redistribution.mode,
-                         spec.redistribution.length, spec.truss.group_tolerance)
+                         solution.target, spec.truss.group_tolerance)
     moved = dataclasses.replace(solution.result, V=result.V)
     return dataclasses.replace(solution, result=moved, report=report), result
 

@@ -60,9 +60,9 @@ class FormFinding(BaseProxy):
                                         int(obj.Refine) if two_phase else 0)
         if solving.up_to_date(obj, key):
             return _summary(obj)      # the stored result's (the Status may say a failed input)
-        prescribed_length(settings.mode, settings.length, network,
-                          lambda: _coons_start(patch_obj, patch), "mm", key="Length",
-                          where=f"{obj.Label}: ")
+        settings.length = prescribed_length(settings.mode, settings.length, network,
+                                            lambda: _coons_start(patch_obj, patch), "mm",
+                                            key="Length", where=f"{obj.Label}: ")
         if two_phase:
             check_size(patch_obj, settings.steps, refine=int(obj.Refine),
                        tolerance=settings.tolerance,

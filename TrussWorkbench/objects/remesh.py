@@ -19,7 +19,7 @@ from ..core.layouts.limits import check_problem_size
 from ..core.layouts.network import network_from_patch
 from ..core.mesh.projection import ReferenceSurface
 from ..core.mesh.surface_mesh import SurfaceMesh
-from ..core.pipeline import mesh_patch
+from ..core.pipeline import mesh_patch, prescribed_length
 from .base import BaseProxy, Prop
 from . import solving
 
@@ -60,6 +60,10 @@ class Remesh(BaseProxy):
         settings = solving.settings_of(obj, "static")
         key = solving.patch_fingerprint(patch, network, settings, reference_key)
         if not solving.up_to_date(obj, key):
+            # checked on the start on the surface, as the pipeline checks a static spec
+            settings.length = prescribed_length(settings.mode, settings.length, network,
+                                                lambda: patch, "mm", key="Length",
+                                                where=f"{obj.Label}: ")
             result = solving.run(obj, patch, network, settings, reference=reference,
                                  label="remesh")
             solving.write_results(obj, result, patch.mesh.F, network, settings, key,

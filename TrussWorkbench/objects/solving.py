@@ -158,6 +158,9 @@ def result_properties():
         Prop("App::PropertyFloatList", "FamilyMaxRelDev", RESULTS,
              QT_TRANSLATE_NOOP("App::Property", "Largest relative deviation from the target (or "
                                                 "the curve's mean)")),
+        Prop("App::PropertyLength", "TargetLength", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "The member length the mode prescribed (the "
+                                                "Length, or the one the start gave); 0: none")),
         Prop("App::PropertyLength", "MaxDistance", RESULTS,
              QT_TRANSLATE_NOOP("App::Property", "Largest distance of a vertex from the reference "
                                                 "surface (static, two-phase)")),
@@ -302,6 +305,7 @@ def write_results(obj, result, F, network, settings, key, reference=None, second
     obj.FamilyMean = [float(r["mean"]) for r in rows]
     obj.FamilyMaxRelDev = [float(r["max_rel_dev"]) for r in rows]
     obj.MaxDistance = float(reference.project(V)[2].max()) if reference is not None else 0.0
+    obj.TargetLength = float(settings.length) if settings.length is not None else 0.0
     obj.InputHash = key
     obj.Runs = obj.Runs + 1
 
