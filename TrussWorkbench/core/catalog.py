@@ -8,10 +8,13 @@ tables; nothing else spells the list of names.  An unknown name is refused by
 
 The catalog lives in ``core/`` because the core dispatches on the same names (the patch makers,
 the size limits, the Bezier lattices) and may import nothing above itself.  It imports only
-``core/errors.py`` and ``core/layouts/lattices.py`` (pure numpy).
+``core/errors.py``, ``core/layouts/lattices.py`` and ``core/layouts/network.py`` (pure numpy).
 
 Adding a lattice pattern: its index lattice in ``core/layouts/lattices.py`` (``(uv, F,
-families)``, see ``grid_lattice``) and one ``Pattern`` row in ``PATTERNS`` below.
+families)``, see ``grid_lattice``) and one ``Pattern`` row in ``PATTERNS`` below.  Adding a
+redistribution mode: one ``Mode`` row in ``MODES``; a target from the start geometry is its
+``start_target`` function (``core/layouts/network.mean_member_length`` for
+"length-start-mean"), a new formula of the sweep is in ``core/solvers/redistribution.py``.
 """
 
 import builtins
@@ -21,6 +24,7 @@ from dataclasses import dataclass
 from .errors import TrussError
 from .layouts.lattices import (annulus_lattice, diamond_lattice, grid_alternating_lattice,
                                grid_lattice)
+from .layouts.network import mean_member_length
 
 # Marks a string for Qt's lupdate (context "App::Property"); FreeCAD's GUI defines it as a
 # builtin, plain python does not: there it is the identity.
@@ -209,6 +213,10 @@ MODES = Choices("redistribution.mode", [
     Mode("uniform", "Uniform", _t("equal lengths along each curve (eq. 6)")),
     Mode("length", "Length", _t("the prescribed member length (eq. 7)"), length=True,
          goal="prescribed length {length:g}"),
+    Mode("length-start-mean", "Length, the start's mean",
+         _t("the prescribed member length (eq. 7) set to the mean member length of the curve "
+            "network on the Coons start"), length=True, start_target=mean_member_length,
+         goal="prescribed length {length:g} (the start's mean)"),
 ])
 
 

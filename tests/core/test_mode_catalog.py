@@ -56,9 +56,10 @@ def test_the_walk_finds_a_comparison_it_should():
 
 
 def test_rows_declare_what_the_code_branches_on():
-    rows = {row.name: (row.curves, row.length) for row in catalog.MODES}
-    assert rows == {"none": (False, False), "uniform": (True, False), "length": (True, True)}
-    assert catalog.curve_modes() == '"uniform" or "length"'
+    rows = {row.name: (row.curves, row.length, row.takes_length) for row in catalog.MODES}
+    assert rows == {"none": (False, False, False), "uniform": (True, False, False),
+                    "length": (True, True, True), "length-start-mean": (True, True, False)}
+    assert catalog.curve_modes() == '"uniform" or "length" or "length-start-mean"'
     assert catalog.MODES["length"].goal.format(length=1.5) == "prescribed length 1.5"
     assert catalog.MODES["none"].weight(800.0) == 0.0
     assert catalog.MODES["uniform"].weight(800.0) == 800.0
@@ -81,7 +82,8 @@ def test_spec_messages_name_the_modes_from_the_rows():
     with pytest.raises(SpecError, match='only used with mode = "length" \\(mode is "uniform"\\)'):
         spec_with({"mode": "uniform", "omega": 800, "length": 0.2})
     with pytest.raises(SpecError, match='remeshes along curves: set redistribution.mode = '
-                                        '"uniform" or "length" \\(mode "none"'):
+                                        '"uniform" or "length" or "length-start-mean" '
+                                        '\\(mode "none"'):
         spec_with({"mode": "none"}, {"method": "two-phase"})
     spec = spec_with({"mode": "length", "omega": 800, "length": 0.3})
     assert spec.redistribution.length == 0.3

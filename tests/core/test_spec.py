@@ -199,7 +199,8 @@ def test_missing_file():
     ('pattern = "diamond"', 'pattern = "hexagon"',
      "mesh.pattern must be one of grid, diamond, grid-alternating; got 'hexagon'"),
     ('mode = "length"', 'mode = "fast"',
-     "redistribution.mode must be one of none, uniform, length; got 'fast'"),
+     "redistribution.mode must be one of none, uniform, length, length-start-mean; got "
+     "'fast'"),
     ('topology = "disk"', 'topology = "torus"', "boundary.topology must be one of disk, annulus"),
     ('families = ["diagonals", "antidiagonals", "boundary"]', 'families = ["diagonals", "rows"]',
      "unknown family 'rows' for pattern 'diamond'; allowed: diagonals, antidiagonals, boundary"),

@@ -187,6 +187,7 @@ def test_property_groups_read_only_results_and_stateless_proxies(doc, build):
         assert obj.Proxy.loads(None) is None
     assert surface.getTypeIdOfProperty("Length") == "App::PropertyLength"
     assert surface.getTypeIdOfProperty("Vertices") == "App::PropertyVectorList"
-    assert set(surface.getEnumerationsOfProperty("Mode")) == {"none", "uniform", "length"}
+    assert set(surface.getEnumerationsOfProperty("Mode")) == {"none", "uniform", "length",
+                                                              "length-start-mean"}
     assert surface.getGroupOfProperty("Omega") == "Solver"
     assert patch.getGroupOfProperty("DivisionsU") == "Inputs"

@@ -243,3 +243,25 @@ def _check_curve(label, curve, n, name):
 def _unit(X):
     length = np.linalg.norm(X, axis=1, keepdims=True)
     return np.divide(X, length, out=np.zeros_like(X), where=length > 0)
+
+
+def mean_member_length(V, network):
+    """The mean length of the members on the network's curves at V (n, 3): each mesh edge
+    between consecutive nodes of a curve (a closed curve's closing one too) counted once, even
+    when two families share it.  The target of mode ``length-start-mean`` (core/catalog.py),
+    taken on the Coons start."""
+    V = np.asarray(V, dtype=np.float64)
+    nodes = np.asarray(network.nodes, dtype=np.int64)
+    offsets = np.asarray(network.offsets, dtype=np.int64)
+    closed = np.asarray(network.closed, dtype=bool)
+    starts, ends = [], []
+    for k in range(len(offsets) - 1):
+        curve = nodes[offsets[k]:offsets[k + 1]]
+        starts.append(curve[:-1])
+        ends.append(curve[1:])
+        if closed[k]:
+            starts.append(curve[-1:])
+            ends.append(curve[:1])
+    a, b = np.concatenate(starts), np.concatenate(ends)
+    members = np.unique(np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1), axis=0)
+    return float(np.linalg.norm(V[members[:, 1]] - V[members[:, 0]], axis=1).mean())
