@@ -155,11 +155,12 @@ def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
                       time_step=catalog.TIME_STEP, steps=catalog.STEPS, tolerance=0.0,
                       method=catalog.METHODS.default, model=catalog.MODELS.default, refine=4,
                       name="FormFinding", minimal_surface=catalog.MINIMAL_SURFACES.default):
-    """The solver on a Patch (and CurveNetwork): mode none | uniform | length (length in mm),
-    model mean-curvature | static, method coupled | two-phase.  The default mode is length when
-    a length is given, uniform with a network, none without.  minimal_surface newton | flow:
-    how mode none and the two-phase method's first phase find the minimal surface (Newton on
-    the area, stopping by itself, or the paper's flow in time)."""
+    """The solver on a Patch (and CurveNetwork): mode none | uniform | length (length in mm) |
+    length-start-mean, model mean-curvature | static, method coupled | two-phase.  The default
+    mode is length when a length is given, uniform with a network, none without.
+    minimal_surface newton | flow: how mode none and the two-phase method's first phase find
+    the minimal surface (Newton on the area, stopping by itself, or the paper's flow in
+    time)."""
     if mode is None:
         mode = "length" if length else ("uniform" if network is not None else "none")
     _check_length("make_form_finding", mode, length)

@@ -20,8 +20,10 @@ Keys (defaults in brackets; examples/*.toml use them all):
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
                 (two-phase only), time_step [6.25e-3], steps [800], tolerance [0],
                 minimal_surface = newton | flow [newton] (mode none, two-phase's first phase)
-    [redistribution]  mode = none | uniform | length [none], omega (required unless none),
-                length (mode length only), families [the pattern's non-crossing ones]
+    [redistribution]  mode = none | uniform | length | length-start-mean [none], omega
+                (required unless none), length (mode length only; length-start-mean takes the
+                network's mean member length on the Coons start), families [the pattern's
+                non-crossing ones]
     [truss]     profile = tube | rod, diameter [20 mm], wall [2 mm, tube only],
                 node_diameter [50 mm, at least diameter], group_tolerance [0.5 mm]
     [analysis]  optional, the structural check: analysis/spec_table.py lists its keys

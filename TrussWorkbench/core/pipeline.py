@@ -256,7 +256,7 @@ def _check_spacing_size(spec, sides):
     try:
         check_layout_size(sides, spec.boundary.topology, mesh.pattern, mesh.divisions,
                           mesh.spacing, getattr(mesh, "lattice", None), flow.steps,
-                          refine=flow.refine if flow.method == "two-phase" else None,
+                          refine=flow.refine if spec_route(spec) == TWO_PHASE else None,
                           tolerance=flow.tolerance)
     except TrussError as error:
         raise SpecError(str(error)) from None
@@ -447,7 +447,8 @@ def _two_phase_progress(progress):
     return phase_router(*(_phase_progress(progress, label, span) for label, span in PHASES))
 
 
-__all__ = ["Solution", "solve_spec", "prescribed_length", "build_sides", "make_patch", "build_network",
+__all__ = ["Solution", "solve_spec", "prescribed_length", "build_sides", "make_patch",
+           "build_network",
            "flow_settings", "check_reachable_length", "static_patch", "mesh_patch",
            "spec_report", "solver_settings", "solve_route", "spec_route", "REMESH", "TWO_PHASE",
            "COUPLED"]

@@ -271,10 +271,16 @@ def fabricate(V, E, profile, node_diameter, tolerance):
                        groups=groups, group_of_member=group_index(groups, len(members.ids)))
 
 
+def profile_of(kind, diameter, wall):
+    """The Profile of a truss's inputs (a spec's [truss] or a Truss object's properties): a
+    rod has no wall.  TrussError for a size it cannot take."""
+    return Profile(kind=kind, diameter=float(diameter),
+                   wall=float(wall or 0.0) if kind == "tube" else 0.0)
+
+
 def fabricate_truss(V, E, profile, diameter, wall, node_diameter, group_tolerance):
-    """``fabricate`` of a truss given as its inputs (a spec's [truss] or a Truss object's
-    properties, lengths in one unit): a rod has no wall.  The one fabrication of both paths
-    (`solve --out` and the Truss object, whose tables `run` writes)."""
-    section = Profile(kind=profile, diameter=float(diameter),
-                      wall=float(wall or 0.0) if profile == "tube" else 0.0)
-    return fabricate(V, E, section, float(node_diameter), float(group_tolerance))
+    """``fabricate`` of a truss given as its inputs (lengths in one unit).  The one fabrication
+    of both paths (`solve --out`; the Truss object, whose tables `run` writes, builds the same
+    ``profile_of`` first, to refuse a bad size before it reads its surface)."""
+    return fabricate(V, E, profile_of(profile, diameter, wall), float(node_diameter),
+                     float(group_tolerance))

@@ -13,7 +13,7 @@ from ..core.mesh.surface_mesh import SurfaceMesh
 from ..fabrication.cutlist import coarse_grouping
 from .base import RESULTS, BaseProxy, Prop, require_link
 from .solving import vertices_and_faces
-from ..fabrication.members import check_sizes, fabricate_truss
+from ..fabrication.members import check_sizes, fabricate, profile_of
 from .cutlist_sheet import fill_cutlist_sheets
 
 TYPE = "TrussTruss"
@@ -88,12 +88,13 @@ def surface_arrays(obj):
 
 def fabrication_of(obj):
     """The fabrication tables (members, nodes, cut-list groups) of a Truss object."""
+    profile = profile_of(obj.Profile, obj.Diameter.Value, obj.Wall.Value)
     check_sizes(obj.Profile, float(obj.Diameter.Value), float(obj.Wall.Value),
                 float(obj.NodeDiameter.Value), fix="set it in mm",
                 keys={"diameter": "Diameter", "wall": "Wall", "node_diameter": "NodeDiameter"})
     V, E = surface_arrays(obj)
-    return fabricate_truss(V, E, obj.Profile, obj.Diameter.Value, obj.Wall.Value,
-                           obj.NodeDiameter.Value, obj.GroupTolerance.Value)
+    return fabricate(V, E, profile, float(obj.NodeDiameter.Value),
+                     float(obj.GroupTolerance.Value))
 
 
 def build_truss_shape(fab, nodes=True):
