@@ -199,9 +199,7 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     report["surface"]["reference"] = "none" if spec_route(spec) == COUPLED else "projection"
     if spec.economy is not None:       # the members (cut list) of the moved nodes
         economy = truss.Surface
-        warning = economy.Status.split("; warning: ", 1)[1] if "; warning: " in \
-            economy.Status else None
-        add_economy(report, economy_section(economy, k), warning,
+        add_economy(report, economy_section(economy, k), next(iter(economy.Warnings), None),
                     vertices_and_faces(economy)[0] / k, mesh.edges, network,
                     spec.redistribution.mode, target, spec.truss.group_tolerance)
     check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")

@@ -66,6 +66,8 @@ class Economy(BaseProxy):
             Prop("App::PropertyFloat", "SmallestAngle", RESULTS,
                  "Smallest triangle angle after the step (degrees)"),
             Prop("App::PropertyFloat", "Seconds", RESULTS, "Time of the step"),
+            Prop("App::PropertyStringList", "Warnings", RESULTS,
+                 "What the step missed (a number of groups asked for and not met)"),
             Prop("App::PropertyString", "InputHash", RESULTS,
                  "Fingerprint of the step's inputs (unchanged: no rerun)", hidden=True),
         ]
@@ -89,6 +91,7 @@ class Economy(BaseProxy):
             progress=lambda fraction, message: step(int(1000 * fraction), 1000),
             cancel=cancel, units="mm"))
         write_results(obj, result, F, key)
+        obj.Warnings = [warning] if warning else []
         status = (f"OK: {result.groups_before} -> {result.groups_after} groups within +-"
                   f"{settings.tolerance:g} mm, members within {result.max_member_deviation:.3g}"
                   f" mm, nodes within {result.max_node_distance:.3g} mm of the surface, "

@@ -149,3 +149,23 @@ def test_economy_on_a_plain_mesh_says_what_to_link(doc):
     doc.recompute()
     assert not economy.isValid()
     assert "is not a FormFinding or Remesh" in economy.Status
+
+
+def test_a_missed_group_count_is_the_same_warning_in_run_and_solve(tmp_path):
+    """max_groups = 1 on the saddle cannot be met within 4 mm of the surface: `run` reports the
+    Economy object's warning (its Warnings property, not its Status text) as `solve` does."""
+    spec = tmp_path / "saddle.toml"
+    spec.write_text(SADDLE.replace("[economy]", "[economy]\nmax_groups = 1"))
+    done = run_cli("run", str(spec), "--out", str(tmp_path / "run"), "--quiet")
+    assert done.returncode == 0, done.stderr
+    report = json.loads((tmp_path / "run" / "saddle-report.json").read_text())
+    solved = run_cli("solve", str(spec), "--report", str(tmp_path / "solve.json"), "--quiet")
+    assert solved.returncode == 0, solved.stderr
+    core = json.loads((tmp_path / "solve.json").read_text())
+    missed = [w for w in report["warnings"] if w.startswith("economy.max_groups = 1 not met")]
+    assert len(missed) == 1 and report["economy"]["met"] is False
+    core_missed = [w for w in core["warnings"] if w.startswith("economy.max_groups")]
+    assert len(core_missed) == 1
+    # the same limits and the same fewest count; the numbers differ only by the mm round trip
+    assert missed[0].split(" at ")[0] == core_missed[0].split(" at ")[0]
+    assert report["economy"]["groups_met"] == core["economy"]["groups_met"]
