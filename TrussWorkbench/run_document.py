@@ -17,15 +17,15 @@ from . import make    # first: it makes FreeCAD importable (ensure_freecad) for 
 from . import geometry
 from .core.catalog import MODES, PATTERNS
 from .core.errors import SolveCancelled, SolverError, TrussError
-from .core.pipeline import spec_report
+from .core.pipeline import COUPLED, REMESH, spec_report, spec_route
 from .core.results.report import report_json
 from .freecad_path import ensure_freecad
 from .output_set import OutputSet, spec_inputs, verify_fcstd
-from .analysis.outputs import report_section, write_analysis_files
+from .analysis.outputs import add_analysis, write_analysis_files
 from .core.layouts.network import network_from_patch
 from .core.mesh.surface_mesh import SurfaceMesh
-from .economy.step import with_moved_nodes
-from .fabrication.outputs import write_outputs
+from .economy.step import add_economy
+from .fabrication.outputs import files_written, write_outputs
 from .objects import solving
 from .objects.economy import report_section as economy_section
 from .objects.network import build_network
@@ -92,7 +92,7 @@ def build_document(doc, spec):
     k = spec.mm_per_unit
     r = spec.redistribution
     length = r.length * k if r.length else None
-    if spec.flow.model == "static":
+    if spec_route(spec) == REMESH:
         source = _surface_source(doc, spec)
         surface = make.make_remesh(
             source, divisions=spec.mesh.divisions, pattern=spec.mesh.pattern,
@@ -177,41 +177,36 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     fab = fabrication_of(truss).scaled(1.0 / k)
     history = _merged_history(histories)
     written = write_outputs(fab, out, spec.name, history=history, step=True, scale=k)
-    files.update({label: outputs.final(label) for label in ("step", "cutlist", "nodes", "picture")})
-    if written["convergence"]:
-        files["convergence"] = outputs.final("convergence")
+    files.update({label: outputs.final(label) for label in files_written(written)})
     V_mm, F = vertices_and_faces(surface)
     network = None
     if network_obj is not None:
         network = build_network(network_obj)[1]
-    elif MODES[spec.redistribution.mode].curves and spec.flow.model == "static":
+    elif MODES[spec.redistribution.mode].curves and spec_route(spec) == REMESH:
         patch = build_remesh_patch(surface)[0]
         network = network_from_patch(patch, list(spec.redistribution.families))
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
+    target = _target(spec, surface)
     report = spec_report(
         spec, mesh.V, mesh, network, model=spec.flow.model, steps=surface.StepsTaken,
         seconds=surface.Seconds, warnings=surface.Warnings, converged=surface.Converged,
+        target=target,
         more={"truss": {"members": int(truss.MemberCount), "nodes": int(truss.NodeCount),
                         "groups": int(truss.GroupCount), "profile": spec.truss.profile,
                         "setback": float(fab.members.setback),
                         "step_bytes": int(written["step"]["bytes"])}})
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
-    report["surface"]["reference"] = "projection" if spec.flow.model == "static" or \
-        spec.flow.method == "two-phase" else "none"
+    report["surface"]["reference"] = "none" if spec_route(spec) == COUPLED else "projection"
     if spec.economy is not None:       # the members (cut list) of the moved nodes
         economy = truss.Surface
-        report["economy"] = economy_section(economy, k)
-        if "; warning: " in economy.Status:
-            report["warnings"].append(economy.Status.split("; warning: ", 1)[1])
-        with_moved_nodes(report, vertices_and_faces(economy)[0] / k, mesh.edges, network,
-                         spec.redistribution.mode, spec.redistribution.length,
-                         spec.truss.group_tolerance)
+        add_economy(report, economy_section(economy, k), next(iter(economy.Warnings), None),
+                    vertices_and_faces(economy)[0] / k, mesh.edges, network,
+                    spec.redistribution.mode, target, spec.truss.group_tolerance)
     check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
                   == "TrussStructuralCheck"), None)
     if check is not None:
         result = check_of(check)            # the object's own inputs: the numbers it shows
-        report["analysis"] = report_section(result, k)
-        report["warnings"] += result.warnings
+        add_analysis(report, result, k)
         write_analysis_files(result, fab.nodes.V, out, spec.name, k)
         files.update({label: outputs.final(label) for label in ("analysis", "analysis_picture")})
     files["report"] = outputs.final("report")
@@ -221,6 +216,17 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     files = outputs.commit()
     files["_report"] = report
     return files
+
+
+def _target(spec, surface):
+    """The prescribed length in the spec's units: the spec's own when it gives one (exact, as
+    `solve` reports it), else the one the solver object resolved from the start."""
+    row = MODES[spec.redistribution.mode]
+    if not row.length:
+        return None
+    if row.takes_length:
+        return spec.redistribution.length
+    return float(surface.TargetLength.Value) / spec.mm_per_unit
 
 
 def check_keywords(settings):

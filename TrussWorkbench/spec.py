@@ -20,8 +20,10 @@ Keys (defaults in brackets; examples/*.toml use them all):
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
                 (two-phase only), time_step [6.25e-3], steps [800], tolerance [0],
                 minimal_surface = newton | flow [newton] (mode none, two-phase's first phase)
-    [redistribution]  mode = none | uniform | length [none], omega (required unless none),
-                length (mode length only), families [the pattern's non-crossing ones]
+    [redistribution]  mode = none | uniform | length | length-start-mean [none], omega
+                (required unless none), length (mode length only; length-start-mean takes the
+                network's mean member length on the Coons start), families [the pattern's
+                non-crossing ones]
     [truss]     profile = tube | rod, diameter [20 mm], wall [2 mm, tube only],
                 node_diameter [50 mm, at least diameter], group_tolerance [0.5 mm]
     [analysis]  optional, the structural check: analysis/spec_table.py lists its keys
@@ -289,12 +291,10 @@ def _flow(table, where):
         r.fail('flow.refine is only used with flow.method = "two-phase"; remove it')
     refine = r.integer("refine", 4, minimum=2, maximum=16)
     time_step = r.number("time_step", catalog.TIME_STEP, positive=True)
-    if time_step < catalog.MIN_TIME_STEP:   # the TimeStep property's floor: run and solve agree
-        r.fail(f"flow.time_step must be at least {catalog.MIN_TIME_STEP:g}, got {time_step!r}; "
-               "the paper uses 6.25e-3 (it is dimensionless)")
-    if time_step > catalog.MAX_TIME_STEP:
-        r.fail(f"flow.time_step is dimensionless (geometry scaled to unit size) and must be at "
-               f"most {catalog.MAX_TIME_STEP}, got {time_step!r}; the paper uses 6.25e-3")
+    try:
+        catalog.check_time_step(time_step)          # the one limit (run and solve agree)
+    except TrussError as error:
+        r.fail(str(error))
     steps = r.integer("steps", catalog.STEPS, maximum=1_000_000)
     tolerance = r.number("tolerance", 0.0, minimum=0.0, maximum=0.5)
     minimal_surface = r.choice("minimal_surface", MINIMAL_SURFACES.names,
@@ -406,10 +406,10 @@ def _redistribution(table, where, pattern):
                 r.fail(f'redistribution.{key} is not used with mode = "{mode}"; remove it or '
                        f'set mode = {curve_modes()}')
     omega = r.number("omega", None, positive=True, required=row.curves)
-    if row.length:
+    if row.takes_length:
         length = r.number("length", None, positive=True, required=True)
     elif r.has("length"):
-        length_modes = " or ".join(f'"{name}"' for name in MODES.where(length=True))
+        length_modes = " or ".join(f'"{name}"' for name in MODES.where(takes_length=True))
         r.fail(f'redistribution.length is only used with mode = {length_modes} (mode is '
                f'"{mode}"); remove it')
     else:

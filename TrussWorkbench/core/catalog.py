@@ -8,10 +8,13 @@ tables; nothing else spells the list of names.  An unknown name is refused by
 
 The catalog lives in ``core/`` because the core dispatches on the same names (the patch makers,
 the size limits, the Bezier lattices) and may import nothing above itself.  It imports only
-``core/errors.py`` and ``core/layouts/lattices.py`` (pure numpy).
+``core/errors.py``, ``core/layouts/lattices.py`` and ``core/layouts/network.py`` (pure numpy).
 
 Adding a lattice pattern: its index lattice in ``core/layouts/lattices.py`` (``(uv, F,
-families)``, see ``grid_lattice``) and one ``Pattern`` row in ``PATTERNS`` below.
+families)``, see ``grid_lattice``) and one ``Pattern`` row in ``PATTERNS`` below.  Adding a
+redistribution mode: one ``Mode`` row in ``MODES``; a target from the start geometry is its
+``start_target`` function (``core/layouts/network.mean_member_length`` for
+"length-start-mean"), a new formula of the sweep is in ``core/solvers/redistribution.py``.
 """
 
 import builtins
@@ -21,6 +24,7 @@ from dataclasses import dataclass
 from .errors import TrussError
 from .layouts.lattices import (annulus_lattice, diamond_lattice, grid_alternating_lattice,
                                grid_lattice)
+from .layouts.network import mean_member_length
 
 # Marks a string for Qt's lupdate (context "App::Property"); FreeCAD's GUI defines it as a
 # builtin, plain python does not: there it is the identity.
@@ -76,6 +80,15 @@ class Mode(Choice):
     curves: bool = True
     length: bool = False
     goal: str = "equal segments on every curve"
+    # callable(V (n, 3) of the Coons start, CurveNetwork) -> the prescribed length, for a mode
+    # whose target comes from the start geometry (core/pipeline.prescribed_length calls it for
+    # both paths); None: the length is given (redistribution.length, a Length property).
+    start_target: object = None
+
+    @property
+    def takes_length(self):
+        """The mode prescribes a length that the user gives (not one the start sets)."""
+        return self.length and self.start_target is None
 
     def target(self, length):
         """The prescribed length when the mode takes one, else None."""
@@ -200,6 +213,10 @@ MODES = Choices("redistribution.mode", [
     Mode("uniform", "Uniform", _t("equal lengths along each curve (eq. 6)")),
     Mode("length", "Length", _t("the prescribed member length (eq. 7)"), length=True,
          goal="prescribed length {length:g}"),
+    Mode("length-start-mean", "Length, the start's mean",
+         _t("the prescribed member length (eq. 7) set to the mean member length of the curve "
+            "network on the Coons start"), length=True, start_target=mean_member_length,
+         goal="prescribed length {length:g} (the start's mean)"),
 ])
 
 
@@ -215,7 +232,28 @@ MINIMAL_SURFACES = Choices("flow.minimal_surface", [
 # The solver's defaults where a caller gives none (the spec, make_*, the properties).
 TIME_STEP = 6.25e-3          # dimensionless, the paper's tau
 STEPS = 800
+# The one time-step limit: the spec, the TimeStep property and the solver all call
+# check_time_step.  Below MIN_TIME_STEP M / tau overflows in the linear system; above
+# MAX_TIME_STEP a step of geometry scaled to unit size is a typo (the paper uses 6.25e-3).
 MIN_TIME_STEP, MAX_TIME_STEP = 1e-9, 1.0
+# The TimeStep property takes values up to this, beyond MAX_TIME_STEP, so that a typo is
+# refused by check_time_step with its message instead of being clamped silently.
+TIME_STEP_PROPERTY_MAX = 1e3
+
+
+def check_time_step(value, key="flow.time_step", error=TrussError):
+    """``value`` when it is a time step the solver takes, else ``error`` with one line naming
+    ``key`` (the spec's key, or an object's property) and the limit."""
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise error(f"{key} {value!r} must be a positive number; the paper uses 6.25e-3 (it "
+                    "is dimensionless)")
+    if value < MIN_TIME_STEP:
+        raise error(f"{key} {value!r} must be at least {MIN_TIME_STEP:g}; the paper uses "
+                    "6.25e-3 (it is dimensionless)")
+    if value > MAX_TIME_STEP:
+        raise error(f"{key} {value:g} is dimensionless (geometry scaled to unit size) and must "
+                    f"be at most {MAX_TIME_STEP:g}; the paper uses 6.25e-3")
+    return value
 
 
 # ------------------------------------------------------------------------------ the truss

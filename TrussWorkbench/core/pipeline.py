@@ -14,10 +14,8 @@ import numpy as np
 from .catalog import MODES
 from .errors import SolverError, SpecError, TrussError
 from .layouts.bezier import bezier_patch
-from .layouts.boundary import (DISK_SIDES, Side, chain_rings, chain_sides, formula_side,
-                               polyline_side)
-from .layouts.layout import layout_patch, resolve_divisions, size_divisions
-from .layouts.limits import check_problem_size
+from .layouts.boundary import chained_boundary, formula_side, polyline_side
+from .layouts.layout import check_layout_size, layout_patch, resolve_divisions
 from .layouts.network import network_from_patch
 from .layouts.outline_patch import settle_cell_splits
 from .mesh.loops import sharpest_corners, split_closed_side, split_loop
@@ -47,6 +45,8 @@ class Solution:
         report: the report dict (DESIGN.md section 5).
         reference: the ReferenceSurface of a static or two-phase run, else None.
         phases: FlowResults of earlier phases (two-phase: the refined flow).
+        target: the member length prescribed (prescribed_length: given, or from the start),
+            or None when the mode prescribes none.
     """
     spec: object
     patch: object
@@ -55,6 +55,7 @@ class Solution:
     report: dict
     reference: object = None
     phases: list = field(default_factory=list)
+    target: float = None
 
     @property
     def V(self):
@@ -69,6 +70,27 @@ class Solution:
         return self.patch.mesh.edges
 
 
+# How a solve runs (solve_route): the one answer to what a model and method mean on each path.
+REMESH, TWO_PHASE, COUPLED = "remesh", "two-phase", "coupled"
+
+
+def solve_route(model, method, surface_given):
+    """``REMESH``: the static model onto a given surface (a spec's ``[surface]``, a Remesh
+    object); ``TWO_PHASE``: the two-phase method, or the static model on a boundary (a
+    FormFinding), which has no surface but the minimal surface of the refined flow;
+    ``COUPLED``: flow and redistribution together.  Every route but the coupled one ends by
+    projecting onto a reference surface."""
+    if model == "static":
+        return REMESH if surface_given else TWO_PHASE
+    return TWO_PHASE if method == "two-phase" else COUPLED
+
+
+def spec_route(spec):
+    """solve_route of a spec (a static spec has its ``[surface]``)."""
+    return solve_route(spec.flow.model, spec.flow.method, getattr(spec, "surface", None)
+                       is not None)
+
+
 def build_sides(boundary):
     """The boundary spec's sides as core ``Side`` objects, chained (disk) or paired (annulus)."""
     sides = []
@@ -77,38 +99,12 @@ def build_sides(boundary):
             sides.append(polyline_side(np.array(side.points, dtype=np.float64), name=side.name))
         else:
             sides.append(formula_side(side.x, side.y, side.z, side.range, name=side.name))
-    if boundary.topology == "annulus":
-        return chain_rings(sides) if boundary.tolerance is None else \
-            [snapped(side, side.start, side.start)
-             for side in chain_rings(sides, tolerance=boundary.tolerance)]
-    if getattr(boundary, "split", None):        # one closed curve (core/mesh/loops.py)
+    one_loop = False
+    if boundary.topology != "annulus" and getattr(boundary, "split", None):
+        # one closed curve cut into sides, or kept whole (core/mesh/loops.py)
         sides = split_closed_side(sides[0], boundary.split)
-        if len(sides) == 1:
-            return sides
-    if boundary.tolerance is None:
-        return chain_sides(sides, count=DISK_SIDES)
-    return snap_loop(chain_sides(sides, tolerance=boundary.tolerance, count=DISK_SIDES))
-
-
-def snap_loop(sides):
-    """Close the gaps (within the spec's tolerance) of a chained loop: each joint moves to the
-    midpoint of the two ends, each side blended linearly in its parameter towards its new ends,
-    so that the patch makers' exact chaining accepts the loop."""
-    joints = [0.5 * (sides[k - 1].end + sides[k].start) for k in range(len(sides))]
-    return [snapped(side, joints[k], joints[(k + 1) % len(sides)])
-            for k, side in enumerate(sides)]
-
-
-def snapped(side, start, end):
-    shift0, shift1 = start - side.start, end - side.end
-    if not (shift0.any() or shift1.any()):
-        return side
-    t0, t1, evaluate = side.t0, side.t1, side.evaluate
-
-    def function(t):
-        w = ((np.asarray(t, dtype=np.float64) - t0) / (t1 - t0))[:, None]
-        return evaluate(t) + (1.0 - w) * shift0 + w * shift1
-    return Side(function, t0, t1, name=side.name)
+        one_loop = len(sides) == 1
+    return chained_boundary(sides, boundary.topology, boundary.tolerance, one_loop=one_loop)
 
 
 def make_patch(sides, topology, pattern, divisions, initial, spacing=None, lattice=None):
@@ -148,12 +144,14 @@ def build_network(patch, redistribution):
     return network_from_patch(patch, list(redistribution.families))
 
 
-def flow_settings(spec, model=None, mode=None):
-    """FlowSettings from the spec's [flow] and [redistribution] tables."""
+def flow_settings(spec, model=None, mode=None, length=None):
+    """FlowSettings from the spec's [flow] and [redistribution] tables (``length``: the
+    prescribed length when it was resolved, prescribed_length; else the spec's)."""
     r = spec.redistribution
     return solver_settings(model or spec.flow.model, spec.flow.time_step, spec.flow.steps,
                            spec.flow.tolerance, r.mode if mode is None else mode, r.omega,
-                           r.length, getattr(spec.flow, "minimal_surface", "newton"))
+                           r.length if length is None else length,
+                           getattr(spec.flow, "minimal_surface", "newton"))
 
 
 def solver_settings(model, time_step, steps, tolerance, mode, omega, length,
@@ -237,7 +235,8 @@ def solve_spec(spec, progress=None, cancel=None):
     Raises:
         TrussError subclasses for bad input or a failed solve; SolveCancelled.
     """
-    if spec.flow.model == "static":
+    route = spec_route(spec)
+    if route == REMESH:
         patch, reference = static_patch(spec)
         return _solve(spec, patch, reference, progress, cancel)
     sides = build_sides(spec.boundary)
@@ -245,49 +244,49 @@ def solve_spec(spec, progress=None, cancel=None):
     if getattr(spec.mesh, "spacing", None) is not None:
         _check_spacing_size(spec, sides)
     patch = _patch_of(spec, sides, spec.mesh.divisions)
-    if spec.flow.method == "two-phase":
+    if route == TWO_PHASE:
         return _solve_two_phase(spec, sides, patch, progress, cancel)
     return _solve(spec, patch, None, progress, cancel)
 
 
 def _check_spacing_size(spec, sides):
-    """The size limits (core/layouts/limits.py) of a layout set by mesh.spacing, before it is
-    built."""
+    """The size limits of a layout set by mesh.spacing, before it is built (without a spacing
+    the spec checked mesh.divisions when it was read)."""
     mesh, flow = spec.mesh, spec.flow
-    cells = size_divisions(sides, spec.boundary.topology, mesh.pattern, mesh.divisions,
-                           mesh.spacing, getattr(mesh, "lattice", None))
     try:
-        check_problem_size(cells, mesh.pattern, flow.steps,
-                           refine=flow.refine if flow.method == "two-phase" else None,
-                           tolerance=flow.tolerance, spacing=mesh.spacing)
+        check_layout_size(sides, spec.boundary.topology, mesh.pattern, mesh.divisions,
+                          mesh.spacing, getattr(mesh, "lattice", None), flow.steps,
+                          refine=flow.refine if spec_route(spec) == TWO_PHASE else None,
+                          tolerance=flow.tolerance)
     except TrussError as error:
         raise SpecError(str(error)) from None
 
 
 def _solve(spec, patch, reference, progress, cancel):
     network = build_network(patch, spec.redistribution)
-    _check_length(spec, patch, network)
-    settings = flow_settings(spec)
+    target = _check_length(spec, patch, network)
+    settings = flow_settings(spec, length=target)
     solver = form_finding_solver(patch, network, settings, reference=reference)
     result = solver.run(progress=_phase_progress(progress, "remesh" if reference else "flow"),
                         cancel=cancel)
-    return _solution(spec, patch, network, result, reference, settings.model, progress)
+    return _solution(spec, patch, network, result, reference, settings.model, progress, target)
 
 
 def _solve_two_phase(spec, sides, patch, progress, cancel):
     """Minimal surface on the patch refined ``flow.refine`` times, then the truss patch
     remeshed statically onto it (core/solvers/two_phase.py; DESIGN.md section 4)."""
     network = build_network(patch, spec.redistribution)
-    _check_length(spec, patch, network)
+    target = _check_length(spec, patch, network)
 
     def maker(divisions):
         return _patch_of(spec, sides, divisions)
     result = two_phase_form_finding(maker, spec.mesh.divisions, spec.flow.refine,
-                                    list(spec.redistribution.families), flow_settings(spec),
+                                    list(spec.redistribution.families),
+                                    flow_settings(spec, length=target),
                                     progress=_two_phase_progress(
                                         progress, spec.flow.minimal_surface), cancel=cancel)
     solution = _solution(spec, result.patch, result.network, result, result.reference,
-                         spec.flow.model, progress)
+                         spec.flow.model, progress, target)
     solution.phases = [result.fine_result]
     solution.report["phases"] = [
         {"name": phases(spec.flow.minimal_surface)[0][0], "steps": int(result.fine_result.steps),
@@ -300,7 +299,7 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     return solution
 
 
-def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, converged,
+def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, converged, target,
                 reference=None, more=None):
     """The report of a solved spec (core.results.report.build_report), the one place both
     paths build it: ``solve`` from the Solution, ``run`` from the document's objects.
@@ -310,37 +309,64 @@ def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, conv
             members.
         network: the CurveNetwork redistributed along, or None.
         model: the model that ran ("mean-curvature" | "static").
+        target: the prescribed member length (prescribed_length), or None.
         more: entries added after model, method and converged (``run``: the truss).
     """
     extra = {"model": model, "method": spec.flow.method, "converged": bool(converged)}
     extra.update(more or {})
     return build_report(
         name=spec.name, units=spec.units, V=V, F=mesh.F, edges=mesh.edges, network=network,
-        mode=spec.redistribution.mode, target=spec.redistribution.length,
+        mode=spec.redistribution.mode, target=target,
         group_tolerance=spec.truss.group_tolerance, steps=steps, seconds=seconds,
         reference=reference, warnings=list(warnings), extra=extra)
 
 
 def _check_length(spec, patch, network):
-    if not MODES[spec.redistribution.mode].length:
-        return
-    start = patch
-    if spec.mesh.initial == "origin" and patch.sides:
-        start = _patch_of(spec, patch.sides, spec.mesh.divisions, "coons")
-    check_reachable_length(start, network, spec.redistribution.length, spec.units)
+    def coons_start():
+        if spec.mesh.initial == "origin" and patch.sides:
+            return _patch_of(spec, patch.sides, spec.mesh.divisions, "coons")
+        return patch
+    return prescribed_length(spec.redistribution.mode, spec.redistribution.length, network,
+                             coons_start, spec.units)
 
 
-def _solution(spec, patch, network, result, reference, model, progress):
+def prescribed_length(mode, length, network, coons_start, units="", key="redistribution.length",
+                      where=""):
+    """The member length a solve prescribes, checked before it runs: None when the mode
+    prescribes none; the mode's ``start_target`` of the Coons start when it has one (a target
+    from the start geometry, core/catalog.py); else ``length``, which must be positive
+    (``where`` and ``key`` name it: the spec's key, or an object and its property).  Either is
+    checked for being reachable on the Coons start (``check_reachable_length``;
+    ``coons_start()`` builds that patch).  The one place both paths (the pipeline, the
+    FormFinding and Remesh objects) resolve and check the target.
+
+    Raises:
+        SolverError (no positive length), SpecError (not reachable).
+    """
+    row = MODES[mode]
+    if not row.length:
+        return None
+    if row.start_target is None and not (length is not None and length > 0):
+        raise SolverError(f"{where}mode {mode} needs a positive {key} (the target member "
+                          "length)")
+    start = coons_start()
+    if row.start_target is not None:
+        length = float(row.start_target(start.mesh.V, network))
+    check_reachable_length(start, network, length, units)
+    return length
+
+
+def _solution(spec, patch, network, result, reference, model, progress, target):
     if not np.isfinite(result.V).all():
         raise SolverError(f"{spec.name}: the solver diverged (non-finite vertices); lower "
                           "flow.time_step or redistribution.omega")
     mesh = settle_cell_splits(patch, result.V, network).mesh
     report = spec_report(spec, result.V, mesh, network, model=model, steps=result.steps,
                          seconds=result.seconds, warnings=result.warnings,
-                         converged=result.converged, reference=reference)
+                         converged=result.converged, target=target, reference=reference)
     if progress is not None:
         progress(1.0, "done")
-    return Solution(spec, patch, network, result, report, reference)
+    return Solution(spec, patch, network, result, report, reference, target=target)
 
 
 def static_patch(spec, surface_mesh=None):
@@ -423,6 +449,8 @@ def _two_phase_progress(progress, minimal_surface):
                           for label, span in phases(minimal_surface)))
 
 
-__all__ = ["Solution", "solve_spec", "build_sides", "make_patch", "build_network",
+__all__ = ["Solution", "solve_spec", "prescribed_length", "build_sides", "make_patch",
+           "build_network",
            "flow_settings", "check_reachable_length", "static_patch", "mesh_patch",
-           "spec_report", "solver_settings"]
+           "spec_report", "solver_settings", "solve_route", "spec_route", "REMESH", "TWO_PHASE",
+           "COUPLED"]

@@ -15,7 +15,7 @@ import FreeCAD
 
 from .. import geometry
 from ..core import catalog
-from ..core.catalog import MAX_TIME_STEP, MODES, QT_TRANSLATE_NOOP
+from ..core.catalog import MODES, QT_TRANSLATE_NOOP, check_time_step
 from ..core.errors import SolveCancelled, TrussError
 from ..core.mesh.operators import total_area
 from ..core.results.metrics import family_statistics, member_lengths
@@ -101,7 +101,8 @@ def solver_properties(defaults):
         Prop("App::PropertyFloatConstraint", "TimeStep", "Solver",
              QT_TRANSLATE_NOOP("App::Property", "Time step tau (dimensionless: geometry scaled to "
                                                 "unit size)"),
-             (float(defaults.get("TimeStep", catalog.TIME_STEP)), catalog.MIN_TIME_STEP, 1e3,
+             (float(defaults.get("TimeStep", catalog.TIME_STEP)), catalog.MIN_TIME_STEP,
+              catalog.TIME_STEP_PROPERTY_MAX,
               1e-3)),
         Prop("App::PropertyIntegerConstraint", "Steps", "Solver",
              QT_TRANSLATE_NOOP("App::Property", "Time steps at most (Newton iterations for mode "
@@ -157,6 +158,9 @@ def result_properties():
         Prop("App::PropertyFloatList", "FamilyMaxRelDev", RESULTS,
              QT_TRANSLATE_NOOP("App::Property", "Largest relative deviation from the target (or "
                                                 "the curve's mean)")),
+        Prop("App::PropertyLength", "TargetLength", RESULTS,
+             QT_TRANSLATE_NOOP("App::Property", "The member length the mode prescribed (the "
+                                                "Length, or the one the start gave); 0: none")),
         Prop("App::PropertyLength", "MaxDistance", RESULTS,
              QT_TRANSLATE_NOOP("App::Property", "Largest distance of a vertex from the reference "
                                                 "surface (static, two-phase)")),
@@ -168,11 +172,7 @@ def result_properties():
 
 def settings_of(obj, model):
     mode = obj.Mode
-    if float(obj.TimeStep) > MAX_TIME_STEP:
-        # the spec's limit: the property itself would take up to 1000
-        raise TrussError(f"{obj.Label}: TimeStep {float(obj.TimeStep):g} is dimensionless "
-                         f"(geometry scaled to unit size) and must be at most {MAX_TIME_STEP:g}; "
-                         "the paper uses 6.25e-3")
+    check_time_step(float(obj.TimeStep), f"{obj.Label}: TimeStep")   # the spec's limit
     row = MODES[mode]
     if row.curves and not float(obj.Omega) > 0:
         # the spec refuses omega <= 0 too: with omega 0 nothing is redistributed, silently
@@ -306,6 +306,7 @@ def write_results(obj, result, F, network, settings, key, reference=None, second
     obj.FamilyMean = [float(r["mean"]) for r in rows]
     obj.FamilyMaxRelDev = [float(r["max_rel_dev"]) for r in rows]
     obj.MaxDistance = float(reference.project(V)[2].max()) if reference is not None else 0.0
+    obj.TargetLength = float(settings.length) if settings.length is not None else 0.0
     obj.InputHash = key
     obj.Runs = obj.Runs + 1
 

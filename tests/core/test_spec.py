@@ -190,7 +190,7 @@ def test_missing_file():
     ("group_tolerance = 0.0005", "group_tolerance = 0", "truss.group_tolerance must be positive"),
     ("time_step = 6.25e-3", "time_step = 0", "flow.time_step must be positive"),
     ("time_step = 6.25e-3", "time_step = -1e-3", "flow.time_step must be positive"),
-    ("time_step = 6.25e-3", "time_step = 2.5", "flow.time_step is dimensionless"),
+    ("time_step = 6.25e-3", "time_step = 2.5", "flow.time_step 2.5 is dimensionless"),
     ("time_step = 6.25e-3", "time_step = nan", "flow.time_step must be a finite number"),
     ("steps = 40", "steps = 0", "flow.steps must be an integer >= 1, got 0"),
     ("steps = 40", "steps = -5", "flow.steps must be an integer >= 1"),
@@ -199,7 +199,8 @@ def test_missing_file():
     ('pattern = "diamond"', 'pattern = "hexagon"',
      "mesh.pattern must be one of grid, diamond, grid-alternating; got 'hexagon'"),
     ('mode = "length"', 'mode = "fast"',
-     "redistribution.mode must be one of none, uniform, length; got 'fast'"),
+     "redistribution.mode must be one of none, uniform, length, length-start-mean; got "
+     "'fast'"),
     ('topology = "disk"', 'topology = "torus"', "boundary.topology must be one of disk, annulus"),
     ('families = ["diagonals", "antidiagonals", "boundary"]', 'families = ["diagonals", "rows"]',
      "unknown family 'rows' for pattern 'diamond'; allowed: diagonals, antidiagonals, boundary"),
