@@ -17,6 +17,7 @@ import FreeCADGui
 from PySide import QtCore, QtGui
 
 from ..core.catalog import MODES, PATTERNS
+from .outline_fields import outline_fields
 from .qt_compat import enum_value, is_button, standard_buttons, translate
 from .resources import ui_path
 from .selection import kind
@@ -115,6 +116,8 @@ class ParameterPanel:
         _limit_first_side(self.fields.get("FirstSide"), obj)
         self.load()
         self._bind_expressions()
+        # the corners of a one-loop Boundary, the lattice an outline decides (outline_fields)
+        self.extras = outline_fields(self)
         fit_narrow(self.form)
         self.apply_button = add_apply_button(self.form, self.apply)
         self.legend = None
@@ -272,6 +275,8 @@ class ParameterPanel:
                 different = str(current) != str(value)
             if different:
                 changes[name] = value
+        for extra in getattr(self, "extras", ()):
+            changes.update(extra.changes())
         return changes
 
     def apply(self):
@@ -290,6 +295,8 @@ class ParameterPanel:
             self.doc.recompute()
         # a new Sides (or new links) changes how many sides FirstSide may pick from
         _limit_first_side(self.fields.get("FirstSide"), self.obj)
+        for extra in self.extras:
+            extra.refresh()
         self.applied += 1
         if self.legend is not None:             # the groups may have changed
             from .legend import add_legend

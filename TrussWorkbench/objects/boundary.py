@@ -391,6 +391,23 @@ def _loop_corners(obj, loop, breaks):
     return loop_corners(loop, wanted, obj.Label)
 
 
+def loop_vertices(obj):
+    """The vertices of a disk Boundary's linked pieces joined into one closed loop, in the
+    order ``Corners`` counts them (0 = the first linked edge's start), as (k, 3) document
+    coordinates; empty when Corners cannot apply (an annulus, formula sides, links that do not
+    close one loop)."""
+    if obj.Topology != "disk" or len(obj.FormulaX):
+        return np.zeros((0, 3))
+    try:
+        pieces = _linked_pieces(obj)
+        if not pieces:
+            return np.zeros((0, 3))
+        loop, breaks, _ = _one_loop(obj, pieces, _piece_tolerance(obj, pieces))
+    except BoundaryError:
+        return np.zeros((0, 3))
+    return np.asarray(loop, dtype=np.float64)[list(breaks)]
+
+
 def _one_loop(obj, pieces, tolerance):
     """Join all pieces into one closed loop; an open result names the gap to close."""
     if len(pieces) == 1 and pieces[0][1]:
