@@ -14,6 +14,7 @@ QT_TRANSLATE_NOOP = Qt.QT_TRANSLATE_NOOP
 
 from ..core.catalog import PATTERNS
 from . import reporting
+from .qt_compat import translate
 from .resources import icon_path
 from .selection import (boundary_inputs, form_finding_inputs, kind, ref, remesh_source,
                         selected, single_of_kind, surface_of)
@@ -68,7 +69,8 @@ def run_command(command, inputs):
         return []
     before = {obj.Name for obj in doc.Objects}
     if command.transaction:
-        doc.openTransaction(command.menu)
+        # the Undo menu shows it: in the command's context, as FreeCAD translates its menu
+        doc.openTransaction(translate(command.menu, command.name))
     try:
         FreeCADGui.doCommand("import TrussWorkbench as tw")
         for line in lines:
@@ -164,7 +166,17 @@ def _structural_check_macro(truss):
     return [f"tw.make_structural_check({ref(truss)})", RECOMPUTE]
 
 
-def _export_macro(function, extension, title, file_filter):
+# The export dialogs: (title, default name's ending, file filter); ask_save_path translates the
+# title and filter in the "Truss" context.
+EXPORT_DIALOGS = {
+    "export_step": (QT_TRANSLATE_NOOP("Truss", "Export truss to STEP"), ".step",
+                    QT_TRANSLATE_NOOP("Truss", "STEP (*.step *.stp)")),
+    "export_cutlist": (QT_TRANSLATE_NOOP("Truss", "Export cut list"), "-cutlist.csv",
+                       QT_TRANSLATE_NOOP("Truss", "CSV (*.csv)")),
+}
+
+
+def _export_macro(function, title, extension, file_filter):
     def macro(truss):
         path = ask_save_path(title, truss.Label + extension, file_filter)
         if not path:
@@ -179,8 +191,8 @@ def ask_save_path(title, default_name, file_filter):
     from PySide import QtGui
     start = os.path.join(os.path.dirname(FreeCAD.ActiveDocument.FileName or "") or os.getcwd(),
                          default_name)
-    path, _ = QtGui.QFileDialog.getSaveFileName(FreeCADGui.getMainWindow(), title, start,
-                                                file_filter)
+    path, _ = QtGui.QFileDialog.getSaveFileName(FreeCADGui.getMainWindow(), translate(title),
+                                                start, translate(file_filter))
     return with_extension(path, os.path.splitext(default_name)[1])
 
 
@@ -245,12 +257,12 @@ COMMANDS = [
                  _edit_inputs, _edit_macro, transaction=False),
     TrussCommand("Truss_ExportStep", "Export STEP",
                  "STEP file of the selected truss: one part per cut-list group, named instances",
-                 _truss_of, _export_macro("export_step", ".step", "Export truss to STEP",
-                                          "STEP (*.step *.stp)"), transaction=False),
+                 _truss_of, _export_macro("export_step", *EXPORT_DIALOGS["export_step"]),
+                 transaction=False),
     TrussCommand("Truss_ExportCutList", "Export cut list",
                  "CSV cut list of the selected truss, members grouped by length",
-                 _truss_of, _export_macro("export_cutlist", "-cutlist.csv", "Export cut list",
-                                          "CSV (*.csv)"), transaction=False),
+                 _truss_of, _export_macro("export_cutlist", *EXPORT_DIALOGS["export_cutlist"]),
+                 transaction=False),
 ]
 
 REGISTRY = {command.name: command for command in COMMANDS}
