@@ -77,16 +77,23 @@ def column_name(index):
     return name
 
 
-def write_cells(sheet, header, rows):
-    """``header`` in row 1 and ``rows`` below it, from column A, into a Spreadsheet::Sheet."""
+def cell_texts(header, rows):
+    """{cell: text} of ``header`` in row 1 and ``rows`` below it, from column A, as
+    Spreadsheet::Sheet.set takes them (and getContents gives them back)."""
     columns = [column_name(i) for i in range(len(header))]
-    for column, title in zip(columns, header):
-        sheet.set(f"{column}1", title)
+    cells = {f"{column}1": title for column, title in zip(columns, header)}
     for r, row in enumerate(rows, start=2):
         for column, value in zip(columns, row):
             # a leading apostrophe keeps text text (a label list like "45.0" or "M0001")
             text = value if isinstance(value, str) else repr(value)
-            sheet.set(f"{column}{r}", f"'{text}" if isinstance(value, str) and text else text)
+            cells[f"{column}{r}"] = f"'{text}" if isinstance(value, str) and text else text
+    return cells
+
+
+def write_cells(sheet, header, rows):
+    """``header`` in row 1 and ``rows`` below it, from column A, into a Spreadsheet::Sheet."""
+    for cell, text in cell_texts(header, rows).items():
+        sheet.set(cell, text)
 
 
 def _fill_sheet(doc, name, label, header, rows):

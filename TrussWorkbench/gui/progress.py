@@ -37,6 +37,7 @@ class SolveProgress:
         self.was_cancelled = False
         self.updates = 0            # times the dialog was redrawn and events processed
         self.shown_at = 0.0
+        self.started = time.monotonic()
         self.last_fraction = 0.0
         self.dialog = QtGui.QProgressDialog(self.label, translate("Cancel"), 0, SCALE,
                                             FreeCADGui.getMainWindow())
@@ -52,13 +53,22 @@ class SolveProgress:
     def update(self, fraction, message):
         self.last_fraction = float(fraction)
         now = time.monotonic()
+        if now - self.started < MIN_DURATION_MS / 1000.0 and fraction < 1.0:
+            # Nothing to show yet.  QProgressDialog would show itself early when its estimate
+            # of the total passes MIN_DURATION_MS, a flash and a 3D redraw (~0.05 s under
+            # Xvfb) for a 0.1 s solve; from here on, it shows at the first update.
+            return
         if self.updates and now - self.shown_at < UPDATE_INTERVAL_S and fraction < 1.0:
             return
         self.updates += 1
         self.shown_at = now
         self.dialog.setLabelText(f"{self.label}\n{message}")
         self.dialog.setValue(int(round(SCALE * min(max(fraction, 0.0), 1.0))))
-        self._QtGui.QApplication.processEvents()
+        # Until the dialog shows there is no Cancel to click: events processed then only
+        # redrew the 3D view in the middle of the recompute, 0.02-0.07 s of a 0.05 s solve
+        # under Xvfb (benchmarks/bench_gui.py --profile).
+        if self.dialog.isVisible():
+            self._QtGui.QApplication.processEvents()
 
     def _on_cancel(self):
         from ..objects import solving

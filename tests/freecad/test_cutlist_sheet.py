@@ -36,3 +36,46 @@ def test_the_sheet_follows_the_truss(doc):
     doc.recompute()
     assert truss.GroupCount == 1 and sheet.get("C2") == 56
     assert sheet.getContents("A3") == ""
+
+
+class _SheetChanges:
+    """Counts the property changes of one sheet (every cell written is one)."""
+
+    def __init__(self, sheet):
+        self.name, self.count, self.props = sheet.Name, 0, []
+
+    def slotChangedObject(self, obj, prop):
+        if obj.Name == self.name and prop not in ("Label", "ExpressionEngine"):
+            self.count += 1
+            self.props.append(prop)
+
+
+def test_a_recompute_that_changes_no_value_writes_no_cell(doc):
+    """The GUI answers every cell written (benchmarks/bench_gui.py): the sheet is written only
+    where its contents change."""
+    frame = doc.addObject("Part::Feature", "Frame")
+    frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in
+                                    [(0, 0, 0), (1000, 0, 0), (1000, 1000, 0), (0, 1000, 0),
+                                     (0, 0, 0)]])
+    patch = tw.make_patch(tw.make_boundary(doc, [frame]), divisions=(4, 4))
+    form = tw.make_form_finding(patch, steps=0, mode="none")
+    truss = tw.make_truss(form, group_tolerance=0.5)
+    doc.recompute()
+    sheet = doc.getObject("TrussCutList")
+    before = [sheet.getContents(f"{c}{r}") for c in "ABCDEFG" for r in (1, 2, 3)]
+    changes = _SheetChanges(sheet)
+    FreeCAD.addDocumentObserver(changes)
+    try:
+        truss.touch()
+        doc.recompute()
+        unchanged = changes.count
+        truss.NodeDiameter = 80.0       # the lengths change (5 cells a group), not the rest
+        doc.recompute()
+    finally:
+        FreeCAD.removeDocumentObserver(changes)
+    assert unchanged == 0
+    # two groups' length, min, max and total: 8 cells, each announced when written and when
+    # the sheet recomputes it
+    assert 0 < changes.count <= 2 * 8, changes.props
+    assert before[0:3] == ["group", "G01", "G02"]
+    assert [sheet.getContents(f"A{r}") for r in (1, 2, 3)] == ["group", "G01", "G02"]
