@@ -35,7 +35,7 @@ def main(result):
     form, truss = objects["form"], objects["truss"]
     settle()
     rounds = []
-    for steps in (100, 101, 102):
+    for steps in range(100, 107):     # as bench_gui.ROUNDS
         form.Steps = steps
         start = time.perf_counter()
         doc.recompute()
@@ -66,7 +66,7 @@ def main(result):
         cancel = time.perf_counter() - start + settle()
         cancels.append({"seconds": cancel, "solver_runs": form.Runs - runs,
                         "touched": [o.Name for o in doc.Objects if "Touched" in o.State],
-                        "restored": form.Steps == 102})
+                        "restored": form.Steps == 106})
     result["cancel"] = cancels
     # the peer: Cancel as it was before issue 12 (undo, then recompute what the undo touched)
     from TrussWorkbench.gui import task_panels
