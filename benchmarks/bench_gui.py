@@ -89,7 +89,7 @@ def main():
     for cancel in inside["cancel"]:
         print(f"panel Cancel after Apply: {cancel['seconds']:.3f} s, solver runs "
               f"{cancel['solver_runs']} (-1: the Apply's run undone), restored {cancel['restored']}, "
-              f"left touched {cancel['touched']}")
+              f"left touched {cancel['touched']}, redo list {cancel['redo']}")
     print(f"peer, Cancel as before (undo + recompute): {inside['cancel_with_recompute']:.3f} s")
     print(f"(benchmark {time.perf_counter() - started:.0f} s)")
 

@@ -17,6 +17,7 @@ import FreeCADGui
 from PySide import QtCore, QtGui
 
 from ..core.catalog import MODES, PATTERNS
+from .cancel_display import abort_keeping_shared_shapes
 from .outline_fields import outline_fields
 from .qt_compat import enum_value, is_button, standard_buttons, translate
 from .resources import ui_path
@@ -111,6 +112,7 @@ class ParameterPanel:
         # what needed a recompute before the panel opened still does after a Cancel
         self.touched_before = {o.Name for o in self.doc.Objects if "Touched" in o.State}
         self.valid_before = {o.Name for o in self.doc.Objects if o.isValid()}
+        self.undo_names_before = list(self.doc.UndoNames)      # (gui/cancel_display.py)
         self.doc.openTransaction(translate("Edit {}").format(obj.Label))
         _open["panel"] = self
         _limit_first_side(self.fields.get("FirstSide"), obj)
@@ -164,7 +166,11 @@ class ParameterPanel:
         (solver vertices, shapes, Status), so they come back as they were and nothing is
         recomputed: the objects the undo touched are marked up to date again."""
         self.finished = True
-        self.doc.abortTransaction()
+        if self.applied:
+            # 0.20's undo restores a truss as an unshared copy (gui/cancel_display.py)
+            abort_keeping_shared_shapes(self.doc, self.undo_names_before)
+        else:
+            self.doc.abortTransaction()
         for other in self.doc.Objects:
             if other.Name in self.valid_before and not other.isValid():
                 # a solve cancelled during an Apply: the undo restores the result but not

@@ -54,9 +54,7 @@ def main(result):
     cancels = []
     for steps in (120, 121):
         form.ViewObject.doubleClicked()
-        gui_common.pump(0.2)
-        panel = [w for w in FreeCADGui.getMainWindow().findChildren(
-            QtGui.QWidget, "TrussFormFindingPanel") if w.isVisible()][0]
+        panel = gui_common.wait_visible(QtGui.QWidget, "TrussFormFindingPanel")
         panel.findChild(QtGui.QSpinBox, "Steps").setValue(steps)
         gui_common.click_task_button(QtGui.QDialogButtonBox.Apply)
         settle()
@@ -66,14 +64,12 @@ def main(result):
         cancel = time.perf_counter() - start + settle()
         cancels.append({"seconds": cancel, "solver_runs": form.Runs - runs,
                         "touched": [o.Name for o in doc.Objects if "Touched" in o.State],
-                        "restored": form.Steps == 106})
+                        "restored": form.Steps == 106, "redo": list(doc.RedoNames)})
     result["cancel"] = cancels
     # the peer: Cancel as it was before issue 12 (undo, then recompute what the undo touched)
     from TrussWorkbench.gui import task_panels
     form.ViewObject.doubleClicked()
-    gui_common.pump(0.2)
-    panel = [w for w in FreeCADGui.getMainWindow().findChildren(
-        QtGui.QWidget, "TrussFormFindingPanel") if w.isVisible()][0]
+    panel = gui_common.wait_visible(QtGui.QWidget, "TrussFormFindingPanel")
     panel.findChild(QtGui.QSpinBox, "Steps").setValue(122)
     gui_common.click_task_button(QtGui.QDialogButtonBox.Apply)
     settle()

@@ -23,8 +23,11 @@ def test_double_click_opens_the_solver_panel_apply_writes_and_cancel_restores(pa
                                      "panel_open": True}
     # Cancel (after Apply and another edit): parameters and result are those from before the
     # panel opened, without another solver run, and the panel is closed.
+    # The undo and redo lists are as an abort leaves them, and the truss is drawn from its
+    # shared prototypes again (gui/cancel_display.py).
     assert panels["after_cancel"] == {"Steps": 60, "StepsTaken": 60, "Omega": 800.0, "runs": 0,
-                                      "valid": True, "panel_open": False}
+                                      "valid": True, "panel_open": False, "undo": True,
+                                      "redo": [], "truss_shares": True}
 
 
 def test_patch_and_network_panels(panels):

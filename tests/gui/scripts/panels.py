@@ -29,6 +29,7 @@ def main(result):
     import Part
     from PySide import QtCore, QtGui
     import TrussWorkbench as tw
+    from TrussWorkbench.gui import cancel_display
 
     FreeCADGui.activateWorkbench("TrussWorkbench")
     catcher = gui_common.DialogCatcher()
@@ -40,6 +41,7 @@ def main(result):
     gui_common.checkpoint(result, "chain built")
     # --- FormFinding panel by double-click: Apply changes Steps and reruns, Cancel restores.
     runs_before = form.Runs
+    undo_before = list(doc.UndoNames)
     form.ViewObject.doubleClicked()
     gui_common.pump(0.2)
     panel = find(QtGui.QWidget, "TrussFormFindingPanel")
@@ -58,7 +60,10 @@ def main(result):
     result["after_cancel"] = {"Steps": form.Steps, "StepsTaken": form.StepsTaken,
                               "Omega": form.Omega, "runs": form.Runs - runs_before,
                               "valid": form.isValid(),
-                              "panel_open": bool(FreeCADGui.Control.activeDialog())}
+                              "panel_open": bool(FreeCADGui.Control.activeDialog()),
+                              "undo": list(doc.UndoNames) == undo_before,
+                              "redo": list(doc.RedoNames),
+                              "truss_shares": cancel_display.shares_prototypes(truss)}
 
     gui_common.checkpoint(result, "form panel done")
 
