@@ -88,7 +88,7 @@ def cancel_open_panel(obj):
     """Give the open panel of ``obj`` its Cancel semantics if it is closed any other way."""
     panel = _open["panel"]
     if panel is not None and panel.obj == obj and not panel.finished:
-        panel.restore()
+        panel.restore(redraw_shared=False)      # the document may be closing: a plain abort
 
 
 def panel_for(obj):
@@ -161,12 +161,12 @@ class ParameterPanel:
         self._close()
         return True
 
-    def restore(self):
+    def restore(self, redraw_shared=True):
         """Cancel: undo what the panel applied.  The transaction holds the results too
         (solver vertices, shapes, Status), so they come back as they were and nothing is
         recomputed: the objects the undo touched are marked up to date again."""
         self.finished = True
-        if self.applied:
+        if self.applied and redraw_shared:
             # 0.20's undo restores a truss as an unshared copy (gui/cancel_display.py)
             abort_keeping_shared_shapes(self.doc, self.undo_names_before)
         else:
