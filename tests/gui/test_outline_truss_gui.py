@@ -66,7 +66,8 @@ def test_the_boundary_panel_makes_the_circle_one_loop(outlines):
 def test_the_patch_panel_lays_outlines_by_spacing_and_refuses_divisions(outlines, name):
     seen = outlines[name]
     assert {"grid", "diamond"} <= set(seen["patterns"])
-    assert "clipped" in seen["lattices"]
+    # a 3- or 6-sided outline, or one loop, is always clipped: the box says so (disabled)
+    assert seen["lattices"] == ["clipped (outline)"]
     assert seen["spacing_widget"] == "Gui::QuantitySpinBox"
     assert seen["spacing_command"] > 0                # the command lays it by spacing
     refused = seen["divisions_only"]
