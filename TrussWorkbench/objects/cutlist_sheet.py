@@ -72,9 +72,14 @@ def fill_sheet(sheet, header, rows):
 
 
 def _holds(contents, text):
-    """True when a cell's contents are what ``sheet.set(cell, text)`` would give (the sheet
-    drops the apostrophe that marks text)."""
-    return contents == text or (text.startswith("'") and contents == text[1:])
+    """True when a cell's contents are what ``sheet.set(cell, text)`` would give.  The
+    apostrophe that marks text is dropped by 0.20's getContents and added to every text cell
+    by 1.0's, so it is left out of the comparison."""
+    return _without_mark(contents) == _without_mark(text)
+
+
+def _without_mark(text):
+    return text[1:] if text.startswith("'") else text
 
 
 def _set_background(sheet, cell, colour):

@@ -62,7 +62,7 @@ def test_a_recompute_that_changes_no_value_writes_no_cell(doc):
     truss = tw.make_truss(form, group_tolerance=0.5)
     doc.recompute()
     sheet = doc.getObject("TrussCutList")
-    before = [sheet.getContents(f"{c}{r}") for c in "ABCDEFG" for r in (1, 2, 3)]
+    before = [sheet.get(f"{c}{r}") for c in "ABCDEFG" for r in (1, 2, 3)]
     changes = _SheetChanges(sheet)
     FreeCAD.addDocumentObserver(changes)
     try:
@@ -78,4 +78,4 @@ def test_a_recompute_that_changes_no_value_writes_no_cell(doc):
     # the sheet recomputes it
     assert 0 < changes.count <= 2 * 8, changes.props
     assert before[0:3] == ["group", "G01", "G02"]
-    assert [sheet.getContents(f"A{r}") for r in (1, 2, 3)] == ["group", "G01", "G02"]
+    assert [sheet.get(f"A{r}") for r in (1, 2, 3)] == ["group", "G01", "G02"]

@@ -27,7 +27,8 @@ def test_every_command_menu_text_and_tool_tip_is_translated(translated):
     for name, (text, tooltip) in translated["actions"].items():
         menu, tip = commands[name]
         assert text == MARK + menu, name
-        assert MARK + tip in tooltip, (name, tooltip)     # 0.20 adds the title in <h3>
+        # FreeCAD formats the tool tip (0.20 adds the title in <h3>, 1.0 wraps the lines)
+        assert MARK + tip[:24] in tooltip, (name, tooltip)
     assert MARK + "&Truss" in translated["menus"]
 
 

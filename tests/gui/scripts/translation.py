@@ -28,11 +28,13 @@ def make_translator():
             return False
 
         def translate(self, context, text, disambiguation=None, n=-1):
+            # None is Qt's null string, "no translation here" (an empty string would be
+            # taken as the translation: FreeCAD 1.0's own texts came out empty)
             if not text or text.startswith(MARK):
-                return ""
+                return None
             ours = context.startswith("Truss") or (context == "Workbench" and "Truss" in text)
             if not ours:
-                return ""
+                return None
             self.contexts.add(context)
             return MARK + text
 
@@ -45,15 +47,28 @@ def texts_of(widget):
     rows = []
     for child in widget.findChildren(QtGui.QWidget):
         name = child.objectName()
+        if _inside_quantity_field(child):
+            continue        # FreeCAD's own f(x) label ("Enter an expression..."), not ours
         if isinstance(child, QtGui.QGroupBox):
             rows.append((name, "title", child.title()))
         elif isinstance(child, QtGui.QAbstractButton):
-            rows.append((name, "text", child.text()))
+            # a standard button's text (Apply) is Qt's own, translated by Qt's catalogue
+            if not isinstance(child.parentWidget(), QtGui.QDialogButtonBox):
+                rows.append((name, "text", child.text()))
         elif isinstance(child, QtGui.QLabel):
             rows.append((name, "text", child.text()))
         if child.toolTip():
             rows.append((name, "toolTip", child.toolTip()))
     return [row for row in rows if row[2]]
+
+
+def _inside_quantity_field(widget):
+    parent = widget.parentWidget()
+    while parent is not None:
+        if parent.metaObject().className() == "Gui::QuantitySpinBox":
+            return True
+        parent = parent.parentWidget()
+    return False
 
 
 def main(result):
