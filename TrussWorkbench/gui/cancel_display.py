@@ -66,8 +66,11 @@ def _rebuild(obj):
 
 
 def _drop_redo(doc, obj):
-    label = obj.Label
+    """A new transaction's first change empties the Redo list; aborting it undoes the change.
+    The change is to Status (a result: it neither touches the object nor relabels
+    expressions, as a Label would)."""
+    status = obj.Status
     doc.openTransaction("Truss: drop redo")
-    obj.Label = label + " "
-    obj.Label = label
+    obj.Status = status + " "
+    obj.Status = status
     doc.abortTransaction()
