@@ -46,8 +46,16 @@ class LatticeTruth:
             fields.pop("Lattice", None)     # the generic binding neither reads nor writes it
             widget.clear()
             widget.addItem(translate(CLIPPED_TEXT))
-            widget.setToolTip(translate("This outline has {} sides: it is always laid out by "
-                                        "the lattice clipped at the outline").format(forced))
+            if forced == 1:
+                why = translate("This outline is one loop: it always takes the lattice "
+                                "clipped at the outline")
+            elif forced == 4:           # four arcs of a smooth loop, laid out by spacing
+                why = translate("This smooth loop, laid out by spacing, always takes the "
+                                "lattice clipped at the outline")
+            else:
+                why = translate("This outline has {} sides: it always takes the lattice "
+                                "clipped at the outline").format(forced)
+            widget.setToolTip(why)
         elif "Lattice" not in fields:       # the outline has four sides again
             fields["Lattice"] = widget
             widget.clear()
