@@ -39,6 +39,7 @@ class LatticeTruth:
         return {}
 
     def refresh(self):
+        self.narrow_width = getattr(self, "narrow_width", 0)
         forced = always_clipped(self.panel.obj)
         widget, fields = self.widget, self.panel.fields
         widget.blockSignals(True)
@@ -56,15 +57,26 @@ class LatticeTruth:
                 why = translate("This outline has {} sides: it always takes the lattice "
                                 "clipped at the outline").format(forced)
             widget.setToolTip(why)
+            # wide enough for the whole text: the form then puts the box under its label
+            # (fit_narrow's WrapLongRows) instead of cutting it to "clipped (out"
+            self.narrow_width = widget.minimumWidth()
+            widget.setMinimumWidth(_text_width(widget, widget.itemText(0)) + 40)
         elif "Lattice" not in fields:       # the outline has four sides again
             fields["Lattice"] = widget
             widget.clear()
             widget.addItems(self.panel.obj.getEnumerationsOfProperty("Lattice"))
             widget.setCurrentIndex(widget.findText(str(self.panel.obj.Lattice)))
             widget.setToolTip(self.tooltip)
+            widget.setMinimumWidth(self.narrow_width)
             self.panel.loaded["Lattice"] = widget.currentText()
         widget.setEnabled(not forced)
         widget.blockSignals(False)
+
+
+def _text_width(widget, text):
+    metrics = widget.fontMetrics()
+    advance = getattr(metrics, "horizontalAdvance", None)      # Qt 5.11 and later
+    return advance(text) if advance is not None else metrics.width(text)
 
 
 def always_clipped(patch):

@@ -118,9 +118,9 @@ class ParameterPanel:
         _limit_first_side(self.fields.get("FirstSide"), obj)
         self.load()
         self._bind_expressions()
+        fit_narrow(self.form)
         # the corners of a one-loop Boundary, the lattice an outline decides (outline_fields)
         self.extras = outline_fields(self)
-        fit_narrow(self.form)
         self.apply_button = add_apply_button(self.form, self.apply)
         self.legend = None
         if kind(obj) == "Truss" and len(obj.GroupLengths):

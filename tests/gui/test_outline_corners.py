@@ -46,6 +46,7 @@ def test_the_lattice_box_says_clipped_while_the_outline_is_not_four_sided(corner
     assert corners["lattice_six_sides"] == {"enabled": False, "items": ["clipped (outline)"],
                                             "current": "clipped (outline)"}
     assert "6 sides" in corners["lattice_tooltip"]
+    assert corners["lattice_room"] >= 20, corners["lattice_room"]   # not cut to "clipped (out"
     assert corners["lattice_after_apply"] == {"Lattice": "structured", "valid": True}
     assert corners["lattice_four_sides"] == {"enabled": True,
                                              "items": ["structured", "clipped"],

@@ -81,7 +81,11 @@ def main(result):
     # the six-sided outline: the Patch's Lattice box tells the truth
     panel = open_panel(patch, "TrussPatchPanel")
     result["lattice_six_sides"] = lattice_box(panel)
-    result["lattice_tooltip"] = panel.findChild(QtGui.QComboBox, "Lattice").toolTip()
+    box = panel.findChild(QtGui.QComboBox, "Lattice")
+    result["lattice_tooltip"] = box.toolTip()
+    # the whole text is shown: the box is wider than the text and its drop-down arrow
+    result["lattice_room"] = box.width() - box.fontMetrics().boundingRect(box.currentText()).width()
+    result["patch_shot"] = tree_clicks.window_shot("panel_Patch_clipped_outline.png")
     click(button(panel, "Apply"))          # Apply must leave Lattice alone
     result["lattice_after_apply"] = {"Lattice": patch.Lattice, "valid": patch.isValid()}
     gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
