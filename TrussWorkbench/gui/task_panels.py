@@ -17,6 +17,8 @@ import FreeCADGui
 from PySide import QtCore, QtGui
 
 from ..core.catalog import MODES, PATTERNS
+from .cancel_display import abort_keeping_shared_shapes
+from .outline_fields import outline_fields
 from .qt_compat import enum_value, is_button, standard_buttons, translate
 from .resources import ui_path
 from .selection import kind
@@ -86,7 +88,7 @@ def cancel_open_panel(obj):
     """Give the open panel of ``obj`` its Cancel semantics if it is closed any other way."""
     panel = _open["panel"]
     if panel is not None and panel.obj == obj and not panel.finished:
-        panel.restore()
+        panel.restore(redraw_shared=False)      # the document may be closing: a plain abort
 
 
 def panel_for(obj):
@@ -110,12 +112,15 @@ class ParameterPanel:
         # what needed a recompute before the panel opened still does after a Cancel
         self.touched_before = {o.Name for o in self.doc.Objects if "Touched" in o.State}
         self.valid_before = {o.Name for o in self.doc.Objects if o.isValid()}
+        self.undo_names_before = list(self.doc.UndoNames)      # (gui/cancel_display.py)
         self.doc.openTransaction(translate("Edit {}").format(obj.Label))
         _open["panel"] = self
         _limit_first_side(self.fields.get("FirstSide"), obj)
         self.load()
         self._bind_expressions()
         fit_narrow(self.form)
+        # the corners of a one-loop Boundary, the lattice an outline decides (outline_fields)
+        self.extras = outline_fields(self)
         self.apply_button = add_apply_button(self.form, self.apply)
         self.legend = None
         if kind(obj) == "Truss" and len(obj.GroupLengths):
@@ -156,12 +161,16 @@ class ParameterPanel:
         self._close()
         return True
 
-    def restore(self):
+    def restore(self, redraw_shared=True):
         """Cancel: undo what the panel applied.  The transaction holds the results too
         (solver vertices, shapes, Status), so they come back as they were and nothing is
         recomputed: the objects the undo touched are marked up to date again."""
         self.finished = True
-        self.doc.abortTransaction()
+        if self.applied and redraw_shared:
+            # 0.20's undo restores a truss as an unshared copy (gui/cancel_display.py)
+            abort_keeping_shared_shapes(self.doc, self.undo_names_before)
+        else:
+            self.doc.abortTransaction()
         for other in self.doc.Objects:
             if other.Name in self.valid_before and not other.isValid():
                 # a solve cancelled during an Apply: the undo restores the result but not
@@ -272,6 +281,8 @@ class ParameterPanel:
                 different = str(current) != str(value)
             if different:
                 changes[name] = value
+        for extra in getattr(self, "extras", ()):
+            changes.update(extra.changes())
         return changes
 
     def apply(self):
@@ -290,6 +301,8 @@ class ParameterPanel:
             self.doc.recompute()
         # a new Sides (or new links) changes how many sides FirstSide may pick from
         _limit_first_side(self.fields.get("FirstSide"), self.obj)
+        for extra in self.extras:
+            extra.refresh()
         self.applied += 1
         if self.legend is not None:             # the groups may have changed
             from .legend import add_legend
