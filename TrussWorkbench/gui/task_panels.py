@@ -221,10 +221,11 @@ class ParameterPanel:
         self.show_status()
 
     def _mode_changed(self, *_):
-        """The target Length counts in mode length only: it must then be above zero (the
-        field's minimum) and starts from the result's mean member length when unset."""
+        """The target Length counts only in a mode that takes it from the user (length, not
+        length-start-mean, whose start sets it): it must then be above zero (the field's
+        minimum) and starts from the result's mean member length when unset."""
         length = self.fields["Length"]
-        in_use = MODES.get(self.fields["Mode"].currentText()).length
+        in_use = MODES.get(self.fields["Mode"].currentText()).takes_length
         length.setEnabled(in_use)
         if not in_use:
             length.setProperty("minimum", 0.0)

@@ -51,6 +51,7 @@ def test_lengths_follow_the_unit_system_and_refuse_zero(designer):
         ">>> FreeCAD.getDocument('Designer').getObject('Truss').Diameter = 25.4"]
     length = designer["target_length"]
     assert not length["uniform_enabled"] and length["length_enabled"]
+    assert not length["start_mean_enabled"]          # length-start-mean: the start sets it
     assert length["length_raw"] == pytest.approx(length["mean"], abs=0.005)
     assert length["after_zero"] > 0
     assert length["Mode_after_cancel"] == "uniform"

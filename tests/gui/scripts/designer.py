@@ -141,13 +141,17 @@ def units_in_panels(result, doc, truss):
 
 
 def target_length_field(result, form):
-    """Point 2: the target Length is off in mode uniform; in mode length it starts from the
-    result's mean member length and refuses zero."""
+    """Point 2: the target Length is off in mode uniform and in mode length-start-mean (the
+    start sets it); in mode length it starts from the result's mean member length and refuses
+    zero."""
     from PySide import QtGui
     panel = tree_clicks.edit_by_double_click(form.Label, "TrussFormFindingPanel")
     length = panel.findChild(QtGui.QWidget, "Length")
     mode = panel.findChild(QtGui.QComboBox, "Mode")
     seen = {"uniform_enabled": length.isEnabled(), "uniform_raw": length.property("rawValue")}
+    mode.setCurrentIndex(mode.findText("length-start-mean"))
+    gui_common.pump(0.1)
+    seen["start_mean_enabled"] = length.isEnabled()
     mode.setCurrentIndex(mode.findText("length"))
     gui_common.pump(0.1)
     seen.update({"length_enabled": length.isEnabled(), "length_raw": length.property("rawValue"),
