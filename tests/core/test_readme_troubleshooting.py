@@ -1,5 +1,6 @@
-"""The README's Troubleshooting section is docs/troubleshooting.md (one source, copied by
-tools/write_readme_troubleshooting.py), and it holds every row issue 10 added."""
+"""The README's Troubleshooting section is made from docs/troubleshooting.md (one source, copied
+by tools/write_readme_troubleshooting.py): its opening paragraph and the commonest rows, word
+for word, and the page keeps every row issue 10 added."""
 
 import os
 import sys
@@ -8,7 +9,8 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
-from write_readme_troubleshooting import BEGIN, END, readme_with_section  # noqa: E402
+from write_readme_troubleshooting import (  # noqa: E402
+    BEGIN, COMMON, END, github_anchor, page_sections, readme_with_section)
 sys.path.pop(0)
 
 
@@ -18,35 +20,71 @@ def _read(*parts):
 
 
 README, PAGE = _read("README.md"), _read("docs", "troubleshooting.md")
+COPY = README[README.index(BEGIN):README.index(END)]
 
 
-def test_the_readme_section_is_the_docs_page():
+def test_the_readme_section_is_made_from_the_docs_page():
     assert README == readme_with_section(README, PAGE), \
         "README.md's Troubleshooting is out of date: run " \
         "/usr/bin/python3 tools/write_readme_troubleshooting.py"
 
 
-def test_the_copy_keeps_every_row_and_only_moves_the_headings():
-    copy = README[README.index(BEGIN):README.index(END)]
-    rows = [line for line in PAGE.splitlines() if line.startswith("|")]
-    assert rows and all(row in copy.splitlines() for row in rows)
-    sections = [line for line in PAGE.splitlines() if line.startswith("## ")]
-    assert [f"#{line}" for line in sections] == \
-        [line for line in copy.splitlines() if line.startswith("### ")]
+def test_every_row_in_the_readme_is_a_row_of_its_section_on_the_page():
+    """Rows in the README under '**Section**' are the page's rows of that '## Section'."""
+    _, sections = page_sections(PAGE)
+    section, shown = None, []
+    for line in COPY.splitlines():
+        if line.startswith("**"):
+            section = line[2:line.index("**", 2)]
+            assert section in sections, f"README quotes a section the page lacks: {section}"
+        elif line.startswith("|"):
+            header, rows = sections[section][1], sections[section][2]
+            assert line in header + rows, f"README row not on the page under {section}: {line}"
+            if line not in header:
+                shown.append((section, line))
+    assert len(shown) == len(COMMON) == len(set(shown))
+
+
+def test_a_changed_row_on_the_page_makes_the_readme_stale():
+    """The test above fails when the README lies: a row edited on the page alone."""
+    row = next(line for line in PAGE.splitlines() if line.startswith("| Zero omega |"))
+    edited = PAGE.replace(row, row.replace("must be positive", "must be above zero"))
+    assert readme_with_section(README, edited) != README
+    assert "must be above zero" in readme_with_section(README, edited)
+
+
+def test_a_chosen_row_missing_from_the_page_is_an_error():
+    with pytest.raises(SystemExit, match="0 rows named 'Zero omega'"):
+        readme_with_section(README, PAGE.replace("| Zero omega |", "| No omega |"))
+    with pytest.raises(SystemExit, match="no section '## Nowhere'"):
+        readme_with_section(README, PAGE, common=[("Nowhere", "Zero omega")])
 
 
 def test_a_section_after_it_is_kept():
     """The section runs to the next '## ' heading: what follows it is left alone."""
     readme = "# T\n\n## Troubleshooting\n\nold text\n\n## Licence\n\nMIT\n"
-    page = "# Troubleshooting\n\nIntro, see [the numbers](numerics.md).\n\n## A\n\n| x |\n"
-    text = readme_with_section(readme, page)
+    page = ("# Troubleshooting\n\nIntro, see [the numbers](numerics.md).\n\nSecond paragraph.\n"
+            "\n## A b (`[c]`)\n\n| x | y |\n|---|---|\n| one | 1 |\n| two | 2 |\n")
+    text = readme_with_section(readme, page, common=[("A b (`[c]`)", "two")])
     assert text.startswith("# T\n\n## Troubleshooting\n\n" + BEGIN) and "old text" not in text
     assert text.endswith(f"{END}\n\n## Licence\n\nMIT\n")
-    assert "### A\n" in text and "[the numbers](docs/numerics.md)" in text
-    assert readme_with_section(text, page) == text
+    assert "[the numbers](docs/numerics.md)" in text and "Second paragraph" not in text
+    assert "**A b (`[c]`)** ([all rows](docs/troubleshooting.md#a-b-c)):\n\n" \
+           "| x | y |\n|---|---|\n| two | 2 |\n" in text
+    assert "| one |" not in text
+    assert readme_with_section(text, page, common=[("A b (`[c]`)", "two")]) == text
 
 
-# what issue 10 added (a spec of tests/data/bad_specs or the words of an "Output paths" row)
+def test_github_anchor_of_the_pages_headings():
+    """By hand, as GitHub makes them: lower case, punctuation gone, spaces to hyphens."""
+    assert github_anchor("Structural check (`[analysis]`)") == "structural-check-analysis"
+    assert github_anchor("In FreeCAD") == "in-freecad"
+    assert github_anchor("Curve networks and imported meshes") == \
+        "curve-networks-and-imported-meshes"
+
+
+# what issue 10 added (a spec of tests/data/bad_specs or the words of an "Output paths" row);
+# the page, the one source, keeps them (the README shows the commonest rows only)
 ISSUE_10_ROWS = [
     "`huge_problem.toml`", "`huge_two_phase.toml`", "`huge_run_time.toml`",
     "`omega_beyond_float.toml`", "`tiny_diameter.toml`", "`huge_diameter.toml`",
@@ -64,5 +102,5 @@ ISSUE_10_ROWS = [
 
 
 @pytest.mark.parametrize("row", ISSUE_10_ROWS)
-def test_every_row_of_issue_10_is_in_the_readme(row):
-    assert row in README[README.index(BEGIN):README.index(END)]
+def test_every_row_of_issue_10_is_on_the_page(row):
+    assert any(line.startswith("|") and row in line for line in PAGE.splitlines())
