@@ -14,6 +14,7 @@ import scipy.sparse as sp
 
 from ..core import catalog
 from ..core.errors import TrussError
+from ..core.mesh.numbering import first_extreme
 from . import calculix
 from .design import member_checks
 from .frame import JOINTS, FrameSolver
@@ -180,7 +181,7 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
                            settings.buckling_factor)
     deflection = np.linalg.norm(displacement, axis=1)
     over = int(np.count_nonzero(checks.utilisation > 1.0))
-    worst = int(np.argmax(checks.utilisation))
+    worst = first_extreme(checks.utilisation, largest=True)   # ties: one member in m and mm
     if over:
         warnings.append(f"{name}: {over} members are over-utilised (the largest "
                         f"{checks.utilisation[worst]:.3g}, member M{worst:04d}); use a larger "
@@ -190,7 +191,7 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
         "material": material.name, "fy": material.fy, "load_factor": float(settings.load_factor),
         "support_nodes": int(supported.sum()),
         "max_deflection": float(deflection.max()),
-        "max_deflection_node": int(np.argmax(deflection)),
+        "max_deflection_node": first_extreme(deflection, largest=True),
         "max_utilisation": float(checks.utilisation[worst]),
         "max_utilisation_member": worst,
         "members_over_1": over,

@@ -14,6 +14,18 @@ import scipy.sparse as sp
 
 INNER, SLIDER, FIXED = 0, 1, 2
 _PARAMETER_SAMPLES = 4097
+# The canonical grids (economy in units of the tolerance, see optimise.py): positions to
+# 2^-20 of the tolerance (2.4 nm at 2.5 mm), curve parameters to 2^-30 of their range unit.
+# The same truss given in m or in mm differs in the last digits (about 1e-12 of the
+# tolerance at 10 m span); rounded to these grids both give the same numbers, and the
+# search, which amplifies last digits, takes the same path.
+POSITION_GRID = 2.0 ** -20
+PARAMETER_GRID = 2.0 ** -30
+
+
+def snapped(values, grid=POSITION_GRID):
+    """``values`` rounded to multiples of ``grid`` (a power of two: exact in binary)."""
+    return np.round(np.asarray(values, dtype=np.float64) / grid) * grid
 
 
 def side_parameters(sides, vertex_side, V):
@@ -54,7 +66,8 @@ class NodeMotion:
         speed: (n,) |c'(t0)| of a slider (ones elsewhere).
     """
 
-    def __init__(self, V, vertex_side=None, sides=()):
+    def __init__(self, V, vertex_side=None, sides=(), canonical=False):
+        self.canonical = bool(canonical)
         self.V0 = np.asarray(V, dtype=np.float64).copy()
         n = len(self.V0)
         self.sides = list(sides)
@@ -64,19 +77,28 @@ class NodeMotion:
         self.side_of = side_of
         self.kind = np.where(side_of == -1, INNER, np.where(side_of >= 0, SLIDER, FIXED))
         self.t0 = side_parameters(self.sides, side_of, self.V0)
+        if self.canonical:
+            self.V0 = snapped(self.V0)
+            self.t0 = snapped(self.t0, PARAMETER_GRID)
         self.tangent = np.zeros((n, 3))
         self.speed = np.ones(n)
         for index, side in enumerate(self.sides):
             mine = np.flatnonzero(side_of == index)
             if mine.size:
-                d = side.derivative(self.t0[mine])
-                self.speed[mine] = np.linalg.norm(d, axis=1)
-                self.tangent[mine] = d / self.speed[mine][:, None]
-                # the slider starts exactly on its curve
-                self.V0[mine] = side.evaluate(self.t0[mine])
+                # the slider starts on its curve (to the position grid when canonical)
+                self.V0[mine] = self._snap(side.evaluate(self.t0[mine]))
         self._closed = [side.closed for side in self.sides]
         self._sliders = np.flatnonzero(self.kind == SLIDER)
         self._taylor, self._smooth = self._prepare_taylor()
+        # the tangent from the Taylor coefficients, which are exact functions of snapped
+        # points when canonical (a finite difference at a tiny step would amplify last digits)
+        c1 = self._taylor[0]
+        if self._sliders.size:
+            self.speed[self._sliders] = np.linalg.norm(c1, axis=1)
+            self.tangent[self._sliders] = c1 / self.speed[self._sliders][:, None]
+
+    def _snap(self, points):
+        return snapped(points) if self.canonical else points
 
     @property
     def count(self):
@@ -128,13 +150,29 @@ class NodeMotion:
             t = self.t0[mine[on]] + dt[on]
             if self._closed[index]:
                 t = side.t0 + np.mod(t - side.t0, side.t1 - side.t0)
-            X[mine[on]] = side.evaluate(t)
+            X[mine[on]] = self._snap(side.evaluate(t))
             if derivatives and not self._smooth[index]:
                 d[on] = side.derivative(t)
+                if self.canonical:       # O(speed): a grid of 2^-30 of its power of two
+                    scale = 2.0 ** np.ceil(np.log2(max(self.speed[mine].max(), 1.0)))
+                    d[on] = snapped(d[on], PARAMETER_GRID * scale)
         if derivatives:
             d /= self.speed[mine][:, None]
             W[mine] = np.einsum("ni,nj->nij", d, self.tangent[mine])
         return X, W
+
+    def slider_parameters(self, u):
+        """(sliders (s,) node ids, t (s,)): the curve parameter of every slider at
+        displacements ``u`` (n, 3), as ``positions`` moves it."""
+        u = np.asarray(u, dtype=np.float64).reshape(self.count, 3)
+        mine = self._sliders
+        t = self.t0[mine] + np.einsum("ij,ij->i", u[mine], self.tangent[mine]) / \
+            self.speed[mine]
+        for index, side in enumerate(self.sides):
+            if self._closed[index]:
+                on = self.side_of[mine] == index
+                t[on] = side.t0 + np.mod(t[on] - side.t0, side.t1 - side.t0)
+        return mine, t
 
     def _prepare_taylor(self):
         """First three derivatives of every slider's curve at t0 (central differences of
@@ -149,12 +187,18 @@ class NodeMotion:
                 smooth.append(False)
                 continue
             t = self.t0[mine[on]]
-            p = [side._raw(t + j * h).reshape(len(t), 3) for j in (-2, -1, 0, 1, 2)]
+            raw = [side._raw(t + j * h).reshape(len(t), 3) for j in (-2, -1, 0, 1, 2)]
+            p = [self._snap(q) for q in raw]
             c1[on] = (p[0] - 8 * p[1] + 8 * p[3] - p[4]) / (12 * h)
             c2[on] = (-p[0] + 16 * p[1] - 30 * p[2] + 16 * p[3] - p[4]) / (12 * h * h)
             c3[on] = (-p[0] + 2 * p[1] - 2 * p[3] + p[4]) / (2 * h ** 3)
             probe = 0.7 * h
-            taylor = p[2] + (c1[on] + (c2[on] / 2 + c3[on] * probe / 6) * probe) * probe
+            # whether the cubic matches is judged on the unrounded points: the grid's own
+            # error (2^-20 of the tolerance, amplified by 1/h^3 in c3) is not the curve's
+            r1 = (raw[0] - 8 * raw[1] + 8 * raw[3] - raw[4]) / (12 * h)
+            r2 = (-raw[0] + 16 * raw[1] - 30 * raw[2] + 16 * raw[3] - raw[4]) / (12 * h * h)
+            r3 = (-raw[0] + 2 * raw[1] - 2 * raw[3] + raw[4]) / (2 * h ** 3)
+            taylor = raw[2] + (r1 + (r2 / 2 + r3 * probe / 6) * probe) * probe
             exact = side._raw(t + probe).reshape(len(t), 3)
             smooth.append(bool(np.isfinite(taylor).all() and
                                np.abs(taylor - exact).max() <= 1e-10 * side.size))

@@ -22,9 +22,11 @@ met, with the deviation it reached.
 Members of prescribed length (the families the form finding made equal) stay together in one
 group whose length is pinned to theirs, or, with ``exact_prescribed``, keep their own lengths.
 
-Shapes: V (n, 3), F (m, 3), edges (e, 2).  Lengths in the caller's units.
+Shapes: V (n, 3), F (m, 3), edges (e, 2).  Lengths in the caller's units; inside, in units
+of the tolerance on a fixed grid (``EconomySolver.__init__``), so that m and mm agree.
 """
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 
@@ -124,11 +126,27 @@ class EconomySolver:
 
     def __init__(self, V, F, edges, settings, vertex_side=None, sides=(), reference=None,
                  prescribed=None):
-        self.settings = _checked(settings)
+        checked = _checked(settings)
+        # The canonical frame: everything below runs in units of the tolerance, the inputs
+        # rounded to geometry.POSITION_GRID there, so that the same truss in m or in mm (whose
+        # numbers differ in the last digits) gives the same numbers to the search, which
+        # amplifies last digits into other groups; results go back in the caller's units.
+        self.unit = float(checked.tolerance)
+        self.settings = dataclasses.replace(
+            checked, tolerance=1.0,
+            max_shape_change=float(geometry.snapped(checked.max_shape_change / self.unit)))
+        self.caller_V = np.asarray(V, dtype=np.float64).copy()
+        self.caller_sides = list(sides)
+        V = geometry.snapped(self.caller_V / self.unit)
         self.F = np.asarray(F, dtype=np.int64)
         self.edges = np.asarray(edges, dtype=np.int64)
-        self.motion = geometry.NodeMotion(V, vertex_side, sides)
-        self.reference = reference or ReferenceSurface(V, F, name="form-found surface")
+        self.motion = geometry.NodeMotion(V, vertex_side,
+                                          [side.scaled(1.0 / self.unit) for side in sides],
+                                          canonical=True)
+        self.reference = ReferenceSurface(V, F, name="form-found surface") \
+            if reference is None else \
+            ReferenceSurface(geometry.snapped(np.asarray(reference.V) / self.unit),
+                             reference.F, name="reference surface")
         self.symmetry = sym.identity(len(V))
         if self.settings.symmetry:
             self.symmetry = sym.detect_symmetry(self.motion.V0, self.edges, self.motion.kind,
@@ -149,6 +167,20 @@ class EconomySolver:
         # are measured against the reference (whose boundary is a chord polygon of the curves)
         self.measured = self.motion.kind == geometry.INNER
         self._pinned = None
+
+    def caller_positions(self, z):
+        """(n, 3) the nodes of symmetric coordinates z in the caller's units: inner nodes
+        scaled back, sliders on the caller's own side curves (exactly), corners where they
+        were."""
+        X = self.positions(z, exact=True, derivatives=False)[0] * self.unit
+        fixed = self.motion.kind == geometry.FIXED
+        X[fixed] = self.caller_V[fixed]
+        mine, t = self.motion.slider_parameters((self.B @ z).reshape(-1, 3))
+        for index, side in enumerate(self.caller_sides):
+            on = np.flatnonzero(self.motion.side_of[mine] == index)
+            if on.size:
+                X[mine[on]] = side.evaluate(t[on])
+        return X
 
     # ------------------------------------------------------------------ the search over k
 
@@ -198,10 +230,16 @@ class EconomySolver:
                                        self.normals0) <= 0))
         if progress is not None:
             progress(1.0, f"economy: {best['k']} groups")
+        unit = self.unit
+        for attempt in attempts:
+            attempt["deviation"] *= unit
+            attempt["distance"] *= unit
+        V = self.caller_positions(best["z"])
         return EconomyResult(
-            V=X, groups_before=before, groups_after=best["k"],
-            max_member_deviation=best["deviation"], max_node_distance=best["distance"],
-            met=bool(met), labels=best["labels"], centres=best["centres"],
+            V=V, groups_before=before, groups_after=best["k"],
+            max_member_deviation=best["deviation"] * unit,
+            max_node_distance=best["distance"] * unit,
+            met=bool(met), labels=best["labels"], centres=best["centres"] * unit,
             groups_met=groups_met, seconds=time.perf_counter() - start,
             symmetry_order=self.symmetry.order, target=target,
             smallest_angle=geometry.smallest_angle(X, self.F), flipped=flipped,

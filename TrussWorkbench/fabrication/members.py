@@ -1,7 +1,8 @@
 """Members and nodes of a truss from a triangle mesh (numpy only, no FreeCAD).
 
 One member per mesh edge: member id = index of the edge in ``SurfaceMesh.edges`` (sorted
-unique, smaller vertex first), so ids are stable for the same patch.  A member runs from node
+unique, smaller vertex first), so ids are stable for the same patch (the canonical numbering
+of ``core/mesh/numbering.py``, the same in `solve` and `run`).  A member runs from node
 ``E[k, 0]`` to node ``E[k, 1]``.  One node per vertex: node id = vertex index.
 
 Setback rule: a node is a sphere of radius R = node_diameter / 2, a member a cylinder of outer
@@ -18,6 +19,7 @@ import numpy as np
 
 from .cutlist import group_index, group_lengths
 from ..core.errors import TrussError
+from ..core.mesh.numbering import first_extreme
 
 PROFILE_KINDS = ("tube", "rod")
 # Member and node sizes: FreeCAD's solids fail below about a micrometre ("Wires are not
@@ -154,7 +156,7 @@ def member_table(V, E, profile, node_diameter):
     cut_length = node_length - 2.0 * back
     short = np.flatnonzero(cut_length <= 0)
     if short.size:
-        k = short[np.argmin(cut_length[short])]
+        k = first_extreme(cut_length, among=short)    # a tie: the same member in m and mm
         raise TrussError(f"truss member {member_label(k)} (nodes {E[k, 0]}-{E[k, 1]}) is "
                          f"{node_length[k]:.6g} long between node centres, less than its two "
                          f"setbacks into the nodes ({back:.6g} each, {2 * back:.6g} together); "
