@@ -137,6 +137,7 @@ class EconomySolver:
             max_shape_change=float(geometry.snapped(checked.max_shape_change / self.unit)))
         self.caller_V = np.asarray(V, dtype=np.float64).copy()
         self.caller_sides = list(sides)
+        self._caller_reference = reference
         V = geometry.snapped(self.caller_V / self.unit)
         self.F = np.asarray(F, dtype=np.int64)
         self.edges = np.asarray(edges, dtype=np.int64)
@@ -167,6 +168,16 @@ class EconomySolver:
         # are measured against the reference (whose boundary is a chord polygon of the curves)
         self.measured = self.motion.kind == geometry.INNER
         self._pinned = None
+
+    def caller_distance(self, V):
+        """The largest distance of an inner node of V (caller's units) from the caller's
+        surface (0 without inner nodes)."""
+        if not self.measured.any():
+            return 0.0
+        if self._caller_reference is None:
+            self._caller_reference = ReferenceSurface(self.caller_V, self.F,
+                                                      name="form-found surface")
+        return float(self._caller_reference.project(V[self.measured])[2].max())
 
     def caller_positions(self, z):
         """(n, 3) the nodes of symmetric coordinates z in the caller's units: inner nodes
@@ -234,12 +245,15 @@ class EconomySolver:
         for attempt in attempts:
             attempt["deviation"] *= unit
             attempt["distance"] *= unit
+        # what the result reaches, measured on the nodes handed back (in the caller's units,
+        # against the caller's surface: within nanometres of the canonical numbers)
         V = self.caller_positions(best["z"])
+        centres, deviation = grouping.window_deviation(
+            geometry.member_lengths(V, self.edges), best["labels"], best["k"])
         return EconomyResult(
             V=V, groups_before=before, groups_after=best["k"],
-            max_member_deviation=best["deviation"] * unit,
-            max_node_distance=best["distance"] * unit,
-            met=bool(met), labels=best["labels"], centres=best["centres"] * unit,
+            max_member_deviation=deviation, max_node_distance=self.caller_distance(V),
+            met=bool(met), labels=best["labels"], centres=centres,
             groups_met=groups_met, seconds=time.perf_counter() - start,
             symmetry_order=self.symmetry.order, target=target,
             smallest_angle=geometry.smallest_angle(X, self.F), flipped=flipped,
