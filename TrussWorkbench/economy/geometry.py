@@ -187,7 +187,7 @@ class NodeMotion:
                 smooth.append(False)
                 continue
             t = self.t0[mine[on]]
-            raw = [side._raw(t + j * h).reshape(len(t), 3) for j in (-2, -1, 0, 1, 2)]
+            raw = [side.evaluate_unclipped(t + j * h) for j in (-2, -1, 0, 1, 2)]
             p = [self._snap(q) for q in raw]
             c1[on] = (p[0] - 8 * p[1] + 8 * p[3] - p[4]) / (12 * h)
             c2[on] = (-p[0] + 16 * p[1] - 30 * p[2] + 16 * p[3] - p[4]) / (12 * h * h)
@@ -199,7 +199,7 @@ class NodeMotion:
             r2 = (-raw[0] + 16 * raw[1] - 30 * raw[2] + 16 * raw[3] - raw[4]) / (12 * h * h)
             r3 = (-raw[0] + 2 * raw[1] - 2 * raw[3] + raw[4]) / (2 * h ** 3)
             taylor = raw[2] + (r1 + (r2 / 2 + r3 * probe / 6) * probe) * probe
-            exact = side._raw(t + probe).reshape(len(t), 3)
+            exact = side.evaluate_unclipped(t + probe)
             smooth.append(bool(np.isfinite(taylor).all() and
                                np.abs(taylor - exact).max() <= 1e-10 * side.size))
         return (c1, c2, c3), smooth

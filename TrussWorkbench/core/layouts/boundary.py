@@ -64,6 +64,12 @@ class Side:
     def _raw(self, t):
         return np.asarray(self._function(np.asarray(t, dtype=np.float64)), dtype=np.float64)
 
+    def evaluate_unclipped(self, t):
+        """(k, 3) points at parameters ``t`` (k,), which may step past [t0, t1]: a finite
+        difference at an end of the side (the formula is defined beyond its range)."""
+        t = np.atleast_1d(np.asarray(t, dtype=np.float64))
+        return self._raw(t).reshape(len(t), 3)
+
     def evaluate(self, t):
         """(k, 3) exact points at parameters ``t`` (k,), clipped into [t0, t1]."""
         t = np.clip(np.atleast_1d(np.asarray(t, dtype=np.float64)), self.t0, self.t1)
