@@ -26,13 +26,15 @@ def outline_fields(panel):
 
 class LatticeTruth:
     """A disk outline that is not four-sided (or one smooth loop laid out by spacing) is always
-    laid out by the clipped lattice, whatever Lattice says: the box then reads
-    "clipped (outline)", disabled, and Apply leaves the property alone."""
+    laid out by the clipped lattice, whatever Lattice says, sized by its spacing alone: the box
+    then reads "clipped (outline)", disabled, Apply leaves the property alone, and the
+    Divisions fields are disabled too."""
 
     def __init__(self, panel):
         self.panel = panel
         self.widget = panel.fields["Lattice"]
         self.tooltip = self.widget.toolTip()
+        self.division_tips = {}
         self.refresh()
 
     def changes(self):
@@ -71,6 +73,15 @@ class LatticeTruth:
             self.panel.loaded["Lattice"] = widget.currentText()
         widget.setEnabled(not forced)
         widget.blockSignals(False)
+        # such an outline is sized by its member spacing alone: the divisions do not count
+        for name in ("DivisionsU", "DivisionsV"):
+            divisions = fields.get(name)
+            if divisions is None:
+                continue
+            own = self.division_tips.setdefault(name, divisions.toolTip())
+            divisions.setEnabled(not forced)
+            divisions.setToolTip(translate("Not used: this outline is laid out by Member "
+                                           "spacing") if forced else own)
 
 
 def _text_width(widget, text):

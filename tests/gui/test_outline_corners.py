@@ -44,10 +44,12 @@ def test_automatic_gives_the_corners_back_to_sides_and_cancel_restores(corners):
 def test_the_lattice_box_says_clipped_while_the_outline_is_not_four_sided(corners):
     assert corners["start"]["lattice"] == "structured"      # the property, which is ignored
     assert corners["lattice_six_sides"] == {"enabled": False, "items": ["clipped (outline)"],
-                                            "current": "clipped (outline)"}
+                                            "current": "clipped (outline)",
+                                            "divisions_enabled": [False, False]}
     assert "6 sides" in corners["lattice_tooltip"]
     assert corners["lattice_room"] >= 20, corners["lattice_room"]   # not cut to "clipped (out"
     assert corners["lattice_after_apply"] == {"Lattice": "structured", "valid": True}
     assert corners["lattice_four_sides"] == {"enabled": True,
                                              "items": ["structured", "clipped"],
-                                             "current": "structured"}
+                                             "current": "structured",
+                                             "divisions_enabled": [True, True]}

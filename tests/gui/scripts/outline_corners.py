@@ -58,8 +58,10 @@ def open_panel(obj, name):
 def lattice_box(panel):
     from PySide import QtGui
     box = panel.findChild(QtGui.QComboBox, "Lattice")
+    divisions = [panel.findChild(QtGui.QWidget, name) for name in ("DivisionsU", "DivisionsV")]
     return {"enabled": box.isEnabled(), "items": [box.itemText(i) for i in range(box.count())],
-            "current": box.currentText()}
+            "current": box.currentText(),
+            "divisions_enabled": [widget.isEnabled() for widget in divisions]}
 
 
 def main(result):
