@@ -18,7 +18,6 @@ from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .solving import cancellable, hooks, report_progress, vertices_and_faces
 from .. import geometry
 from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows, check_truss
-from ..analysis.sections import section_of_profile
 from ..fabrication.schedules import write_cells
 
 TYPE = "TrussStructuralCheck"
@@ -126,16 +125,15 @@ class StructuralCheck(BaseProxy):
 
 
 def truss_geometry(obj):
-    """(V (n, 3) mm, E (m, 2), F (f, 3), Section) of the linked Truss."""
+    """(V (n, 3) mm, E (m, 2), F (f, 3), the Truss object) of the linked Truss; its section
+    is built where it is used (analysis/outputs.check_truss)."""
     truss = check_type(obj, require_link(obj, "Truss", "Truss"), (TRUSS_TYPE,), "Truss")
     surface = require_link(truss, "Surface", "surface")
     V, F = vertices_and_faces(surface)
     if len(F) == 0:
         raise TrussError(f"{obj.Label}: {surface.Label} has no triangles yet; recompute it")
     mesh = SurfaceMesh(V, F, name=surface.Label)
-    section = section_of_profile(truss.Profile, float(truss.Diameter.Value),
-                                 float(truss.Wall.Value))
-    return np.asarray(mesh.V), mesh.edges, np.asarray(mesh.F), section
+    return np.asarray(mesh.V), mesh.edges, np.asarray(mesh.F), truss
 
 
 def settings_of(obj):
@@ -162,8 +160,7 @@ def check_of(obj, cancel=None):
     """The CheckResult of the object's inputs (what execute shows; `run` writes its files)."""
     if obj.LoadFactor <= 0:
         raise TrussError(f"{obj.Label}: LoadFactor must be positive")
-    truss = check_type(obj, require_link(obj, "Truss", "Truss"), (TRUSS_TYPE,), "Truss")
-    V, E, F, _ = truss_geometry(obj)
+    V, E, F, truss = truss_geometry(obj)
     cancel = cancel or hooks(obj, "structural check")[1]    # the GUI's Cancel stops ccx
 
     def progress(fraction, message):                         # the GUI's progress dialog
