@@ -352,7 +352,6 @@ def chain_rings(sides, tolerance=None):
     return ordered
 
 
-
 def chained_boundary(sides, topology, tolerance=None, one_loop=False, snap=True):
     """The sides of a boundary as a patch takes them: a disk's loop chained (any order and
     direction, 3 to 8 sides), an annulus's two rings paired, or one closed side kept whole
@@ -392,6 +391,7 @@ def snapped(side, start, end):
         w = ((np.asarray(t, dtype=np.float64) - t0) / (t1 - t0))[:, None]
         return evaluate(t) + (1.0 - w) * shift0 + w * shift1
     return Side(function, t0, t1, name=side.name)
+
 
 def _tolerance(sides, tolerance):
     if tolerance is None:
