@@ -40,37 +40,12 @@ def test_mean_member_length_by_hand():
     assert mean_member_length(patch.mesh.V, boundary) == pytest.approx(8 / 14, rel=1e-14)
 
 
-SPEC = """
-name = "start-mean"
-units = "m"
-[[boundary.sides]]
-x = "0"
-y = "t"
-z = "0"
-range = [0, 1]
-[[boundary.sides]]
-x = "2*t"
-y = "1"
-z = "0"
-range = [0, 1]
-[[boundary.sides]]
-x = "2"
-y = "1-t"
-z = "0"
-range = [0, 1]
-[[boundary.sides]]
-x = "2*(1-t)"
-y = "0"
-z = "0"
-range = [0, 1]
-[mesh]
-divisions = [4, 4]
-[flow]
-steps = 200
-[redistribution]
-omega = 800
-families = ["rows", "columns", "boundary"]
-"""
+# the 2 x 1 rectangle of rectangle(2, 1), in 4 x 4 cells; write_spec adds the mode's lines
+SPEC = "\n".join(['name = "start-mean"', 'units = "m"'] + [
+    f'[[boundary.sides]]\nx = "{x}"\ny = "{y}"\nz = "{z}"\nrange = [0, 1]'
+    for x, y, z in rectangle(2, 1)] + [
+    "[mesh]", "divisions = [4, 4]", "[flow]", "steps = 200", "[redistribution]", "omega = 800",
+    'families = ["rows", "columns", "boundary"]']) + "\n"
 
 
 def write_spec(tmp_path, name, redistribution):
