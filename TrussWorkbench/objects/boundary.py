@@ -105,11 +105,10 @@ class Boundary(BaseProxy):
         tolerance = _tolerance(obj)
         if obj.Topology == "annulus":
             _refuse_loop_settings(obj)
-            chained = chained_boundary(sides, "annulus", tolerance, snap=False)
-        else:
-            chained = _chained_disk(obj, sides, tolerance)
-            if obj.Reversed:
-                chained = reversed_loop(chained)
+        # not snapped: the stored polylines stay as sampled (boundary_sides snaps them)
+        chained = _chained(obj, sides, tolerance, snap=False)
+        if obj.Topology != "annulus" and obj.Reversed:
+            chained = reversed_loop(chained)
         kinds, names, polylines = _loop_order(sides, kinds, names, chained)
         obj.SidePoints = geometry.vectors(np.concatenate(polylines)) if polylines else []
         obj.SideOffsets = np.concatenate([[0], np.cumsum([len(p) for p in polylines])]
@@ -158,18 +157,17 @@ def boundary_sides(obj):
     # Stored in loop order.  With a Tolerance, gaps are closed exactly as the headless pipeline
     # does (joints at the midpoints) so that the patch makers' exact chaining holds and `run`
     # and `solve` see the same sides; without one the core's default tolerance applies.
-    tolerance = _tolerance(obj)
+    return _chained(obj, sides, _tolerance(obj), snap=True)
+
+
+def _chained(obj, sides, tolerance, snap):
+    """core/layouts/boundary.chained_boundary of the object's sides: a disk's loop (or the one
+    closed side of Sides = 1, refused when open or of no area), an annulus's two rings;
+    ``snap`` closes the gaps within ``tolerance``."""
     if obj.Topology != "annulus":
         _check_one_loop(obj, sides)
-    return chained_boundary(sides, obj.Topology, tolerance, one_loop=_one_loop_side(obj, sides))
-
-
-def _chained_disk(obj, sides, tolerance):
-    """The disk's sides chained into one loop (not snapped: the stored polylines stay as
-    sampled), or the one closed side of Sides = 1."""
-    _check_one_loop(obj, sides)
-    return chained_boundary(sides, "disk", tolerance, one_loop=_one_loop_side(obj, sides),
-                            snap=False)
+    return chained_boundary(sides, obj.Topology, tolerance,
+                            one_loop=_one_loop_side(obj, sides), snap=snap)
 
 
 def _one_loop_side(obj, sides):
@@ -345,7 +343,7 @@ def _disk_sides(obj, pieces, formula_count, tolerance):
     low, high = DISK_SIDES
     given = len(pieces) + formula_count
     if not pieces and formula_count == 1 and int(getattr(obj, "Sides", 0)) == ONE_LOOP:
-        return [], [], False           # the closed formula is the loop (_chained_disk)
+        return [], [], False           # the closed formula is the loop (_chained)
     if not obj.Corners and closed_count == 0 and not getattr(obj, "Sides", 0) and \
             (given == 4 or formula_count):
         if not low <= given <= high:
