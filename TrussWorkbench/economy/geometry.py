@@ -189,20 +189,24 @@ class NodeMotion:
             t = self.t0[mine[on]]
             raw = [side.evaluate_unclipped(t + j * h) for j in (-2, -1, 0, 1, 2)]
             p = [self._snap(q) for q in raw]
-            c1[on] = (p[0] - 8 * p[1] + 8 * p[3] - p[4]) / (12 * h)
-            c2[on] = (-p[0] + 16 * p[1] - 30 * p[2] + 16 * p[3] - p[4]) / (12 * h * h)
-            c3[on] = (-p[0] + 2 * p[1] - 2 * p[3] + p[4]) / (2 * h ** 3)
+            c1[on], c2[on], c3[on] = _central_differences(p, h)
             probe = 0.7 * h
             # whether the cubic matches is judged on the unrounded points: the grid's own
             # error (2^-20 of the tolerance, amplified by 1/h^3 in c3) is not the curve's
-            r1 = (raw[0] - 8 * raw[1] + 8 * raw[3] - raw[4]) / (12 * h)
-            r2 = (-raw[0] + 16 * raw[1] - 30 * raw[2] + 16 * raw[3] - raw[4]) / (12 * h * h)
-            r3 = (-raw[0] + 2 * raw[1] - 2 * raw[3] + raw[4]) / (2 * h ** 3)
+            r1, r2, r3 = _central_differences(raw, h)
             taylor = raw[2] + (r1 + (r2 / 2 + r3 * probe / 6) * probe) * probe
             exact = side.evaluate_unclipped(t + probe)
             smooth.append(bool(np.isfinite(taylor).all() and
                                np.abs(taylor - exact).max() <= 1e-10 * side.size))
         return (c1, c2, c3), smooth
+
+
+def _central_differences(p, h):
+    """First, second and third derivative at the middle of the five points ``p`` (each
+    (k, 3)) of parameters t - 2h .. t + 2h (fourth-order first and second, second-order third)."""
+    return ((p[0] - 8 * p[1] + 8 * p[3] - p[4]) / (12 * h),
+            (-p[0] + 16 * p[1] - 30 * p[2] + 16 * p[3] - p[4]) / (12 * h * h),
+            (-p[0] + 2 * p[1] - 2 * p[3] + p[4]) / (2 * h ** 3))
 
 
 def member_lengths(X, edges):
