@@ -7,7 +7,8 @@ import Part
 import TrussWorkbench as tw
 
 
-def test_the_sheet_follows_the_truss(doc):
+def flat_grid_truss(doc):
+    """A Truss (with its cut-list sheet) on a flat 1 m square in 4 x 4 cells, computed."""
     frame = doc.addObject("Part::Feature", "Frame")
     frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in
                                     [(0, 0, 0), (1000, 0, 0), (1000, 1000, 0), (0, 1000, 0),
@@ -16,6 +17,11 @@ def test_the_sheet_follows_the_truss(doc):
     form = tw.make_form_finding(patch, steps=0, mode="none")
     truss = tw.make_truss(form, group_tolerance=0.5)
     doc.recompute()
+    return truss
+
+
+def test_the_sheet_follows_the_truss(doc):
+    truss = flat_grid_truss(doc)
     sheet = doc.getObject("TrussCutList")
     assert sheet.Truss == truss
     assert all(o.isValid() for o in doc.Objects), [(o.Name, o.Status) for o in doc.Objects if not o.isValid()]
@@ -53,14 +59,7 @@ class _SheetChanges:
 def test_a_recompute_that_changes_no_value_writes_no_cell(doc):
     """The GUI answers every cell written (benchmarks/bench_gui.py): the sheet is written only
     where its contents change."""
-    frame = doc.addObject("Part::Feature", "Frame")
-    frame.Shape = Part.makePolygon([FreeCAD.Vector(*p) for p in
-                                    [(0, 0, 0), (1000, 0, 0), (1000, 1000, 0), (0, 1000, 0),
-                                     (0, 0, 0)]])
-    patch = tw.make_patch(tw.make_boundary(doc, [frame]), divisions=(4, 4))
-    form = tw.make_form_finding(patch, steps=0, mode="none")
-    truss = tw.make_truss(form, group_tolerance=0.5)
-    doc.recompute()
+    truss = flat_grid_truss(doc)
     sheet = doc.getObject("TrussCutList")
     before = [sheet.get(f"{c}{r}") for c in "ABCDEFG" for r in (1, 2, 3)]
     changes = _SheetChanges(sheet)
