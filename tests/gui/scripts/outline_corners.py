@@ -13,13 +13,6 @@ HEXAGON = [(0, 0, 0), (2000, 0, 200), (3000, 1500, 0), (2000, 3000, 200), (0, 30
            (-1000, 1500, 200)]
 
 
-def click(widget, point=None):
-    """A left click (at ``point``, else the middle of ``widget``), as the mouse gives it."""
-    point = widget.rect().center() if point is None else point
-    for kind in ("MouseButtonPress", "MouseButtonRelease"):
-        tree_clicks.send_mouse(widget, kind, point)
-
-
 def toggle(corner_list, row):
     """Click the check box of the list's row, where the style draws it."""
     from PySide import QtGui
@@ -30,7 +23,7 @@ def toggle(corner_list, row):
     option.features = QtGui.QStyleOptionViewItem.HasCheckIndicator
     box = corner_list.style().subElementRect(QtGui.QStyle.SE_ItemViewItemCheckIndicator, option,
                                              corner_list)
-    click(corner_list.viewport(), box.center())
+    tree_clicks.click(corner_list.viewport(), box.center())
     gui_common.pump(0.05)
 
 
@@ -38,21 +31,6 @@ def checked(corner_list):
     from PySide import QtCore
     return [i for i in range(corner_list.count())
             if corner_list.item(i).checkState() == QtCore.Qt.Checked]
-
-
-def button(panel, text):
-    from PySide import QtGui
-    return [b for b in gui_common.showing(panel.findChildren(QtGui.QPushButton))
-            if b.text().replace("&", "") == text][0]
-
-
-def open_panel(obj, name):
-    import FreeCADGui
-    gui_common.wait_until(lambda: not FreeCADGui.Control.activeDialog())
-    panel = tree_clicks.edit_by_double_click(obj.Label, name)
-    if panel is None:
-        raise AssertionError(f"the {obj.Label} panel did not open")
-    return panel
 
 
 def lattice_box(panel):
@@ -79,18 +57,18 @@ def main(result):
     result["start"] = {"sides": boundary.SideCount, "patch": patch.Status,
                        "lattice": patch.Lattice}
     # the six-sided outline: the Patch's Lattice box tells the truth
-    panel = open_panel(patch, "TrussPatchPanel")
+    panel = tree_clicks.open_panel(patch, "TrussPatchPanel")
     result["lattice_six_sides"] = lattice_box(panel)
     box = panel.findChild(QtGui.QComboBox, "Lattice")
     result["lattice_tooltip"] = box.toolTip()
     # the whole text is shown: the box is wider than the text and its drop-down arrow
     result["lattice_room"] = box.width() - box.fontMetrics().boundingRect(box.currentText()).width()
     result["patch_shot"] = tree_clicks.window_shot("panel_Patch_clipped_outline.png")
-    click(button(panel, "Apply"))          # Apply must leave Lattice alone
+    tree_clicks.click_button(panel, "Apply")          # Apply must leave Lattice alone
     result["lattice_after_apply"] = {"Lattice": patch.Lattice, "valid": patch.isValid()}
     gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
     # the Boundary panel: every vertex of the loop, the corners checked
-    panel = open_panel(boundary, "TrussBoundaryPanel")
+    panel = tree_clicks.open_panel(boundary, "TrussBoundaryPanel")
     corner_list = panel.findChild(QtGui.QListWidget, "cornerList")
     sides = panel.findChild(QtGui.QSpinBox, "Sides")
     result["list"] = [corner_list.item(i).text() for i in range(corner_list.count())]
@@ -101,7 +79,7 @@ def main(result):
     result["checked_after_clicks"] = checked(corner_list)
     result["sides_enabled_after_clicks"] = sides.isEnabled()
     result["hint"] = panel.findChild(QtGui.QLabel, "cornerHint").text()
-    click(button(panel, "Apply"))
+    tree_clicks.click_button(panel, "Apply")
     gui_common.wait_until(lambda: list(boundary.Corners) == [0, 1, 3, 4]
                           and "Touched" not in patch.State)
     result["after_apply"] = {"Corners": list(boundary.Corners), "sides": boundary.SideCount,
@@ -112,14 +90,14 @@ def main(result):
     result["shot"] = tree_clicks.window_shot("panel_Boundary_corners.png")
     gui_common.click_task_button(QtGui.QDialogButtonBox.Ok)
     # four sides now: the Lattice choice counts again
-    panel = open_panel(patch, "TrussPatchPanel")
+    panel = tree_clicks.open_panel(patch, "TrussPatchPanel")
     result["lattice_four_sides"] = lattice_box(panel)
     gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
     # Automatic gives the corners back to Sides; Cancel restores the chosen ones
-    panel = open_panel(boundary, "TrussBoundaryPanel")
+    panel = tree_clicks.open_panel(boundary, "TrussBoundaryPanel")
     corner_list = panel.findChild(QtGui.QListWidget, "cornerList")
-    click(button(panel, "Automatic"))
-    click(button(panel, "Apply"))
+    tree_clicks.click_button(panel, "Automatic")
+    tree_clicks.click_button(panel, "Apply")
     gui_common.wait_until(lambda: not list(boundary.Corners) and "Touched" not in patch.State)
     result["after_automatic"] = {"Corners": list(boundary.Corners), "sides": boundary.SideCount,
                                  "checked": checked(corner_list)}

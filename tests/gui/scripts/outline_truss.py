@@ -45,28 +45,6 @@ def run_command(command, selection):
     gui_common.wait_until(lambda: not FreeCADGui.Control.activeDialog())
 
 
-def click(widget):
-    centre = widget.rect().center()
-    for kind in ("MouseButtonPress", "MouseButtonRelease"):
-        tree_clicks.send_mouse(widget, kind, centre)
-
-
-def open_panel(obj, panel_name):
-    import FreeCADGui
-    gui_common.wait_until(lambda: not FreeCADGui.Control.activeDialog())
-    panel = tree_clicks.edit_by_double_click(obj.Label, panel_name)
-    if panel is None:
-        raise AssertionError(f"the {obj.Label} panel did not open")
-    return panel
-
-
-def click_apply(panel):
-    from PySide import QtGui
-    buttons = [b for b in gui_common.showing(panel.findChildren(QtGui.QPushButton))
-               if b.text().replace("&", "") == "Apply"]
-    click(buttons[0])
-
-
 def click_ok(obj):
     import FreeCADGui
     from PySide import QtGui
@@ -86,7 +64,7 @@ def circle_to_one_loop(boundary, seen):
     """The Boundary panel's Sides field: 1 makes the circle one loop; FirstSide's range then
     shrinks to the one side."""
     from PySide import QtGui
-    panel = open_panel(boundary, "TrussBoundaryPanel")
+    panel = tree_clicks.open_panel(boundary, "TrussBoundaryPanel")
     sides = panel.findChild(QtGui.QSpinBox, "Sides")
     first_side = panel.findChild(QtGui.QSpinBox, "FirstSide")
     seen["sides_field"] = {"range": [sides.minimum(), sides.maximum()],
@@ -94,7 +72,7 @@ def circle_to_one_loop(boundary, seen):
     seen["side_count_before"] = boundary.SideCount
     seen["first_side_range_before"] = [first_side.minimum(), first_side.maximum()]
     sides.setValue(1)
-    click_apply(panel)
+    tree_clicks.click_button(panel, "Apply")
     gui_common.wait_until(lambda: boundary.Sides == 1 and "Touched" not in boundary.State)
     seen["side_count_after"] = boundary.SideCount
     seen["first_side_range_after"] = [first_side.minimum(), first_side.maximum()]
@@ -106,7 +84,7 @@ def patch_by_spacing(doc, patch, pattern, seen):
     """The Patch panel: Spacing 0 (divisions only) is refused in one line, then the pattern and
     a Spacing of SPACING make the lattice."""
     from PySide import QtGui
-    panel = open_panel(patch, "TrussPatchPanel")
+    panel = tree_clicks.open_panel(patch, "TrussPatchPanel")
     spacing = panel.findChild(QtGui.QWidget, "Spacing")
     pattern_box = panel.findChild(QtGui.QComboBox, "Pattern")
     seen["patterns"] = [pattern_box.itemText(i) for i in range(pattern_box.count())]
@@ -116,14 +94,14 @@ def patch_by_spacing(doc, patch, pattern, seen):
     seen["spacing_command"] = float(spacing.property("rawValue"))
     report_before = gui_common.report_text()
     spacing.setProperty("rawValue", 0.0)
-    click_apply(panel)
+    tree_clicks.click_button(panel, "Apply")
     gui_common.wait_until(lambda: "Touched" not in patch.State)
     report = gui_common.report_text()[len(report_before):]
     seen["divisions_only"] = {"valid": patch.isValid(), "status": patch.Status,
                               "report": report}
     choose(pattern_box, pattern)
     spacing.setProperty("rawValue", SPACING)
-    click_apply(panel)
+    tree_clicks.click_button(panel, "Apply")
     gui_common.wait_until(lambda: patch.isValid() and "Touched" not in patch.State)
     seen["patch_status"] = patch.Status
     tree_clicks.window_shot(f"panel_Patch_{patch.Document.Name}.png")
@@ -132,7 +110,7 @@ def patch_by_spacing(doc, patch, pattern, seen):
 
 def two_phase(form):
     from PySide import QtGui
-    panel = open_panel(form, "TrussFormFindingPanel")
+    panel = tree_clicks.open_panel(form, "TrussFormFindingPanel")
     choose(panel.findChild(QtGui.QComboBox, "Method"), "two-phase")
     choose(panel.findChild(QtGui.QComboBox, "Mode"), "length")
     panel.findChild(QtGui.QWidget, "Length").setProperty("rawValue", SPACING)

@@ -104,3 +104,33 @@ def edit_by_double_click(label, panel_name, tries=3):
         if panel is not None or FreeCADGui.Control.activeDialog():
             return panel
     return None
+
+
+def click(widget, point=None):
+    """A left click (at ``point``, else the middle of ``widget``), as the mouse gives it."""
+    point = widget.rect().center() if point is None else point
+    for kind in ("MouseButtonPress", "MouseButtonRelease"):
+        send_mouse(widget, kind, point)
+
+
+def panel_button(panel, text):
+    """The shown push button of ``panel`` whose text (without its & shortcut) is ``text``."""
+    from PySide import QtGui
+    return [b for b in gui_common.showing(panel.findChildren(QtGui.QPushButton))
+            if b.text().replace("&", "") == text][0]
+
+
+def click_button(panel, text):
+    """A click on ``panel``'s push button ``text`` (panel_button)."""
+    click(panel_button(panel, text))
+
+
+def open_panel(obj, panel_name):
+    """The task panel ``panel_name`` of ``obj``, opened by double clicks in the tree once no
+    other dialog is open."""
+    import FreeCADGui
+    gui_common.wait_until(lambda: not FreeCADGui.Control.activeDialog())
+    panel = edit_by_double_click(obj.Label, panel_name)
+    if panel is None:
+        raise AssertionError(f"the {obj.Label} panel did not open")
+    return panel
