@@ -33,13 +33,13 @@ class LatticeTruth:
         self.panel = panel
         self.widget = panel.fields["Lattice"]
         self.tooltip = self.widget.toolTip()
+        self.narrow_width = 0           # the box's own minimum width, kept while it is forced
         self.refresh()
 
     def changes(self):
         return {}
 
     def refresh(self):
-        self.narrow_width = getattr(self, "narrow_width", 0)
         forced = always_clipped(self.panel.obj)
         widget, fields = self.widget, self.panel.fields
         widget.blockSignals(True)
