@@ -35,13 +35,14 @@ class LatticeTruth:
         self.widget = panel.fields["Lattice"]
         self.tooltip = self.widget.toolTip()
         self.division_tips = {}
+        # the box's own minimum width, taken before any refresh widens it for the forced text
+        self.narrow_width = self.widget.minimumWidth()
         self.refresh()
 
     def changes(self):
         return {}
 
     def refresh(self):
-        self.narrow_width = getattr(self, "narrow_width", 0)
         forced = always_clipped(self.panel.obj)
         widget, fields = self.widget, self.panel.fields
         widget.blockSignals(True)
@@ -61,7 +62,6 @@ class LatticeTruth:
             widget.setToolTip(why)
             # wide enough for the whole text: the form then puts the box under its label
             # (fit_narrow's WrapLongRows) instead of cutting it to "clipped (out"
-            self.narrow_width = widget.minimumWidth()
             widget.setMinimumWidth(_text_width(widget, widget.itemText(0)) + 40)
         elif "Lattice" not in fields:       # the outline has four sides again
             fields["Lattice"] = widget
