@@ -13,18 +13,24 @@ import Part  # noqa: E402
 import TrussWorkbench as tw  # noqa: E402
 
 
-@pytest.mark.parametrize("keyword, value, named", [("reverse", True, "Reversed"),
-                                                   ("sides", 1, "Sides")])
-def test_an_annulus_refuses_the_loop_settings_instead_of_ignoring_them(doc, keyword, value,
-                                                                       named):
-    """Reversed and Sides shape a disk's one loop; on an annulus they were silently ignored
-    (a spec refuses boundary.split on an annulus the same way)."""
+def annulus_rings(doc):
+    """Two concentric circle sketches, radii 6000 and 2000 mm, recomputed."""
     rings = []
     for radius, name in ((6000.0, "Outer"), (2000.0, "Inner")):
         ring = doc.addObject("Sketcher::SketchObject", name)
         ring.addGeometry(Part.Circle(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), radius))
         rings.append(ring)
     doc.recompute()
+    return rings
+
+
+@pytest.mark.parametrize("keyword, value, named", [("reverse", True, "Reversed"),
+                                                   ("sides", 1, "Sides")])
+def test_an_annulus_refuses_the_loop_settings_instead_of_ignoring_them(doc, keyword, value,
+                                                                       named):
+    """Reversed and Sides shape a disk's one loop; on an annulus they were silently ignored
+    (a spec refuses boundary.split on an annulus the same way)."""
+    rings = annulus_rings(doc)
     boundary = tw.make_boundary(doc, rings, topology="annulus", **{keyword: value})
     doc.recompute()
     assert not boundary.isValid()
@@ -68,12 +74,7 @@ def test_one_loop_with_a_spacing_longer_than_it_is_wide_names_the_property(doc):
 def test_an_annulus_patch_refuses_the_clipped_lattice(doc):
     """Lattice = clipped on an annulus was ignored (the rings-and-meridians patch was laid out
     anyway); a spec refuses mesh.lattice on an annulus."""
-    rings = []
-    for radius, name in ((6000.0, "Outer"), (2000.0, "Inner")):
-        ring = doc.addObject("Sketcher::SketchObject", name)
-        ring.addGeometry(Part.Circle(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), radius))
-        rings.append(ring)
-    doc.recompute()
+    rings = annulus_rings(doc)
     boundary = tw.make_boundary(doc, rings, topology="annulus")
     patch = tw.make_patch(boundary, divisions=(12, 3), pattern="annulus")
     doc.recompute()

@@ -1,9 +1,7 @@
 """Outlines of 3 to 8 sides in FreeCAD (issue 16): `run` on the four outline specs, and the
 document chain built from sketches (a closed five-edge sketch is five sides, not four)."""
 
-import json
 import os
-import subprocess
 
 import numpy as np
 import pytest
@@ -14,20 +12,16 @@ FreeCAD = ensure_freecad()
 
 import TrussWorkbench as tw  # noqa: E402
 from TrussWorkbench.geometry import as_array  # noqa: E402
+from spec_runs import run_report  # noqa: E402  (tests/freecad/spec_runs.py)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 OUTLINES = os.path.join(ROOT, "tests", "data", "outlines")
-PYTHON = "/usr/bin/python3"
 
 
 @pytest.mark.parametrize("name", ["triangle", "pentagon", "hexagon", "l_shape"])
 def test_run_builds_the_document_and_the_prescribed_members_are_exact(name, tmp_path):
     out = tmp_path / name
-    result = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run",
-                             os.path.join(OUTLINES, f"{name}.toml"), "--out", str(out)],
-                            capture_output=True, text=True, cwd=ROOT, timeout=600)
-    assert result.returncode == 0, result.stderr[-3000:]
-    report = json.loads((out / f"{name}-report.json").read_text())
+    report = run_report(os.path.join(OUTLINES, f"{name}.toml"), out, name)
     rows = {row["name"]: row for row in report["families"]}
     for family in ("diagonals", "antidiagonals"):
         assert rows[family]["members"] > 10
@@ -102,11 +96,7 @@ def test_run_and_solve_give_the_same_truss(name, tmp_path):
     from TrussWorkbench.core.pipeline import solve_spec
     from TrussWorkbench.spec import load_spec
     spec_path = os.path.join(OUTLINES, f"{name}.toml")
-    result = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run", spec_path, "--out",
-                             str(tmp_path)], capture_output=True, text=True, cwd=ROOT,
-                            timeout=600)
-    assert result.returncode == 0, result.stderr[-3000:]
-    document = json.loads((tmp_path / f"{name}-report.json").read_text())
+    document = run_report(spec_path, tmp_path, name)
     core = solve_spec(load_spec(spec_path)).report
     assert document["mesh"] == core["mesh"]
     assert document["surface"]["area"] == pytest.approx(core["surface"]["area"], rel=1e-9)

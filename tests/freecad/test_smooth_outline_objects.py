@@ -6,9 +6,7 @@ Truths: an ellipse of semi-axes 6000 and 4000 mm cut into 4 equal arcs from the 
 (6000, 0) has its corners at the ends of the axes (symmetry); a flat disk's truss has the area
 of the polygon of its boundary nodes, all on the circle."""
 
-import json
 import os
-import subprocess
 
 import numpy as np
 import pytest
@@ -20,10 +18,10 @@ FreeCAD = ensure_freecad()
 import Part  # noqa: E402
 import TrussWorkbench as tw  # noqa: E402
 from TrussWorkbench.geometry import as_array  # noqa: E402
+from spec_runs import run_report  # noqa: E402  (tests/freecad/spec_runs.py)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 OUTLINES = os.path.join(ROOT, "tests", "data", "outlines")
-PYTHON = "/usr/bin/python3"
 
 
 def ellipse_sketch(doc, a, b, name):
@@ -110,11 +108,7 @@ def test_run_of_a_split_spec_is_exact_and_agrees_with_solve(name, tmp_path):
     from TrussWorkbench.core.pipeline import solve_spec
     from TrussWorkbench.spec import load_spec
     spec_path = os.path.join(OUTLINES, f"{name}.toml")
-    result = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run", spec_path, "--out",
-                             str(tmp_path)], capture_output=True, text=True, cwd=ROOT,
-                            timeout=600)
-    assert result.returncode == 0, result.stderr[-3000:]
-    document = json.loads((tmp_path / f"{name}-report.json").read_text())
+    document = run_report(spec_path, tmp_path, name)
     rows = {row["name"]: row for row in document["families"]}
     for family in ("diagonals", "antidiagonals"):
         assert rows[family]["max_rel_dev"] < 1e-9, rows[family]
@@ -136,10 +130,7 @@ def test_run_lays_the_clipped_grid_and_its_rows_and_columns_are_exact(name, tmp_
     spec_path = tmp_path / f"{name}.toml"
     spec_path.write_text(text)
     out = tmp_path / "out"
-    result = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run", str(spec_path), "--out",
-                             str(out)], capture_output=True, text=True, cwd=ROOT, timeout=600)
-    assert result.returncode == 0, result.stderr[-3000:]
-    report = json.loads((out / f"{name}-report.json").read_text())
+    report = run_report(spec_path, out, name)
     rows = {row["name"]: row for row in report["families"]}
     for family in ("rows", "columns"):
         assert rows[family]["members"] > 10
