@@ -3,10 +3,6 @@ target from its Coons start with the same core call as `solve` (pipeline.prescri
 stores it (TargetLength) and the report gives it: 0.375 m on the 2 m x 1 m rectangle in 4 x 4
 cells (20 members of 0.5 m and 20 of 0.25 m on rows, columns and the boundary)."""
 
-import json
-import os
-import subprocess
-
 import pytest
 
 from TrussWorkbench.freecad_path import ensure_freecad
@@ -15,9 +11,8 @@ ensure_freecad()
 
 from TrussWorkbench.core.pipeline import solve_spec  # noqa: E402
 from TrussWorkbench.spec import load_spec  # noqa: E402
+from spec_runs import run_report  # noqa: E402  (tests/freecad/spec_runs.py)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-PYTHON = "/usr/bin/python3"
 SIDES = [("0", "t"), ("2*t", "1"), ("2", "1-t"), ("2*(1-t)", "0")]
 SPEC = "\n".join(['name = "start-mean"', 'units = "m"'] + [
     f'[[boundary.sides]]\nx = "{x}"\ny = "{y}"\nz = "0"\nrange = [0, 1]' for x, y in SIDES] + [
@@ -29,11 +24,7 @@ SPEC = "\n".join(['name = "start-mean"', 'units = "m"'] + [
 def test_run_resolves_the_start_mean_like_solve(tmp_path):
     path = tmp_path / "start-mean.toml"
     path.write_text(SPEC)
-    done = subprocess.run([PYTHON, "-m", "TrussWorkbench", "run", str(path), "--out",
-                           str(tmp_path / "out"), "--quiet"], cwd=ROOT, capture_output=True,
-                          text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
-    report = json.loads((tmp_path / "out" / "start-mean-report.json").read_text())
+    report = run_report(path, tmp_path / "out", "start-mean")
     core = solve_spec(load_spec(str(path))).report
     assert [f["target"] for f in report["families"]] == \
         pytest.approx([0.375, 0.375, None], rel=1e-12)
