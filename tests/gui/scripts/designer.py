@@ -450,9 +450,8 @@ def _wait_visible(name, seconds=10.0):
 
 
 def _visible(name):
-    import FreeCADGui
     from PySide import QtGui
-    found = gui_common.showing(FreeCADGui.getMainWindow().findChildren(QtGui.QWidget, name))
+    found = gui_common.showing(gui_common.widgets(QtGui.QWidget, name))
     return found[0] if found else None
 
 

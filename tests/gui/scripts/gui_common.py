@@ -70,6 +70,27 @@ def pump(seconds=0.2):
         time.sleep(0.01)
 
 
+def dead_forms():
+    """The panel forms Python still holds whose widgets are deleted (each named by its first
+    fields), once the deletions pending in the event loop are done.  FreeCAD makes a form's
+    wrapper (loadUi) and only marks it dead when the form is deleted: held on, it stays in
+    PySide's table of live objects, and a widget created later at its address is handed out
+    as that dead wrapper ("Internal C++ object (QWidget) already deleted"), whenever the
+    allocator happens to reuse the address.  (Wrappers PySide made itself leave that table
+    with their widgets: 600 of them held past deletion, over 143 reused addresses, were never
+    handed out again.)"""
+    import gc
+    import importlib
+    from PySide import QtCore, QtGui
+    # the shiboken of the PySide FreeCAD runs on (importing the other one crashes FreeCAD)
+    pyside = QtCore.QObject.__module__.split(".")[0]
+    shiboken = importlib.import_module({"PySide2": "shiboken2"}.get(pyside, "shiboken6"))
+    QtCore.QCoreApplication.sendPostedEvents(None, QtCore.QEvent.DeferredDelete)
+    gc.collect()
+    return [", ".join(sorted(vars(o))[:3]) or "a form" for o in gc.get_objects()
+            if type(o) is QtGui.QWidget and not shiboken.isValid(o)]
+
+
 def wait_until(condition, seconds=10.0):
     """Pump events until ``condition()`` is true (True) or ``seconds`` pass (False)."""
     end = time.monotonic() + seconds
@@ -80,11 +101,21 @@ def wait_until(condition, seconds=10.0):
     return True
 
 
-def showing(widgets):
-    """The widgets of ``widgets`` that are alive and visible.  PySide may hand back a wrapper
+def widgets(widget_class, name=None):
+    """The application's widgets of ``widget_class`` (named ``name``).  Not the main window's
+    findChildren: PySide keeps every wrapper that returns alive as long as the main window's,
+    and a closed panel's form, kept past its deletion, is handed out later for a new widget
+    at the same address (dead_forms)."""
+    from PySide import QtGui
+    return [w for w in QtGui.QApplication.allWidgets()
+            if isinstance(w, widget_class) and (name is None or w.objectName() == name)]
+
+
+def showing(candidates):
+    """The widgets of ``candidates`` that are alive and visible.  PySide may hand back a wrapper
     whose C++ widget Qt deleted meanwhile (a closing panel's children): it is skipped."""
     alive = []
-    for widget in widgets:
+    for widget in candidates:
         try:
             if widget.isVisible():
                 alive.append(widget)
@@ -104,7 +135,7 @@ def wait_visible(widget_class, name, seconds=10.0):
     for attempt in range(2):
         end = time.monotonic() + seconds / 2
         while time.monotonic() < end:
-            found = showing(FreeCADGui.getMainWindow().findChildren(widget_class, name))
+            found = showing(widgets(widget_class, name))
             if found:
                 return found[0]
             pump(0.05)
@@ -116,12 +147,11 @@ def wait_visible(widget_class, name, seconds=10.0):
 def click_task_button(which, seconds=5.0):
     """Click Apply/OK/Cancel of the open task dialog, as a user would.  A closing dialog's
     buttons may be deleted while they are looked at: look again (up to ``seconds``)."""
-    import FreeCADGui
     from PySide import QtGui
     end = time.monotonic() + seconds
     while True:
         try:
-            for box in FreeCADGui.getMainWindow().findChildren(QtGui.QDialogButtonBox):
+            for box in widgets(QtGui.QDialogButtonBox):
                 button = box.button(which)
                 if button is not None and button.isVisible():
                     button.click()

@@ -70,6 +70,7 @@ def main(result):
     tree_clicks.click_button(panel, "Apply")          # Apply must leave Lattice alone
     result["lattice_after_apply"] = {"Lattice": patch.Lattice, "valid": patch.isValid()}
     gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    del panel, box          # no form may outlive its widget (gui_common.dead_forms)
     # the Boundary panel: every vertex of the loop, the corners checked
     panel = tree_clicks.open_panel(boundary, "TrussBoundaryPanel")
     corner_list = panel.findChild(QtGui.QListWidget, "cornerList")
@@ -92,10 +93,12 @@ def main(result):
     FreeCADGui.SendMsgToActiveView("ViewFit")
     result["shot"] = tree_clicks.window_shot("panel_Boundary_corners.png")
     gui_common.click_task_button(QtGui.QDialogButtonBox.Ok)
+    del panel, corner_list, sides
     # four sides now: the Lattice choice counts again
     panel = tree_clicks.open_panel(patch, "TrussPatchPanel")
     result["lattice_four_sides"] = lattice_box(panel)
     gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
+    del panel
     # Automatic gives the corners back to Sides; Cancel restores the chosen ones
     panel = tree_clicks.open_panel(boundary, "TrussBoundaryPanel")
     corner_list = panel.findChild(QtGui.QListWidget, "cornerList")

@@ -105,6 +105,7 @@ def patch_by_spacing(doc, patch, pattern, seen):
     gui_common.wait_until(lambda: patch.isValid() and "Touched" not in patch.State)
     seen["patch_status"] = patch.Status
     tree_clicks.window_shot(f"panel_Patch_{patch.Document.Name}.png")
+    del panel       # this frame outlives the call (tree_clicks.click_button)
     click_ok(patch)
 
 

@@ -12,10 +12,9 @@ def find(widget_class, name, seconds=10.0):
     waiting up to ``seconds`` for it: an edit asked for while the last panel is still being
     deleted opens once it is gone, later on a loaded machine."""
     import time
-    import FreeCADGui
     end = time.monotonic() + seconds
     while True:
-        found = gui_common.showing(FreeCADGui.getMainWindow().findChildren(widget_class, name))
+        found = gui_common.showing(gui_common.widgets(widget_class, name))
         if found:
             return found[0]
         if time.monotonic() > end:

@@ -121,15 +121,24 @@ def panel_button(panel, text):
 
 
 def click_button(panel, text):
-    """A click on ``panel``'s push button ``text`` (panel_button)."""
-    click(panel_button(panel, text))
+    """A click on ``panel``'s push button ``text`` (panel_button).  The form is let go of
+    before the click: FreeCAD (0.20 here) keeps the traceback of an error raised in a
+    recompute, and with it every frame then running and its locals (gui_common.dead_forms)."""
+    button = panel_button(panel, text)
+    del panel
+    click(button)
 
 
 def open_panel(obj, panel_name):
     """The task panel ``panel_name`` of ``obj``, opened by double clicks in the tree once no
-    other dialog is open."""
+    other dialog is open and no closed form is held (gui_common.dead_forms)."""
     import FreeCADGui
     gui_common.wait_until(lambda: not FreeCADGui.Control.activeDialog())
+    dead = gui_common.dead_forms()
+    if dead:
+        raise AssertionError(f"opening the {obj.Label} panel: Python still holds closed panel "
+                             f"forms ({'; '.join(dead)}); del them after closing a panel "
+                             "(gui_common.dead_forms)")
     panel = edit_by_double_click(obj.Label, panel_name)
     if panel is None:
         raise AssertionError(f"the {obj.Label} panel did not open")
