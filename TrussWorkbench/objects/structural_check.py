@@ -102,9 +102,10 @@ class StructuralCheck(BaseProxy):
         ]
 
     def compute(self, obj):
-        result = check_of(obj)
+        geometry_of_truss = truss_geometry(obj)      # read once: the surface may be large
+        result = check_of(obj, geometry_of_truss=geometry_of_truss)
         s = result.summary
-        obj.Shape = member_lines(obj)
+        obj.Shape = member_lines(*geometry_of_truss[:2])
         obj.MaxDeflection = s["max_deflection"]
         obj.MaxUtilisation = s["max_utilisation"]
         obj.MembersOver1 = s["members_over_1"]
@@ -156,11 +157,12 @@ def settings_of(obj):
         solver=obj.Solver, threads=int(obj.Threads))
 
 
-def check_of(obj, cancel=None):
-    """The CheckResult of the object's inputs (what execute shows; `run` writes its files)."""
+def check_of(obj, cancel=None, geometry_of_truss=None):
+    """The CheckResult of the object's inputs (what execute shows; `run` writes its files);
+    ``geometry_of_truss`` is truss_geometry(obj) when the caller has read it already."""
     if obj.LoadFactor <= 0:
         raise TrussError(f"{obj.Label}: LoadFactor must be positive")
-    V, E, F, truss = truss_geometry(obj)
+    V, E, F, truss = geometry_of_truss or truss_geometry(obj)
     cancel = cancel or hooks(obj, "structural check")[1]    # the GUI's Cancel stops ccx
 
     def progress(fraction, message):                         # the GUI's progress dialog
@@ -186,10 +188,10 @@ def nodes_at(obj, points):
     return sorted(set(int(n) for n in nearest))
 
 
-def member_lines(obj):
-    """Part.Compound of one line edge per member (in member order)."""
+def member_lines(V, E):
+    """Part.Compound of one line edge per member (in member order) of nodes V (n, 3) mm and
+    members E (m, 2)."""
     import Part    # OCC: heavy, only for the check's lines
-    V, E, _, _ = truss_geometry(obj)
     points = geometry.vectors(V)
     return Part.Compound([Part.LineSegment(points[a], points[b]).toShape() for a, b in E])
 
