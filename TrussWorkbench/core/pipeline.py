@@ -264,7 +264,7 @@ def _check_spacing_size(spec, sides):
 
 def _solve(spec, patch, reference, progress, cancel):
     network = build_network(patch, spec.redistribution)
-    target = _check_length(spec, patch, network)
+    target = _target_length(spec, patch, network)
     settings = flow_settings(spec, length=target)
     solver = form_finding_solver(patch, network, settings, reference=reference)
     result = solver.run(progress=_phase_progress(progress, "remesh" if reference else "flow"),
@@ -276,7 +276,7 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     """Minimal surface on the patch refined ``flow.refine`` times, then the truss patch
     remeshed statically onto it (core/solvers/two_phase.py; DESIGN.md section 4)."""
     network = build_network(patch, spec.redistribution)
-    target = _check_length(spec, patch, network)
+    target = _target_length(spec, patch, network)
 
     def maker(divisions):
         return _patch_of(spec, sides, divisions)
@@ -321,7 +321,9 @@ def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, conv
         reference=reference, warnings=list(warnings), extra=extra)
 
 
-def _check_length(spec, patch, network):
+def _target_length(spec, patch, network):
+    """The prescribed member length of the spec (prescribed_length), checked on the Coons
+    start; None when its mode prescribes none."""
     def coons_start():
         if spec.mesh.initial == "origin" and patch.sides:
             return _patch_of(spec, patch.sides, spec.mesh.divisions, "coons")
