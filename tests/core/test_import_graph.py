@@ -1,7 +1,7 @@
 """The import graph of TrussWorkbench/ has no cycle and no module imports (or reaches through
-an imported module) another's private name (issue 11).  The same walk as docs/architecture.md's cycle check: every import counts,
-function-local ones too; an import of a parent package's __init__ does not (it is always
-imported first)."""
+an imported module) another's private name, and no source file is over 600 lines (issue 11).
+The same walk as docs/architecture.md's cycle check: every import counts, function-local ones
+too; an import of a parent package's __init__ does not (it is always imported first)."""
 
 import ast
 import pathlib
@@ -90,3 +90,13 @@ def test_no_import_cycles():
 
 def test_no_private_name_is_imported_across_modules():
     assert import_graph()[1] == []
+
+
+SOURCE_LINE_LIMIT = 600      # issue 11: a file stays small enough to read in one sitting
+
+
+def test_no_source_file_is_over_the_line_limit():
+    lengths = {str(p.relative_to(ROOT.parent)): len(p.read_text(encoding="utf-8").splitlines())
+               for p in list(ROOT.rglob("*.py")) + list(ROOT.parent.glob("Init*.py"))}
+    assert len(lengths) > 100 and lengths["TrussWorkbench/cli.py"] > 0
+    assert {path: n for path, n in lengths.items() if n > SOURCE_LINE_LIMIT} == {}
