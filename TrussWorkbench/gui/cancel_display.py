@@ -27,6 +27,12 @@ def abort_keeping_shared_shapes(doc, undo_names_before):
     if not trusses or list(doc.UndoNames) == list(undo_names_before):
         doc.abortTransaction()
         return
+    # With the undo list full, the commit below would push its oldest entry off: abort plainly
+    # (the truss is then drawn from the unshared copy, slower, but none of the user's undo
+    # steps is lost).
+    if len(undo_names_before) >= undo_limit():
+        doc.abortTransaction()
+        return
     doc.commitTransaction()
     for obj in trusses:
         obj.ViewObject.Visibility = False
@@ -39,6 +45,14 @@ def abort_keeping_shared_shapes(doc, undo_names_before):
         for obj in trusses:
             obj.ViewObject.Visibility = True
         _drop_redo(doc, trusses[0])
+
+
+def undo_limit():
+    """How many undo steps a document keeps: FreeCAD's GUI sets each document's limit from
+    this preference (Preferences > General > Document, "Maximum Undo/Redo steps")."""
+    import FreeCAD
+    return FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Document").GetInt("MaxUndoSize",
+                                                                                 20)
 
 
 def shares_prototypes(obj):
