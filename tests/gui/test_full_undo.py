@@ -8,7 +8,7 @@ def test_cancel_with_a_full_undo_list_keeps_its_oldest_step(tmp_path):
     rc, result, log = run_gui("full_undo.py", tmp_path, timeout=150)
     assert rc == 0, result.get("error", log[-2000:])
     limit = result["limit"]
-    assert limit == 20                           # FreeCAD's default (a new home)
+    assert limit == 20          # FreeCAD's default: the harness's fresh HOME holds no preference
     assert len(result["undo_before"]) == limit and result["undo_before"][-1] == "Count 5"
     assert result["applied"] == {"Steps": 30, "truss_changed": True}
     assert result["after_cancel"] == {"Steps": 0, "lengths_back": True, "valid": True,
