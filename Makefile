@@ -1,6 +1,6 @@
 PY := /usr/bin/python3
 
-.PHONY: setup test test-core test-freecad test-gui test-freecad1 freecad1-shell test-no-openmesh demo bench
+.PHONY: setup test test-core test-freecad test-gui test-freecad1 freecad1-shell test-freecad11 freecad11-shell test-no-openmesh demo bench
 
 setup:
 	@bash tools/setup.sh
@@ -17,12 +17,19 @@ test-freecad: setup
 test-gui: setup
 	$(PY) -m pytest -q -p no:cacheprovider tests/gui
 
-# The whole suite again inside a cached Debian 13 root with FreeCAD 1.0 (tools/freecad1-lane.sh).
+# The whole suite again inside a cached Debian root per FreeCAD release (tools/freecad-lane.sh):
+# Debian 13 (trixie) with FreeCAD 1.0 (Qt 5), Debian forky with FreeCAD 1.1 (Qt 6, Python 3.14).
 test-freecad1:
-	@bash tools/freecad1-lane.sh test
+	@bash tools/freecad-lane.sh 1.0 test
 
 freecad1-shell:
-	@bash tools/freecad1-lane.sh shell
+	@bash tools/freecad-lane.sh 1.0 shell
+
+test-freecad11:
+	@bash tools/freecad-lane.sh 1.1 test
+
+freecad11-shell:
+	@bash tools/freecad-lane.sh 1.1 shell
 
 # openmesh blocked (also in child processes): the workbench on the numpy mesh readers alone
 test-no-openmesh: setup

@@ -19,7 +19,7 @@ optional_packages=(evolver-nox calculix-ccx)
 sudo_cmd=()
 [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
 
-is_installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
+is_installed() { [ "$(dpkg-query -W -f='${Status}' "$1" 2>/dev/null || true)" = "install ok installed" ]; }
 
 missing=()
 for p in "${packages[@]}"; do
@@ -41,8 +41,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   rm -f "$log"
 fi
 for p in "${optional_missing[@]}"; do
-  if apt-cache policy "$p" 2>/dev/null | grep -q "Candidate: (none)" ||
-     [ -z "$(apt-cache policy "$p" 2>/dev/null)" ]; then
+  # No pipe into `grep -q` here: under pipefail, grep leaving at its first match kills
+  # apt-cache with SIGPIPE and the test fails at random (5 of 8 runs on Debian 13).
+  policy=$(apt-cache policy "$p" 2>/dev/null || true)
+  if [ -z "$policy" ] || [[ "$policy" == *"Candidate: (none)"* ]]; then
     echo "setup: note: $p is not in this release's archive; what needs it skips, saying so"
     continue
   fi
@@ -56,7 +58,10 @@ if ! "$PY" -c "import openmesh" 2>/dev/null; then
   wheel=$(ls "$cache"/wheels/openmesh-"$OPENMESH_VERSION"-*.whl 2>/dev/null | head -n 1 || true)
   if [ -z "$wheel" ]; then
     echo "setup: building the OpenMesh $OPENMESH_VERSION wheel (about two minutes, cached in $cache)"
-    "$PY" -m pip wheel -q --no-deps --no-build-isolation -w "$cache/wheels" "openmesh==$OPENMESH_VERSION"
+    # CMake 4 (forky) refuses OpenMesh's cmake_minimum_required below 3.5 unless told the
+    # policy floor; older CMake ignores the variable.
+    CMAKE_POLICY_VERSION_MINIMUM=3.5 \
+      "$PY" -m pip wheel -q --no-deps --no-build-isolation -w "$cache/wheels" "openmesh==$OPENMESH_VERSION"
     wheel=$(ls "$cache"/wheels/openmesh-"$OPENMESH_VERSION"-*.whl | head -n 1)
   fi
   "${sudo_cmd[@]}" "$PY" -m pip install -q --no-deps --break-system-packages --root-user-action=ignore "$wheel"
@@ -67,7 +72,7 @@ fi
 # accelerator of the linear solve: the solver falls back to scipy alone when it is missing, so
 # a failed build only warns.
 if ! "$PY" -c "import sksparse.cholmod" 2>/dev/null; then
-  if ! dpkg-query -W -f='${Status}' libsuitesparse-dev 2>/dev/null | grep -q "install ok installed"; then
+  if ! is_installed libsuitesparse-dev; then
     DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq -o DPkg::Lock::Timeout=600 libsuitesparse-dev >/dev/null 2>&1 || true
   fi
   wheel=$(ls "$cache"/wheels/scikit_sparse-0.4.12-*.whl 2>/dev/null | head -n 1 || true)
