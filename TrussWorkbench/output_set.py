@@ -142,6 +142,13 @@ class _ignored:
         return kind is not None and issubclass(kind, OSError)
 
 
+def naming_the_file(error, path):
+    """``error`` (an OSError of a writer that did not say which file) as one that names
+    ``path``; OutputSet turns it into the run's one line."""
+    words = " ".join(str(error).split())
+    return OSError(words if os.fspath(path) in words else f"{words.rstrip(': ')}: {path}")
+
+
 class OutputSet:
     """One run's files, staged in ``out`` and moved into place together.
 
@@ -198,6 +205,9 @@ class OutputSet:
         if kind is not None and issubclass(kind, OSError) and \
                 not issubclass(kind, BrokenPipeError):
             text = getattr(value, "strerror", None) or " ".join(str(value).split())
+            filename = getattr(value, "filename", None)
+            if filename and os.fspath(filename) not in text:     # the file, on every version
+                text = f"{text}: {os.fspath(filename)}"
             text = text.replace(self.staging or "\0", self.out).replace("'", "")
             state = ("the folder holds part of the new files and no report: rerun"
                      if self._moving else "nothing was changed in the folder")

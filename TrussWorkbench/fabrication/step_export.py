@@ -15,6 +15,7 @@ import time
 import numpy as np
 
 from ..core.errors import TrussError
+from ..output_set import naming_the_file
 from .members import member_label, node_label
 from .solids import FreeCAD, Part, group_prototypes, member_placement, node_prototype
 
@@ -94,7 +95,11 @@ def export_step(fab, path, name="truss", nodes=True, scale=1.0):
         # no recompute: links need none, the file is the same and 2000 members save 2 s
         if os.path.exists(path):
             os.remove(path)
-        Import.export([assembly], path)
+        try:
+            Import.export([assembly], path)
+        except OSError as error:
+            # FreeCAD 1.1 says only "Cannot open file: " (1.0 "Cannot open file: : PATH")
+            raise naming_the_file(error, path) from None
     finally:
         FreeCAD.closeDocument(doc.Name)
         if previous and previous in FreeCAD.listDocuments():

@@ -291,3 +291,24 @@ def test_a_broken_pipe_elsewhere_is_still_an_error(tmp_path, monkeypatch, capsys
     monkeypatch.setattr(pipeline, "solve_spec", broken)
     assert cli.main(["solve", small_spec(tmp_path, steps=2), "--quiet"]) == 2
     assert capsys.readouterr().err == "error: Broken pipe; choose a writable path\n"
+
+
+@pytest.mark.parametrize("error", [
+    lambda path: OSError(28, "No space left on device", path),    # open() on a full disk
+    lambda path: OSError("Cannot open file: "),                   # OCC on FreeCAD 1.1
+])
+def test_a_failed_write_names_the_file_in_out(tmp_path, error):
+    """The one line names the file, never the staging folder; where the error carries no
+    file name (OCC's "Cannot open file: " on 1.1), the writer adds it (naming_the_file)."""
+    out = tmp_path / "out"
+    with pytest.raises(TrussError) as caught:
+        with output_set.OutputSet(out, "x") as outputs:
+            path = outputs.path("cutlist")
+            raised = error(path)
+            if raised.filename is None:
+                raised = output_set.naming_the_file(raised, path)
+            raise raised
+    message = str(caught.value)
+    assert f"{out}/x-cutlist.csv" in message, message
+    assert ".truss-staging" not in message and "nothing was changed in the folder" in message
+    assert os.listdir(out) == []
