@@ -13,11 +13,9 @@
   <tag>minimal surface</tag>
   <tag>remeshing</tag>
   <tag>gridshell</tag>
-  <!-- No public remote is configured in this repository yet: these addresses are where the
-       Addon Manager will look once it is published there. -->
-  <url type="repository" branch="main">https://github.com/TrussWorkbench/TrussWorkbench</url>
-  <url type="bugtracker">https://github.com/TrussWorkbench/TrussWorkbench/issues</url>
-  <url type="readme">https://github.com/TrussWorkbench/TrussWorkbench/blob/main/README.md</url>
+  <!-- No repository address until the workbench is published: the Addon Manager replaces the
+       address a user installed from (a custom repository) by this file's repository <url>, and
+       one that does not exist breaks updates and the README view.  How to publish: README. -->
   <freecadmin>0.20</freecadmin>
   <!-- tomllib (spec files) is in the standard library from Python 3.11 on -->
   <pythonmin>3.11</pythonmin>

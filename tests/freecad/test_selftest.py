@@ -48,8 +48,9 @@ def test_package_metadata_matches_the_package():
     pythonmin = tuple(int(p) for p in package.find("p:pythonmin", NS).text.split("."))
     assert pythonmin == (3, 11)           # tomllib
     assert sys.version_info[:2] >= pythonmin
-    urls = {u.get("type") for u in package.findall("p:url", NS)}
-    assert {"repository", "bugtracker", "readme"} <= urls
+    # no repository address until one exists: the Addon Manager would replace the user's own
+    # (custom repository) address by it (test_addon_manager)
+    assert package.findall("p:url", NS) == []
     depends = {d.text: d.get("optional") == "true" for d in package.findall("p:depend", NS)}
     assert depends == {"numpy": False, "scipy": False, "openmesh": True}
     for icon in package.iter("{%s}icon" % NS["p"]):
