@@ -42,3 +42,17 @@ def is_button(button, button_box_class, name):
     StandardButton ``name``."""
     enum = getattr(button_box_class, "StandardButton", button_box_class)
     return enum_value(button) == enum_value(getattr(enum, name))
+
+
+def svg_icon(path, size=64):
+    """An icon drawn from the SVG file ``path`` by QtSvg itself, as FreeCAD draws its own.
+
+    ``QIcon(path)`` needs Qt's SVG icon-engine plugin, which Debian's FreeCAD 1.1 (Qt 6) does
+    not pull in (qt6-svg-plugins): there it gives an empty icon."""
+    from PySide import QtCore, QtGui, QtSvg
+    pixmap = QtGui.QPixmap(size, size)
+    pixmap.fill(QtCore.Qt.transparent)
+    painter = QtGui.QPainter(pixmap)
+    QtSvg.QSvgRenderer(path).render(painter)
+    painter.end()
+    return QtGui.QIcon(pixmap)

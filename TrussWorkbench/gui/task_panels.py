@@ -19,7 +19,7 @@ from PySide import QtCore, QtGui
 from ..core.catalog import MODES, PATTERNS
 from .cancel_display import abort_keeping_shared_shapes
 from .outline_fields import outline_fields
-from .qt_compat import enum_value, is_button, standard_buttons, translate
+from .qt_compat import enum_value, is_button, standard_buttons, svg_icon, translate
 from .resources import ui_path
 from .selection import kind
 
@@ -104,7 +104,7 @@ class ParameterPanel:
         self.obj = obj
         self.doc = obj.Document
         self.form = FreeCADGui.PySideUic.loadUi(ui_path(ui_name))
-        self.form.setWindowIcon(QtGui.QIcon(obj.ViewObject.Proxy.getIcon()))
+        self.form.setWindowIcon(svg_icon(obj.ViewObject.Proxy.getIcon()))
         self.fields = {name: widget for name, widget in self._named_widgets()
                        if name in obj.PropertiesList}
         self.applied = 0

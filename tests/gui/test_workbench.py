@@ -42,6 +42,9 @@ def test_workbench_activates_with_toolbar_menu_and_commands(activated):
     coverage = result["icon_coverage"]
     assert sorted(coverage) == sorted(os.path.basename(i) for i in icons)
     assert all(0.08 < share < 0.9 for share in coverage.values()), coverage
+    shown = result["toolbar_icon_coverage"]
+    assert sorted(shown) == sorted(menu_texts)
+    assert all(0.08 < share < 0.9 for share in shown.values()), shown
 
 
 def test_boundary_from_picked_edges(activated):

@@ -60,11 +60,22 @@ def main(result):
     toolbar = window.findChild(QtGui.QToolBar, "Truss")
     result["toolbar_visible"] = bool(toolbar and toolbar.isVisible())
     result["toolbar_actions"] = [a.text() for a in toolbar.actions()] if toolbar else []
+    # what the user sees on the toolbar: FreeCAD's own drawing of each command's icon
+    result["toolbar_icon_coverage"] = {}
+    for action in (toolbar.actions() if toolbar else []):
+        if action.text():
+            image = action.icon().pixmap(32, 32).toImage()
+            opaque = sum(1 for y in range(32) for x in range(32)
+                         if image.pixelColor(x, y).alpha() > 0) if not image.isNull() else 0
+            result["toolbar_icon_coverage"][action.text()] = opaque / 1024.0
     result["menu_actions"] = []
     for action in window.menuBar().actions():
         if action.text() == "&Truss":
             result["menu_actions"] = [a.text() for a in action.menu().actions()]
-    # Every icon through Qt's SVG renderer: a contact sheet and the share of opaque pixels.
+    # Every icon through Qt's SVG renderer, drawn as the panels draw it (qt_compat.svg_icon:
+    # QtSvg itself, which FreeCAD needs; QIcon(path) needs an icon-engine plugin that Debian's
+    # FreeCAD 1.1 lacks): a contact sheet and the share of opaque pixels.
+    from TrussWorkbench.gui.qt_compat import svg_icon
     icons = [result["workbench_icon"]] + [r["Pixmap"] for r in result["resources"].values()]
     size = 64
     sheet = QtGui.QImage(size * len(icons), size, QtGui.QImage.Format_ARGB32)
@@ -72,7 +83,7 @@ def main(result):
     painter = QtGui.QPainter(sheet)
     result["icon_coverage"] = {}
     for index, icon_file in enumerate(icons):
-        image = QtGui.QIcon(icon_file).pixmap(size, size).toImage()
+        image = svg_icon(icon_file, size).pixmap(size, size).toImage()
         opaque = sum(1 for y in range(size) for x in range(size)
                      if image.pixelColor(x, y).alpha() > 0) if not image.isNull() else 0
         result["icon_coverage"][os.path.basename(icon_file)] = opaque / float(size * size)
