@@ -33,9 +33,13 @@ def test_a_second_double_click_in_the_tree_keeps_the_first_panel_and_its_cancel(
 
 def test_every_panel_fits_the_default_combo_view(designer):
     fits = designer["panels_fit"]
-    assert set(fits) == {"Patch", "CurveNetwork", "FormFinding", "Truss"}
+    assert set(fits) == {"Boundary", "Patch", "CurveNetwork", "FormFinding", "Truss", "Remesh",
+                         "StructuralCheck"}
+    # the dock of the default layout, not a wider one: 0.20's Combo View, 1.0's Tasks dock,
+    # 1.1's Tasks dock drawn over the 3D view (in the harness's 1280 x 1000 window)
+    default = {"Combo View": 264, "Tasks": 264 if designer["freecad"] < [1, 1] else 388}
     for label, fit in fits.items():
-        assert fit["combo_width"] <= 264, fit          # the default layout, not a wider one
+        assert fit["combo_width"] <= default[fit["combo_title"]], fit
         assert fit["cut"] == [], (label, fit["cut"])   # no field, button or status cut off
 
 

@@ -18,13 +18,6 @@ def lines_through(doc, corners, prefix):
     return lines
 
 
-def click(widget):
-    """A left click in the middle of ``widget``, as the mouse gives it."""
-    centre = widget.rect().center()
-    for kind in ("MouseButtonPress", "MouseButtonRelease"):
-        tree_clicks.send_mouse(widget, kind, centre)
-
-
 def open_panel(boundary):
     from PySide import QtGui
     panel = tree_clicks.edit_by_double_click(boundary.Label, "TrussBoundaryPanel")
@@ -58,9 +51,9 @@ def main(result):
     first_side = panel.findChild(QtGui.QSpinBox, "FirstSide")
     reverse = panel.findChild(QtGui.QCheckBox, "Reversed")
     result["quad_first_side_range"] = [first_side.minimum(), first_side.maximum()]
-    click(reverse)
+    tree_clicks.click(reverse)
     result["checked"] = reverse.isChecked()
-    click(apply_button(panel))
+    tree_clicks.click(apply_button(panel))
     gui_common.wait_until(lambda: quad.Reversed and "Touched" not in quad.State)
     gui_common.pump(0.2)
     result["after_apply"] = {"Reversed": quad.Reversed, "names": list(quad.SideNames),
@@ -84,7 +77,7 @@ def main(result):
     first_side = panel.findChild(QtGui.QSpinBox, "FirstSide")
     result["pentagon_first_side_range"] = [first_side.minimum(), first_side.maximum()]
     first_side.setValue(4)
-    click(apply_button(panel))
+    tree_clicks.click(apply_button(panel))
     gui_common.wait_until(lambda: five.FirstSide == 4 and "Touched" not in five.State)
     result["pentagon_after_apply"] = {"names": list(five.SideNames), "valid": five.isValid()}
     gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)

@@ -87,8 +87,11 @@ def dead_forms():
     shiboken = importlib.import_module({"PySide2": "shiboken2"}.get(pyside, "shiboken6"))
     QtCore.QCoreApplication.sendPostedEvents(None, QtCore.QEvent.DeferredDelete)
     gc.collect()
-    return [", ".join(sorted(vars(o))[:3]) or "a form" for o in gc.get_objects()
-            if type(o) is QtGui.QWidget and not shiboken.isValid(o)]
+    dead = [o for o in gc.get_objects() if type(o) is QtGui.QWidget and not shiboken.isValid(o)]
+    # PySide6 (FreeCAD 1.1) has a form's wrapper hold the wrappers of its plain QWidget
+    # children (scroll-area parts), and they die with it: one held form, not 16
+    parts = {id(part) for form in dead for part in gc.get_referents(form)}
+    return [", ".join(sorted(vars(o))[:3]) or "a form" for o in dead if id(o) not in parts]
 
 
 def wait_until(condition, seconds=10.0):

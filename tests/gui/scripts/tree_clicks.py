@@ -31,36 +31,40 @@ def tree_widget():
 
 
 def tree_item(label):
-    """(tree, the first row showing ``label``, depth first) or (tree, None)."""
+    """(tree, the first row showing ``label``, depth first) or (tree, None).  Qt searches the
+    tree (findItems, recursive), so no parent row's wrapper is made on the way (see
+    double_click_in_tree)."""
+    from PySide import QtCore
     gui_common.pump(0.05)
     tree = tree_widget()
-    stack = [tree.topLevelItem(i) for i in range(tree.topLevelItemCount())][::-1]
-    while stack:
-        item = stack.pop()
-        if item.text(0) == label:
-            return tree, item
-        stack.extend([item.child(i) for i in range(item.childCount())][::-1])
-    return tree, None
+    found = tree.findItems(label, QtCore.Qt.MatchExactly | QtCore.Qt.MatchRecursive, 0)
+    return tree, (found[0] if found else None)
 
 
 def double_click_in_tree(label):
     """Double-click the tree row of the object labelled ``label`` (expanding its parents).
 
     Returns True when the row was found and clicked."""
-    from PySide import QtCore
     tree, item = tree_item(label)
     if item is None:
         return False
     # Expanding a parent may rebuild its children's items: find the row again after each.
+    # A row's wrapper lives only as long as the wrappers of the parents reached from it:
+    # PySide6 (6.11, FreeCAD 1.1) invalidates a wrapper's children with it ("Internal C++
+    # object (QTreeWidgetItem) already deleted").  So the parents are let go of together with
+    # the row, before it is looked up again, and held while it is clicked.
     for _ in range(10):
-        parent = item.parent()
-        while parent is not None and parent.isExpanded():
-            parent = parent.parent()
-        if parent is None:
+        parents = [item.parent()]
+        while parents[-1] is not None and parents[-1].isExpanded():
+            parents.append(parents[-1].parent())
+        if parents[-1] is None:
             break
-        parent.setExpanded(True)
+        parents[-1].setExpanded(True)
+        del parents, item
         gui_common.pump(0.1)
         tree, item = tree_item(label)
+        if item is None:
+            return False
     tree.scrollToItem(item)
     gui_common.pump(0.1)
     point = tree.visualItemRect(item).center()
@@ -107,10 +111,24 @@ def edit_by_double_click(label, panel_name, tries=3):
 
 
 def click(widget, point=None):
-    """A left click (at ``point``, else the middle of ``widget``), as the mouse gives it."""
-    point = widget.rect().center() if point is None else point
+    """A left click (at ``point``, else where a person aims: the box of a check box or radio
+    button, the middle of anything else), as the mouse gives it."""
+    point = aim(widget) if point is None else point
     for kind in ("MouseButtonPress", "MouseButtonRelease"):
         send_mouse(widget, kind, point)
+
+
+def aim(widget):
+    """Where a person clicks ``widget``.  A check box takes clicks on its box and text only: in
+    a wide panel (FreeCAD 1.1's task overlay) the middle of the widget is empty space."""
+    from PySide import QtCore, QtGui
+    centre = widget.rect().center()
+    if isinstance(widget, (QtGui.QCheckBox, QtGui.QRadioButton)):
+        metric = (QtGui.QStyle.PM_IndicatorWidth if isinstance(widget, QtGui.QCheckBox)
+                  else QtGui.QStyle.PM_ExclusiveIndicatorWidth)
+        return QtCore.QPoint(widget.style().pixelMetric(metric, None, widget) // 2 + 1,
+                             centre.y())
+    return centre
 
 
 def panel_button(panel, text):
