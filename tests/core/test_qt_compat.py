@@ -70,7 +70,18 @@ def test_standard_buttons_and_clicked_under_each_binding(binding):
     assert seen["int_works"] == (binding == "PySide2")
 
 
-def test_both_bindings_are_here():
-    """The test above must have run under PySide6 too, or it proves nothing for FreeCAD 1.1
-    (tools/setup.sh installs PySide6-Essentials from PyPI)."""
-    assert BINDINGS == ["PySide2", "PySide6"], BINDINGS
+def freecad_binding():
+    """The binding Debian's FreeCAD here uses: PySide6 from 1.1 on (Qt 6), PySide2 before."""
+    version = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "freecad-python3"],
+                             capture_output=True, text=True).stdout
+    major_minor = tuple(int(part) for part in version.split(":")[-1].split(".")[:2]
+                        if part.isdigit())
+    return "PySide6" if major_minor >= (1, 1) else "PySide2"
+
+
+def test_the_bindings_that_matter_are_here():
+    """The test above must have run under PySide6 (FreeCAD 1.1's; tools/setup.sh installs
+    PySide6-Essentials from PyPI where Debian lacks it) and under the lane's own FreeCAD binding,
+    or it proves nothing for that lane.  Debian forky has no PySide2 at all."""
+    expected = sorted({"PySide6", freecad_binding()}, key=["PySide2", "PySide6"].index)
+    assert [b for b in BINDINGS if b in expected] == expected, BINDINGS

@@ -41,8 +41,10 @@ def test_editing_a_sketch_reruns_the_chain_and_changes_the_surface(doc, build):
     kinked, boundary, patch, network, surface, truss = make_chain(doc, build)
     before = as_array(surface.Vertices)
     points_before = as_array(boundary.SidePoints)
-    kinked.movePoint(0, 2, FreeCAD.Vector(5, -4, 0))
-    kinked.movePoint(1, 1, FreeCAD.Vector(5, -4, 0))
+    # Sketcher's movePoint is moveGeometry from FreeCAD 1.1 on
+    move = getattr(kinked, "moveGeometry", None) or kinked.movePoint
+    move(0, 2, FreeCAD.Vector(5, -4, 0))
+    move(1, 1, FreeCAD.Vector(5, -4, 0))
     doc.recompute()
     assert surface.isValid() and truss.isValid(), surface.Status
     assert surface.Runs == 2
@@ -80,7 +82,9 @@ def test_moving_a_placement_never_reruns_the_solver(doc, build):
 def _snapshot(obj):
     values = {}
     for name in obj.PropertiesList:
-        if name in ("Proxy", "Shape", "Mesh", "ExpressionEngine", "Label2"):
+        # "_" names are FreeCAD's own hidden book-keeping (1.1 adds _ElementMapVersion on save)
+        if name in ("Proxy", "Shape", "Mesh", "ExpressionEngine", "Label2") or \
+                name.startswith("_"):
             continue
         value = getattr(obj, name)
         if hasattr(value, "Name") and hasattr(value, "TypeId"):
