@@ -7,6 +7,8 @@ import json
 import os
 import subprocess
 
+import pytest
+
 from test_cli_solve import PYTHON, ROOT, write_bump_obj
 
 BLOCKED = dict(os.environ, TRUSS_BLOCK_OPENMESH="1", PYTHONPATH=os.pathsep.join(
@@ -21,9 +23,24 @@ def test_the_block_reaches_child_processes():
             "subprocess.run([sys.executable, '-c', 'import openmesh'], check=False)\n")
     done = subprocess.run([PYTHON, "-c", code], env=BLOCKED, capture_output=True, text=True,
                           timeout=60)
-    assert done.stdout.startswith("blocked: No module named 'openmesh' (blocked: "
-                                  "TRUSS_BLOCK_OPENMESH=1)"), done.stdout
-    assert "ModuleNotFoundError: No module named 'openmesh' (blocked" in done.stderr
+    assert done.stdout.startswith("blocked: No module named 'openmesh'"), done.stdout
+    assert "ModuleNotFoundError: No module named 'openmesh'" in done.stderr
+    # as a missing package is to the import system (FreeCAD 1.1's Addon Manager asks so)
+    code = ("import importlib.metadata, importlib.util\n"
+            "print(importlib.util.find_spec('openmesh'))\n"
+            "try:\n    print(importlib.metadata.version('openmesh'))\n"
+            "except importlib.metadata.PackageNotFoundError:\n    print('no distribution')\n")
+    done = subprocess.run([PYTHON, "-c", code], env=BLOCKED, capture_output=True, text=True,
+                          timeout=60)
+    assert done.stdout.split() == ["None", "no", "distribution"], done.stdout + done.stderr
+    # and only the block did it (where tools/setup.sh could install openmesh)
+    unblocked = dict(BLOCKED, TRUSS_BLOCK_OPENMESH="0")
+    done = subprocess.run([PYTHON, "-c", code], env=unblocked, capture_output=True, text=True,
+                          timeout=60)
+    if done.stdout.split()[0] == "None":
+        pytest.skip("openmesh is not installed here: nothing for the block to hide")
+    assert done.stdout.startswith("ModuleSpec(name='openmesh'"), done.stdout + done.stderr
+    assert done.stdout.splitlines()[-1] != "no distribution", done.stdout
 
 
 def test_solve_remeshes_a_mesh_file_without_openmesh(tmp_path):

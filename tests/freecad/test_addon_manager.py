@@ -43,6 +43,12 @@ try:
     AddonInstaller._load_local_allowed_packages_list()
     allowed = sorted(AddonInstaller.allowed_packages)
     result["optional_kept"] = [name for name in missing.python_optional if name in allowed]
+    if METHOD == "GIT":
+        # FreeCAD 1.1 uses git only for the addons this user parameter lists (it defaults to
+        # "parts_library"); without it a GIT install does nothing and says nothing
+        import FreeCAD
+        FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Addons").SetString(
+            "force_git_in_repos", "TrussWorkbench")
     installer = AddonInstaller(addon, allow_list=allowed)
     result["installed"] = bool(installer.run(installer_module.InstallationMethod[METHOD]))
     result["mod_dir"] = installer.installation_path

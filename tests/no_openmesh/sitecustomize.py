@@ -1,19 +1,34 @@
 """The openmesh-blocked test lane (`make test-no-openmesh`): with TRUSS_BLOCK_OPENMESH=1 and this
-folder on PYTHONPATH, `import openmesh` raises ImportError in this interpreter and in every child
-process it starts (they inherit both), as on a FreeCAD AppImage or 1.x build where the user got
-numpy and scipy but could not build OpenMesh."""
+folder on PYTHONPATH, openmesh is not installed as far as this interpreter and every child
+process it starts can tell (they inherit both), as on a FreeCAD AppImage or 1.x build where the
+user got numpy and scipy but could not build OpenMesh: `import openmesh` raises Python's own
+ModuleNotFoundError, `importlib.util.find_spec("openmesh")` is None and importlib.metadata
+knows no openmesh distribution (FreeCAD 1.1's Addon Manager asks both ways; a finder that
+raised instead broke it)."""
 
 import os
 import sys
 
 if os.environ.get("TRUSS_BLOCK_OPENMESH") == "1":
     class BlockOpenMesh:
-        """A meta path finder that refuses openmesh before any other finder sees it."""
+        """A meta path finder that finds what ``finder`` finds, except openmesh."""
+
+        def __init__(self, finder):
+            self.finder = finder
 
         def find_spec(self, name, path=None, target=None):
             if name == "openmesh" or name.startswith("openmesh."):
-                raise ModuleNotFoundError(
-                    "No module named 'openmesh' (blocked: TRUSS_BLOCK_OPENMESH=1)", name=name)
-            return None
+                return None
+            return self.finder.find_spec(name, path, target)
 
-    sys.meta_path.insert(0, BlockOpenMesh())
+        def find_distributions(self, *args, **kwargs):
+            found = getattr(self.finder, "find_distributions", lambda *a, **k: ())
+            return (dist for dist in found(*args, **kwargs)
+                    if (dist.metadata["Name"] or "").lower() != "openmesh")
+
+        def __getattr__(self, attribute):          # invalidate_caches and the like
+            return getattr(self.finder, attribute)
+
+    # (a finder with only the old find_module, as FEM's FemMigrateApp, is left as it is)
+    sys.meta_path[:] = [BlockOpenMesh(finder) if hasattr(finder, "find_spec") else finder
+                        for finder in sys.meta_path]
