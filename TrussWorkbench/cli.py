@@ -30,7 +30,8 @@ from .core.results.report import report_json
 from .economy import step as economy_step
 from .fabrication.members import fabricate_truss
 from .freecad_path import ensure_freecad
-from .output_set import OutputSet, check_target, probe_writable, spec_inputs, write_text_atomic
+from .output_set import (OutputSet, check_target, output_labels, probe_writable, spec_inputs,
+                         write_text_atomic)
 from .spec import load_spec
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -151,10 +152,6 @@ def check_outputs(args):
                          "created if missing)")
 
 
-SOLVE_LABELS = ("cutlist", "nodes", "picture", "convergence", "analysis", "analysis_picture",
-                "report")   # no FreeCAD files
-
-
 def _prepared_outputs(args, spec, labels=None):
     """The OutputSet of --out (or None) and the --report path, checked against the inputs
     and for writability before the solve."""
@@ -178,7 +175,7 @@ def cmd_solve(args):
     check_outputs(args)
     spec = load_spec(args.spec)
     _check_analysis(spec)
-    outputs, report = _prepared_outputs(args, spec, SOLVE_LABELS)
+    outputs, report = _prepared_outputs(args, spec, output_labels(freecad=False))
     with outputs if outputs is not None else contextlib.nullcontext():
         # the core's solve, then [economy]
         solution = economy_step.solve(spec, progress=None if args.quiet else Progress(spec.name))
@@ -187,9 +184,9 @@ def cmd_solve(args):
         text = report_json(solution.report)
         files = {}
         if outputs is not None:
-            write_core_outputs(solution, outputs.staging)
+            write_core_outputs(solution, outputs.paths())
             if analysis is not None:
-                analysis_outputs.write_analysis_files(analysis, solution.V, outputs.staging,
+                analysis_outputs.write_analysis_files(analysis, solution.V, outputs.paths(),
                                                       spec.name, spec.mm_per_unit)
             if not report:
                 with open(outputs.path("report"), "w", encoding="utf-8") as stream:
@@ -221,16 +218,15 @@ def _analysis_of(solution):
     return result
 
 
-def write_core_outputs(solution, out):
+def write_core_outputs(solution, paths):
     """Cut list, node schedule, structure picture and convergence plot of a core solve, in the
-    spec's units (the FreeCAD-free part of what `run` writes)."""
+    spec's units (the FreeCAD-free part of what `run` writes), at ``paths`` (an output set's)."""
     # matplotlib: only when files are written
     from .fabrication.outputs import files_written, write_outputs
     truss = solution.spec.truss
     fab = fabricate_truss(solution.V, solution.edges, truss.profile, truss.diameter,
                           truss.wall, truss.node_diameter, truss.group_tolerance)
-    os.makedirs(out, exist_ok=True)
-    written = write_outputs(fab, out, solution.spec.name, history=solution.result.history,
+    written = write_outputs(fab, paths, solution.spec.name, history=solution.result.history,
                             step=False)
     return {label: os.path.abspath(path) for label, path in files_written(written).items()}
 

@@ -23,6 +23,7 @@ import stat
 import sys
 import tempfile
 import zipfile
+from dataclasses import dataclass
 
 from .core.errors import TrussError
 
@@ -35,12 +36,39 @@ LOCK_NAME = ".trussworkbench.lock"
 STAGING_PREFIX = ".trussworkbench-staging-"
 
 
+@dataclass(frozen=True)
+class Output:
+    """One file of a set: ``label`` (what the commands print, the report's ``files`` key), the
+    file's name after the set's name (``suffix``), and whether FreeCAD writes it: then only
+    `run` does, and `solve --out` leaves the one of an earlier `run` alone."""
+    label: str
+    suffix: str
+    freecad: bool = False
+
+
+# Every output file, declared once: the writers are handed their paths (OutputSet.paths) and
+# commit refuses a staged file that is not here.
+OUTPUTS = (
+    Output("document", ".FCStd", freecad=True),
+    Output("step", ".step", freecad=True),
+    Output("cutlist", "-cutlist.csv"),
+    Output("nodes", "-nodes.csv"),
+    Output("picture", ".png"),
+    Output("convergence", "-convergence.png"),
+    Output("analysis", "-analysis.csv"),
+    Output("analysis_picture", "-analysis.png"),
+    Output("report", "-report.json"),
+)
+
+
+def output_labels(freecad=True):
+    """The labels of every output, or (``freecad`` False) of those written without FreeCAD."""
+    return tuple(output.label for output in OUTPUTS if freecad or not output.freecad)
+
+
 def set_names(name):
     """The file names of one set of ``name`` (keys: the labels the commands print)."""
-    return {"document": f"{name}.FCStd", "step": f"{name}.step", "cutlist": f"{name}-cutlist.csv",
-            "nodes": f"{name}-nodes.csv", "picture": f"{name}.png",
-            "convergence": f"{name}-convergence.png", "analysis": f"{name}-analysis.csv",
-            "analysis_picture": f"{name}-analysis.png", "report": f"{name}-report.json"}
+    return {output.label: name + output.suffix for output in OUTPUTS}
 
 
 def _same_file(a, b):
@@ -164,8 +192,8 @@ class OutputSet:
     """
 
     def __init__(self, out, name, inputs=(), labels=None):
-        """``labels``: the files this command writes (all of set_names by default; `solve`
-        writes no document or STEP and leaves those of an earlier `run` alone)."""
+        """``labels``: the files this command writes (all OUTPUTS by default; `solve` writes
+        ``output_labels(freecad=False)`` and leaves the others of an earlier `run` alone)."""
         self.out, self.name = os.fspath(out), name
         self.names = {label: filename for label, filename in set_names(name).items()
                       if labels is None or label in labels}
@@ -226,6 +254,10 @@ class OutputSet:
         """Where to write ``label`` now (inside the staging folder)."""
         return os.path.join(self.staging, self.names[label])
 
+    def paths(self):
+        """{label: where to write it now} of every file of this set, for the writers."""
+        return {label: self.path(label) for label in self.names}
+
     def final(self, label):
         """Where ``label`` will be after commit (absolute)."""
         return os.path.abspath(os.path.join(self.out, self.names[label]))
@@ -236,6 +268,11 @@ class OutputSet:
         Order: the old report is removed first, stale files of an earlier set that this one
         does not have next, the new files, the new report last."""
         self.check()                     # nothing replaced a target by a link meanwhile
+        unknown = sorted(set(os.listdir(self.staging)) - set(self.names.values()))
+        if unknown:                      # a writer's file that no OUTPUTS row names
+            raise TrussError(f"--out {self.out}: {', '.join(unknown)} was written but is no "
+                             "file of this set (output_set.OUTPUTS); nothing was changed in "
+                             "the folder")
         staged = {label: self.path(label) for label in self.names
                   if os.path.isfile(self.path(label))}
         report = os.path.join(self.out, set_names(self.name)["report"])   # marks a set whole

@@ -170,13 +170,13 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     """Save the document and write every output into ``outputs`` (an output_set.OutputSet,
     committed here once all are complete); returns label -> final path (+ "_report")."""
     k = spec.mm_per_unit
-    out = outputs.staging
     doc.saveAs(outputs.path("document"))
     verify_fcstd(outputs.path("document"))
     files = {"document": outputs.final("document")}
     fab = fabrication_of(truss).scaled(1.0 / k)
     history = _merged_history(histories)
-    written = write_outputs(fab, out, spec.name, history=history, step=True, scale=k)
+    written = write_outputs(fab, outputs.paths(), spec.name, history=history, step=True,
+                            scale=k)
     files.update({label: outputs.final(label) for label in files_written(written)})
     V_mm, F = vertices_and_faces(surface)
     network = None
@@ -207,7 +207,7 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     if check is not None:
         result = check_of(check)            # the object's own inputs: the numbers it shows
         add_analysis(report, result, k)
-        write_analysis_files(result, fab.nodes.V, out, spec.name, k)
+        write_analysis_files(result, fab.nodes.V, outputs.paths(), spec.name, k)
         files.update({label: outputs.final(label) for label in ("analysis", "analysis_picture")})
     files["report"] = outputs.final("report")
     report["files"] = dict(files)

@@ -49,11 +49,11 @@ def add_analysis(report, result, mm_per_unit=1.0):
     return report
 
 
-def write_analysis_files(result, V, folder, name, mm_per_unit=1.0):
-    """<name>-analysis.csv and <name>-analysis.png in ``folder``; V in the spec's units."""
-    base = os.path.join(os.fspath(folder), name)
-    csv_path = write_analysis_csv(result, base + "-analysis.csv", mm_per_unit)
-    png = deformed_png(V, result, base + "-analysis.png", f"{name}: structural check",
+def write_analysis_files(result, V, paths, name, mm_per_unit=1.0):
+    """The check's table and picture at ``paths["analysis"]`` and ``paths["analysis_picture"]``
+    (an output set's paths); V in the spec's units, ``name`` the picture's title."""
+    csv_path = write_analysis_csv(result, paths["analysis"], mm_per_unit)
+    png = deformed_png(V, result, paths["analysis_picture"], f"{name}: structural check",
                        mm_per_unit)
     return {"analysis": os.path.abspath(csv_path), "analysis_picture": os.path.abspath(png)}
 

@@ -192,6 +192,37 @@ def test_a_commit_cut_short_never_leaves_a_report_over_a_mixed_set(tmp_path, mon
     assert sorted(p.name for p in out.iterdir()) == sorted([names["cutlist"], names["nodes"]])
 
 
+def test_the_outputs_table_names_every_file_once():
+    """output_set.OUTPUTS is the one list: the names of a set, the FreeCAD-free labels of
+    `solve`, every file name distinct (a clash would let one output replace another)."""
+    assert output_set.set_names("x") == {
+        "document": "x.FCStd", "step": "x.step", "cutlist": "x-cutlist.csv",
+        "nodes": "x-nodes.csv", "picture": "x.png", "convergence": "x-convergence.png",
+        "analysis": "x-analysis.csv", "analysis_picture": "x-analysis.png",
+        "report": "x-report.json"}
+    assert output_set.output_labels(freecad=False) == (
+        "cutlist", "nodes", "picture", "convergence", "analysis", "analysis_picture", "report")
+    assert len(set(output_set.set_names("x").values())) == len(output_set.OUTPUTS)
+
+
+def test_commit_refuses_a_staged_file_it_does_not_know(tmp_path):
+    """A writer's file that no OUTPUTS row names is refused, not dropped without a word; the
+    folder keeps the earlier set whole."""
+    out = tmp_path / "out"
+    with output_set.OutputSet(out, "x") as outputs:
+        open(outputs.path("report"), "w").write("old")
+        outputs.commit()
+    with pytest.raises(TrussError, match=r"^--out .*: x-wind\.csv was written but is no file "
+                                         r"of this set \(output_set\.OUTPUTS\); nothing was "
+                                         r"changed in the folder$"):
+        with output_set.OutputSet(out, "x") as outputs:
+            open(outputs.path("report"), "w").write("new")
+            open(os.path.join(outputs.staging, "x-wind.csv"), "w").write("wind")
+            outputs.commit()
+    assert sorted(p.name for p in out.iterdir()) == ["x-report.json"]
+    assert (out / "x-report.json").read_text() == "old"
+
+
 def test_a_damaged_fcstd_is_detected(tmp_path):
     import zipfile
     good = tmp_path / "good.FCStd"
@@ -228,12 +259,12 @@ def test_runtime_warnings_never_reach_stderr(tmp_path):
 def test_solve_replaces_its_own_files_and_leaves_a_runs_document_alone(tmp_path):
     """`solve --out` writes no FreeCAD files: an earlier `run`'s FCStd and STEP stay, a stale
     convergence picture of the same set (no history this time) goes."""
-    from TrussWorkbench.cli import SOLVE_LABELS
     out = tmp_path / "out"
     out.mkdir()
     for filename in ("x.FCStd", "x.step", "x-convergence.png", "x-report.json"):
         (out / filename).write_text("old")
-    with output_set.OutputSet(out, "x", labels=SOLVE_LABELS) as outputs:
+    with output_set.OutputSet(out, "x", labels=output_set.output_labels(freecad=False)) \
+            as outputs:
         for label in ("cutlist", "nodes", "report"):
             open(outputs.path(label), "w").write("new")
         files = outputs.commit()

@@ -102,11 +102,13 @@ def test_export_into_a_missing_folder_is_an_error(tmp_path):
 
 def test_all_outputs_of_a_truss_in_metres_with_the_step_in_mm(tmp_path):
     from TrussWorkbench.fabrication.outputs import write_outputs
+    from TrussWorkbench.output_set import set_names
     mesh = dome(3, 2, h=1.0, rise=0.6)                     # m
     fab = fabricate(mesh.V, mesh.edges, Profile("rod", 0.024), 0.1, 0.002)
     history = {"length_error": np.geomspace(1, 1e-5, 20), "area_change": np.geomspace(1, 1e-8, 20)}
-    written = write_outputs(fab, tmp_path, "dome", history=history, scale=1000.0)
-    for key in ("cutlist", "nodes", "png", "convergence"):
+    paths = {label: str(tmp_path / filename) for label, filename in set_names("dome").items()}
+    written = write_outputs(fab, paths, "dome", history=history, scale=1000.0)
+    for key in ("cutlist", "nodes", "picture", "convergence"):
         assert os.path.getsize(written[key]) > 0
     assert os.path.basename(written["cutlist"]) == "dome-cutlist.csv"
     assert os.path.basename(written["nodes"]) == "dome-nodes.csv"
