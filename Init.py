@@ -4,4 +4,4 @@
 # FreeCADCmd session that does not use the workbench pays nothing for it.
 
 # The self-test a user runs in their own FreeCAD (Test framework, or `freecadcmd -t TestTrussApp`).
-FreeCAD.__unit_test__ += ["TestTrussApp"]
+FreeCAD.__unit_test__ += ["TestTrussApp"]  # noqa: F821 (a builtin in Init.py)

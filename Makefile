@@ -1,9 +1,13 @@
 PY := /usr/bin/python3
 
-.PHONY: setup test test-core test-freecad test-gui test-freecad1 freecad1-shell test-freecad11 freecad11-shell test-no-openmesh demo bench
+.PHONY: setup lint test test-core test-freecad test-gui test-freecad1 freecad1-shell test-freecad11 freecad11-shell test-no-openmesh demo bench
 
 setup:
 	@bash tools/setup.sh
+
+# ruff (ruff.toml), installed at its pinned version into the cache by tools/lint.sh
+lint:
+	@bash tools/lint.sh
 
 test: setup
 	$(PY) -m pytest -q -p no:cacheprovider tests

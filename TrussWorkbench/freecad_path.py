@@ -29,5 +29,6 @@ def ensure_freecad():
         import FreeCAD  # found only once its folder is on sys.path (above)
     except ImportError as error:
         raise ImportError("FreeCAD is not importable; install Debian's freecad-python3 "
-                          f"(run `make setup`) or set FREECAD_LIB (tried {FREECAD_LIB_DIRS})") from error
+                          "(run `make setup`) or set FREECAD_LIB "
+                          f"(tried {FREECAD_LIB_DIRS})") from error
     return FreeCAD

@@ -34,7 +34,6 @@ larger values are an input mistake).  ``mesh.divisions`` are at most 2000 each. 
 length the mesh cannot take is refused by the pipeline (core/pipeline.check_reachable_length).
 """
 
-import math
 import os
 import re
 import stat

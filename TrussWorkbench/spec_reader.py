@@ -51,7 +51,8 @@ class Reader:
     def choice(self, name, allowed, default=None):
         value = self.raw(name, REQUIRED if default is None else default)
         if value not in allowed:
-            self.fail(f"{self.key(name)} must be one of {', '.join(allowed)}; got {short_repr(value)}")
+            self.fail(f"{self.key(name)} must be one of {', '.join(allowed)}; "
+                      f"got {short_repr(value)}")
         return value
 
     def number(self, name, default=None, positive=False, minimum=None, maximum=None,

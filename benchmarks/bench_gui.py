@@ -88,7 +88,8 @@ def main():
           f"{inside['truss_recompute']:.3f} s + display {inside['truss_display']:.3f} s")
     for cancel in inside["cancel"]:
         print(f"panel Cancel after Apply: {cancel['seconds']:.3f} s, solver runs "
-              f"{cancel['solver_runs']} (-1: the Apply's run undone), restored {cancel['restored']}, "
+              f"{cancel['solver_runs']} (-1: the Apply's run undone), "
+              f"restored {cancel['restored']}, "
               f"left touched {cancel['touched']}, redo list {cancel['redo']}")
     print(f"peer, Cancel as before (undo + recompute): {inside['cancel_with_recompute']:.3f} s")
     print(f"(benchmark {time.perf_counter() - started:.0f} s)")

@@ -4,9 +4,9 @@ What a first implementation of the paper looks like: the cotangent matrix assemb
 coo matrix every step, the system ``(M/tau + L)`` refactorised with ``splu`` every step, and
 the tangential velocity computed curve by curve (eq. 17-29, 31).
 The curves are looped over in Python (numpy along each curve), the boundary vertices one by
-one.  It follows TrussWorkbench/core/solvers/flow.py step for step (same normalisation, same explicit
-sub-steps, boundary vertices gliding in arc length on their sides), so the two must agree to
-round-off and the timing compares implementations, not algorithms.  Not used by the
+one.  It follows TrussWorkbench/core/solvers/flow.py step for step (same normalisation, same
+explicit sub-steps, boundary vertices gliding in arc length on their sides), so the two must
+agree to round-off and the timing compares implementations, not algorithms.  Not used by the
 workbench; it is also an independent check of the solver's result.
 """
 

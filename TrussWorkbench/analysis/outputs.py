@@ -144,7 +144,8 @@ def deformed_png(V, result, path, title="", mm_per_unit=1.0, width=10.0, dpi=120
     figure.legend(handles, names, loc="upper left", bbox_to_anchor=(0.75, 0.90),
                   fontsize="small", frameon=False, title="members")
     figure.text(0.75, 0.25, f"max deflection {s['max_deflection']:.3g} mm\n"
-                f"(drawn x {magnify * mm_per_unit:.3g})\nmax utilisation {s['max_utilisation']:.3g}\n"
+                f"(drawn x {magnify * mm_per_unit:.3g})\n"
+                f"max utilisation {s['max_utilisation']:.3g}\n"
                 f"members over 1: {s['members_over_1']}\nload {s['load_total']:.4g} kN",
                 fontsize="small", va="top")
     return save_figure(figure, path)

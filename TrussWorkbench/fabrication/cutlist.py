@@ -65,7 +65,8 @@ def group_lengths(lengths, tolerance, ids=None):
     tolerance = float(tolerance)
     if not np.isfinite(tolerance) or tolerance < 0:
         raise TrussError(f"cut list: group tolerance {tolerance} must be a finite number >= 0")
-    ids = np.arange(len(lengths), dtype=np.int64) if ids is None else np.asarray(ids, np.int64).ravel()
+    ids = (np.arange(len(lengths), dtype=np.int64) if ids is None
+           else np.asarray(ids, np.int64).ravel())
     if ids.shape != lengths.shape:
         raise TrussError(f"cut list: {len(ids)} member ids for {len(lengths)} lengths; "
                          "give one id per length")

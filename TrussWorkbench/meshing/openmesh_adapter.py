@@ -3,10 +3,11 @@
 The only module that imports ``openmesh``, and only when called: openmesh is optional.  The
 workbench reads meshes with the numpy readers (mesh_files.py, half_edges.py) and asks OpenMesh
 for a second opinion where it is installed (``second_opinion``); this module's ``read_mesh`` is
-the OpenMesh reader, kept as the peer of the benchmark (benchmarks/bench_mesh_reading.py).  OpenMesh 1.2.1 segfaults on a face that repeats a
-vertex and silently drops non-manifold, duplicate and inconsistently oriented faces (and faces
-with out-of-range indices when reading), so faces are validated in numpy first
-(``core.mesh.surface_mesh.validate_faces``) and face counts are compared after every build or read.
+the OpenMesh reader, kept as the peer of the benchmark (benchmarks/bench_mesh_reading.py).
+OpenMesh 1.2.1 segfaults on a face that repeats a vertex and silently drops non-manifold,
+duplicate and inconsistently oriented faces (and faces with out-of-range indices when reading),
+so faces are validated in numpy first (``core.mesh.surface_mesh.validate_faces``) and face
+counts are compared after every build or read.
 ``write_mesh`` returns nothing in OpenMesh: the written file is checked instead.
 """
 

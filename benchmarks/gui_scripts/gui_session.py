@@ -1,6 +1,5 @@
 """Timed inside the real FreeCAD GUI (run by benchmarks/bench_gui.py under Xvfb): the recompute
 of a 12 x 8 diamond truss chain, the display of the truss, and Cancel of a solver panel."""
-import json
 import os
 import sys
 import time

@@ -14,7 +14,6 @@ import json
 import os
 import re
 import subprocess
-import sys
 import tokenize
 from concurrent.futures import ThreadPoolExecutor
 
@@ -397,8 +396,8 @@ families = ["diagonals", "antidiagonals"]
 
 def test_a_warning_names_a_key_that_helps():
     """When the two-phase method's fine flow does not settle, the warning's advice must be a
-    key that changes it: the fine flow takes at most core.solvers.two_phase.FINE_STEPS steps whatever
-    flow.steps is, so "raise flow.steps" cannot help."""
+    key that changes it: the fine flow takes at most core.solvers.two_phase.FINE_STEPS steps
+    whatever flow.steps is, so "raise flow.steps" cannot help."""
     import dataclasses
     import tomllib
     from TrussWorkbench.core.pipeline import solve_spec

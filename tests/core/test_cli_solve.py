@@ -7,7 +7,6 @@ import math
 import os
 import signal
 import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -281,7 +280,7 @@ def test_boundary_tolerance_closes_small_gaps(tmp_path):
 
 
 def test_two_phase_makes_the_diagonal_members_equal_to_round_off(tmp_path):
-    """DESIGN.md section 4: the flow first (refined twice), then the static remeshing onto it,
+    """docs/numerics.md, "Coupled flow against two-phase": the flow first (refined twice), then the static remeshing onto it,
     gives the 200 diagonal members of Example 2 equal to round-off (coupled: about 0.1 %)."""
     text = open(os.path.join(ROOT, "examples", "example2.toml")).read() \
         .replace('method = "coupled"', 'method = "two-phase"\nrefine = 2') \

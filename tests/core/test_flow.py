@@ -193,7 +193,7 @@ def test_static_model_at_printed_settings_on_a_cylinder():
     F_ref = np.vstack([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
     quarter = "0.5*pi*t^2"        # non-uniform in arc length
     formulas = [("1", "0", "t^3"), (f"cos({quarter})", f"sin({quarter})", "1"),
-                ("0", "1", "1-t^2"), (f"cos(0.5*pi*(1-t)^2)", f"sin(0.5*pi*(1-t)^2)", "0")]
+                ("0", "1", "1-t^2"), ("cos(0.5*pi*(1-t)^2)", "sin(0.5*pi*(1-t)^2)", "0")]
     patch = grid_patch(sides(formulas), (8, 6), spacing="parameter")
     network = network_from_patch(patch, ["rows", "columns", "boundary"])
     settings = FlowSettings(model="static", time_step=3.125e-3, steps=150, mode="uniform",

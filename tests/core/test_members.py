@@ -28,7 +28,8 @@ def split_grid(n=2, m=2, h=1000.0):
     V = np.c_[i.ravel() * h, j.ravel() * h, np.zeros(i.size)]
     v = lambda a, b: b * (n + 1) + a  # noqa: E731
     F = [f for a in range(n) for b in range(m)
-         for f in ([v(a, b), v(a + 1, b), v(a + 1, b + 1)], [v(a, b), v(a + 1, b + 1), v(a, b + 1)])]
+         for f in ([v(a, b), v(a + 1, b), v(a + 1, b + 1)],
+                   [v(a, b), v(a + 1, b + 1), v(a, b + 1)])]
     return SurfaceMesh(V, np.array(F))
 
 

@@ -1,6 +1,7 @@
-"""MinimalSurfaceSolver (core/solvers/minimal_surface.py) against independent truth: finite differences
-of the area, the catenoid's analytic area, and Surface Evolver on the two boundaries of issue
-13 (its converged reference areas, and its linear-element error at the same vertex count).
+"""MinimalSurfaceSolver (core/solvers/minimal_surface.py) against independent truth: finite
+differences of the area, the catenoid's analytic area, and Surface Evolver on the two
+boundaries of issue 13 (its converged reference areas, and its linear-element error at the same
+vertex count).
 
 Surface Evolver 2.70 (Debian evolver-nox), linear elements on the same lattice (two triangles
 refined 5 or 6 times, ``benchmarks/bench_minimal.py``), relative area error against the

@@ -44,7 +44,8 @@ def test_round_trip(tmp_path, extension):
     assert (back.vertex_count, back.face_count, len(back.edges)) == (163, 276, 438)
     # OpenMesh reads single precision
     if extension == ".stl":       # a triangle soup: vertices renumbered, compare triangles
-        key = lambda M: np.sort(np.round(M.V[M.F], 6).reshape(len(M.F), -1), axis=0)
+        def key(M):
+            return np.sort(np.round(M.V[M.F], 6).reshape(len(M.F), -1), axis=0)
         np.testing.assert_allclose(key(back), key(mesh), atol=1e-6)
     else:
         np.testing.assert_allclose(back.V, mesh.V, atol=1e-7)

@@ -1,4 +1,4 @@
-"""The report dict: the keys of DESIGN.md section 5, hand-computed numbers, and a non-finite
+"""The report dict: the keys of docs/spec.md ("The report"), hand-computed numbers, and a non-finite
 number anywhere is a SolverError rather than a silently written report."""
 
 import json
@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from TrussWorkbench.core.errors import SolverError
-from TrussWorkbench.core.results.report import build_report, check_finite, missed_targets, to_json_ready
+from TrussWorkbench.core.results.report import (build_report, check_finite, missed_targets,
+                                                to_json_ready)
 
 # A 2 x 1 rectangle of two unit squares, each split by a diagonal: 6 vertices, 4 faces,
 # 9 edges (7 of length 1, 2 of length sqrt 2), area 2, vertex 1 and 4 on the long sides.

@@ -127,7 +127,8 @@ def test_example1_and_bezier_and_demo_settings():
         (1500.0, 3.125e-3, 150)
     demo = load_spec(os.path.join(EXAMPLES, "demo.toml"))
     assert demo.units == "m" and demo.redistribution.length == 1.0
-    # Every length of Example 2 scaled by 10: gamma_3 (side 2) of the demo is 10 x gamma_3 of Example 2.
+    # Every length of Example 2 scaled by 10: gamma_3 (side 2) of the demo is 10 x gamma_3 of
+    # Example 2.
     assert demo.boundary.sides[1].x == "10 - 0.5*(2*t-1)^2 + 0.5"
 
 
@@ -234,7 +235,8 @@ def test_bad_values_name_the_key(tmp_path, old, new, words):
     ('name = "small"', 'name = "small"\ncolour = "red"',
      "unknown key `colour`; allowed keys in the top level: name, description, units"),
     ("[mesh]\n", "[mesh]\nsize = 3\n",
-     "unknown key `mesh.size`; allowed keys in [mesh]: divisions, pattern, initial, spacing, lattice"),
+     "unknown key `mesh.size`; allowed keys in [mesh]: "
+     "divisions, pattern, initial, spacing, lattice"),
     ("[flow]\n", "[flow]\ntau = 3\n", "unknown key `flow.tau`; allowed keys in [flow]: model"),
     ("[redistribution]\n", "[redistribution]\nspeed = 3\n",
      "unknown key `redistribution.speed`; allowed keys in [redistribution]: mode, omega"),

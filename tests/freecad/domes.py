@@ -13,5 +13,6 @@ def dome(n=5, m=4, h=1000.0, rise=600.0):
     V = np.c_[i.ravel() * h, j.ravel() * h, rise * np.sin(np.pi * u) * np.sin(np.pi * v)]
     k = lambda a, b: b * (n + 1) + a  # noqa: E731
     F = [f for a in range(n) for b in range(m)
-         for f in ([k(a, b), k(a + 1, b), k(a + 1, b + 1)], [k(a, b), k(a + 1, b + 1), k(a, b + 1)])]
+         for f in ([k(a, b), k(a + 1, b), k(a + 1, b + 1)],
+                   [k(a, b), k(a + 1, b + 1), k(a, b + 1)])]
     return SurfaceMesh(V, np.array(F))

@@ -108,7 +108,8 @@ CASES = {
                      "boundary", ["formula 2 z", "a pole between t = 0.300049 and t = 0.300293"]),
     "formula_even_pole": (lambda c: set_formula(c.boundary, "Z", 1,
                                                 "0.001*t*(1 - t)/((t - 0.3)*(t - 0.3))"),
-                          "boundary", ["formula 2 z", "a pole near t = 0.3 (", "grow without bound"]),
+                          "boundary",
+                          ["formula 2 z", "a pole near t = 0.3 (", "grow without bound"]),
     "nan_range": (lambda c: setattr(c.boundary, "FormulaRange",
                                     [0.0, NAN] + list(c.boundary.FormulaRange)[2:]),
                   "boundary", ["formula 1", "range", "nan"]),
@@ -306,7 +307,7 @@ def test_a_solver_failure_midway_keeps_the_last_result(doc, monkeypatch):
     from TrussWorkbench.core.errors import SolverError
     chain = Chain(doc)
     vertices = geometry.as_array(chain.solver.Vertices).copy()
-    runs, truss_status = chain.solver.Runs, chain.truss.Status
+    runs = chain.solver.Runs
     real_step = flow.FlowSolver.step
 
     def failing_step(self):

@@ -24,7 +24,8 @@ def test_the_sheet_follows_the_truss(doc):
     truss = flat_grid_truss(doc)
     sheet = doc.getObject("TrussCutList")
     assert sheet.Truss == truss
-    assert all(o.isValid() for o in doc.Objects), [(o.Name, o.Status) for o in doc.Objects if not o.isValid()]
+    assert all(o.isValid() for o in doc.Objects), [(o.Name, o.Status) for o in doc.Objects
+                                                   if not o.isValid()]
     # a flat 4 x 4 grid of 250 mm cells: 40 sides of 250 and 16 diagonals of 353.55
     setback = 2 * (25.0 ** 2 - 10.0 ** 2) ** 0.5
     assert [sheet.get("A1"), sheet.get("B1"), sheet.get("C1")] == ["group", "length", "count"]

@@ -101,15 +101,17 @@ def test_chain_from_part_edges_and_sub_edges(doc, build):
     import Part
     t = np.linspace(0.0, 1.0, 201)
     sides = [np.array([build.example2_point(k, s, 1000.0) for s in t]) for k in range(4)]
-    features = [build.edge_feature(doc, sides[0], "G1"), build.edge_feature(doc, sides[2][::-1], "G3"),
-                build.edge_feature(doc, sides[1][::-1], "G2"), build.edge_feature(doc, sides[3], "G4")]
+    features = [build.edge_feature(doc, sides[0], "G1"),
+                build.edge_feature(doc, sides[2][::-1], "G3"),
+                build.edge_feature(doc, sides[1][::-1], "G2"),
+                build.edge_feature(doc, sides[3], "G4")]
     compound = doc.addObject("Part::Feature", "AllSides")
     compound.Shape = Part.Compound([Part.makePolygon([build.vector(p) for p in s])
                                         for s in sides])
     doc.recompute()
     separate = tw.make_boundary(doc, features)
-    subs = tw.make_boundary(doc, [(compound, [f"Edge{k}" for k in range(1, len(compound.Shape.Edges) + 1)])],
-                            name="SubEdges")
+    edge_names = [f"Edge{k}" for k in range(1, len(compound.Shape.Edges) + 1)]
+    subs = tw.make_boundary(doc, [(compound, edge_names)], name="SubEdges")
     doc.recompute()
     assert_valid(separate, subs)
     # independent truth: the boundary length by fine sampling of the formulas

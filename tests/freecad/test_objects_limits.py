@@ -58,9 +58,9 @@ def test_a_restored_value_beyond_its_range_is_clamped(doc, tmp_path):
             data = source.read(item.filename)
             if item.filename == "Document.xml":
                 text = data.decode("utf-8")
-                text, count = re.subn(r'(<Property name="Steps" type="App::PropertyIntegerConstraint"'
-                                      r'[^>]*>\s*<Integer value=")5(")', r"\g<1>999999999\g<2>",
-                                      text)
+                steps = (r'(<Property name="Steps" type="App::PropertyIntegerConstraint"'
+                         r'[^>]*>\s*<Integer value=")5(")')
+                text, count = re.subn(steps, r"\g<1>999999999\g<2>", text)
                 assert count == 1
                 data = text.encode("utf-8")
             target.writestr(item, data)

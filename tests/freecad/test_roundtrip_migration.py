@@ -9,7 +9,9 @@
   opens, gets the missing properties with their defaults, and recomputes to the same result.
 
 Run this file as a script to rebuild the legacy document (only when the schema really changes
-in a way the old file no longer represents):  /usr/bin/python3 tests/freecad/test_roundtrip_migration.py
+in a way the old file no longer represents):
+
+    /usr/bin/python3 tests/freecad/test_roundtrip_migration.py
 """
 
 import base64

@@ -120,7 +120,8 @@ def test_bad_input_is_one_line_in_status(demo_check):
     assert "nearly a mechanism with pinned joints" in check.Status
     # the softest mode is ~1e6 times softer than the stiffest (6.3e5 with the flow's surface,
     # 7e5 with Newton's): far past the warning's 1e5, far from a singular 1e12
-    ratios = [float(r) for w in check.Warnings for r in re.findall(r"stiffness ratio ([0-9.e+]+);", w)]
+    ratios = [float(r) for w in check.Warnings
+              for r in re.findall(r"stiffness ratio ([0-9.e+]+);", w)]
     assert len(ratios) == 1 and 1e5 < ratios[0] < 1e7, list(check.Warnings)
 
 

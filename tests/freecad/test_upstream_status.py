@@ -3,7 +3,7 @@ its Status, and comes back when the input is fixed (objects/upstream.py)."""
 
 import pytest
 
-from conftest import FreeCAD
+from conftest import FreeCAD  # noqa: F401 (puts FreeCAD on sys.path before the import below)
 
 import TrussWorkbench as tw
 

@@ -52,8 +52,8 @@ def test_each_command_is_active_only_on_its_input_and_makes_a_valid_object(chain
     assert chain["steps"]["Truss_Network"]["active"] == ["Truss_Edit", "Truss_FormFinding",
                                                          "Truss_Network"]
     assert chain["steps"]["Truss_FormFinding"]["active"] == ["Truss_Edit", "Truss_FormFinding"]
-    assert chain["steps"]["Truss_Truss"]["active"] == ["Truss_Economy", "Truss_Edit", "Truss_Remesh",
-                                                       "Truss_Truss"]
+    assert chain["steps"]["Truss_Truss"]["active"] == ["Truss_Economy", "Truss_Edit",
+                                                       "Truss_Remesh", "Truss_Truss"]
     assert chain["dialogs"] == []
 
 

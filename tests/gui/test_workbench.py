@@ -30,7 +30,8 @@ def test_workbench_activates_with_toolbar_menu_and_commands(activated):
     assert result["toolbar_visible"]
     menu_texts = [t for t in result["menu_actions"] if t]
     assert menu_texts == ["Boundary", "Patch", "Curve network", "Form finding",
-                          "Static remeshing", "Economy", "Truss", "Structural check", "Edit parameters",
+                          "Static remeshing", "Economy", "Truss", "Structural check",
+                          "Edit parameters",
                           "Export STEP",
                           "Export cut list"]
     assert [t for t in result["toolbar_actions"] if t] == menu_texts

@@ -4,9 +4,9 @@ The limits (README "Troubleshooting", docs/troubleshooting.md):
 
 - at most ``MAX_VERTICES`` (500 000) vertices in any mesh the solver builds: the truss patch,
   and with ``method = "two-phase"`` the flow's patch refined ``refine`` times;
-- without a stopping tolerance, at most ``MAX_HOURS`` (24) hours of solver time estimated at ``SECONDS_PER_VERTEX_STEP`` per
-  vertex and step (measured: 0.54 s per step at 136k vertices, docs/benchmarks.md; larger
-  meshes are slower still, so the estimate is a lower bound).
+- without a stopping tolerance, at most ``MAX_HOURS`` (24) hours of solver time estimated at
+  ``SECONDS_PER_VERTEX_STEP`` per vertex and step (measured: 0.54 s per step at 136k vertices,
+  docs/benchmarks.md; larger meshes are slower still, so the estimate is a lower bound).
 
 The memory estimate, ``BYTES_PER_VERTEX`` (about 4 KB: a 300 x 300 grid, 90k vertices, peaks at
 415 MB with 60 MB of interpreter), is given in the message.  A problem beyond a limit is refused

@@ -3,10 +3,10 @@
 A circle or an ellipse used as one loop (spec ``boundary.split = 1``, the FreeCAD Boundary's
 ``Sides = 1``): the curve, sampled at LOOP_VERTICES equal arclength fractions and projected onto
 its mean plane (core/layouts/outline_domain.py), is a fine polygon; the diamond lattice of
-core/layouts/clipped_lattice.py is laid in it with ``smooth = True`` (its vertices are no corners) and
-clipped as for any outline.  A boundary node at fraction f of polygon edge k sits on the curve
-at arclength fraction (k + f) / LOOP_VERTICES.  Inner nodes start on the mean-value map of the
-curve over the polygon (``initial = "coons"``) or at the origin.
+core/layouts/clipped_lattice.py is laid in it with ``smooth = True`` (its vertices are no
+corners) and clipped as for any outline.  A boundary node at fraction f of polygon edge k sits
+on the curve at arclength fraction (k + f) / LOOP_VERTICES.  Inner nodes start on the mean-value
+map of the curve over the polygon (``initial = "coons"``) or at the origin.
 
 Families: "diagonals" and "antidiagonals" (grid: "rows" and "columns", the lattice turned by
 45 degrees; lattice lines from boundary to boundary) and

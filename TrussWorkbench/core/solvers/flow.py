@@ -134,7 +134,7 @@ class FlowSolver:
         if s.model == "static" and reference is None:
             raise SolverError("flow.model 'static' needs the reference surface to project on")
         self.patch, self.mesh, self.reference = patch, mesh, reference
-        F = self.F = mesh.F
+        self.F = mesh.F
         n = mesh.vertex_count
         boundary = mesh.boundary_mask
         self.center, self.scale = normalisation(mesh.V, boundary, s.reference_length)

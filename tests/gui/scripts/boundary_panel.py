@@ -19,7 +19,6 @@ def lines_through(doc, corners, prefix):
 
 
 def open_panel(boundary):
-    from PySide import QtGui
     panel = tree_clicks.edit_by_double_click(boundary.Label, "TrussBoundaryPanel")
     if panel is None:
         raise AssertionError(f"the {boundary.Label} panel did not open")

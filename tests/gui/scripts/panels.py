@@ -27,7 +27,6 @@ def main(result):
     import FreeCADGui
     import Part
     from PySide import QtCore, QtGui
-    import TrussWorkbench as tw
     from TrussWorkbench.gui import cancel_display
 
     FreeCADGui.activateWorkbench("TrussWorkbench")
