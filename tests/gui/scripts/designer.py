@@ -16,6 +16,7 @@ import sys
 sys.path.insert(0, os.path.join(os.environ["TRUSS_REPO"], "tests", "gui", "scripts"))
 import gui_common  # noqa: E402
 import tree_clicks  # noqa: E402
+from panel_fit import panels_fit  # noqa: E402
 
 
 def build_chain(doc):
@@ -67,61 +68,10 @@ def second_edit_keeps_cancel(result, doc, form, truss):
     result["touched_after_cancel"] = [o.Name for o in doc.Objects if "Touched" in o.State]
 
 
-PANELS = [("Boundary", "TrussBoundaryPanel"), ("Patch", "TrussPatchPanel"),
-          ("CurveNetwork", "TrussNetworkPanel"), ("FormFinding", "TrussFormFindingPanel"),
-          ("Truss", "TrussTrussPanel"), ("Remesh", "TrussRemeshPanel"),
-          ("StructuralCheck", "TrussStructuralCheckPanel")]
-
-
-def panels_fit(result, doc):
-    """Point 2: open each panel by a tree double-click, screenshot it, measure what is cut.
-    Every panel of the workbench: the Remesh and StructuralCheck made for it, removed after."""
-    import TrussWorkbench as tw
-    extras = [tw.make_remesh(doc.getObject("FormFinding"), divisions=(4, 4), steps=5),
-              tw.make_structural_check(doc.getObject("Truss"))]
-    doc.recompute()
-    # one function a panel: its widgets' wrappers are let go of before the next one opens
-    result["panels_fit"] = {label: _fit_of(doc.getObject(label), form_name)
-                            for label, form_name in PANELS}
-    for extra in extras:
-        doc.removeObject(extra.Name)
-    doc.recompute()
-
-
-def _fit_of(obj, form_name):
-    """Open the panel of ``obj`` by a tree double-click, screenshot it, measure what its dock
-    cuts off at the right, Cancel it."""
-    import FreeCADGui
-    from PySide import QtGui
-    panel = tree_clicks.open_panel(obj, form_name)
-    window = FreeCADGui.getMainWindow()
-    combo = _dock_of(panel)
-    scroll = panel
-    while scroll is not None and not isinstance(scroll, QtGui.QScrollArea):
-        scroll = scroll.parentWidget()
-    viewport = scroll.viewport() if scroll is not None else combo
-    right_edge = min(viewport.mapTo(window, viewport.rect().topRight()).x(),
-                     combo.mapTo(window, combo.rect().topRight()).x())
-    widgets = gui_common.showing(panel.findChildren(QtGui.QWidget)) + [
-        button for box in gui_common.showing(window.findChildren(QtGui.QDialogButtonBox))
-        for button in gui_common.showing(box.buttons())]
-    cut = [widget.objectName() or widget.text() for widget in widgets
-           if widget.mapTo(window, widget.rect().topRight()).x() > right_edge
-           and widget.objectName() != "qt_scrollarea_viewport"]
-    fit = {"cut": sorted(set(cut)), "combo_width": combo.width(),
-           "combo_title": combo.windowTitle(), "window": [window.width(), window.height()],
-           "panel_min_width": panel.minimumSizeHint().width(),
-           "shot": tree_clicks.window_shot(f"panel_{obj.Label}.png")}
-    del panel, scroll, viewport, widgets
-    gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
-    return fit
-
-
 def units_in_panels(result, doc, truss):
     """Point 2: in inches the Truss panel shows inches; typing "1 in" sets 25.4 mm; a
     diameter of 0 is refused by the field."""
     import FreeCAD
-    import FreeCADGui
     from PySide import QtGui
     schema = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Units").GetInt("UserSchema")
     FreeCAD.Units.setSchema(3)             # Imperial decimal (in/lb)
@@ -270,7 +220,6 @@ def cutlist_and_legend(result, doc, truss):
 def side_numbers(result, doc):
     """Point 4: a boundary of four lines; the 3D view numbers its sides; the Boundary panel
     (tree double-click) makes another side side 1; Cancel puts it back."""
-    import FreeCAD
     import FreeCADGui
     from PySide import QtGui
     import TrussWorkbench as tw
@@ -443,18 +392,6 @@ def _tree_icon(obj):
     image = item.icon(0).pixmap(16, 16).toImage()
     return bytes(image.constBits())[:image.byteCount()] if hasattr(image, "byteCount") \
         else bytes(image.constBits())
-
-
-def _dock_of(panel):
-    """The dock that shows the task panel ``panel``: the Combo View (0.20), 1.0's own Tasks
-    dock, or 1.1's Tasks dock drawn as an overlay on the 3D view."""
-    from PySide import QtGui
-    dock = panel
-    while dock is not None and not isinstance(dock, QtGui.QDockWidget):
-        dock = dock.parentWidget()
-    if dock is None:
-        raise AssertionError(f"the panel {panel.objectName()} is in no dock")
-    return dock
 
 
 def _wait_visible(name, seconds=10.0):
