@@ -3,6 +3,7 @@ the straightforward peer (benchmarks/straightforward.py: splu refactorised every
 redistribution node by node in Python).  Also checks that both give the same mesh and prints
 the 200 inner members against the paper's Table 4."""
 
+import ast
 import cProfile
 import pstats
 import sys
@@ -54,6 +55,29 @@ def main(steps=common.STEPS, peer_steps=None):
     return result.seconds, peer_seconds * steps / peer_steps
 
 
+def dotted_name(path, line, name):
+    """``core.solvers.flow.FlowSolver.step`` for the function defined at ``path``:``line``, the
+    way docs/benchmarks.md cites code (by name: line numbers go stale)."""
+    module = path.split("TrussWorkbench/")[-1].removesuffix(".py").replace("/", ".")
+    module = module.removesuffix(".__init__")
+
+    def walk(body, prefix):
+        for node in body:
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                here = prefix + [node.name]
+                starts = [node.lineno] + [d.lineno for d in node.decorator_list]
+                if node.name == name and line in starts:
+                    return here
+                found = walk(node.body, here)
+                if found:
+                    return found
+        return None
+
+    with open(path, encoding="utf-8") as handle:
+        parts = walk(ast.parse(handle.read()).body, [])
+    return ".".join([module] + (parts or [name]))
+
+
 def profile(steps=200, top=14):
     """Where the solver's time goes on Example 2: the TrussWorkbench functions by own time."""
     _, _, solver = common.example2_solver(steps=steps)
@@ -66,8 +90,7 @@ def profile(steps=200, top=14):
     rows = []
     for (path, line, name), (calls, _, own, cumulative, _) in stats.stats.items():
         if "TrussWorkbench" in path:
-            rows.append((cumulative, own, calls,
-                         f"{path.split('TrussWorkbench/')[-1]}:{line} {name}"))
+            rows.append((cumulative, own, calls, f"`{dotted_name(path, line, name)}`"))
     rows.sort(reverse=True)
     print(f"# profile of {steps} Example 2 steps (cProfile, total own time {total:.2f} s)")
     common.table(["function", "calls", "cumulative s", "own s", "cumulative per step ms"],

@@ -280,8 +280,9 @@ def test_boundary_tolerance_closes_small_gaps(tmp_path):
 
 
 def test_two_phase_makes_the_diagonal_members_equal_to_round_off(tmp_path):
-    """docs/numerics.md, "Coupled flow against two-phase": the flow first (refined twice), then the static remeshing onto it,
-    gives the 200 diagonal members of Example 2 equal to round-off (coupled: about 0.1 %)."""
+    """docs/numerics.md, "Coupled flow against two-phase": the flow first (refined twice), then
+    the static remeshing onto it, gives the 200 diagonal members of Example 2 equal to round-off
+    (coupled: about 0.1 %)."""
     text = open(os.path.join(ROOT, "examples", "example2.toml")).read() \
         .replace('method = "coupled"', 'method = "two-phase"\nrefine = 2') \
         .replace("steps = 800", "steps = 200\ntolerance = 1e-12")

@@ -8,9 +8,10 @@ counter-clockwise in (u, v).  Sides are indexed 0..3 in code (``Patch.sides``, `
 and 1..4 in messages.
 
 ``divisions = (n, m)``: n cells in u (between sides 1 and 3, so sides 2 and 4 are cut into n),
-m cells in v (sides 1 and 3 are cut into m).  This is how DESIGN.md's "[11, 6] along sides 1/3
-and 2/4" is read: with Example 2's curved gamma_1 as side 1, ``diamond_patch(divisions=(11, 6))``
-has 11 diamonds across and puts its extra nodes on the curved sides gamma_1 and gamma_3.
+m cells in v (sides 1 and 3 are cut into m).  This is how "[11, 6] along sides 1/3 and 2/4"
+(Example 2's lattice, docs/numerics.md) is read: with Example 2's curved gamma_1 as side 1,
+``diamond_patch(divisions=(11, 6))`` has 11 diamonds across and puts its extra nodes on the
+curved sides gamma_1 and gamma_3.
 
 Boundary vertices sit at equal arclength along each side (``spacing="arclength"``, default) or at
 equal parameter (``spacing="parameter"``).  Interior vertices are placed by the bilinearly

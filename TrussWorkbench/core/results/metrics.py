@@ -1,4 +1,4 @@
-"""Measurements of an evolved mesh for the report (DESIGN.md section 5).
+"""Measurements of an evolved mesh for the report (docs/spec.md, "The report").
 
 Shapes: ``V`` (n, 3) float64, ``F`` (m, 3) int64, ``E`` (e, 2) int64 mesh edges (members).
 A network is a ``CurveNetwork``: its flat arrays ``nodes`` (N,), ``offsets`` (c+1,), ``closed``

@@ -1,4 +1,5 @@
-"""The run report (DESIGN.md section 5): a JSON-ready dict of plain numbers, lists and strings.
+"""The run report (docs/spec.md, "The report"): a JSON-ready dict of plain numbers, lists and
+strings.
 
 Lengths and areas are in the spec's units (the caller passes V in them).  Every number must be
 finite: a NaN or an infinity here is a bug upstream, so ``check_finite`` raises ``SolverError``

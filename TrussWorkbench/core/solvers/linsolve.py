@@ -9,7 +9,7 @@ coordinates needs no BLAS threads and costs about the same CPU time: started fro
 previous step's implicit correction (``FreeBlockSystem``) it needs 3.4 iterations on average
 on Example 2.  So ``auto`` picks CHOLMOD when scikit-sparse is importable (one csc object, its
 symbolic analysis reused: 0.1 ms per solve on Example 2), otherwise CG (faster than ``splu``
-from small sizes up to 8k unknowns and beyond, DESIGN.md section 4), falling back to ``splu``
+from small sizes up to 8k unknowns and beyond, docs/numerics.md), falling back to ``splu``
 if CG does not converge.  "dense" and "splu" remain selectable.
 """
 

@@ -5,7 +5,7 @@ numbered in the same order, so the recursion for alpha_w (eq. 28/29) is one ``np
 all segments minus each curve's value at its start, and the per-curve sums of eq. 24/25 are one
 ``np.add.reduceat``.
 
-The formulas as implemented (DESIGN.md section 4, checked here):
+The formulas as implemented (docs/numerics.md, checked here):
 - beta~ = beta_1 k_1 + beta_2 k_2 is built from v = +Delta_S S = H N (the paper's I_j is
   written with S_i - S_ip, i.e. -Delta S).
 - The recursion uses h_(j-1), the segment *behind* node j: alpha_j - alpha_(j-1) is the rate at

@@ -1,7 +1,7 @@
 """Two-phase form finding: the minimal surface first, then the truss remeshed onto it.
 
-Coupled flow and redistribution degrade with refinement at fixed omega and tau (DESIGN.md
-section 4).  Splitting the two concerns removes that coupling:
+Coupled flow and redistribution degrade with refinement at fixed omega and tau (docs/numerics.md,
+"Coupled flow against two-phase").  Splitting the two concerns removes that coupling:
 
 1. the minimal surface of the patch refined ``refine`` times: Newton's method on the discrete
    area with the vertices on fixed lines (core/solvers/minimal_surface.py), to its stationarity
