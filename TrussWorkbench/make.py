@@ -10,9 +10,13 @@
     doc.recompute()          # the factories never recompute: solving may take a while
     tw.export_step(truss, "truss.step"); tw.export_cutlist(truss, "cutlist.csv")
 
-Keywords follow the spec keys (DESIGN.md section 5); lengths are in mm.  A view provider is
+Keywords follow the spec keys (docs/spec.md); lengths are in mm.  A view provider is
 attached only when the GUI is up (TrussWorkbench.gui.view_providers.attach).
 """
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -37,10 +41,21 @@ from .objects.remesh import Remesh
 from .objects.structural_check import StructuralCheck
 from .objects.truss import fabrication_of, Truss
 
+if TYPE_CHECKING:        # names for the annotations only
+    from collections.abc import Iterable, Sequence
+    from typing import Any, Literal
 
-def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tolerance=0.0,
-                  deflection=0.0, first_side=0, formula_scale=1.0, name="Boundary", sides=0,
-                  reverse=False):
+    import FreeCAD as App
+
+    # a length in mm, or a FreeCAD Quantity ("20 mm"): set_inputs takes it by its value in mm
+    Length = float | App.Units.Quantity
+
+
+def make_boundary(doc: App.Document, objects: Iterable[Any] = (),
+                  formulas: Iterable[dict[str, Any]] = (), topology: str = "disk",
+                  corners: Iterable[int] = (), tolerance: Length = 0.0, deflection: Length = 0.0,
+                  first_side: int = 0, formula_scale: float = 1.0, name: str = "Boundary",
+                  sides: int = 0, reverse: bool = False) -> App.DocumentObject:
     """A Boundary from linked edges and formula sides.
 
     Args:
@@ -108,8 +123,9 @@ def make_boundary(doc, objects=(), formulas=(), topology="disk", corners=(), tol
     return obj
 
 
-def make_patch(boundary, divisions=(10, 10), pattern="grid", initial="coons", name="Patch",
-               spacing=None, lattice="structured"):
+def make_patch(boundary: App.DocumentObject, divisions: Sequence[int] = (10, 10),
+               pattern: str = "grid", initial: str = "coons", name: str = "Patch",
+               spacing: Length | None = None, lattice: str = "structured") -> App.DocumentObject:
     """The structured patch of a Boundary: pattern grid | diamond | annulus, initial coons |
     origin; divisions (n, m): n cells across (annulus: around), m along sides 1/3; or spacing
     (mm), the member length that sets the cells instead (a disk of 3 or 5 to 8 sides needs it:
@@ -134,7 +150,8 @@ def make_patch(boundary, divisions=(10, 10), pattern="grid", initial="coons", na
     return obj
 
 
-def make_network(patch, families=None, name="CurveNetwork"):
+def make_network(patch: App.DocumentObject, families: str | Iterable[str] | None = None,
+                 name: str = "CurveNetwork") -> App.DocumentObject:
     """The CurveNetwork of the named curve families of a Patch; by default the families the
     spec uses for the patch's pattern (grid: rows, columns, boundary; diamond: diagonals,
     antidiagonals, boundary; annulus: rings, meridians)."""
@@ -151,10 +168,14 @@ def make_network(patch, families=None, name="CurveNetwork"):
     return obj
 
 
-def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
-                      time_step=catalog.TIME_STEP, steps=catalog.STEPS, tolerance=0.0,
-                      method=catalog.METHODS.default, model=catalog.MODELS.default, refine=4,
-                      name="FormFinding", minimal_surface=catalog.MINIMAL_SURFACES.default):
+def make_form_finding(patch: App.DocumentObject, network: App.DocumentObject | None = None,
+                      mode: str | None = None, length: Length | None = None, omega: float = 800.0,
+                      time_step: float = catalog.TIME_STEP, steps: int = catalog.STEPS,
+                      tolerance: float = 0.0, method: str = catalog.METHODS.default,
+                      model: str = catalog.MODELS.default, refine: int = 4,
+                      name: str = "FormFinding",
+                      minimal_surface: str = catalog.MINIMAL_SURFACES.default
+                      ) -> App.DocumentObject:
     """The solver on a Patch (and CurveNetwork): mode none | uniform | length (length in mm) |
     length-start-mean, model mean-curvature | static, method coupled | two-phase.  The default
     mode is length when a length is given, uniform with a network, none without.
@@ -175,9 +196,13 @@ def make_form_finding(patch, network=None, mode=None, length=None, omega=800.0,
     return obj
 
 
-def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode="uniform",
-                length=None, omega=100.0, time_step=catalog.TIME_STEP, steps=catalog.STEPS,
-                tolerance=0.0, reference_divisions=64, name="Remesh"):
+def make_remesh(source: App.DocumentObject | tuple[App.DocumentObject, str | Sequence[str]],
+                divisions: Sequence[int] = (10, 10), pattern: str = "grid",
+                families: Iterable[str] | None = None, mode: str = "uniform",
+                length: Length | None = None, omega: float = 100.0,
+                time_step: float = catalog.TIME_STEP, steps: int = catalog.STEPS,
+                tolerance: float = 0.0, reference_divisions: int = 64,
+                name: str = "Remesh") -> App.DocumentObject:
     """Static remeshing of an existing surface: ``source`` a Part object with one face, a pair
     (object, "FaceN"), or a Mesh object."""
     target, subs = (source if isinstance(source, (tuple, list)) else (source, None))
@@ -199,9 +224,11 @@ def make_remesh(source, divisions=(10, 10), pattern="grid", families=None, mode=
     return obj
 
 
-def make_truss(surface, profile=catalog.PROFILES.default, diameter=TRUSS_DEFAULTS.diameter,
-               wall=TRUSS_DEFAULTS.wall, node_diameter=TRUSS_DEFAULTS.node_diameter,
-               group_tolerance=TRUSS_DEFAULTS.group_tolerance, nodes=True, name="Truss"):
+def make_truss(surface: App.DocumentObject, profile: str = catalog.PROFILES.default,
+               diameter: Length = TRUSS_DEFAULTS.diameter, wall: Length = TRUSS_DEFAULTS.wall,
+               node_diameter: Length = TRUSS_DEFAULTS.node_diameter,
+               group_tolerance: Length = TRUSS_DEFAULTS.group_tolerance, nodes: bool = True,
+               name: str = "Truss") -> App.DocumentObject:
     """Member and node solids on the edges and vertices of a FormFinding/Remesh/Mesh object."""
     obj = surface.Document.addObject("Part::FeaturePython", name)
     Truss(obj)
@@ -216,10 +243,14 @@ def make_truss(surface, profile=catalog.PROFILES.default, diameter=TRUSS_DEFAULT
     return obj
 
 
-def make_structural_check(truss, material="S355", supports="fixed", support_nodes=(),
-                          joints="rigid", self_weight=True, area_load=0.0, point_loads=(),
-                          load_factor=1.0, solver="frame", buckling_factor=1.0, E=0.0, G=0.0,
-                          density=0.0, fy=0.0, threads=1, table=True, name="StructuralCheck"):
+def make_structural_check(truss: App.DocumentObject, material: str = "S355",
+                          supports: str = "fixed", support_nodes: Iterable[int] = (),
+                          joints: str = "rigid", self_weight: bool = True, area_load: float = 0.0,
+                          point_loads: Iterable[Sequence[float]] = (), load_factor: float = 1.0,
+                          solver: str = "frame", buckling_factor: float = 1.0, E: float = 0.0,
+                          G: float = 0.0, density: float = 0.0, fy: float = 0.0, threads: int = 1,
+                          table: bool = True, name: str = "StructuralCheck"
+                          ) -> App.DocumentObject:
     """The structural check of a Truss (the spec's [analysis] keys): supports fixed | pinned on
     ``support_nodes`` (default: the boundary nodes), joints rigid | pinned, loads (area_load in
     kN/m^2, point_loads rows (node, fx, fy, fz) in kN), solver frame | calculix; E, G, fy in
@@ -253,8 +284,9 @@ def make_structural_check(truss, material="S355", supports="fixed", support_node
     return obj
 
 
-def make_economy(surface, max_groups="auto", tolerance=2.5, max_shape_change=5.0,
-                 symmetry=True, exact_prescribed=False, name="Economy"):
+def make_economy(surface: App.DocumentObject, max_groups: int | Literal["auto"] = "auto",
+                 tolerance: Length = 2.5, max_shape_change: Length = 5.0, symmetry: bool = True,
+                 exact_prescribed: bool = False, name: str = "Economy") -> App.DocumentObject:
     """The economy step on a FormFinding/Remesh result: its nodes moved so that the members
     fall into the fewest cut-list groups (max_groups "auto") or into max_groups groups, every
     member within +-tolerance (mm) of its group's cut length and every inner node within

@@ -6,8 +6,11 @@ object is duck-typed (``TrussWorkbench.spec.Spec``): the core never imports outs
 Shapes follow the core: V (n, 3) float64, F (m, 3) int64, edges (e, 2) int64.
 """
 
+from __future__ import annotations
+
 import os
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,6 +30,16 @@ from .solvers.flow import FlowSettings
 from .solvers.minimal_surface import form_finding_solver
 from .solvers.two_phase import phase_router, phases, two_phase_form_finding
 
+if TYPE_CHECKING:        # names for the annotations only
+    from collections.abc import Callable, Iterable, Sequence
+    from typing import Any
+
+    import numpy.typing as npt
+
+    from .layouts.boundary import Side
+    from .layouts.network import CurveNetwork
+    from .layouts.patch import Patch
+
 # Outside this band of the natural member length (the median inner member of the Coons start)
 # a prescribed length folds the mesh: measured on Example 2 (natural 0.107), 0.065 ran and
 # 0.06 folded at step 2.  Long targets meet the stricter inner-members test first (0.126).
@@ -42,7 +55,7 @@ class Solution:
         patch: the Patch (initial surface and curve families).
         network: the CurveNetwork redistributed along (None for mode "none").
         result: the FlowResult (final V in the spec's units).
-        report: the report dict (DESIGN.md section 5).
+        report: the report dict (docs/spec.md, "The report").
         reference: the ReferenceSurface of a static or two-phase run, else None.
         phases: FlowResults of earlier phases (two-phase: the refined flow).
         target: the member length prescribed (prescribed_length: given, or from the start),
@@ -55,18 +68,18 @@ class Solution:
     report: dict
     reference: object = None
     phases: list = field(default_factory=list)
-    target: float = None
+    target: float | None = None
 
     @property
-    def V(self):
+    def V(self) -> npt.NDArray[np.float64]:
         return self.result.V
 
     @property
-    def F(self):
+    def F(self) -> npt.NDArray[np.int64]:
         return self.patch.mesh.F
 
     @property
-    def edges(self):
+    def edges(self) -> npt.NDArray[np.int64]:
         return self.patch.mesh.edges
 
 
@@ -74,7 +87,7 @@ class Solution:
 REMESH, TWO_PHASE, COUPLED = "remesh", "two-phase", "coupled"
 
 
-def solve_route(model, method, surface_given):
+def solve_route(model: str, method: str, surface_given: bool) -> str:
     """``REMESH``: the static model onto a given surface (a spec's ``[surface]``, a Remesh
     object); ``TWO_PHASE``: the two-phase method, or the static model on a boundary (a
     FormFinding), which has no surface but the minimal surface of the refined flow;
@@ -85,13 +98,13 @@ def solve_route(model, method, surface_given):
     return TWO_PHASE if method == "two-phase" else COUPLED
 
 
-def spec_route(spec):
+def spec_route(spec: Any) -> str:
     """solve_route of a spec (a static spec has its ``[surface]``)."""
     return solve_route(spec.flow.model, spec.flow.method, getattr(spec, "surface", None)
                        is not None)
 
 
-def build_sides(boundary):
+def build_sides(boundary: Any) -> list[Side]:
     """The boundary spec's sides as core ``Side`` objects, chained (disk) or paired (annulus)."""
     sides = []
     for side in boundary.sides:
@@ -107,7 +120,9 @@ def build_sides(boundary):
     return chained_boundary(sides, boundary.topology, boundary.tolerance, one_loop=one_loop)
 
 
-def make_patch(sides, topology, pattern, divisions, initial, spacing=None, lattice=None):
+def make_patch(sides: Sequence[Side], topology: str, pattern: str,
+               divisions: Sequence[int] | None, initial: str, spacing: float | None = None,
+               lattice: str | None = None) -> Patch:
     """Dispatch to the patch maker of a pattern (core/layouts/patch.py), or to the clipped
     lattice of a
     disk that is not four-sided (core/layouts/layout.py)."""
@@ -115,7 +130,7 @@ def make_patch(sides, topology, pattern, divisions, initial, spacing=None, latti
                         lattice=lattice)
 
 
-def resolved_mesh_spec(spec, sides):
+def resolved_mesh_spec(spec: Any, sides: Sequence[Side]) -> Any:
     """The spec with ``mesh.divisions`` set from ``mesh.spacing`` (core/layouts/layout.py) when the
     spacing is given; otherwise the spec itself."""
     mesh = spec.mesh
@@ -137,14 +152,15 @@ def _patch_of(spec, sides, divisions, initial=None):
                       lattice=getattr(mesh, "lattice", None))
 
 
-def build_network(patch, redistribution):
+def build_network(patch: Patch, redistribution: Any) -> CurveNetwork | None:
     """The CurveNetwork of the chosen families, or None when nothing is redistributed."""
     if not MODES[redistribution.mode].curves:
         return None
     return network_from_patch(patch, list(redistribution.families))
 
 
-def flow_settings(spec, model=None, mode=None, length=None):
+def flow_settings(spec: Any, model: str | None = None, mode: str | None = None,
+                  length: float | None = None) -> FlowSettings:
     """FlowSettings from the spec's [flow] and [redistribution] tables (``length``: the
     prescribed length when it was resolved, prescribed_length; else the spec's)."""
     r = spec.redistribution
@@ -154,8 +170,9 @@ def flow_settings(spec, model=None, mode=None, length=None):
                            getattr(spec.flow, "minimal_surface", "newton"))
 
 
-def solver_settings(model, time_step, steps, tolerance, mode, omega, length,
-                    minimal_surface="newton"):
+def solver_settings(model: str, time_step: float, steps: int, tolerance: float, mode: str,
+                    omega: float, length: float | None,
+                    minimal_surface: str = "newton") -> FlowSettings:
     """FlowSettings of a solve, whichever path gave the values (the spec's tables, or a
     FormFinding's or Remesh's properties): the mode's catalog row decides whether the solver
     receives omega and the length."""
@@ -165,7 +182,8 @@ def solver_settings(model, time_step, steps, tolerance, mode, omega, length,
                         minimal_surface=minimal_surface)
 
 
-def check_reachable_length(patch, network, target, units=""):
+def check_reachable_length(patch: Patch, network: CurveNetwork, target: float,
+                           units: str = "") -> None:
     """Refuse a target length that the mesh cannot take.
 
     Two tests on the Coons start: (a) every length-controlled curve must hold its inner
@@ -221,7 +239,8 @@ def _curve_label(network, index):
     return f'"{family}[{position}]"'
 
 
-def solve_spec(spec, progress=None, cancel=None):
+def solve_spec(spec: Any, progress: Callable[[float, str], object] | None = None,
+               cancel: Callable[[], bool] | None = None) -> Solution:
     """Solve a validated spec with the core alone.
 
     Args:
@@ -274,7 +293,7 @@ def _solve(spec, patch, reference, progress, cancel):
 
 def _solve_two_phase(spec, sides, patch, progress, cancel):
     """Minimal surface on the patch refined ``flow.refine`` times, then the truss patch
-    remeshed statically onto it (core/solvers/two_phase.py; DESIGN.md section 4)."""
+    remeshed statically onto it (core/solvers/two_phase.py; docs/numerics.md)."""
     network = build_network(patch, spec.redistribution)
     target = _target_length(spec, patch, network)
 
@@ -299,8 +318,11 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     return solution
 
 
-def spec_report(spec, V, mesh, network, *, model, steps, seconds, warnings, converged, target,
-                reference=None, more=None):
+def spec_report(spec: Any, V: npt.NDArray[np.float64], mesh: SurfaceMesh,
+                network: CurveNetwork | None, *, model: str, steps: int, seconds: float,
+                warnings: Iterable[str], converged: bool, target: float | None,
+                reference: ReferenceSurface | None = None,
+                more: dict[str, Any] | None = None) -> dict[str, Any]:
     """The report of a solved spec (core.results.report.build_report), the one place both
     paths build it: ``solve`` from the Solution, ``run`` from the document's objects.
 
@@ -332,8 +354,9 @@ def _target_length(spec, patch, network):
                              coons_start, spec.units)
 
 
-def prescribed_length(mode, length, network, coons_start, units="", key="redistribution.length",
-                      where=""):
+def prescribed_length(mode: str, length: float | None, network: CurveNetwork | None,
+                      coons_start: Callable[[], Patch], units: str = "",
+                      key: str = "redistribution.length", where: str = "") -> float | None:
     """The member length a solve prescribes, checked before it runs: None when the mode
     prescribes none; the mode's ``start_target`` of the Coons start when it has one (a target
     from the start geometry, core/catalog.py); else ``length``, which must be positive
@@ -371,7 +394,10 @@ def _solution(spec, patch, network, result, reference, model, progress, target):
     return Solution(spec, patch, network, result, report, reference, target=target)
 
 
-def static_patch(spec, surface_mesh=None):
+def static_patch(
+        spec: Any,
+        surface_mesh: tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]] | None = None,
+) -> tuple[Patch, ReferenceSurface]:
     """The truss patch on the static surface and the ReferenceSurface to project onto.
 
     Args:
@@ -396,7 +422,9 @@ def static_patch(spec, surface_mesh=None):
                       else "surface")
 
 
-def mesh_patch(V_ref, F_ref, pattern, divisions, name="surface", error=SpecError):
+def mesh_patch(V_ref: npt.NDArray[np.float64], F_ref: npt.NDArray[np.int64], pattern: str,
+               divisions: Sequence[int], name: str = "surface",
+               error: type[TrussError] = SpecError) -> tuple[Patch, ReferenceSurface]:
     """A truss patch spanning a triangle mesh with one boundary loop (``solve``'s
     ``[surface] file`` and the Remesh object of a mesh feature).
 

@@ -7,16 +7,24 @@ proxies' module paths are saved in .FCStd files: never rename a module or class 
 an alias behind.
 """
 
+from __future__ import annotations
+
 import math
 import numbers
 import traceback
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import FreeCAD
 
 from ..core.errors import SolveCancelled, TrussError
 from . import upstream
 from .upstream import UpstreamFailed, root_failure
+
+if TYPE_CHECKING:        # names for the annotations only
+    from collections.abc import Iterable, Sequence
+
+    import FreeCAD as App
 
 RESULTS = "Results"
 
@@ -50,7 +58,7 @@ class Prop:
     initial: object = None     # an enumeration's selected choice when not the first
 
 
-def add_properties(obj, table):
+def add_properties(obj: App.DocumentObject, table: Iterable[Prop]) -> list[str]:
     """Add the missing properties of ``table`` to ``obj`` (new objects and old files alike).
 
     Returns:
@@ -73,7 +81,7 @@ def add_properties(obj, table):
     return added
 
 
-def check_input(prop, value, where):
+def check_input(prop: Prop, value: object, where: str) -> None:
     """Refuse a value that FreeCAD would clamp or round without a word (a constraint's range,
     a whole number, a length below zero, a choice not offered).  `where` names the argument
     in the message ("make_patch: divisions[0]").
@@ -101,7 +109,8 @@ def check_input(prop, value, where):
         raise TrussError(f"{where} = {value!r} must be a length of zero or more (mm)")
 
 
-def set_inputs(obj, caller, values):
+def set_inputs(obj: App.DocumentObject, caller: str,
+               values: Iterable[tuple[str, str, object]]) -> None:
     """Check every (property, argument, value) of ``values`` against the object's property
     table, then assign them all; a bad one removes the new object from its document (no
     half-made object is left behind) and raises the TrussError of ``check_input``."""
@@ -121,10 +130,10 @@ def set_inputs(obj, caller, values):
 class Stateless:
     """Saves nothing: every proxy (App and view) keeps its state in properties."""
 
-    def dumps(self):
+    def dumps(self) -> None:
         return None
 
-    def loads(self, state):
+    def loads(self, state: object) -> None:
         return None
 
     # FreeCAD 0.20 calls __getstate__/__setstate__, 0.21.2 and later dumps/loads.
@@ -141,20 +150,20 @@ class BaseProxy(Stateless):
     Type = "TrussBase"
     is_truss_proxy = True      # what upstream.py recognises our objects by
 
-    def __init__(self, obj):
+    def __init__(self, obj: App.DocumentObject) -> None:
         obj.Proxy = self
         add_properties(obj, self.properties())
         obj.Status = "Not computed yet: recompute the document"
         upstream.install()
 
-    def properties(self):
+    def properties(self) -> list[Prop]:
         return [Prop("App::PropertyString", "Status", RESULTS,
                      "The last recompute's outcome: OK with a summary, or the reason it failed"),
                 Prop("App::PropertyString", "ErrorKind", RESULTS,
                      "What the last failure was, as data: '' (none), input, upstream, "
                      "cancelled or internal (a bug)", hidden=True)]
 
-    def execute(self, obj):
+    def execute(self, obj: App.DocumentObject) -> None:
         upstream.errors_back()          # an earlier object's input error is over
         try:
             check_ranges(obj, self.properties())
@@ -196,10 +205,10 @@ class BaseProxy(Stateless):
         obj.Status = status or "OK"
         _set_kind(obj, "")
 
-    def compute(self, obj):
+    def compute(self, obj: App.DocumentObject) -> str | None:
         raise NotImplementedError
 
-    def onDocumentRestored(self, obj):
+    def onDocumentRestored(self, obj: App.DocumentObject) -> None:
         """Migrations: properties added in later versions appear with their defaults; ranges
         of constrained properties are set again."""
         add_properties(obj, self.properties())
@@ -208,7 +217,7 @@ class BaseProxy(Stateless):
         upstream.install()
 
 
-def reapply_constraints(obj, props):
+def reapply_constraints(obj: App.DocumentObject, props: Iterable[Prop]) -> None:
     """A restored constrained property has lost its range (FreeCAD saves only the value): a
     value beyond the range (a file saying Steps = 999999999) is clamped and the range set again.
     (An in-range value is left alone: setting it would mark the object touched.)"""
@@ -220,7 +229,7 @@ def reapply_constraints(obj, props):
                 setattr(obj, prop.name, (min(max(current, low), high), low, high, step))
 
 
-def reapply_choices(obj, props):
+def reapply_choices(obj: App.DocumentObject, props: Iterable[Prop]) -> None:
     """A restored enumeration has the list of choices saved with the file, so a file older
     than a catalog choice would never offer it: give it the catalog's list again, keeping
     the selected choice and the touched state.  A saved choice the catalog does not know
@@ -238,7 +247,7 @@ def reapply_choices(obj, props):
             obj.purgeTouched()
 
 
-def check_ranges(obj, props):
+def check_ranges(obj: App.DocumentObject, props: Iterable[Prop]) -> None:
     """Refuse a constrained property beyond its range before any work (ranges are lost on
     restore, so a value typed in afterwards is not clamped by FreeCAD)."""
     for prop in props:
@@ -260,7 +269,7 @@ def _one_line(error):
     return " ".join(str(error).split()) or type(error).__name__
 
 
-def require_link(obj, name, what):
+def require_link(obj: App.DocumentObject, name: str, what: str) -> App.DocumentObject:
     """The object linked in property ``name``, or a TrussError saying what to link."""
     target = getattr(obj, name, None)
     if target is None:
@@ -270,7 +279,8 @@ def require_link(obj, name, what):
     return target
 
 
-def check_type(obj, target, proxy_types, what):
+def check_type(obj: App.DocumentObject, target: App.DocumentObject, proxy_types: Sequence[str],
+               what: str) -> App.DocumentObject:
     """Raise when ``target`` is not one of our objects of the given proxy Types."""
     proxy = getattr(target, "Proxy", None)
     if getattr(proxy, "Type", None) not in proxy_types:

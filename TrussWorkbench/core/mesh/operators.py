@@ -4,11 +4,18 @@ Shapes: ``V`` (n, 3) float64 vertex positions, ``F`` (m, 3) int64 faces, ``E`` (
 edges.  Everything is vectorized; sparse matrices are assembled coo -> csr.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
 import scipy.sparse as sp
 
+if TYPE_CHECKING:        # names for the annotations only
+    import numpy.typing as npt
 
-def cross(a, b):
+
+def cross(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Row-wise cross product of (k, 3) arrays (np.cross is several times slower)."""
     out = np.empty_like(a)
     out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
@@ -33,7 +40,8 @@ def _corner_cotangents(V, F):
     return np.where(double_area[:, None] > 0, -dots / safe[:, None], 0.0)
 
 
-def cotangent_weights(V, F):
+def cotangent_weights(V: npt.NDArray[np.float64],
+                      F: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
     """(m, 3) half-cotangent weights of the edges opposite each corner.
 
     Column 0 is the weight of edge (F1, F2), column 1 of (F2, F0), column 2 of (F0, F1).
@@ -41,7 +49,8 @@ def cotangent_weights(V, F):
     return 0.5 * _corner_cotangents(V, F)
 
 
-def laplacian_from_weights(W, F, n):
+def laplacian_from_weights(W: npt.NDArray[np.float64], F: npt.NDArray[np.int64],
+                           n: int) -> sp.csr_matrix:
     """The PSD stiffness matrix for per-face opposite-edge weights W (m, 3)."""
     i = np.concatenate([F[:, 1], F[:, 2], F[:, 0]])
     j = np.concatenate([F[:, 2], F[:, 0], F[:, 1]])
@@ -52,7 +61,7 @@ def laplacian_from_weights(W, F, n):
     return sp.coo_matrix((vals, (rows, cols)), shape=(n, n)).tocsr()
 
 
-def cotangent_laplacian(V, F):
+def cotangent_laplacian(V: npt.NDArray[np.float64], F: npt.NDArray[np.int64]) -> sp.csr_matrix:
     """(n, n) csr PSD stiffness L with (L X)_i = 1/2 sum_j (cot a_ij + cot b_ij)(X_i - X_j).
 
     This is eq. 16 with the paper's sign: L is symmetric, its rows sum to zero and
@@ -63,7 +72,7 @@ def cotangent_laplacian(V, F):
     return laplacian_from_weights(cotangent_weights(V, F), F, len(V))
 
 
-def face_areas(V, F):
+def face_areas(V: npt.NDArray[np.float64], F: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
     """(m,) triangle areas."""
     V = np.asarray(V, dtype=np.float64)
     return 0.5 * np.linalg.norm(_face_cross(V, F), axis=1)
@@ -73,12 +82,13 @@ def _face_cross(V, F):
     return cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
 
 
-def total_area(V, F):
+def total_area(V: npt.NDArray[np.float64], F: npt.NDArray[np.int64]) -> float:
     """Surface area (float)."""
     return float(face_areas(V, F).sum())
 
 
-def barycentric_areas(V, F):
+def barycentric_areas(V: npt.NDArray[np.float64],
+                      F: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
     """(n,) lumped areas: a third of each incident triangle (the control volumes of eq. 15)."""
     V = np.asarray(V, dtype=np.float64)
     F = np.asarray(F, dtype=np.int64)
@@ -86,7 +96,8 @@ def barycentric_areas(V, F):
     return np.bincount(F.ravel(), weights=third, minlength=len(V))
 
 
-def face_normals(V, F):
+def face_normals(V: npt.NDArray[np.float64],
+                 F: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
     """(m, 3) unit face normals following the face orientation (zero for degenerate faces)."""
     V = np.asarray(V, dtype=np.float64)
     cross = _face_cross(V, np.asarray(F, dtype=np.int64))
@@ -94,7 +105,8 @@ def face_normals(V, F):
     return np.divide(cross, norm, out=np.zeros_like(cross), where=norm > 0)
 
 
-def vertex_normals(V, F):
+def vertex_normals(V: npt.NDArray[np.float64],
+                   F: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
     """(n, 3) eq. 21: the mean of the unit normals of the incident faces, normalised."""
     V = np.asarray(V, dtype=np.float64)
     F = np.asarray(F, dtype=np.int64)
@@ -106,14 +118,16 @@ def vertex_normals(V, F):
     return np.divide(summed, norm, out=np.zeros_like(summed), where=norm > 0)
 
 
-def edge_lengths(V, E):
+def edge_lengths(V: npt.NDArray[np.float64],
+                 E: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
     """(e,) Euclidean lengths of the edges E (e, 2)."""
     V = np.asarray(V, dtype=np.float64)
     E = np.asarray(E, dtype=np.int64)
     return np.linalg.norm(V[E[:, 1]] - V[E[:, 0]], axis=1)
 
 
-def mean_curvature_vector(V, F):
+def mean_curvature_vector(V: npt.NDArray[np.float64],
+                          F: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
     """(n, 3) Delta_S S = H N = -L V / M (boundary rows are the caller's business)."""
     V = np.asarray(V, dtype=np.float64)
     L = cotangent_laplacian(V, F)
@@ -122,7 +136,10 @@ def mean_curvature_vector(V, F):
     return np.divide(out, M[:, None], out=np.zeros_like(out), where=M[:, None] > 0)
 
 
-def face_geometry(V, F):
+def face_geometry(
+        V: npt.NDArray[np.float64], F: npt.NDArray[np.int64],
+) -> tuple[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]],
+           npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """((e0, e1, e2) edge vectors opposite each corner (m, 3), doubled areas (m,), unit face
     normals (m, 3)): what a flow step needs of its faces, from one cross product."""
     a, b, c = (V.take(F[:, k], axis=0) for k in range(3))
@@ -133,7 +150,9 @@ def face_geometry(V, F):
     return (e0, e1, e2), A2, N
 
 
-def cotangent_weights_from(edges, A2):
+def cotangent_weights_from(
+        edges: tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]],
+        A2: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """(3m,) half-cotangent weights of the edges (F1,F2), (F2,F0), (F0,F1) stacked, from
     ``face_geometry``'s edge vectors and doubled areas (0 on degenerate faces)."""
     e0, e1, e2 = edges
