@@ -25,7 +25,7 @@ import tempfile
 import zipfile
 from dataclasses import dataclass
 
-from .core.errors import TrussError
+from .core.errors import TrussError, one_line
 
 
 def spec_inputs(spec):
@@ -173,7 +173,7 @@ class _ignored:
 def naming_the_file(error, path):
     """``error`` (an OSError of a writer that did not say which file) as one that names
     ``path``; OutputSet turns it into the run's one line."""
-    words = " ".join(str(error).split())
+    words = one_line(error)
     return OSError(words if os.fspath(path) in words else f"{words.rstrip(': ')}: {path}")
 
 
@@ -232,7 +232,7 @@ class OutputSet:
         # a full disk, a lost folder; not a closed stdout or stderr (no file is a pipe here)
         if kind is not None and issubclass(kind, OSError) and \
                 not issubclass(kind, BrokenPipeError):
-            text = getattr(value, "strerror", None) or " ".join(str(value).split())
+            text = getattr(value, "strerror", None) or one_line(value)
             filename = getattr(value, "filename", None)
             if filename and os.fspath(filename) not in text:     # the file, on every version
                 text = f"{text}: {os.fspath(filename)}"

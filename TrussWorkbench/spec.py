@@ -53,12 +53,12 @@ from .core.layouts.limits import check_problem_size
 from .economy.spec_table import economy_spec
 from .fabrication.members import check_sizes
 from .meshing.mesh_files import read_mesh
+from .meshing.text_formats import FORMATS as MESH_FILES
 from .spec_layout import boundary_split, check_layout_pattern, check_side_count, layout_keys
 from .spec_reader import REQUIRED as _REQUIRED, Reader as _Reader, is_finite as _finite
 from .spec_reader import is_point as _point, short_repr as _short
 
 # The choices (names, defaults, families per pattern) are core/catalog.py's.
-MESH_FILES = (".obj", ".off", ".ply", ".stl")
 STEP_FILES = (".step", ".stp")
 MAX_DIVISIONS = 2000
 MAX_SPEC_BYTES = 10_000_000       # a spec is text; meshes are read from surface.file

@@ -7,6 +7,7 @@ to each end node; an area load q (kN/m^2) on a triangle of area a goes a/3 to ea
 import numpy as np
 
 from ..core.errors import TrussError
+from ..core.mesh.operators import edge_lengths
 
 GRAVITY = 9.81                  # m/s^2
 KN_PER_M2 = 1e-3                # kN/m^2 in N/mm^2
@@ -15,7 +16,7 @@ KG_PER_M3 = 1e-9                # kg/m^3 in kg/mm^3
 
 def self_weight(V, E, section, material):
     """(n, 3) the members' weight, density * g * A * L, half to each end (N)."""
-    length = np.linalg.norm(V[E[:, 1]] - V[E[:, 0]], axis=1)
+    length = edge_lengths(V, E)
     weight = material.density * KG_PER_M3 * GRAVITY * section.area * length
     P = np.zeros((len(V), 3))
     np.add.at(P[:, 2], E.ravel(), -0.5 * np.repeat(weight, 2))

@@ -11,7 +11,8 @@ the size limits, the Bezier lattices) and may import nothing above itself.  It i
 ``core/errors.py``, ``core/layouts/lattices.py`` and ``core/layouts/network.py`` (pure numpy).
 
 Adding a lattice pattern: its index lattice in ``core/layouts/lattices.py`` (``(uv, F,
-families)``, see ``grid_lattice``) and one ``Pattern`` row in ``PATTERNS`` below.  Adding a
+families)``, see ``grid_lattice``) and one ``Pattern`` row in ``PATTERNS`` below (an outline
+is clipped from it when the row names the clipped lattice's lines, ``clipped_lines``).  Adding a
 redistribution mode: one ``Mode`` row in ``MODES``; a target from the start geometry is its
 ``start_target`` function (``core/layouts/network.mean_member_length`` for
 "length-start-mean"), a new formula of the sweep is in ``core/solvers/redistribution.py``.
@@ -50,8 +51,15 @@ class Pattern(Choice):
     divisions, for the size check before anything is built (at least the count; the
     annulus's is (n + 1)(m + 1), n + 1 more than it has); ``cell_per_member``: the cell width
     over the member length a
-    spacing sets (a diamond's members are the diagonals of its half cells).  ``clipped``: the
-    clipped lattice of an n-sided outline takes it; ``static``: remeshing a surface takes it.
+    spacing sets (a diamond's members are the diagonals of its half cells).  ``static``:
+    remeshing a surface takes it.
+
+    ``clipped_lines``: the names of the two line families of the clipped lattice of an
+    n-sided outline or a smooth loop (core/layouts/clipped_lattice.py: its lines along e1, then
+    along e2), which the pattern is then laid out by (``clipped``); empty: no outline is
+    clipped from it.  ``clipped_turned``: the clipped lattice turned by 45 degrees, so that its
+    first lines run along side 1 (a grid's rows); else its cells' split does and the lines
+    cross side 1 at 45 degrees (the diamond's).
     """
     topology: str = "disk"
     lattice: object = None
@@ -60,8 +68,14 @@ class Pattern(Choice):
     steps_per_division: int = 1
     vertices: object = None            # callable(n, m) -> int; None: (n + 1)(m + 1)
     cell_per_member: float = 1.0
-    clipped: bool = False
+    clipped_lines: tuple = ()
+    clipped_turned: bool = False
     static: bool = True
+
+    @property
+    def clipped(self):
+        """The clipped lattice of an outline takes the pattern (it names the lattice's lines)."""
+        return bool(self.clipped_lines)
 
 
 @dataclass(frozen=True)
@@ -161,11 +175,13 @@ TOPOLOGIES = Choices("boundary.topology", [
 PATTERNS = Choices("mesh.pattern", [
     Pattern("grid", "Grid", _t("quads split by one diagonal"), lattice=grid_lattice,
             families=("rows", "columns", "diagonals", "boundary"),
-            default_families=("rows", "columns", "boundary"), clipped=True),
+            default_families=("rows", "columns", "boundary"),
+            clipped_lines=("rows", "columns"), clipped_turned=True),
     Pattern("diamond", "Diamond", _t("the paper's checkerboard lattice of diamonds"),
             lattice=diamond_lattice, families=("diagonals", "antidiagonals", "boundary"),
             default_families=("diagonals", "antidiagonals", "boundary"),
-            steps_per_division=2, cell_per_member=math.sqrt(2.0), clipped=True,
+            steps_per_division=2, cell_per_member=math.sqrt(2.0),
+            clipped_lines=("diagonals", "antidiagonals"),
             vertices=lambda n, m: (2 * n + 1) * (2 * m + 1) // 2 + 2 * (m + 1)),
     Pattern("grid-alternating", "Grid, alternating diagonals",
             _t("quads split by diagonals that alternate direction cell by cell, like a "

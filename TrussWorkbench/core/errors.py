@@ -36,3 +36,9 @@ class SolverError(TrussError):
 
 class SolveCancelled(Exception):
     """The user cancelled a running solve; not an error of the input."""
+
+
+def one_line(error):
+    """The message of ``error`` on one line (runs of whitespace and newlines made one space),
+    or its class name when it has none: what the CLI prints and an object's ``Status`` holds."""
+    return " ".join(str(error).split()) or type(error).__name__

@@ -209,11 +209,6 @@ def _central_differences(p, h):
             (-p[0] + 2 * p[1] - 2 * p[3] + p[4]) / (2 * h ** 3))
 
 
-def member_lengths(X, edges):
-    """(e,) lengths |X[b] - X[a]| of members (a, b)."""
-    return np.linalg.norm(X[edges[:, 1]] - X[edges[:, 0]], axis=1)
-
-
 def length_jacobian(X, W, edges, scale):
     """Sparse (e, 3n) d(length / scale)/du through the motion derivative ``W`` (n, 3, 3).
 

@@ -34,6 +34,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..core.errors import SolveCancelled, TrussError
+from ..core.mesh.operators import edge_lengths
 from ..core.mesh.projection import ReferenceSurface
 from . import geometry, grouping, symmetry as sym
 from .least_squares import solve_least_squares
@@ -159,7 +160,7 @@ class EconomySolver:
         self.orbit_size = np.bincount(self.orbit_of).astype(np.float64)
         self.prescribed = np.zeros(len(self.edges), bool) if prescribed is None else \
             np.asarray(prescribed, dtype=bool).copy()
-        self.prescribed_lengths = geometry.member_lengths(self.motion.V0, self.edges)[
+        self.prescribed_lengths = edge_lengths(self.motion.V0, self.edges)[
             self.prescribed]
         self.prescribed_length = float(self.prescribed_lengths.mean()) \
             if self.prescribed.any() else None
@@ -203,7 +204,7 @@ class EconomySolver:
             cancel: optional callable() -> bool; SolveCancelled when it returns True.
         """
         start = time.perf_counter()
-        L0 = geometry.member_lengths(self.motion.V0, self.edges)
+        L0 = edge_lengths(self.motion.V0, self.edges)
         labels0, _ = grouping.fewest_windows(L0, self.settings.tolerance)
         before = int(labels0.max()) + 1 if len(L0) else 0
         target = self.settings.max_groups
@@ -249,7 +250,7 @@ class EconomySolver:
         # against the caller's surface: within nanometres of the canonical numbers)
         V = self.caller_positions(best["z"])
         centres, deviation = grouping.window_deviation(
-            geometry.member_lengths(V, self.edges), best["labels"], best["k"])
+            edge_lengths(V, self.edges), best["labels"], best["k"])
         return EconomyResult(
             V=V, groups_before=before, groups_after=best["k"],
             max_member_deviation=deviation, max_node_distance=self.caller_distance(V),
@@ -263,7 +264,7 @@ class EconomySolver:
         """The result of an attempt; a group that lost all its members is dropped (k counts
         the groups that are cut)."""
         X = self.positions(z, exact=True, derivatives=False)[0]
-        L = geometry.member_lengths(X, self.edges)
+        L = edge_lengths(X, self.edges)
         used, labels = np.unique(labels, return_inverse=True)
         k = len(used)
         centres, deviation = grouping.window_deviation(L, labels, k)
@@ -286,12 +287,12 @@ class EconomySolver:
     def _attempt(self, z, k):
         """Optimise for k groups from displacements z -> the state (see ``_state``)."""
         X = self.positions(z, derivatives=False)[0]
-        L = geometry.member_lengths(X, self.edges)
+        L = edge_lengths(X, self.edges)
         labels, centres = self._initial_groups(L, k)
         for _ in range(SQUARES_ROUNDS):
             z, centres = self._solve(z, labels, centres, self._planes(X), "squares")
             X = self.positions(z, derivatives=False)[0]
-            L = geometry.member_lengths(X, self.edges)
+            L = edge_lengths(X, self.edges)
             new = self._assign(L, centres)
             if (new == labels).all():
                 break
@@ -300,7 +301,7 @@ class EconomySolver:
         for _ in range(TOLERANCE_ROUNDS):
             z, centres = self._solve(z, labels, centres, self._planes(X), "tolerance")
             X = self.positions(z, derivatives=False)[0]
-            L = geometry.member_lengths(X, self.edges)
+            L = edge_lengths(X, self.edges)
             labels = self._assign(L, centres)
             met = self._meets(X, L, labels, k)
             if met:
@@ -368,7 +369,7 @@ class EconomySolver:
         tol = s.tolerance * SAFETY
         D = max(s.max_shape_change, 1e-9 * s.tolerance) * SAFETY
         X, W = self.positions(z, derivatives=jacobian)
-        L = geometry.member_lengths(X, self.edges)
+        L = edge_lengths(X, self.edges)
         excess = L - centres[labels]
         Q, normals = plane
         offset = np.einsum("ij,ij->i", X - Q, normals)

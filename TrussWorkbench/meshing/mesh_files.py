@@ -17,9 +17,8 @@ import numpy as np
 from ..core.errors import MeshError
 from ..core.mesh.surface_mesh import SurfaceMesh
 from .half_edges import check_half_edges
-from .text_formats import parse_text, write_text
+from .text_formats import mesh_format, parse_text, write_text
 
-FORMATS = (".obj", ".off", ".ply", ".stl")
 PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2",
              "int16": "i2", "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4",
              "uint": "u4", "uint32": "u4", "float": "f4", "float32": "f4", "double": "f8",
@@ -27,14 +26,6 @@ PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": 
 _BLANK = np.zeros(256, dtype=bool)          # what bytes.split() splits on
 _BLANK[[9, 10, 11, 12, 13, 32]] = True
 STL_RECORD = np.dtype([("normal", "<f4", 3), ("points", "<f4", (3, 3)), ("attribute", "<u2")])
-
-
-def mesh_format(path, name):
-    extension = os.path.splitext(str(path))[1].lower()
-    if extension not in FORMATS:
-        raise MeshError(f"{name}: unknown mesh format {extension or '(none)'!r}; use one of "
-                        f"{', '.join(FORMATS)}")
-    return extension
 
 
 def read_mesh(path, name=None, second_opinion=True):

@@ -21,11 +21,10 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import dijkstra
 
 from ..core.errors import MeshError
+from ..core.mesh.operators import edge_lengths
 from ..core.mesh.surface_mesh import SurfaceMesh, validate_faces
-from .text_formats import declared_counts, parse_text, write_text
+from .text_formats import declared_counts, mesh_format, parse_text, write_text
 from .half_edges import check_surface, topology as numpy_topology
-
-FORMATS = (".obj", ".off", ".ply", ".stl")
 
 
 def _openmesh():
@@ -35,14 +34,6 @@ def _openmesh():
         raise MeshError("openmesh is not installed; run `bash tools/setup.sh` (or `make setup`)") \
             from None
     return openmesh
-
-
-def _format(path, name):
-    extension = os.path.splitext(str(path))[1].lower()
-    if extension not in FORMATS:
-        raise MeshError(f"{name}: unknown mesh format {extension or '(none)'!r}; use one of "
-                        f"{', '.join(FORMATS)}")
-    return extension
 
 
 @contextlib.contextmanager
@@ -127,7 +118,7 @@ def read_mesh(path, name=None):
     """
     path = os.fspath(path)
     name = name or os.path.basename(path)
-    extension = _format(path, name)
+    extension = mesh_format(path, name)
     if not os.path.isfile(path) or os.path.getsize(path) == 0:
         raise MeshError(f"{name}: no such mesh file (or it is empty): {path}")
     parsed = parse_text(path, extension, name)
@@ -183,7 +174,7 @@ def write_mesh(mesh, path):
     """
     path = os.fspath(path)
     name = getattr(mesh, "name", "mesh")
-    extension = _format(path, name)
+    extension = mesh_format(path, name)
     trimesh = to_trimesh(mesh.V, mesh.F, name)
     if os.path.exists(path):
         os.remove(path)
@@ -277,7 +268,7 @@ def trace_edge_path(mesh, start_vertex, end_vertex):
     if start_vertex == end_vertex:
         return np.array([start_vertex], dtype=np.int64)
     E = mesh.edges
-    lengths = np.linalg.norm(mesh.V[E[:, 0]] - mesh.V[E[:, 1]], axis=1)
+    lengths = edge_lengths(mesh.V, E)
     # zero-length edges would vanish from a sparse matrix: give them a tiny positive weight
     lengths = np.maximum(lengths, 1e-300)
     graph = sp.coo_matrix((lengths, (E[:, 0], E[:, 1])), shape=(n, n)).tocsr()

@@ -1,6 +1,11 @@
 """Text mesh formats in numpy: OBJ, OFF and ASCII PLY read and written in double precision,
 and the face/vertex counts a file declares (to catch what OpenMesh drops).  No openmesh here.
 
+``FORMATS`` is the one list of the mesh files read and written (the numpy readers of
+mesh_files.py, the OpenMesh ones of openmesh_adapter.py, ``surface.file`` in spec.py); it is
+here, in the module both readers import (openmesh_adapter.py cannot import mesh_files.py,
+which imports it for the second opinion).
+
 Shapes: V (n, 3) float64, F (m, 3) int64 (polygons split into fans).
 """
 
@@ -9,6 +14,18 @@ import os
 import numpy as np
 
 from ..core.errors import MeshError
+
+FORMATS = (".obj", ".off", ".ply", ".stl")
+
+
+def mesh_format(path, name):
+    """The extension of ``path`` (lower case) when it is one of FORMATS, else a MeshError
+    naming ``name`` and the formats."""
+    extension = os.path.splitext(str(path))[1].lower()
+    if extension not in FORMATS:
+        raise MeshError(f"{name}: unknown mesh format {extension or '(none)'!r}; use one of "
+                        f"{', '.join(FORMATS)}")
+    return extension
 
 
 def declared_counts(path):

@@ -22,8 +22,8 @@ from ..core.layouts.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chained_bou
                                      formula_side, polyline_side)
 from ..core.catalog import QT_TRANSLATE_NOOP, TOPOLOGIES
 from ..core.errors import BoundaryError
-from ..core.mesh.loops import (ONE_LOOP, check_encloses_area, is_smooth_cut, loop_corners,
-                               split_loop)
+from ..core.mesh.loops import (ONE_LOOP, closed_loop, cut_closed_side, is_smooth_cut,
+                               loop_corners, split_loop)
 from .base import RESULTS, BaseProxy, Prop
 
 TYPE = "TrussBoundary"
@@ -175,14 +175,10 @@ def _one_loop_side(obj, sides):
 
 
 def _check_one_loop(obj, sides):
-    """Sides = 1 keeps one closed curve whole: refuse an open one or one of no area."""
-    if not _one_loop_side(obj, sides):
-        return
-    if not sides[0].closed:
-        raise BoundaryError(f"{obj.Label}: Sides = 1 uses one closed curve as one loop, but "
-                            f"{sides[0].name} is open; close it or set Sides to 3 to 8")
-    check_encloses_area(np.asarray(sides[0]._points, dtype=np.float64)[:-1],
-                        f"{obj.Label}: {sides[0].name}")
+    """Sides = 1 keeps one closed curve whole: refuse an open one or one of no area
+    (core/mesh/loops.closed_loop, as a spec's boundary.split = 1)."""
+    if _one_loop_side(obj, sides):
+        closed_loop(sides[0], obj.Label, setting="Sides = 1")
 
 
 def reversed_loop(loop):
@@ -216,7 +212,7 @@ def _loop_order(sides, kinds, names, chained):
         if what == "points":
             loop = " loop" if "loop" in kinds[k].split()[2:] else ""
             new_kinds.append(f"points {len(new_polylines)}{loop}")
-            new_polylines.append(np.array(side._points))
+            new_polylines.append(np.array(side.points))
         else:
             new_kinds.append(f"formula {index}" + (" reversed" if flipped else ""))
         new_names.append(names[k])
@@ -365,17 +361,11 @@ def _disk_sides(obj, pieces, formula_count, tolerance):
 
 
 def _cut_formula_loop(obj):
-    """One closed formula side cut into Sides polyline sides by the rule of a spec's
-    ``boundary.split`` (core/mesh/loops.py), on the same samples: `run` and `solve` cut alike."""
-    side = _formula(obj, 0, "formula 1")
-    if not side.closed:
-        raise BoundaryError(f"{obj.Label}: Sides = {obj.Sides} cuts one closed curve, but "
-                            "formula 1 is open; make its ends meet or give the sides")
-    loop = np.asarray(side._points, dtype=np.float64)[:-1]
-    check_encloses_area(loop, f"{obj.Label}: formula 1")
-    corners = loop_corners(loop, int(obj.Sides), obj.Label)
-    names = [f"formula 1 {k + 1}/{len(corners)}" for k in range(len(corners))]
-    return split_loop(loop, corners), names, is_smooth_cut(loop, len(corners))
+    """One closed formula side cut into Sides polyline sides by the cut of a spec's
+    ``boundary.split`` (core/mesh/loops.cut_closed_side), on the same samples: `run` and
+    `solve` cut alike.  -> (polylines, names, smooth)"""
+    return cut_closed_side(_formula(obj, 0, "formula 1"), int(obj.Sides), obj.Label,
+                           setting=f"Sides = {obj.Sides}")
 
 
 def _loop_corners(obj, loop, breaks):

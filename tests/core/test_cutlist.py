@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from TrussWorkbench.fabrication.cutlist import group_index, group_lengths
+from TrussWorkbench.core.results.cutlist import group_index, group_lengths
 from TrussWorkbench.core.errors import TrussError
 
 

@@ -7,7 +7,7 @@ import os
 import numpy as np
 import pytest
 
-from TrussWorkbench.fabrication.cutlist import group_lengths
+from TrussWorkbench.core.results.cutlist import group_lengths
 from TrussWorkbench.core.pipeline import solve_spec
 from TrussWorkbench.core.mesh.projection import ReferenceSurface
 from TrussWorkbench.economy import geometry
@@ -36,7 +36,7 @@ def test_the_demo_reaches_at_most_24_groups(runs):
     assert result.groups_after <= 24
     report = economised.report["economy"]
     assert report["groups_after"] == result.groups_after and report["met"] is True
-    # the cut list of the moved nodes (greedy 5 mm windows, fabrication/cutlist.py) agrees
+    # the cut list of the moved nodes (greedy 5 mm windows, core/results/cutlist.py) agrees
     moved = lengths(economised.V, economised.edges)
     assert len(group_lengths(moved, spec.truss.group_tolerance)) <= result.groups_after
     assert economised.report["members"]["distinct_lengths"] <= result.groups_after

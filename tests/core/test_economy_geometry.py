@@ -6,6 +6,7 @@ import os
 import numpy as np
 import pytest
 
+from TrussWorkbench.core.mesh.operators import edge_lengths
 from TrussWorkbench.core.pipeline import build_sides, make_patch
 from TrussWorkbench.economy import geometry, symmetry
 from TrussWorkbench.spec import load_spec
@@ -59,8 +60,8 @@ def test_length_jacobian_matches_finite_differences(demo_patch):
     for column in columns:
         du = np.zeros(3 * motion.count)
         du[column] = h
-        plus = geometry.member_lengths(motion.positions(u + du.reshape(-1, 3))[0], edges)
-        minus = geometry.member_lengths(motion.positions(u - du.reshape(-1, 3))[0], edges)
+        plus = edge_lengths(motion.positions(u + du.reshape(-1, 3))[0], edges)
+        minus = edge_lengths(motion.positions(u - du.reshape(-1, 3))[0], edges)
         assert np.allclose(J[:, column], (plus - minus) / (2 * h), atol=1e-7)
 
 

@@ -9,7 +9,7 @@ import pytest
 from TrussWorkbench.core.errors import MeshError
 from TrussWorkbench.core.mesh.surface_mesh import SurfaceMesh, row_keys, unique_rows, validate_faces
 from TrussWorkbench.meshing import half_edges, mesh_files, openmesh_adapter
-from TrussWorkbench.meshing.text_formats import parse_text
+from TrussWorkbench.meshing.text_formats import FORMATS, parse_text
 
 from test_openmesh_adapter import binary_stl, example2_mesh
 
@@ -27,7 +27,7 @@ def read(path):
     return mesh_files.read_mesh(path, second_opinion=False)
 
 
-@pytest.mark.parametrize("extension", mesh_files.FORMATS)
+@pytest.mark.parametrize("extension", FORMATS)
 def test_round_trip_without_openmesh(tmp_path, extension):
     mesh = example2_mesh()
     back = read(mesh_files.write_mesh(mesh, tmp_path / f"example2{extension}"))

@@ -5,16 +5,17 @@ import pytest
 
 from TrussWorkbench.core.layouts.bezier import BezierSurface, bezier_patch, grid_faces
 from TrussWorkbench.core.results.metrics import (curve_segments, equal_fraction, family_statistics,
-                                         length_groups, member_lengths, member_statistics,
+                                         length_groups, member_statistics,
                                          mean_curvature_norms, surface_statistics)
 from TrussWorkbench.core.layouts.network import network_from_patch
+from TrussWorkbench.core.mesh.operators import edge_lengths
 from TrussWorkbench.core.mesh.projection import ReferenceSurface
 
 
 def test_member_lengths_by_hand():
     V = np.array([[0, 0, 0], [3, 4, 0], [3, 4, 12.0]])
     E = np.array([[0, 1], [1, 2], [0, 2]])
-    np.testing.assert_allclose(member_lengths(V, E), [5, 12, 13])
+    np.testing.assert_allclose(edge_lengths(V, E), [5, 12, 13])
 
 
 def test_length_groups_follow_the_cut_list_rule():

@@ -12,11 +12,12 @@ from TrussWorkbench.core.layouts.boundary import formula_side, polyline_side
 from TrussWorkbench.core.errors import MeshError
 from TrussWorkbench.core.mesh.surface_mesh import SurfaceMesh
 from TrussWorkbench.core.layouts.patch import annulus_patch, diamond_patch, grid_patch
-from TrussWorkbench.meshing.openmesh_adapter import (FORMATS, declared_counts, read_mesh,
+from TrussWorkbench.meshing.openmesh_adapter import (declared_counts, read_mesh,
                                                      require_surface, to_trimesh, topology,
                                                      trace_edge_path, trace_polyline,
                                                      write_mesh)
 from TrussWorkbench.meshing.openmesh_adapter import available as openmesh_available
+from TrussWorkbench.meshing.text_formats import FORMATS
 
 needs_openmesh = pytest.mark.skipif(not openmesh_available(),
                                     reason="openmesh blocked in this lane (or not installed)")

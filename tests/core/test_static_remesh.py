@@ -7,9 +7,9 @@ import pytest
 
 from TrussWorkbench.core.layouts.bezier import BezierSurface, bezier_patch
 from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
-from TrussWorkbench.core.results.metrics import family_statistics, member_lengths
+from TrussWorkbench.core.results.metrics import family_statistics
 from TrussWorkbench.core.layouts.network import network_from_patch
-from TrussWorkbench.core.mesh.operators import face_normals
+from TrussWorkbench.core.mesh.operators import edge_lengths, face_normals
 from TrussWorkbench.core.mesh.projection import ReferenceSurface
 
 
@@ -59,7 +59,7 @@ def test_static_remeshing_makes_inner_members_exact_and_keeps_vertices_on_the_su
     assert after["boundary"]["max_rel_dev"] < 1e-9
     # the same lengths measured independently on the mesh edges of the inner segments
     E = patch.mesh.edges
-    lengths = member_lengths(result.V, E)
+    lengths = edge_lengths(result.V, E)
     inner_ids = network.nodes[network.segments[network.inner_segment]]
     keys = np.sort(inner_ids, axis=1)
     where = np.searchsorted(E[:, 0] * len(V0) + E[:, 1], keys[:, 0] * len(V0) + keys[:, 1])

@@ -103,6 +103,20 @@ class Side:
         return (self.evaluate(hi) - self.evaluate(lo)) / (hi - lo)[:, None]
 
     @property
+    def points(self):
+        """(k, 3) float64: the side's samples in order, read-only (a view, not a copy)."""
+        view = self._points.view()
+        view.flags.writeable = False
+        return view
+
+    @property
+    def parameters(self):
+        """(k,) float64: the curve parameter t of each sample (``points``), read-only."""
+        view = self._t_table.view()
+        view.flags.writeable = False
+        return view
+
+    @property
     def start(self):
         return self._points[0].copy()
 

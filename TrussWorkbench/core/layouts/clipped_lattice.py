@@ -49,17 +49,19 @@ class ClippedLattice:
     boundary: list
 
 
-# The lattice's two line families under each pattern: the diamond's lines run at 45 degrees
-# to its rows (the cells' split); a grid's rows and columns are the same square lattice turned
-# by 45 degrees (``pattern_row_direction``), its cells split along one diagonal.
-LINE_FAMILIES = {"diamond": ("diagonals", "antidiagonals"), "grid": ("rows", "columns")}
+# The names of the lattice's two line families (``lines`` "diagonals" along e1, "antidiagonals"
+# along e2) under each pattern are its catalog row's ``clipped_lines``: the diamond's lines run
+# at 45 degrees to its rows (the cells' split); a grid's rows and columns are the same square
+# lattice turned by 45 degrees (its row's ``clipped_turned``), its cells split along one
+# diagonal.
 
 
-def pattern_row_direction(direction, pattern):
-    """The row direction e0 to hand to ``clipped_lattice`` so that a grid's rows (the lines
-    along e1) run along ``direction`` (2,); a diamond's rows run along it themselves."""
+def pattern_row_direction(direction, turned=False):
+    """The row direction e0 to hand to ``clipped_lattice``: ``direction`` (2,) itself (the
+    cells' split runs along it, a diamond's rows), or ``turned`` by 45 degrees so that the lines
+    along e1 run along it (a grid's rows; the pattern's ``clipped_turned``)."""
     d = np.asarray(direction, dtype=np.float64)
-    if pattern != "grid":
+    if not turned:
         return d
     c = s = np.sqrt(0.5)
     return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])

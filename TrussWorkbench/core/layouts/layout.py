@@ -37,7 +37,7 @@ def uses_clipped_lattice(topology, side_count, lattice=None):
 
 def is_smooth_loop(topology, sides, spacing=None):
     """True for one closed side, or for sides cut at equal arcs out of one smooth closed curve
-    (core/loops.mark_smooth_cut) when laid out by member length: the clipped lattice in the
+    (core/mesh/loops.split_closed_side) when laid out by member length: the clipped lattice in the
     curve's fine polygon (core/layouts/loop_patch.py).  Four such sides with divisions instead
     keep the structured patch."""
     sides = list(sides)

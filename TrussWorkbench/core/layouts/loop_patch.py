@@ -17,13 +17,13 @@ the same parameter domain as the truss patch.
 
 import numpy as np
 
-from ..catalog import INITIALS
+from ..catalog import INITIALS, PATTERNS
 from ..errors import BoundaryError, MeshError
 from ..mesh.surface_mesh import SurfaceMesh
-from .clipped_lattice import LINE_FAMILIES, clipped_lattice, pattern_row_direction
+from .clipped_lattice import clipped_lattice, pattern_row_direction
 from .network import Curve
 from .outline_domain import MeanValueMap, outline_frame, polygon_perimeter
-from .outline_patch import line_families, median_inner_member
+from .outline_patch import CLIPPED_PATTERNS, line_families, median_inner_member
 from .patch import Patch
 
 LOOP_VERTICES = 256        # chord sagitta of a circle: R (1 - cos(pi / 256)) = 7.5e-5 R
@@ -41,9 +41,10 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
         BoundaryError: one side that is not closed, or a plan that crosses itself.
         MeshError: a pattern other than diamond or grid, a bad initial or spacing.
     """
-    if pattern not in LINE_FAMILIES:
-        raise MeshError(f'{name}: a smooth outline takes the diamond or the grid lattice; set '
-                        'pattern = "diamond" or "grid"')
+    if pattern not in CLIPPED_PATTERNS:
+        quoted = " or ".join(f'"{choice}"' for choice in CLIPPED_PATTERNS)
+        raise MeshError(f"{name}: a smooth outline takes the {' or the '.join(CLIPPED_PATTERNS)} "
+                        f"lattice; set pattern = {quoted}")
     INITIALS.check(initial, f"{name}: initial", MeshError)
     spacing = float(spacing)
     if not (np.isfinite(spacing) and spacing > 0):
@@ -71,7 +72,8 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
     # rows along the tangent at the outline's start, a lattice node on the polygon's centre
     centre = polygon.mean(axis=0)
     radial = polygon[0] - centre
-    rows = pattern_row_direction(np.array([-radial[1], radial[0]]), pattern)
+    rows = pattern_row_direction(np.array([-radial[1], radial[0]]),
+                                 PATTERNS[pattern].clipped_turned)
     mapping = MeanValueMap.from_samples(polygon, samples)
     lattice = clipped_lattice(polygon, h, rows, centre, corners=corners)
     natural = median_inner_member(lattice, mapping)

@@ -20,8 +20,9 @@ import numpy as np
 
 from ..catalog import INITIALS, PATTERNS
 from .boundary import DISK_SIDES, chain_sides
-from .clipped_lattice import LINE_FAMILIES, clipped_lattice, pattern_row_direction
+from .clipped_lattice import clipped_lattice, pattern_row_direction
 from ..errors import MeshError
+from ..mesh.operators import edge_lengths
 from ..mesh.surface_mesh import SurfaceMesh
 from .network import Curve
 from .outline_domain import (MeanValueMap, check_simple_polygon, domain_polygon, outline_frame,
@@ -62,7 +63,7 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
     if area / (0.433 * h * h) > MAX_VERTICES:
         raise MeshError(f"mesh.spacing = {spacing:g} gives about {area / (0.433 * h * h):.3g} "
                         f"nodes (at most {MAX_VERTICES}); choose a longer spacing")
-    rows = pattern_row_direction(polygon[1] - polygon[0], pattern)
+    rows = pattern_row_direction(polygon[1] - polygon[0], PATTERNS[pattern].clipped_turned)
     lattice = clipped_lattice(polygon, h, rows, polygon[0])
     # The mean-value start stretches the domain unevenly (arched sides are longer than their
     # chords, the inside less so): one correction makes its inner members ``spacing`` long.
@@ -109,7 +110,8 @@ def settle_cell_splits(patch, V, network=None):
 
 
 def line_families(lattice, pattern):
-    """The clipped lattice's two line families as open curves: {family: [Curve]}."""
+    """The clipped lattice's two line families as open curves, named by the pattern's
+    ``clipped_lines`` (core/catalog.py): {family: [Curve]}."""
     uv = lattice.points
 
     def line(ids, family):
@@ -119,7 +121,8 @@ def line_families(lattice, pattern):
         last = np.linalg.norm(uv[ids[-1]] - uv[ids[-2]])
         return Curve(ids, False, family, -1, float(first / last))
     return {family: [line(ids, family) for ids in lattice.lines[key]]
-            for family, key in zip(LINE_FAMILIES[pattern], ("diagonals", "antidiagonals"))}
+            for family, key in zip(PATTERNS[pattern].clipped_lines,
+                                   ("diagonals", "antidiagonals"))}
 
 
 def median_inner_member(lattice, mapping):
@@ -136,8 +139,7 @@ def median_inner_member(lattice, mapping):
         return None
     position = np.zeros((len(lattice.points), 3))
     position[inner] = mapping(lattice.points[inner])
-    return float(np.median(np.linalg.norm(position[pairs[:, 0]] - position[pairs[:, 1]],
-                                          axis=1)))
+    return float(np.median(edge_lengths(position, pairs)))
 
 
 def smallest_angles(V, F):

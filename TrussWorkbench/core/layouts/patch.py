@@ -254,8 +254,8 @@ def _side_points(side, fractions, spacing):
 def _nearest_arclength(side, point):
     """Arclength along ``side`` of its point nearest ``point``: the nearest table sample,
     refined by golden-section search between its neighbours."""
-    table = side._t_table
-    nearest = int(np.argmin(np.linalg.norm(side._points - point, axis=1)))
+    table = side.parameters
+    nearest = int(np.argmin(np.linalg.norm(side.points - point, axis=1)))
     lo, hi = table[max(nearest - 1, 0)], table[min(nearest + 1, len(table) - 1)]
     ratio = (np.sqrt(5.0) - 1.0) / 2.0
 

@@ -141,34 +141,56 @@ def check_encloses_area(loop, what):
                             "that goes around once")
 
 
-def split_closed_side(side, split, name="boundary"):
-    """The sides of a disk bounded by one closed ``Side``: itself for ``split = 1`` (one loop),
-    else its samples (a formula's arclength table, a polyline's points) cut by
-    ``loop_corners`` into ``split`` polyline sides named "<side> k/N", in loop order (marked
-    by ``mark_smooth_cut`` when cut at equal arcs).
+def closed_loop(side, name="boundary", setting="boundary.split"):
+    """The samples (k, 3) of one closed ``Side`` (a formula's arclength table, a polyline's
+    points) without the repeated end: the loop that ``setting`` (the spec's
+    ``boundary.split``, the Boundary's ``Sides = N``) keeps whole or cuts.
 
     Raises:
-        BoundaryError: the side is not closed, or as ``loop_corners``.
+        BoundaryError: the side is not closed (naming the gap and ``setting``), or it encloses
+            no area (``check_encloses_area``).
     """
     if not side.closed:
         gap = float(np.linalg.norm(side.end - side.start))
         raise BoundaryError(f"{name}: {side.name} is not closed (its ends are {gap:.6g} apart); "
-                            "boundary.split needs one closed curve: make its ends meet")
-    loop = np.asarray(side._points, dtype=np.float64)[:-1]
+                            f"{setting} needs one closed curve: make its ends meet")
+    loop = np.array(side.points, dtype=np.float64)[:-1]
     check_encloses_area(loop, f"{name}: {side.name}")
-    if split == ONE_LOOP:
-        return [side]
+    return loop
+
+
+def cut_closed_side(side, split, name="boundary", setting="boundary.split"):
+    """One closed ``Side`` cut by ``loop_corners`` into ``split`` sides (3 to 8, or 0:
+    automatic), the one cut of ``solve`` (``split_closed_side``) and of the FreeCAD Boundary
+    (a closed formula with ``Sides = N``).
+
+    Returns:
+        (pieces, names, smooth): the open polylines (k, 3) in loop order, their names
+        "<side> k/N", and whether the loop was cut at equal arcs (``is_smooth_cut``).
+
+    Raises:
+        BoundaryError: as ``closed_loop`` and ``loop_corners``.
+    """
+    loop = closed_loop(side, name, setting)
     corners = loop_corners(loop, split, name)
-    pieces = [polyline_side(piece, name=f"{side.name} {k + 1}/{len(corners)}")
-              for k, piece in enumerate(split_loop(loop, corners))]
-    mark_smooth_cut(pieces, loop, len(corners))
-    return pieces
+    names = [f"{side.name} {k + 1}/{len(corners)}" for k in range(len(corners))]
+    return split_loop(loop, corners), names, is_smooth_cut(loop, len(corners))
 
 
-def mark_smooth_cut(sides, loop, count):
-    """Mark the sides cut out of a smooth loop (``is_smooth_cut``) so that core/layout.py lays
-    them out in its fine polygon; sides cut at clear corners are an n-sided outline."""
-    if is_smooth_cut(loop, count):
-        for side in sides:
-            side.cut_from_loop = True
+def split_closed_side(side, split, name="boundary"):
+    """The sides of a disk bounded by one closed ``Side``: itself for ``split = 1`` (one loop),
+    else the polyline sides of ``cut_closed_side``, in loop order.  Sides cut at equal arcs
+    of a smooth loop are marked ``cut_from_loop``, so that core/layouts/layout.py lays them out
+    in the loop's fine polygon; sides cut at clear corners are an n-sided outline.
+
+    Raises:
+        BoundaryError: the side is not closed, or as ``loop_corners``.
+    """
+    if split == ONE_LOOP:
+        closed_loop(side, name)
+        return [side]
+    pieces, names, smooth = cut_closed_side(side, split, name)
+    sides = [polyline_side(piece, name=piece_name) for piece, piece_name in zip(pieces, names)]
+    for piece in sides if smooth else ():
+        piece.cut_from_loop = True
     return sides

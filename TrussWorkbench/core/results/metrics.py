@@ -7,18 +7,11 @@ A network is a ``CurveNetwork``: its flat arrays ``nodes`` (N,), ``offsets`` (c+
 
 import numpy as np
 
-from ...fabrication.cutlist import group_lengths
+from .cutlist import group_lengths
 from ..catalog import MODES
-from ..mesh.operators import barycentric_areas, cotangent_laplacian, total_area
+from ..mesh.operators import barycentric_areas, cotangent_laplacian, edge_lengths, total_area
 
 # --------------------------------------------------------------------------- members
-
-
-def member_lengths(V, E):
-    """(e,) length of every mesh edge (a truss member per edge)."""
-    V = np.asarray(V, dtype=np.float64)
-    E = np.asarray(E, dtype=np.int64)
-    return np.linalg.norm(V[E[:, 1]] - V[E[:, 0]], axis=1)
 
 
 def length_groups(lengths, tolerance):
@@ -42,7 +35,7 @@ def equal_fraction(groups, count=None):
 
 def member_statistics(V, E, tolerance):
     """The report's "members" dict: count, distinct_lengths, equal_fraction, groups."""
-    lengths = member_lengths(V, E)
+    lengths = edge_lengths(V, E)              # a truss member per mesh edge
     groups = length_groups(lengths, tolerance)
     return {"count": int(len(lengths)), "distinct_lengths": len(groups),
             "equal_fraction": float(equal_fraction(groups, len(lengths))), "groups": groups}

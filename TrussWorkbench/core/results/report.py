@@ -12,9 +12,10 @@ import math
 import numpy as np
 
 from . import metrics
-from ...fabrication.cutlist import coarse_grouping
+from .cutlist import coarse_grouping
 from ..catalog import MODES
 from ..errors import SolverError
+from ..mesh.operators import edge_lengths
 
 # The paper's admissible tolerance for equal members (Example 1: "about 1 % of the truss length").
 LENGTH_TOLERANCE = 0.01
@@ -60,7 +61,7 @@ def build_report(*, name, units, V, F, edges, network, mode, target, group_toler
         "units": units,
     }
     report["members"]["group_tolerance"] = float(group_tolerance)
-    coarse = coarse_grouping(metrics.member_lengths(V, edges), group_tolerance, units=units)
+    coarse = coarse_grouping(edge_lengths(V, edges), group_tolerance, units=units)
     if coarse:
         warnings.append(coarse)
     report["surface"]["reference"] = "none" if reference is None else "projection"
@@ -77,7 +78,7 @@ def _check_vertices(V, edges, name):
         raise SolverError(f"{name}: vertex {row} is non-finite after the solve (a diverged run); "
                           "lower flow.time_step or redistribution.omega")
     E = np.asarray(edges, dtype=np.int64)
-    lengths = np.linalg.norm(V[E[:, 1]] - V[E[:, 0]], axis=1)
+    lengths = edge_lengths(V, E)
     if len(lengths) and not lengths.min() > 0:
         edge = int(np.argmin(lengths))
         raise SolverError(f"{name}: member {edge} (vertices {E[edge].tolist()}) collapsed to zero "

@@ -335,8 +335,8 @@ class FlowSolver:
         nf = len(self.free_ids)
         solve = system.factorize(w, M, dt, stiffness)
         normals = self._vertex_normals(N)
-        P, h, t_ext, T = sweep._geometry(X)
-        beta = sweep._beta_tilde(P, t_ext, T, h, normals[sweep.nodes], DS[sweep.nodes])
+        P, h, t_ext, T = sweep.geometry(X)
+        beta = sweep.beta_tilde(P, t_ext, T, h, normals[sweep.nodes], DS[sweep.nodes])
         # beta~ describes the surface's motion, not the sliding: kept over the sub-steps
         beta_inc = sweep.beta_increments(h, 0.5 * (beta[sweep.seg_a] + beta[sweep.seg_b]))
         cap = MAX_MOVE / dt * self._altitudes()[sweep.nodes]
@@ -350,7 +350,7 @@ class FlowSolver:
                 h = segment_lengths(Xj, va, vb)
                 if not h.min() > 0:
                     raise NetworkError("the sub-steps close a segment")
-            alpha = sweep._alpha_from(h, beta_inc=beta_inc)
+            alpha = sweep.alpha_from(h, beta_inc=beta_inc)
             # a sub-step moves a vertex by at most MAX_MOVE of its smallest altitude
             np.minimum(np.maximum(alpha, low, out=alpha), cap, out=alpha)
             Xj[:nf] += velocity(alpha)
@@ -372,7 +372,7 @@ class FlowSolver:
         beta_inc = sweep.beta_increments(h, beta_mid)
         total = np.zeros(len(T))
         for _ in range(k):
-            alpha = sweep._alpha_from(h, beta_inc=beta_inc)
+            alpha = sweep.alpha_from(h, beta_inc=beta_inc)
             total += alpha
             h = h + dt * spmm(rate, alpha)
             if not h.min() > 0:

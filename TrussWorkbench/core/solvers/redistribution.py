@@ -149,7 +149,7 @@ class CurveSweep:
         self._build_recursion_indices(c)
 
     def _build_recursion_indices(self, c):
-        """Index arrays that make ``_alpha_from`` a handful of whole-array calls.
+        """Index arrays that make ``alpha_from`` a handful of whole-array calls.
 
         The goal of each segment is one entry of [h (S,); curve means (c,); target]: a uniform
         curve's mean, the target on prescribed inner segments, the partner end segment on a
@@ -217,10 +217,10 @@ class CurveSweep:
             self._rate_row = np.repeat(np.arange(S_count), np.diff(E.indptr))
             self._rate_col = E.indices.copy()
             self._rate_moving = moving.copy()
-        P, h, t_ext, T = self._geometry(S)
+        P, h, t_ext, T = self.geometry(S)
         beta_mid = None
         if DS is not None:
-            beta = self._beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
+            beta = self.beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
             beta_mid = 0.5 * (beta[self.seg_a] + beta[self.seg_b])
         t = t_ext[:-1]
         self._rate.data[:] = self._rate_coef * np.einsum(
@@ -249,7 +249,7 @@ class CurveSweep:
         """(segments,) h for positions S (n, 3)."""
         return segment_lengths(S, self.seg_va, self.seg_vb)
 
-    def _geometry(self, S):
+    def geometry(self, S):
         P = None
         D = segment_vectors(S, self.seg_va, self.seg_vb)
         h = np.sqrt(np.einsum("ij,ij->i", D, D))
@@ -270,8 +270,8 @@ class CurveSweep:
         beta~ changes with the surface's shape, not with the tangential sliding, so the flow
         evaluates it once per time step and keeps it over the tangential sub-steps.
         """
-        P, h, t_ext, T = self._geometry(S)
-        beta = self._beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
+        P, h, t_ext, T = self.geometry(S)
+        beta = self.beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
         return 0.5 * (beta[self.seg_a] + beta[self.seg_b])
 
     def alpha(self, S, normals=None, DS=None, beta_mid=None, max_move=None):
@@ -286,11 +286,11 @@ class CurveSweep:
                 each node, so that a large initial mismatch (a prescribed length far from the
                 natural one) is worked off over several steps instead of folding the mesh.
         """
-        P, h, t_ext, T = self._geometry(S)
+        P, h, t_ext, T = self.geometry(S)
         if beta_mid is None and DS is not None:
-            beta = self._beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
+            beta = self.beta_tilde(P, t_ext, T, h, normals[self.nodes], DS[self.nodes])
             beta_mid = 0.5 * (beta[self.seg_a] + beta[self.seg_b])
-        alpha = self._alpha_from(h, beta_mid)
+        alpha = self.alpha_from(h, beta_mid)
         if max_move is not None:
             h_ext = np.concatenate([h, [np.inf]])
             cap = max_move * np.minimum(h_ext[self.prev_seg], h_ext[self.next_seg])
@@ -307,7 +307,7 @@ class CurveSweep:
         mean = np.add.reduceat(beta_seg, self.first_seg_of_curve) / total
         return beta_seg - h * (mean * self.uniform_curve)[self.seg_curve]
 
-    def _alpha_from(self, h, beta_mid=None, beta_inc=None):
+    def alpha_from(self, h, beta_mid=None, beta_inc=None):
         """alpha (N,) from segment lengths h (S,): the recursion as one cumulative sum.
 
         beta_inc (from ``beta_increments``) may be given instead of beta_mid (the flow keeps
@@ -333,7 +333,7 @@ class CurveSweep:
         alpha -= csum.take(self.alpha_lo)
         return alpha
 
-    def _beta_tilde(self, P, t_ext, T, h, N1, V):
+    def beta_tilde(self, P, t_ext, T, h, N1, V):
         """(N,) beta_1 k_1 + beta_2 k_2 (eq. 20-23, 26) at every node.
 
         kappa_j = (A_j - B_j) / d_j from one pool of tangents [segment t; node T]: inner nodes

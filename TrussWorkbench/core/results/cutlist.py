@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.errors import TrussError
+from ..errors import TrussError
 
 
 @dataclass(frozen=True)
