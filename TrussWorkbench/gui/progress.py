@@ -12,6 +12,7 @@ import time
 
 import FreeCAD
 
+from ..objects import outcome
 from .qt_compat import translate
 
 # A solve shorter than this never shows the dialog (QProgressDialog's minimum duration, ms).
@@ -140,7 +141,7 @@ class QuietCancel:
             return
         self.object_name = None
         self._errors_back()
-        if str(getattr(obj, "Status", "")).startswith("Cancelled"):
+        if outcome.is_cancelled(obj):
             FreeCAD.Console.PrintMessage(translate("Cancelled by the user: {} keeps its last "
                                                    "result").format(obj.Label) + "\n")
 
@@ -156,7 +157,7 @@ class QuietCancel:
                 self._errors_back()
         failed = [o for o in doc.Objects if _is_invalid(o)]
         if self.cancelled & {o.Name for o in failed} and \
-                all(str(getattr(o, "Status", "")).startswith("Cancelled") for o in failed):
+                all(outcome.is_cancelled(o) for o in failed):
             from PySide import QtCore
             self._errors_off()
             QtCore.QTimer.singleShot(0, self._errors_back)

@@ -8,6 +8,8 @@ already puts the exception of a failed ``execute``.
 
 import FreeCAD
 
+from ..objects import outcome
+
 # Tests and scripted sessions turn the dialog off; the Report view lines are always written.
 SHOW_DIALOGS = True
 
@@ -28,15 +30,11 @@ def status_message(obj):
 def _without_prefixes(message, label):
     """"Error: Boundary001: the boundary is open" -> "the boundary is open" (the caller names
     the object once)."""
-    if message.startswith("Error: "):
-        message = message[len("Error: "):]
+    if message.startswith(outcome.ERROR_PREFIX):
+        message = message[len(outcome.ERROR_PREFIX):]
     if message.startswith(label + ": "):
         message = message[len(label) + 2:]
     return message
-
-
-def is_cancel(message):
-    return message.startswith("Cancelled")
 
 
 def failed_objects(objects):
@@ -60,7 +58,7 @@ def report_new_objects(objects, command_name):
     failures = [(obj, status_message(obj)) for obj in failed_objects(objects)]
     errors = []
     for obj, message in failures:
-        if is_cancel(message):
+        if outcome.is_cancelled(obj):
             FreeCAD.Console.PrintWarning(f"{command_name}: {obj.Label}: {message}\n")
         else:
             FreeCAD.Console.PrintError(f"{command_name}: {obj.Label}: {message}\n")

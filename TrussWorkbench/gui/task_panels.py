@@ -17,6 +17,7 @@ import FreeCADGui
 from PySide import QtCore, QtGui
 
 from ..core.catalog import MODES, PATTERNS
+from ..objects import outcome
 from .cancel_display import abort_keeping_shared_shapes
 from .outline_fields import outline_fields
 from .qt_compat import enum_value, is_button, standard_buttons, svg_icon, translate
@@ -313,10 +314,10 @@ class ParameterPanel:
         status = str(getattr(self.obj, "Status", ""))
         # a new error of the object's own has printed its line (objects/base.py); the same
         # error again, or a failed input, is said here so that Apply never passes in silence
-        printed = getattr(self.obj, "ErrorKind", "") in ("input", "internal") and \
+        printed = outcome.kind_of(self.obj) in (outcome.INPUT, outcome.INTERNAL) and \
             status != status_before
-        if not self.obj.isValid() and not status.startswith("Cancelled") and not printed:
-            message = status[len("Error: "):] if status.startswith("Error: ") else status
+        if not self.obj.isValid() and not outcome.is_cancelled(self.obj) and not printed:
+            message = outcome.message_of(self.obj)
             if not message.startswith(self.obj.Label + ": "):
                 message = f"{self.obj.Label}: {message}"
             FreeCAD.Console.PrintError(message + "\n")

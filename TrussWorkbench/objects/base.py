@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING
 
 import FreeCAD
 
-from ..core.errors import SolveCancelled, TrussError
-from . import upstream
+from ..core.errors import SolveCancelled, TrussError, one_line
+from . import outcome, upstream
 from .upstream import UpstreamFailed, root_failure
 
 if TYPE_CHECKING:        # names for the annotations only
@@ -160,8 +160,8 @@ class BaseProxy(Stateless):
         return [Prop("App::PropertyString", "Status", RESULTS,
                      "The last recompute's outcome: OK with a summary, or the reason it failed"),
                 Prop("App::PropertyString", "ErrorKind", RESULTS,
-                     "What the last failure was, as data: '' (none), input, upstream, "
-                     "cancelled or internal (a bug)", hidden=True)]
+                     "What the last failure was, as data (objects.outcome.KINDS): '' (none), "
+                     "input, upstream, cancelled or internal (a bug)", hidden=True)]
 
     def execute(self, obj: App.DocumentObject) -> None:
         upstream.errors_back()          # an earlier object's input error is over
@@ -169,19 +169,20 @@ class BaseProxy(Stateless):
             check_ranges(obj, self.properties())
             status = self.compute(obj)
         except SolveCancelled as cancelled:
-            obj.Status = f"Cancelled: {cancelled or 'by the user'}; the previous result is kept"
-            _set_kind(obj, "cancelled")
+            obj.Status = (f"{outcome.CANCELLED_PREFIX}{cancelled or 'by the user'}; "
+                          "the previous result is kept")
+            _set_kind(obj, outcome.CANCELLED)
             raise
         except TrussError as error:
             if isinstance(error, UpstreamFailed):
                 # the input that failed has printed its error: say nothing more here
-                obj.Status = _one_line(error)
-                _set_kind(obj, "upstream")
+                obj.Status = one_line(error)
+                _set_kind(obj, outcome.UPSTREAM)
                 upstream.quiet_until_recomputed()
                 raise
-            _set_kind(obj, "input")
+            _set_kind(obj, outcome.INPUT)
             previous = obj.Status
-            message = _one_line(error)
+            message = one_line(error)
             for key, name in SPEC_KEYS_AS_PROPERTIES:
                 message = message.replace(key, name)
             # the core names its layer ("boundary: ..."); the label says it better
@@ -190,28 +191,31 @@ class BaseProxy(Stateless):
                 message = message[len(kind) + 2:]
             if not message.startswith(obj.Label):
                 message = f"{obj.Label}: {message}"
-            obj.Status = f"Error: {message}"
+            obj.Status = outcome.ERROR_PREFIX + message
             if obj.Status != previous:       # the same error again: printed once already
                 FreeCAD.Console.PrintError(message + "\n")
             upstream.quiet_until_recomputed()   # the line says it all: no traceback
             raise
         except Exception as error:  # a bug, not bad input: keep the traceback in the report
-            _set_kind(obj, "internal")
+            _set_kind(obj, outcome.INTERNAL)
             previous = obj.Status
-            obj.Status = f"Error: {type(error).__name__}: {_one_line(error)}"
+            obj.Status = f"{outcome.ERROR_PREFIX}{type(error).__name__}: {one_line(error)}"
             if obj.Status != previous:
                 FreeCAD.Console.PrintError(f"{obj.Label}: {traceback.format_exc()}\n")
             raise
         obj.Status = status or "OK"
-        _set_kind(obj, "")
+        _set_kind(obj, outcome.NONE)
 
     def compute(self, obj: App.DocumentObject) -> str | None:
         raise NotImplementedError
 
     def onDocumentRestored(self, obj: App.DocumentObject) -> None:
-        """Migrations: properties added in later versions appear with their defaults; ranges
-        of constrained properties are set again."""
+        """Migrations: properties added in later versions appear with their defaults (ErrorKind
+        read once from the saved Status); ranges of constrained properties are set again."""
+        had_kind = "ErrorKind" in obj.PropertiesList
         add_properties(obj, self.properties())
+        if not had_kind:
+            _set_kind(obj, outcome.legacy_kind(str(obj.Status)))
         reapply_constraints(obj, self.properties())
         reapply_choices(obj, self.properties())
         upstream.install()
@@ -260,13 +264,9 @@ def check_ranges(obj: App.DocumentObject, props: Iterable[Prop]) -> None:
 
 
 def _set_kind(obj, kind):
-    """ErrorKind (a file saved before it existed gets it on restore: add_properties)."""
+    """ErrorKind (a file saved before it existed gets it on restore: onDocumentRestored)."""
     if "ErrorKind" in obj.PropertiesList and obj.ErrorKind != kind:
         obj.ErrorKind = kind
-
-
-def _one_line(error):
-    return " ".join(str(error).split()) or type(error).__name__
 
 
 def require_link(obj: App.DocumentObject, name: str, what: str) -> App.DocumentObject:

@@ -23,10 +23,11 @@ from . import solving
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .network import build_network
 from .patch import build_patch
-from .remesh import build_remesh_patch
+from .form_finding import TYPE as FORM_FINDING_TYPE
+from .remesh import TYPE as REMESH_TYPE, build_remesh_patch
 
 TYPE = "TrussEconomy"
-SOURCE_TYPES = ("TrussFormFinding", "TrussRemesh")
+SOURCE_TYPES = (FORM_FINDING_TYPE, REMESH_TYPE)
 
 
 class Economy(BaseProxy):
@@ -114,7 +115,7 @@ def settings_of(obj):
 
 def patch_and_network(source):
     """(core Patch with the sides and vertex_side, CurveNetwork or None) of the solver."""
-    if source.Proxy.Type == "TrussRemesh":
+    if source.Proxy.Type == REMESH_TYPE:
         patch = build_remesh_patch(source)[0]
         network = network_from_patch(patch, list(source.Families), name=source.Label) \
             if MODES[source.Mode].curves else None

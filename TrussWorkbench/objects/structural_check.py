@@ -13,15 +13,16 @@ from ..analysis.check import AnalysisSettings
 from ..analysis.materials import MATERIAL_NAMES
 from ..core.catalog import JOINTS, QT_TRANSLATE_NOOP, SOLVERS, SUPPORTS
 from ..core.errors import TrussError
+from ..core.mesh.operators import edge_lengths
 from ..core.mesh.surface_mesh import SurfaceMesh
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .solving import cancellable, hooks, report_progress, vertices_and_faces
+from .truss import TYPE as TRUSS_TYPE
 from .. import geometry
 from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows, check_truss
 from ..fabrication.schedules import write_cells
 
 TYPE = "TrussStructuralCheck"
-TRUSS_TYPE = "TrussTruss"
 LOADS = "Loads"
 MATERIAL = "Material"
 
@@ -178,7 +179,7 @@ def nodes_at(obj, points):
     raises."""
     V, E, _, _ = truss_geometry(obj)
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-    tolerance = 0.1 * np.linalg.norm(V[E[:, 1]] - V[E[:, 0]], axis=1).min()
+    tolerance = 0.1 * edge_lengths(V, E).min()
     distance = np.linalg.norm(points[:, None, :] - V[None, :, :], axis=2)
     nearest = distance.argmin(axis=1)
     off = distance[np.arange(len(points)), nearest] > tolerance

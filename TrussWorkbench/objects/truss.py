@@ -10,7 +10,7 @@ import numpy as np
 from ..core.catalog import PROFILES, QT_TRANSLATE_NOOP, TRUSS_DEFAULTS
 from ..core.errors import TrussError
 from ..core.mesh.surface_mesh import SurfaceMesh
-from ..fabrication.cutlist import coarse_grouping
+from ..core.results.cutlist import coarse_grouping
 from .base import RESULTS, BaseProxy, Prop, require_link
 from .solving import vertices_and_faces
 from ..fabrication.members import check_sizes, fabricate, profile_of

@@ -13,8 +13,8 @@ brings the chain back (the solver does not rerun when its inputs are unchanged).
 import FreeCAD
 
 from ..core.errors import TrussError
-
-UPSTREAM_PREFIX = "Failed upstream: "
+from . import outcome
+from .outcome import ERROR_PREFIX, UPSTREAM_PREFIX
 
 
 class UpstreamFailed(TrussError):
@@ -30,8 +30,8 @@ def root_failure(target):
     status = str(getattr(target, "Status", "") or "")
     if status.startswith(UPSTREAM_PREFIX):
         return status[len(UPSTREAM_PREFIX):]
-    if status.startswith("Error: "):
-        status = status[len("Error: "):]
+    if status.startswith(ERROR_PREFIX):
+        status = status[len(ERROR_PREFIX):]
     if status.startswith(target.Label + ": "):
         status = status[len(target.Label) + 2:]
     return f"{target.Label}: {status or 'recompute failed'}"
@@ -48,8 +48,7 @@ def _has_invalid_input(obj):
     was made from."""
     for target in obj.OutList:
         try:
-            if not target.isValid() and \
-                    not str(getattr(target, "Status", "")).startswith("Cancelled"):
+            if not target.isValid() and not outcome.is_cancelled(target):
                 return True
         except (ReferenceError, RuntimeError):
             continue

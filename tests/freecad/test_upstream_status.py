@@ -65,3 +65,28 @@ def test_a_patch_made_on_an_invalid_boundary_says_so(doc, chain):
     doc.recompute()
     assert not patch.isValid()
     assert patch.Status.startswith("Failed upstream: Boundary: ")
+
+
+def test_a_document_saved_before_error_kind_gets_it_from_the_saved_status(doc, chain, tmp_path):
+    """The readers ask ErrorKind (objects.outcome), never the Status text: a document saved
+    before the property existed gets it on reopening, read once from each saved Status."""
+    lines, boundary, (patch, network, form, truss) = chain
+    saved = {boundary: ("OK: 4 sides", ""),
+             patch: ("Error: Patch: a stale error of an old release", "input"),
+             form: ("Cancelled: by the user; the previous result is kept", "cancelled"),
+             truss: ("Failed upstream: FormFinding: cancelled", "upstream")}
+    expected = {}
+    for obj, (status, kind) in saved.items():
+        obj.removeProperty("ErrorKind")
+        obj.Status = status
+        expected[obj.Name] = kind
+    network_name = network.Name
+    path = str(tmp_path / "before_error_kind.FCStd")
+    doc.saveAs(path)
+    FreeCAD.closeDocument(doc.Name)
+    reopened = FreeCAD.openDocument(path)
+    try:
+        assert {name: reopened.getObject(name).ErrorKind for name in expected} == expected
+        assert reopened.getObject(network_name).ErrorKind == ""     # saved with ErrorKind
+    finally:
+        FreeCAD.closeDocument(reopened.Name)
