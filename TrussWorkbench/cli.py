@@ -1,4 +1,4 @@
-"""The headless commands (DESIGN.md section 5).
+"""The headless commands (docs/spec.md).
 
     /usr/bin/python3 -m TrussWorkbench solve SPEC.toml --report REPORT.json   (core only)
     /usr/bin/python3 -m TrussWorkbench solve SPEC.toml --out DIR    (+ cut list, schedules, PNG)
@@ -25,10 +25,10 @@ import warnings
 from .analysis import outputs as analysis_outputs
 from .analysis.spec_table import check_before_solve
 from .core import pipeline
-from .core.errors import SolveCancelled, TrussError
+from .core.errors import SolveCancelled, TrussError, one_line
 from .core.results.report import report_json
 from .economy import step as economy_step
-from .fabrication.members import fabricate_truss
+from .fabrication.members import fabricate_truss, truss_section
 from .freecad_path import ensure_freecad
 from .output_set import (OutputSet, check_target, output_labels, probe_writable, spec_inputs,
                          write_text_atomic)
@@ -66,7 +66,7 @@ def main(argv=None):
             os.dup2(os.open(os.devnull, os.O_WRONLY), stream.fileno())
         return EXIT_BROKEN_PIPE
     except TrussError as error:
-        _error(_one_line(error))
+        _error(one_line(error))
         return EXIT_INPUT
     except OSError as error:            # an output path that cannot be written
         return _os_error(error)
@@ -76,14 +76,14 @@ def main(argv=None):
     except Exception as error:  # an internal bug: short message, traceback on request
         if args.debug:
             traceback.print_exc()
-        _error(f"internal error: {type(error).__name__}: {_one_line(error)} "
+        _error(f"internal error: {type(error).__name__}: {one_line(error)} "
                "(rerun with --debug for the traceback)")
         return EXIT_INTERNAL
 
 
 def _os_error(error):
     where = f"{error.filename}: " if getattr(error, "filename", None) else ""
-    _error(f"{where}{error.strerror or _one_line(error)}; choose a writable path")
+    _error(f"{where}{error.strerror or one_line(error)}; choose a writable path")
     return EXIT_INPUT
 
 
@@ -181,17 +181,23 @@ def cmd_solve(args):
         solution = economy_step.solve(spec, progress=None if args.quiet else Progress(spec.name))
         analysis = _analysis_of(solution) if spec.analysis is not None else None
         _warn(solution.report)
-        text = report_json(solution.report)
         files = {}
         if outputs is not None:
-            write_core_outputs(solution, outputs.paths())
+            fab, written = write_core_outputs(solution, outputs.paths())
             if analysis is not None:
                 analysis_outputs.write_analysis_files(analysis, solution.V, outputs.paths(),
                                                       spec.name, spec.mm_per_unit)
+                written += ["analysis", "analysis_picture"]
+            # the fabricated truss and the files of the set, as `run` reports them
+            solution.report["truss"] = truss_section(fab)
+            solution.report["files"] = {label: outputs.final(label) for label in written}
+            solution.report["files"]["report"] = os.path.abspath(report) if report \
+                else outputs.final("report")
             if not report:
                 with open(outputs.path("report"), "w", encoding="utf-8") as stream:
-                    stream.write(text)
+                    stream.write(report_json(solution.report))
             files = outputs.commit()
+        text = report_json(solution.report)
     if report:
         write_text_atomic(report, text, f"--report {report}")
         files["report"] = os.path.abspath(report)
@@ -220,7 +226,11 @@ def _analysis_of(solution):
 
 def write_core_outputs(solution, paths):
     """Cut list, node schedule, structure picture and convergence plot of a core solve, in the
-    spec's units (the FreeCAD-free part of what `run` writes), at ``paths`` (an output set's)."""
+    spec's units (the FreeCAD-free part of what `run` writes), at ``paths`` (an output set's).
+
+    Returns:
+        (Fabrication, [labels of the files written]).
+    """
     # matplotlib: only when files are written
     from .fabrication.outputs import files_written, write_outputs
     truss = solution.spec.truss
@@ -228,7 +238,7 @@ def write_core_outputs(solution, paths):
                           truss.wall, truss.node_diameter, truss.group_tolerance)
     written = write_outputs(fab, paths, solution.spec.name, history=solution.result.history,
                             step=False)
-    return {label: os.path.abspath(path) for label, path in files_written(written).items()}
+    return fab, list(files_written(written))
 
 
 def cmd_run(args):
@@ -360,11 +370,6 @@ def lengths_table(report):
 
 def _write_text(path, text):
     write_text_atomic(path, text)
-
-
-def _one_line(error):
-    text = " ".join(str(error).split())
-    return text or type(error).__name__
 
 
 def _warn(report):

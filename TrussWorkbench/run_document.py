@@ -16,8 +16,8 @@ import numpy as np
 from . import make    # first: it makes FreeCAD importable (ensure_freecad) for what follows
 from . import geometry
 from .core.catalog import MODES, PATTERNS
-from .core.errors import SolveCancelled, SolverError, TrussError
-from .core.pipeline import COUPLED, REMESH, spec_report, spec_route
+from .core.errors import SolveCancelled, SolverError, TrussError, one_line
+from .core.pipeline import COUPLED, REMESH, phases_report, spec_report, spec_route
 from .core.results.report import report_json
 from .freecad_path import ensure_freecad
 from .output_set import OutputSet, spec_inputs, verify_fcstd
@@ -25,13 +25,16 @@ from .analysis.outputs import add_analysis, write_analysis_files
 from .core.layouts.network import network_from_patch
 from .core.mesh.surface_mesh import SurfaceMesh
 from .economy.step import add_economy
+from .fabrication.members import truss_section
 from .fabrication.outputs import files_written, write_outputs
 from .objects import solving
 from .objects.economy import report_section as economy_section
+from .objects.form_finding import phase_columns_of
 from .objects.network import build_network
 from .objects.remesh import build_remesh_patch
 from .objects.solving import request_cancel, vertices_and_faces
-from .objects.structural_check import check_of
+from .objects import outcome
+from .objects.structural_check import TYPE as STRUCTURAL_CHECK_TYPE, check_of
 from .objects.truss import fabrication_of
 
 
@@ -152,7 +155,7 @@ def _surface_source(doc, spec):
             shape = Part.read(surface.file)      # STEP carries its own unit; FreeCAD gives mm
         except Exception as error:               # Part.OCCError, FreeCAD's Base.FreeCADError
             raise TrussError(f"surface.file {os.path.basename(surface.file)!r}: not a readable "
-                             f"STEP file ({' '.join(str(error).split())[:120]}); export the face "
+                             f"STEP file ({one_line(error)[:120]}); export the face "
                              "again as STEP (AP203/AP214)") from None
         if len(shape.Faces) != 1:
             raise TrussError(f"surface.file {surface.file!r} has {len(shape.Faces)} faces; "
@@ -187,14 +190,11 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
         network = network_from_patch(patch, list(spec.redistribution.families))
     mesh = SurfaceMesh(V_mm / k, F, name=surface.Label)
     target = _target(spec, surface)
+    phases = phase_columns_of(surface)     # a two-phase FormFinding's, as `solve` has them
     report = spec_report(
         spec, mesh.V, mesh, network, model=spec.flow.model, steps=surface.StepsTaken,
         seconds=surface.Seconds, warnings=surface.Warnings, converged=surface.Converged,
-        target=target,
-        more={"truss": {"members": int(truss.MemberCount), "nodes": int(truss.NodeCount),
-                        "groups": int(truss.GroupCount), "profile": spec.truss.profile,
-                        "setback": float(fab.members.setback),
-                        "step_bytes": int(written["step"]["bytes"])}})
+        target=target, more={"phases": phases_report(**phases)} if phases else None)
     report["surface"]["max_distance_to_reference"] = float(surface.MaxDistance.Value) / k
     report["surface"]["reference"] = "none" if spec_route(spec) == COUPLED else "projection"
     if spec.economy is not None:       # the members (cut list) of the moved nodes
@@ -203,12 +203,14 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
                     vertices_and_faces(economy)[0] / k, mesh.edges, network,
                     spec.redistribution.mode, target, spec.truss.group_tolerance)
     check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
-                  == "TrussStructuralCheck"), None)
+                  == STRUCTURAL_CHECK_TYPE), None)
     if check is not None:
         result = check_of(check)            # the object's own inputs: the numbers it shows
         add_analysis(report, result, k)
         write_analysis_files(result, fab.nodes.V, outputs.paths(), spec.name, k)
         files.update({label: outputs.final(label) for label in ("analysis", "analysis_picture")})
+    # after economy and analysis, as `solve --out` has it; the STEP file's size is run's own
+    report["truss"] = dict(truss_section(fab), step_bytes=int(written["step"]["bytes"]))
     files["report"] = outputs.final("report")
     report["files"] = dict(files)
     with open(outputs.path("report"), "w", encoding="utf-8") as stream:
@@ -243,20 +245,18 @@ def check_keywords(settings):
 def _check_objects(doc):
     """Raise the first failed object's Status (objects raise in execute, recompute swallows)."""
     for obj in doc.Objects:
-        status = getattr(obj, "Status", "")
-        kind = getattr(obj, "ErrorKind", "")      # objects/base.py stores what failed
-        if kind == "cancelled":
-            raise SolveCancelled(status)
+        kind = outcome.kind_of(obj)           # objects/base.py stores what failed
+        if kind == outcome.CANCELLED:
+            raise SolveCancelled(getattr(obj, "Status", ""))
         if not obj.isValid() or "Invalid" in obj.State:
-            message = status[len("Error: "):] if status.startswith("Error: ") else status
-            if kind == "internal":
+            message = outcome.message_of(obj)
+            if kind == outcome.INTERNAL:
                 # an exception that is not bad input: an internal error (exit 1), not the
                 # user's (exit 2)
                 raise RuntimeError(f"{obj.Label}: {message}")
             message = message or "failed to recompute"
             raise SolverError(message if message.startswith(f"{obj.Label}:")
                               else f"{obj.Label}: {message}")
-
 
 
 def _merged_history(histories):

@@ -39,6 +39,7 @@ if TYPE_CHECKING:        # names for the annotations only
     from .layouts.boundary import Side
     from .layouts.network import CurveNetwork
     from .layouts.patch import Patch
+    from .solvers.two_phase import TwoPhaseResult
 
 # Outside this band of the natural member length (the median inner member of the Coons start)
 # a prescribed length folds the mesh: measured on Example 2 (natural 0.107), 0.065 ran and
@@ -286,7 +287,7 @@ def _solve(spec, patch, reference, progress, cancel):
     target = _target_length(spec, patch, network)
     settings = flow_settings(spec, length=target)
     solver = form_finding_solver(patch, network, settings, reference=reference)
-    result = solver.run(progress=_phase_progress(progress, "remesh" if reference else "flow"),
+    result = solver.run(progress=phase_progress(progress, "remesh" if reference else "flow"),
                         cancel=cancel)
     return _solution(spec, patch, network, result, reference, settings.model, progress, target)
 
@@ -307,15 +308,40 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     solution = _solution(spec, result.patch, result.network, result, result.reference,
                          spec.flow.model, progress, target)
     solution.phases = [result.fine_result]
-    solution.report["phases"] = [
-        {"name": phases(spec.flow.minimal_surface)[0][0], "steps": int(result.fine_result.steps),
-         "seconds": float(result.fine_result.seconds),
-         "converged": bool(result.fine_result.converged),
-         "vertices": int(result.fine_patch.mesh.vertex_count)},
-        {"name": "remesh", "steps": int(result.remesh_result.steps),
-         "seconds": float(result.remesh_result.seconds),
-         "converged": bool(result.remesh_result.converged)}]
+    solution.report["phases"] = phases_report(**phase_columns(result,
+                                                              spec.flow.minimal_surface))
     return solution
+
+
+def phase_columns(result: TwoPhaseResult, minimal_surface: str = "newton",
+                  ) -> dict[str, list[Any]]:
+    """The phases of a two-phase result as columns, ``phases_report``'s arguments (what a
+    FormFinding stores in its Phase* properties): each phase's name (core.solvers.two_phase
+    .phases), steps, seconds and converged; ``vertices``: the first phase's vertex count (the
+    fine patch) alone."""
+    runs = (result.fine_result, result.remesh_result)
+    return {"names": [label for label, _ in phases(minimal_surface)],
+            "steps": [int(run.steps) for run in runs],
+            "seconds": [float(run.seconds) for run in runs],
+            "converged": [bool(run.converged) for run in runs],
+            "vertices": [int(result.fine_patch.mesh.vertex_count)]}
+
+
+def phases_report(names: Sequence[str], steps: Sequence[int], seconds: Sequence[float],
+                  converged: Sequence[bool], vertices: Sequence[int] = (),
+                  ) -> list[dict[str, Any]]:
+    """The report's ``phases`` (docs/spec.md, "The report"): one row per phase {name, steps,
+    seconds, converged}, the i-th with ``vertices[i]`` while there is one (the first phase's
+    fine patch).  The one builder of the list: ``solve`` passes ``phase_columns`` of its
+    result, ``run`` the FormFinding's stored columns."""
+    rows = []
+    for index, name in enumerate(names):
+        row = {"name": str(name), "steps": int(steps[index]),
+               "seconds": float(seconds[index]), "converged": bool(converged[index])}
+        if index < len(vertices):
+            row["vertices"] = int(vertices[index])
+        rows.append(row)
+    return rows
 
 
 def spec_report(spec: Any, V: npt.NDArray[np.float64], mesh: SurfaceMesh,
@@ -453,8 +479,11 @@ def mesh_patch(V_ref: npt.NDArray[np.float64], F_ref: npt.NDArray[np.int64], pat
     return patch, reference
 
 
-def _phase_progress(progress, label, span=(0.0, 1.0)):
-    """Map the solver's progress(step, steps, info) to progress(fraction, message)."""
+def phase_progress(progress: Callable[[float, str], None] | None, label: str,
+                   span: tuple[float, float] = (0.0, 1.0),
+                   ) -> Callable[[int, int, dict | None], None] | None:
+    """Map the solver's progress(step, steps, info) to progress(fraction, message), the
+    fraction within ``span`` (the one mapper: the headless pipeline and the objects' solves)."""
     if progress is None:
         return None
     low, high = span
@@ -475,12 +504,13 @@ def _two_phase_progress(progress, minimal_surface):
     "normal_speed" from the flow) is the first half of the progress, the remeshing the second."""
     if progress is None:
         return None
-    return phase_router(*(_phase_progress(progress, label, span)
+    return phase_router(*(phase_progress(progress, label, span)
                           for label, span in phases(minimal_surface)))
 
 
 __all__ = ["Solution", "solve_spec", "prescribed_length", "build_sides", "make_patch",
            "build_network",
            "flow_settings", "check_reachable_length", "static_patch", "mesh_patch",
-           "spec_report", "solver_settings", "solve_route", "spec_route", "REMESH", "TWO_PHASE",
-           "COUPLED"]
+           "spec_report", "phase_columns", "phases_report", "solver_settings", "solve_route",
+           "spec_route", "phase_progress",
+           "REMESH", "TWO_PHASE", "COUPLED"]

@@ -17,8 +17,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .cutlist import group_index, group_lengths
+from ..core.results.cutlist import group_index, group_lengths
 from ..core.errors import TrussError
+from ..core.mesh.operators import edge_lengths
 from ..core.mesh.numbering import first_extreme
 
 PROFILE_KINDS = ("tube", "rod")
@@ -147,7 +148,7 @@ def member_table(V, E, profile, node_diameter):
     E = np.asarray(E, dtype=np.int64).reshape(-1, 2)
     back = setback(profile, node_diameter)
     start, end = V[E[:, 0]], V[E[:, 1]]
-    node_length = np.linalg.norm(end - start, axis=1)
+    node_length = edge_lengths(V, E)
     zero = np.flatnonzero(~(node_length > 0))
     if zero.size:
         k = zero[0]
@@ -286,3 +287,13 @@ def fabricate_truss(V, E, profile, diameter, wall, node_diameter, group_toleranc
     ``profile_of`` first, to refuse a bad size before it reads its surface)."""
     return fabricate(V, E, profile_of(profile, diameter, wall), float(node_diameter),
                      float(group_tolerance))
+
+
+def truss_section(fab):
+    """The report's ``truss`` section of a Fabrication, lengths in its units: members, nodes,
+    cut-list groups, the profile and the setback.  The one section of both paths (`solve
+    --out`, and `run`, which adds the STEP file's ``step_bytes``; docs/spec.md, "The
+    report")."""
+    return {"members": int(len(fab.members.ids)), "nodes": int(len(fab.nodes.ids)),
+            "groups": int(len(fab.groups)), "profile": str(fab.profile.kind),
+            "setback": float(fab.members.setback)}

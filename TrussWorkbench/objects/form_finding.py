@@ -15,14 +15,29 @@ from ..core.catalog import (METHODS, MINIMAL_SURFACES, MODELS, MODES, QT_TRANSLA
                             curve_modes)
 from ..core.errors import SolverError
 from ..core.layouts.outline_patch import settle_cell_splits
-from ..core.pipeline import TWO_PHASE, prescribed_length, solve_route
-from .base import BaseProxy, Prop, check_type, require_link
+from ..core.pipeline import TWO_PHASE, phase_columns, prescribed_length, solve_route
+from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .network import TYPE as NETWORK_TYPE, build_network
 from .patch import TYPE as PATCH_TYPE, build_patch, check_size, divisions, patch_maker
 from . import solving
 from .solving import request_cancel, set_progress_handler  # noqa: F401  (the GUI's hooks)
 
 TYPE = "TrussFormFinding"
+
+# The phases of a two-phase solve, one entry per phase (core.pipeline.phase_columns; empty for
+# a coupled one): what `run` reports as ``phases`` (core.pipeline.phases_report), as `solve`.
+PHASE_PROPERTIES = [
+    Prop("App::PropertyStringList", "PhaseNames", RESULTS,
+         QT_TRANSLATE_NOOP("App::Property", "The phases of a two-phase solve, in order")),
+    Prop("App::PropertyIntegerList", "PhaseSteps", RESULTS,
+         QT_TRANSLATE_NOOP("App::Property", "Steps (Newton iterations) of each phase")),
+    Prop("App::PropertyFloatList", "PhaseSeconds", RESULTS,
+         QT_TRANSLATE_NOOP("App::Property", "Solver time of each phase in seconds")),
+    Prop("App::PropertyBoolList", "PhaseConverged", RESULTS,
+         QT_TRANSLATE_NOOP("App::Property", "The tolerance stopped the phase")),
+    Prop("App::PropertyIntegerList", "PhaseVertices", RESULTS,
+         QT_TRANSLATE_NOOP("App::Property", "Vertices of the first phase's refined patch")),
+]
 
 
 class FormFinding(BaseProxy):
@@ -47,7 +62,7 @@ class FormFinding(BaseProxy):
                  MINIMAL_SURFACES.tooltip("Mode none and the two-phase method's first phase: "),
                  list(MINIMAL_SURFACES.names)),
         ] + solving.solver_properties({"Mode": "length", "Omega": 800.0}) + \
-            solving.result_properties()
+            solving.result_properties() + PHASE_PROPERTIES
 
     def compute(self, obj):
         patch_obj = check_type(obj, require_link(obj, "Patch", "Patch"), (PATCH_TYPE,), "Patch")
@@ -75,6 +90,8 @@ class FormFinding(BaseProxy):
         patch = settle_cell_splits(patch, result.V, network)   # clipped lattices only
         solving.write_results(obj, result, patch.mesh.F, network, settings, key,
                               reference=reference, **extra)
+        write_phases(obj, phase_columns(result, settings.minimal_surface) if two_phase
+                     else None)
         return _summary(obj)
 
 
@@ -109,6 +126,29 @@ def _two_phase(obj, patch_obj, patch, network, settings):
                                    int(obj.Refine), list(obj.Network.Families), settings)
     extra = {"warnings": []}
     return result, result.reference, extra
+
+
+def write_phases(obj, columns):
+    """Store ``phase_columns`` of a two-phase result (None: a coupled solve, no phases)."""
+    columns = columns or {"names": [], "steps": [], "seconds": [], "converged": [],
+                          "vertices": []}
+    obj.PhaseNames = list(columns["names"])
+    obj.PhaseSteps = [int(n) for n in columns["steps"]]
+    # microseconds, as Seconds: the value a reopened document gives back
+    obj.PhaseSeconds = [round(float(t), 6) for t in columns["seconds"]]
+    obj.PhaseConverged = [bool(c) for c in columns["converged"]]
+    obj.PhaseVertices = [int(n) for n in columns["vertices"]]
+
+
+def phase_columns_of(obj):
+    """The stored phases as ``core.pipeline.phases_report``'s arguments, or None when the
+    object has none (a coupled solve, a Remesh, or a document saved before they were stored
+    and not solved since)."""
+    if not list(getattr(obj, "PhaseNames", None) or []):
+        return None
+    return {"names": list(obj.PhaseNames), "steps": list(obj.PhaseSteps),
+            "seconds": list(obj.PhaseSeconds), "converged": list(obj.PhaseConverged),
+            "vertices": list(obj.PhaseVertices)}
 
 
 def _summary(obj):

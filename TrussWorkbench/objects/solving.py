@@ -17,9 +17,9 @@ from .. import geometry
 from ..core import catalog
 from ..core.catalog import MODES, QT_TRANSLATE_NOOP, check_time_step
 from ..core.errors import SolveCancelled, TrussError
-from ..core.mesh.operators import total_area
-from ..core.results.metrics import family_statistics, member_lengths
-from ..core.pipeline import solver_settings
+from ..core.mesh.operators import edge_lengths, total_area
+from ..core.results.metrics import family_statistics
+from ..core.pipeline import phase_progress, solver_settings
 from ..core.solvers.minimal_surface import form_finding_solver
 from .base import RESULTS, Prop
 from ..core.mesh.surface_mesh import SurfaceMesh
@@ -242,14 +242,8 @@ def hooks(obj, label, span=(0.0, 1.0)):
     if span[0] == 0.0:
         _cancel["requested"] = False
     listener = _listener["current"]
-    low, high = span
-
-    def progress(step, steps, info=None):
-        fraction = low + (high - low) * step / max(steps, 1)
-        message = f"{label} step {step}/{steps}"
-        if info and "area" in info:
-            message += f", area {float(info['area']):.6g}"
-        listener.progress(obj, fraction, message)
+    progress = phase_progress(lambda fraction, message: listener.progress(obj, fraction, message),
+                              label, span)
 
     def cancel():
         return _cancel["requested"] or listener.cancelled()
@@ -295,7 +289,7 @@ def write_results(obj, result, F, network, settings, key, reference=None, second
     obj.Seconds = round(float(result.seconds if seconds is None else seconds), 6)
     obj.Converged = bool(result.converged)
     obj.Warnings = list(warnings) + list(result.warnings)
-    lengths = member_lengths(V, SurfaceMesh(V, F, validate=False).edges)
+    lengths = edge_lengths(V, SurfaceMesh(V, F, validate=False).edges)
     obj.LengthsMin, obj.LengthsMax = float(lengths.min()), float(lengths.max())
     obj.LengthsMean = float(lengths.mean())
     rows = family_statistics(network, V, settings.mode, settings.length) if network else []

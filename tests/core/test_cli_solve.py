@@ -315,6 +315,31 @@ def test_solve_imports_neither_freecad_nor_openmesh(tmp_path):
         assert (tmp_path / "out" / f"small{suffix}").is_file(), suffix
 
 
+def test_the_report_has_truss_and_files_only_with_out(tmp_path, capsys):
+    """`solve --out` reports the fabricated truss and exactly the files it wrote (as `run`);
+    `solve --report` alone fabricates nothing and has neither (docs/spec.md, "The report")."""
+    spec = small_spec(tmp_path, steps=3)
+    alone, out, both = tmp_path / "alone.json", tmp_path / "out", tmp_path / "both"
+    assert cli.main(["solve", spec, "--quiet", "--report", str(alone)]) == 0
+    assert not {"truss", "files"} & set(json.loads(alone.read_text()))
+    assert cli.main(["solve", spec, "--quiet", "--out", str(out)]) == 0
+    report = json.loads((out / "small-report.json").read_text())
+    cutlist = (out / "small-cutlist.csv").read_text().strip().splitlines()
+    assert report["truss"] == {"members": 120, "nodes": 49, "groups": len(cutlist) - 1,
+                               "profile": "tube", "setback": pytest.approx(0.01 * math.sqrt(0.84))}
+    assert report["files"] == {label: str(out / f"small{suffix}") for label, suffix in (
+        ("cutlist", "-cutlist.csv"), ("nodes", "-nodes.csv"), ("picture", ".png"),
+        ("convergence", "-convergence.png"), ("report", "-report.json"))}
+    assert sorted(report["files"].values()) == sorted(str(p) for p in out.iterdir())
+    # --out with --report: the report is where --report says, and `files` says so
+    assert cli.main(["solve", spec, "--quiet", "--out", str(both), "--report", str(alone)]) == 0
+    report = json.loads(alone.read_text())
+    assert report["files"]["report"] == str(alone) and not (both / "small-report.json").exists()
+    assert sorted(report["files"].values()) == sorted([str(alone)] + [str(p) for p in
+                                                                      both.iterdir()])
+    assert f"report: {alone}" in capsys.readouterr().out
+
+
 def write_bump_obj(path, n=12):
     """A unit square, z = 0.2 sin(pi x) sin(pi y), as an (n x n x 2)-triangle OBJ."""
     u, v = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1), indexing="ij")

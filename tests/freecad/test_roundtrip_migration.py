@@ -52,6 +52,8 @@ REMOVED = {
                     "InputHash"],
     "Truss": ["Nodes"],
 }
+# The two-phase solve's phases (objects.form_finding.PHASE_PROPERTIES), newer than the file.
+PHASES = ("PhaseNames", "PhaseSteps", "PhaseSeconds", "PhaseConverged", "PhaseVertices")
 DEFAULTS = {("Boundary", "Deflection"): 0.0, ("Boundary", "FirstSide"): 0,
             ("Boundary", "Reversed"): False,
             ("Patch", "Initial"): "coons", ("FormFinding", "Refine"): 4,
@@ -279,6 +281,9 @@ def test_a_legacy_document_opens_migrates_and_recomputes(tmp_path):
             value = getattr(obj, name)
             value = getattr(value, "Value", value)
             assert value == default, (object_name, name, value)
+        for name in PHASES:         # added after the file: empty, read-only results
+            assert len(getattr(solver, name)) == 0, name
+            assert solver.getEditorMode(name) == ["ReadOnly"], name
         for obj in doc.Objects:
             if hasattr(obj, "Proxy") and hasattr(obj.Proxy, "Type"):
                 assert obj.Proxy.Type.startswith("Truss"), obj.Proxy.Type
@@ -290,6 +295,7 @@ def test_a_legacy_document_opens_migrates_and_recomputes(tmp_path):
         assert invalid == []
         assert solver.Runs == 1     # no fingerprint in the old file: the solver ran once more
         migrated = geometry.as_array(solver.Vertices).copy()
+        assert all(len(getattr(solver, name)) == 0 for name in PHASES)   # coupled: no phases
         truss = doc.getObject("Truss")
         assert truss.MemberCount == 438 and truss.Status.startswith("OK")
         migrated_cutlist = fingerprints(doc, str(tmp_path))["cutlist"]
