@@ -38,7 +38,23 @@ unmount_all() {
   done
   mounted=()
 }
-trap unmount_all EXIT INT TERM
+trap unmount_all EXIT
+# Ctrl-C or a kill ends the whole run (after unmounting), not just the command it interrupted
+trap 'unmount_all; exit 130' INT
+trap 'unmount_all; exit 143' TERM
+
+# Delete a root: first whatever is still mounted under it (a run killed with SIGKILL never ran
+# its trap, and its /dev is the host's, bound), deepest first, then the files, never crossing
+# into another file system.
+remove_root() {
+  local dir="$1" point
+  [ -e "$dir" ] || return 0
+  while read -r point; do
+    "${sudo_cmd[@]}" umount -l "$point" 2>/dev/null || true
+  done < <(awk -v root="$(realpath "$dir")" '$2 == root || index($2, root "/") == 1 {print $2}' \
+             /proc/mounts | sort -r)
+  "${sudo_cmd[@]}" rm -rf --one-file-system "$dir"
+}
 
 mount_into_root() {
   mkdir -p "$root/proc" "$root/dev" "$root/sys"
@@ -99,7 +115,7 @@ make_base_root() {
   local script
   script=$(debootstrap_script_for "$suite")
   log "debootstrap $suite into $root (about 30 s)"
-  "${sudo_cmd[@]}" rm -rf "$root"
+  remove_root "$root"
   mkdir -p "$(dirname "$root")"
   local out
   out=$(mktemp)

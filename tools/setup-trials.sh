@@ -20,6 +20,10 @@ case "$suite" in
 esac
 [[ "$trials" =~ ^[1-9][0-9]*$ ]] || { echo "setup-trials: N is a whole number from 1 (got '$trials')" >&2; exit 2; }
 log() { echo "setup-trials $suite: $*" >&2; }
+mkdir -p "$cache"
+# one run per suite at a time: two would share, then delete, each other's trial root
+exec 9>"$cache/trial-$suite.lock"
+flock -n 9 || { log "another setup-trials run of $suite holds $cache/trial-$suite.lock"; exit 1; }
 inside=
 # shellcheck source=tools/debian-root.sh
 source "$here/tools/debian-root.sh"
@@ -39,7 +43,7 @@ mkdir -p "$archives/partial"
 passed=0
 for ((i = 1; i <= trials; i++)); do
   root="$cache/trial-$suite"
-  "${sudo_cmd[@]}" rm -rf "$root"
+  remove_root "$root"
   cp -a "$base" "$root"
   copy_host_settings
   mount_into_root
@@ -59,7 +63,7 @@ for ((i = 1; i <= trials; i++)); do
   ready=$(awk '/^setup: ready/ {line = $0} END {print line}' "$log_file")
   echo "trial $i of $trials: $verdict in $(( $(date +%s) - started )) s; ${ready:-no 'setup: ready' line}"
   unmount_all
-  "${sudo_cmd[@]}" rm -rf "$root"
+  remove_root "$root"
 done
 echo "setup trials $suite: $passed of $trials passed"
 [ "$passed" -eq "$trials" ]
