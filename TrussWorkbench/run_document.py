@@ -17,7 +17,8 @@ from . import make    # first: it makes FreeCAD importable (ensure_freecad) for 
 from . import geometry
 from .core.catalog import MODES, PATTERNS
 from .core.errors import SolveCancelled, SolverError, TrussError, one_line
-from .core.pipeline import COUPLED, REMESH, phases_report, spec_report, spec_route
+from .core.pipeline import COUPLED, REMESH, spec_report, spec_route
+from .core.solvers.two_phase import phases_report
 from .core.results.report import report_json
 from .freecad_path import ensure_freecad
 from .output_set import OutputSet, spec_inputs, verify_fcstd
@@ -26,7 +27,7 @@ from .core.layouts.network import network_from_patch
 from .core.mesh.surface_mesh import SurfaceMesh
 from .economy.step import add_economy
 from .fabrication.members import truss_section
-from .fabrication.outputs import files_written, write_outputs
+from .fabrication.outputs import write_outputs
 from .objects import solving
 from .objects.economy import report_section as economy_section
 from .objects.form_finding import phase_columns_of
@@ -175,12 +176,10 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     k = spec.mm_per_unit
     doc.saveAs(outputs.path("document"))
     verify_fcstd(outputs.path("document"))
-    files = {"document": outputs.final("document")}
     fab = fabrication_of(truss).scaled(1.0 / k)
     history = _merged_history(histories)
     written = write_outputs(fab, outputs.paths(), spec.name, history=history, step=True,
                             scale=k)
-    files.update({label: outputs.final(label) for label in files_written(written)})
     V_mm, F = vertices_and_faces(surface)
     network = None
     if network_obj is not None:
@@ -208,11 +207,9 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
         result = check_of(check)            # the object's own inputs: the numbers it shows
         add_analysis(report, result, k)
         write_analysis_files(result, fab.nodes.V, outputs.paths(), spec.name, k)
-        files.update({label: outputs.final(label) for label in ("analysis", "analysis_picture")})
     # after economy and analysis, as `solve --out` has it; the STEP file's size is run's own
     report["truss"] = dict(truss_section(fab), step_bytes=int(written["step"]["bytes"]))
-    files["report"] = outputs.final("report")
-    report["files"] = dict(files)
+    report["files"] = dict(outputs.staged(), report=outputs.final("report"))
     with open(outputs.path("report"), "w", encoding="utf-8") as stream:
         stream.write(report_json(report))
     files = outputs.commit()

@@ -28,7 +28,8 @@ from .results.metrics import curve_segments
 from .results.report import build_report
 from .solvers.flow import FlowSettings
 from .solvers.minimal_surface import form_finding_solver
-from .solvers.two_phase import phase_router, phases, two_phase_form_finding
+from .solvers.two_phase import (phase_columns, phase_router, phases, phases_report,
+                                two_phase_form_finding)
 
 if TYPE_CHECKING:        # names for the annotations only
     from collections.abc import Callable, Iterable, Sequence
@@ -39,7 +40,6 @@ if TYPE_CHECKING:        # names for the annotations only
     from .layouts.boundary import Side
     from .layouts.network import CurveNetwork
     from .layouts.patch import Patch
-    from .solvers.two_phase import TwoPhaseResult
 
 # Outside this band of the natural member length (the median inner member of the Coons start)
 # a prescribed length folds the mesh: measured on Example 2 (natural 0.107), 0.065 ran and
@@ -313,37 +313,6 @@ def _solve_two_phase(spec, sides, patch, progress, cancel):
     return solution
 
 
-def phase_columns(result: TwoPhaseResult, minimal_surface: str = "newton",
-                  ) -> dict[str, list[Any]]:
-    """The phases of a two-phase result as columns, ``phases_report``'s arguments (what a
-    FormFinding stores in its Phase* properties): each phase's name (core.solvers.two_phase
-    .phases), steps, seconds and converged; ``vertices``: the first phase's vertex count (the
-    fine patch) alone."""
-    runs = (result.fine_result, result.remesh_result)
-    return {"names": [label for label, _ in phases(minimal_surface)],
-            "steps": [int(run.steps) for run in runs],
-            "seconds": [float(run.seconds) for run in runs],
-            "converged": [bool(run.converged) for run in runs],
-            "vertices": [int(result.fine_patch.mesh.vertex_count)]}
-
-
-def phases_report(names: Sequence[str], steps: Sequence[int], seconds: Sequence[float],
-                  converged: Sequence[bool], vertices: Sequence[int] = (),
-                  ) -> list[dict[str, Any]]:
-    """The report's ``phases`` (docs/spec.md, "The report"): one row per phase {name, steps,
-    seconds, converged}, the i-th with ``vertices[i]`` while there is one (the first phase's
-    fine patch).  The one builder of the list: ``solve`` passes ``phase_columns`` of its
-    result, ``run`` the FormFinding's stored columns."""
-    rows = []
-    for index, name in enumerate(names):
-        row = {"name": str(name), "steps": int(steps[index]),
-               "seconds": float(seconds[index]), "converged": bool(converged[index])}
-        if index < len(vertices):
-            row["vertices"] = int(vertices[index])
-        rows.append(row)
-    return rows
-
-
 def spec_report(spec: Any, V: npt.NDArray[np.float64], mesh: SurfaceMesh,
                 network: CurveNetwork | None, *, model: str, steps: int, seconds: float,
                 warnings: Iterable[str], converged: bool, target: float | None,
@@ -511,6 +480,6 @@ def _two_phase_progress(progress, minimal_surface):
 __all__ = ["Solution", "solve_spec", "prescribed_length", "build_sides", "make_patch",
            "build_network",
            "flow_settings", "check_reachable_length", "static_patch", "mesh_patch",
-           "spec_report", "phase_columns", "phases_report", "solver_settings", "solve_route",
+           "spec_report", "solver_settings", "solve_route",
            "spec_route", "phase_progress",
            "REMESH", "TWO_PHASE", "COUPLED"]

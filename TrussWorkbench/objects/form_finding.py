@@ -15,7 +15,8 @@ from ..core.catalog import (METHODS, MINIMAL_SURFACES, MODELS, MODES, QT_TRANSLA
                             curve_modes)
 from ..core.errors import SolverError
 from ..core.layouts.outline_patch import settle_cell_splits
-from ..core.pipeline import TWO_PHASE, phase_columns, prescribed_length, solve_route
+from ..core.pipeline import TWO_PHASE, prescribed_length, solve_route
+from ..core.solvers.two_phase import phase_columns
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .network import TYPE as NETWORK_TYPE, build_network
 from .patch import TYPE as PATCH_TYPE, build_patch, check_size, divisions, patch_maker
@@ -24,8 +25,9 @@ from .solving import request_cancel, set_progress_handler  # noqa: F401  (the GU
 
 TYPE = "TrussFormFinding"
 
-# The phases of a two-phase solve, one entry per phase (core.pipeline.phase_columns; empty for
-# a coupled one): what `run` reports as ``phases`` (core.pipeline.phases_report), as `solve`.
+# The phases of a two-phase solve, one entry per phase (core.solvers.two_phase.phase_columns;
+# empty for a coupled one): what `run` reports as ``phases`` (two_phase.phases_report), as
+# `solve` does.
 PHASE_PROPERTIES = [
     Prop("App::PropertyStringList", "PhaseNames", RESULTS,
          QT_TRANSLATE_NOOP("App::Property", "The phases of a two-phase solve, in order")),
@@ -141,7 +143,7 @@ def write_phases(obj, columns):
 
 
 def phase_columns_of(obj):
-    """The stored phases as ``core.pipeline.phases_report``'s arguments, or None when the
+    """The stored phases as ``core.solvers.two_phase.phases_report``'s arguments, or None when the
     object has none (a coupled solve, a Remesh, or a document saved before they were stored
     and not solved since)."""
     if not list(getattr(obj, "PhaseNames", None) or []):

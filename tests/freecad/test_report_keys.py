@@ -21,7 +21,7 @@ from TrussWorkbench.freecad_path import ensure_freecad
 FreeCAD = ensure_freecad()
 
 from TrussWorkbench import cli  # noqa: E402
-from TrussWorkbench.core.pipeline import phases_report  # noqa: E402
+from TrussWorkbench.core.solvers.two_phase import phases_report  # noqa: E402
 from TrussWorkbench.objects.form_finding import (  # noqa: E402
     TYPE as FORM_FINDING, phase_columns_of)
 from TrussWorkbench.spec import load_spec  # noqa: E402

@@ -18,8 +18,12 @@ Coupled flow and redistribution degrade with refinement at fixed omega and tau (
    sub-step, boundary vertices gliding on their sides.
 """
 
+from __future__ import annotations
+
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -110,6 +114,37 @@ def phase_router(fine, remesh):
         fine_phase = info and ("decrement" in info or "normal_speed" in info)
         (fine if fine_phase else remesh)(step, steps, info)
     return progress
+
+
+def phase_columns(result: TwoPhaseResult, minimal_surface: str = "newton",
+                  ) -> dict[str, list[Any]]:
+    """The phases of a two-phase result as columns, ``phases_report``'s arguments (what a
+    FormFinding stores in its Phase* properties): each phase's name (``phases``), steps,
+    seconds and converged; ``vertices``: the first phase's vertex count (the fine patch)
+    alone."""
+    runs = (result.fine_result, result.remesh_result)
+    return {"names": [label for label, _ in phases(minimal_surface)],
+            "steps": [int(run.steps) for run in runs],
+            "seconds": [float(run.seconds) for run in runs],
+            "converged": [bool(run.converged) for run in runs],
+            "vertices": [int(result.fine_patch.mesh.vertex_count)]}
+
+
+def phases_report(names: Sequence[str], steps: Sequence[int], seconds: Sequence[float],
+                  converged: Sequence[bool], vertices: Sequence[int] = (),
+                  ) -> list[dict[str, Any]]:
+    """The report's ``phases`` (docs/spec.md, "The report"): one row per phase {name, steps,
+    seconds, converged}, the i-th with ``vertices[i]`` while there is one (the first phase's
+    fine patch).  The one builder of the list: ``solve`` passes ``phase_columns`` of its
+    result, ``run`` the FormFinding's stored columns."""
+    rows = []
+    for index, name in enumerate(names):
+        row = {"name": str(name), "steps": int(steps[index]),
+               "seconds": float(seconds[index]), "converged": bool(converged[index])}
+        if index < len(vertices):
+            row["vertices"] = int(vertices[index])
+        rows.append(row)
+    return rows
 
 
 def fine_minimal_surface(fine_patch, settings, fine_tolerance=None, fine_steps=None,
