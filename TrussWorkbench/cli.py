@@ -183,21 +183,20 @@ def cmd_solve(args):
         _warn(solution.report)
         files = {}
         if outputs is not None:
-            fab, written = write_core_outputs(solution, outputs.paths())
+            fab = write_core_outputs(solution, outputs.paths())
             if analysis is not None:
                 analysis_outputs.write_analysis_files(analysis, solution.V, outputs.paths(),
                                                       spec.name, spec.mm_per_unit)
-                written += ["analysis", "analysis_picture"]
             # the fabricated truss and the files of the set, as `run` reports them
             solution.report["truss"] = truss_section(fab)
-            solution.report["files"] = {label: outputs.final(label) for label in written}
-            solution.report["files"]["report"] = os.path.abspath(report) if report \
-                else outputs.final("report")
+            solution.report["files"] = dict(outputs.staged(), report=os.path.abspath(report)
+                                            if report else outputs.final("report"))
+        text = report_json(solution.report)
+        if outputs is not None:
             if not report:
                 with open(outputs.path("report"), "w", encoding="utf-8") as stream:
-                    stream.write(report_json(solution.report))
+                    stream.write(text)
             files = outputs.commit()
-        text = report_json(solution.report)
     if report:
         write_text_atomic(report, text, f"--report {report}")
         files["report"] = os.path.abspath(report)
@@ -229,16 +228,15 @@ def write_core_outputs(solution, paths):
     spec's units (the FreeCAD-free part of what `run` writes), at ``paths`` (an output set's).
 
     Returns:
-        (Fabrication, [labels of the files written]).
+        the Fabrication (the files are in the output set's staging folder).
     """
     # matplotlib: only when files are written
-    from .fabrication.outputs import files_written, write_outputs
+    from .fabrication.outputs import write_outputs
     truss = solution.spec.truss
     fab = fabricate_truss(solution.V, solution.edges, truss.profile, truss.diameter,
                           truss.wall, truss.node_diameter, truss.group_tolerance)
-    written = write_outputs(fab, paths, solution.spec.name, history=solution.result.history,
-                            step=False)
-    return fab, list(files_written(written))
+    write_outputs(fab, paths, solution.spec.name, history=solution.result.history, step=False)
+    return fab
 
 
 def cmd_run(args):

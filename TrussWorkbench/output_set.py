@@ -262,6 +262,12 @@ class OutputSet:
         """Where ``label`` will be after commit (absolute)."""
         return os.path.abspath(os.path.join(self.out, self.names[label]))
 
+    def staged(self):
+        """{label: final absolute path} of the files written into the staging folder so far,
+        in OUTPUTS order: what a report lists under ``files`` before the commit."""
+        return {label: self.final(label) for label in self.names
+                if os.path.isfile(self.path(label))}
+
     def commit(self):
         """Move every staged file into ``out``; returns {label: final absolute path}.
 
@@ -269,8 +275,8 @@ class OutputSet:
         does not have next, the new files, the new report last."""
         self.check()                     # nothing replaced a target by a link meanwhile
         unknown = sorted(set(os.listdir(self.staging)) - set(self.names.values()))
-        if unknown:                      # a writer's file that no OUTPUTS row names
-            raise TrussError(f"--out {self.out}: {', '.join(unknown)} was written but is no "
+        if unknown:   # a writer's file that no OUTPUTS row names: our bug (exit 1), not the input
+            raise RuntimeError(f"--out {self.out}: {', '.join(unknown)} was written but is no "
                              "file of this set (output_set.OUTPUTS); nothing was changed in "
                              "the folder")
         staged = {label: self.path(label) for label in self.names

@@ -44,10 +44,3 @@ def write_outputs(fab, paths, name, history=None, step=True, scale=1.0, title=""
         from .step_export import export_step    # Part, Import: heavy, only with STEP
         written["step"] = export_step(fab, paths["step"], name=name, scale=scale)
     return written
-
-
-def files_written(written):
-    """{label: path} of the files ``write_outputs`` wrote (its dict): the one mapping of
-    `solve --out` and `run`."""
-    return {label: value["path"] if isinstance(value, dict) else value
-            for label, value in written.items() if value}

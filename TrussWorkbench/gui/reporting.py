@@ -16,25 +16,20 @@ SHOW_DIALOGS = True
 
 def status_message(obj):
     """The reason an object is invalid: its ``Status`` property or FreeCAD's status string."""
-    status = getattr(obj, "Status", "") or ""
+    if _says_something(getattr(obj, "Status", "")):
+        return outcome.reason_of(obj)       # "Error: Boundary001: open" -> "open"
     try:
-        fc_status = obj.getStatusString()
+        fc_status = str(obj.getStatusString() or "")
     except AttributeError:
         fc_status = ""
-    for text in (status, fc_status):
-        if text and text.lower() not in ("", "valid", "ok", "touched"):
-            return _without_prefixes(str(text), obj.Label)
+    if _says_something(fc_status):
+        label = obj.Label + ": "
+        return fc_status[len(label):] if fc_status.startswith(label) else fc_status
     return "recompute failed (see the Report view)"
 
 
-def _without_prefixes(message, label):
-    """"Error: Boundary001: the boundary is open" -> "the boundary is open" (the caller names
-    the object once)."""
-    if message.startswith(outcome.ERROR_PREFIX):
-        message = message[len(outcome.ERROR_PREFIX):]
-    if message.startswith(label + ": "):
-        message = message[len(label) + 2:]
-    return message
+def _says_something(text):
+    return bool(text) and str(text).lower() not in ("valid", "ok", "touched")
 
 
 def failed_objects(objects):

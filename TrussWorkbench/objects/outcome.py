@@ -39,6 +39,14 @@ def message_of(obj: Any) -> str:
     return status[len(ERROR_PREFIX):] if status.startswith(ERROR_PREFIX) else status
 
 
+def reason_of(obj: Any) -> str:
+    """Why ``obj`` failed, for a sentence that names it already: ``message_of`` without the
+    leading "<Label>: " ("Error: Boundary: the loop is open" -> "the loop is open")."""
+    message = message_of(obj)
+    label = str(getattr(obj, "Label", "") or "")
+    return message[len(label) + 2:] if label and message.startswith(label + ": ") else message
+
+
 def legacy_kind(status: str) -> str:
     """The ErrorKind of an object restored from a document saved before the property existed,
     read from its Status once (the migration of ``BaseProxy.onDocumentRestored``)."""

@@ -273,7 +273,7 @@ def _console_progress(obj, fraction, message):
     if _shown_tenths.get(obj.Name) == tenth:
         return
     _shown_tenths[obj.Name] = tenth
-    FreeCAD.Console.PrintMessage(f"{obj.Label}: {100 * fraction:.0f} % ({message})\n")
+    FreeCAD.Console.PrintMessage(f"{obj.Label}: {100 * fraction:.0f} %: {message}\n")
 
 
 def write_results(obj, result, F, network, settings, key, reference=None, seconds=None,

@@ -14,7 +14,7 @@ import FreeCAD
 
 from ..core.errors import TrussError
 from . import outcome
-from .outcome import ERROR_PREFIX, UPSTREAM_PREFIX
+from .outcome import UPSTREAM_PREFIX
 
 
 class UpstreamFailed(TrussError):
@@ -27,14 +27,9 @@ class UpstreamFailed(TrussError):
 
 def root_failure(target):
     """"<label>: <reason>" of the input where the failure started, seen from ``target``."""
-    status = str(getattr(target, "Status", "") or "")
-    if status.startswith(UPSTREAM_PREFIX):
-        return status[len(UPSTREAM_PREFIX):]
-    if status.startswith(ERROR_PREFIX):
-        status = status[len(ERROR_PREFIX):]
-    if status.startswith(target.Label + ": "):
-        status = status[len(target.Label) + 2:]
-    return f"{target.Label}: {status or 'recompute failed'}"
+    if outcome.kind_of(target) == outcome.UPSTREAM:      # its input's failure, named already
+        return outcome.message_of(target)[len(UPSTREAM_PREFIX):]
+    return f"{target.Label}: {outcome.reason_of(target) or 'recompute failed'}"
 
 
 def _is_ours(obj):

@@ -42,3 +42,11 @@ def test_every_kind_is_distinct_and_the_prefixes_end_in_a_space():
     assert len(set(outcome.KINDS)) == len(outcome.KINDS) == 5
     assert all(p.endswith(": ") for p in (outcome.ERROR_PREFIX, outcome.CANCELLED_PREFIX,
                                           outcome.UPSTREAM_PREFIX))
+
+
+def test_the_reason_drops_the_error_mark_and_the_objects_own_label():
+    failed = SimpleNamespace(Label="Boundary001", Status="Error: Boundary001: the loop is open")
+    assert outcome.reason_of(failed) == "the loop is open"
+    # another object's label stays: it says where the failure came from
+    other = SimpleNamespace(Label="Patch", Status="Error: Boundary: the loop is open")
+    assert outcome.reason_of(other) == "Boundary: the loop is open"

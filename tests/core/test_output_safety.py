@@ -206,13 +206,14 @@ def test_the_outputs_table_names_every_file_once():
 
 
 def test_commit_refuses_a_staged_file_it_does_not_know(tmp_path):
-    """A writer's file that no OUTPUTS row names is refused, not dropped without a word; the
-    folder keeps the earlier set whole."""
+    """A writer's file that no OUTPUTS row names is refused, not dropped without a word, as
+    the internal error it is (RuntimeError: exit 1, not the input's exit 2); the folder keeps
+    the earlier set whole."""
     out = tmp_path / "out"
     with output_set.OutputSet(out, "x") as outputs:
         open(outputs.path("report"), "w").write("old")
         outputs.commit()
-    with pytest.raises(TrussError, match=r"^--out .*: x-wind\.csv was written but is no file "
+    with pytest.raises(RuntimeError, match=r"^--out .*: x-wind\.csv was written but is no file "
                                          r"of this set \(output_set\.OUTPUTS\); nothing was "
                                          r"changed in the folder$"):
         with output_set.OutputSet(out, "x") as outputs:

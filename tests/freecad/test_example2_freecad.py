@@ -27,8 +27,8 @@ def test_example2_script_writes_document_step_and_cutlist(tmp_path):
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     assert "members 438" in result.stdout
     # the solver's progress reaches the command line once per tenth, ending at 100 %
-    assert "FormFinding: 50 % (flow step 20/40" in result.stdout
-    assert "FormFinding: 100 % (flow step 40/40" in result.stdout
+    assert "FormFinding: 50 %: flow step 20/40" in result.stdout
+    assert "FormFinding: 100 %: flow step 40/40" in result.stdout
     for name in ("example2.FCStd", "example2.step", "example2-cutlist.csv"):
         assert (tmp_path / name).stat().st_size > 0, name
     with open(tmp_path / "example2-cutlist.csv", newline="") as handle:
