@@ -28,6 +28,9 @@ from .core import catalog  # noqa: E402
 from .core.catalog import PATTERNS, TRUSS_DEFAULTS  # noqa: E402
 from .core.errors import TrussError  # noqa: E402
 from .objects.base import set_inputs  # noqa: E402
+from .objects.inputs import write_object  # noqa: E402
+from .analysis.check import INPUTS as ANALYSIS_INPUTS  # noqa: E402
+from .economy.spec_table import INPUTS as ECONOMY_INPUTS  # noqa: E402
 from . import geometry
 from .core.layouts.boundary import polyline_side
 from .fabrication.schedules import write_cutlist_csv
@@ -43,7 +46,7 @@ from .objects.truss import fabrication_of, Truss
 
 if TYPE_CHECKING:        # names for the annotations only
     from collections.abc import Iterable, Sequence
-    from typing import Any, Literal
+    from typing import Any
 
     import FreeCAD as App
 
@@ -243,39 +246,21 @@ def make_truss(surface: App.DocumentObject, profile: str = catalog.PROFILES.defa
     return obj
 
 
-def make_structural_check(truss: App.DocumentObject, material: str = "S355",
-                          supports: str = "fixed", support_nodes: Iterable[int] = (),
-                          joints: str = "rigid", self_weight: bool = True, area_load: float = 0.0,
-                          point_loads: Iterable[Sequence[float]] = (), load_factor: float = 1.0,
-                          solver: str = "frame", buckling_factor: float = 1.0, E: float = 0.0,
-                          G: float = 0.0, density: float = 0.0, fy: float = 0.0, threads: int = 1,
-                          table: bool = True, name: str = "StructuralCheck"
+def make_structural_check(truss: App.DocumentObject, table: bool = True,
+                          name: str = "StructuralCheck", **inputs: object
                           ) -> App.DocumentObject:
-    """The structural check of a Truss (the spec's [analysis] keys): supports fixed | pinned on
-    ``support_nodes`` (default: the boundary nodes), joints rigid | pinned, loads (area_load in
-    kN/m^2, point_loads rows (node, fx, fy, fz) in kN), solver frame | calculix; E, G, fy in
-    MPa and density in kg/m^3 override the material preset when non-zero; ``threads`` for
-    ccx.  ``table``: a
+    """The structural check of a Truss; ``inputs`` are the spec's [analysis] keys, checked as
+    the spec checks them (their defaults, units and ranges: analysis.check.INPUTS), e.g.
+    ``make_structural_check(truss, area_load=1.0, load_factor=1.5)``: supports fixed | pinned
+    on ``support_nodes`` (default: the boundary nodes), joints rigid | pinned, area_load in
+    kN/m^2, point_loads rows (node, fx, fy, fz) in kN, solver frame | calculix; E, G, fy in
+    MPa and density in kg/m^3 override the material preset when given.  ``table``: a
     Spreadsheet of the members, linked as ``Table``."""
     doc = truss.Document
     obj = doc.addObject("Part::FeaturePython", name)
     StructuralCheck(obj)
     obj.Truss = truss
-    rows = [tuple(row) for row in point_loads]
-    if any(len(row) != 4 for row in rows):
-        doc.removeObject(obj.Name)
-        raise TrussError("make_structural_check: point_loads must be rows (node, fx, fy, fz)")
-    set_inputs(obj, "make_structural_check", [
-        ("Material", "material", material), ("Supports", "supports", supports),
-        ("Joints", "joints", joints), ("Solver", "solver", solver),
-        ("AreaLoad", "area_load", area_load), ("LoadFactor", "load_factor", load_factor),
-        ("BucklingFactor", "buckling_factor", buckling_factor), ("YoungsModulus", "E", E),
-        ("ShearModulus", "G", G), ("Density", "density", density), ("YieldStrength", "fy", fy),
-        ("Threads", "threads", threads)])
-    obj.SupportNodes = [int(n) for n in support_nodes]
-    obj.SelfWeight = bool(self_weight)
-    obj.PointLoadNodes = [int(row[0]) for row in rows]
-    obj.PointLoadForces = [FreeCAD.Vector(*(float(v) for v in row[1:])) for row in rows]
+    write_object(obj, ANALYSIS_INPUTS, inputs, "make_structural_check")
     if table:
         sheet = doc.addObject("Spreadsheet::Sheet", f"{obj.Name}Members")
         sheet.Label = f"{obj.Label} members"
@@ -284,25 +269,18 @@ def make_structural_check(truss: App.DocumentObject, material: str = "S355",
     return obj
 
 
-def make_economy(surface: App.DocumentObject, max_groups: int | Literal["auto"] = "auto",
-                 tolerance: Length = 2.5, max_shape_change: Length = 5.0, symmetry: bool = True,
-                 exact_prescribed: bool = False, name: str = "Economy") -> App.DocumentObject:
+def make_economy(surface: App.DocumentObject, name: str = "Economy", **inputs: object
+                 ) -> App.DocumentObject:
     """The economy step on a FormFinding/Remesh result: its nodes moved so that the members
     fall into the fewest cut-list groups (max_groups "auto") or into max_groups groups, every
     member within +-tolerance (mm) of its group's cut length and every inner node within
-    max_shape_change (mm) of the surface.  Link a Truss to it (make_truss(economy, ...))."""
-    if max_groups != "auto" and (isinstance(max_groups, bool) or not isinstance(max_groups, int)
-                                 or max_groups < 1):
-        raise TrussError(f'make_economy: max_groups = {max_groups!r} must be "auto" or a whole '
-                         "number >= 1")
+    max_shape_change (mm) of the surface; ``inputs`` are the spec's [economy] keys, checked as
+    the spec checks them (economy.spec_table.INPUTS).  Link a Truss to it
+    (make_truss(economy, ...))."""
     obj = surface.Document.addObject("Mesh::FeaturePython", name)
     Economy(obj)
     obj.Surface = surface
-    set_inputs(obj, "make_economy", [
-        ("MaxGroups", "max_groups", 0 if max_groups == "auto" else max_groups),
-        ("Tolerance", "tolerance", tolerance), ("MaxShapeChange", "max_shape_change",
-                                                 max_shape_change)])
-    obj.Symmetry, obj.ExactPrescribed = bool(symmetry), bool(exact_prescribed)
+    write_object(obj, ECONOMY_INPUTS, inputs, "make_economy")
     _attach(obj, "economy")
     return obj
 

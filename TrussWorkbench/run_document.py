@@ -22,7 +22,9 @@ from .core.solvers.two_phase import phases_report
 from .core.results.report import report_json
 from .freecad_path import ensure_freecad
 from .output_set import OutputSet, spec_inputs, verify_fcstd
+from .analysis.check import INPUTS as ANALYSIS_INPUTS
 from .analysis.outputs import add_analysis, write_analysis_files
+from .core.inputs import keywords
 from .core.layouts.network import network_from_patch
 from .core.mesh.surface_mesh import SurfaceMesh
 from .economy.step import add_economy
@@ -64,18 +66,14 @@ def _run_in(FreeCAD, make, solving, spec, outputs, progress):
         surface, network_obj = build_document(doc, spec)
         shape = surface
         if spec.economy is not None:       # the Truss on the moved nodes (objects/economy.py)
-            e = spec.economy
-            shape = make.make_economy(surface, max_groups=e.max_groups,
-                                      tolerance=e.tolerance * spec.mm_per_unit,
-                                      max_shape_change=e.max_shape_change * spec.mm_per_unit,
-                                      symmetry=e.symmetry, exact_prescribed=e.exact_prescribed)
+            shape = make.make_economy(surface, **spec.economy.keywords(spec.mm_per_unit))
         truss = make.make_truss(shape, profile=spec.truss.profile,
                                 diameter=spec.truss.diameter * spec.mm_per_unit,
                                 wall=(spec.truss.wall or 0.0) * spec.mm_per_unit,
                                 node_diameter=spec.truss.node_diameter * spec.mm_per_unit,
                                 group_tolerance=spec.truss.group_tolerance * spec.mm_per_unit)
         if spec.analysis is not None:
-            make.make_structural_check(truss, **check_keywords(spec.analysis))
+            make.make_structural_check(truss, **keywords(spec.analysis, ANALYSIS_INPUTS))
         histories = []
         with _interruptible() as interrupted, \
                 solving.listening(_RunListener(progress, histories)):
@@ -226,17 +224,6 @@ def _target(spec, surface):
     if row.takes_length:
         return spec.redistribution.length
     return float(surface.TargetLength.Value) / spec.mm_per_unit
-
-
-def check_keywords(settings):
-    """make_structural_check's keywords of the spec's AnalysisSettings."""
-    return {"material": settings.material, "supports": settings.supports,
-            "support_nodes": settings.support_nodes, "joints": settings.joints,
-            "self_weight": settings.self_weight, "area_load": settings.area_load,
-            "point_loads": settings.point_loads, "load_factor": settings.load_factor,
-            "solver": settings.solver, "buckling_factor": settings.buckling_factor,
-            "E": settings.E or 0.0, "G": settings.G or 0.0, "density": settings.density or 0.0,
-            "fy": settings.fy or 0.0, "threads": settings.threads}
 
 
 def _check_objects(doc):

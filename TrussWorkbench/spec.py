@@ -273,7 +273,7 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
     except TrussError as error:
         top.fail(str(error))
     analysis = read_analysis_table(top.table_of("analysis"), where)
-    economy = economy_spec(top.table_of("economy"), where, truss, _Reader)
+    economy = economy_spec(top.table_of("economy"), where, truss, MM_PER_UNIT[units], units)
     return Spec(name=name, units=units, mesh=mesh, flow=flow, redistribution=redistribution,
                 truss=truss, boundary=boundary, surface=surface, analysis=analysis, path=path,
                 description=description, economy=economy)

@@ -13,42 +13,95 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..core import catalog
+from ..core.catalog import QT_TRANSLATE_NOOP
 from ..core.errors import TrussError
+from ..core.inputs import Input, settings_class
 from ..core.mesh.numbering import first_extreme
 from . import calculix
 from .design import member_checks
 from .frame import JOINTS, FrameSolver
 from .materials import material as make_material
+from .materials import MATERIAL_NAMES
 from .loads import point_loads, total_loads
 
 SUPPORTS, SOLVERS = catalog.SUPPORTS.names, catalog.SOLVERS.names   # declared in the catalog
 
 
-@dataclass(frozen=True)
-class AnalysisSettings:
-    """Everything the check takes besides the geometry (the spec's [analysis] table).
+def _t(text):
+    return QT_TRANSLATE_NOOP("App::Property", text)
+
+
+MATERIAL, LOADS = "Material", "Loads"        # the property groups
+
+# The [analysis] inputs, each declared once (core/inputs.py): the spec reader, the
+# StructuralCheck's properties, make_structural_check's keywords, the panel's ranges and the
+# run's mapping are derived from these rows.  The ranges hold every real structure and keep the
+# frame's numbers finite (an area load of 1e306 kN/m^2 overflowed the solve).
+INPUTS = (
+    Input("material", "Material", "choice", "S355",
+          _t("A preset (EN 10025 steels, EN AW-6061 T6) or custom"), group=MATERIAL,
+          choices=MATERIAL_NAMES),
+    Input("E", "YoungsModulus", "number", None, _t("E in MPa (0: the preset's)"),
+          group=MATERIAL, low=1.0, high=1e7, unset=0.0, unit="MPa", step=1000.0, decimals=1),
+    Input("G", "ShearModulus", "number", None, _t("G in MPa (0: the preset's)"),
+          group=MATERIAL, low=1.0, high=1e7, unset=0.0, unit="MPa", step=1000.0, decimals=1),
+    Input("density", "Density", "number", None,
+          _t("kg/m^3 (0: the preset's; custom: 0 is weightless)"), group=MATERIAL, low=0.0,
+          high=1e5, unset=0.0, unit="kg/m^3", step=100.0, decimals=1),
+    Input("fy", "YieldStrength", "number", None, _t("fy in MPa (0: the preset's)"),
+          group=MATERIAL, low=1.0, high=1e5, unset=0.0, unit="MPa", step=5.0, decimals=1),
+    Input("supports", "Supports", "choice", "fixed", catalog.SUPPORTS.tooltip(),
+          choices=catalog.SUPPORTS.names),
+    Input("support_nodes", "SupportNodes", "nodes", (),
+          _t("Supported node numbers (N0000 = 0); empty: every boundary node")),
+    Input("joints", "Joints", "choice", "rigid", catalog.JOINTS.tooltip(),
+          choices=catalog.JOINTS.names),
+    Input("self_weight", "SelfWeight", "flag", True, _t("Add the members' weight"),
+          group=LOADS),
+    Input("area_load", "AreaLoad", "number", 0.0,
+          _t("Vertical load in kN/m^2 on the surface, a third of each triangle per corner"),
+          group=LOADS, low=-1e4, high=1e4, unit="kN/m^2", step=0.25),
+    Input("pressure", "Pressure", "number", 0.0,
+          _t("Pressure normal to the surface in kN/m^2 (wind: q_p x c_pe, EN 1991-1-4): "
+             "positive presses on the upper side, negative lifts"), group=LOADS, low=-1e4,
+          high=1e4, unit="kN/m^2", step=0.1),
+    Input("point_loads", "PointLoadNodes/PointLoadForces", "loads", (),
+          _t("Point loads"), group=LOADS, low=-1e6, high=1e6, unit="kN"),
+    Input("load_factor", "LoadFactor", "number", 1.0,
+          _t("Every load times this (1.5: EN 1990 variable actions)"), group=LOADS, low=0.0,
+          high=1e3, open_low=True, step=0.05),
+    Input("buckling_factor", "BucklingFactor", "number", 1.0,
+          _t("Buckling length / member length"), low=0.01, high=100.0, step=0.1),
+    Input("solver", "Solver", "choice", "frame", catalog.SOLVERS.tooltip(),
+          choices=catalog.SOLVERS.names),
+    Input("threads", "Threads", "integer", 1, _t("OMP_NUM_THREADS of ccx (solver calculix)"),
+          low=1, high=64),
+)
+
+
+class AnalysisSettings(settings_class("AnalysisSettingsFields", INPUTS)):
+    """Everything the check takes besides the geometry (the spec's [analysis] table, one field
+    per row of INPUTS: E, G, density, fy None for the preset's).
 
     supports: "fixed" (all six dofs) or "pinned" (translations) at ``support_nodes``, by
     default every boundary node.  point_loads: rows (node, fx, fy, fz) in kN.
     """
-    material: str = "S355"
-    E: float = None                # MPa; None: the preset's
-    G: float = None
-    density: float = None          # kg/m^3
-    fy: float = None               # MPa
-    supports: str = "fixed"
-    support_nodes: tuple = ()
-    joints: str = "rigid"
-    self_weight: bool = True
-    area_load: float = 0.0         # kN/m^2
-    point_loads: tuple = ()
-    load_factor: float = 1.0
-    buckling_factor: float = 1.0   # buckling length / member length
-    solver: str = "frame"
-    threads: int = 1               # ccx's OMP_NUM_THREADS
 
     def material_object(self):
         return make_material(self.material, self.E, self.G, self.density, self.fy)
+
+
+def settings_problem(settings: AnalysisSettings, names: dict) -> str:
+    """The first problem between keys of ``settings`` as one line naming them (``names``: key
+    -> its spec key or property), or "": the same rules for a spec and a document."""
+    if settings.material == "custom":
+        missing = [key for key in ("E", "G", "density", "fy") if getattr(settings, key) is None]
+        if missing:
+            return (f'{names["material"]} = "custom" needs {names[missing[0]]} (E, G, fy in '
+                    "MPa, density in kg/m^3)")
+    if settings.solver == "calculix" and calculix.ccx_path() is None:
+        return f"{names['solver']} = calculix: {calculix.MISSING}"
+    return ""
 
 
 @dataclass
@@ -116,7 +169,7 @@ def check_topology(n, F, settings, name="structure"):
         raise TrussError(f"{name}: no supports; fix some nodes (supports on the boundary nodes "
                          "or a node selection)")
     point_loads(n, list(settings.point_loads))
-    if not settings.self_weight and not settings.area_load:
+    if not settings.self_weight and not settings.area_load and not settings.pressure:
         loaded = [int(row[0]) for row in settings.point_loads if any(row[1:])]
         if not loaded:
             raise _no_load(name)
@@ -152,7 +205,7 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     fixed = support_mask(len(V), F, settings, name)
     supported = fixed.any(axis=1)
     P, parts = total_loads(V, E, F, section, material, settings.self_weight, settings.area_load,
-                           settings.point_loads, settings.load_factor)
+                           settings.point_loads, settings.load_factor, settings.pressure)
     if not np.any(P):
         raise _no_load(name)
     if not np.any(P[~supported]):
@@ -199,7 +252,8 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
         "load_total": float(-P[:, 2].sum()) / 1e3,
         "reaction_total": float(reaction[:, 2].sum()) / 1e3,
         "loads": {"self_weight": parts["self_weight"], "area_load": parts["area"],
-                  "point_loads": parts["points"], "loaded_area": parts["area_m2"]},
+                  "point_loads": parts["points"], "pressure": parts["pressure"],
+                  "loaded_area": parts["area_m2"]},
     }
     if ccx_summary is not None:
         summary["calculix"] = ccx_summary

@@ -1,4 +1,5 @@
-"""Nodal loads of a truss: self weight, an area load shared by the triangles, point loads.
+"""Nodal loads of a truss: self weight, an area load and a normal pressure shared by the
+triangles, point loads.
 
 Forces in N on nodes, gravity along -z (FreeCAD's up is +z).  A member's self weight goes half
 to each end node; an area load q (kN/m^2) on a triangle of area a goes a/3 to each corner.
@@ -40,6 +41,26 @@ def area_load(V, F, q):
     return P
 
 
+def upward_normals(V, F):
+    """(f, 3) each triangle's normal times its area (mm^2), the whole surface turned so that
+    its normals point up (the sum of their z above zero; F's orientation is consistent)."""
+    N = 0.5 * np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    return -N if N[:, 2].sum() < 0 else N
+
+
+def normal_pressure(V, F, p):
+    """(n, 3) a pressure of p kN/m^2 normal to the surface (wind: q_p * c_pe after EN 1991-1-4),
+    positive pressing on the upper side (against the upward normal), negative a suction, a
+    third of each triangle's force to each corner (N)."""
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    P = np.zeros((len(V), 3))
+    if p and len(F):
+        share = upward_normals(V, F) * (-float(p) * KN_PER_M2 / 3.0)
+        for corner in range(3):
+            np.add.at(P, F[:, corner], share)
+    return P
+
+
 def point_loads(n, loads, name="point_loads"):
     """(n, 3) from ``loads``: rows (node, fx, fy, fz) with forces in kN (N out)."""
     P = np.zeros((n, 3))
@@ -56,12 +77,13 @@ def point_loads(n, loads, name="point_loads"):
 
 
 def total_loads(V, E, F, section, material, self_weight_on=True, area_q=0.0, points=(),
-                factor=1.0):
+                factor=1.0, pressure=0.0):
     """The factored nodal loads and their parts.
 
     Returns:
-        P (n, 3) in N; parts: dict self_weight, area, points -> the unfactored vertical total
-        of each in kN (positive downwards) plus "area_m2", the loaded surface area in m^2.
+        P (n, 3) in N; parts: dict self_weight, area, points, pressure -> the unfactored
+        vertical total of each in kN (positive downwards) plus "area_m2", the loaded surface
+        area in m^2.
     """
     if not (np.isfinite(factor) and factor > 0):
         raise TrussError(f"load_factor {factor!r} must be a positive number")
@@ -70,9 +92,11 @@ def total_loads(V, E, F, section, material, self_weight_on=True, area_q=0.0, poi
     weight = self_weight(V, E, section, material) if self_weight_on else np.zeros((len(V), 3))
     area = area_load(V, F, area_q)
     point = point_loads(len(V), list(points))
+    normal = normal_pressure(V, F, pressure)
     # 0.0 - x: a zero total is reported as 0.0, not the -0.0 of a negated zero
     parts = {"self_weight": 0.0 - weight[:, 2].sum() / 1e3, "area": 0.0 - area[:, 2].sum() / 1e3,
              "points": 0.0 - point[:, 2].sum() / 1e3,
+             "pressure": 0.0 - normal[:, 2].sum() / 1e3,
              "area_m2": float(triangle_areas(V, np.asarray(F).reshape(-1, 3)).sum()) / 1e6
              if len(F) else 0.0}
-    return factor * (weight + area + point), parts
+    return factor * (weight + area + point + normal), parts

@@ -259,14 +259,21 @@ def solve_spec(spec: Any, progress: Callable[[float, str], object] | None = None
     if route == REMESH:
         patch, reference = static_patch(spec)
         return _solve(spec, patch, reference, progress, cancel)
+    spec, sides, patch = laid_out(spec)
+    if route == TWO_PHASE:
+        return _solve_two_phase(spec, sides, patch, progress, cancel)
+    return _solve(spec, patch, None, progress, cancel)
+
+
+def laid_out(spec: Any) -> tuple[Any, list[Side], Patch]:
+    """(the spec with its divisions resolved, the boundary's sides, the truss patch) of a
+    spec with a boundary, as the solve lays it out (mesh.spacing or mesh.divisions; the size
+    limits checked before the patch is built)."""
     sides = build_sides(spec.boundary)
     spec = resolved_mesh_spec(spec, sides)
     if getattr(spec.mesh, "spacing", None) is not None:
         _check_spacing_size(spec, sides)
-    patch = _patch_of(spec, sides, spec.mesh.divisions)
-    if route == TWO_PHASE:
-        return _solve_two_phase(spec, sides, patch, progress, cancel)
-    return _solve(spec, patch, None, progress, cancel)
+    return spec, sides, _patch_of(spec, sides, spec.mesh.divisions)
 
 
 def _check_spacing_size(spec, sides):

@@ -1,61 +1,64 @@
-"""The spec's [economy] table (read by spec.parse_spec through its typed reader)."""
+"""The economy step's inputs, declared once (core/inputs.py), and the spec's [economy] table
+read by them: the spec reader, the Economy object's properties and make_economy's keywords
+come from INPUTS.
 
-from dataclasses import dataclass
+    max_groups: "auto" (the fewest both limits allow) or a whole number >= 1.
+    tolerance: every member within +-tolerance of its group's cut length (default
+        truss.group_tolerance / 2: the cut list's window).
+    max_shape_change: every node within this distance of the form-found surface (default
+        truss.group_tolerance).
+    symmetry: detect and keep the boundary's mirror and rotation symmetries.
+    exact_prescribed: the prescribed members (mode length) keep their exact length; by
+        default they stay in one group cut to the prescribed length, within the tolerance.
+"""
+
+from ..core.inputs import Input, keywords, read_table, settings_class
 from .optimise import EconomySettings
-from ..spec_reader import is_finite, short_repr
+
+# Lengths in mm (a spec's are converted to be checked): a tolerance below a micron or a shape
+# change beyond a kilometre is a typing error, and squares of 1e300 overflowed the step.
+INPUTS = (
+    Input("max_groups", "MaxGroups", "groups", "auto",
+          "Cut-list groups to reach; 0: auto, the fewest both limits allow", low=1,
+          high=100000),
+    Input("tolerance", "Tolerance", "length", 2.5,
+          "Every member within +- this of its group's cut length (the Truss's GroupTolerance "
+          "is the window: twice this)", low=1e-3, high=1e5, unit="mm"),
+    Input("max_shape_change", "MaxShapeChange", "length", 5.0,
+          "Every inner node within this distance of the form-found surface", low=0.0,
+          high=1e6, unit="mm"),
+    Input("symmetry", "Symmetry", "flag", True,
+          "Keep the boundary's mirror and rotation symmetries"),
+    Input("exact_prescribed", "ExactPrescribed", "flag", False,
+          "Members of prescribed length (mode length) keep it exactly; otherwise they stay in "
+          "one group cut to that length"),
+)
+KEYS = tuple(inp.key for inp in INPUTS)
 
 
-@dataclass(frozen=True)
-class EconomySpec:
-    """[economy] in the spec's units.
-
-    Attributes:
-        max_groups: "auto" (the fewest both limits allow) or a whole number >= 1.
-        tolerance: every member within +-tolerance of its group's cut length (default
-            truss.group_tolerance / 2: the cut list's window).
-        max_shape_change: every node within this distance of the form-found surface (default
-            truss.group_tolerance).
-        symmetry: detect and keep the boundary's mirror and rotation symmetries.
-        exact_prescribed: the prescribed members (mode length) keep their exact length; by
-            default they stay in one group cut to the prescribed length, within the tolerance.
-    """
-    max_groups: object
-    tolerance: float
-    max_shape_change: float
-    symmetry: bool = True
-    exact_prescribed: bool = False
+class EconomySpec(settings_class("EconomySpecFields", INPUTS)):
+    """[economy] in the spec's units (one field per row of INPUTS)."""
 
     def settings(self):
         """The core's EconomySettings."""
-        return EconomySettings(self.max_groups, self.tolerance, self.max_shape_change,
-                               self.symmetry, self.exact_prescribed)
+        return EconomySettings(**vars(self))
+
+    def keywords(self, mm_per_unit):
+        """make_economy's keywords (lengths in mm)."""
+        return keywords(self, INPUTS, mm_per_unit)
 
 
-KEYS = ("max_groups", "tolerance", "max_shape_change", "symmetry", "exact_prescribed")
-
-
-def economy_spec(table, where, truss, reader_class):
+def economy_spec(table, where, truss, mm_per_unit=1.0, unit="mm"):
     """EconomySpec of the [economy] table (None when the spec has none).
 
     Args:
         table: the parsed table or None; where: the spec's name for messages.
-        truss: the TrussSpec (its group_tolerance gives the defaults).
-        reader_class: spec._Reader (typed access; every error names the key).
+        truss: the TrussSpec (its group_tolerance gives the defaults), in the spec's units.
+        mm_per_unit, unit: the spec's units (the ranges are in mm).
     """
     if table is None:
         return None
-    reader = reader_class(table, "economy", where, KEYS)
-    max_groups = reader.raw("max_groups", "auto")
-    if max_groups != "auto" and (isinstance(max_groups, bool) or not isinstance(max_groups, int)
-                                 or not is_finite(max_groups) or max_groups < 1):
-        reader.fail(f'economy.max_groups must be "auto" or a whole number >= 1, got '
-                    f"{short_repr(max_groups)}")
-    tolerance = reader.number("tolerance", truss.group_tolerance / 2, positive=True)
-    max_shape_change = reader.number("max_shape_change", truss.group_tolerance, minimum=0.0)
-    flags = {}
-    for key, default in (("symmetry", True), ("exact_prescribed", False)):
-        value = reader.raw(key, default)
-        if not isinstance(value, bool):
-            reader.fail(f"economy.{key} must be true or false, got {short_repr(value)}")
-        flags[key] = value
-    return EconomySpec(max_groups, tolerance, max_shape_change, **flags)
+    defaults = {"tolerance": truss.group_tolerance / 2,
+                "max_shape_change": truss.group_tolerance}
+    return EconomySpec(**read_table(table, INPUTS, "economy", where, mm_per_unit, unit,
+                                    defaults_given=defaults))

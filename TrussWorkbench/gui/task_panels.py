@@ -117,6 +117,7 @@ class ParameterPanel:
         self.doc.openTransaction(translate("Edit {}").format(obj.Label))
         _open["panel"] = self
         _limit_first_side(self.fields.get("FirstSide"), obj)
+        set_ranges(self.fields, getattr(obj.Proxy, "INPUTS", ()))
         self.load()
         self._bind_expressions()
         fit_narrow(self.form)
@@ -416,6 +417,30 @@ def _expression_of(obj, name):
         if path.lstrip(".") == name:
             return expression
     return None
+
+
+def set_ranges(fields, table):
+    """Each number field's range, step and decimals from its core.inputs row (the object's
+    INPUTS), so the panel offers what the spec and the object accept; a field whose value
+    must be above its minimum starts one step of its decimals above it, and a "not given"
+    value (E = 0: the preset's) stays reachable."""
+    for inp in table:
+        widget = fields.get(inp.prop)
+        if not isinstance(widget, (QtGui.QDoubleSpinBox, QtGui.QSpinBox)) or inp.kind in (
+                "flag", "choice", "nodes", "loads"):
+            continue
+        low = 0 if inp.kind == "groups" else inp.low
+        if isinstance(widget, QtGui.QDoubleSpinBox):
+            widget.setDecimals(inp.decimals)
+            if inp.open_low and low is not None:
+                low += 10.0 ** -inp.decimals
+        if inp.unset is not None and low is not None:
+            low = min(low, inp.unset)
+        if low is not None:
+            widget.setMinimum(low)
+        if inp.high is not None:
+            widget.setMaximum(inp.high)
+        widget.setSingleStep(inp.step)
 
 
 def _is_quantity(widget):

@@ -18,9 +18,11 @@ from ..core.errors import TrussError
 from ..core.layouts.network import network_from_patch
 from ..core.mesh.surface_mesh import SurfaceMesh
 from ..economy.optimise import EconomySettings
+from ..economy.spec_table import INPUTS
 from ..economy.step import economy_step
 from . import solving
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
+from .inputs import props, read_object
 from .network import build_network
 from .patch import build_patch
 from .form_finding import TYPE as FORM_FINDING_TYPE
@@ -32,24 +34,13 @@ SOURCE_TYPES = (FORM_FINDING_TYPE, REMESH_TYPE)
 
 class Economy(BaseProxy):
     Type = TYPE
+    INPUTS = INPUTS            # the inputs declared once (the panel reads their ranges)
 
     def properties(self):
         return super().properties() + [
             Prop("App::PropertyLink", "Surface", "Inputs",
                  "The FormFinding or Remesh result whose nodes move"),
-            Prop("App::PropertyIntegerConstraint", "MaxGroups", "Inputs",
-                 "Cut-list groups to reach; 0: auto, the fewest both limits allow",
-                 (0, 0, 100000, 1)),
-            Prop("App::PropertyLength", "Tolerance", "Inputs",
-                 "Every member within +- this of its group's cut length (the Truss's "
-                 "GroupTolerance is the window: twice this)", 2.5),
-            Prop("App::PropertyLength", "MaxShapeChange", "Inputs",
-                 "Every inner node within this distance of the form-found surface", 5.0),
-            Prop("App::PropertyBool", "Symmetry", "Inputs",
-                 "Keep the boundary's mirror and rotation symmetries", True),
-            Prop("App::PropertyBool", "ExactPrescribed", "Inputs",
-                 "Members of prescribed length (mode length) keep it exactly; otherwise they "
-                 "stay in one group cut to that length", False),
+        ] + props(INPUTS) + [
             Prop("App::PropertyVectorList", "Vertices", RESULTS,
                  "The moved nodes, exact doubles in the object's own coordinates"),
             Prop("App::PropertyInteger", "GroupsBefore", RESULTS,
@@ -85,7 +76,9 @@ class Economy(BaseProxy):
         settings = settings_of(obj)
         key = solving.fingerprint(V, F, sorted(vars(settings).items()), source.Mode)
         if obj.InputHash == key and len(obj.Vertices):
-            return obj.Status
+            # the stored results are this input's: their status, never a stale Status (an
+            # error of an input that has been set back since)
+            return status_of(obj)
         patch, network = patch_and_network(source)
         edges = SurfaceMesh(V, F, name=source.Label).edges
         step, cancel = solving.hooks(obj, "economy")
@@ -95,22 +88,22 @@ class Economy(BaseProxy):
             cancel=cancel, units="mm"))
         write_results(obj, result, F, key)
         obj.Warnings = [warning] if warning else []
-        status = (f"OK: {result.groups_before} -> {result.groups_after} groups within +-"
-                  f"{settings.tolerance:g} mm, members within {result.max_member_deviation:.3g}"
-                  f" mm, nodes within {result.max_node_distance:.3g} mm of the surface, "
-                  f"{result.seconds:.2f} s")
-        return f"{status}; warning: {warning}" if warning else status
+        return status_of(obj)
+
+
+def status_of(obj):
+    """The Status line of the stored results."""
+    status = (f"OK: {obj.GroupsBefore} -> {obj.GroupsAfter} groups within +-"
+              f"{obj.Tolerance.Value:g} mm, members within {obj.MaxMemberDeviation.Value:.3g}"
+              f" mm, nodes within {obj.MaxNodeDistance.Value:.3g} mm of the surface, "
+              f"{obj.Seconds:.2f} s")
+    return "; warning: ".join([status] + list(obj.Warnings))
 
 
 def settings_of(obj):
-    if not float(obj.Tolerance.Value) > 0:
-        raise TrussError(f"{obj.Label}: Tolerance must be positive (the shop tolerance of a "
-                         "cut length, e.g. 2.5 mm)")
-    return EconomySettings(max_groups=int(obj.MaxGroups) or "auto",
-                           tolerance=float(obj.Tolerance.Value),
-                           max_shape_change=float(obj.MaxShapeChange.Value),
-                           symmetry=bool(obj.Symmetry),
-                           exact_prescribed=bool(obj.ExactPrescribed))
+    """The EconomySettings of the object's properties (mm), checked as the spec's [economy]
+    keys are (economy.spec_table.INPUTS)."""
+    return EconomySettings(**read_object(obj, INPUTS))
 
 
 def patch_and_network(source):

@@ -9,13 +9,13 @@ Units: lengths mm (FreeCAD's), forces kN, stresses MPa.
 
 import numpy as np
 
-from ..analysis.check import AnalysisSettings
-from ..analysis.materials import MATERIAL_NAMES
-from ..core.catalog import JOINTS, QT_TRANSLATE_NOOP, SOLVERS, SUPPORTS
+from ..analysis.check import INPUTS, AnalysisSettings, settings_problem
+from ..core.catalog import QT_TRANSLATE_NOOP
 from ..core.errors import TrussError
 from ..core.mesh.operators import edge_lengths
 from ..core.mesh.surface_mesh import SurfaceMesh
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
+from .inputs import props, read_object
 from .solving import cancellable, hooks, report_progress, vertices_and_faces
 from .truss import TYPE as TRUSS_TYPE
 from .. import geometry
@@ -23,58 +23,17 @@ from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows, check_truss
 from ..fabrication.schedules import write_cells
 
 TYPE = "TrussStructuralCheck"
-LOADS = "Loads"
-MATERIAL = "Material"
 
 
 class StructuralCheck(BaseProxy):
     Type = TYPE
+    INPUTS = INPUTS            # the inputs declared once (the panel reads their ranges)
 
     def properties(self):
         return super().properties() + [
             Prop("App::PropertyLink", "Truss", "Inputs",
                  QT_TRANSLATE_NOOP("App::Property", "The Truss to check")),
-            Prop("App::PropertyEnumeration", "Supports", "Inputs",
-                 SUPPORTS.tooltip(), list(SUPPORTS.names)),
-            Prop("App::PropertyIntegerList", "SupportNodes", "Inputs",
-                 QT_TRANSLATE_NOOP("App::Property", "Supported node numbers (N0000 = 0); empty: "
-                                                    "every boundary node")),
-            Prop("App::PropertyEnumeration", "Joints", "Inputs",
-                 JOINTS.tooltip(), list(JOINTS.names)),
-            Prop("App::PropertyEnumeration", "Solver", "Inputs",
-                 SOLVERS.tooltip(), list(SOLVERS.names)),
-            Prop("App::PropertyIntegerConstraint", "Threads", "Inputs",
-                 QT_TRANSLATE_NOOP("App::Property", "OMP_NUM_THREADS of ccx (solver calculix)"),
-                 (1, 1, 64, 1)),
-            Prop("App::PropertyFloatConstraint", "BucklingFactor", "Inputs",
-                 QT_TRANSLATE_NOOP("App::Property", "Buckling length / member length"),
-                 (1.0, 0.01, 100.0, 0.1)),
-            Prop("App::PropertyEnumeration", "Material", MATERIAL,
-                 QT_TRANSLATE_NOOP("App::Property", "A preset (EN 10025 steels, EN AW-6061 T6) or "
-                                                    "custom"),
-                 list(MATERIAL_NAMES), initial="S355"),
-            Prop("App::PropertyFloat", "YoungsModulus", MATERIAL,
-                 QT_TRANSLATE_NOOP("App::Property", "E in MPa (0: the preset's)")),
-            Prop("App::PropertyFloat", "ShearModulus", MATERIAL,
-                 QT_TRANSLATE_NOOP("App::Property", "G in MPa (0: the preset's)")),
-            Prop("App::PropertyFloat", "Density", MATERIAL,
-                 QT_TRANSLATE_NOOP("App::Property", "kg/m^3 (0: the preset's; custom: 0 is "
-                                                    "weightless)")),
-            Prop("App::PropertyFloat", "YieldStrength", MATERIAL,
-                 QT_TRANSLATE_NOOP("App::Property", "fy in MPa (0: the preset's)")),
-            Prop("App::PropertyBool", "SelfWeight", LOADS,
-                 QT_TRANSLATE_NOOP("App::Property", "Add the members' weight"), True),
-            Prop("App::PropertyFloat", "AreaLoad", LOADS,
-                 QT_TRANSLATE_NOOP("App::Property", "Vertical load in kN/m^2 on the surface, a "
-                                                    "third of each triangle per corner")),
-            Prop("App::PropertyIntegerList", "PointLoadNodes", LOADS,
-                 QT_TRANSLATE_NOOP("App::Property", "Nodes of point loads")),
-            Prop("App::PropertyVectorList", "PointLoadForces", LOADS,
-                 QT_TRANSLATE_NOOP("App::Property", "Point loads in kN, one per node of "
-                                                    "PointLoadNodes")),
-            Prop("App::PropertyFloatConstraint", "LoadFactor", LOADS,
-                 QT_TRANSLATE_NOOP("App::Property", "Every load times this (1.5: EN 1990 variable "
-                                                    "actions)"), (1.0, 0.0, 1e3, 0.05)),
+        ] + props(INPUTS) + [
             Prop("App::PropertyLink", "Table", "Inputs",
                  QT_TRANSLATE_NOOP("App::Property", "The Spreadsheet filled with one row per "
                                                     "member")),
@@ -139,37 +98,29 @@ def truss_geometry(obj):
 
 
 def settings_of(obj):
-    """The AnalysisSettings the object's properties give (the spec's [analysis] keys)."""
-    nodes, forces = list(obj.PointLoadNodes), list(obj.PointLoadForces)
-    if len(nodes) != len(forces):
-        raise TrussError(f"{obj.Label}: {len(nodes)} PointLoadNodes but {len(forces)} "
-                         "PointLoadForces; give one force per node")
-
-    def preset(value):
-        return float(value) if value else None
-    return AnalysisSettings(
-        material=obj.Material, E=preset(obj.YoungsModulus), G=preset(obj.ShearModulus),
-        density=float(obj.Density) if obj.Material == "custom" or obj.Density else None,
-        fy=preset(obj.YieldStrength), supports=obj.Supports,
-        support_nodes=tuple(int(n) for n in obj.SupportNodes), joints=obj.Joints,
-        self_weight=bool(obj.SelfWeight), area_load=float(obj.AreaLoad),
-        point_loads=tuple((int(n), f.x, f.y, f.z) for n, f in zip(nodes, forces)),
-        load_factor=float(obj.LoadFactor), buckling_factor=float(obj.BucklingFactor),
-        solver=obj.Solver, threads=int(obj.Threads))
+    """The AnalysisSettings the object's properties give (analysis.check.INPUTS, checked as
+    the spec's keys are; a custom material's Density 0 is weightless)."""
+    values = read_object(obj, INPUTS)
+    if values["material"] == "custom" and values["density"] is None:
+        values["density"] = 0.0
+    settings = AnalysisSettings(**values)
+    problem = settings_problem(settings, {inp.key: inp.prop for inp in INPUTS})
+    if problem:
+        raise TrussError(f"{obj.Label}: {problem}")
+    return settings
 
 
 def check_of(obj, cancel=None, geometry_of_truss=None):
     """The CheckResult of the object's inputs (what execute shows; `run` writes its files);
     ``geometry_of_truss`` is truss_geometry(obj) when the caller has read it already."""
-    if obj.LoadFactor <= 0:
-        raise TrussError(f"{obj.Label}: LoadFactor must be positive")
+    settings = settings_of(obj)        # before the geometry: a bad input costs nothing
     V, E, F, truss = geometry_of_truss or truss_geometry(obj)
     cancel = cancel or hooks(obj, "structural check")[1]    # the GUI's Cancel stops ccx
 
     def progress(fraction, message):                         # the GUI's progress dialog
         report_progress(obj, fraction, message)
     return cancellable(lambda: check_truss(V, E, F, truss.Profile, truss.Diameter.Value,
-                                           truss.Wall.Value, settings_of(obj), obj.Label,
+                                           truss.Wall.Value, settings, obj.Label,
                                            cancel=cancel, progress=progress))
 
 

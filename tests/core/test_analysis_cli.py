@@ -63,10 +63,11 @@ def test_solve_writes_the_analysis_section_and_files(tmp_path):
 @pytest.mark.parametrize("analysis, message", [
     ('material = "S999"', "analysis.material must be one of S235, S275, S355, aluminium, custom"),
     ('material = "custom"\nE = 200000', 'analysis.material = "custom" needs analysis.G'),
-    ('area_load = "1"', "analysis.area_load must be a finite number, got '1'"),
+    ('area_load = "1"', "analysis.area_load must be a finite number from -10000 to 10000 kN/m^2, "
+                           "got '1'"),
     ("support_nodes = [-1]", "analysis.support_nodes must be a list of node numbers"),
     ("point_loads = [[3, 0, 0]]", "analysis.point_loads must be rows [node, fx, fy, fz]"),
-    ("load_factor = 0", "analysis.load_factor must be positive"),
+    ("load_factor = 0", "analysis.load_factor must be above 0 and at most 1000, got 0"),
     ('joints = "welded"', "analysis.joints must be one of rigid, pinned"),
     ("loads = 1", "unknown key `analysis.loads`; allowed keys in [analysis]: material"),
     # past the spec check, found against the patch before the form finding

@@ -33,11 +33,12 @@ def test_defaults_follow_the_group_tolerance():
 
 
 @pytest.mark.parametrize("table, message", [
-    ({"max_groups": 0}, 'economy.max_groups must be "auto" or a whole number >= 1, got 0'),
+    ({"max_groups": 0},
+     'economy.max_groups must be "auto" or a whole number from 1 to 100000, got 0'),
     ({"max_groups": "some"}, "economy.max_groups must be"),
     ({"max_groups": 2.5}, "economy.max_groups must be"),
-    ({"tolerance": -1}, "economy.tolerance must be positive, got -1"),
-    ({"max_shape_change": -0.1}, "economy.max_shape_change must be at least 0.0"),
+    ({"tolerance": -1}, "economy.tolerance must be from 1e-06 to 100 m, got -1"),
+    ({"max_shape_change": -0.1}, "economy.max_shape_change must be from 0 to 1000 m, got -0.1"),
     ({"symmetry": "yes"}, "economy.symmetry must be true or false"),
     ({"groups": 3}, "unknown key `economy.groups`"),
 ])

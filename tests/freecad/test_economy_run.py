@@ -137,7 +137,8 @@ def test_make_economy_refuses_a_bad_number_and_leaves_nothing(doc):
     import TrussWorkbench as tw
     mesh = doc.addObject("Mesh::Feature", "Surface")
     before = len(doc.Objects)
-    with pytest.raises(TrussError, match="make_economy: max_groups = 0"):
+    with pytest.raises(TrussError, match='make_economy: max_groups must be "auto" or a whole '
+                       'number from 1 to 100000, got 0'):
         tw.make_economy(mesh, max_groups=0)
     with pytest.raises(TrussError, match="make_economy: tolerance"):
         tw.make_economy(mesh, tolerance=-1.0)
