@@ -100,3 +100,27 @@ def test_node_and_load_errors_come_before_the_form_finding(tmp_path, analysis):
                               capture_output=True, text=True, timeout=60)
         assert done.returncode == 2 and done.stderr.startswith("error: vault: "), done.stderr
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("example, mesh", [
+    ("triangle.toml", None), ("pentagon.toml", None), ("ring.toml", None),
+    # the vault above, four-sided, laid out by spacing instead of divisions
+    (None, 'spacing = 1.0\npattern = "grid"'),
+])
+def test_an_outline_laid_out_by_spacing_takes_an_analysis(tmp_path, example, mesh):
+    """[analysis] beside mesh.spacing (issue 22 item 1): the pre-check used to build the patch
+    without the spacing ("a disk of 3 sides needs mesh.spacing = L"; exit 1 on four sides)."""
+    if example:
+        with open(os.path.join(ROOT, "examples", example)) as stream:
+            text = stream.read().replace("steps = 800", "steps = 30")
+    else:
+        text = SPEC.replace("[analysis]\n", "").replace(
+            'divisions = [4, 4]\npattern = "grid"', mesh)
+    spec = tmp_path / "outline.toml"
+    spec.write_text(text + "\n[analysis]\narea_load = 1.0\nsupport_nodes = [0, 1, 2]\n")
+    done = subprocess.run([PYTHON, "-m", "TrussWorkbench", "solve", str(spec), "--quiet"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    analysis = json.loads(done.stdout)["analysis"]
+    assert analysis["support_nodes"] == 3
+    assert analysis["reaction_total"] == pytest.approx(analysis["load_total"], rel=1e-6)
