@@ -97,7 +97,7 @@ def always_clipped(patch):
     from ..core.layouts.layout import clipped_layout
     from ..objects.boundary import boundary_sides
     boundary = getattr(patch, "Boundary", None)
-    if boundary is None or not getattr(boundary, "SideKinds", None):
+    if boundary is None or not len(getattr(boundary, "SideIndex", ())):
         return 0
     try:
         sides = boundary_sides(boundary)

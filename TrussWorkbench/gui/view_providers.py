@@ -122,7 +122,7 @@ class ViewProviderBoundary(ViewProviderTruss):
 
     def updateData(self, obj, prop):
         # Boundary.compute sets Shape last; an undo restores these in any order
-        if prop in ("Shape", "SidePoints", "SideKinds", "SideNames"):
+        if prop in ("Shape", "SidePoints", "SideIndex", "SideNames"):
             from .side_labels import update_side_labels
             update_side_labels(obj)
 

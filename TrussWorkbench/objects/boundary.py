@@ -8,12 +8,14 @@ must join into one closed loop, which is split at its corners (the ``Corners`` t
 core/mesh/loops.loop_corners, the rule of a spec's ``boundary.split``: the ``Sides`` sharpest turns,
 equal arcs for a smooth loop, every sharp turn for Sides = 0), or kept whole as one loop with
 ``Sides = 1``; one closed formula side is cut (or kept) the same way.  Sides cut at equal arcs
-are stored with the flag "loop" (laid out in the loop's fine polygon, core/layouts/loop_patch.py).
+are stored with SideLoop set (laid out in the loop's fine polygon, core/layouts/loop_patch.py).
 An annulus takes two closed rings.
 
 The sampled sides are stored (``SidePoints``, doubles) so that everything downstream rebuilds
 the same core ``Side`` objects bit for bit, before and after a save: see ``boundary_sides``.
 """
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -29,6 +31,41 @@ from .base import RESULTS, BaseProxy, Prop
 TYPE = "TrussBoundary"
 DEFLECTION_RATIO = 1e-5     # default sampling deflection, times the edges' bounding-box diagonal
 FORMULA_SAMPLES = 256       # points per formula side in the displayed wire
+
+
+@dataclass(frozen=True)
+class SideKind:
+    """Where a stored side comes from: the index-th polyline of SidePoints, or the index-th
+    formula (FormulaX/Y/Z), run backwards when ``reversed``; ``loop``: cut at equal arcs of a
+    smooth loop (core/layouts/loop_patch.py).  Stored as the typed lists SideFormula,
+    SideIndex, SideReversed and SideLoop (KIND_PROPERTIES)."""
+    formula: bool
+    index: int
+    reversed: bool = False
+    loop: bool = False
+
+
+# SideKind's fields and the list property each is stored in
+KIND_PROPERTIES = (("formula", "SideFormula"), ("index", "SideIndex"),
+                   ("reversed", "SideReversed"), ("loop", "SideLoop"))
+
+
+def side_kinds(obj):
+    """The stored SideKinds of a computed Boundary, in loop order."""
+    columns = [list(getattr(obj, name)) for _, name in KIND_PROPERTIES]
+    return [SideKind(bool(f), int(i), bool(r), bool(c)) for f, i, r, c in zip(*columns)]
+
+
+def store_side_kinds(obj, kinds):
+    for field, name in KIND_PROPERTIES:
+        setattr(obj, name, [getattr(kind, field) for kind in kinds])
+
+
+def legacy_side_kind(text):
+    """A SideKind of the string a file saved before the typed lists holds ("points 2 loop",
+    "formula 0 reversed"): read once, on restore (Boundary.onDocumentRestored)."""
+    what, index, *flags = text.split()
+    return SideKind(what == "formula", int(index), "reversed" in flags, "loop" in flags)
 
 
 class Boundary(BaseProxy):
@@ -85,9 +122,16 @@ class Boundary(BaseProxy):
             Prop("App::PropertyIntegerList", "SideOffsets", RESULTS,
                  QT_TRANSLATE_NOOP("App::Property", "Start of each polyline side in SidePoints, "
                                                     "then the end")),
-            Prop("App::PropertyStringList", "SideKinds", RESULTS,
-                 QT_TRANSLATE_NOOP("App::Property", "For each side in order: 'points k' (k-th "
-                                                    "polyline) or 'formula k'")),
+            Prop("App::PropertyBoolList", "SideFormula", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "For each side in order: a formula (else a "
+                                                    "polyline of SidePoints)")),
+            Prop("App::PropertyIntegerList", "SideIndex", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "For each side: which formula or polyline")),
+            Prop("App::PropertyBoolList", "SideReversed", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "For each side: the formula run backwards")),
+            Prop("App::PropertyBoolList", "SideLoop", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "For each side: cut at equal arcs of a "
+                                                    "smooth loop")),
             Prop("App::PropertyStringList", "SideNames", RESULTS,
                  QT_TRANSLATE_NOOP("App::Property", "Where each side came from")),
             Prop("App::PropertyInteger", "SideCount", RESULTS,
@@ -113,7 +157,8 @@ class Boundary(BaseProxy):
         obj.SidePoints = geometry.vectors(np.concatenate(polylines)) if polylines else []
         obj.SideOffsets = np.concatenate([[0], np.cumsum([len(p) for p in polylines])]
                                          ).astype(int).tolist() if polylines else []
-        obj.SideKinds, obj.SideNames = kinds, names
+        store_side_kinds(obj, kinds)
+        obj.SideNames = names
         sides = boundary_sides(obj)
         loops = [[side] for side in sides] if obj.Topology == "annulus" else [sides]
         obj.SideCount = len(sides)
@@ -127,6 +172,18 @@ class Boundary(BaseProxy):
         obj.Shape = wires[0] if len(wires) == 1 else geometry.Part.Compound(wires)
         what = "rings" if obj.Topology == "annulus" else "sides"
         return f"OK: {len(sides)} {what}, length {obj.BoundaryLength.Value:.6g} mm"
+
+    def onDocumentRestored(self, obj):
+        """A file saved before the typed side lists holds SideKinds strings: read them into
+        the lists once and drop the strings (the result stays up to date: no recompute)."""
+        super().onDocumentRestored(obj)
+        if "SideKinds" not in obj.PropertiesList:
+            return
+        touched = "Touched" in obj.State
+        store_side_kinds(obj, [legacy_side_kind(text) for text in obj.SideKinds])
+        obj.removeProperty("SideKinds")
+        if not touched:
+            obj.purgeTouched()
 
 
 def _refuse_loop_settings(obj):
@@ -147,12 +204,12 @@ def boundary_sides(obj):
     Raises:
         BoundaryError: the boundary has not been computed, or its sides do not chain.
     """
-    if not obj.SideKinds:
+    if not len(obj.SideIndex):
         raise BoundaryError(f"{obj.Label}: the boundary has no sides yet; recompute it")
     points = geometry.as_array(obj.SidePoints)
     offsets = list(obj.SideOffsets)
     polylines = [points[offsets[k]:offsets[k + 1]] for k in range(len(offsets) - 1)]
-    sides = [_side(obj, kind, name, polylines) for kind, name in zip(obj.SideKinds,
+    sides = [_side(obj, kind, name, polylines) for kind, name in zip(side_kinds(obj),
                                                                        obj.SideNames)]
     # Stored in loop order.  With a Tolerance, gaps are closed exactly as the headless pipeline
     # does (joints at the midpoints) so that the patch makers' exact chaining holds and `run`
@@ -188,12 +245,11 @@ def reversed_loop(loop):
 
 
 def _side(obj, kind, name, polylines):
-    what, index, *flags = kind.split()
-    index = int(index)
-    side = polyline_side(polylines[index], name=name) if what == "points" else \
-        _formula(obj, index, name)
-    side = side.reversed() if "reversed" in flags else side
-    if "loop" in flags:        # cut at equal arcs of a smooth loop (core/layouts/loop_patch.py)
+    """The core Side of a SideKind."""
+    side = _formula(obj, kind.index, name) if kind.formula else \
+        polyline_side(polylines[kind.index], name=name)
+    side = side.reversed() if kind.reversed else side
+    if kind.loop:        # cut at equal arcs of a smooth loop (core/layouts/loop_patch.py)
         side.cut_from_loop = True
     return side
 
@@ -208,13 +264,11 @@ def _loop_order(sides, kinds, names, chained):
         quarter = original.t0 + 0.25 * (original.t1 - original.t0)
         flipped = not np.allclose(side.evaluate([quarter]), original.evaluate([quarter]),
                                   rtol=0, atol=1e-9 * max(original.size, 1e-300))
-        what, index = kinds[k].split()[:2]
-        if what == "points":
-            loop = " loop" if "loop" in kinds[k].split()[2:] else ""
-            new_kinds.append(f"points {len(new_polylines)}{loop}")
-            new_polylines.append(np.array(side.points))
+        if kinds[k].formula:
+            new_kinds.append(SideKind(True, kinds[k].index, reversed=flipped))
         else:
-            new_kinds.append(f"formula {index}" + (" reversed" if flipped else ""))
+            new_kinds.append(SideKind(False, len(new_polylines), loop=kinds[k].loop))
+            new_polylines.append(np.array(side.points))
         new_names.append(names[k])
     return new_kinds, new_names, new_polylines
 
@@ -252,7 +306,7 @@ def _gather_sides(obj):
     """Sample the links, join their edges into pieces and split them into sides.
 
     Returns:
-        (kinds, names, polylines): SideKinds and SideNames as stored, and the (k,3) polylines.
+        (kinds, names, polylines): the SideKinds and SideNames, and the (k,3) polylines.
     """
     formula_count = len(obj.FormulaX)
     pieces = _linked_pieces(obj)
@@ -268,9 +322,8 @@ def _gather_sides(obj):
         formula_count = 0
     else:
         polylines, names, smooth = _disk_sides(obj, pieces, formula_count, tolerance)
-    flag = " loop" if smooth else ""
-    entries = [(f"points {k}{flag}", name) for k, name in enumerate(names)]
-    entries += [(f"formula {k}", f"formula {k + 1}") for k in range(formula_count)]
+    entries = [(SideKind(False, k, loop=smooth), name) for k, name in enumerate(names)]
+    entries += [(SideKind(True, k), f"formula {k + 1}") for k in range(formula_count)]
     first = obj.FirstSide
     if not 0 <= first < len(entries):
         raise BoundaryError(f"{obj.Label}: FirstSide {first} is not a side index; use 0 to "

@@ -35,6 +35,8 @@ from TrussWorkbench.freecad_path import ensure_freecad  # noqa: E402
 FreeCAD = ensure_freecad()
 import TrussWorkbench as tw  # noqa: E402
 from TrussWorkbench import geometry  # noqa: E402
+from TrussWorkbench.objects.boundary import (  # noqa: E402
+    SideKind, boundary_sides, side_kinds)
 
 LEGACY = os.path.join(ROOT, "tests", "data", "legacy_schema.FCStd")
 EXAMPLE2 = [
@@ -311,6 +313,34 @@ def test_a_legacy_document_opens_migrates_and_recomputes(tmp_path):
         assert geometry.as_array(fresh.getObject("FormFinding").Vertices).tobytes() == \
             migrated.tobytes()
         assert fingerprints(fresh, str(tmp_path))["cutlist"] == migrated_cutlist
+    finally:
+        FreeCAD.closeDocument(fresh.Name)
+
+
+def test_a_legacy_boundary_reads_its_side_kinds_without_a_recompute():
+    """The file's SideKinds strings ("formula 2 reversed") become the typed side lists on
+    restore, the strings go, and the Boundary's sides rebuild from the stored results as they
+    are, bit for bit as a fresh chain's, with nothing to recompute."""
+    doc = FreeCAD.openDocument(LEGACY)
+    try:
+        boundary = doc.getObject("Boundary")
+        assert "SideKinds" not in boundary.PropertiesList
+        assert side_kinds(boundary) == [SideKind(True, 0), SideKind(True, 3),
+                                        SideKind(True, 2, reversed=True),
+                                        SideKind(True, 1, reversed=True)]
+        assert "Touched" not in boundary.State
+        legacy = [side.points_at_fractions(np.linspace(0, 1, 17))[0]
+                  for side in boundary_sides(boundary)]
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    fresh = FreeCAD.newDocument("freshsides")
+    try:
+        example2_chain(fresh)
+        boundary = fresh.getObject("Boundary")
+        fresh_sides = boundary_sides(boundary)
+        assert side_kinds(boundary)[2] == SideKind(True, 2, reversed=True)
+        for old, new in zip(legacy, fresh_sides):
+            assert old.tobytes() == new.points_at_fractions(np.linspace(0, 1, 17))[0].tobytes()
     finally:
         FreeCAD.closeDocument(fresh.Name)
 
