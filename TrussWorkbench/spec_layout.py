@@ -2,7 +2,7 @@
 
 ``spacing = L`` replaces ``divisions`` (core/layouts/layout.py turns it into divisions for the
 structured patches); a disk that is not four-sided, or ``lattice = "clipped"``, is laid out by
-the clipped lattice (diamond or grid) and needs the spacing.
+the clipped lattice (diamond, grid or grid-alternating) and needs the spacing.
 """
 
 from .core.catalog import LATTICES, PATTERNS

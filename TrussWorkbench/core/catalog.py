@@ -59,7 +59,9 @@ class Pattern(Choice):
     along e2), which the pattern is then laid out by (``clipped``); empty: no outline is
     clipped from it.  ``clipped_turned``: the clipped lattice turned by 45 degrees, so that its
     first lines run along side 1 (a grid's rows); else its cells' split does and the lines
-    cross side 1 at 45 degrees (the diamond's).
+    cross side 1 at 45 degrees (the diamond's).  ``clipped_alternating``: the cells' split
+    alternates direction cell by cell (by the parity of the lattice indices, from the outline's
+    start), like a checkerboard.
     """
     topology: str = "disk"
     lattice: object = None
@@ -70,6 +72,7 @@ class Pattern(Choice):
     cell_per_member: float = 1.0
     clipped_lines: tuple = ()
     clipped_turned: bool = False
+    clipped_alternating: bool = False
     static: bool = True
 
     @property
@@ -187,7 +190,8 @@ PATTERNS = Choices("mesh.pattern", [
             _t("quads split by diagonals that alternate direction cell by cell, like a "
                "checkerboard"), lattice=grid_alternating_lattice,
             families=("rows", "columns", "diagonals", "antidiagonals", "boundary"),
-            default_families=("rows", "columns", "boundary")),
+            default_families=("rows", "columns", "boundary"),
+            clipped_lines=("rows", "columns"), clipped_turned=True, clipped_alternating=True),
     Pattern("annulus", "Annulus", _t("rings and meridians (annulus only)"), topology="annulus",
             lattice=annulus_lattice, families=("rings", "meridians", "boundary"),
             default_families=("rings", "meridians"), static=False),
@@ -195,8 +199,9 @@ PATTERNS = Choices("mesh.pattern", [
 
 LATTICES = Choices("mesh.lattice", [
     Choice("structured", "Structured", _t("the four-sided patches")),
-    Choice("clipped", "Clipped", _t("the diamond or grid lattice clipped at the outline "
-                                    "(always for 3 or 5 to 8 sides; needs a spacing)")),
+    Choice("clipped", "Clipped", _t("the grid, diamond or grid-alternating lattice clipped at "
+                                    "the outline (always for 3 or 5 to 8 sides; needs a "
+                                    "spacing)")),
 ])
 
 INITIALS = Choices("mesh.initial", [

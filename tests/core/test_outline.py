@@ -159,7 +159,7 @@ def test_bad_outlines_are_refused_with_one_line():
     star = regular(5, 5.0)[[0, 2, 4, 1, 3]]
     with pytest.raises(BoundaryError, match="cross"):
         outline_patch(polygon_sides(star), 1.0)
-    with pytest.raises(MeshError, match='takes the grid or diamond lattice'):
+    with pytest.raises(MeshError, match='takes the grid or diamond or grid-alternating lattice'):
         outline_patch(polygon_sides(TRIANGLE), 1.0, pattern="annulus")
     with pytest.raises(MeshError, match="mesh.spacing must be a positive length"):
         outline_patch(polygon_sides(TRIANGLE), -1.0)

@@ -83,3 +83,38 @@ def test_a_clipped_grid_has_no_diagonals_family():
         solve_spec(grid_spec("triangle", families=("rows", "diagonals")))
     assert "unknown family 'diagonals'" in str(error.value)
     assert "\n" not in str(error.value)
+
+
+@pytest.mark.parametrize("pattern, alternating", [("grid", False),
+                                                  ("grid-alternating", True)])
+def test_the_clipped_split_alternates_for_grid_alternating(pattern, alternating):
+    """Every whole cell of the clipped square lattice has exactly one of its diagonals as a
+    member: the same one in every cell for a grid, the other one in the cells whose lower
+    corner's lattice indices a + b are odd for grid-alternating (a checkerboard)."""
+    from TrussWorkbench.core.catalog import PATTERNS
+    from TrussWorkbench.core.layouts.clipped_lattice import (
+        clipped_lattice, lattice_directions, pattern_row_direction)
+    polygon = 6.0 * np.column_stack([np.cos(np.arange(5) * 2 * np.pi / 5),
+                                     np.sin(np.arange(5) * 2 * np.pi / 5)])
+    row = PATTERNS[pattern]
+    lattice = clipped_lattice(polygon, 0.8, polygon[1] - polygon[0], polygon[0], row)
+    _, e1, e2 = lattice_directions(pattern_row_direction(polygon[1] - polygon[0], True))
+    ab = np.linalg.solve(np.column_stack([e1, e2]) * 0.8, (lattice.points - polygon[0]).T).T
+    # the inside nodes (a node moved onto the boundary leaves its cells to the triangulation)
+    on_lattice = np.all(np.abs(ab - np.round(ab)) < 1e-9, axis=1) & (lattice.edge == -1)
+    index = {tuple(k): v for v, k in enumerate(np.round(ab).astype(int)) if on_lattice[v]}
+    edges = {tuple(sorted(e)) for f in lattice.faces for e in ((f[0], f[1]), (f[1], f[2]),
+                                                              (f[2], f[0]))}
+    cells = 0
+    for (a, b), corner in index.items():
+        quad = [index.get(k) for k in ((a + 1, b), (a, b + 1), (a + 1, b + 1))]
+        if None in quad:
+            continue
+        right, up, far = quad
+        main = tuple(sorted((corner, far))) in edges
+        anti = tuple(sorted((right, up))) in edges
+        assert main != anti, (a, b)               # one diagonal per cell
+        if main or anti:
+            cells += 1
+            assert main == (alternating and (a + b) % 2 == 1), (a, b)
+    assert cells > 60          # of about 134 cells in the pentagon's 85.6 area

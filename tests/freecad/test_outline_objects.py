@@ -100,3 +100,23 @@ def test_run_and_solve_give_the_same_truss(name, tmp_path):
     core = solve_spec(load_spec(spec_path)).report
     assert document["mesh"] == core["mesh"]
     assert document["surface"]["area"] == pytest.approx(core["surface"]["area"], rel=1e-9)
+
+
+def test_a_clipped_grid_alternating_lattice_through_run_and_solve(tmp_path):
+    """grid-alternating clipped at a triangle (issue 21 item 4): the document and the core
+    lay the same lattice, its rows and columns are the families the uniform mode evens out."""
+    from TrussWorkbench.core.pipeline import solve_spec
+    from TrussWorkbench.spec import load_spec
+    with open(os.path.join(OUTLINES, "triangle.toml")) as stream:
+        text = stream.read()
+    text = text.replace('pattern = "diamond"', 'pattern = "grid-alternating"').replace(
+        'mode = "length"', 'mode = "uniform"').replace("length = 1.0", "").replace(
+        "steps = 400", "steps = 100").replace('"diagonals", "antidiagonals"', '"rows", "columns"')
+    spec_path = tmp_path / "triangle.toml"
+    spec_path.write_text(text)
+    document = run_report(spec_path, tmp_path / "run", "triangle")
+    core = solve_spec(load_spec(str(spec_path))).report
+    assert document["mesh"] == core["mesh"]
+    assert {row["name"] for row in document["families"]} == {"rows", "columns"}
+    # 100 steps of the uniform mode, not converged: mm and m round apart by ~4e-8
+    assert document["surface"]["area"] == pytest.approx(core["surface"]["area"], rel=1e-6)

@@ -76,8 +76,10 @@ def lattice_directions(row_direction):
     return e0, e1, e2
 
 
-def clipped_lattice(polygon, spacing, row_direction, origin, corners=None):
-    """The clipped triangular lattice of spacing ``spacing`` over ``polygon`` (see module).
+def clipped_lattice(polygon, spacing, direction, origin, pattern, corners=None):
+    """The clipped lattice of spacing ``spacing`` over ``polygon`` (see module) of ``pattern``
+    (its catalog row: ``clipped_turned`` turns the lattice against ``direction`` (2,), side 1's
+    or the loop's start tangent; ``clipped_alternating`` alternates the cells' split).
 
     ``corners``: None, every polygon vertex is a corner; else the polygon is a fine chordal
     approximation of a smooth outline (core/layouts/loop_patch.py) and only the listed vertices
@@ -88,7 +90,7 @@ def clipped_lattice(polygon, spacing, row_direction, origin, corners=None):
     smooth = corners is not None
     corner_vertices = list(range(count)) if corners is None else [int(c) for c in corners]
     h = float(spacing)
-    _, e1, e2 = lattice_directions(row_direction)
+    _, e1, e2 = lattice_directions(pattern_row_direction(direction, pattern.clipped_turned))
     basis = np.column_stack([e1, e2]) * h
     ab = np.linalg.solve(basis, (polygon - origin).T).T
     a_range = np.arange(int(np.floor(ab[:, 0].min())) - 2, int(np.ceil(ab[:, 0].max())) + 3)
@@ -127,7 +129,8 @@ def clipped_lattice(polygon, spacing, row_direction, origin, corners=None):
                 end = _piece_end(piece[-1], piece[-2], nodes, polygon, state, entries,
                                  snapped_entry)
                 pieces[family].append((start, piece[1:-1], end))
-    return _assemble(polygon, h, nodes, state, entries, pieces, A.shape, smooth)
+    return _assemble(polygon, h, nodes, state, entries, pieces, A.shape, smooth,
+                     (A + B) % 2 == 1 if pattern.clipped_alternating else None)
 
 
 def _pieces(line, state):
@@ -168,7 +171,21 @@ def _piece_end(beyond, last, nodes, polygon, state, entries, snapped_entry):
     return len(entries) - 1
 
 
-def _assemble(polygon, h, nodes, state, entries, pieces, shape, smooth=False):
+def _lattice_edges(table, flipped=None):
+    """(first, second) node ids (k,) each of the lattice's edges: its two line families, then
+    each cell's split, (a, b + 1)-(a + 1, b), or (a, b)-(a + 1, b + 1) in the cells whose lower
+    corner ``flipped`` (table's shape, bool) marks (the alternating split)."""
+    yield table[:-1, :], table[1:, :]
+    yield table[:, :-1], table[:, 1:]
+    if flipped is None:
+        yield table[:-1, 1:], table[1:, :-1]
+        return
+    cells = flipped[:-1, :-1]
+    yield table[:-1, 1:][~cells], table[1:, :-1][~cells]
+    yield table[:-1, :-1][cells], table[1:, 1:][cells]
+
+
+def _assemble(polygon, h, nodes, state, entries, pieces, shape, smooth=False, flipped=None):
     count = len(polygon)
     edge_lengths = np.linalg.norm(np.roll(polygon, -1, axis=0) - polygon, axis=1)
     starts = np.concatenate([[0.0], np.cumsum(edge_lengths)])
@@ -210,8 +227,7 @@ def _assemble(polygon, h, nodes, state, entries, pieces, shape, smooth=False):
 
     constraints = []
     table = np.arange(len(nodes)).reshape(shape)
-    for first, second in ((table[:-1, :], table[1:, :]), (table[:, :-1], table[:, 1:]),
-                          (table[:-1, 1:], table[1:, :-1])):
+    for first, second in _lattice_edges(table, flipped):
         both = (state[first] == KEPT) & (state[second] == KEPT)
         constraints += np.stack([kept_id[first[both]], kept_id[second[both]]], 1).tolist()
     lines = {}

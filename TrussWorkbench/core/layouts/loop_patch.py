@@ -20,7 +20,7 @@ import numpy as np
 from ..catalog import INITIALS, PATTERNS
 from ..errors import BoundaryError, MeshError
 from ..mesh.surface_mesh import SurfaceMesh
-from .clipped_lattice import clipped_lattice, pattern_row_direction
+from .clipped_lattice import clipped_lattice
 from .network import Curve
 from .outline_domain import MeanValueMap, outline_frame, polygon_perimeter
 from .outline_patch import CLIPPED_PATTERNS, line_families, median_inner_member
@@ -39,7 +39,7 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
 
     Raises:
         BoundaryError: one side that is not closed, or a plan that crosses itself.
-        MeshError: a pattern other than diamond or grid, a bad initial or spacing.
+        MeshError: a pattern the catalog does not clip (clipped_lines), a bad initial or spacing.
     """
     if pattern not in CLIPPED_PATTERNS:
         quoted = " or ".join(f'"{choice}"' for choice in CLIPPED_PATTERNS)
@@ -72,14 +72,14 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
     # rows along the tangent at the outline's start, a lattice node on the polygon's centre
     centre = polygon.mean(axis=0)
     radial = polygon[0] - centre
-    rows = pattern_row_direction(np.array([-radial[1], radial[0]]),
-                                 PATTERNS[pattern].clipped_turned)
+    tangent = np.array([-radial[1], radial[0]])
     mapping = MeanValueMap.from_samples(polygon, samples)
-    lattice = clipped_lattice(polygon, h, rows, centre, corners=corners)
+    lattice = clipped_lattice(polygon, h, tangent, centre, PATTERNS[pattern], corners=corners)
     natural = median_inner_member(lattice, mapping)
     if natural is not None and abs(natural / spacing - 1.0) > CALIBRATION_TOLERANCE:
         h *= spacing / natural
-        lattice = clipped_lattice(polygon, h, rows, centre, corners=corners)
+        lattice = clipped_lattice(polygon, h, tangent, centre, PATTERNS[pattern],
+                                  corners=corners)
     n = len(lattice.points)
     V = np.zeros((n, 3))
     side_parameter = np.full(n, np.nan)

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..catalog import INITIALS, PATTERNS
 from .boundary import DISK_SIDES, chain_sides
-from .clipped_lattice import clipped_lattice, pattern_row_direction
+from .clipped_lattice import clipped_lattice
 from ..errors import MeshError
 from ..mesh.operators import edge_lengths
 from ..mesh.surface_mesh import SurfaceMesh
@@ -41,8 +41,8 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
     Raises:
         BoundaryError: fewer than 3 or more than 8 sides, gaps, a crossing outline, or corners
             that do not make a simple polygon in plan.
-        MeshError: a pattern other than diamond or grid, a bad initial, a spacing that is not
-            positive or gives too many nodes.
+        MeshError: a pattern the catalog does not clip (clipped_lines), a bad initial, a
+            spacing that is not positive or gives too many nodes.
     """
     if pattern not in CLIPPED_PATTERNS:
         raise MeshError(f"{name}: a disk of {len(list(sides))} sides takes the "
@@ -63,14 +63,14 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
     if area / (0.433 * h * h) > MAX_VERTICES:
         raise MeshError(f"mesh.spacing = {spacing:g} gives about {area / (0.433 * h * h):.3g} "
                         f"nodes (at most {MAX_VERTICES}); choose a longer spacing")
-    rows = pattern_row_direction(polygon[1] - polygon[0], PATTERNS[pattern].clipped_turned)
-    lattice = clipped_lattice(polygon, h, rows, polygon[0])
+    side_one = polygon[1] - polygon[0]
+    lattice = clipped_lattice(polygon, h, side_one, polygon[0], PATTERNS[pattern])
     # The mean-value start stretches the domain unevenly (arched sides are longer than their
     # chords, the inside less so): one correction makes its inner members ``spacing`` long.
     natural = median_inner_member(lattice, MeanValueMap(sides, polygon))
     if natural is not None and abs(natural / spacing - 1.0) > CALIBRATION_TOLERANCE:
         h *= spacing / natural
-        lattice = clipped_lattice(polygon, h, rows, polygon[0])
+        lattice = clipped_lattice(polygon, h, side_one, polygon[0], PATTERNS[pattern])
     n = len(lattice.points)
     V = np.zeros((n, 3))
     side_parameter = np.full(n, np.nan)
