@@ -8,7 +8,8 @@ use so that the pure core and ``python3 -m TrussWorkbench solve`` work without F
 __version__ = "0.2.0"
 
 _API = ("make_boundary", "make_patch", "make_network", "make_form_finding", "make_remesh",
-        "make_truss", "make_economy", "make_structural_check", "export_step", "export_cutlist")
+        "make_truss", "make_economy", "make_structural_check", "follow_economy", "export_step",
+        "export_cutlist")
 
 
 def __getattr__(name):

@@ -36,7 +36,7 @@ from .core.layouts.boundary import polyline_side
 from .fabrication.schedules import write_cutlist_csv
 from .objects.boundary import Boundary
 from .objects.cutlist_sheet import add_cutlist_sheet
-from .objects.economy import Economy
+from .objects.economy import TYPE as ECONOMY_TYPE, Economy
 from .objects.form_finding import FormFinding
 from .objects.network import CurveNetwork
 from .objects.patch import Patch
@@ -230,20 +230,42 @@ def make_remesh(source: App.DocumentObject | tuple[App.DocumentObject, str | Seq
 def make_truss(surface: App.DocumentObject, profile: str = catalog.PROFILES.default,
                diameter: Length = TRUSS_DEFAULTS.diameter, wall: Length = TRUSS_DEFAULTS.wall,
                node_diameter: Length = TRUSS_DEFAULTS.node_diameter,
-               group_tolerance: Length = TRUSS_DEFAULTS.group_tolerance, nodes: bool = True,
+               group_tolerance: Length | None = None, nodes: bool = True,
                name: str = "Truss") -> App.DocumentObject:
-    """Member and node solids on the edges and vertices of a FormFinding/Remesh/Mesh object."""
+    """Member and node solids on the edges and vertices of a FormFinding/Remesh/Economy/Mesh
+    object.  ``group_tolerance``: the cut list's window; None: 0.5 mm, or on an Economy twice
+    its Tolerance, kept by an expression (follow_economy), so that the cut list groups the
+    members as the economy step did."""
     obj = surface.Document.addObject("Part::FeaturePython", name)
     Truss(obj)
     obj.Surface = surface
+    on_economy = group_tolerance is None and _is_economy(surface)
+    if group_tolerance is None:
+        group_tolerance = TRUSS_DEFAULTS.group_tolerance
     set_inputs(obj, "make_truss", [
         ("Profile", "profile", profile), ("Diameter", "diameter", diameter),
         ("Wall", "wall", wall), ("NodeDiameter", "node_diameter", node_diameter),
         ("GroupTolerance", "group_tolerance", group_tolerance)])
     obj.Nodes = bool(nodes)
+    if on_economy:
+        follow_economy(obj, surface)
     _attach(obj, "truss")
     add_cutlist_sheet(obj)          # filled at the truss's recompute
     return obj
+
+
+def _is_economy(obj):
+    return getattr(getattr(obj, "Proxy", None), "Type", None) == ECONOMY_TYPE
+
+
+def follow_economy(truss: App.DocumentObject, economy: App.DocumentObject) -> None:
+    """Put ``truss`` on ``economy`` (its Surface) with its GroupTolerance bound to twice the
+    Economy's Tolerance by an expression: the window the step grouped the members in, also
+    after the Tolerance changes (clear the expression to set a window of one's own)."""
+    if not _is_economy(economy):
+        raise TrussError(f"follow_economy: {economy.Label} is not an Economy")
+    truss.Surface = economy
+    truss.setExpression("GroupTolerance", f"{economy.Name}.Tolerance * 2")
 
 
 def make_structural_check(truss: App.DocumentObject, table: bool = True,

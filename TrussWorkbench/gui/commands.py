@@ -159,7 +159,25 @@ def _truss_macro(surface):
 
 
 def _economy_macro(surface):
-    return [f"tw.make_economy({ref(surface)})", RECOMPUTE]
+    """The Economy on ``surface``; a Truss already on it may move onto the Economy (asked):
+    its cut list then shows the step's groups, in the step's window (tw.follow_economy)."""
+    lines = [f"economy = tw.make_economy({ref(surface)})"]
+    trusses = [o for o in surface.InList if kind(o) == "Truss" and o.Surface == surface]
+    if trusses and ask_move_trusses(trusses, surface):
+        lines += [f"tw.follow_economy({ref(truss)}, economy)" for truss in trusses]
+    return lines + [RECOMPUTE]
+
+
+def ask_move_trusses(trusses, surface):
+    """True when the user moves ``trusses`` onto the new Economy (tests replace this)."""
+    from PySide import QtGui
+    names = ", ".join(truss.Label for truss in trusses)
+    answer = QtGui.QMessageBox.question(
+        FreeCADGui.getMainWindow(), translate("Economy"),
+        translate("Move {} from {} onto the Economy? Its cut list then shows the economy's "
+                  "groups.").format(names, surface.Label),
+        QtGui.QMessageBox.Yes | QtGui.QMessageBox.No, QtGui.QMessageBox.Yes)
+    return answer == QtGui.QMessageBox.Yes
 
 
 def _structural_check_macro(truss):

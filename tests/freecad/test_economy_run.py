@@ -172,3 +172,42 @@ def test_a_missed_group_count_is_the_same_warning_in_run_and_solve(tmp_path):
     # the same limits and the same fewest count; the numbers differ only by the mm round trip
     assert missed[0].split(" at ")[0] == core_missed[0].split(" at ")[0]
     assert report["economy"]["groups_met"] == core["economy"]["groups_met"]
+
+
+def test_a_truss_on_an_economy_follows_its_tolerance(doc, tmp_path):
+    """make_truss on an Economy without a group_tolerance (as the Truss command makes it) groups
+    in the Economy's window, twice its Tolerance, by an expression that follows it; the cut
+    list then has the Economy's groups (issue 22 item 2: 0.5 mm gave 43 where it said 19)."""
+    import TrussWorkbench as tw
+    import FreeCAD as App
+    spec_path = tmp_path / "saddle.toml"
+    spec_path.write_text(SADDLE)
+    assert run_cli("run", str(spec_path), "--out", str(tmp_path / "run")).returncode == 0
+    saved = App.openDocument(str(tmp_path / "run" / "saddle.FCStd"))
+    try:
+        economy, form = saved.getObject("Economy"), saved.getObject("FormFinding")
+        truss = tw.make_truss(economy, name="Follower")
+        default = tw.make_truss(form, name="Plain")
+        saved.recompute()
+        assert truss.ExpressionEngine == [("GroupTolerance", "Economy.Tolerance * 2")]
+        assert truss.GroupTolerance.Value == pytest.approx(2 * economy.Tolerance.Value)
+        assert truss.GroupCount == economy.GroupsAfter
+        assert default.GroupTolerance.Value == 0.5 and not default.ExpressionEngine
+        economy.Tolerance = 0.8
+        saved.recompute()
+        assert truss.GroupTolerance.Value == pytest.approx(1.6) and truss.isValid()
+        assert truss.GroupCount == economy.GroupsAfter
+        tw.follow_economy(default, economy)
+        saved.recompute()
+        assert default.Surface == economy and default.GroupCount == truss.GroupCount
+        with pytest.raises(TrussError, match="follow_economy: FormFinding is not an Economy"):
+            tw.follow_economy(default, form)
+        saved.saveAs(str(tmp_path / "again.FCStd"))
+    finally:
+        App.closeDocument(saved.Name)
+    reopened = App.openDocument(str(tmp_path / "again.FCStd"))
+    try:
+        truss = reopened.getObject("Follower")
+        assert truss.ExpressionEngine == [("GroupTolerance", "Economy.Tolerance * 2")]
+    finally:
+        App.closeDocument(reopened.Name)
