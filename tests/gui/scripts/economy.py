@@ -12,7 +12,6 @@ import gui_common  # noqa: E402
 def main(result):
     import FreeCAD
     import FreeCADGui
-    import TrussWorkbench as tw
 
     FreeCADGui.activateWorkbench("TrussWorkbench")
     from PySide import QtCore, QtGui
