@@ -5,6 +5,8 @@ Boundary's stored sides and this object's settings: the same inputs give the sam
 bit, so nothing but the displayed initial mesh is stored here.
 """
 
+import math
+
 from .. import geometry
 from ..core.catalog import INITIALS, LATTICES, PATTERNS, QT_TRANSLATE_NOOP, patterns_for
 from ..core.errors import MeshError
@@ -67,7 +69,11 @@ class Patch(BaseProxy):
 
 
 def _spacing(obj):
+    """The Spacing in mm, or None when unset (0); a NaN is refused (it read as unset)."""
     value = float(obj.Spacing.Value) if hasattr(obj, "Spacing") else 0.0
+    if math.isnan(value):
+        raise MeshError(f"{obj.Label}: Spacing = nan must be a length in mm (0: laid out by "
+                        "DivisionsU/V)")
     return value if value > 0 else None
 
 

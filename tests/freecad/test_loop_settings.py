@@ -63,7 +63,7 @@ def test_one_loop_with_a_spacing_longer_than_it_is_wide_names_the_property(doc):
     doc.recompute()
     assert boundary.isValid() and not patch.isValid()
     assert patch.ErrorKind == "input"
-    assert patch.Status.startswith("Error: Patch: Spacing 1e+07 is too long for the outline "
+    assert patch.Status.startswith("Error: Patch: Spacing = 1e+07 is too long for the outline "
                                    "(about 1.2e+04 across)"), patch.Status
     assert patch.Status.endswith("choose a spacing below 6e+03"), patch.Status
     patch.Spacing = 6000.0

@@ -120,3 +120,29 @@ def test_a_clipped_grid_alternating_lattice_through_run_and_solve(tmp_path):
     assert {row["name"] for row in document["families"]} == {"rows", "columns"}
     # 100 steps of the uniform mode, not converged: mm and m round apart by ~4e-8
     assert document["surface"]["area"] == pytest.approx(core["surface"]["area"], rel=1e-6)
+
+
+@pytest.mark.parametrize("spacing, message", [
+    (float("nan"), "Spacing = nan must be a length in mm (0: laid out by DivisionsU/V)"),
+    (float("inf"), "Spacing = 1.79769e+308 is too long for the outline (about 6.93e+03 "
+                   "across): no node would lie inside it; choose a spacing below 3.46e+03"),
+    (1e308, "Spacing = 1e+308 is too long for the outline"),
+    (30000.0, "Spacing = 30000 is too long for the outline"),
+    (1e-300, "Spacing = 1e-300 is far too short for the outline (about 8e+03 x 6.93e+03): use "
+             "Spacing of at least about 10.5"),
+])
+def test_an_extreme_spacing_is_refused_by_name(doc, spacing, message):
+    """A triangle of 8 m sides: each extreme Spacing is one line naming the property, and the
+    Patch is whole again with a good one (issue 22 items 4 and 5)."""
+    corners = [(0.0, 0.0, 0.0), (8000.0, 0.0, 0.0), (4000.0, 6928.2032, 0.0)]
+    sides = [dict(x=f"{a[0]} + {b[0] - a[0]}*t", y=f"{a[1]} + {b[1] - a[1]}*t", z="0",
+                  range=[0, 1]) for a, b in zip(corners, corners[1:] + corners[:1])]
+    boundary = tw.make_boundary(doc, sides)
+    patch = tw.make_patch(boundary, pattern="diamond", spacing=1000.0)
+    patch.Spacing = spacing
+    doc.recompute()
+    assert not patch.isValid() and patch.ErrorKind == "input"
+    assert patch.Status.startswith(f"Error: Patch: {message}"), patch.Status
+    patch.Spacing = 1000.0
+    doc.recompute()
+    assert patch.isValid() and patch.VertexCount > 10, patch.Status

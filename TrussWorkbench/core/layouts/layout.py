@@ -14,18 +14,21 @@ Two layouts share one entry point, :func:`layout_patch`:
 Lengths are in the sides' units.
 """
 
+import math
+
 import numpy as np
 
 from ..catalog import PATTERNS
 from ..errors import MeshError
 from . import patch as makers
-from .limits import check_problem_size
+from .limits import MAX_VERTICES, check_problem_size
 from .loop_patch import loop_patch
 from .outline_patch import outline_patch
 
 MIN_SIDES, MAX_SIDES = 3, 8
 MAX_DIVISIONS = 2000
 RING_SAMPLES = 256
+MAX_ACROSS = 1e6        # cells of a spacing across an outline: far beyond any size limit
 
 
 def uses_clipped_lattice(topology, side_count, lattice=None):
@@ -81,11 +84,24 @@ def divisions_for_spacing(sides, topology, pattern, spacing):
         fractions = np.linspace(0.0, 1.0, RING_SAMPLES, endpoint=False)
         gaps = np.linalg.norm(sides[0].points_at_fractions(fractions)[0]
                               - sides[1].points_at_fractions(fractions)[0], axis=1)
+        if spacing > gaps.mean():           # not one cell across: a band of boundary members
+            raise MeshError(f"mesh.spacing = {spacing:g} is too long for the annulus (its "
+                            f"rings are about {gaps.mean():.3g} apart); choose a spacing "
+                            f"below {gaps.mean():.3g}")
         cells = (max(3, round(lengths.mean() / spacing)), max(1, round(gaps.mean() / spacing)))
     else:
         width, height = 0.5 * (lengths[1] + lengths[3]), 0.5 * (lengths[0] + lengths[2])
-        member = spacing * PATTERNS.get(pattern, "mesh.pattern", MeshError).cell_per_member
+        row = PATTERNS.get(pattern, "mesh.pattern", MeshError)
+        member = spacing * row.cell_per_member
         cells = (max(1, round(width / member)), max(1, round(height / member)))
+        # an inner node needs 2 lattice steps across (a grid's 2 cells, a diamond's 1)
+        fewest = -(-2 // row.steps_per_division)
+        if min(cells) < fewest:
+            across = min(width, height)
+            raise MeshError(f"mesh.spacing = {spacing:g} is too long for the outline (its "
+                            f"sides are about {across:.3g} apart): no node would lie inside "
+                            "it; choose a spacing below "
+                            f"{across / (fewest * row.cell_per_member):.3g}")
     if max(cells) > MAX_DIVISIONS:
         raise MeshError(f"mesh.spacing = {spacing:g} needs {cells[0]} x {cells[1]} cells (at "
                         f"most {MAX_DIVISIONS} each); choose a longer spacing")
@@ -117,7 +133,15 @@ def size_divisions(sides, topology, pattern, divisions, spacing=None, lattice=No
     points = np.concatenate([side.points_at_fractions(np.linspace(0.0, 1.0, 33))[0]
                              for side in sides])
     extents = np.sort(np.ptp(points, axis=0))[::-1][:2]
-    return tuple(int(min(np.ceil(e / _positive_spacing(spacing)), 10 ** 9)) for e in extents)
+    spacing = _positive_spacing(spacing)
+    if extents[1] / spacing > MAX_ACROSS:
+        # a billion cells across would overflow the estimate's advice: the shortest spacing
+        # the vertex limit allows comes from the outline's extents instead
+        shortest = math.sqrt(extents[0] * extents[1] / MAX_VERTICES)
+        raise MeshError(f"mesh.spacing = {spacing:g} is far too short for the outline (about "
+                        f"{extents[0]:.3g} x {extents[1]:.3g}): use mesh.spacing of at least "
+                        f"about {shortest:.3g}")
+    return tuple(int(np.ceil(e / spacing)) for e in extents)
 
 
 def check_layout_size(sides, topology, pattern, divisions, spacing=None, lattice=None, steps=0,

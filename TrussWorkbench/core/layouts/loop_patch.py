@@ -23,7 +23,7 @@ from ..mesh.surface_mesh import SurfaceMesh
 from .clipped_lattice import clipped_lattice
 from .network import Curve
 from .outline_domain import MeanValueMap, outline_frame, polygon_perimeter
-from .outline_patch import CLIPPED_PATTERNS, line_families, median_inner_member
+from .outline_patch import CLIPPED_PATTERNS, check_fits, line_families, median_inner_member
 from .patch import Patch
 
 LOOP_VERTICES = 256        # chord sagitta of a circle: R (1 - cos(pi / 256)) = 7.5e-5 R
@@ -73,6 +73,7 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
     centre = polygon.mean(axis=0)
     radial = polygon[0] - centre
     tangent = np.array([-radial[1], radial[0]])
+    check_fits(polygon, h, total / polygon_perimeter(polygon), spacing)
     mapping = MeanValueMap.from_samples(polygon, samples)
     lattice = clipped_lattice(polygon, h, tangent, centre, PATTERNS[pattern], corners=corners)
     natural = median_inner_member(lattice, mapping)
@@ -80,6 +81,7 @@ def loop_patch(sides, spacing, initial="coons", pattern="diamond", name="outline
         h *= spacing / natural
         lattice = clipped_lattice(polygon, h, tangent, centre, PATTERNS[pattern],
                                   corners=corners)
+    check_fits(polygon, h, total / polygon_perimeter(polygon), spacing, lattice)
     n = len(lattice.points)
     V = np.zeros((n, 3))
     side_parameter = np.full(n, np.nan)

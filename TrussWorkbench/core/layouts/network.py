@@ -203,7 +203,8 @@ def network_from_patch(patch, families, name="network"):
     curves = [curve for family in families for curve in patch.families[family]]
     if not curves:
         raise NetworkError(f"{name}: the families {', '.join(families)} hold no curves; "
-                           "increase mesh.divisions or choose other families")
+                           "increase mesh.divisions (or shorten mesh.spacing) or choose "
+                           "other families")
     positions = None
     V = patch.mesh.V
     E = patch.mesh.edges

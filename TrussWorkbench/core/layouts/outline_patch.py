@@ -63,6 +63,7 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
     if area / (0.433 * h * h) > MAX_VERTICES:
         raise MeshError(f"mesh.spacing = {spacing:g} gives about {area / (0.433 * h * h):.3g} "
                         f"nodes (at most {MAX_VERTICES}); choose a longer spacing")
+    check_fits(polygon, h, outline_length / polygon_perimeter(polygon), spacing)
     side_one = polygon[1] - polygon[0]
     lattice = clipped_lattice(polygon, h, side_one, polygon[0], PATTERNS[pattern])
     # The mean-value start stretches the domain unevenly (arched sides are longer than their
@@ -71,6 +72,7 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
     if natural is not None and abs(natural / spacing - 1.0) > CALIBRATION_TOLERANCE:
         h *= spacing / natural
         lattice = clipped_lattice(polygon, h, side_one, polygon[0], PATTERNS[pattern])
+    check_fits(polygon, h, outline_length / polygon_perimeter(polygon), spacing, lattice)
     n = len(lattice.points)
     V = np.zeros((n, 3))
     side_parameter = np.full(n, np.nan)
@@ -93,6 +95,19 @@ def outline_patch(sides, spacing, initial="coons", pattern="diamond", name="outl
     patch.spacing = spacing
     patch.clipped = True
     return patch
+
+
+def check_fits(polygon, h, scale, spacing, lattice=None):
+    """Refuse a spacing too long for the outline: the lattice of spacing ``h`` (in the plane
+    polygon's (N, 2) units; ``scale`` spec units each, ``spacing`` in spec units) would have no
+    node inside it (a spacing above the outline's width; or, given the ``lattice`` laid, none
+    there), a truss of boundary members alone that no mode can even out."""
+    width = float(np.ptp(polygon, axis=0).min())
+    if h <= width and (lattice is None or (lattice.edge < 0).any()):
+        return
+    raise MeshError(f"mesh.spacing = {spacing:g} is too long for the outline (about "
+                    f"{width * scale:.3g} across): no node would lie inside it; choose a "
+                    f"spacing below {0.5 * width * scale:.3g}")
 
 
 def settle_cell_splits(patch, V, network=None):
