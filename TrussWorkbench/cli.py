@@ -30,8 +30,8 @@ from .core.results.report import report_json
 from .economy import step as economy_step
 from .fabrication.members import fabricate_truss, truss_section
 from .freecad_path import ensure_freecad
-from .output_set import (OutputSet, check_target, output_labels, probe_writable, spec_inputs,
-                         write_text_atomic)
+from .output_set import (OutputSet, check_target, output_labels, probe_writable, recover,
+                         spec_inputs, write_text_atomic)
 from .spec import load_spec
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -160,6 +160,7 @@ def _prepared_outputs(args, spec, labels=None):
         else None
     report = getattr(args, "report", None)
     if outputs is not None:
+        recover(args.out)            # a killed run's commit first: check whole sets only
         outputs.check()
     if report:
         check_target(report, f"--report {report}", inputs)

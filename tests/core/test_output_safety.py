@@ -189,7 +189,11 @@ def test_a_commit_cut_short_never_leaves_a_report_over_a_mixed_set(tmp_path, mon
             outputs.commit()
     monkeypatch.setattr(os, "replace", real_replace)
     assert not (out / names["report"]).exists()          # no report claims the mixed files
-    assert sorted(p.name for p in out.iterdir()) == sorted([names["cutlist"], names["nodes"]])
+    assert sorted(p.name for p in out.iterdir() if not p.name.startswith(".")) == \
+        sorted([names["cutlist"], names["nodes"]])
+    assert output_set.recover(out) == 1      # the commit's journal: the new set goes in, whole
+    assert {p.name: p.read_text() for p in out.iterdir()} == {
+        names[label]: f"new {label}" for label in ("cutlist", "nodes", "report")}
 
 
 def test_the_outputs_table_names_every_file_once():
