@@ -6,10 +6,10 @@
     /usr/bin/python3 -m TrussWorkbench demo [--out DIR]                       (Example 2, 10 m)
 
 Exit codes: 0 done, 2 bad input (one line ``error: ...`` on stderr), 130 interrupted (Ctrl-C),
-141 quietly when the reader of stdout or stderr went away (``demo | head -1``: what a shell
-reports for a tool stopped by SIGPIPE), 1 an internal error (a short message; the traceback
-with --debug).  Progress goes to stderr as
-one line per 10 %; results and summaries go to stdout.
+143 stopped by SIGTERM (the same clean stop as Ctrl-C: ``interrupt_handlers``), 141 quietly
+when the reader of stdout or stderr went away (``demo | head -1``: what a shell reports for a
+tool stopped by SIGPIPE), 1 an internal error (a short message; the traceback with --debug).
+Progress goes to stderr as one line per 10 %; results and summaries go to stdout.
 """
 
 import argparse
@@ -18,6 +18,7 @@ import os
 import select
 import signal
 import sys
+import threading
 import time
 import traceback
 import warnings
@@ -25,7 +26,7 @@ import warnings
 from .analysis import outputs as analysis_outputs
 from .analysis.spec_table import check_before_solve
 from .core import pipeline
-from .core.errors import SolveCancelled, TrussError, one_line
+from .core.errors import Interrupted, SolveCancelled, TrussError, one_line
 from .core.results.report import report_json
 from .economy import step as economy_step
 from .fabrication.members import fabricate_truss, truss_section
@@ -51,7 +52,7 @@ def main(argv=None):
     try:
         # stderr holds progress and one error line: a numpy RuntimeWarning (an overflow in an
         # intermediate, checked for finiteness where it matters) is not printed
-        with warnings.catch_warnings():
+        with interrupt_handlers(), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             code = args.handler(args)
             sys.stdout.flush()       # a closed pipe shows here, not at the interpreter's exit
@@ -70,7 +71,11 @@ def main(argv=None):
         return EXIT_INPUT
     except OSError as error:            # an output path that cannot be written
         return _os_error(error)
-    except (KeyboardInterrupt, SolveCancelled):
+    except KeyboardInterrupt as error:      # Interrupted: SIGINT or SIGTERM
+        signum = getattr(error, "signum", signal.SIGINT)
+        _error(f"interrupted ({SIGNAL_NAMES.get(signum, f'signal {signum}')}); stopped")
+        return 128 + signum
+    except SolveCancelled:
         _error("interrupted (Ctrl-C); stopped")
         return EXIT_INTERRUPTED
     except Exception as error:  # an internal bug: short message, traceback on request
@@ -79,6 +84,32 @@ def main(argv=None):
         _error(f"internal error: {type(error).__name__}: {one_line(error)} "
                "(rerun with --debug for the traceback)")
         return EXIT_INTERNAL
+
+
+SIGNAL_NAMES = {signal.SIGINT: "Ctrl-C", signal.SIGTERM: "SIGTERM"}
+
+
+@contextlib.contextmanager
+def interrupt_handlers():
+    """SIGINT and SIGTERM raise Interrupted (a KeyboardInterrupt) for the command: both take
+    Ctrl-C's path (a solver stops, ccx's process group is ended and its deck removed, the
+    output set keeps the old files), and main exits 128 + signum.  Only the command line
+    installs these, in the main thread; a signal that was ignored when the program started
+    (SIG_IGN: nohup, a background job of a script) stays ignored."""
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in SIGNAL_NAMES:
+            if signal.getsignal(signum) in (signal.SIG_DFL, signal.default_int_handler):
+                previous[signum] = signal.signal(signum, _raise_interrupted)
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def _raise_interrupted(signum, _frame):
+    raise Interrupted(signum)
 
 
 def _os_error(error):

@@ -10,13 +10,14 @@ report, cut list, node schedule and picture are in the spec's units.
 import contextlib
 import os
 import signal
+import threading
 
 import numpy as np
 
 from . import make    # first: it makes FreeCAD importable (ensure_freecad) for what follows
 from . import geometry
 from .core.catalog import MODES, PATTERNS
-from .core.errors import SolveCancelled, SolverError, TrussError, one_line
+from .core.errors import Interrupted, SolveCancelled, SolverError, TrussError, one_line
 from .core.pipeline import COUPLED, REMESH, spec_report, spec_route
 from .core.solvers.two_phase import phases_report
 from .core.results.report import report_json
@@ -51,7 +52,8 @@ def run_spec(spec, out, progress=None):
         (files: dict label -> path, report: dict).
 
     Raises:
-        TrussError: bad input or an object that failed (its Status); KeyboardInterrupt on Ctrl-C.
+        TrussError: bad input or an object that failed (its Status).  Interrupted (a
+        KeyboardInterrupt) on Ctrl-C or SIGTERM.
     """
     FreeCAD = ensure_freecad()
     with OutputSet(out, spec.name, spec_inputs(spec)) as outputs:
@@ -81,7 +83,7 @@ def _run_in(FreeCAD, make, solving, spec, outputs, progress):
                 solving.listening(_RunListener(progress, histories)):
             doc.recompute()
         if interrupted():
-            raise KeyboardInterrupt
+            raise Interrupted(interrupted())
         _check_objects(doc)
         files = write_files(doc, spec, outputs, surface, network_obj, truss, histories)
         if progress is not None:
@@ -284,19 +286,28 @@ class _RunListener(solving.SolveListener):
 
 @contextlib.contextmanager
 def _interruptible():
-    """Ctrl-C during the recompute asks the solver to stop (FreeCAD would swallow a
-    KeyboardInterrupt raised inside an object's execute)."""
-    state = {"hit": False}
+    """Ctrl-C or SIGTERM during the recompute asks the solver (or ccx) to stop: FreeCAD would
+    swallow the KeyboardInterrupt a Python handler raises inside an object's execute.  Yields
+    interrupted() -> the signal's number or 0; the caller raises Interrupted after the
+    recompute.  Only a handler that is Python's (the CLI's, or Python's own for SIGINT) is
+    replaced, and only in the main thread: a signal left to the system (SIGTERM inside FreeCAD)
+    keeps its action."""
+    hit = []
 
-    def handler(signum, frame):
-        state["hit"] = True
+    def handler(signum, _frame):
+        hit.append(signum)
         request_cancel()
 
-    previous = signal.signal(signal.SIGINT, handler)
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            if callable(signal.getsignal(signum)):
+                previous[signum] = signal.signal(signum, handler)
     try:
-        yield lambda: state["hit"]
+        yield lambda: hit[0] if hit else 0
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for signum, old in previous.items():
+            signal.signal(signum, old)
 
 
 def _document_name(name):

@@ -9,11 +9,16 @@ each beam into solid elements, so a member's axial force is its area times the m
 stress d^T S d over its integration points.
 """
 
+import contextlib
+import ctypes
 import os
 import re
 import shutil
+import signal
 import subprocess
+import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 
@@ -136,6 +141,11 @@ def run_ccx(V, E, section, material, fixed, P, joints="rigid", threads=1, cancel
             keep=None, divisions=2, progress=None):
     """Write the deck, run ccx on it and read the results.
 
+    ccx runs in its own session and process group (``start_child``), and however this call
+    ends (done, cancel, SIGINT or SIGTERM raising in it, any exception) that group is ended
+    (``stop_group``) before the temporary deck folder is removed; on Linux ccx also gets
+    SIGKILL if this process dies without cleaning up (SIGKILL, a crash).
+
     Args:
         threads: OMP_NUM_THREADS for ccx.  cancel: callable -> True to stop (polled).
         keep: a folder to keep the deck and results in (default: a temporary one, removed).
@@ -149,27 +159,30 @@ def run_ccx(V, E, section, material, fixed, P, joints="rigid", threads=1, cancel
     if executable is None:
         raise TrussError(MISSING)
     V, E = np.asarray(V, float), np.asarray(E, np.int64)
-    folder = keep or tempfile.mkdtemp(prefix="truss-ccx-")
-    try:
+    with contextlib.ExitStack() as cleanup:    # last in, first out: ccx ends, then the folder
+        with held_signals():                    # the folder and its removal at once
+            folder = keep or tempfile.mkdtemp(prefix="truss-ccx-")
+            if keep is None:
+                cleanup.callback(_held, shutil.rmtree, folder, ignore_errors=True)
         write_deck(os.path.join(folder, "truss.inp"), V, E, section, material, fixed, P, joints,
                    divisions)
         env = dict(os.environ, OMP_NUM_THREADS=str(int(threads)),
                    CCX_NPROC_EQUATION_SOLVER=str(int(threads)))
         started = time.perf_counter()
-        with open(os.path.join(folder, "ccx.log"), "w") as log:
-            process = subprocess.Popen([executable, "-i", "truss"], cwd=folder, env=env,
-                                       stdout=log, stderr=subprocess.STDOUT,
-                                       stdin=subprocess.DEVNULL)
-            reported = started
-            while process.poll() is None:
-                if cancel is not None and cancel():
-                    process.kill()
-                    process.wait()
-                    raise SolveCancelled("CalculiX stopped")
-                time.sleep(0.02)
-                if progress is not None and time.perf_counter() - reported > 0.25:
-                    reported = time.perf_counter()
-                    progress(reported - started)
+        log = cleanup.enter_context(open(os.path.join(folder, "ccx.log"), "w"))
+        with held_signals():                    # ccx and its stop at once
+            process = start_child([executable, "-i", "truss"], cwd=folder, env=env,
+                                  stdout=log, stderr=subprocess.STDOUT)
+            cleanup.callback(_held, stop_group, process)
+        reported = started
+        while process.poll() is None:
+            if cancel is not None and cancel():
+                raise SolveCancelled("CalculiX stopped")       # cleanup stops ccx
+            time.sleep(0.02)
+            if progress is not None and time.perf_counter() - reported > 0.25:
+                reported = time.perf_counter()
+                progress(reported - started)
+        log.close()
         seconds = time.perf_counter() - started
         dat = os.path.join(folder, "truss.dat")
         blocks = read_dat(dat) if os.path.isfile(dat) else {}
@@ -178,9 +191,112 @@ def run_ccx(V, E, section, material, fixed, P, joints="rigid", threads=1, cancel
                              f"{_first_error(os.path.join(folder, 'ccx.log'))}")
         return _results(blocks, V, E, section, P, fixed, seconds, folder,
                         divisions if joints == "rigid" else 1)
+
+
+# --------------------------------------------------------------------------- the child process
+
+GRACE = 2.0           # seconds between SIGTERM and SIGKILL when a ccx run is stopped
+_DEFERRED = (signal.SIGINT, signal.SIGTERM)
+_PR_SET_PDEATHSIG = 1
+
+
+def start_child(command, **popen):
+    """subprocess.Popen(command) in a session and process group of its own (its group id is
+    its pid; Ctrl-C in a terminal reaches this process, which ends the group), stdin from
+    /dev/null; on Linux with PR_SET_PDEATHSIG, SIGKILL when this process dies first."""
+    if os.name != "posix":
+        return subprocess.Popen(command, stdin=subprocess.DEVNULL, **popen)
+    return subprocess.Popen(command, stdin=subprocess.DEVNULL, start_new_session=True,
+                            preexec_fn=_parent_death_signal(), **popen)
+
+
+def stop_group(process, grace=GRACE):
+    """End ``process`` (a start_child) and its whole process group, unless it has ended:
+    SIGTERM (and SIGCONT, which a stopped process needs to act on it), SIGKILL to whatever of
+    the group is left when the leader has exited or after ``grace`` seconds, then reap the
+    leader.  The group is signalled only while the leader is unreaped, so that its id cannot
+    have passed to another process group."""
+    if process.poll() is not None:
+        return
+    if not hasattr(os, "killpg"):             # Windows: no process groups, no signals
+        process.terminate()
+        try:
+            process.wait(grace)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+        return
+    _signal_group(process.pid, signal.SIGTERM)
+    _signal_group(process.pid, signal.SIGCONT)
+    deadline = time.monotonic() + grace
+    while not _exited(process.pid) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    _signal_group(process.pid, signal.SIGKILL)
+    process.wait()
+
+
+def _signal_group(pgid, signum):
+    try:
+        os.killpg(pgid, signum)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def _exited(pid):
+    """The child ``pid`` has exited (it is left unreaped: os.WNOWAIT)."""
+    try:
+        return os.waitid(os.P_PID, pid, os.WEXITED | os.WNOHANG | os.WNOWAIT) is not None
+    except ChildProcessError:                 # reaped already
+        return True
+
+
+def _parent_death_signal():
+    """preexec_fn for start_child: prctl(PR_SET_PDEATHSIG, SIGKILL) in the child, so that ccx
+    ends with this process (the calling thread) even when no cleanup runs; None where Linux's
+    prctl is not to be had (ccx then outlives only a SIGKILL of this process)."""
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        prctl = ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
+    prctl.argtypes = [ctypes.c_int] + [ctypes.c_ulong] * 4
+    prctl.restype = ctypes.c_int
+    parent = os.getpid()
+
+    def preexec():
+        # only the prctl call between fork and exec; a parent gone before it: the same end
+        if prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) == 0 \
+                and os.getppid() != parent:
+            os.kill(os.getpid(), signal.SIGKILL)
+    return preexec
+
+
+@contextlib.contextmanager
+def held_signals():
+    """SIGINT and SIGTERM held back for the block: their Python handlers (the CLI's, which
+    raise) run when it ends, so that starting ccx and registering its stop, or a cleanup, is
+    not cut in two.  Only in the main thread, and only where Python handles the signal (not
+    inside FreeCAD's GUI, where SIGTERM keeps its default action)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    arrived, previous = [], {}
+    for signum in _DEFERRED:
+        if callable(signal.getsignal(signum)):
+            previous[signum] = signal.signal(signum, lambda s, _frame: arrived.append(s))
+    try:
+        yield
     finally:
-        if keep is None:
-            shutil.rmtree(folder, ignore_errors=True)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+        for signum in dict.fromkeys(arrived):       # each signal once, in the order it came
+            previous[signum](signum, None)
+
+
+def _held(function, *args, **kwargs):
+    with held_signals():
+        return function(*args, **kwargs)
 
 
 def _first_error(log):

@@ -38,6 +38,16 @@ class SolveCancelled(Exception):
     """The user cancelled a running solve; not an error of the input."""
 
 
+class Interrupted(KeyboardInterrupt):
+    """SIGINT (Ctrl-C) or SIGTERM as the command line handles them (``cli.main``): a
+    KeyboardInterrupt, so that SIGTERM takes Ctrl-C's clean cancel path everywhere; ``signum``
+    says which signal (the exit code is 128 + signum: 130, 143)."""
+
+    def __init__(self, signum):
+        super().__init__(signum)
+        self.signum = int(signum)
+
+
 def one_line(error):
     """The message of ``error`` on one line (runs of whitespace and newlines made one space),
     or its class name when it has none: what the CLI prints and an object's ``Status`` holds."""
