@@ -21,8 +21,25 @@ The first two terms form a positive semidefinite Gram matrix G: for d along the 
 it is the face's cotangent stiffness (Pinkall-Polthier: the Dirichlet energy's Hessian), the
 last term couples the surface's curvature.  Each iteration solves H p = -g with the exact H;
 where that is no descent direction (far from the minimum) it uses G instead.  A line search
-halves the step until the area falls by at least ARMIJO of the predicted decrease and no
-triangle turns by more than 90 degrees from its start normal or collapses.
+halves the step until the area falls by at least ARMIJO of the predicted decrease.
+
+The lines can meet.  Where the start has a crease (a Coons patch between kinked sides: the
+tent vault of issue 22 item 13, its ridge row's normals vertical, its neighbours' tilted
+towards it as the ridge sags) or a neck that pinches (rings too far apart), the normals of a
+triangle's corners converge, and the minimum along them lies where the triangle has collapsed
+or turned over: the old guard (no triangle below 1e-10 of its start area) let the iterations
+creep there, two vertices met (2.8e-11 m apart) and the area stalled above the flow's.  So a
+trial step is *sound* only while every triangle keeps its orientation (its normal within 90
+degrees of its start normal) and at least SHRINK of its start area.  An unsound trial whose
+area would pass the Armijo test (the area falls by degenerating the mesh) refuses the step:
+Newton stops, on these lines it cannot proceed; an unsound trial that fails the Armijo test
+too is an ordinary overshoot and is halved.  After a refusal the mean curvature flow runs
+from the start (the same settings, ``flow.minimal_surface = "flow"``: its vertices move
+along the current mean curvature, so a crease smooths out), and Newton starts again from the
+flow's surface on that surface's normals; it can only lower the flow's area.  The result
+carries a warning that says so; if Newton is refused again, the result is the flow's; if the
+flow fails too, SolverError (no minimal surface near the start).  No run of the test suite
+meets the guard (its trials keep at least 0.59 of their start areas).
 
 Stopping: the Newton decrement g . H^-1 g / 2, the area Newton predicts the next step still
 gains, divided by the area, below ``tolerance`` (0: STATIONARITY).  Newton converges
@@ -38,6 +55,7 @@ flow's ``normalisation``), so the tolerance and the result do not depend on unit
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -52,7 +70,9 @@ from .flow import FlowResult, FlowSettings, FlowSolver, normalisation
 STATIONARITY = 1e-12    # relative Newton decrement that ends a run with tolerance 0
 ARMIJO = 1e-4           # a step must gain this fraction of the area its model predicts
 HALVINGS = 40           # line-search halvings before the step is given up as rounding
-COLLAPSE = 1e-10        # a face smaller than this fraction of its start area has collapsed
+COLLAPSE = 1e-10        # a start face smaller than this fraction of the mean is degenerate
+SHRINK = 0.25           # a trial keeping less than this fraction of a face's start area
+#                         (on its lines) collapses it: its corners' lines converge
 REUSE_BELOW = 1e-5     # relative decrement below which the last factorisation is reused
 FAR_FROM_STATIONARY = 1e-4   # a decrement this large after all steps: no minimum near
 ROUNDING = 64 * np.finfo(float).eps   # relative area change indistinguishable from rounding
@@ -106,16 +126,20 @@ class MinimalSurfaceSolver:
     Args:
         patch_or_mesh: a Patch or a SurfaceMesh with a boundary (boundary vertices fixed).
         settings: FlowSettings; ``steps`` is the most iterations, ``tolerance`` the relative
-            Newton decrement that ends the run (0: STATIONARITY); time step, omega and model
-            are not used.
+            Newton decrement that ends the run (0: STATIONARITY); the time step is the
+            fallback flow's; omega and model are not used.
+        fallback: when a step is refused (the lines meet), run the flow and start again from
+            its surface (True), or stop there with ``refused`` set (False: the restart).
 
     Raises:
         SolverError: a closed mesh (no boundary: its area shrinks to nothing), or a start
             without normals and without a parameter domain.
     """
 
-    def __init__(self, patch_or_mesh, settings=None):
+    def __init__(self, patch_or_mesh, settings=None, fallback=True):
         self.settings = s = settings or FlowSettings()
+        self.source, self.fallback = patch_or_mesh, fallback
+        self.refused = None     # the refused step: {"iteration", "face", "turned"}
         if int(s.steps) < 0:
             raise SolverError(f"flow.steps {s.steps} must be zero or more")
         if not (s.tolerance >= 0 and math.isfinite(s.tolerance)):
@@ -190,11 +214,17 @@ class MinimalSurfaceSolver:
         return self.X0 + self.t[:, None] * self.D
 
     def _area_at(self, t):
+        """(area, fault) at line parameters t: fault None when every face keeps its start
+        orientation and SHRINK of its start area, else (face, turned) of the worst face."""
         X = self.X0 + t[:, None] * self.D
         normals, size = _face_normals_and_areas(X, self.F)
-        sound = ((np.einsum("ij,ij->i", normals, self.start_normals) > 0)
-                 & (size > COLLAPSE * self.start_size)).all()
-        return 0.5 * float(size.sum()), sound
+        turned = np.einsum("ij,ij->i", normals, self.start_normals) <= 0
+        kept = size / self.start_size
+        fault = None
+        if turned.any() or not (kept >= SHRINK).all():
+            face = int(np.argmin(np.where(turned, -1.0, kept)))
+            fault = (face, bool(turned[face]))
+        return 0.5 * float(size.sum()), fault
 
     def step(self):
         """One Newton iteration: the step, its line search; returns the relative decrement
@@ -245,8 +275,15 @@ class MinimalSurfaceSolver:
         slack = ROUNDING * area          # a step at rounding level is not refused for noise
         for _ in range(HALVINGS):
             t[self.free_ids] = self.t[self.free_ids] + fraction * direction
-            new_area, sound = self._area_at(t)
-            if sound and new_area <= area - ARMIJO * fraction * decrease + slack:
+            new_area, fault = self._area_at(t)
+            gains = new_area <= area - ARMIJO * fraction * decrease + slack
+            if gains and fault is not None:
+                # the area falls by collapsing or turning a triangle over: the minimum on
+                # these lines lies past a degenerate mesh (their lines meet)
+                self.refused = {"iteration": self.step_index + 1, "face": fault[0],
+                                "turned": fault[1]}
+                return self.decrement
+            if gains:
                 self.t = t
                 break
             fraction *= 0.5
@@ -281,14 +318,20 @@ class MinimalSurfaceSolver:
             if cancel is not None and cancel():
                 raise SolveCancelled(f"solve cancelled at iteration {self.step_index}")
             decrement = self.step()
+            if self.refused is not None:
+                break
             if progress is not None:
                 progress(self.step_index, steps, {"area": self.history["area"][-1],
                                                   "decrement": decrement})
             if decrement < tolerance:
                 converged = True
                 break
+        if self.refused is not None and self.fallback:
+            return self._flow_then_newton(progress, cancel, started)
         warnings = []
-        if not converged:
+        if self.refused is not None:
+            warnings.append(f"{self.refusal()}; the result is the last iterate before it")
+        elif not converged:
             reached = f"{self.decrement:.3g}" if self.step_index else "not computed"
             far = self.step_index and self.decrement > FAR_FROM_STATIONARY
             warnings.append(
@@ -303,6 +346,66 @@ class MinimalSurfaceSolver:
                           warnings=warnings, converged=converged)
 
     run = solve         # the FlowSolver interface
+
+    def refusal(self):
+        """The refused step in words (None when none was): its iteration, the triangle and
+        where it is, in the caller's units."""
+        if self.refused is None:
+            return None
+        r = self.refused
+        where = ", ".join(f"{c:.4g}" for c in self.V[self.F[r["face"]]].mean(axis=0))
+        return (f"Newton's method stopped at iteration {r['iteration']}: its step would "
+                f"{'turn over' if r['turned'] else 'collapse'} the triangle at ({where}), "
+                "where the lines its vertices move on (the start surface's normals) meet "
+                "before the minimum (a crease of the start, or a neck that pinches)")
+
+    def _flow_then_newton(self, progress, cancel, started):
+        """After a refused step: the flow from the start, then Newton from the flow's surface
+        (on its normals, the iterations left) -> FlowResult with the warning."""
+        stopped = self.refusal()
+        # all flow.steps (the tolerance is Newton's decrement, not the flow's area change)
+        settings = replace(self.settings, minimal_surface="flow", tolerance=0.0)
+        flow_progress = None
+        if progress is not None:          # "decrement" keeps a two-phase run's first phase
+            def flow_progress(step, steps, info=None):
+                progress(step, steps, {"area": (info or {}).get("area", math.nan),
+                                       "decrement": self.decrement})
+        try:
+            flowed = FlowSolver(self.source, None, settings).run(flow_progress, cancel)
+        except SolverError as error:
+            raise SolverError(
+                f"the minimal surface: {stopped}; this boundary may span no minimal surface "
+                "near the start (rings too far apart?): the mean curvature flow from the "
+                f"start failed too ({error})") from None
+        left = max(int(self.settings.steps) - self.step_index, 0)
+        restart = None
+        try:
+            restart = MinimalSurfaceSolver(self.mesh.with_vertices(flowed.V),
+                                           replace(self.settings, steps=left), fallback=False)
+            final = restart.solve(progress, cancel)
+        except SolverError as error:       # the flow's surface has no normals to move on
+            final, again = flowed, f"Newton could not start from it ({error})"
+        else:
+            again = None
+            if restart.refused is not None:
+                final, again = flowed, f"Newton was refused again ({restart.refusal()})"
+        what = (f"{stopped}; the mean curvature flow found the surface instead "
+                f"({flowed.steps} steps from the start), and ")
+        what += (f"{again}: the result is the flow's" if again else
+                 f"Newton finished from the flow's surface in {final.steps} iterations")
+        what += "; flow.minimal_surface = 'flow' runs the flow alone"
+        parts = [self.history, flowed.history] + ([final.history] if final is not flowed
+                                                  else [])
+        history = {k: np.concatenate([np.asarray(h.get(k, np.full(len(h["area"]), np.nan)),
+                                                 dtype=np.float64) for h in parts])
+                   for k in self.history}
+        steps = self.step_index + flowed.steps + (final.steps if final is not flowed else 0)
+        warnings = [what] + list(flowed.warnings) + (list(final.warnings)
+                                                     if final is not flowed else [])
+        return FlowResult(V=final.V, F=self.F.copy(), steps=steps,
+                          seconds=time.perf_counter() - started, history=history,
+                          warnings=warnings, converged=final.converged if again is None
+                          else flowed.converged)
 
     @property
     def V(self):
