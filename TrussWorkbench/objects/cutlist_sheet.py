@@ -7,10 +7,11 @@ it would touch the truss again).  The group cells take the group's colour in the
 in the fabrication PNG: the sheet is the legend of the colours.
 """
 
-from ..fabrication.schedules import CUTLIST_HEADER, cell_texts, column_name, cutlist_rows
+from ..fabrication.schedules import CUTLIST_HEADER, cutlist_rows, write_cells
 
 LINK = "Truss"
-FILLED = "FilledRows"
+WHERE = ("Export cut list (or write_cutlist_csv, or the -cutlist.csv of `run`) writes every "
+         "group.")
 
 
 def add_cutlist_sheet(truss):
@@ -34,52 +35,22 @@ def fill_cutlist_sheets(truss, fab, colours):
     """Refill every cut-list sheet of ``truss`` (groups, lengths, counts, members), its group
     cells in the groups' ``colours`` ((g, 3 or 4) floats 0..1).  Returns the sheets.
 
-    Only the cells whose content or colour changes are written: every cell written is a
-    change signal the GUI's sheet view and tree answer (rewriting all 7 x 29 cells of
-    benchmarks/bench_gui.py's cut list cost the GUI recompute 0.04-0.1 s, headless 0.002 s)."""
+    More groups than a sheet has rows continue in column blocks to the right, each with the
+    bold header (fabrication.schedules.SheetLayout).  Only the cells whose content or colour
+    changes are written (schedules.write_cells): every cell written is a change signal the
+    GUI's sheet view and tree answer (rewriting all 7 x 29 cells of benchmarks/bench_gui.py's
+    cut list cost the GUI recompute 0.04-0.1 s, headless 0.002 s)."""
     sheets = sheets_of(truss)
     rows = cutlist_rows(fab)
     for sheet in sheets:
-        fill_sheet(sheet, CUTLIST_HEADER, rows)
-        for row, colour in enumerate(colours[:len(rows)], start=2):
-            _set_background(sheet, f"A{row}", tuple(float(c) for c in colour[:3]) + (1.0,))
-        header = f"A1:{column_name(len(CUTLIST_HEADER) - 1)}1"
-        if "bold" not in (sheet.getStyle("A1") or ()):
-            sheet.setStyle(header, "bold")
+        layout = write_cells(sheet, CUTLIST_HEADER, rows, note=WHERE)
+        for row, colour in enumerate(colours[:layout.shown]):
+            _set_background(sheet, layout.address(row), tuple(float(c) for c in colour[:3]) +
+                            (1.0,))
+        for header in layout.header_ranges():
+            if "bold" not in (sheet.getStyle(header.split(":")[0]) or ()):
+                sheet.setStyle(header, "bold")
     return sheets
-
-
-def fill_sheet(sheet, header, rows):
-    """Make the cells of ``sheet`` hold ``header`` and ``rows`` (Sheet.clearAll would also
-    remove the sheet's own properties, its link to the truss among them); cells that already
-    hold their text are left alone."""
-    columns = [column_name(i) for i in range(len(header))]
-    # FreeCAD 0.20's Sheet has no getUsedCells: the sheet remembers how many rows it holds
-    if FILLED not in sheet.PropertiesList:
-        sheet.addProperty("App::PropertyInteger", FILLED, "Truss", "Rows the cut list filled")
-        sheet.setEditorMode(FILLED, 2)
-    wanted = cell_texts(header, rows)
-    for r in range(1, getattr(sheet, FILLED) + 2):
-        for column in columns:
-            cell = f"{column}{r}"
-            if cell not in wanted and sheet.getContents(cell):
-                sheet.clear(cell)
-    if getattr(sheet, FILLED) != len(rows):
-        setattr(sheet, FILLED, len(rows))
-    for cell, text in wanted.items():
-        if not _holds(sheet.getContents(cell), text):
-            sheet.set(cell, text)
-
-
-def _holds(contents, text):
-    """True when a cell's contents are what ``sheet.set(cell, text)`` would give.  The
-    apostrophe that marks text is dropped by 0.20's getContents and added to every text cell
-    by 1.0's, so it is left out of the comparison."""
-    return _without_mark(contents) == _without_mark(text)
-
-
-def _without_mark(text):
-    return text[1:] if text.startswith("'") else text
 
 
 def _set_background(sheet, cell, colour):

@@ -198,8 +198,15 @@ def member_lines(V, E):
 
 
 def fill_table(sheet, result):
-    """One row per member, as <name>-analysis.csv (lengths in mm)."""
-    sheet.clearAll()
-    write_cells(sheet, ANALYSIS_HEADER, analysis_rows(result))
+    """One row per member, as <name>-analysis.csv (lengths in mm).  Past 16,383 members the
+    rows continue in column blocks to the right, the header over each (J:Q from M16383 on);
+    past fabrication.schedules.MAX_SHEET_CELLS cells the sheet shows the first members and
+    says so in row 1 after the last block (schedules.write_cells), as a warning does."""
+    import FreeCAD
+    from ..fabrication.schedules import note_text
+    where = "The -analysis.csv of `run` ([analysis]) holds every member."
+    layout = write_cells(sheet, ANALYSIS_HEADER, analysis_rows(result), note=where)
+    if layout.truncated:
+        FreeCAD.Console.PrintWarning(f"{sheet.Label}: {note_text(layout, where)[1:]}\n")
     sheet.recompute()      # it is an input of the check (a link), recomputed before it: now
     sheet.purgeTouched()
