@@ -14,7 +14,7 @@ _API = ("make_boundary", "make_patch", "make_network", "make_form_finding", "mak
 
 def __getattr__(name):
     if name in _API:
-        from . import make      # on first use: it imports FreeCAD, the core does not
+        from .document import make  # on first use: it imports FreeCAD, the core does not
         return getattr(make, name)
     raise AttributeError(f"module 'TrussWorkbench' has no attribute {name!r}")
 

@@ -1,4 +1,4 @@
-"""``python3 -m TrussWorkbench solve|run|demo ...`` (see TrussWorkbench/cli.py)."""
+"""``python3 -m TrussWorkbench solve|run|demo ...`` (see TrussWorkbench/cli/commands.py)."""
 
 import sys
 

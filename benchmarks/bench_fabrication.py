@@ -17,7 +17,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from TrussWorkbench.freecad_path import ensure_freecad  # noqa: E402
+from TrussWorkbench.document.freecad_path import ensure_freecad  # noqa: E402
 
 ensure_freecad()
 

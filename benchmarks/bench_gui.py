@@ -26,7 +26,7 @@ ROUNDS = "range(100, 107)"
 HEADLESS = r"""
 import json, sys, time
 sys.path.insert(0, sys.argv[1]); sys.path.insert(0, sys.argv[2])
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 FreeCAD = ensure_freecad()
 from gui_chain import build
 doc = FreeCAD.newDocument("Bench")

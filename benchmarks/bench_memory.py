@@ -95,7 +95,7 @@ def measure_solve(vertices, steps, folder):
 DOCUMENT_CHILD = """
 import json, os, resource, sys, time, zipfile
 sys.path.insert(0, {root!r})
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 FreeCAD = ensure_freecad()
 import TrussWorkbench as tw
 doc = FreeCAD.newDocument("members")

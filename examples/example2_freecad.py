@@ -89,7 +89,7 @@ def build(doc, steps, method="coupled"):
 
 
 def main():
-    from TrussWorkbench.freecad_path import ensure_freecad
+    from TrussWorkbench.document.freecad_path import ensure_freecad
     FreeCAD = ensure_freecad()
     import TrussWorkbench as tw
     out = os.environ.get("TRUSS_OUT") or os.path.join(ROOT, "out", "example2_freecad")

@@ -1,4 +1,4 @@
-"""The spec's [analysis] table (TrussWorkbench/spec.py reads the rest), read into the
+"""The spec's [analysis] table (TrussWorkbench/spec/parse.py reads the rest), read into the
 AnalysisSettings of check.py by the rows of check.INPUTS, with the spec's one-line errors.
 
     material = S235 | S275 | S355 | aluminium | custom [S355]; E, G, fy (MPa), density

@@ -1,7 +1,7 @@
 """Every choice of the workbench, declared once: its name, label, tooltip and, for a lattice
 pattern, the function that lays it out.
 
-The spec (``spec.py``), the FreeCAD enumeration properties (``objects/``), the ``make_*``
+The spec (``spec/parse.py``), the FreeCAD enumeration properties (``objects/``), the ``make_*``
 factories, the task panels and ``docs/choices.md`` (``tools/write_choices_doc.py``) read these
 tables; nothing else spells the list of names.  An unknown name is refused by
 :meth:`Choices.check` with one line naming the key, the value and the names allowed.

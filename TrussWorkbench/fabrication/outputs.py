@@ -1,7 +1,7 @@
 """All fabrication files of a truss in one call (what `run SPEC --out DIR` writes): the cut
 list, the node schedule, the picture, the convergence plot (with a history) and the STEP file
 (with step=True; imports FreeCAD only then), each where the caller's paths say (their names:
-output_set.OUTPUTS).
+output.OUTPUTS).
 """
 
 import os
@@ -17,7 +17,7 @@ def write_outputs(fab, paths, name, history=None, step=True, scale=1.0, title=""
     Args:
         fab: members.Fabrication, in the spec's units (CSV and picture use them).
         paths: {label: file path} with cutlist, nodes, picture, convergence and step (an
-            output set's, output_set.OutputSet.paths); their folder must exist.
+            output set's, output.OutputSet.paths); their folder must exist.
         name: the set's name (the picture's title and the STEP file's product).
         history: FlowResult.history (dict of per-step arrays) for the convergence plot, or None.
         step: write the STEP file (needs FreeCAD).

@@ -8,7 +8,7 @@ placement (``placed_copy``).
 
 import numpy as np
 
-from ..freecad_path import ensure_freecad
+from ..document.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 import Part  # noqa: E402

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from ..core.errors import TrussError
-from ..output_set import naming_the_file
+from ..output.files import naming_the_file
 from .members import member_label, node_label
 from .solids import FreeCAD, Part, group_prototypes, member_placement, node_prototype
 

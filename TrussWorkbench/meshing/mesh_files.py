@@ -61,7 +61,7 @@ def read_mesh(path, name=None, second_opinion=True):
         remap = np.cumsum(used) - 1
         mesh = SurfaceMesh(mesh.V[used], remap[mesh.F], name, validate=False)
     if second_opinion:
-        from . import openmesh_adapter      # optional: imports openmesh when installed
+        from . import openmesh_adapter  # optional: imports openmesh when installed
         openmesh_adapter.second_opinion(mesh)
     return mesh
 

@@ -2,7 +2,7 @@
 and the face/vertex counts a file declares (to catch what OpenMesh drops).  No openmesh here.
 
 ``FORMATS`` is the one list of the mesh files read and written (the numpy readers of
-mesh_files.py, the OpenMesh ones of openmesh_adapter.py, ``surface.file`` in spec.py); it is
+mesh_files.py, the OpenMesh ones of openmesh_adapter.py, ``surface.file`` in spec/parse.py); it is
 here, in the module both readers import (openmesh_adapter.py cannot import mesh_files.py,
 which imports it for the second opinion).
 

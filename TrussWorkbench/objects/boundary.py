@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import geometry
+from ..document import geometry
 from ..core.layouts.boundary import (DISK_SIDES, RELATIVE_TOLERANCE, chained_boundary,
                                      formula_side, polyline_side)
 from ..core.catalog import QT_TRANSLATE_NOOP, TOPOLOGIES

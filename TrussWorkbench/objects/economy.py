@@ -12,7 +12,7 @@ inner nodes in 3-D, boundary nodes along their side curves, corners fixed (econo
 
 import numpy as np
 
-from .. import geometry
+from ..document import geometry
 from ..core.catalog import MODES
 from ..core.errors import TrussError
 from ..core.layouts.network import network_from_patch

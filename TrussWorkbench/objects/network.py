@@ -9,7 +9,7 @@ import numpy as np
 
 from ..core.catalog import QT_TRANSLATE_NOOP
 from ..core.layouts.network import network_from_patch
-from .. import geometry
+from ..document import geometry
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .patch import TYPE as PATCH_TYPE, build_patch
 

@@ -7,7 +7,7 @@ bit, so nothing but the displayed initial mesh is stored here.
 
 import math
 
-from .. import geometry
+from ..document import geometry
 from ..core.catalog import INITIALS, LATTICES, PATTERNS, QT_TRANSLATE_NOOP, patterns_for
 from ..core.errors import MeshError
 from ..core.layouts import patch as makers

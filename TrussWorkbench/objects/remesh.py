@@ -10,7 +10,7 @@ patch starts as their Coons patch projected onto the mesh.
 
 import numpy as np
 
-from .. import geometry
+from ..document import geometry
 from ..core.catalog import PATTERNS, QT_TRANSLATE_NOOP
 from ..core.errors import MeshError, TrussError
 from ..core.layouts import patch as makers

@@ -13,7 +13,7 @@ import numpy as np
 
 import FreeCAD
 
-from .. import geometry
+from ..document import geometry
 from ..core import catalog
 from ..core.catalog import MODES, QT_TRANSLATE_NOOP, check_time_step
 from ..core.errors import SolveCancelled, TrussError

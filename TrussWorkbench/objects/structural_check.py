@@ -18,7 +18,7 @@ from .base import RESULTS, BaseProxy, Prop, check_type, require_link
 from .inputs import props, read_object
 from .solving import cancellable, hooks, report_progress, vertices_and_faces
 from .truss import TYPE as TRUSS_TYPE
-from .. import geometry
+from ..document import geometry
 from ..analysis.outputs import ANALYSIS_HEADER, analysis_rows, check_truss
 from ..fabrication.schedules import write_cells
 

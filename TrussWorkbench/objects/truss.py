@@ -2,7 +2,8 @@
 
 Its Shape is a compound of one placed copy of a group prototype per member plus a sphere per
 node (never fused), built by ``build_truss_shape``, the one place to swap the solid builder.
-The cut list and STEP come from the same ``fabrication_of`` (make.export_step/export_cutlist).
+The cut list and STEP come from the same ``fabrication_of`` (document.make.export_step and
+export_cutlist).
 """
 
 import numpy as np

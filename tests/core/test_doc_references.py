@@ -48,7 +48,7 @@ GONE = {
         "core.layouts.layout.LATTICES",
         "core.layouts.patch.__getattr__",
         "core.solvers.flow.MINIMAL_SURFACES",
-        "run_document._hooks",
+        "document.run._hooks",
         "spec.DEFAULT_FAMILIES",
         "spec.TRUSS_DEFAULTS_MM",
     },
@@ -173,10 +173,17 @@ def _top_modules():
 
 def _spec_tables():
     """The top-level tables of a spec, read from spec.py's TOP_KEYS."""
-    for node in _tree(os.path.join(PACKAGE, "spec.py")).body:
+    for node in _tree(os.path.join(PACKAGE, "spec", "parse.py")).body:
         if isinstance(node, ast.Assign) and "TOP_KEYS" in _targets(node):
             return set(ast.literal_eval(node.value))
     raise AssertionError("spec.py has no TOP_KEYS: say here how the spec's tables are named")
+
+
+# the loose modules of the package root, moved into folders by layer (issue 21 item 5): a page
+# that still cites one names what no longer exists there
+MOVED = {"run_document": "document.run", "make": "document.make", "geometry": "document.geometry",
+         "freecad_path": "document.freecad_path", "output_set": "output",
+         "spec_reader": "spec.reader", "spec_layout": "spec.layout"}
 
 
 def unresolved(name, modules=None, tables=None):
@@ -187,6 +194,8 @@ def unresolved(name, modules=None, tables=None):
     parts = name.split(".")
     if parts[0] == "TrussWorkbench":
         parts = parts[1:]
+    if parts and parts[0] in MOVED and parts[-1] not in ("py", "md", "toml"):
+        return f"moved to {MOVED[parts[0]]}"
     if not parts or parts[0] not in modules or parts[-1] in ("py", "md", "toml"):
         return None
     missing = _resolve_in(parts[:1], parts[1:])
@@ -231,11 +240,13 @@ def test_the_checks_can_fail():
     """Names that exist pass, wrong ones are found, spec keys and file names are left alone."""
     assert line_references("see `core/solvers/flow.py:441` and (`:98`, `:242-262`)") == \
         ["core/solvers/flow.py:441", "`:98`", "`:242-262`"]
-    text = ("`core.solvers.flow.FlowSolver.step` `TrussWorkbench.cli.cmd_solve()` `spec.TOP_KEYS`"
+    text = ("`core.solvers.flow.FlowSolver.step` `TrussWorkbench.cli.commands.cmd_solve()` "
+            "`spec.parse.TOP_KEYS` `document.run.run_spec` `output.OutputSet.commit`"
             " `core.solvers.linsolve.FreeBlockSystem.factorize.solve` `fabrication.fabricate`"
             " `economy.max_groups` `analysis.supports` `flow.time_step` `cli.py` `numpy.linalg`"
             " `core.solvers.flow.FlowSolver.stepp` `cli.cmd_slove` `core.solverz.flow`"
-            " `economy.step.nothing` `spec.TOP_KEYS.count`\n```\n`cli.fenced`\n```\n")
+            " `economy.step.nothing` `spec.parse.TOP_KEYS.count` `run_document.run_spec`"
+            "\n```\n`cli.fenced`\n```\n")
     found = {name: unresolved(name) for name in dotted_spans(text)}
     assert "cli.fenced" not in found
     assert {name: why for name, why in found.items() if why} == {
@@ -243,5 +254,6 @@ def test_the_checks_can_fail():
         "cli.cmd_slove": "no 'cmd_slove'",
         "core.solverz.flow": "no 'solverz'",
         "economy.step.nothing": "no 'nothing'",
-        "spec.TOP_KEYS.count": "no 'count'",
+        "spec.parse.TOP_KEYS.count": "no 'count'",
+        "run_document.run_spec": "moved to document.run",
     }

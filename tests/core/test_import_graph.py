@@ -98,5 +98,5 @@ SOURCE_LINE_LIMIT = 600      # issue 11: a file stays small enough to read in on
 def test_no_source_file_is_over_the_line_limit():
     lengths = {str(p.relative_to(ROOT.parent)): len(p.read_text(encoding="utf-8").splitlines())
                for p in list(ROOT.rglob("*.py")) + list(ROOT.parent.glob("Init*.py"))}
-    assert len(lengths) > 100 and lengths["TrussWorkbench/cli.py"] > 0
+    assert len(lengths) > 100 and lengths["TrussWorkbench/cli/commands.py"] > 0
     assert {path: n for path, n in lengths.items() if n > SOURCE_LINE_LIMIT} == {}

@@ -16,17 +16,15 @@ LAYERS = {
     "core/errors.py": 0,
     "core/": 1,
     "meshing/": 2, "analysis/": 2, "economy/": 2, "fabrication/": 2,
-    "spec.py": 3, "spec_layout.py": 3, "spec_reader.py": 3, "economy/spec_table.py": 3,
-    "analysis/spec_table.py": 3, "output_set.py": 3,
-    "freecad_path.py": 4, "geometry.py": 4, "fabrication/solids.py": 4,
-    "fabrication/step_export.py": 4, "objects/": 4, "make.py": 4, "run_document.py": 4,
-    "cli.py": 5, "__main__.py": 5, "__init__.py": 5,
+    "spec/": 3, "economy/spec_table.py": 3, "analysis/spec_table.py": 3, "output/": 3,
+    "document/": 4, "fabrication/solids.py": 4, "fabrication/step_export.py": 4, "objects/": 4,
+    "cli/": 5, "__main__.py": 5, "__init__.py": 5,
     "gui/": 6,
 }
 # (importer, imported) upward, each for a reason the code says at the import
 UPWARD = {
-    ("TrussWorkbench.make", "TrussWorkbench.gui.view_providers"):
-        "make._attach: the view provider, only when FreeCAD.GuiUp",
+    ("TrussWorkbench.document.make", "TrussWorkbench.gui.view_providers"):
+        "document.make._attach: the view provider, only when FreeCAD.GuiUp",
     ("TrussWorkbench.fabrication.outputs", "TrussWorkbench.fabrication.step_export"):
         "write_outputs: Part and Import only when the STEP file is asked for (run)",
 }

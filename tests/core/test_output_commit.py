@@ -12,7 +12,8 @@ import sys
 
 import pytest
 
-from TrussWorkbench import cli, output_set
+from TrussWorkbench import cli
+from TrussWorkbench import output as output_set
 from TrussWorkbench.core.errors import TrussError
 from TrussWorkbench.economy import step as economy_step
 
@@ -226,7 +227,7 @@ STEPS = 1 + 6
 
 COMMIT = """\
 import sys
-from TrussWorkbench import output_set
+from TrussWorkbench import output as output_set
 out, text, labels = sys.argv[1], sys.argv[2], sys.argv[3].split(",")
 with output_set.OutputSet(out, "x", labels=output_set.output_labels(freecad=False)) as outputs:
     for label in labels:
@@ -263,7 +264,7 @@ def whole_set_on_view(out):
 def test_a_commit_killed_after_any_step_leaves_one_whole_set(tmp_path, kill_after, after):
     """SIGKILL after K steps of the commit (TRUSS_TEST_KILL_IN_COMMIT=K, the process kills
     itself): K = 0 before the journal is in place leaves the old set, every later K the new one,
-    once output_set.recover or the next run on the folder has rolled the journal forward; no
+    once output.recover or the next run on the folder has rolled the journal forward; no
     staging folder, journal or lock remains.  The old commit (remove the report, then move the
     files one by one) left new and old files side by side with no report."""
     out = tmp_path / "out"

@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from TrussWorkbench import output_set
+from TrussWorkbench import output as output_set
 from TrussWorkbench.core.errors import TrussError
 
 from test_cli_solve import run_cli, small_spec, write_bump_obj
@@ -197,7 +197,7 @@ def test_a_commit_cut_short_never_leaves_a_report_over_a_mixed_set(tmp_path, mon
 
 
 def test_the_outputs_table_names_every_file_once():
-    """output_set.OUTPUTS is the one list: the names of a set, the FreeCAD-free labels of
+    """output.OUTPUTS is the one list: the names of a set, the FreeCAD-free labels of
     `solve`, every file name distinct (a clash would let one output replace another)."""
     assert output_set.set_names("x") == {
         "document": "x.FCStd", "step": "x.step", "cutlist": "x-cutlist.csv",

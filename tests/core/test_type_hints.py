@@ -1,7 +1,7 @@
 """The public seams carry type hints (issue 21 item 7): every public function and method of
 core/pipeline.py, core/mesh/operators.py and objects/base.py, and the make_* factories of
-make.py, annotates each parameter (but self/cls) and its return.  Read with ast, so that
-objects/base.py and make.py need no FreeCAD here."""
+document/make.py, annotates each parameter (but self/cls) and its return.  Read with ast, so that
+objects/base.py and document/make.py need no FreeCAD here."""
 
 import ast
 import pathlib
@@ -10,7 +10,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2] / "TrussWorkbench"
 
 # file -> the prefix a function's name needs to be checked (None: every public name)
 SEAMS = {"core/pipeline.py": None, "core/mesh/operators.py": None, "objects/base.py": None,
-         "make.py": "make_"}
+         "document/make.py": "make_"}
 
 
 def public_functions(tree, prefix=None):

@@ -15,7 +15,7 @@ import types
 import numpy as np
 import pytest
 
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 import Part  # noqa: E402

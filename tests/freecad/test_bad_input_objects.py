@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 import TrussWorkbench as tw
-from TrussWorkbench import geometry
+from TrussWorkbench.document import geometry
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TABLE = os.path.join(ROOT, "docs", "troubleshooting.md")
@@ -199,7 +199,7 @@ def test_zero_divisions_are_clamped_by_the_property_not_taken(doc):
 
 CHILD_PRELUDE = textwrap.dedent("""
     import os, sys
-    from TrussWorkbench.freecad_path import ensure_freecad
+    from TrussWorkbench.document.freecad_path import ensure_freecad
     FreeCAD = ensure_freecad()
     import Mesh
     import TrussWorkbench as tw

@@ -5,13 +5,13 @@ now face the other way."""
 
 import numpy as np
 
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 import Part  # noqa: E402
 
 import TrussWorkbench as tw  # noqa: E402
-from TrussWorkbench import geometry  # noqa: E402
+from TrussWorkbench.document import geometry  # noqa: E402
 
 CORNERS = [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0), (0, 1000, 400)]
 

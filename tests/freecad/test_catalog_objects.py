@@ -75,7 +75,7 @@ def test_grid_alternating_pattern_in_a_document_and_a_run(doc, tmp_path):
     """The pattern added through the catalog alone works in the document and in `run`: 3 x 2
     cells by hand are 12 vertices, 12 triangles, 23 members; the run of a flat square at 4 x 4
     reports 25 / 32 / 56, 40 members of 0.25 m and 16 of sqrt(2) / 4 m."""
-    from TrussWorkbench.run_document import run_spec
+    from TrussWorkbench.document.run import run_spec
     from TrussWorkbench.spec import parse_spec
     boundary = chain(doc)[0]
     patch = tw.make_patch(boundary, divisions=(3, 2), pattern="grid-alternating")

@@ -23,7 +23,7 @@ import pytest
 from conftest import FreeCAD, ROOT
 
 import TrussWorkbench as tw
-from TrussWorkbench import geometry
+from TrussWorkbench.document import geometry
 from TrussWorkbench.objects.base import DAMAGED_PREFIX
 
 SADDLE = [{"x": "t", "y": "0", "z": "0.2*sin(pi*t)", "range": [0, 1]},
@@ -196,7 +196,7 @@ def test_the_issue_in_freecadcmd_touching_the_economy_recomputes_cleanly(saved):
     script.write_text(textwrap.dedent(f"""
         import json, os, sys
         sys.path.insert(0, {ROOT!r})
-        from TrussWorkbench.freecad_path import ensure_freecad
+        from TrussWorkbench.document.freecad_path import ensure_freecad
         FreeCAD = ensure_freecad()
         doc = FreeCAD.openDocument({target!r})
         opened = doc.FormFinding.Status

@@ -16,7 +16,7 @@ SCRIPT = textwrap.dedent('''
         import FreeCAD, Draft
         import numpy as np
         import TrussWorkbench as tw
-        from TrussWorkbench.geometry import as_array
+        from TrussWorkbench.document.geometry import as_array
         V = FreeCAD.Vector
         doc = FreeCAD.newDocument("draft")
         # side 1: a Draft wire with a kink, side 2: a Draft B-spline, sides 3 and 4: one Draft

@@ -8,7 +8,7 @@ import subprocess
 
 import FreeCAD
 
-from TrussWorkbench.geometry import as_array
+from TrussWorkbench.document.geometry import as_array
 
 SCRIPT = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
     os.path.abspath(__file__)))), "examples", "example2_freecad.py")

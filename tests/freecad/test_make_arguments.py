@@ -4,7 +4,7 @@ string (it was split into letters: "unknown family 'r'"), a reverse flag that is
 
 import pytest
 
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 

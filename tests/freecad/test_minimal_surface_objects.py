@@ -9,7 +9,7 @@ from TrussWorkbench.core.layouts.boundary import chain_sides, polyline_side
 from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
 from TrussWorkbench.core.solvers.minimal_surface import MinimalSurfaceSolver
 from TrussWorkbench.core.layouts.patch import grid_patch
-from TrussWorkbench.geometry import as_array
+from TrussWorkbench.document.geometry import as_array
 
 # the skew quadrilateral of issue 13 at 1 m: Surface Evolver's converged area 1.0514819764 m^2
 CORNERS = [(0, 0, 0), (1000, 0, 400), (1000, 1000, 0), (0, 1000, 400)]

@@ -8,7 +8,7 @@ from TrussWorkbench.core.layouts.boundary import chain_sides, formula_side
 from TrussWorkbench.core.solvers.flow import FlowSettings, FlowSolver
 from TrussWorkbench.core.layouts.network import network_from_patch
 from TrussWorkbench.core.layouts.patch import diamond_patch
-from TrussWorkbench.geometry import as_array
+from TrussWorkbench.document.geometry import as_array
 
 
 def assert_valid(*objects):

@@ -117,7 +117,7 @@ def test_unreachable_and_missing_target_lengths_name_the_property(doc, build):
 
 CRASH_PRONE = textwrap.dedent('''
     import sys
-    from TrussWorkbench.freecad_path import ensure_freecad
+    from TrussWorkbench.document.freecad_path import ensure_freecad
     FreeCAD = ensure_freecad()
     import Mesh, Part
     import TrussWorkbench as tw

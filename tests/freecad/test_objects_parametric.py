@@ -7,7 +7,7 @@ import pytest
 import FreeCAD
 
 import TrussWorkbench as tw
-from TrussWorkbench.geometry import as_array, mesh_arrays
+from TrussWorkbench.document.geometry import as_array, mesh_arrays
 from TrussWorkbench.objects import form_finding
 
 CHAIN = ("Boundary", "Patch", "CurveNetwork", "FormFinding", "Truss")

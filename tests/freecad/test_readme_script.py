@@ -8,7 +8,7 @@ import re
 import shutil
 import subprocess
 
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 

@@ -10,7 +10,7 @@ import Mesh
 import Part
 
 import TrussWorkbench as tw
-from TrussWorkbench.geometry import as_array, face_parameter_grid, vectors
+from TrussWorkbench.document.geometry import as_array, face_parameter_grid, vectors
 
 
 def bezier_face(doc, name="Shell"):

@@ -11,7 +11,7 @@ Boundary's Reversed and Sides (added later): they appear with their defaults.
 
 import pytest
 
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 

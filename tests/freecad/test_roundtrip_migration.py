@@ -30,11 +30,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
-from TrussWorkbench.freecad_path import ensure_freecad  # noqa: E402
+from TrussWorkbench.document.freecad_path import ensure_freecad  # noqa: E402
 
 FreeCAD = ensure_freecad()
 import TrussWorkbench as tw  # noqa: E402
-from TrussWorkbench import geometry  # noqa: E402
+from TrussWorkbench.document import geometry  # noqa: E402
 from TrussWorkbench.objects.boundary import (  # noqa: E402
     SideKind, boundary_sides, side_kinds)
 

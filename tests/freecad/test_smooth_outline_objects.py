@@ -11,13 +11,13 @@ import os
 import numpy as np
 import pytest
 
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 
 import Part  # noqa: E402
 import TrussWorkbench as tw  # noqa: E402
-from TrussWorkbench.geometry import as_array  # noqa: E402
+from TrussWorkbench.document.geometry import as_array  # noqa: E402
 from spec_runs import run_report  # noqa: E402  (tests/freecad/spec_runs.py)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))

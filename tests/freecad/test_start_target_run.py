@@ -5,7 +5,7 @@ cells (20 members of 0.5 m and 20 of 0.25 m on rows, columns and the boundary)."
 
 import pytest
 
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 
 ensure_freecad()
 

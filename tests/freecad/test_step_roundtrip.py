@@ -7,7 +7,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 
@@ -102,7 +102,7 @@ def test_export_into_a_missing_folder_is_an_error(tmp_path):
 
 def test_all_outputs_of_a_truss_in_metres_with_the_step_in_mm(tmp_path):
     from TrussWorkbench.fabrication.outputs import write_outputs
-    from TrussWorkbench.output_set import set_names
+    from TrussWorkbench.output import set_names
     mesh = dome(3, 2, h=1.0, rise=0.6)                     # m
     fab = fabricate(mesh.V, mesh.edges, Profile("rod", 0.024), 0.1, 0.002)
     history = {"length_error": np.geomspace(1, 1e-5, 20), "area_change": np.geomspace(1, 1e-8, 20)}

@@ -10,12 +10,13 @@ import re
 import numpy as np
 import pytest
 
-from TrussWorkbench.freecad_path import ensure_freecad
+from TrussWorkbench.document.freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 
 import TrussWorkbench as tw  # noqa: E402
-from TrussWorkbench import cli, run_document  # noqa: E402
+from TrussWorkbench import cli  # noqa: E402
+from TrussWorkbench.document import run as run_document  # noqa: E402
 from TrussWorkbench.analysis import calculix  # noqa: E402
 from TrussWorkbench.core.errors import TrussError  # noqa: E402
 from TrussWorkbench.spec import load_spec  # noqa: E402

@@ -125,7 +125,7 @@ def outline_chain(name, corners, radius, pattern):
     import FreeCAD
     import FreeCADGui
     from TrussWorkbench.core.layouts.outline_patch import smallest_angles
-    from TrussWorkbench.geometry import as_array
+    from TrussWorkbench.document.geometry import as_array
     from TrussWorkbench.objects.patch import build_patch
     doc = FreeCAD.newDocument(f"Outline{name}")
     sketch = closed_sketch(doc, name, corners, radius)

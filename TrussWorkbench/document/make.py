@@ -24,25 +24,25 @@ from .freecad_path import ensure_freecad
 
 FreeCAD = ensure_freecad()
 
-from .core import catalog  # noqa: E402
-from .core.catalog import PATTERNS, TRUSS_DEFAULTS  # noqa: E402
-from .core.errors import TrussError  # noqa: E402
-from .objects.base import set_inputs  # noqa: E402
-from .objects.inputs import write_object  # noqa: E402
-from .analysis.check import INPUTS as ANALYSIS_INPUTS  # noqa: E402
-from .economy.spec_table import INPUTS as ECONOMY_INPUTS  # noqa: E402
+from ..core import catalog  # noqa: E402
+from ..core.catalog import PATTERNS, TRUSS_DEFAULTS  # noqa: E402
+from ..core.errors import TrussError  # noqa: E402
+from ..objects.base import set_inputs  # noqa: E402
+from ..objects.inputs import write_object  # noqa: E402
+from ..analysis.check import INPUTS as ANALYSIS_INPUTS  # noqa: E402
+from ..economy.spec_table import INPUTS as ECONOMY_INPUTS  # noqa: E402
 from . import geometry
-from .core.layouts.boundary import polyline_side
-from .fabrication.schedules import write_cutlist_csv
-from .objects.boundary import Boundary
-from .objects.cutlist_sheet import add_cutlist_sheet
-from .objects.economy import TYPE as ECONOMY_TYPE, Economy
-from .objects.form_finding import FormFinding
-from .objects.network import CurveNetwork
-from .objects.patch import Patch
-from .objects.remesh import Remesh
-from .objects.structural_check import StructuralCheck
-from .objects.truss import fabrication_of, Truss
+from ..core.layouts.boundary import polyline_side
+from ..fabrication.schedules import write_cutlist_csv
+from ..objects.boundary import Boundary
+from ..objects.cutlist_sheet import add_cutlist_sheet
+from ..objects.economy import TYPE as ECONOMY_TYPE, Economy
+from ..objects.form_finding import FormFinding
+from ..objects.network import CurveNetwork
+from ..objects.patch import Patch
+from ..objects.remesh import Remesh
+from ..objects.structural_check import StructuralCheck
+from ..objects.truss import fabrication_of, Truss
 
 if TYPE_CHECKING:        # names for the annotations only
     from collections.abc import Iterable, Sequence
@@ -313,7 +313,7 @@ def export_step(truss, path, nodes=True):
     Returns:
         dict {"path", "bytes", "seconds", "parts", "instances"}.
     """
-    from .fabrication.step_export import export_step as write_step    # Part, Import: heavy
+    from ..fabrication.step_export import export_step as write_step    # Part, Import: heavy
     _check_valid(truss, "export_step")
     return write_step(fabrication_of(truss), str(path), name=truss.Label, nodes=nodes)
 
@@ -383,5 +383,5 @@ def _attach(obj, kind):
     """Give the object its view provider in the GUI (never imported without it); the GUI reads
     the kind from the proxy's Type ("Truss" + kind)."""
     if FreeCAD.GuiUp:
-        from .gui import view_providers    # GUI only (FreeCAD.GuiUp)
+        from ..gui import view_providers    # GUI only (FreeCAD.GuiUp)
         view_providers.attach(obj)

@@ -14,32 +14,32 @@ import threading
 
 import numpy as np
 
-from . import make    # first: it makes FreeCAD importable (ensure_freecad) for what follows
+from . import make  # first: it makes FreeCAD importable (ensure_freecad) for what follows
 from . import geometry
-from .core.catalog import MODES, PATTERNS
-from .core.errors import Interrupted, SolveCancelled, SolverError, TrussError, one_line
-from .core.pipeline import COUPLED, REMESH, spec_report, spec_route
-from .core.solvers.two_phase import phases_report
-from .core.results.report import report_json
+from ..core.catalog import MODES, PATTERNS
+from ..core.errors import Interrupted, SolveCancelled, SolverError, TrussError, one_line
+from ..core.pipeline import COUPLED, REMESH, spec_report, spec_route
+from ..core.solvers.two_phase import phases_report
+from ..core.results.report import report_json
 from .freecad_path import ensure_freecad
-from .output_set import OutputSet, spec_inputs, verify_fcstd
-from .analysis.check import INPUTS as ANALYSIS_INPUTS
-from .analysis.outputs import add_analysis, write_analysis_files
-from .core.inputs import keywords
-from .core.layouts.network import network_from_patch
-from .core.mesh.surface_mesh import SurfaceMesh
-from .economy.step import add_economy
-from .fabrication.members import truss_section
-from .fabrication.outputs import write_outputs
-from .objects import solving
-from .objects.economy import report_section as economy_section
-from .objects.form_finding import phase_columns_of
-from .objects.network import build_network
-from .objects.remesh import build_remesh_patch
-from .objects.solving import request_cancel, vertices_and_faces
-from .objects import outcome
-from .objects.structural_check import TYPE as STRUCTURAL_CHECK_TYPE, check_of
-from .objects.truss import fabrication_of
+from ..output import OutputSet, spec_inputs, verify_fcstd
+from ..analysis.check import INPUTS as ANALYSIS_INPUTS
+from ..analysis.outputs import add_analysis, write_analysis_files
+from ..core.inputs import keywords
+from ..core.layouts.network import network_from_patch
+from ..core.mesh.surface_mesh import SurfaceMesh
+from ..economy.step import add_economy
+from ..fabrication.members import truss_section
+from ..fabrication.outputs import write_outputs
+from ..objects import solving
+from ..objects.economy import report_section as economy_section
+from ..objects.form_finding import phase_columns_of
+from ..objects.network import build_network
+from ..objects.remesh import build_remesh_patch
+from ..objects.solving import request_cancel, vertices_and_faces
+from ..objects import outcome
+from ..objects.structural_check import TYPE as STRUCTURAL_CHECK_TYPE, check_of
+from ..objects.truss import fabrication_of
 
 
 def run_spec(spec, out, progress=None):
@@ -171,7 +171,7 @@ def _surface_source(doc, spec):
 
 
 def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
-    """Save the document and write every output into ``outputs`` (an output_set.OutputSet,
+    """Save the document and write every output into ``outputs`` (an output.OutputSet,
     committed here once all are complete); returns label -> final path (+ "_report")."""
     k = spec.mm_per_unit
     doc.saveAs(outputs.path("document"))

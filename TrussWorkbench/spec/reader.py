@@ -1,4 +1,4 @@
-"""Typed, one-line-error access to a TOML table of the spec: what spec.py and the [analysis]
+"""Typed, one-line-error access to a TOML table of the spec: what spec/parse.py and the [analysis]
 and [economy] readers share (analysis/spec_table.py, economy/spec_table.py).
 
 Every error names the file and the dotted key (``SpecError``).
@@ -6,7 +6,7 @@ Every error names the file and the dotted key (``SpecError``).
 
 import math
 
-from .core.errors import SpecError
+from ..core.errors import SpecError
 
 REQUIRED = object()
 

@@ -15,7 +15,7 @@ Keys (defaults in brackets; examples/*.toml use them all):
     [surface]   (flow.model = static, instead of [boundary]) bezier = rows of [x, y, z]
                 control points, or file = *.obj|off|ply|stl (a mesh, meshing/mesh_files.py) or
                 *.step|stp (a face; `run` only: STEP carries its own unit); samples [4]
-    [mesh]      divisions = [n, m] or spacing = L (spec_layout.py), pattern [grid] (the
+    [mesh]      divisions = [n, m] or spacing = L (spec/layout.py), pattern [grid] (the
                 choices of every key: core/catalog.py, docs/choices.md), initial [coons], lattice
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
                 (two-phase only), time_step [6.25e-3], steps [800], tolerance [0],
@@ -42,21 +42,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .analysis.spec_table import read_analysis_table
-from .core import catalog
-from .core.catalog import (INITIALS, METHODS, MINIMAL_SURFACES, MM_PER_UNIT, MODELS, MODES,
+from ..analysis.spec_table import read_analysis_table
+from ..core import catalog
+from ..core.catalog import (INITIALS, METHODS, MINIMAL_SURFACES, MM_PER_UNIT, MODELS, MODES,
                            PATTERNS, PROFILES, TOPOLOGIES, TRUSS_DEFAULTS, curve_modes,
                            patterns_for)
-from .core.errors import SpecError, TrussError
-from .core.layouts import expressions
-from .core.layouts.limits import check_problem_size
-from .economy.spec_table import economy_spec
-from .fabrication.members import check_sizes
-from .meshing.mesh_files import read_mesh
-from .meshing.text_formats import FORMATS as MESH_FILES
-from .spec_layout import boundary_split, check_layout_pattern, check_side_count, layout_keys
-from .spec_reader import REQUIRED as _REQUIRED, Reader as _Reader, is_finite as _finite
-from .spec_reader import is_point as _point, short_repr as _short
+from ..core.errors import SpecError, TrussError
+from ..core.layouts import expressions
+from ..core.layouts.limits import check_problem_size
+from ..economy.spec_table import economy_spec
+from ..fabrication.members import check_sizes
+from ..meshing.mesh_files import read_mesh
+from ..meshing.text_formats import FORMATS as MESH_FILES
+from .layout import boundary_split, check_layout_pattern, check_side_count, layout_keys
+from .reader import REQUIRED as _REQUIRED, Reader as _Reader, is_finite as _finite
+from .reader import is_point as _point, short_repr as _short
 
 # The choices (names, defaults, families per pattern) are core/catalog.py's.
 STEP_FILES = (".step", ".stp")

@@ -1,18 +1,18 @@
-"""The [mesh] keys that choose a layout by member length (issue 16), checked for spec.py.
+"""The [mesh] keys that choose a layout by member length (issue 16), checked for spec/parse.py.
 
 ``spacing = L`` replaces ``divisions`` (core/layouts/layout.py turns it into divisions for the
 structured patches); a disk that is not four-sided, or ``lattice = "clipped"``, is laid out by
 the clipped lattice (diamond, grid or grid-alternating) and needs the spacing.
 """
 
-from .core.catalog import LATTICES, PATTERNS
-from .core.layouts.boundary import DISK_SIDES
-from .spec_reader import short_repr
+from ..core.catalog import LATTICES, PATTERNS
+from ..core.layouts.boundary import DISK_SIDES
+from .reader import short_repr
 
 
 def layout_keys(reader, topology, side_count, static, max_divisions, required):
     """(divisions or None, spacing or None, lattice or None, clipped) of a [mesh] table;
-    ``reader`` is spec.py's _Reader of that table (its ``fail`` raises the SpecError),
+    ``reader`` is spec/parse.py's _Reader of that table (its ``fail`` raises the SpecError),
     ``required`` its marker of a required key."""
     lattice = reader.choice("lattice", LATTICES.names, None) if reader.has("lattice") else None
     clipped = topology == "disk" and (side_count != 4 or lattice == "clipped")

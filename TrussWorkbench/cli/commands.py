@@ -23,22 +23,22 @@ import time
 import traceback
 import warnings
 
-from .analysis import outputs as analysis_outputs
-from .analysis.spec_table import check_before_solve
-from .core import pipeline
-from .core.errors import Interrupted, SolveCancelled, TrussError, one_line
-from .core.results.report import report_json
-from .economy import step as economy_step
-from .fabrication.members import fabricate_truss, truss_section
-from .freecad_path import ensure_freecad
-from .output_set import (OutputSet, check_target, output_labels, probe_writable, recover,
-                         spec_inputs, write_text_atomic)
-from .spec import load_spec
+from ..analysis import outputs as analysis_outputs
+from ..analysis.spec_table import check_before_solve
+from ..core import pipeline
+from ..core.errors import Interrupted, SolveCancelled, TrussError, one_line
+from ..core.results.report import report_json
+from ..economy import step as economy_step
+from ..fabrication.members import fabricate_truss, truss_section
+from ..document.freecad_path import ensure_freecad
+from ..output import (OutputSet, check_target, output_labels, probe_writable, recover,
+                      spec_inputs, write_text_atomic)
+from ..spec import load_spec
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 EXIT_BROKEN_PIPE = 128 + signal.SIGPIPE      # 141, as a shell reports a tool killed by SIGPIPE
-HERE = os.path.dirname(os.path.abspath(__file__))
-EXAMPLES = os.path.join(os.path.dirname(HERE), "examples")
+PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))    # TrussWorkbench/
+EXAMPLES = os.path.join(os.path.dirname(PACKAGE), "examples")
 DEMO_SPEC = os.path.join(EXAMPLES, "demo.toml")
 
 
@@ -263,7 +263,7 @@ def write_core_outputs(solution, paths):
         the Fabrication (the files are in the output set's staging folder).
     """
     # matplotlib: only when files are written
-    from .fabrication.outputs import write_outputs
+    from ..fabrication.outputs import write_outputs
     truss = solution.spec.truss
     fab = fabricate_truss(solution.V, solution.edges, truss.profile, truss.diameter,
                           truss.wall, truss.node_diameter, truss.group_tolerance)
@@ -277,7 +277,7 @@ def cmd_run(args):
     _check_analysis(spec)
     _prepared_outputs(args, spec)
     _require_freecad()
-    from . import run_document        # FreeCAD: importable only after _require_freecad
+    from ..document import run as run_document  # FreeCAD: importable only after _require_freecad
     files, report = run_document.run_spec(spec, args.out,
                                           progress=None if args.quiet else Progress(spec.name))
     _warn(report)
@@ -294,7 +294,7 @@ def cmd_demo(args):
     outputs, _ = _prepared_outputs(args, spec, None if with_freecad else ("report",))
     progress = None if args.quiet else Progress(spec.name)
     if with_freecad:
-        from . import run_document    # FreeCAD: importable only after _make_api_available
+        from ..document import run as run_document  # FreeCAD: after _make_api_available
         files, report = run_document.run_spec(spec, args.out, progress=progress)
         print(f"demo: {spec.name} ({_span_text(spec)}), outputs in {os.path.abspath(args.out)}")
         for label, path in files.items():
@@ -306,8 +306,8 @@ def cmd_demo(args):
             with open(outputs.path("report"), "w", encoding="utf-8") as stream:
                 stream.write(report_json(report))
             path = outputs.commit()["report"]
-        print("demo: the FreeCAD document builder (TrussWorkbench/make.py) is not available; "
-              "ran the core only")
+        print("demo: the FreeCAD document builder (TrussWorkbench/document/make.py) is not "
+              "available; ran the core only")
         print(f"  report: {os.path.abspath(path)}")
     print(summary(report))
     print(lengths_table(report))
@@ -315,8 +315,8 @@ def cmd_demo(args):
 
 
 def _make_api_available():
-    """The document builder (make.py) and FreeCAD itself; without them demo runs the core."""
-    if not os.path.isfile(os.path.join(HERE, "make.py")):
+    """The document builder (document/make.py) and FreeCAD; without them demo runs the core."""
+    if not os.path.isfile(os.path.join(PACKAGE, "document", "make.py")):
         return False
     try:
         _require_freecad()

@@ -1,0 +1,3 @@
+"""The command line, ``python3 -m TrussWorkbench solve | run | demo`` (``commands.py``)."""
+
+from .commands import main  # noqa: F401
