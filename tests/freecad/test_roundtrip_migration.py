@@ -25,6 +25,7 @@ import textwrap
 import zipfile
 
 import numpy as np
+import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 if ROOT not in sys.path:
@@ -343,6 +344,37 @@ def test_a_legacy_boundary_reads_its_side_kinds_without_a_recompute():
             assert old.tobytes() == new.points_at_fractions(np.linspace(0, 1, 17))[0].tobytes()
     finally:
         FreeCAD.closeDocument(fresh.Name)
+
+
+BEFORE_FOLDERS = os.path.join(ROOT, "tests", "data", "before_folders.FCStd")
+
+
+def test_a_document_saved_before_the_folders_opens_and_recomputes():
+    """tests/data/before_folders.FCStd was saved by `run` of the release before the loose
+    modules moved into folders (issue 21 item 5; a 4 m vault, 5 x 5 grid, uniform mode, with
+    [economy] and [analysis]): it opens, every object recomputes valid, and the numbers are the
+    ones that release reported (max utilisation 0.0366752, load 17.9163 kN, 9 groups, 85
+    members, area 16.8965 m^2)."""
+    doc = FreeCAD.openDocument(BEFORE_FOLDERS)
+    try:
+        ours = [o for o in doc.Objects if hasattr(o, "Proxy") and hasattr(o.Proxy, "Type")]
+        assert {o.Proxy.Type for o in ours} == {
+            "TrussBoundary", "TrussPatch", "TrussCurveNetwork", "TrussFormFinding",
+            "TrussEconomy", "TrussTruss", "TrussStructuralCheck"}
+        assert doc.getObject("StructuralCheck").Pressure == 0.0      # added since: migrated
+        for obj in doc.Objects:
+            obj.touch()
+        doc.recompute()
+        assert [(o.Name, o.Status) for o in ours if not o.isValid()] == []
+        check, economy = doc.getObject("StructuralCheck"), doc.getObject("Economy")
+        assert check.MaxUtilisation == pytest.approx(0.03667517431795043, rel=1e-9)
+        assert check.LoadTotal == pytest.approx(17.916285613849926, rel=1e-9)
+        assert economy.GroupsAfter == 9
+        assert doc.getObject("Truss").MemberCount == 85
+        area = doc.getObject("FormFinding").Mesh.Area / 1e6
+        assert area == pytest.approx(16.89652546701168, rel=1e-6)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
 
 
 if __name__ == "__main__":
