@@ -14,7 +14,7 @@ import scipy.sparse as sp
 
 from ..core import catalog
 from ..core.catalog import QT_TRANSLATE_NOOP
-from ..core.errors import TrussError
+from ..core.errors import SolveCancelled, TrussError
 from ..core.inputs import Input, settings_class
 from ..core.mesh.numbering import first_extreme
 from . import calculix
@@ -23,6 +23,7 @@ from .frame import JOINTS, FrameSolver
 from .materials import material as make_material
 from .materials import MATERIAL_NAMES
 from .loads import point_loads, total_loads
+from .size import check_size, describe
 
 SUPPORTS, SOLVERS = catalog.SUPPORTS.names, catalog.SOLVERS.names   # declared in the catalog
 
@@ -91,6 +92,29 @@ class AnalysisSettings(settings_class("AnalysisSettingsFields", INPUTS)):
         return make_material(self.material, self.E, self.G, self.density, self.fy)
 
 
+def _check_finite(name, displacement, axial, utilisation):
+    """Every result finite before it is reported or drawn (the inputs' ranges should see to
+    it; a result that is not is refused rather than written as inf)."""
+    for what, values in (("deflections", displacement), ("axial forces", axial),
+                         ("utilisations", utilisation)):
+        if not np.all(np.isfinite(values)):
+            raise TrussError(f"{name}: the check's {what} are not finite; the loads, E or the "
+                             "sections are out of any real range")
+
+
+def _stages(progress, cancel, calculix_after):
+    """stage(k, message): the frame's k-th of 4 stages reported (the frame's share of the bar
+    is 0.1 with CalculiX after it, which reports its own) and a cancel honoured before it."""
+    share = 0.1 if calculix_after else 1.0
+
+    def stage(k, message):
+        if cancel is not None and cancel():
+            raise SolveCancelled("structural check cancelled")
+        if progress is not None:
+            progress(share * (0.1 + 0.225 * k), message)
+    return stage
+
+
 def settings_problem(settings: AnalysisSettings, names: dict) -> str:
     """The first problem between keys of ``settings`` as one line naming them (``names``: key
     -> its spec key or property), or "": the same rules for a spec and a document."""
@@ -100,7 +124,8 @@ def settings_problem(settings: AnalysisSettings, names: dict) -> str:
             return (f'{names["material"]} = "custom" needs {names[missing[0]]} (E, G, fy in '
                     "MPa, density in kg/m^3)")
     if settings.solver == "calculix" and calculix.ccx_path() is None:
-        return f"{names['solver']} = calculix: {calculix.MISSING}"
+        # "analysis.solver calculix needs ..." (a spec); "solver calculix needs ..." (a document)
+        return names["solver"][:-len("solver")].lower() + calculix.MISSING
     return ""
 
 
@@ -163,7 +188,9 @@ def _support_only(name):
 
 def check_topology(n, F, settings, name="structure"):
     """The checks that need only the node count and the triangles (before any form finding):
-    support and point-load node numbers, no supports, no load, every load on a support."""
+    support and point-load node numbers, no supports, no load, every load on a support, and
+    the check's size (analysis.size.check_size)."""
+    check_size(n, settings.joints, name)
     supported = support_mask(n, F, settings, name).any(axis=1)
     if not supported.any():
         raise TrussError(f"{name}: no supports; fix some nodes (supports on the boundary nodes "
@@ -181,9 +208,9 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
                      progress=None):
     """Solve the truss under its loads and check every member.
 
-    cancel: callable -> True stops a CalculiX run (SolveCancelled).  progress: callable
-    (fraction, message), called while CalculiX runs (the frame takes well under a second up to
-    some thousand members).
+    cancel: callable -> True stops the check between its stages and a CalculiX run
+    (SolveCancelled).  progress: callable (fraction, message), called at each stage of the
+    frame (the first with its size and estimate, analysis/size.py) and while CalculiX runs.
 
     Raises:
         TrussError: bad settings, no supports, no load on the structure (all on supports), a
@@ -202,6 +229,9 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     material = settings.material_object()
     if settings.solver == "calculix" and calculix.ccx_path() is None:
         raise TrussError(f"{name}: {calculix.MISSING}")
+    check_size(len(V), settings.joints, name)
+    stage = _stages(progress, cancel, settings.solver == "calculix")
+    stage(0, f"frame: {describe(len(V), settings.joints)}: loads and supports")
     fixed = support_mask(len(V), F, settings, name)
     supported = fixed.any(axis=1)
     P, parts = total_loads(V, E, F, section, material, settings.self_weight, settings.area_load,
@@ -210,8 +240,11 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
         raise _no_load(name)
     if not np.any(P[~supported]):
         raise _support_only(name)
+    stage(1, "frame: assembling and factorising the stiffness")
     solver = FrameSolver(V, E, section, material, fixed, settings.joints, name=name)
+    stage(2, "frame: solving")
     frame = solver.solve(P)
+    stage(3, "frame: member checks" if settings.solver == "frame" else "frame: done")
     axial, displacement = frame.axial, frame.displacement[:, :3]
     reaction = frame.reaction[:, :3]
     warnings = list(frame.warnings)
@@ -232,6 +265,9 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
         axial, displacement, reaction = ccx.axial, ccx.displacement, ccx.reaction
     checks = member_checks(axial, frame.moment, solver.length, section, material,
                            settings.buckling_factor)
+    _check_finite(name, displacement, axial, checks.utilisation)
+    if progress is not None and settings.solver == "frame":
+        progress(1.0, "frame: done")
     deflection = np.linalg.norm(displacement, axis=1)
     over = int(np.count_nonzero(checks.utilisation > 1.0))
     worst = first_extreme(checks.utilisation, largest=True)   # ties: one member in m and mm

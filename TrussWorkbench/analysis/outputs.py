@@ -32,13 +32,13 @@ def check_truss(V, E, F, profile, diameter, wall, settings, name, cancel=None, p
                             name=name, cancel=cancel, progress=progress)
 
 
-def check_spec_truss(spec, V, E, F, cancel=None):
+def check_spec_truss(spec, V, E, F, cancel=None, progress=None):
     """The structural check of a spec's truss: V (n, 3) in the spec's units, E, F."""
     k = spec.mm_per_unit
     truss = spec.truss
     return check_truss(np.asarray(V, dtype=np.float64) * k, E, F, truss.profile,
                        truss.diameter * k, (truss.wall or 0.0) * k, spec.analysis, spec.name,
-                       cancel=cancel)
+                       cancel=cancel, progress=progress)
 
 
 def add_analysis(report, result, mm_per_unit=1.0):

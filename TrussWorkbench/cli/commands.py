@@ -211,7 +211,8 @@ def cmd_solve(args):
     with outputs if outputs is not None else contextlib.nullcontext():
         # the core's solve, then [economy]
         solution = economy_step.solve(spec, progress=None if args.quiet else Progress(spec.name))
-        analysis = _analysis_of(solution) if spec.analysis is not None else None
+        analysis = _analysis_of(solution, None if args.quiet else Progress(
+            f"{spec.name} check")) if spec.analysis is not None else None
         _warn(solution.report)
         files = {}
         if outputs is not None:
@@ -247,10 +248,11 @@ def _check_analysis(spec):
         check_before_solve(spec)
 
 
-def _analysis_of(solution):
+def _analysis_of(solution, progress=None):
     """The structural check of a core solve; its section goes into the report."""
     spec = solution.spec
-    result = analysis_outputs.check_spec_truss(spec, solution.V, solution.edges, solution.F)
+    result = analysis_outputs.check_spec_truss(spec, solution.V, solution.edges, solution.F,
+                                               progress=progress)
     analysis_outputs.add_analysis(solution.report, result, spec.mm_per_unit)
     return result
 

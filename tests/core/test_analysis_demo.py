@@ -106,12 +106,22 @@ def test_calculix_reports_progress_and_stops_on_cancel(demo):
     settings = AnalysisSettings(area_load=1.0, solver="calculix")
     structural_check(V, E, F, TUBE, settings, name="demo",
                      progress=lambda fraction, message: seen.append((fraction, message)))
-    assert seen[0][0] == pytest.approx(0.1) and seen[-1][0] == 1.0
+    # the frame's four stages in the first tenth (its size first), then CalculiX's from 0.1
+    assert seen[0][1].startswith("frame: 163 nodes, 978 unknowns") and seen[0][0] < 0.1
+    ccx = [fraction for fraction, message in seen if message.startswith("CalculiX")]
+    assert ccx[0] == pytest.approx(0.1) and seen[-1][0] == 1.0
     assert seen[-1][1].startswith("CalculiX done in")
     assert all(a <= b for (a, _), (b, _) in zip(seen, seen[1:]))
     from TrussWorkbench.core.errors import SolveCancelled
-    with pytest.raises(SolveCancelled, match="CalculiX stopped"):
+    with pytest.raises(SolveCancelled, match="structural check cancelled"):
         structural_check(V, E, F, TUBE, settings, name="demo", cancel=lambda: True)
+    asked = []
+
+    def after_the_frame():          # the frame's four stages pass, then ccx is stopped
+        asked.append(1)
+        return len(asked) > 4
+    with pytest.raises(SolveCancelled, match="CalculiX stopped"):
+        structural_check(V, E, F, TUBE, settings, name="demo", cancel=after_the_frame)
 
 
 @pytest.mark.skipif(calculix.ccx_path() is None, reason="CalculiX (ccx) is not installed")
