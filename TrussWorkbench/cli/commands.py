@@ -25,11 +25,10 @@ import warnings
 
 from ..analysis import outputs as analysis_outputs
 from ..analysis.spec_table import check_before_solve
-from ..core import pipeline
 from ..core.errors import Interrupted, SolveCancelled, TrussError, one_line
 from ..core.results.report import report_json
 from ..economy import step as economy_step
-from ..fabrication.members import fabricate_truss, truss_section
+from ..headless import run as headless
 from ..document.freecad_path import ensure_freecad
 from ..output import (OutputSet, check_target, output_labels, probe_writable, recover,
                       spec_inputs, write_text_atomic)
@@ -209,21 +208,11 @@ def cmd_solve(args):
     _check_analysis(spec)
     outputs, report = _prepared_outputs(args, spec, output_labels(freecad=False))
     with outputs if outputs is not None else contextlib.nullcontext():
-        # the core's solve, then [economy]
-        solution = economy_step.solve(spec, progress=None if args.quiet else Progress(spec.name))
-        analysis = _analysis_of(solution, None if args.quiet else Progress(
-            f"{spec.name} check")) if spec.analysis is not None else None
+        solution, _ = headless.run_spec(
+            spec, outputs, report, progress=None if args.quiet else Progress(spec.name),
+            check_progress=None if args.quiet else Progress(f"{spec.name} check"))
         _warn(solution.report)
         files = {}
-        if outputs is not None:
-            fab = write_core_outputs(solution, outputs.paths())
-            if analysis is not None:
-                analysis_outputs.write_analysis_files(analysis, solution.V, outputs.paths(),
-                                                      spec.name, spec.mm_per_unit)
-            # the fabricated truss and the files of the set, as `run` reports them
-            solution.report["truss"] = truss_section(fab)
-            solution.report["files"] = dict(outputs.staged(), report=os.path.abspath(report)
-                                            if report else outputs.final("report"))
         text = report_json(solution.report)
         if outputs is not None:
             if not report:
@@ -246,31 +235,6 @@ def _check_analysis(spec):
     """[analysis] node numbers and loads against the patch, before the solve."""
     if spec.analysis is not None:
         check_before_solve(spec)
-
-
-def _analysis_of(solution, progress=None):
-    """The structural check of a core solve; its section goes into the report."""
-    spec = solution.spec
-    result = analysis_outputs.check_spec_truss(spec, solution.V, solution.edges, solution.F,
-                                               progress=progress)
-    analysis_outputs.add_analysis(solution.report, result, spec.mm_per_unit)
-    return result
-
-
-def write_core_outputs(solution, paths):
-    """Cut list, node schedule, structure picture and convergence plot of a core solve, in the
-    spec's units (the FreeCAD-free part of what `run` writes), at ``paths`` (an output set's).
-
-    Returns:
-        the Fabrication (the files are in the output set's staging folder).
-    """
-    # matplotlib: only when files are written
-    from ..fabrication.outputs import write_outputs
-    truss = solution.spec.truss
-    fab = fabricate_truss(solution.V, solution.edges, truss.profile, truss.diameter,
-                          truss.wall, truss.node_diameter, truss.group_tolerance)
-    write_outputs(fab, paths, solution.spec.name, history=solution.result.history, step=False)
-    return fab
 
 
 def cmd_run(args):
@@ -303,7 +267,7 @@ def cmd_demo(args):
             print(f"  {label}: {path}")
     else:
         with outputs:
-            solution = pipeline.solve_spec(spec, progress=progress)
+            solution, _ = headless.run_spec(spec, progress=progress)
             report = solution.report
             with open(outputs.path("report"), "w", encoding="utf-8") as stream:
                 stream.write(report_json(report))

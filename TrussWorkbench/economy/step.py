@@ -14,7 +14,6 @@ import numpy as np
 from ..core.results import metrics
 from ..core.results.report import check_finite
 from .optimise import EconomySolver
-from ..core import pipeline
 from ..core.catalog import MODES
 
 
@@ -120,17 +119,6 @@ def economise_solution(solution, progress=None, cancel=None):
                          solution.target, spec.truss.group_tolerance)
     moved = dataclasses.replace(solution.result, V=result.V)
     return dataclasses.replace(solution, result=moved, report=report), result
-
-
-def solve(spec, progress=None, cancel=None):
-    """``core.pipeline.solve_spec`` followed by the economy step when the spec has [economy]
-    (the core knows nothing of this package) -> Solution."""
-    if getattr(spec, "economy", None) is None:
-        return pipeline.solve_spec(spec, progress=progress, cancel=cancel)
-    halves = [None, None] if progress is None else \
-        [lambda f, m: progress(0.5 * f, m), lambda f, m: progress(0.5 + 0.5 * f, m)]
-    solution = pipeline.solve_spec(spec, progress=halves[0], cancel=cancel)
-    return economise_solution(solution, halves[1], cancel)[0]
 
 
 def summary_line(report):

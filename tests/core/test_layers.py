@@ -17,7 +17,8 @@ LAYERS = {
     "core/": 1,
     "meshing/": 2, "analysis/": 2, "economy/": 2, "fabrication/": 2,
     "spec/": 3, "economy/spec_table.py": 3, "analysis/spec_table.py": 3, "output/": 3,
-    "document/": 4, "fabrication/solids.py": 4, "fabrication/step_export.py": 4, "objects/": 4,
+    "document/": 4, "headless/": 4, "fabrication/solids.py": 4,
+    "fabrication/step_export.py": 4, "objects/": 4,
     "cli/": 5, "__main__.py": 5, "__init__.py": 5,
     "gui/": 6,
 }

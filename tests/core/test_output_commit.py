@@ -15,7 +15,7 @@ import pytest
 from TrussWorkbench import cli
 from TrussWorkbench import output as output_set
 from TrussWorkbench.core.errors import TrussError
-from TrussWorkbench.economy import step as economy_step
+from TrussWorkbench.headless import run as headless
 
 from test_cli_solve import PYTHON, ROOT, run_cli, small_spec
 
@@ -36,12 +36,12 @@ def solves(monkeypatch):
     """cli.main in this process, counting the solves that started (the checks must come
     before any)."""
     started = []
-    real = economy_step.solve
+    real = headless.form_finding
 
     def counted(*args, **kwargs):
         started.append(1)
         return real(*args, **kwargs)
-    monkeypatch.setattr(economy_step, "solve", counted)
+    monkeypatch.setattr(headless, "form_finding", counted)
     return started
 
 
