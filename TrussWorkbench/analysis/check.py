@@ -144,6 +144,7 @@ class CheckResult:
     supported: np.ndarray         # (n,) bool
     summary: dict
     warnings: list = field(default_factory=list)
+    reaction_moment: np.ndarray = None   # (n, 3) Nmm, the frame's (zero with pinned joints)
 
 
 def boundary_nodes(n, F):
@@ -247,6 +248,8 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     stage(3, "frame: member checks" if settings.solver == "frame" else "frame: done")
     axial, displacement = frame.axial, frame.displacement[:, :3]
     reaction = frame.reaction[:, :3]
+    reaction_moment = frame.reaction[:, 3:6] if frame.reaction.shape[1] == 6 else \
+        np.zeros((len(V), 3))
     warnings = list(frame.warnings)
     ccx_summary = None
     if settings.solver == "calculix":
@@ -287,6 +290,11 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
         "max_axial_force": float(np.abs(axial).max()) / 1e3,
         "load_total": float(-P[:, 2].sum()) / 1e3,
         "reaction_total": float(reaction[:, 2].sum()) / 1e3,
+        # the reactions' sums (kN) and the largest horizontal thrust on one support
+        "reaction_sum": [float(v) / 1e3 for v in reaction.sum(axis=0)],
+        "max_horizontal_reaction": float(np.hypot(reaction[:, 0], reaction[:, 1]).max()) / 1e3,
+        "max_horizontal_reaction_node": first_extreme(np.hypot(reaction[:, 0], reaction[:, 1]),
+                                                      largest=True),
         "loads": {"self_weight": parts["self_weight"], "area_load": parts["area"],
                   "point_loads": parts["points"], "pressure": parts["pressure"],
                   "loaded_area": parts["area_m2"]},
@@ -296,4 +304,5 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     return CheckResult(E=E, length=solver.length, axial=axial, moment=frame.moment,
                        stress=checks.stress, utilisation=checks.utilisation,
                        displacement=displacement, reaction=reaction, loads=P,
-                       supported=supported, summary=summary, warnings=warnings)
+                       supported=supported, summary=summary, warnings=warnings,
+                       reaction_moment=reaction_moment)

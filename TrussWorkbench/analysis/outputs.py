@@ -2,7 +2,9 @@
 
 CSV ``<name>-analysis.csv``: ``member,node_a,node_b,length,axial_force,moment,stress,
 utilisation`` with lengths in the spec's units, force kN (tension positive), moment kNm,
-stress MPa, names as in the cut list and node schedule (M0000, N0000).
+stress MPa, names as in the cut list and node schedule (M0000, N0000).  CSV
+``<name>-reactions.csv``: ``node,x,y,z,fx,fy,fz,mx,my,mz``, one row per supported node, its
+position in the spec's units, the reaction's force in kN and moment in kNm.
 """
 
 import os
@@ -15,6 +17,7 @@ from .sections import section_of_profile
 
 ANALYSIS_HEADER = ["member", "node_a", "node_b", "length", "axial_force", "moment", "stress",
                    "utilisation"]
+REACTIONS_HEADER = ["node", "x", "y", "z", "fx", "fy", "fz", "mx", "my", "mz"]
 # where the utilisation colours change (the picture and the GUI's colouring share them)
 UTILISATION_BANDS = (0.1, 0.25, 0.5, 0.8, 1.0)
 BAND_COLOURS = ((0.55, 0.70, 0.90), (0.16, 0.44, 0.80), (0.20, 0.66, 0.33), (0.93, 0.80, 0.10),
@@ -50,12 +53,15 @@ def add_analysis(report, result, mm_per_unit=1.0):
 
 
 def write_analysis_files(result, V, paths, name, mm_per_unit=1.0):
-    """The check's table and picture at ``paths["analysis"]`` and ``paths["analysis_picture"]``
-    (an output set's paths); V in the spec's units, ``name`` the picture's title."""
+    """The check's member table, its supports' reactions and its picture at
+    ``paths["analysis"]``, ``paths["reactions"]`` and ``paths["analysis_picture"]`` (an output
+    set's paths); V in the spec's units, ``name`` the picture's title."""
     csv_path = write_analysis_csv(result, paths["analysis"], mm_per_unit)
+    reactions = write_csv(paths["reactions"], REACTIONS_HEADER, reaction_rows(result, V))
     png = deformed_png(V, result, paths["analysis_picture"], f"{name}: structural check",
                        mm_per_unit)
-    return {"analysis": os.path.abspath(csv_path), "analysis_picture": os.path.abspath(png)}
+    return {"analysis": os.path.abspath(csv_path), "reactions": os.path.abspath(reactions),
+            "analysis_picture": os.path.abspath(png)}
 
 
 def summary_line(section, units):
@@ -100,6 +106,20 @@ def analysis_rows(result, mm_per_unit=1.0, decimals=6):
 def write_analysis_csv(result, path, mm_per_unit=1.0):
     return write_csv(path, ANALYSIS_HEADER, analysis_rows(result, mm_per_unit))
 
+
+def reaction_rows(result, V, decimals=6):
+    """One row per supported node: its number, position (V (n, 3), the spec's units), the
+    reaction's force (kN) and moment (kNm; zero with pinned joints)."""
+    def number(values, scale):
+        rounded = np.round(np.asarray(values, dtype=np.float64) * scale, decimals)
+        return np.where(rounded == 0, 0.0, rounded).tolist()    # no "-0.0"
+    nodes = np.flatnonzero(result.supported)
+    moment = result.reaction_moment if result.reaction_moment is not None else \
+        np.zeros_like(result.reaction)
+    columns = zip(number(np.asarray(V)[nodes], 1.0), number(result.reaction[nodes], 1e-3),
+                  number(moment[nodes], 1e-6))
+    return [[f"N{k:04d}", *position, *force, *moments]
+            for k, (position, force, moments) in zip(nodes.tolist(), columns)]
 
 def deformed_png(V, result, path, title="", mm_per_unit=1.0, width=10.0, dpi=120):
     """The undeformed truss in grey and the deformed one coloured by utilisation band, the

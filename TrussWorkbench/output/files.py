@@ -50,6 +50,7 @@ OUTPUTS = (
     Output("picture", ".png"),
     Output("convergence", "-convergence.png"),
     Output("analysis", "-analysis.csv"),
+    Output("reactions", "-reactions.csv"),
     Output("analysis_picture", "-analysis.png"),
     Output("report", "-report.json"),
 )

@@ -202,10 +202,11 @@ def test_the_outputs_table_names_every_file_once():
     assert output_set.set_names("x") == {
         "document": "x.FCStd", "step": "x.step", "cutlist": "x-cutlist.csv",
         "nodes": "x-nodes.csv", "picture": "x.png", "convergence": "x-convergence.png",
-        "analysis": "x-analysis.csv", "analysis_picture": "x-analysis.png",
-        "report": "x-report.json"}
+        "analysis": "x-analysis.csv", "reactions": "x-reactions.csv",
+        "analysis_picture": "x-analysis.png", "report": "x-report.json"}
     assert output_set.output_labels(freecad=False) == (
-        "cutlist", "nodes", "picture", "convergence", "analysis", "analysis_picture", "report")
+        "cutlist", "nodes", "picture", "convergence", "analysis", "reactions", "analysis_picture",
+        "report")
     assert len(set(output_set.set_names("x").values())) == len(output_set.OUTPUTS)
 
 

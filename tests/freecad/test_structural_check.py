@@ -72,6 +72,41 @@ def test_run_writes_the_analysis_files(runs):
     assert runs["files"]["analysis_picture"] == str(png)
 
 
+def test_the_reactions_balance_the_loads_and_both_commands_write_them(runs):
+    """<name>-reactions.csv (issue 23 item 5, the output that measured issue 21 item 2): one
+    row per supported node; with the loads of the member table's check they satisfy both
+    equilibria, sum F = 0 and sum (r x F + M) = 0 about the origin, and `run` writes what
+    `solve --out` writes."""
+    from TrussWorkbench.analysis.outputs import check_spec_truss
+    folder = runs["folder"]
+    text = (folder / "run" / "demo-reactions.csv").read_text()
+    assert text == (folder / "solve" / "demo-reactions.csv").read_text()
+    rows = list(csv.reader(text.splitlines()))
+    assert rows[0] == ["node", "x", "y", "z", "fx", "fy", "fz", "mx", "my", "mz"]
+    analysis = runs["run"]["analysis"]
+    assert len(rows) - 1 == analysis["support_nodes"] == 48
+    table = np.array([[float(v) for v in row[1:]] for row in rows[1:]])
+    r, force, moment = table[:, :3], table[:, 3:6], table[:, 6:]
+    assert force.sum(axis=0) == pytest.approx(analysis["reaction_sum"], abs=1e-5)
+    assert force[:, 2].sum() == pytest.approx(analysis["load_total"], rel=1e-6)
+    # the loads: the same check in the core, node positions in m, forces in N -> kN
+    spec = load_spec(str(folder / "demo.toml"))
+    report = runs["solve"]
+    from TrussWorkbench.headless.run import form_finding
+    solution = form_finding(spec)
+    result = check_spec_truss(spec, solution.V, solution.edges, solution.F)
+    loads = result.loads / 1e3
+    assert np.abs(force.sum(axis=0) + loads.sum(axis=0)).max() < 1e-4
+    turning = np.cross(r, force).sum(axis=0) + moment.sum(axis=0) + \
+        np.cross(solution.V, loads).sum(axis=0)
+    assert np.abs(turning).max() < 1e-3 * np.abs(np.cross(solution.V, loads)).sum()
+    horizontal = np.hypot(force[:, 0], force[:, 1])
+    assert analysis["max_horizontal_reaction"] == pytest.approx(horizontal.max(), abs=1e-5)
+    assert report["analysis"]["max_horizontal_reaction"] == pytest.approx(
+        analysis["max_horizontal_reaction"], rel=1e-9)
+    assert runs["files"]["reactions"] == str(folder / "run" / "demo-reactions.csv")
+
+
 def test_the_saved_document_reopens_with_a_valid_check(runs):
     doc = FreeCAD.openDocument(runs["files"]["document"])
     try:
