@@ -41,8 +41,10 @@ def _rows(values):
     return "\n".join(", ".join(f"{v:.12g}" for v in row) for row in values)
 
 
-def write_deck(path, V, E, section, material, fixed, P, joints="rigid", divisions=2):
-    """Write the .inp deck.  V (n, 3) mm, E (m, 2), fixed (n, 6) bool, P (n, 3) N.
+def write_deck(path, V, E, section, material, fixed, P, joints="rigid", divisions=2,
+               buckle=0):
+    """Write the .inp deck.  V (n, 3) mm, E (m, 2), fixed (n, 6) bool, P (n, 3) N; ``buckle``
+    > 0: a *BUCKLE step for that many modes of the loads instead of the *STATIC one.
 
     A rigid-jointed member is ``divisions`` B32R elements (quadratic: one element per member
     cannot bend in the cubic of a member with end moments; two put CalculiX within about 1 %
@@ -99,11 +101,15 @@ def write_deck(path, V, E, section, material, fixed, P, joints="rigid", division
     supported = np.flatnonzero(fixed.any(axis=1))
     lines += ["*NSET, NSET=NSUP", "\n".join(str(i + 1) for i in supported), "*BOUNDARY"]
     lines += [f"{i + 1}, {d + 1}, {d + 1}" for i, d in zip(*np.nonzero(fixed))]
-    lines += ["*STEP", "*STATIC", "*CLOAD"]
+    # *BUCKLE: the modes asked for and the accuracy (the default 0.01 gave a factor 8 % off)
+    step = ["*BUCKLE", f"{int(buckle)}, 1e-6"] if buckle else ["*STATIC"]
+    lines += ["*STEP"] + step + ["*CLOAD"]
     nodes, dofs = np.nonzero(np.asarray(P)[:, :3])
     lines += [f"{i + 1}, {d + 1}, {P[i, d]:.12g}" for i, d in zip(nodes, dofs)]
-    lines += ["*NODE PRINT, NSET=NALL", "U", "*NODE PRINT, NSET=NSUP", "RF",
-              "*EL PRINT, ELSET=EALL", "S", "*END STEP", ""]
+    if not buckle:
+        lines += ["*NODE PRINT, NSET=NALL", "U", "*NODE PRINT, NSET=NSUP", "RF",
+                  "*EL PRINT, ELSET=EALL", "S"]
+    lines += ["*END STEP", ""]
     with open(path, "w", encoding="ascii") as stream:
         stream.write("\n".join(lines))
     return path
@@ -137,8 +143,22 @@ class CalculixResult:
     folder: str
 
 
+def buckling_factors(path):
+    """The buckling factors of a *BUCKLE step's .dat file, mode by mode."""
+    factors, reading = [], False
+    with open(path, encoding="ascii", errors="replace") as stream:
+        for line in stream:
+            if "B U C K L I N G" in line:
+                reading = True
+                continue
+            parts = line.split()
+            if reading and len(parts) == 2 and parts[0].isdigit():
+                factors.append(float(parts[1]))
+    return factors
+
+
 def run_ccx(V, E, section, material, fixed, P, joints="rigid", threads=1, cancel=None,
-            keep=None, divisions=2, progress=None):
+            keep=None, divisions=2, progress=None, buckle=0):
     """Write the deck, run ccx on it and read the results.
 
     ccx runs in its own session and process group (``start_child``), and however this call
@@ -151,6 +171,8 @@ def run_ccx(V, E, section, material, fixed, P, joints="rigid", threads=1, cancel
         keep: a folder to keep the deck and results in (default: a temporary one, removed).
         divisions: B32R elements per member (rigid joints).
         progress: callable(seconds) called about every 0.25 s while ccx runs.
+        buckle: > 0: the linear buckling factors of that many modes of ``P`` (*BUCKLE), a
+            list, instead of the static results.
 
     Raises:
         TrussError: ccx missing or failed (its first *ERROR line).  SolveCancelled.
@@ -165,7 +187,7 @@ def run_ccx(V, E, section, material, fixed, P, joints="rigid", threads=1, cancel
             if keep is None:
                 cleanup.callback(_held, shutil.rmtree, folder, ignore_errors=True)
         write_deck(os.path.join(folder, "truss.inp"), V, E, section, material, fixed, P, joints,
-                   divisions)
+                   divisions, buckle)
         env = dict(os.environ, OMP_NUM_THREADS=str(int(threads)),
                    CCX_NPROC_EQUATION_SOLVER=str(int(threads)))
         started = time.perf_counter()
@@ -185,6 +207,12 @@ def run_ccx(V, E, section, material, fixed, P, joints="rigid", threads=1, cancel
         log.close()
         seconds = time.perf_counter() - started
         dat = os.path.join(folder, "truss.dat")
+        if buckle:
+            factors = buckling_factors(dat) if os.path.isfile(dat) else []
+            if process.returncode != 0 or not factors:
+                raise TrussError(f"CalculiX failed (exit {process.returncode}): "
+                                 f"{_first_error(os.path.join(folder, 'ccx.log'))}")
+            return factors
         blocks = read_dat(dat) if os.path.isfile(dat) else {}
         if process.returncode != 0 or ("displacements", "NALL") not in blocks:
             raise TrussError(f"CalculiX failed (exit {process.returncode}): "

@@ -23,6 +23,7 @@ from .frame import JOINTS, FrameSolver
 from .materials import material as make_material
 from .materials import MATERIAL_NAMES
 from .loads import point_loads, total_loads
+from .buckling import buckling_warning, critical_load_factor
 from .size import check_size, describe
 
 SUPPORTS, SOLVERS = catalog.SUPPORTS.names, catalog.SOLVERS.names   # declared in the catalog
@@ -73,6 +74,9 @@ INPUTS = (
           high=1e3, open_low=True, step=0.05),
     Input("buckling_factor", "BucklingFactor", "number", 1.0,
           _t("Buckling length / member length"), low=0.01, high=100.0, step=0.1),
+    Input("buckling", "Buckling", "flag", True,
+          _t("Linear buckling: the critical load factor of the design loads (EN 1993-1-1 "
+             "5.2.1); a warning below 10, a louder one below 3")),
     Input("solver", "Solver", "choice", "frame", catalog.SOLVERS.tooltip(),
           choices=catalog.SOLVERS.names),
     Input("threads", "Threads", "integer", 1, _t("OMP_NUM_THREADS of ccx (solver calculix)"),
@@ -103,7 +107,7 @@ def _check_finite(name, displacement, axial, utilisation):
 
 
 def _stages(progress, cancel, calculix_after):
-    """stage(k, message): the frame's k-th of 4 stages reported (the frame's share of the bar
+    """stage(k, message): the frame's k-th of 5 stages reported (the frame's share of the bar
     is 0.1 with CalculiX after it, which reports its own) and a cancel honoured before it."""
     share = 0.1 if calculix_after else 1.0
 
@@ -111,7 +115,7 @@ def _stages(progress, cancel, calculix_after):
         if cancel is not None and cancel():
             raise SolveCancelled("structural check cancelled")
         if progress is not None:
-            progress(share * (0.1 + 0.225 * k), message)
+            progress(share * (0.1 + 0.18 * k), message)
     return stage
 
 
@@ -145,6 +149,7 @@ class CheckResult:
     summary: dict
     warnings: list = field(default_factory=list)
     reaction_moment: np.ndarray = None   # (n, 3) Nmm, the frame's (zero with pinned joints)
+    buckling_mode: np.ndarray = None     # (n, 3) the first buckling mode, largest 1, or None
 
 
 def boundary_nodes(n, F):
@@ -187,11 +192,18 @@ def _support_only(name):
                       "node that is not a support)")
 
 
+def edge_count(F):
+    """The members of triangles F (f, 3): their distinct edges."""
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    pairs = np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    return len(np.unique(pairs, axis=0))
+
+
 def check_topology(n, F, settings, name="structure"):
     """The checks that need only the node count and the triangles (before any form finding):
     support and point-load node numbers, no supports, no load, every load on a support, and
     the check's size (analysis.size.check_size)."""
-    check_size(n, settings.joints, name)
+    check_size(n, settings.joints, name, edge_count(F), settings.buckling)
     supported = support_mask(n, F, settings, name).any(axis=1)
     if not supported.any():
         raise TrussError(f"{name}: no supports; fix some nodes (supports on the boundary nodes "
@@ -230,9 +242,10 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     material = settings.material_object()
     if settings.solver == "calculix" and calculix.ccx_path() is None:
         raise TrussError(f"{name}: {calculix.MISSING}")
-    check_size(len(V), settings.joints, name)
+    check_size(len(V), settings.joints, name, len(E), settings.buckling)
     stage = _stages(progress, cancel, settings.solver == "calculix")
-    stage(0, f"frame: {describe(len(V), settings.joints)}: loads and supports")
+    stage(0, f"frame: {describe(len(V), settings.joints, len(E), settings.buckling)}: loads "
+             "and supports")
     fixed = support_mask(len(V), F, settings, name)
     supported = fixed.any(axis=1)
     P, parts = total_loads(V, E, F, section, material, settings.self_weight, settings.area_load,
@@ -245,12 +258,17 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     solver = FrameSolver(V, E, section, material, fixed, settings.joints, name=name)
     stage(2, "frame: solving")
     frame = solver.solve(P)
-    stage(3, "frame: member checks" if settings.solver == "frame" else "frame: done")
+    factor, mode = None, None
+    if settings.buckling:
+        stage(3, "frame: linear buckling")
+        factor, mode = critical_load_factor(V, E, section, material, fixed, frame.axial,
+                                            settings.joints, name)
+    stage(4, "frame: member checks" if settings.solver == "frame" else "frame: done")
     axial, displacement = frame.axial, frame.displacement[:, :3]
     reaction = frame.reaction[:, :3]
     reaction_moment = frame.reaction[:, 3:6] if frame.reaction.shape[1] == 6 else \
         np.zeros((len(V), 3))
-    warnings = list(frame.warnings)
+    warnings = list(frame.warnings) + [w for w in [buckling_warning(factor, name)] if w]
     ccx_summary = None
     if settings.solver == "calculix":
         def waited(seconds):           # ccx says nothing on its way: a bar that slows down
@@ -288,6 +306,8 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
         "max_utilisation_member": worst,
         "members_over_1": over,
         "max_axial_force": float(np.abs(axial).max()) / 1e3,
+        # alpha_cr of the design loads; None: not analysed, or no member in compression
+        "critical_load_factor": factor,
         "load_total": float(-P[:, 2].sum()) / 1e3,
         "reaction_total": float(reaction[:, 2].sum()) / 1e3,
         # the reactions' sums (kN) and the largest horizontal thrust on one support
@@ -305,4 +325,4 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
                        stress=checks.stress, utilisation=checks.utilisation,
                        displacement=displacement, reaction=reaction, loads=P,
                        supported=supported, summary=summary, warnings=warnings,
-                       reaction_moment=reaction_moment)
+                       reaction_moment=reaction_moment, buckling_mode=mode)

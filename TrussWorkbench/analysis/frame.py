@@ -194,7 +194,12 @@ class FrameSolver:
                              "only); support more nodes or use supports = fixed")
 
     def _assemble(self):
-        k = to_global(self.k_local, self.R)
+        return self.assemble(self.k_local)
+
+    def assemble(self, k_local):
+        """The global (n dof, n dof) csr matrix of element matrices ``k_local`` (m, 2 dof,
+        2 dof) in the members' local axes (the stiffness; buckling's geometric stiffness)."""
+        k = to_global(k_local, self.R)
         size = 2 * self.dof
         dofs = (self.E[:, :, None] * self.dof + np.arange(self.dof)).reshape(-1, size)
         rows = np.repeat(dofs, size, axis=1).ravel()
@@ -228,6 +233,10 @@ class FrameSolver:
                 f"{self.name} is nearly a mechanism with pinned joints (stiffness ratio "
                 f"{1 / ratio:.2g}; {moving} of {int(free_nodes.sum())} free nodes move in the "
                 "softest mode): its forces and deflections are unreliable; use joints = rigid")
+
+    def solve_free(self, rhs):
+        """K_ff^-1 rhs: the factorised free stiffness applied to ``rhs`` (free dofs,)."""
+        return self._lu.solve(np.asarray(rhs, dtype=np.float64))
 
     def solve(self, P):
         """Displacements, reactions and member forces for nodal loads ``P`` (n, 3) or (n, 6)."""

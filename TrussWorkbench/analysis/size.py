@@ -21,52 +21,74 @@ from ..core.errors import TrussError
 
 MAX_BYTES = 8e9          # the frame's peak memory, at most
 MAX_HOURS = 2.0          # the estimated time, at most
+# linear buckling's time over its model's static time (eigsh: some 20 to 50 solves with the
+# factors; measured 0.58 at 10,201 nodes and 30,200 members, 0.68 at 3,721 and 10,920)
+BUCKLING_TIME = 0.7
 BASE_BYTES = 50e6        # numpy, scipy and the workbench before the check
 # joints -> (nodes measured, bytes there, memory exponent, seconds there, time exponent)
 MODEL = {"rigid": (40401, 1.53e9, 1.10, 23.5, 1.30),
          "pinned": (19881, 0.38e9, 1.19, 209.0, 2.34)}
 
 
-def estimate(nodes, joints="rigid"):
-    """(bytes, seconds) the frame check of ``nodes`` nodes is expected to take."""
+def estimate(nodes, joints="rigid", members=0, buckling=False):
+    """(bytes, seconds) the frame check of ``nodes`` nodes is expected to take; with the
+    linear buckling of ``members`` members its model (every rigid-jointed member cut in two:
+    nodes + members nodes) and BUCKLING_TIME of that model's static time on top."""
+    memory, seconds = _static(nodes, joints)
+    if buckling:
+        model = nodes + members if joints == "rigid" else nodes
+        model_memory, model_seconds = _static(model, joints)
+        memory, seconds = max(memory, model_memory), seconds + BUCKLING_TIME * model_seconds
+    return memory, seconds
+
+
+def _static(nodes, joints):
     measured, at_bytes, memory_power, at_seconds, time_power = MODEL[joints]
     ratio = max(int(nodes), 1) / measured
     return BASE_BYTES + at_bytes * ratio ** memory_power, at_seconds * ratio ** time_power
 
 
-def describe(nodes, joints="rigid"):
+def describe(nodes, joints="rigid", members=0, buckling=False):
     """'90,601 nodes, 543,606 unknowns, about 3.7 GB and 1.1 min' for progress and messages."""
-    memory, seconds = estimate(nodes, joints)
+    memory, seconds = estimate(nodes, joints, members, buckling)
     unknowns = nodes * (6 if joints == "rigid" else 3)
     return (f"{nodes:,} nodes, {unknowns:,} unknowns, about {memory / 1e9:.2g} GB and "
             f"{_duration(seconds)}")
 
 
-def check_size(nodes, joints="rigid", name="structure"):
+def check_size(nodes, joints="rigid", name="structure", members=0, buckling=False):
     """Refuse a check whose estimate is beyond MAX_BYTES or MAX_HOURS, before any work.
 
     Raises:
         TrussError: one line with the sizes, the estimate, the limit and the fix.
     """
-    memory, seconds = estimate(nodes, joints)
+    memory, seconds = estimate(nodes, joints, members, buckling)
     if memory <= MAX_BYTES and seconds <= MAX_HOURS * 3600:
         return
     limit = (f"more than the limit of {MAX_BYTES / 1e9:g} GB" if memory > MAX_BYTES else
              f"longer than the limit of {MAX_HOURS:g} hours")
     fix = "use joints = rigid (no eigenvalue check) or " if joints == "pinned" and \
         memory <= MAX_BYTES else ""
-    largest = largest_nodes(joints)
-    raise TrussError(f"{name}: the structural check of {describe(nodes, joints)} is {limit}; "
+    if buckling and estimate(nodes, joints, members, False) != (memory, seconds):
+        fix += "set buckling = false (no critical load factor) or "
+    largest = largest_nodes(joints, buckling)
+    raise TrussError(f"{name}: the structural check of "
+                     f"{describe(nodes, joints, members, buckling)} is {limit}; "
                      f"{fix}check a truss of at most about {largest:,} nodes (a longer "
                      "spacing or fewer divisions), or a part of it")
 
 
-def largest_nodes(joints="rigid"):
-    """The largest node count within both limits."""
-    measured, at_bytes, memory_power, at_seconds, time_power = MODEL[joints]
-    by_memory = measured * ((MAX_BYTES - BASE_BYTES) / at_bytes) ** (1 / memory_power)
-    by_time = measured * (MAX_HOURS * 3600 / at_seconds) ** (1 / time_power)
-    return int(min(by_memory, by_time) // 1000 * 1000)
+def largest_nodes(joints="rigid", buckling=False):
+    """The largest node count within both limits, in thousands, for a triangulated surface
+    (about 3 members per node)."""
+    def fits(nodes):
+        memory, seconds = estimate(nodes, joints, 3 * nodes, buckling)
+        return memory <= MAX_BYTES and seconds <= MAX_HOURS * 3600
+    low, high = 1, 10 ** 8
+    while high - low > 1:                        # the estimate grows with the nodes
+        middle = (low + high) // 2
+        low, high = (middle, high) if fits(middle) else (low, middle)
+    return low // 1000 * 1000
 
 
 def _duration(seconds):

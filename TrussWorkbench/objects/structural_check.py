@@ -48,6 +48,10 @@ class StructuralCheck(BaseProxy):
                  QT_TRANSLATE_NOOP("App::Property", "Total vertical load (kN)")),
             Prop("App::PropertyFloat", "ReactionTotal", RESULTS,
                  QT_TRANSLATE_NOOP("App::Property", "Total vertical reaction (kN)")),
+            Prop("App::PropertyFloat", "CriticalLoadFactor", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "alpha_cr of the design loads, linear "
+                                                    "buckling (0: not analysed, or nothing in "
+                                                    "compression)")),
             Prop("App::PropertyFloat", "MaxAxialForce", RESULTS,
                  QT_TRANSLATE_NOOP("App::Property", "Largest |axial force| (kN)")),
             Prop("App::PropertyFloat", "CalculixDifference", RESULTS,
@@ -71,6 +75,7 @@ class StructuralCheck(BaseProxy):
         obj.MembersOver1 = s["members_over_1"]
         obj.LoadTotal, obj.ReactionTotal = s["load_total"], s["reaction_total"]
         obj.MaxAxialForce = s["max_axial_force"]
+        obj.CriticalLoadFactor = s["critical_load_factor"] or 0.0
         obj.CalculixDifference = s.get("calculix", {}).get("axial_max_difference", 0.0)
         obj.AxialForces = (result.axial / 1e3).tolist()
         obj.Utilisations = result.utilisation.tolist()
@@ -79,7 +84,10 @@ class StructuralCheck(BaseProxy):
             fill_table(obj.Table, result)
         status = (f"OK: max utilisation {s['max_utilisation']:.3g} "
                   f"(M{s['max_utilisation_member']:04d}), {s['members_over_1']} members over 1, "
-                  f"max deflection {s['max_deflection']:.3g} mm; load {s['load_total']:.5g} kN "
+                  f"max deflection {s['max_deflection']:.3g} mm"
+                  + (f", critical load factor {s['critical_load_factor']:.3g}"
+                     if s["critical_load_factor"] else "")
+                  + f"; load {s['load_total']:.5g} kN "
                   f"= reactions {s['reaction_total']:.5g} kN ({s['solver']}, {s['joints']} "
                   "joints)")
         return "; warning: ".join([status] + list(result.warnings))

@@ -106,7 +106,7 @@ def test_calculix_reports_progress_and_stops_on_cancel(demo):
     settings = AnalysisSettings(area_load=1.0, solver="calculix")
     structural_check(V, E, F, TUBE, settings, name="demo",
                      progress=lambda fraction, message: seen.append((fraction, message)))
-    # the frame's four stages in the first tenth (its size first), then CalculiX's from 0.1
+    # the frame's five stages in the first tenth (its size first), then CalculiX's from 0.1
     assert seen[0][1].startswith("frame: 163 nodes, 978 unknowns") and seen[0][0] < 0.1
     ccx = [fraction for fraction, message in seen if message.startswith("CalculiX")]
     assert ccx[0] == pytest.approx(0.1) and seen[-1][0] == 1.0
@@ -117,9 +117,9 @@ def test_calculix_reports_progress_and_stops_on_cancel(demo):
         structural_check(V, E, F, TUBE, settings, name="demo", cancel=lambda: True)
     asked = []
 
-    def after_the_frame():          # the frame's four stages pass, then ccx is stopped
+    def after_the_frame():          # the frame's five stages pass, then ccx is stopped
         asked.append(1)
-        return len(asked) > 4
+        return len(asked) > 5
     with pytest.raises(SolveCancelled, match="CalculiX stopped"):
         structural_check(V, E, F, TUBE, settings, name="demo", cancel=after_the_frame)
 

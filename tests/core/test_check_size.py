@@ -45,13 +45,23 @@ def test_the_largest_size_is_the_edge_of_the_limit(joints):
 
 
 def test_a_check_beyond_the_limit_is_refused_before_any_assembly(monkeypatch):
-    """A 500 x 500 vault: 251,001 nodes, about 11 GB; refused before the frame is built."""
+    """A 500 x 500 vault: 251,001 nodes and 751,000 members; its buckling model (every member
+    cut in two) has 1,002,001 nodes: 0.05 + 1.53 x (1,002,001 / 40,401)^1.10 = 52 GB, refused
+    before the frame is built; without buckling 11 GB, refused too."""
     def no_frame(*args, **kwargs):
         raise AssertionError("the frame was built")
     monkeypatch.setattr(check, "FrameSolver", no_frame)
     V, E, F = vault(500)
     with pytest.raises(TrussError) as error:
         structural_check(V, E, F, TUBE, AnalysisSettings(area_load=1.0), name="vault")
+    assert str(error.value) == (
+        "vault: the structural check of 251,001 nodes, 1,506,006 unknowns, about 52 GB and "
+        "22.0 min is more than the limit of 8 GB; set buckling = false (no critical load "
+        "factor) or check a truss of at most about 45,000 nodes (a longer spacing or fewer "
+        "divisions), or a part of it")
+    with pytest.raises(TrussError) as error:
+        structural_check(V, E, F, TUBE, AnalysisSettings(area_load=1.0, buckling=False),
+                         name="vault")
     assert str(error.value) == (
         "vault: the structural check of 251,001 nodes, 1,506,006 unknowns, about 11 GB and "
         "4.2 min is more than the limit of 8 GB; check a truss of at most about 180,000 nodes "
@@ -80,7 +90,8 @@ def test_progress_names_the_size_first_and_a_cancel_stops_between_stages():
                               progress=lambda fraction, message: seen.append((fraction, message)))
     assert result.summary["members_over_1"] >= 0
     fractions = [f for f, _ in seen]
-    assert fractions == sorted(fractions) and fractions[-1] == 1.0 and len(seen) == 5
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0 and len(seen) == 6
+    assert [m for _, m in seen][3] == "frame: linear buckling"
     assert seen[0][1].startswith("frame: 441 nodes, 2,646 unknowns, about ")
     asked = []
 

@@ -23,6 +23,7 @@ from TrussWorkbench.spec import load_spec  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SUMMARY_KEYS = ("max_deflection", "max_utilisation", "load_total", "reaction_total",
+                "critical_load_factor",
                 "members_over_1", "max_axial_force")
 
 
@@ -48,6 +49,8 @@ def test_run_and_solve_give_the_same_analysis(runs):
     assert run["load_total"] == pytest.approx(1.5 * 138.33, abs=0.02)
     assert run["reaction_total"] == pytest.approx(run["load_total"], rel=1e-9)
     assert 1e-3 < run["max_deflection"] < 1e-2
+    # linear buckling: CalculiX's *BUCKLE gives 37.59 for the same model (tests/core)
+    assert run["critical_load_factor"] == pytest.approx(37.59, rel=0.05)
     saved = json.loads(open(runs["files"]["report"]).read())
     assert saved["analysis"]["max_utilisation"] == run["max_utilisation"]
 
@@ -112,6 +115,8 @@ def test_the_saved_document_reopens_with_a_valid_check(runs):
     try:
         check = doc.getObject("StructuralCheck")
         assert check.MaxUtilisation == pytest.approx(runs["run"]["analysis"]["max_utilisation"])
+        assert check.CriticalLoadFactor == pytest.approx(
+            runs["run"]["analysis"]["critical_load_factor"], rel=1e-9)
         check.touch()
         doc.recompute()
         assert check.isValid(), check.Status
