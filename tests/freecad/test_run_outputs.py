@@ -12,6 +12,8 @@ import pytest
 
 from test_cli_run import PYTHON, ROOT, SADDLE, run_cli
 
+from TrussWorkbench.output import set_names
+
 
 def saddle(tmp_path, steps=40):
     path = tmp_path / "saddle.toml"
@@ -129,8 +131,8 @@ def _demo_into(tmp_path, reader, name):
     return out, done.stdout.splitlines(), err.read_text()
 
 
-DEMO_SET = ["demo.FCStd", "demo.step", "demo-cutlist.csv", "demo-nodes.csv", "demo.png",
-            "demo-convergence.png", "demo-analysis.csv", "demo-analysis.png", "demo-report.json"]
+# the demo (with [analysis], through FreeCAD) writes every output there is
+DEMO_SET = list(set_names("demo").values())
 
 
 def test_demo_into_a_closed_pipe_ends_quietly(tmp_path):
