@@ -70,8 +70,8 @@ INPUTS = (
     Input("point_loads", "PointLoadNodes/PointLoadForces", "loads", (),
           _t("Point loads"), group=LOADS, low=-1e6, high=1e6, unit="kN"),
     Input("load_factor", "LoadFactor", "number", 1.0,
-          _t("Every load times this (1.5: EN 1990 variable actions)"), group=LOADS, low=0.0,
-          high=1e3, open_low=True, step=0.05),
+          _t("Every load times this (1.5: EN 1990 variable actions)"), group=LOADS, low=1e-3,
+          high=1e3, step=0.05),
     Input("buckling_factor", "BucklingFactor", "number", 1.0,
           _t("Buckling length / member length"), low=0.01, high=100.0, step=0.1),
     Input("buckling", "Buckling", "flag", True,
@@ -96,11 +96,11 @@ class AnalysisSettings(settings_class("AnalysisSettingsFields", INPUTS)):
         return make_material(self.material, self.E, self.G, self.density, self.fy)
 
 
-def _check_finite(name, displacement, axial, utilisation):
-    """Every result finite before it is reported or drawn (the inputs' ranges should see to
-    it; a result that is not is refused rather than written as inf)."""
+def _check_finite(name, displacement, axial, third, what_third="moments"):
+    """Every result finite before it is used, reported or drawn (the inputs' ranges should see
+    to it; a result that is not is refused rather than written as inf)."""
     for what, values in (("deflections", displacement), ("axial forces", axial),
-                         ("utilisations", utilisation)):
+                         (what_third, third)):
         if not np.all(np.isfinite(values)):
             raise TrussError(f"{name}: the check's {what} are not finite; the loads, E or the "
                              "sections are out of any real range")
@@ -242,10 +242,10 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     material = settings.material_object()
     if settings.solver == "calculix" and calculix.ccx_path() is None:
         raise TrussError(f"{name}: {calculix.MISSING}")
-    check_size(len(V), settings.joints, name, len(E), settings.buckling)
+    buckling = check_size(len(V), settings.joints, name, len(E), settings.buckling)
     stage = _stages(progress, cancel, settings.solver == "calculix")
-    stage(0, f"frame: {describe(len(V), settings.joints, len(E), settings.buckling)}: loads "
-             "and supports")
+    stage(0, f"frame: {describe(len(V), settings.joints, len(E), buckling)}: loads and "
+             "supports")
     fixed = support_mask(len(V), F, settings, name)
     supported = fixed.any(axis=1)
     P, parts = total_loads(V, E, F, section, material, settings.self_weight, settings.area_load,
@@ -258,8 +258,9 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     solver = FrameSolver(V, E, section, material, fixed, settings.joints, name=name)
     stage(2, "frame: solving")
     frame = solver.solve(P)
+    _check_finite(name, frame.displacement, frame.axial, frame.moment)
     factor, mode = None, None
-    if settings.buckling:
+    if buckling:
         stage(3, "frame: linear buckling")
         factor, mode = critical_load_factor(V, E, section, material, fixed, frame.axial,
                                             settings.joints, name)
@@ -269,6 +270,10 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     reaction_moment = frame.reaction[:, 3:6] if frame.reaction.shape[1] == 6 else \
         np.zeros((len(V), 3))
     warnings = list(frame.warnings) + [w for w in [buckling_warning(factor, name)] if w]
+    if settings.buckling and not buckling:
+        warnings.append(f"{name}: linear buckling not analysed: its model "
+                        f"({describe(len(V) + len(E), settings.joints)}) is beyond the limit; "
+                        "the critical load factor is unknown")
     ccx_summary = None
     if settings.solver == "calculix":
         def waited(seconds):           # ccx says nothing on its way: a bar that slows down
@@ -286,7 +291,7 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
         axial, displacement, reaction = ccx.axial, ccx.displacement, ccx.reaction
     checks = member_checks(axial, frame.moment, solver.length, section, material,
                            settings.buckling_factor)
-    _check_finite(name, displacement, axial, checks.utilisation)
+    _check_finite(name, displacement, axial, checks.utilisation, "utilisations")
     if progress is not None and settings.solver == "frame":
         progress(1.0, "frame: done")
     deflection = np.linalg.norm(displacement, axis=1)

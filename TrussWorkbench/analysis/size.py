@@ -56,21 +56,29 @@ def describe(nodes, joints="rigid", members=0, buckling=False):
             f"{_duration(seconds)}")
 
 
+def fits(nodes, joints="rigid", members=0, buckling=False):
+    memory, seconds = estimate(nodes, joints, members, buckling)
+    return memory <= MAX_BYTES and seconds <= MAX_HOURS * 3600
+
+
 def check_size(nodes, joints="rigid", name="structure", members=0, buckling=False):
-    """Refuse a check whose estimate is beyond MAX_BYTES or MAX_HOURS, before any work.
+    """Refuse a check whose static part is beyond MAX_BYTES or MAX_HOURS, before any work.
+
+    Returns:
+        whether the linear buckling asked for fits too (when it does not, the check runs
+        without it and says so).
 
     Raises:
         TrussError: one line with the sizes, the estimate, the limit and the fix.
     """
-    memory, seconds = estimate(nodes, joints, members, buckling)
-    if memory <= MAX_BYTES and seconds <= MAX_HOURS * 3600:
-        return
+    if fits(nodes, joints):
+        return bool(buckling) and fits(nodes, joints, members, True)
+    buckling = False                  # the static check alone does not fit: that is refused
+    memory, seconds = estimate(nodes, joints)
     limit = (f"more than the limit of {MAX_BYTES / 1e9:g} GB" if memory > MAX_BYTES else
              f"longer than the limit of {MAX_HOURS:g} hours")
     fix = "use joints = rigid (no eigenvalue check) or " if joints == "pinned" and \
         memory <= MAX_BYTES else ""
-    if buckling and estimate(nodes, joints, members, False) != (memory, seconds):
-        fix += "set buckling = false (no critical load factor) or "
     largest = largest_nodes(joints, buckling)
     raise TrussError(f"{name}: the structural check of "
                      f"{describe(nodes, joints, members, buckling)} is {limit}; "
@@ -81,13 +89,11 @@ def check_size(nodes, joints="rigid", name="structure", members=0, buckling=Fals
 def largest_nodes(joints="rigid", buckling=False):
     """The largest node count within both limits, in thousands, for a triangulated surface
     (about 3 members per node)."""
-    def fits(nodes):
-        memory, seconds = estimate(nodes, joints, 3 * nodes, buckling)
-        return memory <= MAX_BYTES and seconds <= MAX_HOURS * 3600
     low, high = 1, 10 ** 8
     while high - low > 1:                        # the estimate grows with the nodes
         middle = (low + high) // 2
-        low, high = (middle, high) if fits(middle) else (low, middle)
+        low, high = (middle, high) if fits(middle, joints, 3 * middle, buckling) else \
+            (low, middle)
     return low // 1000 * 1000
 
 

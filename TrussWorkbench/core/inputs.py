@@ -3,9 +3,9 @@ range, and everything else is derived from the table (the spec reader, the objec
 properties, ``make_*``'s keywords, the panel's ranges, the run's mapping).
 
     LOAD_FACTOR = Input("load_factor", "LoadFactor", "number", 1.0, "Every load times this",
-                        low=0.0, high=1e3, open_low=True)
+                        low=1e-3, high=1e3)
     check_value(LOAD_FACTOR, 2000, "analysis.load_factor")
-    # InputError: analysis.load_factor must be above 0 and at most 1000, got 2000
+    # InputError: analysis.load_factor must be from 0.001 to 1000, got 2000
 
 The spec and a document are checked by the same ``check_value``, so ``solve`` and ``run``
 accept and refuse the same values; only the name in the message differs (the spec key, or the
@@ -26,6 +26,7 @@ Kinds (``Input.kind``):
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field, make_dataclass
 
 from .errors import TrussError
@@ -82,7 +83,19 @@ class Input:
 
 
 def _number(value) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
+    """A real number, numpy's too (np.int64 from a script), never a bool."""
+    return isinstance(value, numbers.Real) and not _flag(value)
+
+
+def _flag(value) -> bool:
+    return isinstance(value, bool) or type(value).__name__ == "bool_"      # numpy's bool
+
+
+def _sequence(value):
+    """A list of ``value`` when it is a list, tuple, range or numpy array; else None."""
+    if isinstance(value, (list, tuple, range)) or type(value).__name__ == "ndarray":
+        return list(value.tolist() if hasattr(value, "tolist") else value)
+    return None
 
 
 def _finite(value) -> bool:
@@ -97,9 +110,12 @@ def _shown(value) -> str:
     return text if len(text) <= 40 else f"{text[:12]}...{text[-6:]} ({len(text)} characters)"
 
 
-def range_text(inp: Input, scale: float = 1.0, unit: str | None = None) -> str:
+def range_text(inp: Input, scale: float = 1.0, unit: str | None = None,
+               allow_unset: bool = True) -> str:
     """'from 0.01 to 100', 'above 0 and at most 1000 mm' ... of ``inp`` in the caller's unit
-    (a length's range divided by ``scale`` mm per unit)."""
+    (a length's range divided by ``scale`` mm per unit; any other kind's as it is)."""
+    if inp.kind != "length":
+        scale, unit = 1.0, None
     unit = inp.unit if unit is None else unit
     suffix = f" {unit}" if unit else ""
     low = None if inp.low is None else inp.low / scale
@@ -113,13 +129,13 @@ def range_text(inp: Input, scale: float = 1.0, unit: str | None = None) -> str:
         text = f"at most {high:g}"
     else:
         text = "a finite number"
-    if inp.unset is not None:
+    if inp.unset is not None and allow_unset and not _in_range(inp, inp.unset, False):
         text = f"{inp.unset:g} (not given) or {text}"
     return text + suffix
 
 
-def _in_range(inp: Input, value: float) -> bool:
-    if inp.unset is not None and value == inp.unset:
+def _in_range(inp: Input, value: float, allow_unset: bool = True) -> bool:
+    if inp.unset is not None and allow_unset and value == inp.unset:
         return True
     if inp.low is not None and (value <= inp.low if inp.open_low else value < inp.low):
         return False
@@ -127,13 +143,16 @@ def _in_range(inp: Input, value: float) -> bool:
 
 
 def check_value(inp: Input, value: object, name: str, scale: float = 1.0,
-                unit: str | None = None) -> object:
+                unit: str | None = None, allow_unset: bool = True) -> object:
     """``value`` checked against ``inp`` and normalised (a float, an int, a tuple of rows).
 
     Args:
         value: a length in the caller's unit, ``scale`` mm each (a spec: its mm_per_unit).
         name: what the message names: "analysis.buckling_factor", "Check: BucklingFactor".
         unit: the caller's unit of a length ("m"; default mm).
+        allow_unset: a number's ``unset`` value means "not given" (a document's property, a
+            make_* keyword); False for a spec, which leaves the key out instead (there
+            ``density = 0`` is weightless and ``E = 0`` is refused).
 
     Returns:
         the value in the caller's units (a length as given, its range checked in mm); None
@@ -146,36 +165,36 @@ def check_value(inp: Input, value: object, name: str, scale: float = 1.0,
         raise InputError(f"{name} must be {what}, got {_shown(value)}")
     kind = inp.kind
     if kind == "flag":
-        if not isinstance(value, bool):
+        if not _flag(value):
             fail("true or false")
-        return value
+        return bool(value)
     if kind == "choice":
         if value not in inp.choices:
             fail(f"one of {', '.join(inp.choices)}")
         return value
     if kind == "nodes":
-        if not isinstance(value, (list, tuple)) or not all(_node(v) for v in value):
+        items = _sequence(value)
+        if items is None or not all(_node(v) for v in items):
             fail("a list of node numbers (0, 1, ... as N0000, N0001 in the node schedule)")
-        return tuple(int(v) for v in value)
+        return tuple(int(v) for v in items)
     if kind == "loads":
         return _loads(inp, value, fail)
     if kind == "groups" and value == "auto":
         return "auto"
     if kind == "number" and value is None and inp.unset is not None:
         return None                               # not given (the material preset's)
+    shown = {"allow_unset": allow_unset}
     whole = kind in ("integer", "groups")
     auto = '"auto" or ' if kind == "groups" else ""
     if whole and (not _finite(value) or value != int(value)):
-        fail(f"{auto}a whole number {range_text(inp)}")
+        fail(f"{auto}a whole number {range_text(inp, **shown)}")
     if not _finite(value):
-        fail("a finite number " + range_text(inp, scale, unit))
+        fail("a finite number " + range_text(inp, scale, unit, **shown))
     mm = value * scale if kind == "length" else value
-    if not _in_range(inp, mm):
-        fail(auto + ("a whole number " if whole else "")
-             + range_text(inp, scale if kind == "length" else 1.0,
-                          unit if kind == "length" and unit is not None else None))
-    if kind == "number" and inp.unset is not None and value == inp.unset:
-        return None
+    if not _in_range(inp, mm, allow_unset):
+        fail(auto + ("a whole number " if whole else "") + range_text(inp, scale, unit, **shown))
+    if kind == "number" and allow_unset and inp.unset is not None and value == inp.unset:
+        return None                  # a document's 0: the preset's (a custom density: 0)
     return int(value) if whole else float(value)
 
 
@@ -188,11 +207,13 @@ def _loads(inp, value, fail):
     """Rows (node, fx, fy, fz) with each force component within [-high, high]."""
     what = ("rows [node, fx, fy, fz] (node numbers 0, 1, ...; forces "
             f"{range_text(inp)})")
-    if not isinstance(value, (list, tuple)):
+    rows_given = _sequence(value)
+    if rows_given is None:
         fail(what)
     rows = []
-    for row in value:
-        if not isinstance(row, (list, tuple)) or len(row) != 4 or not _node(row[0]) \
+    for row in rows_given:
+        row = _sequence(row)
+        if row is None or len(row) != 4 or not _node(row[0]) \
                 or not all(_finite(v) and _in_range(inp, v) for v in row[1:]):
             fail(what)
         rows.append((int(row[0]),) + tuple(float(v) for v in row[1:]))
@@ -249,9 +270,16 @@ def read_table(values: dict, table: tuple[Input, ...], prefix: str, where: str,
             continue
         try:
             result[inp.key] = check_value(inp, values[inp.key], f"{prefix}.{inp.key}", scale,
-                                          unit)
+                                          unit, allow_unset=False)
         except InputError as error:
             raise SpecError(f"{where}: {error}") from None
+    for key, given in (defaults_given or {}).items():
+        if key not in values:        # a default the rest of the spec sets: in range too
+            try:
+                check_value(by_key(table)[key], given, f"{prefix}.{key} (its default)",
+                            scale, unit, allow_unset=False)
+            except InputError as error:
+                raise SpecError(f"{where}: {error}; give {prefix}.{key}") from None
     return result
 
 

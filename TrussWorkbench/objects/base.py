@@ -235,7 +235,7 @@ PARALLEL_RESULTS = (
     ("PhaseNames", "PhaseSteps", "PhaseSeconds", "PhaseConverged"),    # PhaseVertices: 1
     ("AxialForces", "Utilisations"),
     ("GroupLengths", "GroupCounts"),
-    ("SideNames", "SideKinds"),
+    ("SideNames", "SideFormula", "SideIndex", "SideReversed", "SideLoop"),
 )
 # A stored number and the result list it sums up: (list, number, the number from the list).
 # A float list cut short in the file reads back with zeros at its end: caught when the

@@ -26,7 +26,7 @@ from ..core.catalog import QT_TRANSLATE_NOOP, TOPOLOGIES
 from ..core.errors import BoundaryError
 from ..core.mesh.loops import (ONE_LOOP, closed_loop, cut_closed_side, is_smooth_cut,
                                loop_corners, split_loop)
-from .base import RESULTS, BaseProxy, Prop
+from .base import RESULTS, BaseProxy, Prop, add_properties
 
 TYPE = "TrussBoundary"
 DEFLECTION_RATIO = 1e-5     # default sampling deflection, times the edges' bounding-box diagonal
@@ -175,15 +175,16 @@ class Boundary(BaseProxy):
 
     def onDocumentRestored(self, obj):
         """A file saved before the typed side lists holds SideKinds strings: read them into
-        the lists once and drop the strings (the result stays up to date: no recompute)."""
+        the lists once and drop the strings (the result stays up to date: no recompute),
+        before the restored results are checked (the lists must match SideNames)."""
+        if "SideKinds" in obj.PropertiesList:
+            touched = "Touched" in obj.State
+            add_properties(obj, self.properties())
+            store_side_kinds(obj, [legacy_side_kind(text) for text in obj.SideKinds])
+            obj.removeProperty("SideKinds")
+            if not touched:
+                obj.purgeTouched()
         super().onDocumentRestored(obj)
-        if "SideKinds" not in obj.PropertiesList:
-            return
-        touched = "Touched" in obj.State
-        store_side_kinds(obj, [legacy_side_kind(text) for text in obj.SideKinds])
-        obj.removeProperty("SideKinds")
-        if not touched:
-            obj.purgeTouched()
 
 
 def _refuse_loop_settings(obj):

@@ -67,7 +67,7 @@ def test_solve_writes_the_analysis_section_and_files(tmp_path):
                            "got '1'"),
     ("support_nodes = [-1]", "analysis.support_nodes must be a list of node numbers"),
     ("point_loads = [[3, 0, 0]]", "analysis.point_loads must be rows [node, fx, fy, fz]"),
-    ("load_factor = 0", "analysis.load_factor must be above 0 and at most 1000, got 0"),
+    ("load_factor = 0", "analysis.load_factor must be from 0.001 to 1000, got 0"),
     ('joints = "welded"', "analysis.joints must be one of rigid, pinned"),
     ("loads = 1", "unknown key `analysis.loads`; allowed keys in [analysis]: material"),
     # past the spec check, found against the patch before the form finding

@@ -52,20 +52,29 @@ def test_a_check_beyond_the_limit_is_refused_before_any_assembly(monkeypatch):
         raise AssertionError("the frame was built")
     monkeypatch.setattr(check, "FrameSolver", no_frame)
     V, E, F = vault(500)
-    with pytest.raises(TrussError) as error:
-        structural_check(V, E, F, TUBE, AnalysisSettings(area_load=1.0), name="vault")
-    assert str(error.value) == (
-        "vault: the structural check of 251,001 nodes, 1,506,006 unknowns, about 52 GB and "
-        "22.0 min is more than the limit of 8 GB; set buckling = false (no critical load "
-        "factor) or check a truss of at most about 45,000 nodes (a longer spacing or fewer "
-        "divisions), or a part of it")
-    with pytest.raises(TrussError) as error:
-        structural_check(V, E, F, TUBE, AnalysisSettings(area_load=1.0, buckling=False),
-                         name="vault")
-    assert str(error.value) == (
-        "vault: the structural check of 251,001 nodes, 1,506,006 unknowns, about 11 GB and "
-        "4.2 min is more than the limit of 8 GB; check a truss of at most about 180,000 nodes "
-        "(a longer spacing or fewer divisions), or a part of it")
+    for buckling in (True, False):       # the static check alone is beyond: refused either way
+        with pytest.raises(TrussError) as error:
+            structural_check(V, E, F, TUBE, AnalysisSettings(area_load=1.0, buckling=buckling),
+                             name="vault")
+        assert str(error.value) == (
+            "vault: the structural check of 251,001 nodes, 1,506,006 unknowns, about 11 GB and "
+            "4.2 min is more than the limit of 8 GB; check a truss of at most about 180,000 "
+            "nodes (a longer spacing or fewer divisions), or a part of it")
+
+
+def test_buckling_beyond_the_limit_is_left_out_with_a_warning(monkeypatch):
+    """The static check fits, its buckling model does not: the check runs without it and says
+    so (a 30 x 30 vault: 0.075 GB static, 0.16 GB buckling, against a limit of 0.12 GB)."""
+    monkeypatch.setattr(size, "MAX_BYTES", 0.12e9)
+    assert size.check_size(961, "rigid", "v", 2760, True) is False
+    assert size.check_size(961, "rigid", "v", 2760, False) is False
+    V, E, F = vault(30)
+    result = structural_check(V, E, F, TUBE, AnalysisSettings(area_load=1.0), name="vault")
+    assert result.summary["critical_load_factor"] is None
+    assert any(w.startswith("vault: linear buckling not analysed: its model (3,721 nodes")
+               for w in result.warnings)
+    monkeypatch.setattr(size, "MAX_BYTES", 8e9)
+    assert size.check_size(961, "rigid", "v", 2760, True) is True
 
 
 def test_a_pinned_check_beyond_the_time_limit_says_rigid_joints_are_quicker():

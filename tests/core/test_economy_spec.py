@@ -47,3 +47,16 @@ def test_bad_values_name_the_key(table, message):
         spec_with(table)
     assert message in str(error.value)
     assert str(error.value).startswith("test.toml: ")
+
+
+def test_a_default_out_of_range_names_the_key_to_give():
+    """The tolerance's default is half the group tolerance: a 1 micron group tolerance makes a
+    0.5 micron default, below the range; `solve` said nothing and `run` failed in
+    make_economy.  Refused at the spec, naming the key to give."""
+    data = dict(BASE, truss={"group_tolerance": 1e-6}, economy={})
+    with pytest.raises(SpecError, match=r"test.toml: economy.tolerance \(its default\) must be "
+                                        r"from 1e-06 to 100 m, got 5e-07; give "
+                                        r"economy.tolerance"):
+        parse_spec(data, where="test.toml")
+    data["economy"] = {"tolerance": 0.001}
+    assert parse_spec(data, where="test.toml").economy.tolerance == 0.001

@@ -49,7 +49,7 @@ def test_extreme_values_pass_only_inside_the_range(inp, value):
 # the values issue 22 found passing `solve` and failing `run` or later, and their ranges
 @pytest.mark.parametrize("table, key, value, message", [
     (ANALYSIS, "buckling_factor", 101, "must be from 0.01 to 100, got 101"),
-    (ANALYSIS, "load_factor", 2000, "must be above 0 and at most 1000, got 2000"),
+    (ANALYSIS, "load_factor", 2000, "must be from 0.001 to 1000, got 2000"),
     (ANALYSIS, "area_load", 1e306, "must be from -10000 to 10000 kN/m^2, got 1e+306"),
     (ANALYSIS, "E", 1e-300, "must be 0 (not given) or from 1 to 1e+07 MPa, got 1e-300"),
     (ANALYSIS, "threads", 65, "must be a whole number from 1 to 64, got 65"),
@@ -142,3 +142,27 @@ def test_pressure_on_a_vault_weighs_its_plan_area():
                            (), 1.0, pressure=1.0)
     assert parts["pressure"] == pytest.approx(2.0, abs=1e-9)
     assert parts["area"] == pytest.approx(parts["area_m2"]) and parts["area_m2"] > 2.2
+
+
+def test_a_spec_gives_no_unset_value_and_a_script_may_pass_numpy():
+    """A spec leaves a key out instead (E = 0 is refused, density = 0 is weightless, as before
+    the table); a document's or a script's 0 is the preset's; numpy numbers, bools and arrays
+    from a script pass as Python's do."""
+    table = by_key(ANALYSIS)
+    with pytest.raises(InputError, match=r"^analysis.E must be from 1 to 1e\+07 MPa, got 0$"):
+        check_value(table["E"], 0, "analysis.E", allow_unset=False)
+    assert check_value(table["density"], 0, "analysis.density", allow_unset=False) == 0.0
+    assert check_value(table["E"], 0, "YoungsModulus") is None
+    assert check_value(table["density"], 0.0, "Density") is None
+    assert check_value(table["threads"], np.int64(2), "threads") == 2
+    assert check_value(table["self_weight"], np.bool_(False), "self_weight") is False
+    assert check_value(table["support_nodes"], np.array([3, 1]), "support_nodes") == (3, 1)
+    assert check_value(table["support_nodes"], range(2), "support_nodes") == (0, 1)
+    assert check_value(table["point_loads"], np.array([[2, 0.0, 0.0, -5.0]]), "loads") == \
+        ((2, 0.0, 0.0, -5.0),)
+    with pytest.raises(InputError):
+        check_value(table["threads"], np.bool_(True), "threads")
+    settings = AnalysisSettings(**read_table({"density": 0.0, "material": "custom",
+                                              "E": 70000, "G": 26000, "fy": 200}, ANALYSIS,
+                                             "analysis", "x.toml"))
+    assert settings.density == 0.0 and settings.material_object().density == 0.0

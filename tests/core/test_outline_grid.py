@@ -118,3 +118,21 @@ def test_the_clipped_split_alternates_for_grid_alternating(pattern, alternating)
             cells += 1
             assert main == (alternating and (a + b) % 2 == 1), (a, b)
     assert cells > 60          # of about 134 cells in the pentagon's 85.6 area
+
+
+def test_the_form_finding_keeps_the_alternating_splits(tmp_path):
+    """After the form finding a clipped patch's free cell splits are flipped towards fatter
+    triangles (settle_cell_splits); grid-alternating's splits are the pattern: kept."""
+    from TrussWorkbench.core.pipeline import laid_out
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    text = open(os.path.join(root, "tests", "data", "outlines", "triangle.toml")).read()
+    text = text.replace('pattern = "diamond"', 'pattern = "grid-alternating"').replace(
+        'mode = "length"', 'mode = "uniform"').replace("length = 1.0", "").replace(
+        '"diagonals", "antidiagonals"', '"rows", "columns"').replace("steps = 400", "steps = 40")
+    path = tmp_path / "triangle.toml"
+    path.write_text(text)
+    spec = load_spec(str(path))
+    before = laid_out(spec)[2].mesh.F
+    after = solve_spec(spec).F
+    assert sorted(map(tuple, np.sort(before, axis=1))) == sorted(map(tuple, np.sort(after,
+                                                                                    axis=1)))

@@ -64,7 +64,7 @@ def spec_file(folder, **changes):
 
 @pytest.mark.parametrize("key, value, message", [
     ("buckling_factor", "101", "analysis.buckling_factor must be from 0.01 to 100, got 101"),
-    ("load_factor", "2000", "analysis.load_factor must be above 0 and at most 1000, got 2000"),
+    ("load_factor", "2000", "analysis.load_factor must be from 0.001 to 1000, got 2000"),
     ("pressure", "1e306", "analysis.pressure must be from -10000 to 10000 kN/m^2, got 1e+306"),
     ("pressure", "nan", "analysis.pressure must be a finite number from -10000 to 10000 "
                         "kN/m^2, got nan"),
@@ -134,7 +134,7 @@ def test_the_saved_document_keeps_the_pressure(reopened, vault):
                             "got -inf"),
     ("YoungsModulus", 1e-300, "YoungsModulus must be 0 (not given) or from 1 to 1e+07 MPa, got "
                               "1e-300"),
-    ("Density", -1.0, "Density must be 0 (not given) or from 0 to 100000 kg/m^3, got -1.0"),
+    ("Density", -1.0, "Density must be from 0 to 100000 kg/m^3, got -1.0"),
 ])
 def test_an_extreme_property_is_refused_by_name(reopened, prop, value, message):
     check = reopened.getObject("StructuralCheck")

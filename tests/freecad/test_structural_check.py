@@ -173,8 +173,8 @@ def test_make_structural_check_refuses_bad_arguments(demo_check):
     with pytest.raises(TrussError, match="make_structural_check: material must be one of "
                        "S235, S275, S355, aluminium, custom, got 'S999'"):
         tw.make_structural_check(truss, material="S999")
-    with pytest.raises(TrussError, match="make_structural_check: load_factor must be above 0 "
-                       "and at most 1000, got -1"):
+    with pytest.raises(TrussError, match="make_structural_check: load_factor must be from "
+                       "0.001 to 1000, got -1"):
         tw.make_structural_check(truss, load_factor=-1)
     assert len(doc.Objects) == count
 

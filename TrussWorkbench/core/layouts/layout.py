@@ -84,10 +84,10 @@ def divisions_for_spacing(sides, topology, pattern, spacing):
         fractions = np.linspace(0.0, 1.0, RING_SAMPLES, endpoint=False)
         gaps = np.linalg.norm(sides[0].points_at_fractions(fractions)[0]
                               - sides[1].points_at_fractions(fractions)[0], axis=1)
-        if spacing > gaps.mean():           # not one cell across: a band of boundary members
+        if round(gaps.mean() / spacing) < 2:     # no ring between: boundary members only
             raise MeshError(f"mesh.spacing = {spacing:g} is too long for the annulus (its "
-                            f"rings are about {gaps.mean():.3g} apart); choose a spacing "
-                            f"below {gaps.mean():.3g}")
+                            f"rings are about {gaps.mean():.3g} apart): no node would lie "
+                            f"between them; choose a spacing below {gaps.mean() / 1.5:.3g}")
         cells = (max(3, round(lengths.mean() / spacing)), max(1, round(gaps.mean() / spacing)))
     else:
         width, height = 0.5 * (lengths[1] + lengths[3]), 0.5 * (lengths[0] + lengths[2])

@@ -113,8 +113,9 @@ def check_fits(polygon, h, scale, spacing, lattice=None):
 def settle_cell_splits(patch, V, network=None):
     """After form finding at positions V (n, 3): flip the members of a clipped patch that lie
     on no curve towards fatter triangles (core/mesh/cell_flips.py) and store the faces in
-    ``patch.mesh``.  Any other patch is left as it is."""
-    if not getattr(patch, "clipped", False):
+    ``patch.mesh``.  Any other patch, and a clipped one whose pattern alternates its splits
+    (the checkerboard is the pattern, not a choice to improve), is left as it is."""
+    if not getattr(patch, "clipped", False) or PATTERNS[patch.pattern].clipped_alternating:
         return patch
     fixed = np.zeros((0, 2), dtype=np.int64)
     if network is not None:
