@@ -15,8 +15,6 @@ The sampled sides are stored (``SidePoints``, doubles) so that everything downst
 the same core ``Side`` objects bit for bit, before and after a save: see ``boundary_sides``.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..document import geometry
@@ -27,45 +25,11 @@ from ..core.errors import BoundaryError
 from ..core.mesh.loops import (ONE_LOOP, closed_loop, cut_closed_side, is_smooth_cut,
                                loop_corners, split_loop)
 from .base import RESULTS, BaseProxy, Prop, add_properties
+from .side_kinds import SideKind, legacy_side_kind, side_kinds, store_side_kinds
 
 TYPE = "TrussBoundary"
 DEFLECTION_RATIO = 1e-5     # default sampling deflection, times the edges' bounding-box diagonal
 FORMULA_SAMPLES = 256       # points per formula side in the displayed wire
-
-
-@dataclass(frozen=True)
-class SideKind:
-    """Where a stored side comes from: the index-th polyline of SidePoints, or the index-th
-    formula (FormulaX/Y/Z), run backwards when ``reversed``; ``loop``: cut at equal arcs of a
-    smooth loop (core/layouts/loop_patch.py).  Stored as the typed lists SideFormula,
-    SideIndex, SideReversed and SideLoop (KIND_PROPERTIES)."""
-    formula: bool
-    index: int
-    reversed: bool = False
-    loop: bool = False
-
-
-# SideKind's fields and the list property each is stored in
-KIND_PROPERTIES = (("formula", "SideFormula"), ("index", "SideIndex"),
-                   ("reversed", "SideReversed"), ("loop", "SideLoop"))
-
-
-def side_kinds(obj):
-    """The stored SideKinds of a computed Boundary, in loop order."""
-    columns = [list(getattr(obj, name)) for _, name in KIND_PROPERTIES]
-    return [SideKind(bool(f), int(i), bool(r), bool(c)) for f, i, r, c in zip(*columns)]
-
-
-def store_side_kinds(obj, kinds):
-    for field, name in KIND_PROPERTIES:
-        setattr(obj, name, [getattr(kind, field) for kind in kinds])
-
-
-def legacy_side_kind(text):
-    """A SideKind of the string a file saved before the typed lists holds ("points 2 loop",
-    "formula 0 reversed"): read once, on restore (Boundary.onDocumentRestored)."""
-    what, index, *flags = text.split()
-    return SideKind(what == "formula", int(index), "reversed" in flags, "loop" in flags)
 
 
 class Boundary(BaseProxy):

@@ -4,7 +4,7 @@ FreeCAD reads a VectorList whose file in the FCStd is cut short as zero vectors,
 word: a FormFinding whose `Vertices` entry was cut short opened with 25 nodes, 22 of them
 (0, 0, 0), said OK, kept its InputHash (so a recompute took the zeros for the stored result),
 and touching the Economy after it failed with "Error: ValueError: array must not contain
-infs or NaNs", an internal error.  objects.base.check_restored now checks every restored
+infs or NaNs", an internal error.  objects.restored.check_restored now checks every restored
 result on opening; a broken one is emptied, its InputHash cleared, its Status says what was
 damaged and the object is touched, so that the next recompute solves it again.
 """
@@ -24,7 +24,7 @@ from conftest import FreeCAD, ROOT
 
 import TrussWorkbench as tw
 from TrussWorkbench.document import geometry
-from TrussWorkbench.objects.base import DAMAGED_PREFIX
+from TrussWorkbench.objects.restored import DAMAGED_PREFIX
 
 SADDLE = [{"x": "t", "y": "0", "z": "0.2*sin(pi*t)", "range": [0, 1]},
           {"x": "1", "y": "t", "z": "-0.2*sin(pi*t)", "range": [0, 1]},
