@@ -110,8 +110,15 @@ def widgets(widget_class, name=None):
     and a closed panel's form, kept past its deletion, is handed out later for a new widget
     at the same address (dead_forms)."""
     from PySide import QtGui
-    return [w for w in QtGui.QApplication.allWidgets()
-            if isinstance(w, widget_class) and (name is None or w.objectName() == name)]
+    found = []
+    for widget in QtGui.QApplication.allWidgets():
+        try:
+            if isinstance(widget, widget_class) and (name is None or
+                                                     widget.objectName() == name):
+                found.append(widget)
+        except RuntimeError:     # deleted between the listing and its name (a closing panel's)
+            pass
+    return found
 
 
 def showing(candidates):
