@@ -29,6 +29,8 @@ import math
 import numbers
 from dataclasses import dataclass, field, make_dataclass
 
+import numpy as np
+
 from .errors import TrussError
 
 KINDS = ("number", "length", "integer", "groups", "flag", "choice", "nodes", "loads")
@@ -88,13 +90,15 @@ def _number(value) -> bool:
 
 
 def _flag(value) -> bool:
-    return isinstance(value, bool) or type(value).__name__ == "bool_"      # numpy's bool
+    return isinstance(value, (bool, np.bool_))          # numpy's bool is no Python bool
 
 
 def _sequence(value):
     """A list of ``value`` when it is a list, tuple, range or numpy array; else None."""
-    if isinstance(value, (list, tuple, range)) or type(value).__name__ == "ndarray":
-        return list(value.tolist() if hasattr(value, "tolist") else value)
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (list, tuple, range)):
+        return list(value)
     return None
 
 

@@ -329,9 +329,10 @@ def test_a_legacy_boundary_reads_its_side_kinds_without_a_recompute():
         assert side_kinds(boundary) == [SideKind(True, 0), SideKind(True, 3),
                                         SideKind(True, 2, reversed=True),
                                         SideKind(True, 1, reversed=True)]
-        # FreeCAD 1.1 marks an object touched when a property is added while it is restored
-        # (the CurveNetwork and the Truss of this file are too); 0.20 and 1.0 do not
-        if tuple(int(v) for v in FreeCAD.Version()[:2]) < (1, 1):
+        # FreeCAD 1.0 and 1.1 mark an object touched when its properties change while it is
+        # restored (the CurveNetwork and the Truss of this file, which gain properties, are
+        # too); 0.20 does not
+        if tuple(int(v) for v in FreeCAD.Version()[:2]) < (1, 0):
             assert "Touched" not in boundary.State
         legacy = [side.points_at_fractions(np.linspace(0, 1, 17))[0]
                   for side in boundary_sides(boundary)]
