@@ -18,11 +18,11 @@ from ..core.errors import SolveCancelled, TrussError
 from ..core.inputs import Input, settings_class
 from ..core.mesh.numbering import first_extreme
 from . import calculix
-from .design import member_checks
+from .design import GOVERNING, class_problem, design_members
 from .frame import JOINTS, FrameSolver
 from .materials import material as make_material
 from .materials import MATERIAL_NAMES
-from .loads import point_loads, total_loads
+from .loads import node_weight, point_loads, total_loads
 from .buckling import buckling_warning, critical_load_factor
 from .size import check_size, describe
 
@@ -74,6 +74,16 @@ INPUTS = (
           high=1e3, step=0.05),
     Input("buckling_factor", "BucklingFactor", "number", 1.0,
           _t("Buckling length / member length"), low=0.01, high=100.0, step=0.1),
+    Input("buckling_length", "BucklingLength", "choice", "global",
+          catalog.BUCKLING_LENGTHS.tooltip(), choices=catalog.BUCKLING_LENGTHS.names),
+    Input("manufacture", "Manufacture", "choice", "cold-formed", catalog.MANUFACTURES.tooltip(),
+          choices=catalog.MANUFACTURES.names),
+    Input("gamma_M0", "GammaM0", "number", 1.0,
+          _t("Partial factor of the cross-section resistance (EN 1993-1-1 6.1, recommended 1.0)"),
+          low=1.0, high=2.0, step=0.05),
+    Input("gamma_M1", "GammaM1", "number", 1.0,
+          _t("Partial factor of the member buckling resistance (EN 1993-1-1 6.1, recommended "
+             "1.0)"), low=1.0, high=2.0, step=0.05),
     Input("buckling", "Buckling", "flag", True,
           _t("Linear buckling: the critical load factor of the design loads (EN 1993-1-1 "
              "5.2.1); a warning below 10, a louder one below 3")),
@@ -150,6 +160,8 @@ class CheckResult:
     warnings: list = field(default_factory=list)
     reaction_moment: np.ndarray = None   # (n, 3) Nmm, the frame's (zero with pinned joints)
     buckling_mode: np.ndarray = None     # (n, 3) the first buckling mode, largest 1, or None
+    governing: np.ndarray = None         # (m,) str, the governing check (design.GOVERNING)
+    buckling_length: np.ndarray = None   # (m,) mm, L_cr of the member checks
 
 
 def boundary_nodes(n, F):
@@ -218,8 +230,11 @@ def check_topology(n, F, settings, name="structure"):
 
 
 def structural_check(V, E, F, section, settings, name="structure", cancel=None,
-                     progress=None):
+                     progress=None, node_diameter=0.0):
     """Solve the truss under its loads and check every member.
+
+    node_diameter: mm, the solid node spheres' diameter (fabrication/solids.py) whose weight
+    joins the self weight; 0: no spheres.
 
     cancel: callable -> True stops the check between its stages and a CalculiX run
     (SolveCancelled).  progress: callable (fraction, message), called at each stage of the
@@ -240,6 +255,9 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
         raise TrussError(f"{name}: the member section has zero area; give the members a "
                          "diameter (and a tube a wall)")
     material = settings.material_object()
+    problem = class_problem(section, material, ("truss diameter", "wall"))
+    if problem:
+        raise TrussError(f"{name}: {problem}")
     if settings.solver == "calculix" and calculix.ccx_path() is None:
         raise TrussError(f"{name}: {calculix.MISSING}")
     buckling = check_size(len(V), settings.joints, name, len(E), settings.buckling)
@@ -250,6 +268,9 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     supported = fixed.any(axis=1)
     P, parts = total_loads(V, E, F, section, material, settings.self_weight, settings.area_load,
                            settings.point_loads, settings.load_factor, settings.pressure)
+    spheres = node_weight(len(V), node_diameter if settings.self_weight else 0.0, material)
+    P = P + settings.load_factor * spheres
+    parts["node_weight"] = 0.0 - spheres[:, 2].sum() / 1e3
     if not np.any(P):
         raise _no_load(name)
     if not np.any(P[~supported]):
@@ -289,8 +310,9 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
                                          np.linalg.norm(ccx.displacement, axis=1).max())
         ccx_summary["seconds"] = ccx.seconds
         axial, displacement, reaction = ccx.axial, ccx.displacement, ccx.reaction
-    checks = member_checks(axial, frame.moment, solver.length, section, material,
-                           settings.buckling_factor)
+    checks, design_warnings = design_members(axial, frame.end_forces, solver.length, section,
+                                             material, settings, factor, buckling, name)
+    warnings += design_warnings
     _check_finite(name, displacement, axial, checks.utilisation, "utilisations")
     if progress is not None and settings.solver == "frame":
         progress(1.0, "frame: done")
@@ -309,6 +331,10 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
         "max_deflection_node": first_extreme(deflection, largest=True),
         "max_utilisation": float(checks.utilisation[worst]),
         "max_utilisation_member": worst,
+        # which check governs the largest utilisation: "6.2" (cross-section), "6.61", "6.62"
+        "governing_check": GOVERNING[int(checks.governing[worst])],
+        "section_class": checks.section_class, "buckling_curve": checks.curve,
+        "buckling_length": settings.buckling_length, "manufacture": settings.manufacture,
         "members_over_1": over,
         "max_axial_force": float(np.abs(axial).max()) / 1e3,
         # alpha_cr of the design loads; None: not analysed, or no member in compression
@@ -322,6 +348,7 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
                                                       largest=True),
         "loads": {"self_weight": parts["self_weight"], "area_load": parts["area"],
                   "point_loads": parts["points"], "pressure": parts["pressure"],
+                  "node_weight": parts["node_weight"],
                   "loaded_area": parts["area_m2"]},
     }
     if ccx_summary is not None:
@@ -330,4 +357,6 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
                        stress=checks.stress, utilisation=checks.utilisation,
                        displacement=displacement, reaction=reaction, loads=P,
                        supported=supported, summary=summary, warnings=warnings,
-                       reaction_moment=reaction_moment, buckling_mode=mode)
+                       reaction_moment=reaction_moment, buckling_mode=mode,
+                       governing=np.array(GOVERNING)[checks.governing],
+                       buckling_length=checks.buckling_length)

@@ -24,6 +24,14 @@ def self_weight(V, E, section, material):
     return P
 
 
+def node_weight(n, node_diameter, material):
+    """(n, 3) the weight of a solid node sphere of ``node_diameter`` mm on each of n nodes,
+    density * g * pi D^3 / 6 (N); fabrication/solids.py makes the spheres solid."""
+    P = np.zeros((n, 3))
+    P[:, 2] = -material.density * KG_PER_M3 * GRAVITY * np.pi * float(node_diameter) ** 3 / 6.0
+    return P
+
+
 def triangle_areas(V, F):
     """(f,) areas of the triangles (mm^2)."""
     return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),

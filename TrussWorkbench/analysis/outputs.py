@@ -1,8 +1,10 @@
 """The check's results as the report section, CSV rows and the deformed-shape picture.
 
 CSV ``<name>-analysis.csv``: ``member,node_a,node_b,length,axial_force,moment,stress,
-utilisation`` with lengths in the spec's units, force kN (tension positive), moment kNm,
-stress MPa, names as in the cut list and node schedule (M0000, N0000).  CSV
+utilisation,check,buckling_length`` with lengths in the spec's units, force kN (tension
+positive), moment kNm, stress MPa, the governing EN 1993-1-1 check ("6.2" the cross-section,
+"6.61", "6.62" the interaction of a compressed member) and its buckling length L_cr, names as
+in the cut list and node schedule (M0000, N0000).  CSV
 ``<name>-reactions.csv``: ``node,x,y,z,fx,fy,fz,mx,my,mz``, one row per supported node, its
 position in the spec's units, the reaction's force in kN and moment in kNm.
 """
@@ -16,7 +18,8 @@ from .check import structural_check
 from .sections import section_of_profile
 
 ANALYSIS_HEADER = ["member", "node_a", "node_b", "length", "axial_force", "moment", "stress",
-                   "utilisation"]
+                   "utilisation"]          # the StructuralCheck's sheet; the CSV adds two
+CSV_HEADER = ANALYSIS_HEADER + ["check", "buckling_length"]
 REACTIONS_HEADER = ["node", "x", "y", "z", "fx", "fy", "fz", "mx", "my", "mz"]
 # where the utilisation colours change (the picture and the GUI's colouring share them)
 UTILISATION_BANDS = (0.1, 0.25, 0.5, 0.8, 1.0)
@@ -26,13 +29,15 @@ BAND_NAMES = ("utilisation < 0.1", "0.1 - 0.25", "0.25 - 0.5", "0.5 - 0.8", "0.8
               "over 1.0")
 
 
-def check_truss(V, E, F, profile, diameter, wall, settings, name, cancel=None, progress=None):
+def check_truss(V, E, F, profile, diameter, wall, settings, name, cancel=None, progress=None,
+                node_diameter=0.0):
     """The structural check of a truss given as its inputs (lengths in mm: V (n, 3), the
-    profile's diameter and wall), the one both paths run: ``check_spec_truss`` for `solve`, the
-    StructuralCheck object for `run` and the GUI."""
+    profile's diameter and wall, the node spheres' diameter), the one both paths run:
+    ``check_spec_truss`` for `solve`, the StructuralCheck object for `run` and the GUI."""
     section = section_of_profile(profile, float(diameter), float(wall or 0.0))
     return structural_check(np.asarray(V, dtype=np.float64), E, F, section, settings,
-                            name=name, cancel=cancel, progress=progress)
+                            name=name, cancel=cancel, progress=progress,
+                            node_diameter=float(node_diameter))
 
 
 def check_spec_truss(spec, V, E, F, cancel=None, progress=None):
@@ -41,7 +46,7 @@ def check_spec_truss(spec, V, E, F, cancel=None, progress=None):
     truss = spec.truss
     return check_truss(np.asarray(V, dtype=np.float64) * k, E, F, truss.profile,
                        truss.diameter * k, (truss.wall or 0.0) * k, spec.analysis, spec.name,
-                       cancel=cancel, progress=progress)
+                       cancel=cancel, progress=progress, node_diameter=truss.node_diameter * k)
 
 
 def add_analysis(report, result, mm_per_unit=1.0):
@@ -98,13 +103,14 @@ def analysis_rows(result, mm_per_unit=1.0, decimals=6):
         return np.where(rounded == 0, 0.0, rounded).tolist()    # no "-0.0"
     columns = zip(number(result.length, 1.0 / mm_per_unit), number(result.axial, 1e-3),
                   number(result.moment, 1e-6), number(result.stress, 1.0),
-                  number(result.utilisation, 1.0))
+                  number(result.utilisation, 1.0), list(result.governing),
+                  number(result.buckling_length, 1.0 / mm_per_unit))
     return [[f"M{k:04d}", f"N{a:04d}", f"N{b:04d}", *values]
             for k, ((a, b), values) in enumerate(zip(result.E.tolist(), columns))]
 
 
 def write_analysis_csv(result, path, mm_per_unit=1.0):
-    return write_csv(path, ANALYSIS_HEADER, analysis_rows(result, mm_per_unit))
+    return write_csv(path, CSV_HEADER, analysis_rows(result, mm_per_unit))
 
 
 def reaction_rows(result, V, decimals=6):

@@ -325,6 +325,33 @@ SOLVERS = Choices("analysis.solver", [
     Choice("calculix", "CalculiX", _t("ccx (must be installed)")),
 ])
 
+
+
+@dataclass(frozen=True)
+class Manufacture(Choice):
+    """How a tube is made, which sets its flexural buckling curve (EN 1993-1-1 Table 6.2,
+    hollow sections): ``curve`` up to S420, ``high_strength_curve`` from fy 460 MPa."""
+    curve: str = "c"
+    high_strength_curve: str = "c"
+
+
+# EN 1993-1-1 Table 6.1: the imperfection factor alpha of each buckling curve
+BUCKLING_CURVES = {"a0": 0.13, "a": 0.21, "b": 0.34, "c": 0.49, "d": 0.76}
+
+# cold-formed first, the default: the conservative curve and the usual small tube (EN 10219)
+MANUFACTURES = Choices("analysis.manufacture", [
+    Manufacture("cold-formed", "Cold-formed", _t("EN 10219 tubes: buckling curve c"), "c", "c"),
+    Manufacture("hot-finished", "Hot-finished",
+                _t("EN 10210 tubes: buckling curve a (a0 from fy 460 MPa)"), "a", "a0"),
+])
+
+BUCKLING_LENGTHS = Choices("analysis.buckling_length", [
+    Choice("global", "Global", _t("the larger of buckling_factor x member length and the "
+                                  "global buckling mode's length pi sqrt(E I / (alpha_cr |N|)) "
+                                  "(EN 1993-1-1 5.2.2(8))")),
+    Choice("member", "Member", _t("buckling_factor x member length only")),
+])
+
 # The tables a reader or docs/choices.md lists, in order.
 ALL = (TOPOLOGIES, PATTERNS, LATTICES, INITIALS, MODELS, METHODS, MODES, MINIMAL_SURFACES,
-       UNITS, PROFILES, SUPPORTS, JOINTS, SOLVERS)
+       UNITS, PROFILES, SUPPORTS, JOINTS, SOLVERS, MANUFACTURES, BUCKLING_LENGTHS)

@@ -129,7 +129,8 @@ def check_of(obj, cancel=None, geometry_of_truss=None):
         report_progress(obj, fraction, message)
     return cancellable(lambda: check_truss(V, E, F, truss.Profile, truss.Diameter.Value,
                                            truss.Wall.Value, settings, obj.Label,
-                                           cancel=cancel, progress=progress))
+                                           cancel=cancel, progress=progress,
+                                           node_diameter=truss.NodeDiameter.Value))
 
 
 def nodes_at(obj, points):
@@ -157,14 +158,17 @@ def member_lines(V, E):
 
 
 def fill_table(sheet, result):
-    """One row per member, as <name>-analysis.csv (lengths in mm).  Past 16,383 members the
-    rows continue in column blocks to the right, the header over each (J:Q from M16383 on);
-    past fabrication.schedules.MAX_SHEET_CELLS cells the sheet shows the first members and
-    says so in row 1 after the last block (schedules.write_cells), as a warning does."""
+    """One row per member, as <name>-analysis.csv's first eight columns (lengths in mm; its
+    check and buckling_length are the CSV's only, the big truss's blocks are of eight).
+    Past 16,383 members the rows continue in column blocks to the right, the header over each
+    (J:Q from M16383 on); past fabrication.schedules.MAX_SHEET_CELLS cells the sheet shows the
+    first members and says so in row 1 after the last block (schedules.write_cells), as a
+    warning does."""
     import FreeCAD
     from ..fabrication.schedules import note_text
     where = "The -analysis.csv of `run` ([analysis]) holds every member."
-    layout = write_cells(sheet, ANALYSIS_HEADER, analysis_rows(result), note=where)
+    rows = [row[:len(ANALYSIS_HEADER)] for row in analysis_rows(result)]
+    layout = write_cells(sheet, ANALYSIS_HEADER, rows, note=where)
     if layout.truncated:
         FreeCAD.Console.PrintWarning(f"{sheet.Label}: {note_text(layout, where)[1:]}\n")
     sheet.recompute()      # it is an input of the check (a link), recomputed before it: now

@@ -110,10 +110,13 @@ def test_buckling_reduction_of_curve_a():
 
 def test_member_checks_by_hand():
     """A 1 m tube D60x4 in S355: N_cr = pi^2 E I / L^2 = 573.86 kN, lambda = sqrt(A fy / N_cr)
-    = 0.6597; 100 kN compression: chi = 0.8710 (curve a), utilisation 100 / (chi A fy)."""
+    = 0.6593; 100 kN compression: chi = 0.866 (hot-finished, curve a), utilisation
+    100 / (chi A fy) (6.61 without moment); 100 kN tension and 2 kNm: the class 1 tube's plastic
+    section, 2 kNm / u = M_pl (1 - (100 kN / (u N_pl))^1.7)."""
     length = np.array([1000.0, 1000.0])
     axial = np.array([-100e3, 100e3])
-    checks = member_checks(axial, np.array([0.0, 2e6]), length, TUBE, STEEL)
+    checks = member_checks(axial, np.array([0.0, 2e6]), length, TUBE, STEEL,
+                           manufacture="hot-finished")
     ncr = np.pi ** 2 * STEEL.E * TUBE.second_moment / 1000.0 ** 2
     lam = np.sqrt(TUBE.area * 355 / ncr)
     phi = 0.5 * (1 + 0.21 * (lam - 0.2) + lam ** 2)
@@ -122,7 +125,8 @@ def test_member_checks_by_hand():
     assert checks.utilisation[0] == pytest.approx(100e3 / (chi * TUBE.area * 355))
     stress = 100e3 / TUBE.area + 2e6 / (TUBE.second_moment / 30.0)
     assert checks.stress[1] == pytest.approx(stress)
-    assert checks.utilisation[1] == pytest.approx(stress / 355)
+    u, plastic = checks.utilisation[1], (60.0 ** 3 - 52.0 ** 3) / 6 * 355
+    assert 2e6 / u == pytest.approx(plastic * (1 - (100e3 / (u * TUBE.area * 355)) ** 1.7))
 
 
 def grid(n=6, size=5000.0, rise=0.0):
