@@ -5,13 +5,17 @@ AnalysisSettings of check.py by the rows of check.INPUTS, with the spec's one-li
     (kg/m^3) [the material's]; supports = fixed | pinned [fixed]; support_nodes [the boundary
     nodes]; joints = rigid | pinned [rigid]; self_weight [true]; area_load (kN/m^2) [0];
     point_loads = [[node, fx, fy, fz], ...] (kN) [none]; load_factor [1]; buckling_factor
-    (buckling length / member length) [1]; solver = frame | calculix [frame]; threads [1]
+    (buckling length / member length) [1]; buckling_length = global | member [global];
+    manufacture = cold-formed | hot-finished [cold-formed]; gamma_M0, gamma_M1 [1.0];
+    buckling [true]; solver = frame | calculix [frame]; threads [1]
 """
 
 from ..core import pipeline
 from ..core.errors import SpecError
 from ..core.inputs import read_table
 from .check import INPUTS, AnalysisSettings, check_topology, settings_problem
+from .design import class_problem
+from .sections import section_of_profile
 
 
 def read_analysis_table(table, where):
@@ -32,6 +36,12 @@ def check_before_solve(spec):
     a mesh or STEP file surface is left to the check after the solve."""
     if spec.analysis is None:
         return
+    k, truss = spec.mm_per_unit, spec.truss
+    section = section_of_profile(truss.profile, truss.diameter * k, (truss.wall or 0.0) * k)
+    problem = class_problem(section, spec.analysis.material_object(),
+                            ("truss.diameter", "truss.wall"))
+    if problem:                   # a class 4 tube: refused before the form finding
+        raise SpecError(f"{spec.name}: {problem}")
     if pipeline.spec_route(spec) == pipeline.REMESH:
         if spec.surface.kind != "bezier":
             return

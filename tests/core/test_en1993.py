@@ -4,6 +4,7 @@ classes at their limits (Table 5.2), the buckling curves (Table 6.2), a beam-col
 strut's buckling length from the global mode, the partial factors, the node spheres' weight."""
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -17,7 +18,8 @@ from TrussWorkbench.analysis.materials import PRESETS, material
 from TrussWorkbench.analysis.sections import Section
 from TrussWorkbench.core.errors import TrussError
 
-S355, S235 = PRESETS["S355"], PRESETS["S235"]
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+S355 = PRESETS["S355"]
 TUBE = Section(60.0, 4.0)
 
 
@@ -281,3 +283,21 @@ def test_node_spheres_weight():
                                             point_loads=((1, 0.0, 0.0, -10.0),)),
                            name="strut", node_diameter=160.0)
     assert off.summary["loads"]["node_weight"] == 0.0
+
+
+def test_class_4_spec_is_refused_before_the_form_finding():
+    """`solve` and `run` call check_before_solve before any flow step: a d/t 100 tube is one
+    line naming truss.diameter and truss.wall (in mm, whatever the spec's units)."""
+    import tomllib
+    from TrussWorkbench.analysis.spec_table import check_before_solve
+    from TrussWorkbench.core.errors import SpecError
+    from TrussWorkbench.spec import parse_spec
+    with open(os.path.join(ROOT, "examples", "demo.toml"), "rb") as stream:
+        data = tomllib.load(stream)
+    data["truss"]["diameter"], data["truss"]["wall"] = 0.1, 0.001
+    data["truss"]["node_diameter"] = 0.25
+    with pytest.raises(SpecError, match=r"^demo: truss.diameter 100 mm and truss.wall 1 mm make "
+                       r"a class 4 tube \(EN 1993-1-1 Table 5.2: d/t = 100 > 90 eps\^2 = 59.6"):
+        check_before_solve(parse_spec(data, where="demo.toml"))
+    data["truss"]["wall"] = 0.002                    # d/t 50: class 3, checked elastically
+    check_before_solve(parse_spec(data, where="demo.toml"))
