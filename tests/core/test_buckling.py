@@ -97,7 +97,8 @@ def test_the_factor_scales_with_e_and_the_warnings_follow_it():
 @pytest.mark.parametrize("example", ["demo", "pentagon", "ring"])
 def test_the_factor_agrees_with_calculix_buckle(example):
     """*BUCKLE on the same model, four B32R per member, four modes at accuracy 1e-6: within
-    5 % (measured: demo 37.42 / 37.59, pentagon 13.35 / 13.47, ring 23.29 / 23.10)."""
+    5 % (measured with the node spheres' weight: demo 31.54 / 31.67, pentagon 11.70 / 11.80,
+    ring 20.51 / 20.34; without it 37.42 / 37.59, 13.35 / 13.47, 23.29 / 23.10)."""
     spec = load_spec(f"{ROOT}/examples/{example}.toml")
     if spec.analysis is None:
         spec = dataclasses.replace(spec, analysis=AnalysisSettings(area_load=1.0,

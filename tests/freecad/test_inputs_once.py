@@ -108,7 +108,11 @@ def test_the_pressure_is_the_same_through_solve_and_run(vault):
     # suction of -0.7 kN/m^2 lifts 11.2 kN whatever the curved surface between
     assert loads["pressure"] == pytest.approx(-0.7 * 16.0, rel=1e-9)
     assert loads["area_load"] == pytest.approx(0.5 * loads["loaded_area"], rel=1e-9)
-    factored = 1.5 * (loads["self_weight"] + loads["area_load"] + loads["pressure"])
+    # and the 49 solid steel spheres of 120 mm (7850 x 9.81 x pi 0.12^3 / 6 = 69.68 N each)
+    assert loads["node_weight"] == pytest.approx(49 * 7850 * 9.81 * math.pi * 0.12 ** 3 / 6e3,
+                                                 rel=1e-9)
+    factored = 1.5 * (loads["self_weight"] + loads["area_load"] + loads["pressure"]
+                      + loads["node_weight"])
     assert run["analysis"]["load_total"] == pytest.approx(factored, rel=1e-9)
 
 

@@ -17,6 +17,7 @@ in a way the old file no longer represents):
 import base64
 import hashlib
 import json
+import math
 import os
 import re
 import sys
@@ -357,8 +358,11 @@ def test_a_document_saved_before_the_folders_opens_and_recomputes():
     """tests/data/before_folders.FCStd was saved by `run` of the release before the loose
     modules moved into folders (issue 21 item 5; a 4 m vault, 5 x 5 grid, uniform mode, with
     [economy] and [analysis]): it opens, every object recomputes valid, and the numbers are the
-    ones that release reported (max utilisation 0.0366752, load 17.9163 kN, 9 groups, 85
-    members, area 16.8965 m^2)."""
+    ones that release reported (9 groups, 85 members, area 16.8965 m^2; max utilisation
+    0.0366752 and load 17.9163 kN before the EN 1993-1-1 member design and the node spheres'
+    weight: now 0.0285666, the plastic section of its class 1 D50x4 tubes, and 17.9163 kN plus
+    1.5 x 36 spheres of 120 mm, 7850 x 9.81 x pi 0.12^3 / 6 = 69.68 N each, recomputed by an
+    independent script)."""
     doc = FreeCAD.openDocument(BEFORE_FOLDERS)
     try:
         ours = [o for o in doc.Objects if hasattr(o, "Proxy") and hasattr(o.Proxy, "Type")]
@@ -371,8 +375,9 @@ def test_a_document_saved_before_the_folders_opens_and_recomputes():
         doc.recompute()
         assert [(o.Name, o.Status) for o in ours if not o.isValid()] == []
         check, economy = doc.getObject("StructuralCheck"), doc.getObject("Economy")
-        assert check.MaxUtilisation == pytest.approx(0.03667517431795043, rel=1e-9)
-        assert check.LoadTotal == pytest.approx(17.916285613849926, rel=1e-9)
+        assert check.MaxUtilisation == pytest.approx(0.02856659950180358, rel=1e-9)
+        spheres = 1.5 * 36 * 7850 * 9.81 * math.pi * 0.12 ** 3 / 6 / 1e3
+        assert check.LoadTotal == pytest.approx(17.916285613849926 + spheres, rel=1e-9)
         assert economy.GroupsAfter == 9
         assert doc.getObject("Truss").MemberCount == 85
         area = doc.getObject("FormFinding").Mesh.Area / 1e6

@@ -45,12 +45,16 @@ def test_run_and_solve_give_the_same_analysis(runs):
     for key in SUMMARY_KEYS:
         assert run[key] == pytest.approx(solve[key], rel=1e-9, abs=1e-12), key
     assert run["load_factor"] == 1.5 and run["members_over_1"] == 0
-    # 1.5 x (114.70 kN of area load + 23.63 kN of self weight), spec units (m) for deflection
-    assert run["load_total"] == pytest.approx(1.5 * 138.33, abs=0.02)
+    # 1.5 x (114.70 kN of area load + 23.63 kN of self weight + 163 solid steel spheres of
+    # 160 mm: 7850 x 9.81 x pi 0.16^3 / 6 = 165.16 N each, 26.92 kN), spec units (m) for
+    # deflection
+    sphere = 7850 * 9.81 * np.pi * 0.16 ** 3 / 6 / 1e3
+    assert run["loads"]["node_weight"] == pytest.approx(163 * sphere, rel=1e-9)
+    assert run["load_total"] == pytest.approx(1.5 * (138.33 + 163 * sphere), abs=0.02)
     assert run["reaction_total"] == pytest.approx(run["load_total"], rel=1e-9)
     assert 1e-3 < run["max_deflection"] < 1e-2
-    # linear buckling: CalculiX's *BUCKLE gives 37.59 for the same model (tests/core)
-    assert run["critical_load_factor"] == pytest.approx(37.59, rel=0.05)
+    # linear buckling: CalculiX's *BUCKLE gives 31.67 for the same model (tests/core)
+    assert run["critical_load_factor"] == pytest.approx(31.67, rel=0.05)
     saved = json.loads(open(runs["files"]["report"]).read())
     assert saved["analysis"]["max_utilisation"] == run["max_utilisation"]
 
@@ -61,7 +65,8 @@ def test_run_writes_the_analysis_files(runs):
     assert run_csv == (folder / "solve" / "demo-analysis.csv").read_text()
     rows = list(csv.reader(run_csv.splitlines()))
     assert rows[0] == ["member", "node_a", "node_b", "length", "axial_force", "moment",
-                       "stress", "utilisation"]
+                       "stress", "utilisation", "check", "buckling_length"]
+    assert {r[8] for r in rows[1:]} <= {"6.2", "6.61", "6.62"}
     assert len(rows) == 439 and rows[1][:3] == ["M0000", "N0000", "N0001"]
     utilisation = np.array([float(r[7]) for r in rows[1:]])
     assert utilisation.max() == pytest.approx(runs["run"]["analysis"]["max_utilisation"],
@@ -120,7 +125,10 @@ def test_the_saved_document_reopens_with_a_valid_check(runs):
         check.touch()
         doc.recompute()
         assert check.isValid(), check.Status
-        assert check.Status.startswith("OK: max utilisation 0.186")
+        # 0.186 before the EN 1993-1-1 member design: now the class 1 tubes' plastic section
+        # (M_N,Rd = M_pl,Rd (1 - n^1.7)) governs, 0.14476 (an independent recomputation of its
+        # member M0213 in docs/structural-check.md)
+        assert check.Status.startswith("OK: max utilisation 0.145")
         assert len(check.Utilisations) == 438 and len(check.Shape.Edges) == 438
         assert check.Table.get("A2") == "M0000"
         assert check.Table.get("H1") == "utilisation"
