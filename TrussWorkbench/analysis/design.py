@@ -274,10 +274,11 @@ def design_members(axial, end_forces, length, section, material, settings, facto
                             " x the member lengths, blind to the global modes (unconservative "
                             "on a shallow dome or a sway structure); turn buckling on or set "
                             "buckling_factor from the global mode")
-    checks = member_checks(axial, np.linalg.norm(end_moments(end_forces), axis=2).max(axis=1),
-                           length, section, material, manufacture=settings.manufacture,
+    moments = end_moments(end_forces)
+    checks = member_checks(axial, np.linalg.norm(moments, axis=2).max(axis=1), length, section,
+                           material, manufacture=settings.manufacture,
                            gamma_M0=settings.gamma_M0, gamma_M1=settings.gamma_M1,
-                           moment_factor=equivalent_moment_factor(end_moments(end_forces)),
+                           moment_factor=equivalent_moment_factor(moments),
                            buckling_length=critical_length)
     if is_aluminium(material):
         warnings.append(f"{name}: aluminium: the section class (EN 1999-1-1 Table 6.2, no "

@@ -41,7 +41,7 @@ class StructuralCheck(BaseProxy):
                  QT_TRANSLATE_NOOP("App::Property", "Largest node displacement")),
             Prop("App::PropertyFloat", "MaxUtilisation", RESULTS,
                  QT_TRANSLATE_NOOP("App::Property", "Largest member utilisation (EN 1993-1-1 6.2, "
-                                                    "6.3.1)")),
+                                                    "6.3.3: 6.61, 6.62)")),
             Prop("App::PropertyInteger", "MembersOver1", RESULTS,
                  QT_TRANSLATE_NOOP("App::Property", "Members with utilisation > 1")),
             Prop("App::PropertyFloat", "LoadTotal", RESULTS,

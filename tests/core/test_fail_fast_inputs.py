@@ -145,7 +145,8 @@ def _every_numeric_key_spec():
     data["analysis"] = {"material": "custom", "E": 210000.0, "G": 81000.0, "density": 7850.0,
                         "fy": 355.0, "support_nodes": [0, 1], "area_load": 1.0,
                         "point_loads": [[40, 0.0, 0.0, -1.0]], "load_factor": 1.5,
-                        "buckling_factor": 1.0, "threads": 1}
+                        "buckling_factor": 1.0, "gamma_M0": 1.0, "gamma_M1": 1.1,
+                        "threads": 1}
     data["economy"] = {"max_groups": 8, "tolerance": 0.001, "max_shape_change": 0.01}
     return data
 
@@ -157,7 +158,7 @@ NUMERIC_KEYS = list(_numeric_keys(SPEC_WITH_EVERY_TABLE))
 @pytest.mark.parametrize("sign", [1, -1])
 @pytest.mark.parametrize("path", NUMERIC_KEYS, ids=[".".join(map(str, p)) for p in NUMERIC_KEYS])
 def test_an_integer_beyond_the_float_range_in_any_numeric_key(path, sign):
-    """1 and 400 zeros, written as digits, in each number of a spec with every table (36):
+    """1 and 400 zeros, written as digits, in each number of a spec with every table (38):
     refused before the solve with one readable line.  analysis.support_nodes raised
     OverflowError (exit 1), economy.max_groups was taken (exit 0), and mesh.divisions,
     ranges and point loads repeated all 401 digits in the message."""

@@ -49,6 +49,9 @@ def test_extreme_values_pass_only_inside_the_range(inp, value):
 # the values issue 22 found passing `solve` and failing `run` or later, and their ranges
 @pytest.mark.parametrize("table, key, value, message", [
     (ANALYSIS, "buckling_factor", 101, "must be from 0.01 to 100, got 101"),
+    (ANALYSIS, "gamma_M1", 0.9, "must be from 1 to 2, got 0.9"),
+    (ANALYSIS, "manufacture", "welded", "must be one of cold-formed, hot-finished, got 'welded'"),
+    (ANALYSIS, "buckling_length", "auto", "must be one of global, member, got 'auto'"),
     (ANALYSIS, "load_factor", 2000, "must be from 0.001 to 1000, got 2000"),
     (ANALYSIS, "area_load", 1e306, "must be from -10000 to 10000 kN/m^2, got 1e+306"),
     (ANALYSIS, "E", 1e-300, "must be 0 (not given) or from 1 to 1e+07 MPa, got 1e-300"),
