@@ -83,7 +83,8 @@ class StructuralCheck(BaseProxy):
         if obj.Table is not None:
             fill_table(obj.Table, result)
         status = (f"OK: max utilisation {s['max_utilisation']:.3g} "
-                  f"(M{s['max_utilisation_member']:04d}), {s['members_over_1']} members over 1, "
+                  f"(M{s['max_utilisation_member']:04d}, EN 1993-1-1 {s['governing_check']}), "
+                  f"{s['members_over_1']} members over 1, "
                   f"max deflection {s['max_deflection']:.3g} mm"
                   + (f", critical load factor {s['critical_load_factor']:.3g}"
                      if s["critical_load_factor"] else "")

@@ -301,3 +301,32 @@ def test_class_4_spec_is_refused_before_the_form_finding():
         check_before_solve(parse_spec(data, where="demo.toml"))
     data["truss"]["wall"] = 0.002                    # d/t 50: class 3, checked elastically
     check_before_solve(parse_spec(data, where="demo.toml"))
+
+
+def test_shallow_dome_global_mode_governs():
+    """The review's concern: a 20 m shallow grid (rise 1 m, D60x4, pinned supports, 1.5 x
+    1 kN/m^2) whose critical load factor is below 1 (0.48: it buckles under its design load)
+    passes with node-to-node lengths (max 0.61) and fails with the global mode's (max 2.8, its
+    members' L_cr about 3.4 L).  With L_cr from the mode, N_cr = alpha_cr |N_Ed| and chi N_Rk <=
+    N_cr (chi <= 1 / lambda^2), so every such member's 6.61 is at least 1 / alpha_cr."""
+    import sys
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    try:
+        from test_analysis_frame import grid
+    finally:
+        sys.path.pop(0)
+    V, E, F = grid(16, 20000.0, 1000.0)
+
+    def check(length):
+        return structural_check(V, E, F, TUBE, AnalysisSettings(
+            area_load=1.0, load_factor=1.5, supports="pinned", buckling_length=length),
+            name="dome")
+    member, whole = check("member"), check("global")
+    alpha_cr = whole.summary["critical_load_factor"]
+    assert 0.3 < alpha_cr < 1.0
+    assert member.summary["max_utilisation"] < 1.0 < whole.summary["max_utilisation"]
+    by_mode = (whole.axial < 0) & (whole.buckling_length > whole.length)
+    assert by_mode.sum() > 0.5 * (whole.axial < 0).sum()
+    by_hand = member_checks(whole.axial, whole.moment, whole.length, TUBE, S355,
+                            buckling_length=whole.buckling_length)
+    assert np.all(by_hand.eq_6_61[by_mode] >= 1.0 / alpha_cr * (1 - 1e-12))

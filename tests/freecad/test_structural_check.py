@@ -128,7 +128,7 @@ def test_the_saved_document_reopens_with_a_valid_check(runs):
         # 0.186 before the EN 1993-1-1 member design: now the class 1 tubes' plastic section
         # (M_N,Rd = M_pl,Rd (1 - n^1.7)) governs, 0.14476 (an independent recomputation of its
         # member M0213 in docs/structural-check.md)
-        assert check.Status.startswith("OK: max utilisation 0.145")
+        assert check.Status.startswith("OK: max utilisation 0.145 (M0213, EN 1993-1-1 6.2)")
         assert len(check.Utilisations) == 438 and len(check.Shape.Edges) == 438
         assert check.Table.get("A2") == "M0000"
         assert check.Table.get("H1") == "utilisation"
