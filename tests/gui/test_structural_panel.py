@@ -45,8 +45,11 @@ def test_gui_command_gives_the_headless_numbers(structural):
         assert gui[name] == pytest.approx(analysis[key], rel=1e-9), name
         assert headless[name] == pytest.approx(analysis[key], rel=1e-9), name
     assert np.allclose(gui["AxialForces"], headless["AxialForces"], rtol=1e-9, atol=1e-9)
-    # the defaults (self weight only, factor 1) carry 23.63 kN: the panel's edits took effect
-    assert structural["defaults"]["LoadTotal"] == pytest.approx(23.63, abs=0.01)
+    # the defaults (self weight only, factor 1) carry 23.63 kN of tubes and 163 solid steel
+    # spheres of 160 mm (7850 x 9.81 x pi 0.16^3 / 6 = 165.16 N each, 26.92 kN): the panel's
+    # edits took effect
+    sphere = 7850 * 9.81 * np.pi * 0.16 ** 3 / 6 / 1e3
+    assert structural["defaults"]["LoadTotal"] == pytest.approx(23.63 + 163 * sphere, abs=0.01)
     assert not structural["truss_visible"]
     assert structural["dialogs"] == []
 
