@@ -9,7 +9,7 @@ __version__ = "0.2.0"
 
 _API = ("make_boundary", "make_patch", "make_network", "make_form_finding", "make_remesh",
         "make_truss", "make_economy", "make_structural_check", "follow_economy", "export_step",
-        "export_cutlist")
+        "export_cutlist", "make_fem_analysis")
 
 
 def __getattr__(name):

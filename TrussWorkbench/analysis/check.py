@@ -81,6 +81,11 @@ INPUTS = (
           choices=catalog.SOLVERS.names),
     Input("threads", "Threads", "integer", 1, _t("OMP_NUM_THREADS of ccx (solver calculix)"),
           low=1, high=64),
+    # read by `run` only, which then saves a FEM Analysis of the check in its document
+    # (document/fem_handoff.py); the check's numbers do not depend on it, `solve` says so
+    Input("fem", "SendToFem", "flag", False,
+          _t("run: the saved document also holds a FEM Analysis of this check "
+             "(tw.make_fem_analysis, Send to FEM); rigid joints only")),
 )
 
 

@@ -318,6 +318,17 @@ def export_step(truss, path, nodes=True):
     return write_step(fabrication_of(truss), str(path), name=truss.Label, nodes=nodes)
 
 
+def make_fem_analysis(check: App.DocumentObject, name: str = "FemAnalysis"
+                      ) -> App.DocumentObject:
+    """A FEM Analysis of FreeCAD's own objects (ObjectsFem) from a valid StructuralCheck, in
+    its document: the members as a beam mesh, their pipe (rod) section, the material, the
+    supports, the check's factored loads as nodal forces and a CalculiX solver, ready for the
+    FEM workbench (document/fem_handoff.py; docs/structural-check.md).  A second call for the
+    same check replaces the first Analysis.  Rigid joints only."""
+    from . import fem_handoff    # FEM's modules: only when asked for
+    return fem_handoff.make_fem_analysis(check, name=name)
+
+
 def export_cutlist(truss, path, decimals=6):
     """The cut list of a Truss as CSV (columns group, length, count, min, max, total, members).
 

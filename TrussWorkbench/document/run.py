@@ -170,10 +170,22 @@ def _surface_source(doc, spec):
     return feature
 
 
+def _fem_handoff(doc):
+    """[analysis] fem = true: the check's FEM Analysis (document/fem_handoff.py) -> its
+    summary for the report, else None."""
+    check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
+                  == STRUCTURAL_CHECK_TYPE), None)
+    if check is None or not check.SendToFem:
+        return None
+    from . import fem_handoff      # FEM's modules: only when asked for
+    return fem_handoff.describe(fem_handoff.make_fem_analysis(check))
+
+
 def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
     """Save the document and write every output into ``outputs`` (an output.OutputSet,
     committed here once all are complete); returns label -> final path (+ "_report")."""
     k = spec.mm_per_unit
+    fem = _fem_handoff(doc)       # in the saved document
     doc.saveAs(outputs.path("document"))
     verify_fcstd(outputs.path("document"))
     fab = fabrication_of(truss).scaled(1.0 / k)
@@ -207,6 +219,8 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
         result = check_of(check)            # the object's own inputs: the numbers it shows
         add_analysis(report, result, k)
         write_analysis_files(result, fab.nodes.V, outputs.paths(), spec.name, k)
+    if fem is not None:
+        report["fem"] = fem
     # after economy and analysis, as `solve --out` has it; the STEP file's size is run's own
     report["truss"] = dict(truss_section(fab), step_bytes=int(written["step"]["bytes"]))
     report["files"] = dict(outputs.staged(), report=outputs.final("report"))

@@ -62,6 +62,10 @@ def structural_check(solution, progress=None, cancel=None):
     result = analysis_outputs.check_spec_truss(spec, solution.V, solution.edges, solution.F,
                                                cancel=cancel, progress=progress)
     analysis_outputs.add_analysis(solution.report, result, spec.mm_per_unit)
+    if spec.analysis.fem:        # a FEM Analysis needs a FreeCAD document: `run` builds it
+        solution.report["warnings"].append(
+            f"{spec.name}: analysis.fem: the FEM Analysis is built by `run` only (in its "
+            "FreeCAD document); solve has none")
     return result
 
 

@@ -1,0 +1,133 @@
+"""The FEM hand-off (issue 25): `run` of the demo with [analysis] fem = true saves a FEM Analysis
+of FreeCAD's own objects; reopened, FEM's femtools.ccxtools solves it (where CalculiX is
+installed) within 5 % of the check's largest deflection and, at the 95th percentile, of its
+axial forces; the refusals; `solve` says it builds none."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from TrussWorkbench.document.freecad_path import ensure_freecad
+
+FreeCAD = ensure_freecad()
+
+import TrussWorkbench as tw  # noqa: E402
+from TrussWorkbench import cli  # noqa: E402
+from TrussWorkbench.analysis import calculix  # noqa: E402
+from TrussWorkbench.core.errors import TrussError  # noqa: E402
+from TrussWorkbench.document import fem_handoff  # noqa: E402
+from TrussWorkbench.document import run as run_document  # noqa: E402
+from TrussWorkbench.objects.structural_check import TYPE as CHECK_TYPE, check_of  # noqa: E402
+from TrussWorkbench.spec import load_spec  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+NO_CCX = "CalculiX (ccx) is not installed here (Debian 13 has no calculix-ccx)"
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory):
+    """The demo with fem = true through `run`: its files and report."""
+    folder = tmp_path_factory.mktemp("fem")
+    with open(os.path.join(ROOT, "examples", "demo.toml")) as stream:
+        text = stream.read().replace('solver = "frame"', 'solver = "frame"\nfem = true')
+    spec_path = folder / "demo.toml"
+    spec_path.write_text(text)
+    files, report = run_document.run_spec(load_spec(str(spec_path)), str(folder / "run"))
+    return {"folder": folder, "spec": spec_path, "files": files, "report": report}
+
+
+@pytest.fixture
+def reopened(demo):
+    fem_handoff.fem_modules()      # FEM's Python objects restore only with FEM importable
+    doc = FreeCAD.openDocument(demo["files"]["document"])
+    yield doc
+    FreeCAD.closeDocument(doc.Name)
+
+
+def _check(doc):
+    return next(obj for obj in doc.Objects
+                if getattr(getattr(obj, "Proxy", None), "Type", "") == CHECK_TYPE)
+
+
+def test_run_reports_the_analysis_it_saved(demo):
+    fem = demo["report"]["fem"]
+    with open(demo["files"]["nodes"]) as stream:
+        nodes = len(stream.read().splitlines()) - 1
+    # 163 nodes, 438 members: 163 + 3 x 438 mesh nodes, 2 x 438 seg3 beams (B32R)
+    assert nodes == 163 and fem["beam_elements"] == 2 * 438
+    assert fem["mesh_nodes"] == nodes + 3 * 438
+    assert fem["support_nodes"] == demo["report"]["analysis"]["support_nodes"]
+    assert fem["loaded_nodes"] == nodes - fem["support_nodes"]
+    assert 1 <= fem["load_groups"] <= fem["loaded_nodes"]
+    # mesh, section, material, supports, the load groups, the solver
+    assert fem["objects"] == 4 + fem["load_groups"] + 1
+    saved = json.loads(open(demo["files"]["report"]).read())
+    assert saved["fem"] == fem
+
+
+def test_the_reopened_analysis_holds_the_check_model(reopened, demo):
+    check = _check(reopened)
+    analysis = fem_handoff.fem_analysis_of(check)
+    assert analysis is not None and analysis.TypeId == "Fem::FemAnalysis"
+    types = [obj.TypeId for obj in analysis.Group]
+    assert types.count("Fem::FemMeshObject") == 1 and types.count("Fem::ConstraintFixed") == 1
+    section = next(obj for obj in analysis.Group if hasattr(obj, "PipeDiameter"))
+    assert section.SectionType == "Pipe" and section.PipeDiameter.Value == pytest.approx(60.0)
+    assert section.PipeThickness.Value == pytest.approx(4.0)
+    material = next(obj for obj in analysis.Group if hasattr(obj, "Material"))
+    assert FreeCAD.Units.Quantity(material.Material["YoungsModulus"]).getValueAs("MPa") \
+        == pytest.approx(210000.0)
+    # the forces add up to the check's load on the free nodes (the supports' own go straight
+    # into them); each group's nodes are within 0.5 % of its mean (load_groups)
+    total = np.zeros(3)
+    for force in (obj for obj in analysis.Group if obj.TypeId == "Fem::ConstraintForce"):
+        value = force.Force if isinstance(force.Force, float) else force.Force.getValueAs("N")
+        total += float(value) * np.array(force.DirectionVector)
+    result = check_of(check)
+    assert total == pytest.approx(result.loads[~result.supported].sum(axis=0), rel=1e-9)
+    mesh = next(obj for obj in analysis.Group if obj.TypeId == "Fem::FemMeshObject")
+    assert mesh.Part.Name == f"{check.Name}FemMembers" and len(mesh.Part.Shape.Edges) == 438
+
+
+def test_a_second_hand_off_replaces_the_first(reopened):
+    check = _check(reopened)
+    before = len(reopened.Objects)
+    analysis = tw.make_fem_analysis(check)
+    assert len([o for o in reopened.Objects if o.TypeId == "Fem::FemAnalysis"]) == 1
+    assert len(reopened.Objects) == before and fem_handoff.fem_analysis_of(check) == analysis
+
+
+@pytest.mark.skipif(calculix.ccx_path() is None, reason=NO_CCX)
+def test_femtools_solve_it_as_the_check_does(reopened, tmp_path):
+    check = _check(reopened)
+    analysis = fem_handoff.fem_analysis_of(check)
+    outcome = fem_handoff.solve(analysis, str(tmp_path))
+    agreement = fem_handoff.agreement(check, outcome["result"])
+    print({key: value for key, value in agreement.items() if key != "fem_axial"},
+          f"{outcome['seconds']:.1f} s")
+    assert agreement["deflection_ratio"] == pytest.approx(1.0, abs=0.05)
+    assert agreement["axial_relative_p95"] <= 0.05
+    assert agreement["axial_to_largest_p95"] <= 0.05
+
+
+def test_refusals(doc):
+    with pytest.raises(TrussError, match="is not a StructuralCheck"):
+        tw.make_fem_analysis(doc.addObject("Part::Feature", "Box"))
+
+
+def test_pinned_joints_are_refused(reopened):
+    check = _check(reopened)
+    check.Joints = "pinned"
+    reopened.recompute()
+    with pytest.raises(TrussError, match="pinned joints.*set Joints to rigid"):
+        tw.make_fem_analysis(check)
+
+
+def test_solve_accepts_the_key_and_says_run_builds_it(demo):
+    out = demo["folder"] / "solve"
+    assert cli.main(["solve", str(demo["spec"]), "--out", str(out), "--quiet"]) == 0
+    report = json.loads((out / "demo-report.json").read_text())
+    assert "fem" not in report
+    assert any("FEM Analysis is built by `run` only" in w for w in report["warnings"])
