@@ -15,6 +15,12 @@ packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip
 # minimal-surface peer) and calculix-ccx (CalculiX, the structural check's second solver; Debian
 # 13 has no calculix-ccx, and its tests then skip saying so).
 optional_packages=(evolver-nox calculix-ccx)
+# FreeCAD 1.1's FEM runs CalculiX through femsolver/calculix/calculixtools.py, which imports VTK's
+# Python modules (Debian's freecad recommends python3-vtk9): the FEM hand-off's solve test needs
+# them; FreeCAD 0.20 and 1.0 do not import them.
+if grep -qs vtkmodules /usr/share/freecad/Mod/Fem/femsolver/calculix/calculixtools.py; then
+  optional_packages+=(python3-vtk9)
+fi
 
 sudo_cmd=()
 [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)

@@ -11,8 +11,8 @@ pressure and point loads times the load factor) as nodal forces: a ConstraintFor
 its force equally over its vertices, so the loaded free nodes are grouped by load vector
 (each node within LOAD_TOLERANCE of its group's mean).  Loads on supported nodes go straight
 into the supports and are left out.  The geometry the constraints reference is a Part
-feature of one line per member; the mesh links it as ``Part`` (ccxtools maps the vertices to
-mesh nodes through it).  Pinned joints are refused: FEM's beams have no end releases.
+feature of one line per member; the mesh links it as ``Shape`` (ccxtools finds the beams'
+directions through it).  Pinned joints are refused: FEM's beams have no end releases.
 """
 
 import os
@@ -276,10 +276,10 @@ def _beam_mesh(doc, Fem, V, E, geometry, name):
             mesh.addEdge([int(first), int(last), int(middle)], DIVISIONS * k + j + 1)
     obj = doc.addObject("Fem::FemMeshObject", name)
     obj.FemMesh = mesh
-    # ccxtools reads the geometry of a mesh from its Shape or Part (the beams' directions,
-    # the constraints' vertices); a plain FemMeshObject has neither, so it gets Part
-    obj.addProperty("App::PropertyLink", "Part", "FEM Mesh", "The geometry of the mesh")
-    obj.Part = geometry
+    # ccxtools finds a mesh's geometry (for the beams' directions) by a link named Shape (1.x;
+    # 0.20 also Part), as FEM's Gmsh and Netgen meshes have it; a plain FemMeshObject has none
+    obj.addProperty("App::PropertyLink", "Shape", "FEM Mesh", "The geometry of the mesh")
+    obj.Shape = geometry
     return obj
 
 

@@ -184,6 +184,26 @@ def _structural_check_macro(truss):
     return [f"tw.make_structural_check({ref(truss)})", RECOMPUTE]
 
 
+def _valid_check(selection):
+    """The selected StructuralCheck, or with nothing selected the document's only one, when
+    it has results (Send to FEM)."""
+    check = single_of_kind(selection, "StructuralCheck")
+    if check is None and not selection and FreeCAD.ActiveDocument is not None:
+        checks = [obj for obj in FreeCAD.ActiveDocument.Objects
+                  if kind(obj) == "StructuralCheck"]
+        check = checks[0] if len(checks) == 1 else None
+    if check is None or not check.isValid() or "Invalid" in check.State \
+            or not check.AxialForces:
+        return None
+    return check
+
+
+def _send_to_fem_macro(check):
+    """The Analysis, made the FEM workbench's active one (its solver dialog then runs it)."""
+    return [f"analysis = tw.make_fem_analysis({ref(check)})", "import FemGui",
+            "FemGui.setActiveAnalysis(analysis)", RECOMPUTE]
+
+
 # The export dialogs: (title, default name's ending, file filter); ask_save_path translates the
 # title and filter in the "Truss" context.
 EXPORT_DIALOGS = {
@@ -270,6 +290,10 @@ COMMANDS = [
                  "Member forces, utilisation (EN 1993-1-1) and deflection of the selected truss "
                  "under self weight and loads; members coloured by utilisation",
                  _truss_of, _structural_check_macro),
+    TrussCommand("Truss_SendToFem", "Send to FEM",
+                 "FEM Analysis of the selected structural check in FreeCAD's FEM workbench: "
+                 "beam mesh, tube section, material, supports, the check's loads and a "
+                 "CalculiX solver (rigid joints)", _valid_check, _send_to_fem_macro),
     TrussCommand("Truss_Edit", "Edit parameters",
                  "Edit the parameters of the selected Truss object in a task panel",
                  _edit_inputs, _edit_macro, transaction=False),

@@ -26,6 +26,23 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 NO_CCX = "CalculiX (ccx) is not installed here (Debian 13 has no calculix-ccx)"
 
 
+def _fem_cannot_run_ccx():
+    """Why FEM's CalculiX tools cannot run here, or "": ccx missing, or (FreeCAD 1.1) VTK's
+    Python modules, which its femsolver/calculix/calculixtools.py imports, missing."""
+    if calculix.ccx_path() is None:
+        return NO_CCX
+    fem_handoff.fem_modules()
+    try:
+        import femsolver.calculix.solver  # noqa: F401  (1.1: imports calculixtools, VTK)
+    except ImportError as error:
+        return f"FEM's CalculiX solver cannot be imported ({error}; tools/setup.sh installs " \
+               "python3-vtk9 for it)"
+    return ""
+
+
+CANNOT_RUN_CCX = _fem_cannot_run_ccx()
+
+
 @pytest.fixture(scope="module")
 def demo(tmp_path_factory):
     """The demo with fem = true through `run`: its files and report."""
@@ -88,7 +105,7 @@ def test_the_reopened_analysis_holds_the_check_model(reopened, demo):
     result = check_of(check)
     assert total == pytest.approx(result.loads[~result.supported].sum(axis=0), rel=1e-9)
     mesh = next(obj for obj in analysis.Group if obj.TypeId == "Fem::FemMeshObject")
-    assert mesh.Part.Name == f"{check.Name}FemMembers" and len(mesh.Part.Shape.Edges) == 438
+    assert mesh.Shape.Name == f"{check.Name}FemMembers" and len(mesh.Shape.Shape.Edges) == 438
 
 
 def test_a_second_hand_off_replaces_the_first(reopened):
@@ -99,7 +116,7 @@ def test_a_second_hand_off_replaces_the_first(reopened):
     assert len(reopened.Objects) == before and fem_handoff.fem_analysis_of(check) == analysis
 
 
-@pytest.mark.skipif(calculix.ccx_path() is None, reason=NO_CCX)
+@pytest.mark.skipif(bool(CANNOT_RUN_CCX), reason=CANNOT_RUN_CCX)
 def test_femtools_solve_it_as_the_check_does(reopened, tmp_path):
     check = _check(reopened)
     analysis = fem_handoff.fem_analysis_of(check)
