@@ -5,7 +5,8 @@ AnalysisSettings of check.py by the rows of check.INPUTS, with the spec's one-li
     (kg/m^3) [the material's]; supports = fixed | pinned [fixed]; support_nodes [the boundary
     nodes]; joints = rigid | pinned [rigid]; self_weight [true]; area_load (kN/m^2) [0];
     point_loads = [[node, fx, fy, fz], ...] (kN) [none]; load_factor [1]; buckling_factor
-    (buckling length / member length) [1]; solver = frame | calculix [frame]; threads [1]
+    (buckling length / member length) [1]; solver = frame | calculix [frame]; threads [1];
+    fem [false] (`run`: a FEM Analysis of the check in the document, document/fem_handoff.py)
 """
 
 from ..core import pipeline

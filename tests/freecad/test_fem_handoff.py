@@ -148,3 +148,52 @@ def test_solve_accepts_the_key_and_says_run_builds_it(demo):
     report = json.loads((out / "demo-report.json").read_text())
     assert "fem" not in report
     assert any("FEM Analysis is built by `run` only" in w for w in report["warnings"])
+
+
+FREECADCMD_SCRIPT = '''
+import json, sys
+sys.path.insert(0, {root!r})
+code = 1
+try:
+    import FreeCAD
+    import TrussWorkbench as tw
+    from TrussWorkbench.document import fem_handoff
+    doc = FreeCAD.openDocument({document!r})
+    check = doc.getObject("StructuralCheck")
+    analysis = tw.make_fem_analysis(check)        # replaces the one `run` saved
+    out = {{"analyses": len([o for o in doc.Objects if o.TypeId == "Fem::FemAnalysis"]),
+           "counts": fem_handoff.describe(analysis)}}
+    if {solve!r}:
+        outcome = fem_handoff.solve(analysis, {folder!r})
+        agreement = fem_handoff.agreement(check, outcome["result"])
+        out["deflection_ratio"] = agreement["deflection_ratio"]
+        out["axial_relative_p95"] = agreement["axial_relative_p95"]
+    with open({result!r}, "w") as stream:
+        json.dump(out, stream)
+    code = 0
+except BaseException:
+    import traceback
+    traceback.print_exc()
+finally:
+    import os
+    os._exit(code)       # freecadcmd exits 0 even when the script raises
+'''
+
+
+def test_in_a_freecadcmd_script(demo, tmp_path):
+    import shutil
+    import subprocess
+    command = shutil.which("freecadcmd") or shutil.which("FreeCADCmd")
+    assert command, "freecadcmd is not installed (make setup)"
+    result = tmp_path / "result.json"
+    script = tmp_path / "fem_script.py"
+    script.write_text(FREECADCMD_SCRIPT.format(
+        root=ROOT, document=demo["files"]["document"], solve=not CANNOT_RUN_CCX,
+        folder=str(tmp_path / "ccx"), result=str(result)))
+    done = subprocess.run([command, str(script)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, (done.stdout + done.stderr)[-3000:]
+    out = json.loads(result.read_text())
+    assert out["analyses"] == 1 and out["counts"] == demo["report"]["fem"]
+    if not CANNOT_RUN_CCX:
+        assert out["deflection_ratio"] == pytest.approx(1.0, abs=0.05)
+        assert out["axial_relative_p95"] <= 0.05

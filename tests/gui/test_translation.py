@@ -22,8 +22,8 @@ def translated(tmp_path_factory):
 
 def test_every_command_menu_text_and_tool_tip_is_translated(translated):
     commands = translated["commands"]
-    # 8 of the chain, Edit, 2 exports
-    assert len(commands) == 11 and set(translated["actions"]) == set(commands)
+    # 8 of the chain, Edit, 2 exports, Send to FEM
+    assert len(commands) == 12 and set(translated["actions"]) == set(commands)
     for name, (text, tooltip) in translated["actions"].items():
         menu, tip = commands[name]
         assert text == MARK + menu, name
