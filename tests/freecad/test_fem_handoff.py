@@ -19,7 +19,10 @@ from TrussWorkbench.analysis import calculix  # noqa: E402
 from TrussWorkbench.core.errors import TrussError  # noqa: E402
 from TrussWorkbench.document import fem_handoff  # noqa: E402
 from TrussWorkbench.document import run as run_document  # noqa: E402
-from TrussWorkbench.objects.structural_check import TYPE as CHECK_TYPE, check_of  # noqa: E402
+from TrussWorkbench.analysis.check import support_mask  # noqa: E402
+from TrussWorkbench.analysis.sections import section_of_profile  # noqa: E402
+from TrussWorkbench.objects.structural_check import (  # noqa: E402
+    TYPE as CHECK_TYPE, check_of, settings_of, truss_geometry)
 from TrussWorkbench.spec import load_spec  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -134,6 +137,15 @@ def test_refusals(doc):
         tw.make_fem_analysis(doc.addObject("Part::Feature", "Box"))
 
 
+def test_an_invalid_check_is_refused(reopened):
+    check = _check(reopened)
+    check.SupportNodes = [100000]
+    reopened.recompute()
+    assert not check.isValid()
+    with pytest.raises(TrussError, match="has no valid results.*fix its inputs and recompute"):
+        tw.make_fem_analysis(check)
+
+
 def test_pinned_joints_are_refused(reopened):
     check = _check(reopened)
     check.Joints = "pinned"
@@ -197,3 +209,55 @@ def test_in_a_freecadcmd_script(demo, tmp_path):
     if not CANNOT_RUN_CCX:
         assert out["deflection_ratio"] == pytest.approx(1.0, abs=0.05)
         assert out["axial_relative_p95"] <= 0.05
+
+
+def test_pinned_supports_rods_and_a_pressure_in_many_directions(reopened, tmp_path):
+    """Pinned supports (translations held, rotations free), a rod section and the pressure's
+    loads along the surface normals (many directions, each an edge of the load directions):
+    still the check's numbers."""
+    check = _check(reopened)
+    check.Supports, check.Pressure, check.AreaLoad = "pinned", 0.5, 0.0
+    truss = check.Truss
+    truss.Profile, truss.Diameter = "rod", 30.0
+    reopened.recompute()
+    assert check.isValid(), check.Status
+    analysis = tw.make_fem_analysis(check)
+    [support] = [o for o in analysis.Group if o.TypeId == "Fem::ConstraintDisplacement"]
+    assert not support.xFree and not support.zFree and support.rotxFree and support.rotzFree
+    section = next(obj for obj in analysis.Group if hasattr(obj, "CircDiameter"))
+    assert section.SectionType == "Circular" and section.CircDiameter.Value == 30.0
+    directions = reopened.getObject(f"{check.Name}FemLoadDirections")
+    forces = [o for o in analysis.Group if o.TypeId == "Fem::ConstraintForce"]
+    assert len(directions.Shape.Edges) > 10 and len(forces) >= len(directions.Shape.Edges)
+    # every group along its load, not against it (Reversed where FEM reads the edge the other
+    # way): the forces add up to the free nodes' loads
+    result = check_of(check)
+    total = sum(np.array(f.DirectionVector) * (f.Force if isinstance(f.Force, float)
+                                               else f.Force.getValueAs("N").Value)
+                for f in forces)
+    expected = result.loads[~result.supported].sum(axis=0)
+    assert total == pytest.approx(expected, abs=1e-6 * np.linalg.norm(expected))
+    assert any(f.Reversed for f in forces) or all(f.DirectionVector.z < 0 for f in forces)
+    if CANNOT_RUN_CCX:
+        pytest.skip(CANNOT_RUN_CCX)
+    # FEM's model is the project's CalculiX deck (solver = "calculix"); here the frame and
+    # CalculiX's beams themselves differ by 10 % (30 mm rods), so FEM is held to the deck
+    agreement = fem_handoff.agreement(check, fem_handoff.solve(analysis, str(tmp_path))["result"])
+    V, E, F, truss = truss_geometry(check)
+    settings = settings_of(check)
+    deck = calculix.run_ccx(V, E, section_of_profile("rod", 30.0, 0.0),
+                            settings.material_object(), support_mask(len(V), F, settings, "x"),
+                            result.loads)
+    deck_deflection = float(np.linalg.norm(deck.displacement, axis=1).max())
+    print({key: value for key, value in agreement.items() if key != "fem_axial"},
+          "deck", deck_deflection)
+    assert agreement["max_deflection_fem"] == pytest.approx(deck_deflection, rel=0.005)
+    # the same model: the same end displacements, so the same E A (du . t) / L, but for the
+    # load groups, which move each node's load by up to 0.5 % (measured: 0.47 % of the largest)
+    chord = V[E[:, 1]] - V[E[:, 0]]
+    du = deck.displacement[E[:, 1]] - deck.displacement[E[:, 0]]
+    deck_axial = settings.material_object().E * section_of_profile("rod", 30.0, 0.0).area \
+        * np.einsum("ij,ij->i", du, chord) / np.einsum("ij,ij->i", chord, chord)
+    difference = np.abs(agreement["fem_axial"] - deck_axial).max() / np.abs(deck_axial).max()
+    print("axial difference to the deck", difference)
+    assert difference <= 0.01

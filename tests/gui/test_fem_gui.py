@@ -41,3 +41,12 @@ def test_the_fem_workbench_takes_it_up(sent):
     assert sent["workbench"] == "FemWorkbench"
     assert sent["active_in_fem"] is not None
     assert any(sent["fem_commands_active"].values()), sent["fem_commands_active"]
+
+
+def test_femtools_solve_it_in_the_gui(sent):
+    if "solved" not in sent:
+        pytest.skip("CalculiX (ccx) is not installed here (Debian 13 has no calculix-ccx)")
+    solved = sent["solved"]
+    assert solved["result_type"] == "Fem::FemResultObjectPython"
+    assert solved["deflection_ratio"] == pytest.approx(1.0, abs=0.05)
+    assert solved["axial_relative_p95"] <= 0.05

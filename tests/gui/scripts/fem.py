@@ -1,6 +1,7 @@
 """Send to FEM in the real GUI, on a document written by headless `run` (TRUSS_DOCUMENT):
 select the StructuralCheck, click Truss_SendToFem; record the Analysis it made, FEM's active
-analysis, and the FEM workbench activated with it; a second click replaces the Analysis."""
+analysis, and the FEM workbench activated with it; a second click replaces the Analysis; where
+CalculiX is installed, FEM's ccxtools solve it in the GUI."""
 import os
 import sys
 
@@ -53,6 +54,17 @@ def main(result):
                                                   "FEM_SolverCalculixCxxtools",
                                                   "FEM_SolverRun")
                                      if name in FreeCADGui.listCommands()}
+    # FEM's own ccxtools on the active analysis, in the GUI (where CalculiX is installed)
+    import shutil
+    if shutil.which("ccx"):
+        from TrussWorkbench.document import fem_handoff
+        [analysis] = analyses(doc)
+        outcome = fem_handoff.solve(analysis, os.path.join(gui_common.OUT, "ccx"))
+        gui_common.pump(0.3)
+        agreement = fem_handoff.agreement(check, outcome["result"])
+        result["solved"] = {"deflection_ratio": agreement["deflection_ratio"],
+                            "axial_relative_p95": agreement["axial_relative_p95"],
+                            "result_type": outcome["result"].TypeId}
     result["report"] = gui_common.report_text()
     result["dialogs"] = catcher.seen
     catcher.stop()
