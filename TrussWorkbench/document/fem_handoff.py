@@ -133,9 +133,10 @@ def remove_fem_analysis(check):
 
 
 def load_groups(P, nodes, tolerance=LOAD_TOLERANCE):
-    """``nodes`` grouped so that every node's load vector P[i] is within ``tolerance`` (of the
-    group's first, largest load) of the group's first: a list of index arrays, the largest
-    loads first."""
+    """``nodes`` grouped by load vector: each node's P[i] within half ``tolerance`` of its
+    group's first, largest load (relative to it), so within ``tolerance`` of the group's mean,
+    which a ConstraintForce gives every node of the group.  A list of index arrays, the
+    largest loads first."""
     nodes = np.asarray(nodes, dtype=np.int64)
     order = nodes[np.argsort(-np.linalg.norm(P[nodes], axis=1), kind="stable")]
     groups, firsts = [], []
@@ -173,7 +174,12 @@ def solve(analysis, working_dir=None):
     fea = ccxtools.FemToolsCcx(analysis, solver)
     fea.update_objects()
     fea.setup_working_dir(working_dir, create=True)
-    fea.setup_ccx()
+    try:
+        fea.setup_ccx()
+    except Exception as error:     # FEM raises a bare Exception when it finds no ccx
+        raise TrussError(f"{analysis.Label}: FEM finds no CalculiX ({error}); install it "
+                         "(Debian: apt-get install calculix-ccx) or set its path in FEM's "
+                         "preferences") from None
     problem = fea.check_prerequisites()
     if problem:
         raise TrussError(f"{analysis.Label}: {problem.strip()}")
