@@ -7,7 +7,8 @@ AnalysisSettings of check.py by the rows of check.INPUTS, with the spec's one-li
     point_loads = [[node, fx, fy, fz], ...] (kN) [none]; load_factor [1]; buckling_factor
     (buckling length / member length) [1]; buckling_length = global | member [global];
     manufacture = cold-formed | hot-finished [cold-formed]; gamma_M0, gamma_M1 [1.0];
-    buckling [true]; solver = frame | calculix [frame]; threads [1]
+    buckling [true]; solver = frame | calculix [frame]; threads [1];
+    fem [false] (`run`: a FEM Analysis of the check in the document, document/fem_handoff.py)
 """
 
 from ..core import pipeline
