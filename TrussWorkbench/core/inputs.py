@@ -55,7 +55,10 @@ class Input:
         low, high: the range (None: unbounded); ``open_low``: the value must be above low.
         unit: shown after values ("kN/m^2"); kind length: mm, converted for a spec.
         choices: kind choice: the names allowed.
-        unset: kind number: a document's value meaning "not given" (0.0), read as None.
+        unset: a document's (and make_*'s) value below the range that means "not given"
+            (kind number: 0.0, read as None) or, kind integer, ``unset_label`` (steps 0: the
+            start as it is), read as itself; a spec has no such value.
+        unset_label: what the unset value means, in messages.
         step: the property editor's and the panel's step.
     """
     key: str
@@ -73,6 +76,7 @@ class Input:
     step: float = 1.0
     decimals: int = 3
     extra: dict = field(default_factory=dict, compare=False)
+    unset_label: str = "not given"
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -109,6 +113,11 @@ def _finite(value) -> bool:
         return False
 
 
+def is_finite(value) -> bool:
+    """A finite real number (numpy's too), never a bool nor an integer beyond the floats."""
+    return _finite(value)
+
+
 def _shown(value) -> str:
     text = repr(value)
     return text if len(text) <= 40 else f"{text[:12]}...{text[-6:]} ({len(text)} characters)"
@@ -134,7 +143,7 @@ def range_text(inp: Input, scale: float = 1.0, unit: str | None = None,
     else:
         text = "a finite number"
     if inp.unset is not None and allow_unset and not _in_range(inp, inp.unset, False):
-        text = f"{inp.unset:g} (not given) or {text}"
+        text = f"{inp.unset:g} ({inp.unset_label}) or {text}"
     return text + suffix
 
 

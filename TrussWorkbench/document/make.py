@@ -25,12 +25,15 @@ from .freecad_path import ensure_freecad
 FreeCAD = ensure_freecad()
 
 from ..core import catalog  # noqa: E402
-from ..core.catalog import PATTERNS, TRUSS_DEFAULTS  # noqa: E402
+from ..core.catalog import PATTERNS  # noqa: E402
 from ..core.errors import TrussError  # noqa: E402
+from ..core.flow_inputs import (  # noqa: E402
+    INPUTS as FLOW_INPUTS, REMESH_INPUTS as REMESH_FLOW_INPUTS)
 from ..objects.base import set_inputs  # noqa: E402
 from ..objects.inputs import write_object  # noqa: E402
 from ..analysis.check import INPUTS as ANALYSIS_INPUTS  # noqa: E402
 from ..economy.spec_table import INPUTS as ECONOMY_INPUTS  # noqa: E402
+from ..fabrication.spec_table import INPUTS as TRUSS_INPUTS  # noqa: E402
 from . import geometry
 from ..core.layouts.boundary import polyline_side
 from ..fabrication.schedules import write_cutlist_csv
@@ -173,28 +176,22 @@ def make_network(patch: App.DocumentObject, families: str | Iterable[str] | None
 
 def make_form_finding(patch: App.DocumentObject, network: App.DocumentObject | None = None,
                       mode: str | None = None, length: Length | None = None, omega: float = 800.0,
-                      time_step: float = catalog.TIME_STEP, steps: int = catalog.STEPS,
-                      tolerance: float = 0.0, method: str = catalog.METHODS.default,
-                      model: str = catalog.MODELS.default, refine: int = 4,
-                      name: str = "FormFinding",
-                      minimal_surface: str = catalog.MINIMAL_SURFACES.default
-                      ) -> App.DocumentObject:
+                      name: str = "FormFinding", **inputs: object) -> App.DocumentObject:
     """The solver on a Patch (and CurveNetwork): mode none | uniform | length (length in mm) |
-    length-start-mean, model mean-curvature | static, method coupled | two-phase.  The default
-    mode is length when a length is given, uniform with a network, none without.
-    minimal_surface newton | flow: how mode none and the two-phase method's first phase find
-    the minimal surface (Newton on the area, stopping by itself, or the paper's flow in
-    time)."""
+    length-start-mean.  The default mode is length when a length is given, uniform with a
+    network, none without.  ``inputs`` are the spec's [flow] keys, checked as the spec checks
+    them (their defaults and ranges: core.flow_inputs.INPUTS): model mean-curvature | static,
+    method coupled | two-phase, refine, time_step, steps, tolerance, minimal_surface newton |
+    flow (how mode none and the two-phase method's first phase find the minimal surface:
+    Newton on the area, stopping by itself, or the paper's flow in time)."""
     if mode is None:
         mode = "length" if length else ("uniform" if network is not None else "none")
     _check_length("make_form_finding", mode, length)
     obj = patch.Document.addObject("Mesh::FeaturePython", name)
     FormFinding(obj)
     obj.Patch, obj.Network = patch, network
-    set_inputs(obj, "make_form_finding", [
-        ("Model", "model", model), ("Method", "method", method), ("Refine", "refine", refine),
-        ("MinimalSurface", "minimal_surface", minimal_surface)]
-        + _solver_inputs(mode, length, omega, time_step, steps, tolerance))
+    write_object(obj, FLOW_INPUTS, inputs, "make_form_finding")
+    set_inputs(obj, "make_form_finding", _solver_inputs(mode, length, omega))
     _attach(obj, "form_finding")
     return obj
 
@@ -203,11 +200,12 @@ def make_remesh(source: App.DocumentObject | tuple[App.DocumentObject, str | Seq
                 divisions: Sequence[int] = (10, 10), pattern: str = "grid",
                 families: Iterable[str] | None = None, mode: str = "uniform",
                 length: Length | None = None, omega: float = 100.0,
-                time_step: float = catalog.TIME_STEP, steps: int = catalog.STEPS,
-                tolerance: float = 0.0, reference_divisions: int = 64,
-                name: str = "Remesh") -> App.DocumentObject:
+                reference_divisions: int = 64, name: str = "Remesh", **inputs: object
+                ) -> App.DocumentObject:
     """Static remeshing of an existing surface: ``source`` a Part object with one face, a pair
-    (object, "FaceN"), or a Mesh object."""
+    (object, "FaceN"), or a Mesh object; ``inputs`` are the spec's [flow] time stepping
+    (time_step, steps, tolerance: core.flow_inputs.REMESH_INPUTS), checked as the spec checks
+    them."""
     target, subs = (source if isinstance(source, (tuple, list)) else (source, None))
     divisions = _pair(divisions, "make_remesh")
     _check_length("make_remesh", mode, length)
@@ -218,34 +216,32 @@ def make_remesh(source: App.DocumentObject | tuple[App.DocumentObject, str | Seq
     if families is None:
         families = PATTERNS[pattern].default_families
     obj.Families = [str(f) for f in families]
+    write_object(obj, REMESH_FLOW_INPUTS, inputs, "make_remesh")
     set_inputs(obj, "make_remesh", [
         ("Pattern", "pattern", pattern), ("DivisionsU", "divisions[0]", divisions[0]),
         ("DivisionsV", "divisions[1]", divisions[1]),
         ("ReferenceDivisions", "reference_divisions", reference_divisions)]
-        + _solver_inputs(mode, length, omega, time_step, steps, tolerance))
+        + _solver_inputs(mode, length, omega))
     _attach(obj, "remesh")
     return obj
 
 
-def make_truss(surface: App.DocumentObject, profile: str = catalog.PROFILES.default,
-               diameter: Length = TRUSS_DEFAULTS.diameter, wall: Length = TRUSS_DEFAULTS.wall,
-               node_diameter: Length = TRUSS_DEFAULTS.node_diameter,
-               group_tolerance: Length | None = None, nodes: bool = True,
-               name: str = "Truss") -> App.DocumentObject:
+def make_truss(surface: App.DocumentObject, nodes: bool = True, name: str = "Truss",
+               **inputs: object) -> App.DocumentObject:
     """Member and node solids on the edges and vertices of a FormFinding/Remesh/Economy/Mesh
-    object.  ``group_tolerance``: the cut list's window; None: 0.5 mm, or on an Economy twice
-    its Tolerance, kept by an expression (follow_economy), so that the cut list groups the
-    members as the economy step did."""
+    object; ``inputs`` are the spec's [truss] keys, checked as the spec checks them (their
+    defaults, mm and ranges: fabrication.spec_table.INPUTS): profile tube | rod, diameter,
+    wall, node_diameter and group_tolerance in mm, e.g. ``make_truss(surface, diameter=60,
+    wall=4, node_diameter=150)``.  ``group_tolerance``: the cut list's window; not given (or
+    None): 0.5 mm, or on an Economy twice its Tolerance, kept by an expression
+    (follow_economy), so that the cut list groups the members as the economy step did."""
     obj = surface.Document.addObject("Part::FeaturePython", name)
     Truss(obj)
     obj.Surface = surface
-    on_economy = group_tolerance is None and _is_economy(surface)
-    if group_tolerance is None:
-        group_tolerance = TRUSS_DEFAULTS.group_tolerance
-    set_inputs(obj, "make_truss", [
-        ("Profile", "profile", profile), ("Diameter", "diameter", diameter),
-        ("Wall", "wall", wall), ("NodeDiameter", "node_diameter", node_diameter),
-        ("GroupTolerance", "group_tolerance", group_tolerance)])
+    if inputs.get("group_tolerance", None) is None:
+        inputs.pop("group_tolerance", None)
+    on_economy = "group_tolerance" not in inputs and _is_economy(surface)
+    write_object(obj, TRUSS_INPUTS, inputs, "make_truss")
     obj.Nodes = bool(nodes)
     if on_economy:
         follow_economy(obj, surface)
@@ -340,11 +336,10 @@ def _check_length(caller, mode, length):
                          "in mm)")
 
 
-def _solver_inputs(mode, length, omega, time_step, steps, tolerance):
-    """The solver's rows for ``set_inputs`` (FormFinding and Remesh share them)."""
-    return [("Mode", "mode", mode), ("Length", "length", length or 0.0), ("Omega", "omega", omega),
-            ("TimeStep", "time_step", time_step), ("Steps", "steps", steps),
-            ("Tolerance", "tolerance", tolerance)]
+def _solver_inputs(mode, length, omega):
+    """The redistribution's rows for ``set_inputs`` (FormFinding and Remesh share them; the
+    flow's are core.flow_inputs rows, assigned by write_object)."""
+    return [("Mode", "mode", mode), ("Length", "length", length or 0.0), ("Omega", "omega", omega)]
 
 
 def _pair(divisions, caller):

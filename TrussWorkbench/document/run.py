@@ -25,6 +25,7 @@ from .freecad_path import ensure_freecad
 from ..output import OutputSet, spec_inputs, verify_fcstd
 from ..analysis.check import INPUTS as ANALYSIS_INPUTS
 from ..analysis.outputs import add_analysis, write_analysis_files
+from ..core.flow_inputs import INPUTS as FLOW_INPUTS, REMESH_INPUTS as REMESH_FLOW_INPUTS
 from ..core.inputs import keywords
 from ..core.layouts.network import network_from_patch
 from ..core.mesh.surface_mesh import SurfaceMesh
@@ -69,11 +70,7 @@ def _run_in(FreeCAD, make, solving, spec, outputs, progress):
         shape = surface
         if spec.economy is not None:       # the Truss on the moved nodes (objects/economy.py)
             shape = make.make_economy(surface, **spec.economy.keywords(spec.mm_per_unit))
-        truss = make.make_truss(shape, profile=spec.truss.profile,
-                                diameter=spec.truss.diameter * spec.mm_per_unit,
-                                wall=(spec.truss.wall or 0.0) * spec.mm_per_unit,
-                                node_diameter=spec.truss.node_diameter * spec.mm_per_unit,
-                                group_tolerance=spec.truss.group_tolerance * spec.mm_per_unit)
+        truss = make.make_truss(shape, **spec.truss.keywords(spec.mm_per_unit))
         if spec.analysis is not None:
             make.make_structural_check(truss, **keywords(spec.analysis, ANALYSIS_INPUTS))
         histories = []
@@ -101,8 +98,8 @@ def build_document(doc, spec):
         surface = make.make_remesh(
             source, divisions=spec.mesh.divisions, pattern=spec.mesh.pattern,
             families=list(r.families), mode=r.mode, length=length, omega=r.omega,
-            time_step=spec.flow.time_step, steps=spec.flow.steps, tolerance=spec.flow.tolerance,
-            reference_divisions=_reference_divisions(spec))
+            reference_divisions=_reference_divisions(spec),
+            **keywords(spec.flow, REMESH_FLOW_INPUTS))
         return surface, None
     items = []
     for side in spec.boundary.sides:
@@ -123,9 +120,7 @@ def build_document(doc, spec):
         network = make.make_network(patch, families=list(r.families))
     surface = make.make_form_finding(
         patch, network, mode=r.mode, length=length, omega=mode.weight(r.omega),
-        time_step=spec.flow.time_step, steps=spec.flow.steps, tolerance=spec.flow.tolerance,
-        method=spec.flow.method, model=spec.flow.model, refine=spec.flow.refine,
-        minimal_surface=spec.flow.minimal_surface)
+        **keywords(spec.flow, FLOW_INPUTS))
     return surface, network
 
 

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 import FreeCAD
 
 from ..core.errors import SolveCancelled, TrussError, one_line
+from ..core.flow_inputs import INPUTS as FLOW_INPUTS
 from . import outcome, upstream
 from .restored import check_restored
 from .upstream import UpstreamFailed, root_failure
@@ -30,12 +31,12 @@ if TYPE_CHECKING:        # names for the annotations only
 
 RESULTS = "Results"
 
-# The core names spec keys in its messages; an object's Status names its properties instead.
+# The core names spec keys in its messages; an object's Status names its properties instead
+# (the [flow] keys' from their rows).
 SPEC_KEYS_AS_PROPERTIES = (
     ("redistribution.length", "Length"), ("redistribution.omega", "Omega"),
     ("redistribution.mode", "Mode"), ("redistribution.families", "Families"),
-    ("flow.time_step", "TimeStep"), ("flow.steps", "Steps"), ("flow.tolerance", "Tolerance"),
-    ("flow.model", "Model"), ("flow.method", "Method"), ("flow.refine", "Refine"),
+) + tuple((f"flow.{inp.key}", inp.prop) for inp in FLOW_INPUTS) + (
     ("mesh.divisions", "DivisionsU/DivisionsV"), ("mesh.pattern", "Pattern"),
     ("mesh.initial", "Initial"), ("mesh.spacing", "Spacing"),
     ("boundary.tolerance", "Tolerance"),
@@ -258,9 +259,14 @@ def reapply_choices(obj: App.DocumentObject, props: Iterable[Prop]) -> None:
 
 def check_ranges(obj: App.DocumentObject, props: Iterable[Prop]) -> None:
     """Refuse a constrained property beyond its range before any work (ranges are lost on
-    restore, so a value typed in afterwards is not clamped by FreeCAD)."""
+    restore, so a value typed in afterwards is not clamped by FreeCAD).  A property of a
+    core.inputs row (the proxy's INPUTS) is left to its row's check (objects.inputs.read_object),
+    whose message is the spec key's with the property's name."""
+    rows = {name for inp in getattr(getattr(obj, "Proxy", None), "INPUTS", ())
+            for name in inp.props}
     for prop in props:
-        if prop.type.endswith("Constraint") and prop.name in obj.PropertiesList:
+        if prop.type.endswith("Constraint") and prop.name in obj.PropertiesList \
+                and prop.name not in rows:
             low, high = prop.default[1], prop.default[2]
             current = getattr(obj, prop.name)
             if not low <= current <= high:

@@ -11,13 +11,14 @@ sets ``set_progress_handler`` and calls ``request_cancel``; a cancelled run leav
 result untouched.
 """
 
-from ..core.catalog import (METHODS, MINIMAL_SURFACES, MODELS, MODES, QT_TRANSLATE_NOOP,
-                            curve_modes)
+from ..core.catalog import MINIMAL_SURFACES, MODES, QT_TRANSLATE_NOOP, curve_modes
 from ..core.errors import SolverError
+from ..core.flow_inputs import INPUTS
 from ..core.layouts.outline_patch import settle_cell_splits
 from ..core.pipeline import TWO_PHASE, prescribed_length, solve_route
 from ..core.solvers.two_phase import phase_columns
 from .base import RESULTS, BaseProxy, Prop, check_type, require_link
+from .inputs import props
 from .network import TYPE as NETWORK_TYPE, build_network
 from .patch import TYPE as PATCH_TYPE, build_patch, check_size, divisions, patch_maker
 from . import solving
@@ -44,6 +45,7 @@ PHASE_PROPERTIES = [
 
 class FormFinding(BaseProxy):
     Type = TYPE
+    INPUTS = INPUTS            # the [flow] inputs declared once (the panel reads their ranges)
 
     def properties(self):
         return super().properties() + [
@@ -52,19 +54,8 @@ class FormFinding(BaseProxy):
             Prop("App::PropertyLink", "Network", "Inputs",
                  QT_TRANSLATE_NOOP("App::Property", "The CurveNetwork to redistribute along (none "
                                                     "needed for mode none)")),
-            Prop("App::PropertyEnumeration", "Model", "Solver",
-                 MODELS.tooltip() + " (on a FormFinding: onto the refined flow's surface)",
-                 list(MODELS.names)),
-            Prop("App::PropertyEnumeration", "Method", "Solver", METHODS.tooltip(),
-                 list(METHODS.names)),
-            Prop("App::PropertyIntegerConstraint", "Refine", "Solver",
-                 QT_TRANSLATE_NOOP("App::Property", "Refinement of the flow phase (two-phase, "
-                                                    "static)"), (4, 1, 16, 1)),
-            Prop("App::PropertyEnumeration", "MinimalSurface", "Solver",
-                 MINIMAL_SURFACES.tooltip("Mode none and the two-phase method's first phase: "),
-                 list(MINIMAL_SURFACES.names)),
-        ] + solving.solver_properties({"Mode": "length", "Omega": 800.0}) + \
-            solving.result_properties() + PHASE_PROPERTIES
+        ] + props(INPUTS) + solving.solver_properties({"Mode": "length", "Omega": 800.0}) \
+            + solving.result_properties() + PHASE_PROPERTIES
 
     def compute(self, obj):
         patch_obj = check_type(obj, require_link(obj, "Patch", "Patch"), (PATCH_TYPE,), "Patch")

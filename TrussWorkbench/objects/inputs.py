@@ -49,7 +49,13 @@ def props(table: tuple[Input, ...]) -> list[Prop]:
                           f"{doc}: the forces ({inp.unit}), one per node of {nodes}")]
         elif kind.endswith("Constraint"):
             default = 0 if inp.default == "auto" else inp.default
-            bounds = (default, 0 if inp.kind == "groups" else inp.low, inp.high, inp.step)
+            # "property_high": a wider editor range, so that a typo meets the input's own
+            # message (the time step's) rather than FreeCAD's clamping
+            high = inp.extra.get("property_high", inp.high)
+            low = 0 if inp.kind == "groups" else inp.low
+            if inp.unset is not None:            # a document's Steps = 0: the start as it is
+                low = min(low, inp.unset)
+            bounds = (default, low, high, inp.step)
             whole = kind == "App::PropertyIntegerConstraint"     # FreeCAD wants ints there
             rows.append(Prop(kind, inp.prop, inp.group, doc,
                              tuple(int(v) if whole else float(v) for v in bounds)))
@@ -64,14 +70,17 @@ def props(table: tuple[Input, ...]) -> list[Prop]:
     return rows
 
 
-def read_object(obj: App.DocumentObject, table: tuple[Input, ...]) -> dict:
-    """{key: value} of ``obj``'s properties, each checked like the spec's key (lengths in mm).
+def read_object(obj: App.DocumentObject, table: tuple[Input, ...], skip: tuple = ()) -> dict:
+    """{key: value} of ``obj``'s properties, each checked like the spec's key (lengths in mm);
+    the keys in ``skip`` are neither read nor checked (a rod's wall: the spec has none).
 
     Raises:
         TrussError: "<Label>: <Property> = <value> must be ...".
     """
     values = {}
     for inp in table:
+        if inp.key in skip:
+            continue
         name = f"{obj.Label}: {inp.prop}"
         if inp.kind == "loads":
             nodes_name, forces_name = inp.props

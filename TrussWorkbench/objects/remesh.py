@@ -13,6 +13,7 @@ import numpy as np
 from ..document import geometry
 from ..core.catalog import PATTERNS, QT_TRANSLATE_NOOP
 from ..core.errors import MeshError, TrussError
+from ..core.flow_inputs import REMESH_INPUTS
 from ..core.layouts import patch as makers
 from ..core.layouts.boundary import chain_sides, polyline_side
 from ..core.layouts.limits import check_problem_size
@@ -21,6 +22,7 @@ from ..core.mesh.projection import ReferenceSurface
 from ..core.mesh.surface_mesh import SurfaceMesh
 from ..core.pipeline import mesh_patch, prescribed_length
 from .base import BaseProxy, Prop
+from .inputs import props
 from . import solving
 
 TYPE = "TrussRemesh"
@@ -30,6 +32,7 @@ SIDE_SAMPLES_PER_CELL = 4    # boundary polyline points per reference cell
 
 class Remesh(BaseProxy):
     Type = TYPE
+    INPUTS = REMESH_INPUTS     # the [flow] inputs a static remesh takes (the time stepping)
 
     def properties(self):
         return super().properties() + [
@@ -51,8 +54,9 @@ class Remesh(BaseProxy):
             Prop("App::PropertyIntegerConstraint", "ReferenceDivisions", "Inputs",
                  QT_TRANSLATE_NOOP("App::Property", "Cells per parameter direction of a face's "
                                                     "reference triangulation"), (64, 2, 4096, 8)),
-        ] + solving.solver_properties({"Mode": "uniform", "Omega": 100.0}) + \
-            solving.result_properties()
+        ] + props(REMESH_INPUTS) \
+            + solving.solver_properties({"Mode": "uniform", "Omega": 100.0}) \
+            + solving.result_properties()
 
     def compute(self, obj):
         patch, reference, reference_key = build_remesh_patch(obj)

@@ -14,7 +14,6 @@ import numpy as np
 import FreeCAD
 
 from ..document import geometry
-from ..core import catalog
 from ..core.catalog import MODES, QT_TRANSLATE_NOOP, check_time_step
 from ..core.errors import SolveCancelled, TrussError
 from ..core.mesh.operators import edge_lengths, total_area
@@ -22,6 +21,7 @@ from ..core.results.metrics import family_statistics
 from ..core.pipeline import phase_progress, solver_settings
 from ..core.solvers.minimal_surface import form_finding_solver
 from .base import RESULTS, Prop
+from .inputs import read_object
 from ..core.mesh.surface_mesh import SurfaceMesh
 from ..core.solvers.two_phase import phase_router, phases, two_phase_form_finding
 
@@ -90,7 +90,8 @@ def request_cancel():
 
 
 def solver_properties(defaults):
-    """Solver-group properties shared by FormFinding and Remesh (``defaults`` by name)."""
+    """The redistribution's Solver-group properties FormFinding and Remesh share (``defaults``
+    by name); the flow's come from the rows of core/flow_inputs.py."""
     return [
         Prop("App::PropertyEnumeration", "Mode", "Solver",
              MODES.tooltip("Tangential redistribution: "), list(MODES.names),
@@ -98,23 +99,6 @@ def solver_properties(defaults):
         Prop("App::PropertyFloatConstraint", "Omega", "Solver",
              QT_TRANSLATE_NOOP("App::Property", "Redistribution speed omega (dimensionless)"),
              (float(defaults.get("Omega", 0.0)), 0.0, 1e9, 10.0)),
-        Prop("App::PropertyFloatConstraint", "TimeStep", "Solver",
-             QT_TRANSLATE_NOOP("App::Property", "Time step tau (dimensionless: geometry scaled to "
-                                                "unit size)"),
-             (float(defaults.get("TimeStep", catalog.TIME_STEP)), catalog.MIN_TIME_STEP,
-              catalog.TIME_STEP_PROPERTY_MAX,
-              1e-3)),
-        Prop("App::PropertyIntegerConstraint", "Steps", "Solver",
-             QT_TRANSLATE_NOOP("App::Property", "Time steps at most (Newton iterations for mode "
-                                                "none)"),
-             (int(defaults.get("Steps", catalog.STEPS)), 0, 10 ** 6, 10)),
-        Prop("App::PropertyFloatConstraint", "Tolerance", "Solver",
-             QT_TRANSLATE_NOOP("App::Property", "Stop when the relative change of area and of "
-                                                "lengths per step is below it (0: run all steps); "
-                                                "mode none with MinimalSurface newton: when the "
-                                                "area the next Newton step would gain, relative, "
-                                                "is below it (0: 1e-12)"),
-             (float(defaults.get("Tolerance", 0.0)), 0.0, 1.0, 1e-6)),
         Prop("App::PropertyLength", "Length", "Solver",
              QT_TRANSLATE_NOOP("App::Property", "Target member length (mode length)"),
              float(defaults.get("Length", 0.0))),
@@ -171,8 +155,11 @@ def result_properties():
 
 
 def settings_of(obj, model):
+    """The SolverSettings of a FormFinding or Remesh; its flow properties (the proxy's INPUTS)
+    are checked as the spec's [flow] keys are, the time step by its own limit first."""
     mode = obj.Mode
     check_time_step(float(obj.TimeStep), f"{obj.Label}: TimeStep")   # the spec's limit
+    read_object(obj, obj.Proxy.INPUTS)
     row = MODES[mode]
     if row.curves and not float(obj.Omega) > 0:
         # the spec refuses omega <= 0 too: with omega 0 nothing is redistributed, silently

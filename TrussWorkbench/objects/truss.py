@@ -8,13 +8,15 @@ export_cutlist).
 
 import numpy as np
 
-from ..core.catalog import PROFILES, QT_TRANSLATE_NOOP, TRUSS_DEFAULTS
+from ..core.catalog import QT_TRANSLATE_NOOP
 from ..core.errors import TrussError
 from ..core.mesh.surface_mesh import SurfaceMesh
 from ..core.results.cutlist import coarse_grouping
 from .base import RESULTS, BaseProxy, Prop, require_link
 from .solving import vertices_and_faces
 from ..fabrication.members import check_sizes, fabricate, profile_of
+from ..fabrication.spec_table import INPUTS, ROD_SKIPS
+from .inputs import props, read_object
 from .cutlist_sheet import fill_cutlist_sheets
 
 TYPE = "TrussTruss"
@@ -22,27 +24,14 @@ TYPE = "TrussTruss"
 
 class Truss(BaseProxy):
     Type = TYPE
+    INPUTS = INPUTS            # the inputs declared once (the panel reads their ranges)
 
     def properties(self):
         return super().properties() + [
             Prop("App::PropertyLink", "Surface", "Inputs",
                  QT_TRANSLATE_NOOP("App::Property", "The FormFinding or Remesh result (or any "
                                                     "mesh) to build the truss on")),
-            Prop("App::PropertyEnumeration", "Profile", "Inputs", PROFILES.tooltip(),
-                 list(PROFILES.names)),
-            Prop("App::PropertyLength", "Diameter", "Inputs",
-                 QT_TRANSLATE_NOOP("App::Property", "Outer diameter of the members"),
-                 TRUSS_DEFAULTS.diameter),
-            Prop("App::PropertyLength", "Wall", "Inputs",
-                 QT_TRANSLATE_NOOP("App::Property", "Wall thickness of a tube"),
-                 TRUSS_DEFAULTS.wall),
-            Prop("App::PropertyLength", "NodeDiameter", "Inputs",
-                 QT_TRANSLATE_NOOP("App::Property", "Diameter of the node spheres"),
-                 TRUSS_DEFAULTS.node_diameter),
-            Prop("App::PropertyLength", "GroupTolerance", "Inputs",
-                 QT_TRANSLATE_NOOP("App::Property", "Members closer in length than this share a "
-                                                    "cut-list group"),
-                 TRUSS_DEFAULTS.group_tolerance),
+        ] + props(INPUTS) + [
             Prop("App::PropertyBool", "Nodes", "Inputs",
                  QT_TRANSLATE_NOOP("App::Property", "Add the node spheres to the shape"), True),
             Prop("App::PropertyInteger", "MemberCount", RESULTS,
@@ -89,13 +78,14 @@ def surface_arrays(obj):
 
 def fabrication_of(obj):
     """The fabrication tables (members, nodes, cut-list groups) of a Truss object."""
-    profile = profile_of(obj.Profile, obj.Diameter.Value, obj.Wall.Value)
-    check_sizes(obj.Profile, float(obj.Diameter.Value), float(obj.Wall.Value),
-                float(obj.NodeDiameter.Value), fix="set it in mm",
-                keys={"diameter": "Diameter", "wall": "Wall", "node_diameter": "NodeDiameter"})
+    values = read_object(obj, INPUTS, skip=ROD_SKIPS if obj.Profile == "rod" else ())
+    values.setdefault("wall", None)
+    check_sizes(values["profile"], values["diameter"], values["wall"],
+                values["node_diameter"], fix="set it in mm",
+                keys={inp.key: inp.prop for inp in INPUTS})
+    profile = profile_of(values["profile"], values["diameter"], values["wall"])
     V, E = surface_arrays(obj)
-    return fabricate(V, E, profile, float(obj.NodeDiameter.Value),
-                     float(obj.GroupTolerance.Value))
+    return fabricate(V, E, profile, values["node_diameter"], values["group_tolerance"])
 
 
 def build_truss_shape(fab, nodes=True):

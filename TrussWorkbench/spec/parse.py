@@ -19,13 +19,15 @@ Keys (defaults in brackets; examples/*.toml use them all):
                 choices of every key: core/catalog.py, docs/choices.md), initial [coons], lattice
     [flow]      model = mean-curvature | static, method = coupled | two-phase, refine [4]
                 (two-phase only), time_step [6.25e-3], steps [800], tolerance [0],
-                minimal_surface = newton | flow [newton] (mode none, two-phase's first phase)
+                minimal_surface = newton | flow [newton] (mode none, two-phase's first phase):
+                the rows of core/flow_inputs.py (core/inputs.py)
     [redistribution]  mode = none | uniform | length | length-start-mean [none], omega
                 (required unless none), length (mode length only; length-start-mean takes the
                 network's mean member length on the Coons start), families [the pattern's
                 non-crossing ones]
     [truss]     profile = tube | rod, diameter [20 mm], wall [2 mm, tube only],
-                node_diameter [50 mm, at least diameter], group_tolerance [0.5 mm]
+                node_diameter [50 mm, at least diameter], group_tolerance [0.5 mm]: the rows
+                of fabrication/spec_table.py (core/inputs.py)
     [analysis]  optional, the structural check: analysis/spec_table.py lists its keys
 
 Limits worth knowing: ``flow.time_step`` is dimensionless (geometry scaled to unit size) and
@@ -44,14 +46,15 @@ import numpy as np
 
 from ..analysis.spec_table import read_analysis_table
 from ..core import catalog
-from ..core.catalog import (INITIALS, METHODS, MINIMAL_SURFACES, MM_PER_UNIT, MODELS, MODES,
-                           PATTERNS, PROFILES, TOPOLOGIES, TRUSS_DEFAULTS, curve_modes,
+from ..core.catalog import (INITIALS, MM_PER_UNIT, MODES, PATTERNS, TOPOLOGIES, curve_modes,
                            patterns_for)
 from ..core.errors import SpecError, TrussError
+from ..core.flow_inputs import INPUTS as FLOW_INPUTS, KEYS as FLOW_INPUT_KEYS, FlowSpec
+from ..core.inputs import read_table
 from ..core.layouts import expressions
 from ..core.layouts.limits import check_problem_size
 from ..economy.spec_table import economy_spec
-from ..fabrication.members import check_sizes
+from ..fabrication.spec_table import KEYS as TRUSS_INPUT_KEYS, TrussSpec, truss_spec
 from ..meshing.mesh_files import read_mesh
 from ..meshing.text_formats import FORMATS as MESH_FILES
 from .layout import boundary_split, check_layout_pattern, check_side_count, layout_keys
@@ -70,9 +73,9 @@ FORMULA_KEYS = ("x", "y", "z", "range", "name")
 POLYLINE_KEYS = ("points", "name")
 MESH_KEYS = ("divisions", "pattern", "initial", "spacing", "lattice")
 SURFACE_KEYS = ("bezier", "file", "samples")
-FLOW_KEYS = ("model", "method", "refine", "time_step", "steps", "tolerance", "minimal_surface")
+FLOW_KEYS = FLOW_INPUT_KEYS           # the rows of core/flow_inputs.py
 REDISTRIBUTION_KEYS = ("mode", "omega", "length", "families")
-TRUSS_KEYS = ("profile", "diameter", "wall", "node_diameter", "group_tolerance")
+TRUSS_KEYS = TRUSS_INPUT_KEYS         # the rows of fabrication/spec_table.py
 
 
 @dataclass(frozen=True)
@@ -138,31 +141,11 @@ class SurfaceSpec:
 
 
 @dataclass(frozen=True)
-class FlowSpec:
-    model: str
-    method: str
-    refine: int
-    time_step: float
-    steps: int
-    tolerance: float
-    minimal_surface: str = "newton"   # newton | flow: how mode none / two-phase find it
-
-
-@dataclass(frozen=True)
 class RedistributionSpec:
     mode: str
     omega: float
     length: float                  # None unless mode = length
     families: tuple
-
-
-@dataclass(frozen=True)
-class TrussSpec:
-    profile: str
-    diameter: float
-    wall: float                    # None for a rod
-    node_diameter: float
-    group_tolerance: float
 
 
 @dataclass(frozen=True)
@@ -264,7 +247,7 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
         top.fail('flow.minimal_surface chooses how mode "none" and the two-phase method\'s '
                  'first phase find the minimal surface; remove it (the coupled flow is the '
                  'paper\'s)')
-    truss = _truss(top.table_of("truss") or {}, where, MM_PER_UNIT[units])
+    truss = truss_spec(top.table_of("truss"), where, MM_PER_UNIT[units], units)
     try:
         if mesh.divisions is not None:   # a spacing: core/pipeline.py checks once it has sides
             check_problem_size(mesh.divisions, mesh.pattern, flow.steps,
@@ -280,25 +263,20 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
 
 
 def _flow(table, where):
-    r = _Reader(table, "flow", where, FLOW_KEYS)
-    model = r.choice("model", MODELS.names, MODELS.default)
-    method = r.choice("method", METHODS.names, METHODS.default)
-    if method == "two-phase" and model == "static":
-        r.fail('flow.method = "two-phase" runs a flow first; a static model has none: use '
-               'method = "coupled"')
-    if r.has("refine") and method != "two-phase":
-        r.fail('flow.refine is only used with flow.method = "two-phase"; remove it')
-    refine = r.integer("refine", 4, minimum=2, maximum=16)
-    time_step = r.number("time_step", catalog.TIME_STEP, positive=True)
-    try:
-        catalog.check_time_step(time_step)          # the one limit (run and solve agree)
-    except TrussError as error:
-        r.fail(str(error))
-    steps = r.integer("steps", catalog.STEPS, maximum=1_000_000)
-    tolerance = r.number("tolerance", 0.0, minimum=0.0, maximum=0.5)
-    minimal_surface = r.choice("minimal_surface", MINIMAL_SURFACES.names,
-                               MINIMAL_SURFACES.default)
-    return FlowSpec(model, method, refine, time_step, steps, tolerance, minimal_surface)
+    raw_step = table.get("time_step")
+    if _finite(raw_step):   # its own message first (dimensionless: the paper's value)
+        try:
+            catalog.check_time_step(raw_step)    # the one limit (run and solve agree)
+        except TrussError as error:
+            raise SpecError(f"{where}: {error}") from None
+    flow = FlowSpec(**read_table(table, FLOW_INPUTS, "flow", where))
+    if flow.method == "two-phase" and flow.model == "static":
+        raise SpecError(f'{where}: flow.method = "two-phase" runs a flow first; a static model '
+                        'has none: use method = "coupled"')
+    if "refine" in table and flow.method != "two-phase":
+        raise SpecError(f'{where}: flow.refine is only used with flow.method = "two-phase"; '
+                        'remove it')
+    return flow
 
 
 def _boundary(table, where):
@@ -426,25 +404,3 @@ def _redistribution(table, where, pattern):
     if row.curves and not families:
         r.fail(f'redistribution.families is empty; mode = "{mode}" needs at least one family')
     return RedistributionSpec(mode, omega or 0.0, length, tuple(families))
-
-
-def _truss(table, where, mm_per_unit):
-    r = _Reader(table, "truss", where, TRUSS_KEYS)
-    defaults = {key: value / mm_per_unit for key, value in TRUSS_DEFAULTS.as_dict().items()}
-    profile = r.choice("profile", PROFILES.names, PROFILES.default)
-    diameter = r.number("diameter", defaults["diameter"], positive=True)
-    wall = None
-    if profile == "tube":
-        wall = r.number("wall", defaults["wall"] if not r.has("diameter")
-                        else min(defaults["wall"], 0.1 * diameter), positive=True)
-    elif r.has("wall"):
-        r.fail('truss.wall is only used with profile = "tube"; remove it')
-    node_diameter = r.number("node_diameter", max(defaults["node_diameter"], 2.5 * diameter),
-                             positive=True)
-    try:
-        check_sizes(profile, diameter, wall, node_diameter, mm_per_unit,
-                    next(u for u, k in MM_PER_UNIT.items() if k == mm_per_unit))
-    except TrussError as error:
-        r.fail(str(error))
-    group_tolerance = r.number("group_tolerance", defaults["group_tolerance"], positive=True)
-    return TrussSpec(profile, diameter, wall, node_diameter, group_tolerance)

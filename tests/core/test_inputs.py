@@ -1,4 +1,5 @@
-"""Inputs declared once (core/inputs.py): every numeric input of [analysis] and [economy] has
+"""Inputs declared once (core/inputs.py): every numeric input of [analysis], [economy], [truss]
+and [flow] has
 a finite range; its extreme values (0, negative, 1e-300, 1e300, inf, NaN) are accepted only
 inside it and refused otherwise with one line that names the key; a length's range is in mm
 whatever the spec's unit; and the normal pressure's nodal loads against hand computations."""
@@ -13,11 +14,13 @@ from TrussWorkbench.analysis.loads import normal_pressure, total_loads
 from TrussWorkbench.core.errors import SpecError
 from TrussWorkbench.core.inputs import InputError, by_key, check_value, read_table
 from TrussWorkbench.economy.spec_table import INPUTS as ECONOMY
+from TrussWorkbench.core.flow_inputs import INPUTS as FLOW
+from TrussWorkbench.fabrication.spec_table import INPUTS as TRUSS
 from TrussWorkbench.spec import parse_spec
 
 EXTREMES = (0, 0.0, -1.0, 1e-300, -1e-300, 1e300, -1e300, math.inf, -math.inf, math.nan)
-NUMERIC = [inp for inp in ANALYSIS + ECONOMY if inp.kind in ("number", "length", "integer",
-                                                               "groups")]
+NUMERIC = [inp for inp in ANALYSIS + ECONOMY + TRUSS + FLOW
+           if inp.kind in ("number", "length", "integer", "groups")]
 
 
 @pytest.mark.parametrize("inp", NUMERIC, ids=lambda inp: inp.key)
@@ -37,7 +40,8 @@ def test_extreme_values_pass_only_inside_the_range(inp, value):
     given = inp.unset is not None and value == inp.unset
     if inside or given:
         result = check_value(inp, value, name)
-        assert result is None if given else result == value
+        # a number's "not given" reads as None, an integer's (steps 0: the start) as itself
+        assert result == (None if given and inp.kind == "number" else value)
     else:
         with pytest.raises(InputError) as error:
             check_value(inp, value, name)
@@ -57,6 +61,14 @@ def test_extreme_values_pass_only_inside_the_range(inp, value):
     (ECONOMY, "max_groups", 2.5, '"auto" or a whole number from 1 to 100000, got 2.5'),
     (ECONOMY, "tolerance", 1e-300, "must be from 0.001 to 100000 mm, got 1e-300"),
     (ECONOMY, "max_shape_change", 1e300, "must be from 0 to 1e+06 mm, got 1e+300"),
+    (TRUSS, "diameter", 1e-300, "must be from 0.001 to 1e+06 mm, got 1e-300"),
+    (TRUSS, "wall", 0.0, "must be from 0.001 to 1e+06 mm, got 0.0"),
+    (TRUSS, "group_tolerance", 0.0, "must be above 0 and at most 1e+306 mm, got 0.0"),
+    (FLOW, "steps", -1, "must be a whole number 0 (the start, unsolved) or from 1 to 1e+06, "
+                        "got -1"),
+    (FLOW, "refine", 17, "must be a whole number from 2 to 16, got 17"),
+    (FLOW, "tolerance", 0.6, "must be from 0 to 0.5, got 0.6"),
+    (FLOW, "time_step", 1e300, "must be from 1e-09 to 1, got 1e+300"),
 ])
 def test_the_values_found_are_refused(table, key, value, message):
     with pytest.raises(InputError) as error:
@@ -98,6 +110,17 @@ BASE = {"units": "m", "mesh": {"divisions": [4, 4]},
     ("analysis", {"point_loads": [[3, 0, 0, 1e300]]}, "analysis.point_loads must be rows"),
     ("economy", {"max_shape_change": 1e300}, "economy.max_shape_change must be from 0 to 1000 m, "
                                              "got 1e+300"),
+    ("truss", {"diameter": 1e300}, "truss.diameter must be from 1e-06 to 1000 m, got 1e+300"),
+    ("flow", {"steps": -1}, "flow.steps must be a whole number from 1 to 1e+06, got -1"),
+    ("flow", {"steps": 0}, "flow.steps must be a whole number from 1 to 1e+06, got 0"),
+    ("flow", {"tolerance": math.inf}, "flow.tolerance must be a finite number from 0 to 0.5, "
+                                      "got inf"),
+    ("flow", {"time_step": 1e300}, "flow.time_step 1e+300 is dimensionless"),
+    ("truss", {"node_diameter": math.inf}, "truss.node_diameter must be a finite number from "
+                                           "1e-06 to 1000 m, got inf"),
+    ("truss", {"wall": 1e-300}, "truss.wall must be from 1e-06 to 1000 m, got 1e-300"),
+    ("truss", {"diameter": 2e-6}, "truss.wall (its default) must be from 1e-06 to 1000 m, got "
+                                  "2e-07; give truss.wall"),
 ])
 def test_a_spec_with_an_extreme_value_is_refused(table, body, message):
     with pytest.raises(SpecError) as error:

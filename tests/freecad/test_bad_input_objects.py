@@ -141,7 +141,7 @@ CASES = {
                                   setattr(c.solver, "TimeStep", 50.0)), "solver",
                        ["TimeStep 50 is dimensionless", "must be at most 1;"]),
     "negative_diameter": (lambda c: setattr(c.truss, "Diameter", -20.0),
-                          "truss", ["diameter", "positive"]),
+                          "truss", ["Diameter must be from 0.001 to 1e+06 mm, got "]),
 }
 
 

@@ -1,8 +1,8 @@
-"""Each [analysis] and [economy] input declared once (issue 21 item 1; issue 22 items 5 and 7):
-`solve` and `run` refuse the same values with the same line naming the spec key; the objects
-refuse an extreme property with its name in Status; the pressure load gives the same numbers
-through both commands and survives a saved and reopened document; an Economy whose bad input
-is set back says OK again."""
+"""Each [analysis], [economy], [truss] and [flow] input declared once (issue 21 item 1; issue
+22 items 5 and 7): `solve` and `run` refuse the same values with the same line naming the spec
+key; the objects refuse an extreme property with its name in Status; the pressure load gives
+the same numbers through both commands and survives a saved and reopened document; an Economy
+whose bad input is set back says OK again."""
 
 import json
 import math
@@ -34,11 +34,11 @@ points = [[0, 4, 0], [0, 2, 1], [0, 0, 0]]
 [mesh]
 divisions = [6, 6]
 [flow]
-steps = 40
+steps = {steps}
 [redistribution]
 mode = "none"
 [truss]
-diameter = 0.05
+diameter = {diameter}
 wall = 0.004
 node_diameter = 0.12
 group_tolerance = 0.005
@@ -52,7 +52,8 @@ max_groups = {max_groups}
 tolerance = {tolerance}
 max_shape_change = {max_shape_change}
 """
-GOOD = {"pressure": "-0.7", "load_factor": "1.5", "buckling_factor": "1.0",
+GOOD = {"steps": "40", "diameter": "0.05", "pressure": "-0.7", "load_factor": "1.5",
+        "buckling_factor": "1.0",
         "max_groups": '"auto"', "tolerance": "0.0025", "max_shape_change": "0.005"}
 
 
@@ -75,6 +76,9 @@ def spec_file(folder, **changes):
                                   "1e+300"),
     ("max_shape_change", "-inf", "economy.max_shape_change must be a finite number from 0 to "
                                  "1000 m, got -inf"),
+    ("diameter", "1e300", "truss.diameter must be from 1e-06 to 1000 m, got 1e+300"),
+    ("steps", "-1", "flow.steps must be a whole number from 1 to 1e+06, got -1"),
+    ("steps", "nan", "flow.steps must be a whole number from 1 to 1e+06, got nan"),
 ])
 def test_solve_and_run_refuse_alike(tmp_path, capsys, key, value, message):
     path = spec_file(tmp_path, **{key: value})
@@ -145,6 +149,34 @@ def test_an_extreme_property_is_refused_by_name(reopened, prop, value, message):
     assert math.isfinite(check.MaxDeflection.Value)      # the last good result is kept
 
 
+@pytest.mark.parametrize("prop, value, message", [
+    ("Diameter", 1e300, "Diameter must be from 0.001 to 1e+06 mm, got 1e+300"),
+    ("GroupTolerance", 0.0, "GroupTolerance must be above 0 and at most 1e+306 mm, got 0.0"),
+])
+def test_a_truss_property_is_refused_by_name_as_the_spec_key_is(reopened, prop, value,
+                                                               message):
+    truss = reopened.getObject("Truss")
+    setattr(truss, prop, value)
+    reopened.recompute()
+    assert not truss.isValid()
+    assert truss.Status == f"Error: {truss.Label}: {message}"
+
+
+@pytest.mark.parametrize("prop, value, message", [
+    ("Steps", -1, "Steps must be a whole number 0 (the start, unsolved) or from 1 to 1e+06, "
+                  "got -1"),
+    ("Refine", 1, "Refine must be a whole number from 2 to 16, got 1"),
+    ("TimeStep", 50.0, "TimeStep 50 is dimensionless (geometry scaled to unit size) and must be "
+                       "at most 1; the paper uses 6.25e-3"),
+])
+def test_a_flow_property_is_refused_by_name_as_the_spec_key_is(reopened, prop, value, message):
+    form = reopened.getObject("FormFinding")
+    setattr(form, prop, value)
+    reopened.recompute()
+    assert not form.isValid()
+    assert form.Status == f"Error: {form.Label}: {message}"
+
+
 def test_an_economy_input_set_back_says_ok_again(reopened):
     economy = reopened.getObject("Economy")
     good = economy.Status
@@ -168,4 +200,13 @@ def test_make_refuses_what_the_spec_refuses(reopened):
         tw.make_structural_check(truss, wind=1.0)
     with pytest.raises(TrussError, match="make_economy: max_shape_change must be a finite"):
         tw.make_economy(reopened.getObject("FormFinding"), max_shape_change=math.nan)
+    with pytest.raises(TrussError, match="make_truss: node_diameter must be from 0.001 to "
+                                         r"1e\+06 mm, got 2000000.0"):
+        tw.make_truss(reopened.getObject("Economy"), node_diameter=2e6)
+    patch = reopened.getObject("Patch")
+    with pytest.raises(TrussError, match="make_form_finding: tolerance must be from 0 to 0.5, "
+                                         "got 0.6"):
+        tw.make_form_finding(patch, tolerance=0.6)
+    with pytest.raises(TrussError, match="make_form_finding: unknown keyword 'stepz'"):
+        tw.make_form_finding(patch, stepz=10)
     assert len(reopened.Objects) == count
