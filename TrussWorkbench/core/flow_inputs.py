@@ -1,22 +1,29 @@
-"""The spec's [flow] table, declared once (core/inputs.py): the spec reader (spec/parse.py), the
-FormFinding's and the Remesh's solver properties, make_form_finding's and make_remesh's
-keywords and the run's mapping come from INPUTS.
+"""The spec's [flow] and [redistribution] tables, declared once (core/inputs.py): the spec reader
+(spec/parse.py), the FormFinding's and the Remesh's solver properties, make_form_finding's and
+make_remesh's keywords and the run's mapping come from INPUTS and REDISTRIBUTION_INPUTS.
 
     model = mean-curvature | static; method = coupled | two-phase; refine [4] (two-phase
     only); time_step [6.25e-3] (dimensionless); steps [800]; tolerance [0]; minimal_surface
     = newton | flow [newton]
+    [redistribution] mode [none]; omega (required by a mode along curves); length (in mm
+    here, the spec's units there; required by mode length); families: spec/parse.py (a list
+    of the pattern's names)
 
 The time step has a message of its own (catalog.check_time_step: it is dimensionless, the
 paper's value), checked before its row by the spec and the objects alike; its property takes
 values up to catalog.TIME_STEP_PROPERTY_MAX so that a typo meets that message instead of being
 clamped.  A document (and make_*) may set Steps = 0, the start unsolved (the tests and the
 Remesh's start compare with it); a spec solves at least one step.  How the keys relate (refine
-only for two-phase, no two-phase of a static model, the problem size) stays in spec/parse.py
-and core/pipeline.py.
+only for two-phase, no two-phase of a static model, the problem size; omega and length
+required or refused by the mode) stays in spec/parse.py and core/pipeline.py.  A document's
+0 is the "not given" of Omega (mode none) and Length (a mode without a length).
 """
 
-from .catalog import (MAX_TIME_STEP, METHODS, MIN_TIME_STEP, MINIMAL_SURFACES, MODELS, STEPS,
-                      TIME_STEP, TIME_STEP_PROPERTY_MAX, QT_TRANSLATE_NOOP)
+from dataclasses import replace
+
+
+from .catalog import (MAX_TIME_STEP, METHODS, MIN_TIME_STEP, MINIMAL_SURFACES, MODELS, MODES,
+                      STEPS, TIME_STEP, TIME_STEP_PROPERTY_MAX, QT_TRANSLATE_NOOP)
 from .inputs import Input, by_key, settings_class
 
 
@@ -58,3 +65,28 @@ REMESH_INPUTS = tuple(by_key(INPUTS)[key] for key in ("time_step", "steps", "tol
 
 class FlowSpec(settings_class("FlowSpecFields", INPUTS)):
     """[flow] (one field per row of INPUTS)."""
+
+
+# omega * time_step tangential sub-steps per step are limited elsewhere (at most 1000); an
+# omega beyond 1e9 is a typo whatever the time step.  A member below a micron or above a
+# kilometre too (the truss's sizes have the same range).
+MAX_OMEGA, MIN_LENGTH_MM, MAX_LENGTH_MM = 1e9, 1e-3, 1e6
+REDISTRIBUTION_INPUTS = (
+    Input("mode", "Mode", "choice", MODES.default, MODES.tooltip("Tangential redistribution: "),
+          group="Solver", choices=MODES.names),
+    Input("omega", "Omega", "number", None, _t("Redistribution speed omega (dimensionless)"),
+          group="Solver", low=0.0, open_low=True, high=MAX_OMEGA, unset=0.0,
+          unset_label="no redistribution", step=10.0,
+          extra={"property_type": "App::PropertyFloatConstraint"}),
+    Input("length", "Length", "length", None, _t("Target member length (mode length)"),
+          group="Solver", low=MIN_LENGTH_MM, high=MAX_LENGTH_MM, unit="mm", unset=0.0),
+)
+REDISTRIBUTION_KEYS = tuple(inp.key for inp in REDISTRIBUTION_INPUTS)
+
+
+def redistribution_inputs(mode, omega):
+    """REDISTRIBUTION_INPUTS with an object's own defaults (a FormFinding's mode length and
+    omega 800, a Remesh's uniform and 100)."""
+    rows = by_key(REDISTRIBUTION_INPUTS)
+    return (replace(rows["mode"], default=mode), replace(rows["omega"], default=omega),
+            rows["length"])

@@ -27,8 +27,6 @@ FreeCAD = ensure_freecad()
 from ..core import catalog  # noqa: E402
 from ..core.catalog import PATTERNS  # noqa: E402
 from ..core.errors import TrussError  # noqa: E402
-from ..core.flow_inputs import (  # noqa: E402
-    INPUTS as FLOW_INPUTS, REMESH_INPUTS as REMESH_FLOW_INPUTS)
 from ..objects.base import set_inputs  # noqa: E402
 from ..objects.inputs import write_object  # noqa: E402
 from ..analysis.check import INPUTS as ANALYSIS_INPUTS  # noqa: E402
@@ -179,19 +177,20 @@ def make_form_finding(patch: App.DocumentObject, network: App.DocumentObject | N
                       name: str = "FormFinding", **inputs: object) -> App.DocumentObject:
     """The solver on a Patch (and CurveNetwork): mode none | uniform | length (length in mm) |
     length-start-mean.  The default mode is length when a length is given, uniform with a
-    network, none without.  ``inputs`` are the spec's [flow] keys, checked as the spec checks
-    them (their defaults and ranges: core.flow_inputs.INPUTS): model mean-curvature | static,
-    method coupled | two-phase, refine, time_step, steps, tolerance, minimal_surface newton |
-    flow (how mode none and the two-phase method's first phase find the minimal surface:
-    Newton on the area, stopping by itself, or the paper's flow in time)."""
+    network, none without.  mode, length and omega and ``inputs``, the spec's [flow] keys, are
+    checked as the spec checks them (their defaults and ranges: core.flow_inputs.INPUTS and
+    REDISTRIBUTION_INPUTS): model mean-curvature | static, method coupled | two-phase,
+    refine, time_step, steps, tolerance, minimal_surface newton | flow (how mode none and the
+    two-phase method's first phase find the minimal surface: Newton on the area, stopping by
+    itself, or the paper's flow in time)."""
     if mode is None:
         mode = "length" if length else ("uniform" if network is not None else "none")
     _check_length("make_form_finding", mode, length)
     obj = patch.Document.addObject("Mesh::FeaturePython", name)
     FormFinding(obj)
     obj.Patch, obj.Network = patch, network
-    write_object(obj, FLOW_INPUTS, inputs, "make_form_finding")
-    set_inputs(obj, "make_form_finding", _solver_inputs(mode, length, omega))
+    write_object(obj, obj.Proxy.INPUTS, dict(inputs, **_solver_inputs(mode, length, omega)),
+                 "make_form_finding")
     _attach(obj, "form_finding")
     return obj
 
@@ -203,9 +202,9 @@ def make_remesh(source: App.DocumentObject | tuple[App.DocumentObject, str | Seq
                 reference_divisions: int = 64, name: str = "Remesh", **inputs: object
                 ) -> App.DocumentObject:
     """Static remeshing of an existing surface: ``source`` a Part object with one face, a pair
-    (object, "FaceN"), or a Mesh object; ``inputs`` are the spec's [flow] time stepping
-    (time_step, steps, tolerance: core.flow_inputs.REMESH_INPUTS), checked as the spec checks
-    them."""
+    (object, "FaceN"), or a Mesh object; mode, length, omega and ``inputs``, the spec's [flow]
+    time stepping (time_step, steps, tolerance: core.flow_inputs.REMESH_INPUTS), are checked as
+    the spec checks them."""
     target, subs = (source if isinstance(source, (tuple, list)) else (source, None))
     divisions = _pair(divisions, "make_remesh")
     _check_length("make_remesh", mode, length)
@@ -216,12 +215,12 @@ def make_remesh(source: App.DocumentObject | tuple[App.DocumentObject, str | Seq
     if families is None:
         families = PATTERNS[pattern].default_families
     obj.Families = [str(f) for f in families]
-    write_object(obj, REMESH_FLOW_INPUTS, inputs, "make_remesh")
+    write_object(obj, obj.Proxy.INPUTS, dict(inputs, **_solver_inputs(mode, length, omega)),
+                 "make_remesh")
     set_inputs(obj, "make_remesh", [
         ("Pattern", "pattern", pattern), ("DivisionsU", "divisions[0]", divisions[0]),
         ("DivisionsV", "divisions[1]", divisions[1]),
-        ("ReferenceDivisions", "reference_divisions", reference_divisions)]
-        + _solver_inputs(mode, length, omega))
+        ("ReferenceDivisions", "reference_divisions", reference_divisions)])
     _attach(obj, "remesh")
     return obj
 
@@ -330,16 +329,16 @@ def export_cutlist(truss, path, decimals=6):
 
 def _check_length(caller, mode, length):
     """A mode that prescribes the member length needs one (an unknown mode is left to
-    set_inputs, which names the modes)."""
+    write_object, which names the modes)."""
     if mode in catalog.MODES and catalog.MODES[mode].takes_length and not length:
         raise TrussError(f"{caller}: mode {mode} needs length= (the target member length "
                          "in mm)")
 
 
 def _solver_inputs(mode, length, omega):
-    """The redistribution's rows for ``set_inputs`` (FormFinding and Remesh share them; the
-    flow's are core.flow_inputs rows, assigned by write_object)."""
-    return [("Mode", "mode", mode), ("Length", "length", length or 0.0), ("Omega", "omega", omega)]
+    """The [redistribution] keywords FormFinding and Remesh share (core.flow_inputs rows,
+    checked and assigned by write_object; no length: 0, not given)."""
+    return {"mode": mode, "length": 0.0 if length is None else length, "omega": omega}
 
 
 def _pair(divisions, caller):

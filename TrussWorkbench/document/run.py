@@ -25,7 +25,8 @@ from .freecad_path import ensure_freecad
 from ..output import OutputSet, spec_inputs, verify_fcstd
 from ..analysis.check import INPUTS as ANALYSIS_INPUTS
 from ..analysis.outputs import add_analysis, write_analysis_files
-from ..core.flow_inputs import INPUTS as FLOW_INPUTS, REMESH_INPUTS as REMESH_FLOW_INPUTS
+from ..core.flow_inputs import (INPUTS as FLOW_INPUTS, REDISTRIBUTION_INPUTS,
+                                REMESH_INPUTS as REMESH_FLOW_INPUTS)
 from ..core.inputs import keywords
 from ..core.layouts.network import network_from_patch
 from ..core.mesh.surface_mesh import SurfaceMesh
@@ -92,13 +93,13 @@ def build_document(doc, spec):
     """The parametric chain of ``spec`` in ``doc`` -> (solver object, CurveNetwork or None)."""
     k = spec.mm_per_unit
     r = spec.redistribution
-    length = r.length * k if r.length else None
+    redistribution = keywords(r, REDISTRIBUTION_INPUTS, k)    # mode none: omega 0, no length
     if spec_route(spec) == REMESH:
         source = _surface_source(doc, spec)
         surface = make.make_remesh(
             source, divisions=spec.mesh.divisions, pattern=spec.mesh.pattern,
-            families=list(r.families), mode=r.mode, length=length, omega=r.omega,
-            reference_divisions=_reference_divisions(spec),
+            families=list(r.families), reference_divisions=_reference_divisions(spec),
+            **redistribution,
             **keywords(spec.flow, REMESH_FLOW_INPUTS))
         return surface, None
     items = []
@@ -119,8 +120,7 @@ def build_document(doc, spec):
     if mode.curves:
         network = make.make_network(patch, families=list(r.families))
     surface = make.make_form_finding(
-        patch, network, mode=r.mode, length=length, omega=mode.weight(r.omega),
-        **keywords(spec.flow, FLOW_INPUTS))
+        patch, network, **redistribution, **keywords(spec.flow, FLOW_INPUTS))
     return surface, network
 
 

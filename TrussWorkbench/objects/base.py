@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 import FreeCAD
 
 from ..core.errors import SolveCancelled, TrussError, one_line
-from ..core.flow_inputs import INPUTS as FLOW_INPUTS
+from ..core.flow_inputs import INPUTS as FLOW_INPUTS, REDISTRIBUTION_INPUTS
 from . import outcome, upstream
 from .restored import check_restored
 from .upstream import UpstreamFailed, root_failure
@@ -32,10 +32,10 @@ if TYPE_CHECKING:        # names for the annotations only
 RESULTS = "Results"
 
 # The core names spec keys in its messages; an object's Status names its properties instead
-# (the [flow] keys' from their rows).
-SPEC_KEYS_AS_PROPERTIES = (
-    ("redistribution.length", "Length"), ("redistribution.omega", "Omega"),
-    ("redistribution.mode", "Mode"), ("redistribution.families", "Families"),
+# (the [flow] and [redistribution] keys' from their rows).
+SPEC_KEYS_AS_PROPERTIES = tuple(
+    (f"redistribution.{inp.key}", inp.prop) for inp in REDISTRIBUTION_INPUTS) + (
+    ("redistribution.families", "Families"),
 ) + tuple((f"flow.{inp.key}", inp.prop) for inp in FLOW_INPUTS) + (
     ("mesh.divisions", "DivisionsU/DivisionsV"), ("mesh.pattern", "Pattern"),
     ("mesh.initial", "Initial"), ("mesh.spacing", "Spacing"),

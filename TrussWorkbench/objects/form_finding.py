@@ -13,7 +13,7 @@ result untouched.
 
 from ..core.catalog import MINIMAL_SURFACES, MODES, QT_TRANSLATE_NOOP, curve_modes
 from ..core.errors import SolverError
-from ..core.flow_inputs import INPUTS
+from ..core.flow_inputs import INPUTS as FLOW_INPUTS
 from ..core.layouts.outline_patch import settle_cell_splits
 from ..core.pipeline import TWO_PHASE, prescribed_length, solve_route
 from ..core.solvers.two_phase import phase_columns
@@ -45,7 +45,8 @@ PHASE_PROPERTIES = [
 
 class FormFinding(BaseProxy):
     Type = TYPE
-    INPUTS = INPUTS            # the [flow] inputs declared once (the panel reads their ranges)
+    # the [flow] and [redistribution] inputs declared once (the panel reads their ranges)
+    INPUTS = FLOW_INPUTS + solving.solver_inputs("length", 800.0)
 
     def properties(self):
         return super().properties() + [
@@ -54,8 +55,7 @@ class FormFinding(BaseProxy):
             Prop("App::PropertyLink", "Network", "Inputs",
                  QT_TRANSLATE_NOOP("App::Property", "The CurveNetwork to redistribute along (none "
                                                     "needed for mode none)")),
-        ] + props(INPUTS) + solving.solver_properties({"Mode": "length", "Omega": 800.0}) \
-            + solving.result_properties() + PHASE_PROPERTIES
+        ] + props(self.INPUTS) + solving.result_properties() + PHASE_PROPERTIES
 
     def compute(self, obj):
         patch_obj = check_type(obj, require_link(obj, "Patch", "Patch"), (PATCH_TYPE,), "Patch")

@@ -28,6 +28,8 @@ def property_type(inp: Input) -> str:
     """FreeCAD's type of ``inp``'s property: a bounded number without a "not given" value is a
     FloatConstraint (the editor's spin box keeps the range), any other number a Float (0: not
     given, or a range too wide for a spin box)."""
+    if "property_type" in inp.extra:           # a saved document's type, kept
+        return inp.extra["property_type"]
     if inp.kind == "loads":
         return "App::PropertyIntegerList"      # and a VectorList (props)
     if inp.kind == "number":

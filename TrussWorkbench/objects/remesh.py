@@ -32,7 +32,8 @@ SIDE_SAMPLES_PER_CELL = 4    # boundary polyline points per reference cell
 
 class Remesh(BaseProxy):
     Type = TYPE
-    INPUTS = REMESH_INPUTS     # the [flow] inputs a static remesh takes (the time stepping)
+    # the [flow] inputs a static remesh takes (the time stepping) and the [redistribution] ones
+    INPUTS = REMESH_INPUTS + solving.solver_inputs("uniform", 100.0)
 
     def properties(self):
         return super().properties() + [
@@ -54,9 +55,7 @@ class Remesh(BaseProxy):
             Prop("App::PropertyIntegerConstraint", "ReferenceDivisions", "Inputs",
                  QT_TRANSLATE_NOOP("App::Property", "Cells per parameter direction of a face's "
                                                     "reference triangulation"), (64, 2, 4096, 8)),
-        ] + props(REMESH_INPUTS) \
-            + solving.solver_properties({"Mode": "uniform", "Omega": 100.0}) \
-            + solving.result_properties()
+        ] + props(self.INPUTS) + solving.result_properties()
 
     def compute(self, obj):
         patch, reference, reference_key = build_remesh_patch(obj)

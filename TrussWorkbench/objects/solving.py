@@ -22,6 +22,7 @@ from ..core.pipeline import phase_progress, solver_settings
 from ..core.solvers.minimal_surface import form_finding_solver
 from .base import RESULTS, Prop
 from .inputs import read_object
+from ..core.flow_inputs import redistribution_inputs
 from ..core.mesh.surface_mesh import SurfaceMesh
 from ..core.solvers.two_phase import phase_router, phases, two_phase_form_finding
 
@@ -89,20 +90,10 @@ def request_cancel():
     _cancel["requested"] = True
 
 
-def solver_properties(defaults):
-    """The redistribution's Solver-group properties FormFinding and Remesh share (``defaults``
-    by name); the flow's come from the rows of core/flow_inputs.py."""
-    return [
-        Prop("App::PropertyEnumeration", "Mode", "Solver",
-             MODES.tooltip("Tangential redistribution: "), list(MODES.names),
-             initial=defaults.get("Mode", MODES.default)),
-        Prop("App::PropertyFloatConstraint", "Omega", "Solver",
-             QT_TRANSLATE_NOOP("App::Property", "Redistribution speed omega (dimensionless)"),
-             (float(defaults.get("Omega", 0.0)), 0.0, 1e9, 10.0)),
-        Prop("App::PropertyLength", "Length", "Solver",
-             QT_TRANSLATE_NOOP("App::Property", "Target member length (mode length)"),
-             float(defaults.get("Length", 0.0))),
-    ]
+def solver_inputs(mode, omega):
+    """The [redistribution] rows FormFinding and Remesh share (core/flow_inputs.py), with the
+    object's default mode and omega."""
+    return redistribution_inputs(mode, omega)
 
 
 def result_properties():

@@ -23,8 +23,8 @@ Keys (defaults in brackets; examples/*.toml use them all):
                 the rows of core/flow_inputs.py (core/inputs.py)
     [redistribution]  mode = none | uniform | length | length-start-mean [none], omega
                 (required unless none), length (mode length only; length-start-mean takes the
-                network's mean member length on the Coons start), families [the pattern's
-                non-crossing ones]
+                network's mean member length on the Coons start): rows of
+                core/flow_inputs.py; families [the pattern's non-crossing ones]
     [truss]     profile = tube | rod, diameter [20 mm], wall [2 mm, tube only],
                 node_diameter [50 mm, at least diameter], group_tolerance [0.5 mm]: the rows
                 of fabrication/spec_table.py (core/inputs.py)
@@ -49,7 +49,9 @@ from ..core import catalog
 from ..core.catalog import (INITIALS, MM_PER_UNIT, MODES, PATTERNS, TOPOLOGIES, curve_modes,
                            patterns_for)
 from ..core.errors import SpecError, TrussError
-from ..core.flow_inputs import INPUTS as FLOW_INPUTS, KEYS as FLOW_INPUT_KEYS, FlowSpec
+from ..core.flow_inputs import (INPUTS as FLOW_INPUTS, KEYS as FLOW_INPUT_KEYS,
+                                REDISTRIBUTION_INPUTS,
+                                REDISTRIBUTION_KEYS as REDISTRIBUTION_INPUT_KEYS, FlowSpec)
 from ..core.inputs import read_table
 from ..core.layouts import expressions
 from ..core.layouts.limits import check_problem_size
@@ -74,7 +76,7 @@ POLYLINE_KEYS = ("points", "name")
 MESH_KEYS = ("divisions", "pattern", "initial", "spacing", "lattice")
 SURFACE_KEYS = ("bezier", "file", "samples")
 FLOW_KEYS = FLOW_INPUT_KEYS           # the rows of core/flow_inputs.py
-REDISTRIBUTION_KEYS = ("mode", "omega", "length", "families")
+REDISTRIBUTION_KEYS = REDISTRIBUTION_INPUT_KEYS + ("families",)   # rows + the families
 TRUSS_KEYS = TRUSS_INPUT_KEYS         # the rows of fabrication/spec_table.py
 
 
@@ -234,7 +236,8 @@ def parse_spec(data, where="spec", folder=".", default_name="truss", path=""):
     if surface is not None and surface.kind == "bezier" and mesh.initial == "origin":
         top.fail('mesh.initial = "origin" is for mean-curvature flow; a static surface starts '
                  'on itself: remove mesh.initial')
-    redistribution = _redistribution(top.table_of("redistribution") or {}, where, mesh.pattern)
+    redistribution = _redistribution(top.table_of("redistribution") or {}, where, mesh.pattern,
+                                     MM_PER_UNIT[units], units)
     mode = MODES[redistribution.mode]
     if not mode.curves and (flow.method == "two-phase" or flow.model == "static"):
         what = 'flow.method = "two-phase"' if flow.method == "two-phase" else \
@@ -373,24 +376,29 @@ def _surface(table, where, folder):
     return SurfaceSpec(file=full, samples=samples)
 
 
-def _redistribution(table, where, pattern):
+def _redistribution(table, where, pattern, mm_per_unit, units):
+    """mode, omega and length are rows (core/flow_inputs.py); which of them the mode takes,
+    and the families (names of the pattern's), are read here."""
     r = _Reader(table, "redistribution", where, REDISTRIBUTION_KEYS)
-    mode = r.choice("mode", MODES.names, MODES.default)
+    values = read_table(table, REDISTRIBUTION_INPUTS, "redistribution", where, mm_per_unit,
+                        units, extra_keys=("families",))
+    mode = values["mode"]
     row = MODES[mode]
     if not row.curves:
         for key in ("omega", "length"):
             if r.has(key):
                 r.fail(f'redistribution.{key} is not used with mode = "{mode}"; remove it or '
                        f'set mode = {curve_modes()}')
-    omega = r.number("omega", None, positive=True, required=row.curves)
+    if row.curves and not r.has("omega"):
+        r.fail("missing required key `redistribution.omega`")
     if row.takes_length:
-        length = r.number("length", None, positive=True, required=True)
+        if not r.has("length"):
+            r.fail("missing required key `redistribution.length`")
     elif r.has("length"):
         length_modes = " or ".join(f'"{name}"' for name in MODES.where(takes_length=True))
         r.fail(f'redistribution.length is only used with mode = {length_modes} (mode is '
                f'"{mode}"); remove it')
-    else:
-        length = None
+    omega, length = values["omega"], values["length"]
     allowed = PATTERNS[pattern].families
     families = r.raw("families", list(PATTERNS[pattern].default_families))
     if not isinstance(families, list) or not all(isinstance(f, str) for f in families):
@@ -403,4 +411,4 @@ def _redistribution(table, where, pattern):
         r.fail(f"redistribution.families lists a family twice: {_short(families)}")
     if row.curves and not families:
         r.fail(f'redistribution.families is empty; mode = "{mode}" needs at least one family')
-    return RedistributionSpec(mode, omega or 0.0, length, tuple(families))
+    return RedistributionSpec(mode, omega or 0.0, length, tuple(families))  # mode none: 0

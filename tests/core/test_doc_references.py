@@ -49,10 +49,11 @@ GONE = {
         "core.layouts.patch.__getattr__",
         "core.solvers.flow.MINIMAL_SURFACES",
         "document.run._hooks",
-        # the [flow] and [truss] choices are the rows' (core/flow_inputs.py,
-        # fabrication/spec_table.py) since issue 21 item 1
+        # the [flow], [redistribution] and [truss] choices and properties are the rows'
+        # (core/flow_inputs.py, fabrication/spec_table.py) since issue 21 item 1
         "objects.form_finding.METHODS",
         "objects.form_finding.MODELS",
+        "objects.solving.solver_properties",
         "spec.DEFAULT_FAMILIES",
         "spec.TRUSS_DEFAULTS_MM",
         "spec.parse.METHODS",

@@ -1,5 +1,5 @@
-"""Inputs declared once (core/inputs.py): every numeric input of [analysis], [economy], [truss]
-and [flow] has
+"""Inputs declared once (core/inputs.py): every numeric input of [analysis], [economy], [truss],
+[flow] and [redistribution] has
 a finite range; its extreme values (0, negative, 1e-300, 1e300, inf, NaN) are accepted only
 inside it and refused otherwise with one line that names the key; a length's range is in mm
 whatever the spec's unit; and the normal pressure's nodal loads against hand computations."""
@@ -14,12 +14,12 @@ from TrussWorkbench.analysis.loads import normal_pressure, total_loads
 from TrussWorkbench.core.errors import SpecError
 from TrussWorkbench.core.inputs import InputError, by_key, check_value, read_table
 from TrussWorkbench.economy.spec_table import INPUTS as ECONOMY
-from TrussWorkbench.core.flow_inputs import INPUTS as FLOW
+from TrussWorkbench.core.flow_inputs import INPUTS as FLOW, REDISTRIBUTION_INPUTS as REDISTRIBUTION
 from TrussWorkbench.fabrication.spec_table import INPUTS as TRUSS
 from TrussWorkbench.spec import parse_spec
 
 EXTREMES = (0, 0.0, -1.0, 1e-300, -1e-300, 1e300, -1e300, math.inf, -math.inf, math.nan)
-NUMERIC = [inp for inp in ANALYSIS + ECONOMY + TRUSS + FLOW
+NUMERIC = [inp for inp in ANALYSIS + ECONOMY + TRUSS + FLOW + REDISTRIBUTION
            if inp.kind in ("number", "length", "integer", "groups")]
 
 
@@ -69,6 +69,10 @@ def test_extreme_values_pass_only_inside_the_range(inp, value):
     (FLOW, "refine", 17, "must be a whole number from 2 to 16, got 17"),
     (FLOW, "tolerance", 0.6, "must be from 0 to 0.5, got 0.6"),
     (FLOW, "time_step", 1e300, "must be from 1e-09 to 1, got 1e+300"),
+    (REDISTRIBUTION, "omega", -1.0, "must be 0 (no redistribution) or above 0 and at most 1e+09, "
+                                    "got -1.0"),
+    (REDISTRIBUTION, "length", 1e300, "must be 0 (not given) or from 0.001 to 1e+06 mm, "
+                                      "got 1e+300"),
 ])
 def test_the_values_found_are_refused(table, key, value, message):
     with pytest.raises(InputError) as error:
@@ -116,6 +120,10 @@ BASE = {"units": "m", "mesh": {"divisions": [4, 4]},
     ("flow", {"tolerance": math.inf}, "flow.tolerance must be a finite number from 0 to 0.5, "
                                       "got inf"),
     ("flow", {"time_step": 1e300}, "flow.time_step 1e+300 is dimensionless"),
+    ("redistribution", {"mode": "uniform", "omega": math.inf}, "redistribution.omega must be a "
+                       "finite number above 0 and at most 1e+09, got inf"),
+    ("redistribution", {"mode": "length", "omega": 800, "length": 1e-300},
+     "redistribution.length must be from 1e-06 to 1000 m, got 1e-300"),
     ("truss", {"node_diameter": math.inf}, "truss.node_diameter must be a finite number from "
                                            "1e-06 to 1000 m, got inf"),
     ("truss", {"wall": 1e-300}, "truss.wall must be from 1e-06 to 1000 m, got 1e-300"),

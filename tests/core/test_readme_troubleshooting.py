@@ -48,7 +48,7 @@ def test_every_row_in_the_readme_is_a_row_of_its_section_on_the_page():
 def test_a_changed_row_on_the_page_makes_the_readme_stale():
     """The test above fails when the README lies: a row edited on the page alone."""
     row = next(line for line in PAGE.splitlines() if line.startswith("| Zero omega |"))
-    edited = PAGE.replace(row, row.replace("must be positive", "must be above zero"))
+    edited = PAGE.replace(row, row.replace("must be above 0 ", "must be above zero "))
     assert readme_with_section(README, edited) != README
     assert "must be above zero" in readme_with_section(README, edited)
 

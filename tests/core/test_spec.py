@@ -175,14 +175,17 @@ def test_missing_file():
     ("divisions = [11, 6]", "divisions = [11.5, 6]", "mesh.divisions must be two positive"),
     ("divisions = [11, 6]", 'divisions = "11x6"', "mesh.divisions must be two positive"),
     ("divisions = [11, 6]", "divisions = [5000, 6]", "at most 2000"),
-    ("omega = 800", "omega = 0", "redistribution.omega must be positive, got 0"),
-    ("omega = 800", "omega = -800", "redistribution.omega must be positive"),
+    ("omega = 800", "omega = 0", "redistribution.omega must be above 0 and at most 1e+09, got 0"),
+    ("omega = 800", "omega = -800", "redistribution.omega must be above 0 and at most 1e+09"),
     ("omega = 800", 'omega = "fast"', "redistribution.omega must be a finite number"),
-    ("omega = 800", "omega = nan", "redistribution.omega must be a finite number, got nan"),
-    ("omega = 800", "omega = inf", "redistribution.omega must be a finite number, got inf"),
-    ("omega = 800", "omega = true", "redistribution.omega must be a finite number, got True"),
-    ("length = 0.1", "length = 0", "redistribution.length must be positive"),
-    ("length = 0.1", "length = -0.1", "redistribution.length must be positive"),
+    ("omega = 800", "omega = nan", "redistribution.omega must be a finite number above 0 and at "
+                                   "most 1e+09, got nan"),
+    ("omega = 800", "omega = inf", "redistribution.omega must be a finite number above 0 and at "
+                                   "most 1e+09, got inf"),
+    ("omega = 800", "omega = true", "redistribution.omega must be a finite number above 0 and "
+                                    "at most 1e+09, got True"),
+    ("length = 0.1", "length = 0", "redistribution.length must be from 1e-06 to 1000 m"),
+    ("length = 0.1", "length = -0.1", "redistribution.length must be from 1e-06 to 1000 m"),
     ("length = 0.1", "length = -inf", "redistribution.length must be a finite number"),
     ("diameter = 0.008", "diameter = 0", "truss.diameter must be from 1e-06 to 1000 m, got 0"),
     ("diameter = 0.008", "diameter = -1", "truss.diameter must be from 1e-06 to 1000 m, got -1"),
@@ -201,7 +204,7 @@ def test_missing_file():
     ('pattern = "diamond"', 'pattern = "hexagon"',
      "mesh.pattern must be one of grid, diamond, grid-alternating; got 'hexagon'"),
     ('mode = "length"', 'mode = "fast"',
-     "redistribution.mode must be one of none, uniform, length, length-start-mean; got "
+     "redistribution.mode must be one of none, uniform, length, length-start-mean, got "
      "'fast'"),
     ('topology = "disk"', 'topology = "torus"', "boundary.topology must be one of disk, annulus"),
     ('families = ["diagonals", "antidiagonals", "boundary"]', 'families = ["diagonals", "rows"]',

@@ -1,8 +1,8 @@
-"""Each [analysis], [economy], [truss] and [flow] input declared once (issue 21 item 1; issue
-22 items 5 and 7): `solve` and `run` refuse the same values with the same line naming the spec
-key; the objects refuse an extreme property with its name in Status; the pressure load gives
-the same numbers through both commands and survives a saved and reopened document; an Economy
-whose bad input is set back says OK again."""
+"""Each [analysis], [economy], [truss], [flow] and [redistribution] input declared once (issue
+21 item 1; issue 22 items 5 and 7): `solve` and `run` refuse the same values with the same line
+naming the spec key; the objects refuse an extreme property with its name in Status; the
+pressure load gives the same numbers through both commands and survives a saved and reopened
+document; an Economy whose bad input is set back says OK again."""
 
 import json
 import math
@@ -36,7 +36,7 @@ divisions = [6, 6]
 [flow]
 steps = {steps}
 [redistribution]
-mode = "none"
+{redistribution}
 [truss]
 diameter = {diameter}
 wall = 0.004
@@ -52,7 +52,8 @@ max_groups = {max_groups}
 tolerance = {tolerance}
 max_shape_change = {max_shape_change}
 """
-GOOD = {"steps": "40", "diameter": "0.05", "pressure": "-0.7", "load_factor": "1.5",
+GOOD = {"redistribution": 'mode = "none"', "steps": "40", "diameter": "0.05", "pressure": "-0.7",
+        "load_factor": "1.5",
         "buckling_factor": "1.0",
         "max_groups": '"auto"', "tolerance": "0.0025", "max_shape_change": "0.005"}
 
@@ -79,6 +80,10 @@ def spec_file(folder, **changes):
     ("diameter", "1e300", "truss.diameter must be from 1e-06 to 1000 m, got 1e+300"),
     ("steps", "-1", "flow.steps must be a whole number from 1 to 1e+06, got -1"),
     ("steps", "nan", "flow.steps must be a whole number from 1 to 1e+06, got nan"),
+    ("redistribution", 'mode = "uniform"\nomega = inf', "redistribution.omega must be a finite "
+                                                     "number above 0 and at most 1e+09, got inf"),
+    ("redistribution", 'mode = "length"\nomega = 800\nlength = 2000',
+     "redistribution.length must be from 1e-06 to 1000 m, got 2000"),
 ])
 def test_solve_and_run_refuse_alike(tmp_path, capsys, key, value, message):
     path = spec_file(tmp_path, **{key: value})
@@ -168,6 +173,10 @@ def test_a_truss_property_is_refused_by_name_as_the_spec_key_is(reopened, prop, 
     ("Refine", 1, "Refine must be a whole number from 2 to 16, got 1"),
     ("TimeStep", 50.0, "TimeStep 50 is dimensionless (geometry scaled to unit size) and must be "
                        "at most 1; the paper uses 6.25e-3"),
+    ("Omega", 1e300, "Omega must be 0 (no redistribution) or above 0 and at most 1e+09, got "
+                     "1e+300"),
+    ("Length", 1e300, "Length must be 0 (not given) or from 0.001 to 1e+06 mm, got "
+                      "1e+300"),
 ])
 def test_a_flow_property_is_refused_by_name_as_the_spec_key_is(reopened, prop, value, message):
     form = reopened.getObject("FormFinding")

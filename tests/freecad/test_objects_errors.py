@@ -207,9 +207,11 @@ def test_make_functions_refuse_values_freecad_would_clamp(doc):
         (lambda: tw.make_form_finding(patch, None, mode="none", time_step=0),
          "make_form_finding: time_step must be from 1e-09 to 1, got 0"),
         (lambda: tw.make_form_finding(patch, None, mode="none", omega=-1),
-         "make_form_finding: omega = -1 must be from 0 to 1e+09"),
+         "make_form_finding: omega must be 0 (no redistribution) or above 0 and at most 1e+09, "
+         "got -1"),
         (lambda: tw.make_form_finding(patch, None, mode="length", length=-100.0),
-         "make_form_finding: length = -100.0 must be a length of zero or more (mm)"),
+         "make_form_finding: length must be 0 (not given) or from 0.001 to 1e+06 mm, got "
+         "-100.0"),
         (lambda: tw.make_form_finding(patch, None, mode="none", time_step=float("nan")),
          "make_form_finding: time_step must be a finite number from 1e-09 to 1, got nan"),
         (lambda: tw.make_truss(patch, diameter=-20.0),
