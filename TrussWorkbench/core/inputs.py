@@ -60,6 +60,9 @@ class Input:
             start as it is), read as itself; a spec has no such value.
         unset_label: what the unset value means, in messages.
         step: the property editor's and the panel's step.
+        extra: for objects/inputs.py: "property_type", a saved document's FreeCAD type kept
+            (Omega's FloatConstraint); "property_high", a wider editor range than the check's,
+            so that a typo meets the input's own message (the TimeStep's) and is not clamped.
     """
     key: str
     prop: str
