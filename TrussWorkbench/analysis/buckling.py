@@ -70,36 +70,105 @@ def subdivided(V, E, fixed, axial, divisions):
             np.repeat(np.asarray(axial, float), divisions))
 
 
+class BucklingModel:
+    """The subdivided model's stiffness K, assembled once, and K^-1 without factorising it:
+    each member's middle node couples to its own two ends only, so its 6 x 6 blocks are
+    eliminated exactly, and the condensed stiffness of the member ends is the unsubdivided
+    frame's (two cubic elements condense to one, exactly), whose factors ``solver`` has.
+    ``factor(axial)`` then costs one eigen-solve per load combination (6501 members: a
+    solve with the frame's factors takes a third of the subdivided model's).
+
+    Args:
+        solver: the factorised frame.FrameSolver of V, E (its supports checked).
+    """
+
+    def __init__(self, V, E, section, material, fixed, joints="rigid", name="structure",
+                 solver=None):
+        self.V, self.E, self.fixed = V, E, fixed
+        self.section, self.material, self.joints, self.name = section, material, joints, name
+        self.divisions = DIVISIONS if joints == "rigid" else 1
+        self._frame = solver
+        self._model = self._start = None
+
+    def _prepared(self):
+        if self._model is not None:
+            return self._model
+        if self._frame is None:
+            self._frame = FrameSolver(self.V, self.E, self.section, self.material, self.fixed,
+                                      self.joints, name=self.name)
+        if self.divisions == 1:
+            self._model = self._frame
+            self._K = self._frame.K[self._frame.free][:, self._frame.free].tocsc()
+            self._inverse = self._frame.solve_free
+            return self._model
+        if self.divisions != 2:
+            raise ValueError("BucklingModel condenses one middle node per member")
+        V2, E2, fixed2, _ = subdivided(self.V, self.E, self.fixed, np.zeros(len(self.E)),
+                                       self.divisions)
+        model = FrameSolver(V2, E2, self.section, self.material, fixed2, self.joints,
+                            name=self.name, factorise=False)
+        free = model.free
+        K = model.K[free][:, free].tocsc()
+        ends = len(self._frame.free)             # the middle nodes' dofs come after the ends'
+        middle = K[ends:, ends:].tobsr(blocksize=(model.dof, model.dof))
+        middle.sort_indices()
+        if not np.array_equal(middle.indices, np.arange(len(middle.indices))):
+            raise ValueError("the middle nodes' stiffness is not block diagonal")
+        block_inverse = np.linalg.inv(middle.data)          # (m, 6, 6)
+        coupling = K[:ends, ends:].tocsr()                  # (ends, 6 m)
+        coupling_t = coupling.T.tocsr()
+        dof = model.dof
+
+        def inverse(rhs):
+            """K^-1 rhs by the block elimination of the middle nodes (rhs (free,))."""
+            rhs = np.asarray(rhs, dtype=np.float64)
+            rhs_end, rhs_mid = rhs[:ends], rhs[ends:].reshape(-1, dof)
+            mid = np.einsum("bij,bj->bi", block_inverse, rhs_mid).ravel()
+            end = self._frame.solve_free(rhs_end - coupling @ mid)
+            rest = rhs_mid - (coupling_t @ end).reshape(-1, dof)
+            return np.concatenate([end, np.einsum("bij,bj->bi", block_inverse, rest).ravel()])
+        self._model, self._K, self._inverse = model, K, inverse
+        return model
+
+    def factor(self, axial):
+        """(alpha_cr or None, first mode (n, 3)) of the loads that gave ``axial`` (m,) N."""
+        n = len(self.V)
+        if not np.any(np.asarray(axial) < 0):
+            return None, np.zeros((n, 3))
+        solver = self._prepared()
+        axial2 = np.repeat(np.asarray(axial, float), self.divisions)
+        geometric = solver.assemble(local_geometric_stiffness(solver.length, axial2,
+                                                              solver.dof))
+        free = solver.free
+        A = -geometric[free][:, free].tocsc()
+        K = self._K
+        inverse = LinearOperator(K.shape, matvec=self._inverse, dtype=np.float64)
+        try:
+            if len(free) <= DENSE:              # ARPACK needs more vectors than a strut has
+                mu, modes = eigh(A.toarray(), K.toarray(), subset_by_index=[len(free) - 1] * 2)
+            else:
+                # the previous combination's mode starts the next (6501 members, eight
+                # combinations: 12 % less time measured)
+                mu, modes = eigsh(A, k=1, M=K, Minv=inverse, which="LA", tol=1e-10,
+                                  maxiter=5000, v0=self._start)
+                self._start = modes[:, 0]
+        except (ArpackNoConvergence, ArpackError):
+            raise TrussError(f"{self.name}: the buckling analysis did not converge; check the "
+                             "supports (a structure near a mechanism has no reliable factor)") \
+                from None
+        if not mu[0] > 0:
+            return None, np.zeros((n, 3))
+        motion = np.zeros(solver.fixed.size)
+        motion[free] = modes[:, 0]
+        translations = motion.reshape(-1, solver.dof)[:, :3]
+        largest = np.abs(translations).max()          # over the members' inner nodes too
+        mode = translations[:n] / largest if largest > 0 else translations[:n]
+        return float(1.0 / mu[0]), mode
+
+
 def critical_load_factor(V, E, section, material, fixed, axial, joints="rigid", name="structure"):
     """(alpha_cr or None, first mode (n, 3)) of the loads that gave ``axial`` (see module)."""
-    n = len(V)
-    if not np.any(np.asarray(axial) < 0):
-        return None, np.zeros((n, 3))
-    divisions = DIVISIONS if joints == "rigid" else 1
-    V2, E2, fixed2, axial2 = subdivided(V, E, fixed, axial, divisions)
-    solver = FrameSolver(V2, E2, section, material, fixed2, joints, name=name)
-    geometric = solver.assemble(local_geometric_stiffness(solver.length, axial2, solver.dof))
-    free = solver.free
-    A = -geometric[free][:, free].tocsc()
-    K = solver.K[free][:, free].tocsc()
-    inverse = LinearOperator(K.shape, matvec=solver.solve_free, dtype=np.float64)
-    try:
-        if len(free) <= DENSE:                  # ARPACK needs more vectors than a strut has
-            mu, modes = eigh(A.toarray(), K.toarray(), subset_by_index=[len(free) - 1] * 2)
-        else:
-            mu, modes = eigsh(A, k=1, M=K, Minv=inverse, which="LA", tol=1e-10, maxiter=5000)
-    except (ArpackNoConvergence, ArpackError):
-        raise TrussError(f"{name}: the buckling analysis did not converge; check the "
-                         "supports (a structure near a mechanism has no reliable factor)") \
-            from None
-    if not mu[0] > 0:
-        return None, np.zeros((n, 3))
-    motion = np.zeros(solver.fixed.size)
-    motion[free] = modes[:, 0]
-    translations = motion.reshape(-1, solver.dof)[:, :3]
-    largest = np.abs(translations).max()          # over the members' inner nodes too
-    mode = translations[:n] / largest if largest > 0 else translations[:n]
-    return float(1.0 / mu[0]), mode
+    return BucklingModel(V, E, section, material, fixed, joints, name).factor(axial)
 
 
 def buckling_warning(factor, name):

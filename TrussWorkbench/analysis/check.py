@@ -23,7 +23,9 @@ from .frame import JOINTS, FrameSolver
 from .materials import material as make_material
 from .materials import MATERIAL_NAMES
 from .loads import point_loads, total_loads
-from .buckling import buckling_warning, critical_load_factor
+from .buckling import BucklingModel, buckling_warning
+from .combinations import RULES, combination_summary, combinations, evaluate, load_cases, \
+    member_envelope, span
 from .size import check_size, describe
 
 SUPPORTS, SOLVERS = catalog.SUPPORTS.names, catalog.SOLVERS.names   # declared in the catalog
@@ -33,7 +35,7 @@ def _t(text):
     return QT_TRANSLATE_NOOP("App::Property", text)
 
 
-MATERIAL, LOADS = "Material", "Loads"        # the property groups
+MATERIAL, LOADS, COMBINATIONS = "Material", "Loads", "Combinations"   # property groups
 
 # The [analysis] inputs, each declared once (core/inputs.py): the spec reader, the
 # StructuralCheck's properties, make_structural_check's keywords, the panel's ranges and the
@@ -69,9 +71,49 @@ INPUTS = (
           high=1e4, unit="kN/m^2", step=0.1),
     Input("point_loads", "PointLoadNodes/PointLoadForces", "loads", (),
           _t("Point loads"), group=LOADS, low=-1e6, high=1e6, unit="kN"),
+    Input("snow", "Snow", "number", 0.0,
+          _t("Snow load s in kN/m^2 on plan (EN 1991-1-3: mu_i C_e C_t s_k), a third of each "
+             "triangle's plan area per corner"), group=LOADS, low=0.0, high=1e4,
+          unit="kN/m^2", step=0.25),
+    Input("temperature", "TemperatureChange", "number", 0.0,
+          _t("Uniform temperature change of the members in K (+ warmer, - colder)"),
+          group=LOADS, low=-500.0, high=500.0, unit="K", step=5.0),
+    Input("thermal_expansion", "ThermalExpansion", "number", None,
+          _t("Linear thermal expansion in 1/K (0: the preset's, 12e-6 steel, 23e-6 aluminium; "
+             "custom: steel's)"), group=MATERIAL, low=1e-7, high=1e-3, unset=0.0, unit="1/K",
+          step=1e-6, decimals=8),
     Input("load_factor", "LoadFactor", "number", 1.0,
-          _t("Every load times this (1.5: EN 1990 variable actions)"), group=LOADS, low=1e-3,
-          high=1e3, step=0.05),
+          _t("combinations load_factor: every load times this (1.5: EN 1990 variable "
+             "actions)"), group=LOADS, low=1e-3, high=1e3, step=0.05),
+    Input("combinations", "CombinationRule", "choice", "load_factor",
+          _t("load_factor: one combination, every load times LoadFactor; EN1990: 6.10 with "
+             "each variable action leading, and the characteristic SLS (6.14b)"),
+          group=COMBINATIONS, choices=RULES),
+    Input("half_span", "HalfSpan", "flag", True,
+          _t("EN1990: the area load and the snow on half the span too (their asymmetric "
+             "cases)"), group=COMBINATIONS),
+    Input("gamma_G", "GammaG", "number", 1.35, _t("EN1990: partial factor of the permanent "
+          "action, unfavourable (Table A1.2(B))"), group=COMBINATIONS, low=0.0, high=10.0,
+          step=0.05),
+    Input("gamma_G_favourable", "GammaGFavourable", "number", 1.0, _t("EN1990: partial factor "
+          "of the permanent action where it is favourable (wind, temperature, uplift)"),
+          group=COMBINATIONS, low=0.0, high=10.0, step=0.05),
+    Input("gamma_Q", "GammaQ", "number", 1.5, _t("EN1990: partial factor of the variable "
+          "actions"), group=COMBINATIONS, low=0.0, high=10.0, step=0.05),
+    Input("psi0_imposed", "Psi0Imposed", "number", 0.0, _t("EN1990: psi_0 of the imposed load "
+          "(roofs, category H: 0; Table A1.1)"), group=COMBINATIONS, low=0.0, high=1.0,
+          step=0.1),
+    Input("psi0_snow", "Psi0Snow", "number", 0.5, _t("EN1990: psi_0 of the snow (sites up to "
+          "1000 m: 0.5)"), group=COMBINATIONS, low=0.0, high=1.0, step=0.1),
+    Input("psi0_wind", "Psi0Wind", "number", 0.6, _t("EN1990: psi_0 of the wind"),
+          group=COMBINATIONS, low=0.0, high=1.0, step=0.1),
+    Input("psi0_temperature", "Psi0Temperature", "number", 0.6,
+          _t("EN1990: psi_0 of the temperature"), group=COMBINATIONS, low=0.0, high=1.0,
+          step=0.1),
+    Input("deflection_limit", "DeflectionLimit", "number", 250.0,
+          _t("Serviceability: the deflection under the characteristic (SLS) combinations is "
+             "limited to span / this; span: the supports' larger extent along x or y"),
+          group=COMBINATIONS, low=1.0, high=1e5, step=50.0),
     Input("buckling_factor", "BucklingFactor", "number", 1.0,
           _t("Buckling length / member length"), low=0.01, high=100.0, step=0.1),
     Input("buckling", "Buckling", "flag", True,
@@ -93,7 +135,8 @@ class AnalysisSettings(settings_class("AnalysisSettingsFields", INPUTS)):
     """
 
     def material_object(self):
-        return make_material(self.material, self.E, self.G, self.density, self.fy)
+        return make_material(self.material, self.E, self.G, self.density, self.fy,
+                             self.thermal_expansion)
 
 
 def _check_finite(name, displacement, axial, third, what_third="moments"):
@@ -127,6 +170,12 @@ def settings_problem(settings: AnalysisSettings, names: dict) -> str:
         if missing:
             return (f'{names["material"]} = "custom" needs {names[missing[0]]} (E, G, fy in '
                     "MPa, density in kg/m^3)")
+    if settings.combinations == "EN1990" and settings.load_factor != 1.0:
+        return (f'{names["load_factor"]} applies with {names["combinations"]} = "load_factor" '
+                f'only ("EN1990" takes gamma_G and gamma_Q); leave it at 1')
+    if settings.temperature and settings.solver == "calculix":
+        return (f'{names["temperature"]} needs {names["solver"]} = "frame" (CalculiX is '
+                "given no thermal load)")
     if settings.solver == "calculix" and calculix.ccx_path() is None:
         # "analysis.solver calculix needs ..." (a spec); "solver calculix needs ..." (a document)
         return names["solver"][:-len("solver")].lower() + calculix.MISSING
@@ -150,6 +199,7 @@ class CheckResult:
     warnings: list = field(default_factory=list)
     reaction_moment: np.ndarray = None   # (n, 3) Nmm, the frame's (zero with pinned joints)
     buckling_mode: np.ndarray = None     # (n, 3) the first buckling mode, largest 1, or None
+    combinations: list = field(default_factory=list)   # combinations.CombinationResult each
 
 
 def boundary_nodes(n, F):
@@ -183,7 +233,8 @@ def support_mask(n, F, settings, name):
 
 
 def _no_load(name):
-    return TrussError(f"{name}: no load; set self_weight, an area_load or point loads")
+    return TrussError(f"{name}: no load; set self_weight, an area_load, snow, pressure, "
+                      "temperature or point loads")
 
 
 def _support_only(name):
@@ -209,7 +260,8 @@ def check_topology(n, F, settings, name="structure"):
         raise TrussError(f"{name}: no supports; fix some nodes (supports on the boundary nodes "
                          "or a node selection)")
     point_loads(n, list(settings.point_loads))
-    if not settings.self_weight and not settings.area_load and not settings.pressure:
+    if not (settings.self_weight or settings.area_load or settings.pressure or settings.snow
+            or settings.temperature):
         loaded = [int(row[0]) for row in settings.point_loads if any(row[1:])]
         if not loaded:
             raise _no_load(name)
@@ -248,28 +300,41 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
              "supports")
     fixed = support_mask(len(V), F, settings, name)
     supported = fixed.any(axis=1)
-    P, parts = total_loads(V, E, F, section, material, settings.self_weight, settings.area_load,
+    _, parts = total_loads(V, E, F, section, material, settings.self_weight, settings.area_load,
                            settings.point_loads, settings.load_factor, settings.pressure)
-    if not np.any(P):
+    cases = load_cases(V, E, F, section, material, settings)
+    if not cases:
         raise _no_load(name)
-    if not np.any(P[~supported]):
+    if not any(np.any(case.loads[~supported]) or case.restrained is not None
+               for case in cases.values()):
         raise _support_only(name)
     stage(1, "frame: assembling and factorising the stiffness")
     solver = FrameSolver(V, E, section, material, fixed, settings.joints, name=name)
-    stage(2, "frame: solving")
-    frame = solver.solve(P)
-    _check_finite(name, frame.displacement, frame.axial, frame.moment)
-    factor, mode = None, None
+    stage(2, "frame: solving the load cases")
+    combos = combinations(cases, settings)
     if buckling:
-        stage(3, "frame: linear buckling")
-        factor, mode = critical_load_factor(V, E, section, material, fixed, frame.axial,
-                                            settings.joints, name)
+        ultimate_count = sum(c.kind == "ULS" for c in combos)
+        stage(3, "frame: linear buckling" + (f" of {ultimate_count} combinations"
+                                              if ultimate_count > 1 else ""))
+    model = BucklingModel(V, E, section, material, fixed, settings.joints, name, solver) \
+        if buckling else None
+    results = evaluate(solver, cases, combos, section, material, settings.buckling_factor,
+                       model, name)
     stage(4, "frame: member checks" if settings.solver == "frame" else "frame: done")
-    axial, displacement = frame.axial, frame.displacement[:, :3]
-    reaction = frame.reaction[:, :3]
-    reaction_moment = frame.reaction[:, 3:6] if frame.reaction.shape[1] == 6 else \
+    ultimate = [r for r in results if r.combination.kind == "ULS"]
+    serviceability = [r for r in results if r.combination.kind == "SLS"]
+    governing = ultimate[int(np.argmax([r.max_utilisation for r in ultimate]))]
+    deflected = ultimate[int(np.argmax([r.max_deflection for r in ultimate]))]
+    analysed = [r for r in ultimate if r.critical_load_factor is not None]
+    buckled = min(analysed, key=lambda r: r.critical_load_factor) if analysed else None
+    factor = buckled.critical_load_factor if buckled else None
+    mode = buckled.mode if buckled else None
+    utilisation, axial, moment, stress = member_envelope(ultimate)
+    P, displacement = governing.loads, deflected.displacement
+    reaction = governing.reaction[:, :3]
+    reaction_moment = governing.reaction[:, 3:6] if governing.reaction.shape[1] == 6 else \
         np.zeros((len(V), 3))
-    warnings = list(frame.warnings) + [w for w in [buckling_warning(factor, name)] if w]
+    warnings = list(solver.warnings) + [w for w in [buckling_warning(factor, name)] if w]
     if settings.buckling and not buckling:
         warnings.append(f"{name}: linear buckling not analysed: its model "
                         f"({describe(len(V) + len(E), settings.joints)}) is beyond the limit; "
@@ -285,49 +350,73 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
                                threads=settings.threads, cancel=cancel, progress=waited)
         if progress is not None:
             progress(1.0, f"CalculiX done in {ccx.seconds:.1f} s")
-        ccx_summary = calculix.agreement(axial, ccx.axial, frame.deflection.max(),
+        ccx_summary = calculix.agreement(governing.axial, ccx.axial, governing.max_deflection,
                                          np.linalg.norm(ccx.displacement, axis=1).max())
         ccx_summary["seconds"] = ccx.seconds
-        axial, displacement, reaction = ccx.axial, ccx.displacement, ccx.reaction
-    checks = member_checks(axial, frame.moment, solver.length, section, material,
-                           settings.buckling_factor)
-    _check_finite(name, displacement, axial, checks.utilisation, "utilisations")
+        # CalculiX checks the governing combination: its forces replace the envelope's
+        axial, displacement, reaction, moment = ccx.axial, ccx.displacement, ccx.reaction, \
+            governing.moment
+        checks = member_checks(axial, moment, solver.length, section, material,
+                               settings.buckling_factor)
+        utilisation, stress = checks.utilisation, checks.stress
+    _check_finite(name, displacement, axial, utilisation, "utilisations")
     if progress is not None and settings.solver == "frame":
         progress(1.0, "frame: done")
     deflection = np.linalg.norm(displacement, axis=1)
-    over = int(np.count_nonzero(checks.utilisation > 1.0))
-    worst = first_extreme(checks.utilisation, largest=True)   # ties: one member in m and mm
+    over = int(np.count_nonzero(utilisation > 1.0))
+    worst = first_extreme(utilisation, largest=True)   # ties: one member in m and mm
     if over:
         warnings.append(f"{name}: {over} members are over-utilised (the largest "
-                        f"{checks.utilisation[worst]:.3g}, member M{worst:04d}); use a larger "
+                        f"{utilisation[worst]:.3g}, member M{worst:04d}); use a larger "
                         "section, a stronger material or more supports")
+    length_of_span = span(V, supported)
+    allowed = length_of_span / settings.deflection_limit
+    sls_worst = max(serviceability, key=lambda r: r.max_deflection)
+    if allowed > 0 and sls_worst.max_deflection > allowed:
+        warnings.append(f"{name}: deflection {sls_worst.max_deflection:.3g} mm under "
+                        f"{sls_worst.combination.name} exceeds span / "
+                        f"{settings.deflection_limit:g} = {allowed:.3g} mm (span "
+                        f"{length_of_span:.5g} mm, EN 1990 A1.4); stiffen the structure "
+                        "(more rise, larger tubes, more supports)")
+    horizontal = [np.hypot(r.reaction[:, 0], r.reaction[:, 1]) for r in ultimate]
+    thrust = int(np.argmax([h.max() for h in horizontal]))
     summary = {
         "solver": settings.solver, "joints": settings.joints, "supports": settings.supports,
         "material": material.name, "fy": material.fy, "load_factor": float(settings.load_factor),
         "support_nodes": int(supported.sum()),
         "max_deflection": float(deflection.max()),
         "max_deflection_node": first_extreme(deflection, largest=True),
-        "max_utilisation": float(checks.utilisation[worst]),
+        "max_utilisation": float(utilisation[worst]),
         "max_utilisation_member": worst,
         "members_over_1": over,
         "max_axial_force": float(np.abs(axial).max()) / 1e3,
-        # alpha_cr of the design loads; None: not analysed, or no member in compression
+        # the smallest alpha_cr of the ULS combinations; None: not analysed, or no member in
+        # compression
         "critical_load_factor": factor,
         "load_total": float(-P[:, 2].sum()) / 1e3,
         "reaction_total": float(reaction[:, 2].sum()) / 1e3,
         # the reactions' sums (kN) and the largest horizontal thrust on one support
         "reaction_sum": [float(v) / 1e3 for v in reaction.sum(axis=0)],
-        "max_horizontal_reaction": float(np.hypot(reaction[:, 0], reaction[:, 1]).max()) / 1e3,
-        "max_horizontal_reaction_node": first_extreme(np.hypot(reaction[:, 0], reaction[:, 1]),
-                                                      largest=True),
+        "max_horizontal_reaction": float(horizontal[thrust].max()) / 1e3,
+        "max_horizontal_reaction_node": first_extreme(horizontal[thrust], largest=True),
         "loads": {"self_weight": parts["self_weight"], "area_load": parts["area"],
                   "point_loads": parts["points"], "pressure": parts["pressure"],
-                  "loaded_area": parts["area_m2"]},
+                  "loaded_area": parts["area_m2"],
+                  "snow": float(-cases["S"].loads[:, 2].sum()) / 1e3 if "S" in cases else 0.0,
+                  "temperature": float(settings.temperature)},
+        "combination_rule": settings.combinations,
+        "governing_combination": governing.combination.name,
+        "critical_combination": buckled.combination.name if buckled else None,
+        "combinations": [combination_summary(r) for r in results],
+        "span": length_of_span,
+        "deflection_limit": float(settings.deflection_limit),
+        "max_deflection_sls": sls_worst.max_deflection,
+        "deflection_allowed": allowed,
     }
     if ccx_summary is not None:
         summary["calculix"] = ccx_summary
-    return CheckResult(E=E, length=solver.length, axial=axial, moment=frame.moment,
-                       stress=checks.stress, utilisation=checks.utilisation,
-                       displacement=displacement, reaction=reaction, loads=P,
-                       supported=supported, summary=summary, warnings=warnings,
-                       reaction_moment=reaction_moment, buckling_mode=mode)
+    return CheckResult(E=E, length=solver.length, axial=axial, moment=moment, stress=stress,
+                       utilisation=utilisation, displacement=displacement, reaction=reaction,
+                       loads=P, supported=supported, summary=summary, warnings=warnings,
+                       reaction_moment=reaction_moment, buckling_mode=mode,
+                       combinations=results)

@@ -82,6 +82,20 @@ def to_global(k_local, R):
     return np.einsum("mpi,mapbq,mqj->maibj", R, k, R, optimize=True).reshape(m, size, size)
 
 
+def axial_and_moment(end_forces):
+    """(axial (m,) N, tension positive; moment (m,) Nmm, the larger end's resultant) of member
+    end forces (m, 2 dof) in local axes (dof 6: a frame; 3: a truss, no moments).  The moment
+    is no linear function of the loads: combinations add end forces, then call this."""
+    half = end_forces.shape[1] // 2
+    axial = end_forces[:, half]
+    if half == 6:
+        moment = np.maximum(np.hypot(end_forces[:, 4], end_forces[:, 5]),
+                            np.hypot(end_forces[:, 10], end_forces[:, 11]))
+    else:
+        moment = np.zeros(len(end_forces))
+    return axial, moment
+
+
 @dataclass
 class FrameResult:
     """Results of one load case.
@@ -116,12 +130,15 @@ class FrameSolver:
         fixed: (n, 6) bool, the supported dofs (a node without any is free).
         joints: "rigid" (3-D frame) or "pinned" (axial-only truss).
         name: what to call the structure in messages.
+        factorise: False: the stiffness K assembled only, without the supports' and the
+            mechanism's checks (buckling's subdivided model: the caller's solver checked them).
 
     Raises:
         TrussError: no supports, a part of the structure without a support, a mechanism.
     """
 
-    def __init__(self, V, E, section, material, fixed, joints="rigid", name="structure"):
+    def __init__(self, V, E, section, material, fixed, joints="rigid", name="structure",
+                 factorise=True):
         if joints not in JOINTS:
             raise TrussError(f"{name}: joints {joints!r} must be one of {', '.join(JOINTS)}")
         self.V = np.asarray(V, dtype=np.float64)
@@ -133,7 +150,8 @@ class FrameSolver:
         fixed = np.asarray(fixed, dtype=bool).reshape(n, -1)
         self.fixed[:, :min(self.dof, fixed.shape[1])] = fixed[:, :self.dof]
         self.warnings = []
-        self._check_supports()
+        if factorise:
+            self._check_supports()
         self.length, self.R = member_frames(self.V, self.E)
         A, I, J = section.area, section.second_moment, section.polar_moment
         if self.dof == 6:
@@ -143,6 +161,8 @@ class FrameSolver:
             self.k_local = local_truss_stiffness(self.length, material.E * A)
         self.K = self._assemble()
         self.free = np.flatnonzero(~self.fixed.ravel())
+        if not factorise:
+            return
         K_ff = self.K[self.free][:, self.free].tocsc()
         if joints == "pinned":
             self._check_mechanism(K_ff)
@@ -257,12 +277,6 @@ class FrameSolver:
         ue = displacement[self.E].reshape(len(self.E), 2 * self.dof // 3, 3)
         local = np.einsum("mij,mbj->mbi", self.R, ue).reshape(len(self.E), -1)
         end_forces = np.einsum("mij,mj->mi", self.k_local, local)
-        half = self.dof
-        axial = end_forces[:, half]
-        if self.dof == 6:
-            moment = np.maximum(np.hypot(end_forces[:, 4], end_forces[:, 5]),
-                                np.hypot(end_forces[:, 10], end_forces[:, 11]))
-        else:
-            moment = np.zeros(len(self.E))
+        axial, moment = axial_and_moment(end_forces)
         return FrameResult(displacement, reaction, axial, moment, end_forces,
                            list(self.warnings))

@@ -1,8 +1,13 @@
-"""Nodal loads of a truss: self weight, an area load and a normal pressure shared by the
-triangles, point loads.
+"""Nodal loads of a truss: self weight, an area load, snow on plan and a normal pressure shared
+by the triangles, point loads, and the equivalent nodal loads of a temperature change.
 
 Forces in N on nodes, gravity along -z (FreeCAD's up is +z).  A member's self weight goes half
-to each end node; an area load q (kN/m^2) on a triangle of area a goes a/3 to each corner.
+to each end node; an area load q (kN/m^2) on a triangle of area a goes a/3 to each corner;
+snow s (kN/m^2 on plan, EN 1991-1-3) on a triangle of plan area a_xy goes s a_xy / 3.
+
+Half span: the triangles whose centroid lies on the low side of the vertical plane through
+the middle of the nodes' longer horizontal extent (x or y, the larger of the two; a centroid on
+the plane counts half), so that a symmetric structure carries exactly half the uniform load.
 """
 
 import numpy as np
@@ -24,21 +29,72 @@ def self_weight(V, E, section, material):
     return P
 
 
+def permanent_loads(V, E, section, material):
+    """(n, 3) the permanent action G's nodal loads (N): the members' weight.  The one place
+    where further permanent loads (the node spheres', cladding) join the load case G."""
+    return self_weight(V, E, section, material)
+
+
+def half_span_weights(V, F):
+    """(f,) 1 for a triangle on the loaded half (module doc), 0.5 on the plane, 0 beyond."""
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    extent = np.ptp(V[:, :2], axis=0)
+    axis = int(np.argmax(extent))
+    middle = 0.5 * (V[:, axis].min() + V[:, axis].max())
+    offset = V[F, axis].mean(axis=1) - middle
+    on_plane = np.abs(offset) <= 1e-9 * max(float(extent[axis]), 1e-300)
+    return np.where(on_plane, 0.5, (offset < 0).astype(np.float64))
+
+
+def _corner_shares(V, F, share):
+    """(n, 3) a vertical force ``share`` (f,) N on each corner of each triangle, downwards."""
+    P = np.zeros((len(V), 3))
+    np.add.at(P[:, 2], F.ravel(), -np.repeat(share, 3))
+    return P
+
+
+def snow_load(V, F, s, half_span=False):
+    """(n, 3) a vertical load of s kN/m^2 on the plan projection of the surface (EN 1991-1-3:
+    the snow load is on plan), a third of each triangle's to each corner (N); ``half_span``:
+    on one half only (module doc)."""
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    if not s or not len(F):
+        return np.zeros((len(V), 3))
+    plan = np.abs(0.5 * np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])[:, 2])
+    weight = half_span_weights(V, F) if half_span else 1.0
+    return _corner_shares(V, F, plan * weight * (float(s) * KN_PER_M2 / 3.0))
+
+
+def thermal_loads(V, E, section, material, change):
+    """A uniform temperature change of ``change`` K in every member: its restrained axial
+    force N_T = -E A alpha dT (m,) N (compression when heated) and the equivalent nodal loads
+    (n, 3) N, -N_T along each member's axis pushing its ends apart; a member's force is then
+    the frame's under those loads plus N_T (a bar fixed at both ends: exactly N_T)."""
+    E = np.asarray(E, dtype=np.int64).reshape(-1, 2)
+    axis = V[E[:, 1]] - V[E[:, 0]]
+    unit = axis / np.linalg.norm(axis, axis=1)[:, None]
+    restrained = np.full(len(E), -material.E * section.area * material.thermal_expansion
+                         * float(change))
+    P = np.zeros((len(V), 3))
+    np.add.at(P, E[:, 0], restrained[:, None] * unit)
+    np.add.at(P, E[:, 1], -restrained[:, None] * unit)
+    return P, restrained
+
+
 def triangle_areas(V, F):
     """(f,) areas of the triangles (mm^2)."""
     return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
                                 axis=1)
 
 
-def area_load(V, F, q):
+def area_load(V, F, q, half_span=False):
     """(n, 3) a vertical load of q kN/m^2 on the surface area, a third of each triangle to each
-    of its corners (N)."""
+    of its corners (N); ``half_span``: on one half only (module doc)."""
     F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
-    P = np.zeros((len(V), 3))
-    if q and len(F):
-        share = triangle_areas(V, F) * (float(q) * KN_PER_M2 / 3.0)
-        np.add.at(P[:, 2], F.ravel(), -np.repeat(share, 3))
-    return P
+    if not q or not len(F):
+        return np.zeros((len(V), 3))
+    weight = half_span_weights(V, F) if half_span else 1.0
+    return _corner_shares(V, F, triangle_areas(V, F) * weight * (float(q) * KN_PER_M2 / 3.0))
 
 
 def upward_normals(V, F):
@@ -89,7 +145,8 @@ def total_loads(V, E, F, section, material, self_weight_on=True, area_q=0.0, poi
         raise TrussError(f"load_factor {factor!r} must be a positive number")
     if not np.isfinite(area_q):
         raise TrussError(f"area_load {area_q!r} kN/m^2 must be a finite number")
-    weight = self_weight(V, E, section, material) if self_weight_on else np.zeros((len(V), 3))
+    weight = permanent_loads(V, E, section, material) if self_weight_on else \
+        np.zeros((len(V), 3))
     area = area_load(V, F, area_q)
     point = point_loads(len(V), list(points))
     normal = normal_pressure(V, F, pressure)

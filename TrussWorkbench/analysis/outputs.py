@@ -2,9 +2,11 @@
 
 CSV ``<name>-analysis.csv``: ``member,node_a,node_b,length,axial_force,moment,stress,
 utilisation`` with lengths in the spec's units, force kN (tension positive), moment kNm,
-stress MPa, names as in the cut list and node schedule (M0000, N0000).  CSV
-``<name>-reactions.csv``: ``node,x,y,z,fx,fy,fz,mx,my,mz``, one row per supported node, its
-position in the spec's units, the reaction's force in kN and moment in kNm.
+stress MPa, names as in the cut list and node schedule (M0000, N0000): each member's values in
+the ULS combination where its utilisation is largest (the envelope).  CSV
+``<name>-reactions.csv``: ``node,x,y,z,combination,fx,fy,fz,mx,my,mz``, one row per supported
+node and combination (the ULS ones, then the SLS ones, each with its name), its position in
+the spec's units, the reaction's force in kN and moment in kNm.
 """
 
 import os
@@ -17,7 +19,8 @@ from .sections import section_of_profile
 
 ANALYSIS_HEADER = ["member", "node_a", "node_b", "length", "axial_force", "moment", "stress",
                    "utilisation"]
-REACTIONS_HEADER = ["node", "x", "y", "z", "fx", "fy", "fz", "mx", "my", "mz"]
+REACTIONS_HEADER = ["node", "x", "y", "z", "combination", "fx", "fy", "fz", "mx", "my",
+                    "mz"]
 # where the utilisation colours change (the picture and the GUI's colouring share them)
 UTILISATION_BANDS = (0.1, 0.25, 0.5, 0.8, 1.0)
 BAND_COLOURS = ((0.55, 0.70, 0.90), (0.16, 0.44, 0.80), (0.20, 0.66, 0.33), (0.93, 0.80, 0.10),
@@ -80,13 +83,17 @@ def utilisation_band(utilisation):
 def report_section(result, mm_per_unit=1.0):
     """The report's ``analysis`` dict: max_deflection in the spec's units, forces kN."""
     section = dict(result.summary)
-    section["max_deflection"] = result.summary["max_deflection"] / mm_per_unit
+    for key in ("max_deflection", "max_deflection_sls", "span", "deflection_allowed"):
+        section[key] = result.summary[key] / mm_per_unit
+    section["combinations"] = [dict(entry, max_deflection=entry["max_deflection"] / mm_per_unit)
+                               for entry in result.summary["combinations"]]
     if "calculix" in section:
         ccx = dict(section["calculix"])
         for key in ("max_deflection_frame", "max_deflection_calculix"):
             ccx[key] /= mm_per_unit
         section["calculix"] = ccx
-    section["units"] = {"max_deflection": "spec units", "forces": "kN"}
+    section["units"] = {"max_deflection": "spec units", "span": "spec units",
+                        "forces": "kN"}
     section["warnings"] = list(result.warnings)
     return section
 
@@ -108,18 +115,23 @@ def write_analysis_csv(result, path, mm_per_unit=1.0):
 
 
 def reaction_rows(result, V, decimals=6):
-    """One row per supported node: its number, position (V (n, 3), the spec's units), the
-    reaction's force (kN) and moment (kNm; zero with pinned joints)."""
+    """One row per supported node and combination: its number, position (V (n, 3), the spec's
+    units), the combination's name, the reaction's force (kN) and moment (kNm; zero with
+    pinned joints)."""
     def number(values, scale):
         rounded = np.round(np.asarray(values, dtype=np.float64) * scale, decimals)
         return np.where(rounded == 0, 0.0, rounded).tolist()    # no "-0.0"
     nodes = np.flatnonzero(result.supported)
-    moment = result.reaction_moment if result.reaction_moment is not None else \
-        np.zeros_like(result.reaction)
-    columns = zip(number(np.asarray(V)[nodes], 1.0), number(result.reaction[nodes], 1e-3),
-                  number(moment[nodes], 1e-6))
-    return [[f"N{k:04d}", *position, *force, *moments]
-            for k, (position, force, moments) in zip(nodes.tolist(), columns)]
+    position = number(np.asarray(V)[nodes], 1.0)
+    rows = []
+    for combination in result.combinations:
+        reaction = combination.reaction
+        moment = reaction[:, 3:6] if reaction.shape[1] == 6 else np.zeros((len(reaction), 3))
+        columns = zip(position, number(reaction[nodes, :3], 1e-3), number(moment[nodes], 1e-6))
+        rows += [[f"N{k:04d}", *where, combination.combination.name, *force, *moments]
+                 for k, (where, force, moments) in zip(nodes.tolist(), columns)]
+    return rows
+
 
 def deformed_png(V, result, path, title="", mm_per_unit=1.0, width=10.0, dpi=120):
     """The undeformed truss in grey and the deformed one coloured by utilisation band, the

@@ -61,6 +61,14 @@ class StructuralCheck(BaseProxy):
                  QT_TRANSLATE_NOOP("App::Property", "Per member, tension positive (kN)")),
             Prop("App::PropertyFloatList", "Utilisations", RESULTS,
                  QT_TRANSLATE_NOOP("App::Property", "Per member")),
+            Prop("App::PropertyString", "GoverningCombination", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "The ULS combination of the largest "
+                                                    "utilisation (the results above are the "
+                                                    "envelope of the ULS combinations)")),
+            Prop("App::PropertyStringList", "CombinationResults", RESULTS,
+                 QT_TRANSLATE_NOOP("App::Property", "Per load combination: its name, largest "
+                                                    "utilisation, deflection (mm) and critical "
+                                                    "load factor")),
             Prop("App::PropertyStringList", "Warnings", RESULTS,
                  QT_TRANSLATE_NOOP("App::Property", "What the check warns about")),
         ]
@@ -79,6 +87,8 @@ class StructuralCheck(BaseProxy):
         obj.CalculixDifference = s.get("calculix", {}).get("axial_max_difference", 0.0)
         obj.AxialForces = (result.axial / 1e3).tolist()
         obj.Utilisations = result.utilisation.tolist()
+        obj.GoverningCombination = s["governing_combination"]
+        obj.CombinationResults = [combination_line(entry) for entry in s["combinations"]]
         obj.Warnings = list(result.warnings)
         if obj.Table is not None:
             fill_table(obj.Table, result)
@@ -91,6 +101,17 @@ class StructuralCheck(BaseProxy):
                   f"= reactions {s['reaction_total']:.5g} kN ({s['solver']}, {s['joints']} "
                   "joints)")
         return "; warning: ".join([status] + list(result.warnings))
+
+
+def combination_line(entry):
+    """'ULS: 1.35 G + 1.5 S: utilisation 0.433, deflection 5.69 mm, alpha_cr 9.83' of a
+    report's combination entry (analysis.combinations.combination_summary, mm)."""
+    parts = [] if entry["max_utilisation"] is None else \
+        [f"utilisation {entry['max_utilisation']:.3g}"]
+    parts.append(f"deflection {entry['max_deflection']:.3g} mm")
+    if entry["critical_load_factor"] is not None:
+        parts.append(f"alpha_cr {entry['critical_load_factor']:.3g}")
+    return f"{entry['name']}: " + ", ".join(parts)
 
 
 def truss_geometry(obj):

@@ -73,7 +73,8 @@ def test_solve_writes_the_analysis_section_and_files(tmp_path):
     # past the spec check, found against the patch before the form finding
     ("self_weight = false\npoint_loads = [[0, 0, 0, -10]]",
      "vault: every load acts on a supported node, so the members carry nothing"),
-    ("self_weight = false", "vault: no load; set self_weight, an area_load or point loads"),
+    ("self_weight = false", "vault: no load; set self_weight, an area_load, snow, pressure, "
+                            "temperature or point loads"),
     ("support_nodes = [999]", "vault: support node 999 does not exist; nodes are 0 to 24"),
     ("point_loads = [[99, 0, 0, -1]]", "node 99 does not exist; nodes are 0 to 24"),
     # found by the structural check after the form finding
