@@ -3,9 +3,10 @@
 Load cases (characteristic, unfactored):
     G       permanent: the members' weight (loads.permanent_loads; ``self_weight``)
     Q       imposed: ``area_load`` (on the surface area) and the point loads
-    Q_half  ``area_load`` on half the span (loads.half_span_weights), the point loads too
+    Q_half_x, Q_half_y  ``area_load`` on half the span along x, along y
+            (loads.half_span_weights), with the point loads
     S       snow: ``snow`` on plan (EN 1991-1-3)
-    S_half  ``snow`` on half the span
+    S_half_x, S_half_y  ``snow`` on half the span along x, along y
     W       wind: ``pressure`` normal to the surface
     T       a uniform temperature change ``temperature`` (K) of every member
 
@@ -16,7 +17,8 @@ and only then takes the moment resultants and the member checks, which are not l
 Combinations (``combinations``):
     "load_factor"  as before issue 23: one ULS combination, every case present times
                    ``load_factor`` (no half-span case), and one SLS, every case times 1.
-    "EN1990"       6.10 for each leading variable action L (Q, Q_half, S, S_half, W, T):
+    "EN1990"       6.10 for each leading variable action L (Q, Q_half_x, Q_half_y, S,
+                   S_half_x, S_half_y, W, T):
                    gamma_G G + gamma_Q L + gamma_Q psi_0,i A_i for the accompanying A_i, plus
                    gamma_G_favourable G where G may be favourable (L is W or T, or L lifts);
                    SLS characteristic (6.14b): G + L + psi_0,i A_i.  Accompanying actions are
@@ -34,11 +36,14 @@ from .frame import axial_and_moment
 from .loads import area_load, normal_pressure, permanent_loads, point_loads, snow_load, \
     thermal_loads
 
-VARIABLE = ("Q", "Q_half", "S", "S_half", "W", "T")
+VARIABLE = ("Q", "Q_half_x", "Q_half_y", "S", "S_half_x", "S_half_y", "W", "T")
 ACCOMPANYING = ("Q", "S", "W", "T")        # the uniform variants accompany a leading action
 CASE_NAMES = {"G": "permanent (self weight)", "Q": "imposed (area_load, point loads)",
-              "Q_half": "imposed on half the span", "S": "snow on plan",
-              "S_half": "snow on half the span", "W": "wind pressure normal to the surface",
+              "Q_half_x": "imposed on half the span along x",
+              "Q_half_y": "imposed on half the span along y", "S": "snow on plan",
+              "S_half_x": "snow on half the span along x",
+              "S_half_y": "snow on half the span along y",
+              "W": "wind pressure normal to the surface",
               "T": "temperature change"}
 RULES = ("load_factor", "EN1990")
 
@@ -75,13 +80,18 @@ def load_cases(V, E, F, section, material, settings):
     candidates = {
         "G": permanent_loads(V, E, section, material) if settings.self_weight else None,
         "Q": area_load(V, F, settings.area_load) + points,
-        "Q_half": area_load(V, F, settings.area_load, half_span=True) + points
-        if settings.area_load and settings.half_span else None,
         "S": snow_load(V, F, settings.snow),
-        "S_half": snow_load(V, F, settings.snow, half_span=True)
-        if settings.snow and settings.half_span else None,
         "W": normal_pressure(V, F, settings.pressure),
     }
+    if settings.half_span and settings.combinations == "EN1990":
+        for axis, suffix in ((0, "x"), (1, "y")):
+            if settings.area_load:
+                candidates[f"Q_half_{suffix}"] = area_load(V, F, settings.area_load,
+                                                           axis) + points
+            if settings.snow:
+                candidates[f"S_half_{suffix}"] = snow_load(V, F, settings.snow, axis)
+    order = list(CASE_NAMES)
+    candidates = dict(sorted(candidates.items(), key=lambda item: order.index(item[0])))
     cases = {name: LoadCase(name, loads) for name, loads in candidates.items()
              if loads is not None and np.any(loads)}
     if settings.temperature:
@@ -107,8 +117,8 @@ def combinations(cases, settings):
     present = list(cases)
     if settings.combinations == "load_factor":
         return [_combination("ULS", {c: settings.load_factor for c in present
-                                     if not c.endswith("_half")}),
-                _combination("SLS", {c: 1.0 for c in present if not c.endswith("_half")})]
+                                     if "_half" not in c}),
+                _combination("SLS", {c: 1.0 for c in present if "_half" not in c})]
     psi = {"Q": settings.psi0_imposed, "S": settings.psi0_snow, "W": settings.psi0_wind,
            "T": settings.psi0_temperature}
     permanent = "G" in cases

@@ -5,9 +5,9 @@ Forces in N on nodes, gravity along -z (FreeCAD's up is +z).  A member's self we
 to each end node; an area load q (kN/m^2) on a triangle of area a goes a/3 to each corner;
 snow s (kN/m^2 on plan, EN 1991-1-3) on a triangle of plan area a_xy goes s a_xy / 3.
 
-Half span: the triangles whose centroid lies on the low side of the vertical plane through
-the middle of the nodes' longer horizontal extent (x or y, the larger of the two; a centroid on
-the plane counts half), so that a symmetric structure carries exactly half the uniform load.
+Half span along x (y): the triangles whose centroid lies on the low side of the vertical plane
+x (y) = the middle of the nodes' extent in x (y); a centroid on the plane counts half, so that
+a structure symmetric about that plane carries exactly half the uniform load.
 """
 
 import numpy as np
@@ -35,14 +35,14 @@ def permanent_loads(V, E, section, material):
     return self_weight(V, E, section, material)
 
 
-def half_span_weights(V, F):
-    """(f,) 1 for a triangle on the loaded half (module doc), 0.5 on the plane, 0 beyond."""
+def half_span_weights(V, F, axis):
+    """(f,) 1 for a triangle on the loaded half along ``axis`` (0: x, 1: y; module doc), 0.5
+    on the plane, 0 beyond."""
     F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
-    extent = np.ptp(V[:, :2], axis=0)
-    axis = int(np.argmax(extent))
+    extent = float(np.ptp(V[:, axis]))
     middle = 0.5 * (V[:, axis].min() + V[:, axis].max())
     offset = V[F, axis].mean(axis=1) - middle
-    on_plane = np.abs(offset) <= 1e-9 * max(float(extent[axis]), 1e-300)
+    on_plane = np.abs(offset) <= 1e-9 * max(extent, 1e-300)
     return np.where(on_plane, 0.5, (offset < 0).astype(np.float64))
 
 
@@ -53,15 +53,15 @@ def _corner_shares(V, F, share):
     return P
 
 
-def snow_load(V, F, s, half_span=False):
+def snow_load(V, F, s, half_span=None):
     """(n, 3) a vertical load of s kN/m^2 on the plan projection of the surface (EN 1991-1-3:
-    the snow load is on plan), a third of each triangle's to each corner (N); ``half_span``:
-    on one half only (module doc)."""
+    the snow load is on plan), a third of each triangle's to each corner (N); ``half_span``
+    0 or 1: on the low half along x or y only (module doc)."""
     F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
     if not s or not len(F):
         return np.zeros((len(V), 3))
     plan = np.abs(0.5 * np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])[:, 2])
-    weight = half_span_weights(V, F) if half_span else 1.0
+    weight = 1.0 if half_span is None else half_span_weights(V, F, half_span)
     return _corner_shares(V, F, plan * weight * (float(s) * KN_PER_M2 / 3.0))
 
 
@@ -87,13 +87,14 @@ def triangle_areas(V, F):
                                 axis=1)
 
 
-def area_load(V, F, q, half_span=False):
+def area_load(V, F, q, half_span=None):
     """(n, 3) a vertical load of q kN/m^2 on the surface area, a third of each triangle to each
-    of its corners (N); ``half_span``: on one half only (module doc)."""
+    of its corners (N); ``half_span`` 0 or 1: on the low half along x or y only (module
+    doc)."""
     F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
     if not q or not len(F):
         return np.zeros((len(V), 3))
-    weight = half_span_weights(V, F) if half_span else 1.0
+    weight = 1.0 if half_span is None else half_span_weights(V, F, half_span)
     return _corner_shares(V, F, triangle_areas(V, F) * weight * (float(q) * KN_PER_M2 / 3.0))
 
 

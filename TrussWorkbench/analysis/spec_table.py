@@ -4,8 +4,13 @@ AnalysisSettings of check.py by the rows of check.INPUTS, with the spec's one-li
     material = S235 | S275 | S355 | aluminium | custom [S355]; E, G, fy (MPa), density
     (kg/m^3) [the material's]; supports = fixed | pinned [fixed]; support_nodes [the boundary
     nodes]; joints = rigid | pinned [rigid]; self_weight [true]; area_load (kN/m^2) [0];
-    point_loads = [[node, fx, fy, fz], ...] (kN) [none]; load_factor [1]; buckling_factor
-    (buckling length / member length) [1]; solver = frame | calculix [frame]; threads [1]
+    point_loads = [[node, fx, fy, fz], ...] (kN) [none]; snow (kN/m^2 on plan) [0]; pressure
+    (kN/m^2 normal) [0]; temperature (K) [0], thermal_expansion (1/K) [the material's];
+    combinations = load_factor | EN1990 [load_factor]; load_factor [1]; gamma_G [1.35],
+    gamma_G_favourable [1.0], gamma_Q [1.5], psi0_imposed [0], psi0_snow [0.5], psi0_wind
+    [0.6], psi0_temperature [0.6], half_span [true], deflection_limit (span / it) [250];
+    buckling_factor (buckling length / member length) [1]; buckling [true]; solver = frame |
+    calculix [frame]; threads [1]
 """
 
 from ..core import pipeline

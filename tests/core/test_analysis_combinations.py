@@ -1,9 +1,9 @@
 """Load cases and EN 1990 combinations (issue 23 items 1 and 4) against independent truth:
 superposition against a direct solve of each combination's factored loads; a tripod's forces
-and factors by hand; a bar held at both ends against E A alpha dT; the half-span load on a
-mirror-symmetric vault (half the load, an asymmetric deflection); snow on plan and wind
-against closed forms; the serviceability warning at the limit; each combination's critical
-load factor against a buckling model of its own."""
+and factors by hand; a bar held at both ends against E A alpha dT; the half-span loads along x
+and y on a mirror-symmetric vault (half the load each, an asymmetric deflection); snow on plan
+and wind against closed forms; the serviceability warning at the limit; each combination's
+critical load factor against a buckling model of its own."""
 
 import dataclasses
 
@@ -57,15 +57,19 @@ def test_the_combinations_of_every_action():
     class Case:
         def __init__(self, z):
             self.loads = np.array([[0.0, 0.0, z]])
-    cases = {name: Case(-1.0) for name in ("G", "Q", "Q_half", "S", "S_half", "W", "T")}
+    cases = {name: Case(-1.0) for name in ("G", "Q", "Q_half_x", "Q_half_y", "S", "S_half_x",
+                                           "S_half_y", "W", "T")}
     names = [c.name for c in combos.combinations(cases, EN1990)]
     assert names == [
-        "ULS: 1.35 G + 1.5 Q + 0.9 T", "ULS: 1.35 G + 1.5 Q_half + 0.9 T",
-        "ULS: 1.35 G + 1.5 S + 0.9 W + 0.9 T", "ULS: 1.35 G + 1.5 S_half + 0.9 W + 0.9 T",
+        "ULS: 1.35 G + 1.5 Q + 0.9 T", "ULS: 1.35 G + 1.5 Q_half_x + 0.9 T",
+        "ULS: 1.35 G + 1.5 Q_half_y + 0.9 T", "ULS: 1.35 G + 1.5 S + 0.9 W + 0.9 T",
+        "ULS: 1.35 G + 1.5 S_half_x + 0.9 W + 0.9 T",
+        "ULS: 1.35 G + 1.5 S_half_y + 0.9 W + 0.9 T",
         "ULS: 1.35 G + 0.75 S + 1.5 W + 0.9 T", "ULS: G + 0.75 S + 1.5 W + 0.9 T",
         "ULS: 1.35 G + 0.75 S + 0.9 W + 1.5 T", "ULS: G + 0.75 S + 0.9 W + 1.5 T",
-        "SLS: G + Q + 0.6 T", "SLS: G + Q_half + 0.6 T", "SLS: G + S + 0.6 W + 0.6 T",
-        "SLS: G + S_half + 0.6 W + 0.6 T", "SLS: G + 0.5 S + W + 0.6 T",
+        "SLS: G + Q + 0.6 T", "SLS: G + Q_half_x + 0.6 T", "SLS: G + Q_half_y + 0.6 T",
+        "SLS: G + S + 0.6 W + 0.6 T", "SLS: G + S_half_x + 0.6 W + 0.6 T",
+        "SLS: G + S_half_y + 0.6 W + 0.6 T", "SLS: G + 0.5 S + W + 0.6 T",
         "SLS: G + 0.5 S + 0.6 W + T"]
     # an upward imposed load: G favourable too; nothing variable: G alone
     lifting = {"G": Case(-1.0), "Q": Case(+1.0)}
@@ -151,11 +155,12 @@ def test_superposition_is_the_direct_solve_of_each_combination():
     settings = dataclasses.replace(EN1990, area_load=0.6, snow=1.2, pressure=-0.4,
                                    point_loads=((40, 1.0, -2.0, -5.0),), buckling=False)
     result = structural_check(V, E, F, TUBE, settings)
-    assert len(result.combinations) == 6 + 5          # W leads twice: 1.35 G and 1.0 G
+    assert len(result.combinations) == 8 + 7          # W leads twice: 1.35 G and 1.0 G
     fixed = support_mask(len(V), F, settings, "vault")
     solver = FrameSolver(V, E, TUBE, S355, fixed)
     cases = combos.load_cases(V, E, F, TUBE, S355, settings)
-    assert list(cases) == ["G", "Q", "Q_half", "S", "S_half", "W"]
+    assert list(cases) == ["G", "Q", "Q_half_x", "Q_half_y", "S", "S_half_x", "S_half_y",
+                           "W"]
     for combination in result.combinations:
         loads = sum(f * cases[c].loads for c, f in combination.combination.factors)
         direct = solver.solve(loads)
@@ -172,16 +177,17 @@ def test_half_the_span_carries_half_the_load_and_deflects_asymmetrically():
     settings = dataclasses.replace(EN1990, self_weight=False, area_load=1.0, snow=1.0,
                                    buckling=False)
     cases = combos.load_cases(V, E, F, TUBE, S355, settings)
-    for uniform, half in (("Q", "Q_half"), ("S", "S_half")):
+    for uniform in ("Q", "S"):
         whole = cases[uniform].loads[:, 2].sum()
-        assert cases[half].loads[:, 2].sum() == pytest.approx(0.5 * whole, rel=1e-12)
-        loaded = cases[half].loads[:, 2] != 0
-        assert V[loaded, 0].max() <= 3000.0 + 1e-9           # the low side of x = 3000
+        for axis, middle in ((0, 3000.0), (1, 1500.0)):
+            half = cases[f"{uniform}_half_{'xy'[axis]}"].loads[:, 2]
+            assert half.sum() == pytest.approx(0.5 * whole, rel=1e-12)
+            assert V[half != 0, axis].max() <= middle + 1e-9     # the low side of the middle
     by_name = {r.combination.name: r for r in structural_check(V, E, F, TUBE,
                                                                  settings).combinations}
     other = mirror(V)
     uniform = by_name["SLS: S"].displacement[:, 2]
-    half = by_name["SLS: S_half"].displacement[:, 2]
+    half = by_name["SLS: S_half_x"].displacement[:, 2]
     assert np.abs(uniform - uniform[other]).max() < 1e-9 * np.abs(uniform).max()
     assert np.abs(half - half[other]).max() > 0.3 * np.abs(half).max()
 

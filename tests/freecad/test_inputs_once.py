@@ -169,3 +169,36 @@ def test_make_refuses_what_the_spec_refuses(reopened):
     with pytest.raises(TrussError, match="make_economy: max_shape_change must be a finite"):
         tw.make_economy(reopened.getObject("FormFinding"), max_shape_change=math.nan)
     assert len(reopened.Objects) == count
+
+
+def test_the_en1990_combinations_are_the_same_through_solve_and_run(tmp_path):
+    """combinations = "EN1990" with snow and a temperature (issue 23 item 4): `solve --out`
+    and `run` list the same combinations with the same numbers; the document keeps the rule
+    and refuses a psi_0 above 1 by its property (a constrained one)."""
+    path = spec_file(tmp_path, load_factor="1.0")
+    path.write_text(path.read_text().replace(
+        "[economy]", 'combinations = "EN1990"\nsnow = 0.8\ntemperature = 25\n[economy]'))
+    assert cli.main(["solve", str(path), "--out", str(tmp_path / "solve"), "--quiet"]) == 0
+    files, run = run_document.run_spec(load_spec(str(path)), str(tmp_path / "run"))
+    solve = json.loads((tmp_path / "solve" / "vault-report.json").read_text())
+    run, solve = run["analysis"], solve["analysis"]
+    assert run["combination_rule"] == "EN1990"
+    assert run["governing_combination"] == solve["governing_combination"]
+    names = [c["name"] for c in run["combinations"]]
+    assert names == [c["name"] for c in solve["combinations"]]
+    assert "ULS: 1.35 G + 1.5 S_half_x + 0.9 W + 0.9 T" in names and \
+        "SLS: G + S + 0.6 W + 0.6 T" in names
+    for mine, theirs in zip(run["combinations"], solve["combinations"]):
+        for key in ("max_utilisation", "max_deflection", "critical_load_factor"):
+            assert mine[key] == pytest.approx(theirs[key], rel=1e-9), (mine["name"], key)
+    doc = FreeCAD.openDocument(files["document"])
+    try:
+        check = doc.getObject("StructuralCheck")
+        assert check.CombinationRule == "EN1990" and check.Snow == 0.8
+        assert check.GoverningCombination == run["governing_combination"]
+        assert len(check.CombinationResults) == len(names)
+        check.Psi0Snow = 2.0
+        doc.recompute()
+        assert check.Status == f"Error: {check.Label}: Psi0Snow = 2 must be from 0 to 1"
+    finally:
+        FreeCAD.closeDocument(doc.Name)

@@ -77,18 +77,23 @@ def test_run_writes_the_analysis_files(runs):
 
 def test_the_reactions_balance_the_loads_and_both_commands_write_them(runs):
     """<name>-reactions.csv (issue 23 item 5, the output that measured issue 21 item 2): one
-    row per supported node; with the loads of the member table's check they satisfy both
-    equilibria, sum F = 0 and sum (r x F + M) = 0 about the origin, and `run` writes what
+    row per supported node and combination (the demo's: "ULS: 1.5 G + 1.5 Q", then "SLS:
+    G + Q"); with the loads of the member table's check the governing combination's satisfy
+    both equilibria, sum F = 0 and sum (r x F + M) = 0 about the origin, and `run` writes what
     `solve --out` writes."""
     from TrussWorkbench.analysis.outputs import check_spec_truss
     folder = runs["folder"]
     text = (folder / "run" / "demo-reactions.csv").read_text()
     assert text == (folder / "solve" / "demo-reactions.csv").read_text()
     rows = list(csv.reader(text.splitlines()))
-    assert rows[0] == ["node", "x", "y", "z", "fx", "fy", "fz", "mx", "my", "mz"]
+    assert rows[0] == ["node", "x", "y", "z", "combination", "fx", "fy", "fz", "mx", "my", "mz"]
     analysis = runs["run"]["analysis"]
-    assert len(rows) - 1 == analysis["support_nodes"] == 48
-    table = np.array([[float(v) for v in row[1:]] for row in rows[1:]])
+    assert [c["name"] for c in analysis["combinations"]] == ["ULS: 1.5 G + 1.5 Q", "SLS: G + Q"]
+    assert analysis["governing_combination"] == "ULS: 1.5 G + 1.5 Q"
+    assert [row[4] for row in rows[1:]] == ["ULS: 1.5 G + 1.5 Q"] * 48 + ["SLS: G + Q"] * 48
+    rows = [row[:4] + row[5:] for row in rows[1:49]]
+    assert len(rows) == analysis["support_nodes"] == 48
+    table = np.array([[float(v) for v in row[1:]] for row in rows])
     r, force, moment = table[:, :3], table[:, 3:6], table[:, 6:]
     assert force.sum(axis=0) == pytest.approx(analysis["reaction_sum"], abs=1e-5)
     assert force[:, 2].sum() == pytest.approx(analysis["load_total"], rel=1e-6)
@@ -121,6 +126,10 @@ def test_the_saved_document_reopens_with_a_valid_check(runs):
         doc.recompute()
         assert check.isValid(), check.Status
         assert check.Status.startswith("OK: max utilisation 0.186")
+        assert check.GoverningCombination == "ULS: 1.5 G + 1.5 Q"
+        assert len(check.CombinationResults) == 2
+        assert check.CombinationResults[0].startswith("ULS: 1.5 G + 1.5 Q: utilisation 0.186, ")
+        assert check.CombinationResults[1].startswith("SLS: G + Q: deflection ")
         assert len(check.Utilisations) == 438 and len(check.Shape.Edges) == 438
         assert check.Table.get("A2") == "M0000"
         assert check.Table.get("H1") == "utilisation"
