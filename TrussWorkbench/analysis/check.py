@@ -312,6 +312,9 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     solver = FrameSolver(V, E, section, material, fixed, settings.joints, name=name)
     stage(2, "frame: solving the load cases")
     combos = combinations(cases, settings)
+    if not any(c.kind == "ULS" for c in combos):
+        raise TrussError(f"{name}: every ULS combination is empty (gamma_G and gamma_Q are 0 "
+                         "or the loads they factor absent); give gamma_Q a factor")
     if buckling:
         ultimate_count = sum(c.kind == "ULS" for c in combos)
         stage(3, "frame: linear buckling" + (f" of {ultimate_count} combinations"

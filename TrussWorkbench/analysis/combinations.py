@@ -115,7 +115,7 @@ def _combination(kind, factors):
 def combinations(cases, settings):
     """[Combination] of the ULS then the SLS combinations of ``cases`` ({name: LoadCase})."""
     present = list(cases)
-    if settings.combinations == "load_factor":
+    if settings.combinations == "load_factor":     # load_factor > 0: never empty
         return [_combination("ULS", {c: settings.load_factor for c in present
                                      if "_half" not in c}),
                 _combination("SLS", {c: 1.0 for c in present if "_half" not in c})]
@@ -142,7 +142,8 @@ def combinations(cases, settings):
         factors = {"G": 1.0 if permanent else 0.0, lead: 1.0}
         factors.update({c: psi[c] for c in others})
         sls.append(_combination("SLS", factors))
-    return uls + sls
+    unique = {c.name: c for c in uls + sls if c.factors}   # a factor 0 can make two alike
+    return list(unique.values())
 
 
 @dataclass

@@ -4,6 +4,10 @@ Fed by a Truss (its surface's nodes, members and triangles, its profile), it sol
 frame (or the pinned truss, or CalculiX) on every recompute: about 0.1 s for the demo's 438
 members.  Its Shape is the members as lines, which the GUI colours by utilisation; per-member
 results live in float lists (AxialForces, Utilisations) and in the linked Spreadsheet.
+Its load cases and combinations (analysis/combinations.py: CombinationRule load_factor, the
+single combination of before, or EN1990) are solved from one factorisation; the results are
+the ULS envelope, GoverningCombination names the combination of the largest utilisation and
+CombinationResults gives a line per combination.
 Units: lengths mm (FreeCAD's), forces kN, stresses MPa.
 """
 

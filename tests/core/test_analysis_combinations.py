@@ -272,3 +272,16 @@ def test_the_settings_that_do_not_go_together_are_refused():
     with pytest.raises(TrussError, match="no load; set self_weight, an area_load, snow"):
         structural_check(V, E, np.zeros((0, 3)), TUBE, dataclasses.replace(
             EN1990, self_weight=False, support_nodes=(0, 1, 2)))
+
+
+def test_partial_factors_of_zero_leave_no_empty_combination():
+    """gamma_Q = 0 drops the variable actions: the combinations left are G's alone, once;
+    without G nothing is left, which is refused in one line."""
+    V, E = tripod()
+    settings = dataclasses.replace(EN1990, gamma_Q=0.0, support_nodes=(0, 1, 2),
+                                   point_loads=((3, 0.0, 0.0, -10.0),))
+    result = structural_check(V, E, np.zeros((0, 3)), TUBE, settings)
+    assert [r.combination.name for r in result.combinations] == ["ULS: 1.35 G", "SLS: G + Q"]
+    with pytest.raises(TrussError, match="every ULS combination is empty"):
+        structural_check(V, E, np.zeros((0, 3)), TUBE,
+                         dataclasses.replace(settings, self_weight=False))

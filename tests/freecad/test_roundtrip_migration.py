@@ -373,6 +373,9 @@ def test_a_document_saved_before_the_folders_opens_and_recomputes():
         check, economy = doc.getObject("StructuralCheck"), doc.getObject("Economy")
         assert check.MaxUtilisation == pytest.approx(0.03667517431795043, rel=1e-9)
         assert check.LoadTotal == pytest.approx(17.916285613849926, rel=1e-9)
+        # the combinations' inputs added since (issue 23 item 4): the single combination
+        assert check.CombinationRule == "load_factor" and check.DeflectionLimit == 250.0
+        assert check.GoverningCombination.startswith("ULS: ")
         assert economy.GroupsAfter == 9
         assert doc.getObject("Truss").MemberCount == 85
         area = doc.getObject("FormFinding").Mesh.Area / 1e6
