@@ -315,14 +315,14 @@ def structural_check(V, E, F, section, settings, name="structure", cancel=None,
     if not any(c.kind == "ULS" for c in combos):
         raise TrussError(f"{name}: every ULS combination is empty (gamma_G and gamma_Q are 0 "
                          "or the loads they factor absent); give gamma_Q a factor")
-    if buckling:
-        ultimate_count = sum(c.kind == "ULS" for c in combos)
-        stage(3, "frame: linear buckling" + (f" of {ultimate_count} combinations"
-                                              if ultimate_count > 1 else ""))
     model = BucklingModel(V, E, section, material, fixed, settings.joints, name, solver) \
         if buckling else None
+
+    def before_buckling(k, count):       # a cancel is honoured between the eigen-solves
+        stage(3, "frame: linear buckling" + (f", combination {k + 1} of {count}"
+                                              if count > 1 else ""))
     results = evaluate(solver, cases, combos, section, material, settings.buckling_factor,
-                       model, name)
+                       model, name, before_buckling)
     stage(4, "frame: member checks" if settings.solver == "frame" else "frame: done")
     ultimate = [r for r in results if r.combination.kind == "ULS"]
     serviceability = [r for r in results if r.combination.kind == "SLS"]

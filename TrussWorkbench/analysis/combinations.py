@@ -204,12 +204,14 @@ def combine(responses, cases, combination):
 
 
 def evaluate(solver, cases, combos, section, material, buckling_factor, buckling_model=None,
-             name="structure"):
+             name="structure", before_buckling=None):
     """[CombinationResult] of ``combos`` on ``solver``: every case solved once, each ULS
     checked member by member (design.member_checks) and, with ``buckling_model``
-    (buckling.BucklingModel), its critical load factor."""
+    (buckling.BucklingModel), its critical load factor, ``before_buckling(k, count)`` called
+    before the k-th of its count eigen-solves (progress; a cancel raises there)."""
     responses = {case: respond(solver, load) for case, load in cases.items()}
     results = []
+    count = sum(c.kind == "ULS" for c in combos)
     for combination in combos:
         displacement, reaction, end_forces, loads = combine(responses, cases, combination)
         axial, moment = axial_and_moment(end_forces)
@@ -219,6 +221,8 @@ def evaluate(solver, cases, combos, section, material, buckling_factor, buckling
             result.checks = member_checks(axial, moment, solver.length, section, material,
                                           buckling_factor)
             if buckling_model is not None:
+                if before_buckling is not None:
+                    before_buckling(sum(r.checks is not None for r in results), count)
                 result.critical_load_factor, result.mode = buckling_model.factor(axial)
         for values in (result.displacement, axial, moment):
             if not np.all(np.isfinite(values)):

@@ -285,3 +285,18 @@ def test_partial_factors_of_zero_leave_no_empty_combination():
     with pytest.raises(TrussError, match="every ULS combination is empty"):
         structural_check(V, E, np.zeros((0, 3)), TUBE,
                          dataclasses.replace(settings, self_weight=False))
+
+
+def test_the_progress_names_each_combination_and_a_cancel_stops_between_them():
+    from TrussWorkbench.core.errors import SolveCancelled
+    V, E, F = symmetric_vault()
+    settings = dataclasses.replace(EN1990, snow=1.0, half_span=False)   # one ULS: G + S
+    seen = []
+    structural_check(V, E, F, TUBE, settings, progress=lambda f, m: seen.append(m))
+    assert [m for m in seen if "buckling" in m] == ["frame: linear buckling"]
+    settings = dataclasses.replace(settings, pressure=-0.5)              # S; W twice: 3 ULS
+    seen.clear()
+    with pytest.raises(SolveCancelled):
+        structural_check(V, E, F, TUBE, settings, progress=lambda f, m: seen.append(m),
+                         cancel=lambda: "combination 2 of 3" in (seen[-1] if seen else ""))
+    assert seen[-1] == "frame: linear buckling, combination 2 of 3"
