@@ -68,11 +68,14 @@ def write_analysis_files(result, V, paths, name, mm_per_unit=1.0):
 
 
 def summary_line(section, units):
-    """One line of the run summary."""
+    """One line of the run summary (EN 1990: the combinations' count and the governing one)."""
     return (f"  analysis ({section['solver']}, {section['joints']} joints): max deflection "
             f"{section['max_deflection']:.4g} {units}, max utilisation "
             f"{section['max_utilisation']:.3g}, members over 1: {section['members_over_1']}, "
-            f"load {section['load_total']:.5g} kN, reactions {section['reaction_total']:.5g} kN")
+            f"load {section['load_total']:.5g} kN, reactions {section['reaction_total']:.5g} kN"
+            + (f"; {len(section['combinations'])} combinations, governing "
+               f"{section['governing_combination']}"
+               if section.get("combination_rule") == "EN1990" else ""))
 
 
 def utilisation_band(utilisation):
