@@ -20,7 +20,8 @@ Combinations (``combinations``):
     "EN1990"       6.10 for each leading variable action L (Q, Q_half_x, Q_half_y, S,
                    S_half_x, S_half_y, W, T):
                    gamma_G G + gamma_Q L + gamma_Q psi_0,i A_i for the accompanying A_i, plus
-                   gamma_G_favourable G where G may be favourable (L is W or T, or L lifts);
+                   gamma_G_favourable G where G may be favourable (L is W, T, a half-span
+                   case, or L lifts);
                    SLS characteristic (6.14b): G + L + psi_0,i A_i.  Accompanying actions are
                    the uniform variants; the roof's imposed load is not combined with snow or
                    wind (EN 1990 A1.2.1(3)); psi_0 = 0 drops an action.
@@ -133,7 +134,10 @@ def combinations(cases, settings):
                   and not ({family, c} & {"Q"} and {family, c} & {"S", "W"})]
         lifts = cases[lead].loads[:, 2].sum() > 0
         gammas = [settings.gamma_G]
-        if family in ("W", "T") or lifts:
+        # G may be favourable against wind, temperature, a half-span load (which turns some
+        # members' forces against G's) or a load that lifts; against a uniform downward load
+        # its effects add to the load's
+        if family in ("W", "T") or "_half" in lead or lifts:
             gammas.append(settings.gamma_G_favourable)
         for gamma in dict.fromkeys(gammas) if permanent else [0.0]:
             factors = {"G": gamma, lead: settings.gamma_Q}

@@ -52,7 +52,8 @@ def mirror(V, length=6000.0):
 
 def test_the_combinations_of_every_action():
     """EN 1990 6.10 with each variable action leading, psi_0 = 0.5 (snow), 0.6 (wind,
-    temperature), 0 (imposed); G favourable (1.0) where the wind or the temperature leads;
+    temperature), 0 (imposed); G favourable (1.0) too where the wind, the temperature or a
+    half-span load leads;
     the roof's imposed load not with snow or wind (A1.2.1(3)); then the SLS 6.14b."""
     class Case:
         def __init__(self, z):
@@ -62,9 +63,10 @@ def test_the_combinations_of_every_action():
     names = [c.name for c in combos.combinations(cases, EN1990)]
     assert names == [
         "ULS: 1.35 G + 1.5 Q + 0.9 T", "ULS: 1.35 G + 1.5 Q_half_x + 0.9 T",
-        "ULS: 1.35 G + 1.5 Q_half_y + 0.9 T", "ULS: 1.35 G + 1.5 S + 0.9 W + 0.9 T",
-        "ULS: 1.35 G + 1.5 S_half_x + 0.9 W + 0.9 T",
-        "ULS: 1.35 G + 1.5 S_half_y + 0.9 W + 0.9 T",
+        "ULS: G + 1.5 Q_half_x + 0.9 T", "ULS: 1.35 G + 1.5 Q_half_y + 0.9 T",
+        "ULS: G + 1.5 Q_half_y + 0.9 T", "ULS: 1.35 G + 1.5 S + 0.9 W + 0.9 T",
+        "ULS: 1.35 G + 1.5 S_half_x + 0.9 W + 0.9 T", "ULS: G + 1.5 S_half_x + 0.9 W + 0.9 T",
+        "ULS: 1.35 G + 1.5 S_half_y + 0.9 W + 0.9 T", "ULS: G + 1.5 S_half_y + 0.9 W + 0.9 T",
         "ULS: 1.35 G + 0.75 S + 1.5 W + 0.9 T", "ULS: G + 0.75 S + 1.5 W + 0.9 T",
         "ULS: 1.35 G + 0.75 S + 0.9 W + 1.5 T", "ULS: G + 0.75 S + 0.9 W + 1.5 T",
         "SLS: G + Q + 0.6 T", "SLS: G + Q_half_x + 0.6 T", "SLS: G + Q_half_y + 0.6 T",
@@ -155,7 +157,7 @@ def test_superposition_is_the_direct_solve_of_each_combination():
     settings = dataclasses.replace(EN1990, area_load=0.6, snow=1.2, pressure=-0.4,
                                    point_loads=((40, 1.0, -2.0, -5.0),), buckling=False)
     result = structural_check(V, E, F, TUBE, settings)
-    assert len(result.combinations) == 8 + 7          # W leads twice: 1.35 G and 1.0 G
+    assert len(result.combinations) == 12 + 7   # W and the half spans lead with 1.35 and 1.0 G
     fixed = support_mask(len(V), F, settings, "vault")
     solver = FrameSolver(V, E, TUBE, S355, fixed)
     cases = combos.load_cases(V, E, F, TUBE, S355, settings)
