@@ -378,6 +378,9 @@ def test_a_document_saved_before_the_folders_opens_and_recomputes():
         assert check.MaxUtilisation == pytest.approx(0.02856659950180358, rel=1e-9)
         spheres = 1.5 * 36 * 7850 * 9.81 * math.pi * 0.12 ** 3 / 6 / 1e3
         assert check.LoadTotal == pytest.approx(17.916285613849926 + spheres, rel=1e-9)
+        # the combinations' inputs added since (issue 23 item 4): the single combination
+        assert check.CombinationRule == "load_factor" and check.DeflectionLimit == 250.0
+        assert check.GoverningCombination.startswith("ULS: ")
         assert economy.GroupsAfter == 9
         assert doc.getObject("Truss").MemberCount == 85
         area = doc.getObject("FormFinding").Mesh.Area / 1e6
