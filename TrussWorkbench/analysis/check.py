@@ -256,10 +256,14 @@ def _support_only(name):
 
 
 def edge_count(F):
-    """The members of triangles F (f, 3): their distinct edges."""
+    """The members of triangles F (f, 3): their distinct edges, each pair (a < b) counted as
+    one integer a (max + 1) + b (np.unique of the (3f, 2) rows with axis=0 took 5 to 10 s at
+    1.5 million edges, so the huge check's refusal came after it; this takes under a second)."""
     F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
     pairs = np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
-    return len(np.unique(pairs, axis=0))
+    if not len(pairs):
+        return 0
+    return len(np.unique(pairs[:, 0] * (int(pairs[:, 1].max()) + 1) + pairs[:, 1]))
 
 
 def check_topology(n, F, settings, name="structure"):
