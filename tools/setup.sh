@@ -6,11 +6,16 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PY=/usr/bin/python3
 OPENMESH_VERSION=1.2.1
+# IfcOpenShell for the IFC export: 0.8.x, whose wheel takes any numpy (0.9 requires numpy 2, which
+# breaks Debian 12's scipy 1.10 in the same interpreter); its pure-Python dependencies come from
+# Debian, and the wheel is installed with --no-deps so that pip never replaces Debian's numpy.
+IFCOPENSHELL_VERSION=0.8.4.post1
 cache="${TRUSS_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trussworkbench}"
 # python3-setuptools and python3-wheel: the OpenMesh wheel build needs them, and Debian 13's pip
 # no longer pulls them in.
 packages=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-pip python3-matplotlib python3-hypothesis
-          xvfb xauth cmake g++ python3-dev python3-setuptools python3-wheel)
+          xvfb xauth cmake g++ python3-dev python3-setuptools python3-wheel
+          python3-shapely python3-isodate python3-dateutil python3-lark python3-typing-extensions)
 # The peers, installed where the release has them: evolver-nox (Surface Evolver, the benchmarks'
 # minimal-surface peer) and calculix-ccx (CalculiX, the structural check's second solver; Debian
 # 13 has no calculix-ccx, and its tests then skip saying so).
@@ -68,6 +73,20 @@ if ! "$PY" -c "import openmesh" 2>/dev/null; then
   "$PY" -c "import openmesh" || { echo "setup: openmesh does not import after install" >&2; exit 1; }
 fi
 
+# IfcOpenShell: the 42 MB wheel downloaded once per Python version and cached like the others.
+if ! "$PY" -c "import ifcopenshell" 2>/dev/null; then
+  mkdir -p "$cache/wheels"
+  tag=$("$PY" -c 'import sys; print("py%d%d" % sys.version_info[:2])')
+  wheel=$(ls "$cache"/wheels/ifcopenshell-"$IFCOPENSHELL_VERSION"-"$tag"-*.whl 2>/dev/null | head -n 1 || true)
+  if [ -z "$wheel" ]; then
+    echo "setup: downloading the IfcOpenShell $IFCOPENSHELL_VERSION wheel (42 MB, cached in $cache)"
+    "$PY" -m pip download -q --no-deps -d "$cache/wheels" "ifcopenshell==$IFCOPENSHELL_VERSION"
+    wheel=$(ls "$cache"/wheels/ifcopenshell-"$IFCOPENSHELL_VERSION"-"$tag"-*.whl | head -n 1)
+  fi
+  "${sudo_cmd[@]}" "$PY" -m pip install -q --no-deps --break-system-packages --root-user-action=ignore "$wheel"
+  "$PY" -c "import ifcopenshell" || { echo "setup: ifcopenshell does not import after install" >&2; exit 1; }
+fi
+
 # CHOLMOD (scikit-sparse 0.4.12; 0.5 does not build against Debian's SuiteSparse) is an optional
 # accelerator of the linear solve: the solver falls back to scipy alone when it is missing, so
 # a failed build only warns.
@@ -100,4 +119,4 @@ for mod in "$HOME/.FreeCAD/Mod" "$HOME/.local/share/FreeCAD/Mod" "$HOME/.local/s
   mkdir -p "$mod"
   ln -sfn "$here" "$mod/TrussWorkbench"
 done
-echo "setup: ready (FreeCAD $("$PY" -c 'import sys; sys.path.append("/usr/lib/freecad-python3/lib"); import FreeCAD; print(".".join(FreeCAD.Version()[:3]))'), openmesh $("$PY" -c 'import openmesh; print(getattr(openmesh, "__version__", "'"$OPENMESH_VERSION"'"))'))"
+echo "setup: ready (FreeCAD $("$PY" -c 'import sys; sys.path.append("/usr/lib/freecad-python3/lib"); import FreeCAD; print(".".join(FreeCAD.Version()[:3]))'), openmesh $("$PY" -c 'import openmesh; print(getattr(openmesh, "__version__", "'"$OPENMESH_VERSION"'"))'), ifcopenshell $("$PY" -c 'import ifcopenshell; print(ifcopenshell.version)'))"

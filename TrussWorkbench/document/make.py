@@ -9,6 +9,7 @@
     truss = tw.make_truss(surface, profile="tube", diameter=60, wall=4, node_diameter=150)
     doc.recompute()          # the factories never recompute: solving may take a while
     tw.export_step(truss, "truss.step"); tw.export_cutlist(truss, "cutlist.csv")
+    tw.export_ifc(truss, "truss.ifc")      # needs IfcOpenShell
 
 Keywords follow the spec keys (docs/spec.md); lengths are in mm.  A view provider is
 attached only when the GUI is up (TrussWorkbench.gui.view_providers.attach).
@@ -41,7 +42,7 @@ from ..objects.form_finding import FormFinding
 from ..objects.network import CurveNetwork
 from ..objects.patch import Patch
 from ..objects.remesh import Remesh
-from ..objects.structural_check import StructuralCheck
+from ..objects.structural_check import StructuralCheck, forces_of_truss
 from ..objects.truss import fabrication_of, Truss
 
 if TYPE_CHECKING:        # names for the annotations only
@@ -316,6 +317,24 @@ def export_step(truss, path, nodes=True):
     from ..fabrication.step_export import export_step as write_step    # Part, Import: heavy
     _check_valid(truss, "export_step")
     return write_step(fabrication_of(truss), str(path), name=truss.Label, nodes=nodes)
+
+
+def export_ifc(truss, path):
+    """IFC4 of a Truss (fabrication/ifc_export.py): an IfcMember per member typed by its
+    cut-list group, an IfcDiscreteAccessory per node, the forces of a computed structural
+    check of it.  TrussError (one line: how to install it) without IfcOpenShell.
+
+    Returns:
+        dict {"path", "bytes", "seconds", "members", "nodes", "types"}.
+    """
+    from ..fabrication.ifc_export import require_ifcopenshell, write_ifc
+    require_ifcopenshell("export_ifc")
+    _check_valid(truss, "export_ifc")
+    fab = fabrication_of(truss)
+    forces = forces_of_truss(truss)
+    if forces is not None and len(forces[0]) != len(fab.members.ids):
+        forces = None
+    return write_ifc(fab, str(path), name=truss.Label, forces=forces)
 
 
 def export_cutlist(truss, path, decimals=6):

@@ -2,9 +2,10 @@
 objects the GUI makes), recomputed, saved and exported.
 
 Writes DIR/<name>.FCStd, <name>.step, <name>-cutlist.csv, <name>-nodes.csv, <name>.png,
-<name>-convergence.png and <name>-report.json; with [analysis] also <name>-analysis.csv and
-<name>-analysis.png.  The document is in mm (FreeCAD's unit); the
-report, cut list, node schedule and picture are in the spec's units.
+<name>-convergence.png, <name>.ifc (when IfcOpenShell is installed) and <name>-report.json;
+with [analysis] also <name>-analysis.csv, <name>-reactions.csv and <name>-analysis.png.  The
+document and the IFC file are in mm (FreeCAD's unit); the report, cut list, node schedule and
+picture are in the spec's units.
 """
 
 import contextlib
@@ -29,6 +30,7 @@ from ..core.inputs import keywords
 from ..core.layouts.network import network_from_patch
 from ..core.mesh.surface_mesh import SurfaceMesh
 from ..economy.step import add_economy
+from ..fabrication.ifc_export import write_set_ifc
 from ..fabrication.members import truss_section
 from ..fabrication.outputs import write_outputs
 from ..objects import solving
@@ -203,10 +205,12 @@ def write_files(doc, spec, outputs, surface, network_obj, truss, histories):
                     spec.redistribution.mode, target, spec.truss.group_tolerance)
     check = next((obj for obj in doc.Objects if getattr(getattr(obj, "Proxy", None), "Type", "")
                   == STRUCTURAL_CHECK_TYPE), None)
+    result = None
     if check is not None:
         result = check_of(check)            # the object's own inputs: the numbers it shows
         add_analysis(report, result, k)
         write_analysis_files(result, fab.nodes.V, outputs.paths(), spec.name, k)
+    write_set_ifc(fab, outputs.paths(), spec.name, k, result, report["warnings"])
     # after economy and analysis, as `solve --out` has it; the STEP file's size is run's own
     report["truss"] = dict(truss_section(fab), step_bytes=int(written["step"]["bytes"]))
     report["files"] = dict(outputs.staged(), report=outputs.final("report"))

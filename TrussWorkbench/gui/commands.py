@@ -189,6 +189,8 @@ def _structural_check_macro(truss):
 EXPORT_DIALOGS = {
     "export_step": (QT_TRANSLATE_NOOP("Truss", "Export truss to STEP"), ".step",
                     QT_TRANSLATE_NOOP("Truss", "STEP (*.step *.stp)")),
+    "export_ifc": (QT_TRANSLATE_NOOP("Truss", "Export truss to IFC"), ".ifc",
+                   QT_TRANSLATE_NOOP("Truss", "IFC (*.ifc)")),
     "export_cutlist": (QT_TRANSLATE_NOOP("Truss", "Export cut list"), "-cutlist.csv",
                        QT_TRANSLATE_NOOP("Truss", "CSV (*.csv)")),
 }
@@ -201,6 +203,19 @@ def _export_macro(function, title, extension, file_filter):
             return []
         return [f"tw.{function}({ref(truss)}, {path!r})"]
     return macro
+
+
+def _export_ifc_macro(truss):
+    """Export IFC: refused (one line in the report view) before the file dialog when
+    IfcOpenShell is missing."""
+    from ..core.errors import TrussError
+    from ..fabrication.ifc_export import require_ifcopenshell
+    try:
+        require_ifcopenshell("Export IFC")
+    except TrussError as error:
+        reporting.report_exception("Truss_ExportIfc", error)
+        return []
+    return _export_macro("export_ifc", *EXPORT_DIALOGS["export_ifc"])(truss)
 
 
 def ask_save_path(title, default_name, file_filter):
@@ -277,6 +292,9 @@ COMMANDS = [
                  "STEP file of the selected truss: one part per cut-list group, named instances",
                  _truss_of, _export_macro("export_step", *EXPORT_DIALOGS["export_step"]),
                  transaction=False),
+    TrussCommand("Truss_ExportIfc", "Export IFC",
+                 "IFC4 file of the selected truss: members typed by cut-list group, nodes, "
+                 "properties and forces", _truss_of, _export_ifc_macro, transaction=False),
     TrussCommand("Truss_ExportCutList", "Export cut list",
                  "CSV cut list of the selected truss, members grouped by length",
                  _truss_of, _export_macro("export_cutlist", *EXPORT_DIALOGS["export_cutlist"]),

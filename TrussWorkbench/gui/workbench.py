@@ -13,7 +13,7 @@ QT_TRANSLATE_NOOP = Qt.QT_TRANSLATE_NOOP
 CHAIN_COMMANDS = ["Truss_Boundary", "Truss_Patch", "Truss_Network", "Truss_FormFinding",
                   "Truss_Remesh", "Truss_Economy", "Truss_Truss", "Truss_StructuralCheck"]
 EDIT_COMMANDS = ["Truss_Edit"]
-EXPORT_COMMANDS = ["Truss_ExportStep", "Truss_ExportCutList"]
+EXPORT_COMMANDS = ["Truss_ExportStep", "Truss_ExportIfc", "Truss_ExportCutList"]
 
 
 class TrussWorkbench(FreeCADGui.Workbench):

@@ -6,7 +6,8 @@
     economy         economy.step.economise_solution       Economy
     structural      analysis.outputs.check_spec_truss     StructuralCheck
     truss, files    fabrication.members.fabricate_truss,  Truss, fabrication.outputs
-                    fabrication.outputs.write_outputs
+                    fabrication.outputs.write_outputs,    and .ifc_export
+                    fabrication.ifc_export
     report          the solution's report, the sections   the same sections from the objects
                     added by the steps
 
@@ -18,6 +19,7 @@ import os
 from ..analysis import outputs as analysis_outputs
 from ..core import pipeline
 from ..economy.step import economise_solution
+from ..fabrication.ifc_export import write_set_ifc
 from ..fabrication.members import fabricate_truss, truss_section
 
 
@@ -39,6 +41,8 @@ def run_spec(spec, outputs=None, report_path=None, progress=None, check_progress
         if analysis is not None:
             analysis_outputs.write_analysis_files(analysis, solution.V, outputs.paths(),
                                                   spec.name, spec.mm_per_unit)
+        write_set_ifc(fab, outputs.paths(), spec.name, spec.mm_per_unit, analysis,
+                      solution.report["warnings"])
         solution.report["truss"] = truss_section(fab)
         solution.report["files"] = dict(outputs.staged(), report=os.path.abspath(report_path)
                                         if report_path else outputs.final("report"))

@@ -169,3 +169,18 @@ def fill_table(sheet, result):
         FreeCAD.Console.PrintWarning(f"{sheet.Label}: {note_text(layout, where)[1:]}\n")
     sheet.recompute()      # it is an input of the check (a link), recomputed before it: now
     sheet.purgeTouched()
+
+
+def forces_of_truss(truss):
+    """(axial force kN (k,), utilisation (k,)) of ``truss``'s members from a valid, computed
+    StructuralCheck linked to it (the first), as the check object shows them; None without
+    one (tw.export_ifc then writes no forces)."""
+    for obj in truss.InList:
+        if getattr(getattr(obj, "Proxy", None), "Type", "") != TYPE or obj.Truss != truss:
+            continue
+        if not obj.isValid() or "Invalid" in obj.State or "Touched" in obj.State:
+            continue
+        axial, utilisation = np.asarray(obj.AxialForces), np.asarray(obj.Utilisations)
+        if len(axial) and len(axial) == len(utilisation):
+            return axial, utilisation
+    return None

@@ -45,6 +45,7 @@ class Output:
 OUTPUTS = (
     Output("document", ".FCStd", freecad=True),
     Output("step", ".step", freecad=True),
+    Output("ifc", ".ifc"),
     Output("cutlist", "-cutlist.csv"),
     Output("nodes", "-nodes.csv"),
     Output("picture", ".png"),

@@ -328,7 +328,7 @@ def test_the_report_has_truss_and_files_only_with_out(tmp_path, capsys):
     assert report["truss"] == {"members": 120, "nodes": 49, "groups": len(cutlist) - 1,
                                "profile": "tube", "setback": pytest.approx(0.01 * math.sqrt(0.84))}
     assert report["files"] == {label: str(out / f"small{suffix}") for label, suffix in (
-        ("cutlist", "-cutlist.csv"), ("nodes", "-nodes.csv"), ("picture", ".png"),
+        ("ifc", ".ifc"), ("cutlist", "-cutlist.csv"), ("nodes", "-nodes.csv"), ("picture", ".png"),
         ("convergence", "-convergence.png"), ("report", "-report.json"))}
     assert sorted(report["files"].values()) == sorted(str(p) for p in out.iterdir())
     # --out with --report: the report is where --report says, and `files` says so

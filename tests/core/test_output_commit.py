@@ -298,7 +298,7 @@ def test_a_commit_with_no_kill_takes_exactly_the_steps_counted(tmp_path):
     assert visible(out) == set_of("new", NEW) and everything(out) == sorted(set_of("new", NEW))
 
 
-SOLVE_STEPS = 1 + 1 + 4 + 1      # the journal, remove the old report, 4 files, the report
+SOLVE_STEPS = 1 + 1 + 5 + 1      # the journal, remove the old report, 5 files (.ifc), the report
 
 
 @pytest.mark.parametrize("kill_after", range(SOLVE_STEPS + 2))

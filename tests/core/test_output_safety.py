@@ -151,7 +151,7 @@ def test_a_run_killed_during_a_rerun_leaves_the_old_set_whole(tmp_path):
     first = run_cli("solve", small_spec(tmp_path, steps=2), "--quiet", "--out", str(out))
     assert first.returncode == 0, first.stderr
     before = {p.name: p.read_bytes() for p in out.iterdir()}
-    assert "small-report.json" in before and len(before) == 5
+    assert "small-report.json" in before and len(before) == 6       # with small.ifc
     process = subprocess.Popen(["/usr/bin/python3", "-m", "TrussWorkbench", "solve",
                                 small_spec(tmp_path, steps=100000), "--out", str(out)],
                                cwd=os.path.dirname(os.path.dirname(os.path.dirname(__file__))),
@@ -200,13 +200,13 @@ def test_the_outputs_table_names_every_file_once():
     """output.OUTPUTS is the one list: the names of a set, the FreeCAD-free labels of
     `solve`, every file name distinct (a clash would let one output replace another)."""
     assert output_set.set_names("x") == {
-        "document": "x.FCStd", "step": "x.step", "cutlist": "x-cutlist.csv",
+        "document": "x.FCStd", "step": "x.step", "ifc": "x.ifc", "cutlist": "x-cutlist.csv",
         "nodes": "x-nodes.csv", "picture": "x.png", "convergence": "x-convergence.png",
         "analysis": "x-analysis.csv", "reactions": "x-reactions.csv",
         "analysis_picture": "x-analysis.png", "report": "x-report.json"}
     assert output_set.output_labels(freecad=False) == (
-        "cutlist", "nodes", "picture", "convergence", "analysis", "reactions", "analysis_picture",
-        "report")
+        "ifc", "cutlist", "nodes", "picture", "convergence", "analysis", "reactions",
+        "analysis_picture", "report")
     assert len(set(output_set.set_names("x").values())) == len(output_set.OUTPUTS)
 
 
@@ -302,8 +302,8 @@ def test_a_closed_stdout_ends_quietly_like_sigpipe(tmp_path):
     done = _solve_with_a_closed_pipe(tmp_path, "stdout", "--quiet", "--out", str(out))
     assert (done.returncode, done.stderr) == (141, b"")
     assert sorted(p.name for p in out.iterdir()) == sorted(
-        ["small-cutlist.csv", "small-nodes.csv", "small.png", "small-convergence.png",
-         "small-report.json"])
+        ["small.ifc", "small-cutlist.csv", "small-nodes.csv", "small.png",
+         "small-convergence.png", "small-report.json"])
     done = _solve_with_a_closed_pipe(tmp_path, "stdout", "--quiet")      # the JSON report
     assert (done.returncode, done.stderr) == (141, b"")
 

@@ -117,6 +117,18 @@ def test_exports_write_files(chain):
     assert len(chain["cutlist_rows"]) == 1 + chain["truss"]["groups"]
 
 
+def test_export_ifc_writes_the_truss(chain):
+    """Export IFC, clicked as Export STEP is, writes the truss read back by IfcOpenShell: a
+    member per member, a type per cut-list group, a node per node."""
+    import ifcopenshell    # every lane has it after make setup (tools/setup.sh)
+    model = ifcopenshell.open(chain["ifc_path"])
+    assert len(model.by_type("IfcMember")) == chain["truss"]["members"]
+    assert len(model.by_type("IfcMemberType")) == chain["truss"]["groups"]
+    assert len(model.by_type("IfcDiscreteAccessory")) == chain["truss"]["nodes"]
+    assert sorted(t.Name for t in model.by_type("IfcMemberType")) == \
+        [row.split(",")[0].strip('"') for row in chain["cutlist_rows"][1:]]
+
+
 def test_view_styles_network_highlighted_and_members_coloured_by_group(chain):
     network = chain["network_style"]
     assert network["width"] == 4.0 and network["colour"][:3] == pytest.approx([0.96, 0.47, 0.0],

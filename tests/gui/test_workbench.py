@@ -8,7 +8,7 @@ import pytest
 from gui_harness import ROOT, run_gui
 
 EXPECTED_COMMANDS = ["Truss_Boundary", "Truss_Economy", "Truss_Edit", "Truss_ExportCutList",
-                     "Truss_ExportStep",
+                     "Truss_ExportIfc", "Truss_ExportStep",
                      "Truss_FormFinding", "Truss_Network", "Truss_Patch", "Truss_Remesh",
                      "Truss_StructuralCheck", "Truss_Truss"]
 
@@ -33,6 +33,7 @@ def test_workbench_activates_with_toolbar_menu_and_commands(activated):
                           "Static remeshing", "Economy", "Truss", "Structural check",
                           "Edit parameters",
                           "Export STEP",
+                          "Export IFC",
                           "Export cut list"]
     assert [t for t in result["toolbar_actions"] if t] == menu_texts
     icons = [result["workbench_icon"]] + [r["Pixmap"] for r in result["resources"].values()]

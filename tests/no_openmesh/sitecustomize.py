@@ -4,31 +4,36 @@ process it starts can tell (they inherit both), as on a FreeCAD AppImage or 1.x 
 user got numpy and scipy but could not build OpenMesh: `import openmesh` raises Python's own
 ModuleNotFoundError, `importlib.util.find_spec("openmesh")` is None and importlib.metadata
 knows no openmesh distribution (FreeCAD 1.1's Addon Manager asks both ways; a finder that
-raised instead broke it)."""
+raised instead broke it).  TRUSS_BLOCK_IFCOPENSHELL=1 hides ifcopenshell the same way (the IFC
+export's tests without it: tests/core/test_ifc_optional.py)."""
 
 import os
 import sys
 
-if os.environ.get("TRUSS_BLOCK_OPENMESH") == "1":
-    class BlockOpenMesh:
-        """A meta path finder that finds what ``finder`` finds, except openmesh."""
+BLOCKED = {module for module, variable in (("openmesh", "TRUSS_BLOCK_OPENMESH"),
+                                           ("ifcopenshell", "TRUSS_BLOCK_IFCOPENSHELL"))
+           if os.environ.get(variable) == "1"}
+
+if BLOCKED:
+    class BlockModules:
+        """A meta path finder that finds what ``finder`` finds, except the BLOCKED modules."""
 
         def __init__(self, finder):
             self.finder = finder
 
         def find_spec(self, name, path=None, target=None):
-            if name == "openmesh" or name.startswith("openmesh."):
+            if name.partition(".")[0] in BLOCKED:
                 return None
             return self.finder.find_spec(name, path, target)
 
         def find_distributions(self, *args, **kwargs):
             found = getattr(self.finder, "find_distributions", lambda *a, **k: ())
             return (dist for dist in found(*args, **kwargs)
-                    if (dist.metadata["Name"] or "").lower() != "openmesh")
+                    if (dist.metadata["Name"] or "").lower() not in BLOCKED)
 
         def __getattr__(self, attribute):          # invalidate_caches and the like
             return getattr(self.finder, attribute)
 
     # (a finder with only the old find_module, as FEM's FemMigrateApp, is left as it is)
-    sys.meta_path[:] = [BlockOpenMesh(finder) if hasattr(finder, "find_spec") else finder
+    sys.meta_path[:] = [BlockModules(finder) if hasattr(finder, "find_spec") else finder
                         for finder in sys.meta_path]

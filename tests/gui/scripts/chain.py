@@ -77,6 +77,7 @@ def main(result):
     # Exports: the file dialog is replaced; the command records the export call.
     out = gui_common.OUT
     paths = {"Truss_ExportStep": os.path.join(out, "truss.step"),
+             "Truss_ExportIfc": os.path.join(out, "truss.ifc"),
              "Truss_ExportCutList": os.path.join(out, "truss-cutlist.csv")}
     for command, path in paths.items():
         commands.ask_save_path = lambda title, name, filt, path=path: path
@@ -85,6 +86,7 @@ def main(result):
         gui_common.pump(0.1)
     result["exports"] = {c: (os.path.getsize(p) if os.path.exists(p) else 0)
                          for c, p in paths.items()}
+    result["ifc_path"] = paths["Truss_ExportIfc"]
     with open(paths["Truss_ExportCutList"]) as stream:
         result["cutlist_rows"] = [line.rstrip("\n") for line in stream]
 
