@@ -97,6 +97,16 @@ def test_a_command_that_raises_shows_its_message(panels):
     assert dialog["text"].startswith("export_step: Truss is invalid")
 
 
+def test_export_ifc_without_ifcopenshell_is_refused_before_the_file_dialog(panels):
+    refused = panels["export_ifc_refused"]
+    assert refused["asked"] == []
+    [dialog] = refused["dialogs"]
+    assert dialog["title"] == "Truss_ExportIfc"
+    assert dialog["text"] == ("Export IFC: IFC export needs IfcOpenShell, which is not "
+                              "installed; run make setup, or pip install "
+                              "ifcopenshell==0.8.4.post1 into FreeCAD's Python")
+
+
 def test_reopened_document_keeps_view_providers_colours_and_editing(panels):
     reopened = panels["reopened"]
     assert reopened["view_providers"] == {

@@ -152,6 +152,21 @@ def main(result):
                               "file": os.path.exists(step_path)}
     truss.Profile, truss.Wall = "rod", 2.0
     doc.recompute()
+    # --- Export IFC without IfcOpenShell: refused in one line before the file dialog.
+    asked = []
+    commands.ask_save_path = lambda title, name, file_filter: asked.append(name) or step_path
+    hidden = sys.modules.get("ifcopenshell", False)
+    sys.modules["ifcopenshell"] = None                 # `import ifcopenshell` raises
+    before = len(catcher.seen)
+    try:
+        FreeCADGui.runCommand("Truss_ExportIfc")
+        gui_common.pump(0.3)
+    finally:
+        if hidden is False:
+            del sys.modules["ifcopenshell"]
+        else:
+            sys.modules["ifcopenshell"] = hidden
+    result["export_ifc_refused"] = {"dialogs": catcher.seen[before:], "asked": asked}
     # --- Progress: a long solve, cancelled from the dialog's Cancel button.
     seen = {}
 
