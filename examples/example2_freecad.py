@@ -107,6 +107,12 @@ def main():
     doc.saveAs(os.path.join(out, "example2.FCStd"))
     step = tw.export_step(truss, os.path.join(out, "example2.step"))
     cutlist = tw.export_cutlist(truss, os.path.join(out, "example2-cutlist.csv"))
+    from TrussWorkbench.fabrication.ifc_export import ifcopenshell_or_none
+    if ifcopenshell_or_none() is not None:          # optional (make setup installs it)
+        ifc = tw.export_ifc(truss, os.path.join(out, "example2.ifc"))
+        print(f"wrote {ifc['path']}: {ifc['members']} members, {ifc['types']} member types")
+    else:
+        print("no IFC: IfcOpenShell is not installed (make setup installs it)")
     families = ", ".join(f"{n} {lo:.1f}..{hi:.1f} mm" for n, lo, hi in
                          zip(surface.FamilyNames, surface.FamilyMin, surface.FamilyMax))
     print(f"members {truss.MemberCount}, groups {truss.GroupCount}; {families}")

@@ -34,6 +34,12 @@ def test_example2_script_writes_document_step_and_cutlist(tmp_path):
     with open(tmp_path / "example2-cutlist.csv", newline="") as handle:
         rows = list(csv.DictReader(handle))
     assert sum(int(r["count"]) for r in rows) == 438
+    # tw.export_ifc in a freecadcmd script (every lane has IfcOpenShell after make setup)
+    import ifcopenshell
+    model = ifcopenshell.open(str(tmp_path / "example2.ifc"))
+    assert len(model.by_type("IfcMember")) == 438
+    assert len(model.by_type("IfcMemberType")) == len(rows)
+    assert f"example2.ifc: 438 members, {len(rows)} member types" in result.stdout
     doc = FreeCAD.openDocument(str(tmp_path / "example2.FCStd"))
     try:
         surface = doc.getObject("FormFinding")
