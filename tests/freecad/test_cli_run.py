@@ -54,7 +54,7 @@ node_diameter = 0.03
 group_tolerance = 0.001
 """
 
-FILES = ("saddle.FCStd", "saddle.step", "saddle-cutlist.csv", "saddle-nodes.csv",
+FILES = ("saddle.FCStd", "saddle.step", "saddle.ifc", "saddle-cutlist.csv", "saddle-nodes.csv",
          "saddle-report.json", "saddle.png", "saddle-convergence.png")
 
 
