@@ -23,6 +23,8 @@ What the file holds (lengths in mm, forces in kN, whatever the spec's units):
   Utilisation; Pset_TrussWorkbenchGroup on each member type (GroupLabel, NominalCutLength,
   Count: named apart, as a reader merges a type's property sets into its members' own);
   Pset_TrussWorkbenchNode on each node (Diameter, Valence).
+- with the check's CheckResult (`solve --out`, `run`), its IfcStructuralAnalysisModel
+  (ifc_structural.py: nodes, members, supports and loads).
 
 GlobalIds come from the truss's name and the labels (uuid5), so the same truss gets the same
 ids on every run and a model checker can follow a member from one version to the next.
@@ -35,6 +37,8 @@ import uuid
 import numpy as np
 
 from ..core.errors import TrussError
+from .ifc_structural import write_structural_model
+from .members import perpendicular
 
 IFCOPENSHELL_VERSION = "0.8.4.post1"
 # 0.8.x: 0.9 requires numpy 2, which breaks Debian 12's scipy 1.10 in the same interpreter
@@ -74,16 +78,7 @@ def write_set_ifc(fab, paths, name, scale=1.0, check=None, warnings=None):
             warnings.append(missing_warning())
         return None
     return write_ifc(fab, paths["ifc"], name=name, scale=scale,
-                     forces=member_forces(fab, check))
-
-
-def perpendicular(direction):
-    """(k, 3) unit vectors at right angles to the unit ``direction`` (k, 3): the world axis
-    least aligned with each, less its component along it (the placements' RefDirection)."""
-    d = np.asarray(direction, dtype=np.float64).reshape(-1, 3)
-    axis = np.eye(3)[np.argmin(np.abs(d), axis=1)]
-    ref = axis - np.einsum("ij,ij->i", axis, d)[:, None] * d
-    return ref / np.linalg.norm(ref, axis=1)[:, None]
+                     forces=member_forces(fab, check), check=check)
 
 
 def member_forces(fab, check):
@@ -177,7 +172,7 @@ def _project(w, name):
     return project, parent, placement, body, axis
 
 
-def write_ifc(fab, path, name="truss", scale=1.0, forces=None):
+def write_ifc(fab, path, name="truss", scale=1.0, forces=None, check=None):
     """Write the IFC4 file of ``fab`` (see the module doc).
 
     Args:
@@ -186,6 +181,8 @@ def write_ifc(fab, path, name="truss", scale=1.0, forces=None):
         name: the project's and the assembly's name (the spec's or the Truss's).
         forces: (axial force kN (k,), utilisation (k,)) per member (member_forces of the
             structural check), or None: the members' AxialForce and Utilisation.
+        check: the structural check's CheckResult, or None: with it the file holds its
+            IfcStructuralAnalysisModel (ifc_structural.py; its members must be fab's).
 
     Returns:
         dict {"path", "bytes", "seconds", "members", "nodes", "types"}.
@@ -207,6 +204,8 @@ def write_ifc(fab, path, name="truss", scale=1.0, forces=None):
     f.createIfcRelAggregates(w.guid("assembly/aggregates"), None, None, None, assembly,
                              members + nodes)
     f.createIfcRelDeclares(w.guid("project/declares"), None, None, None, project, types)
+    if check is not None and forces is not None:          # forces: the same members
+        write_structural_model(w, fab, check, assembly_place, axis_context)
     f.write(str(path))
     return {"path": os.path.abspath(path), "bytes": os.path.getsize(path),
             "seconds": time.perf_counter() - started, "members": len(members),

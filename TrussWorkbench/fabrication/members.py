@@ -167,6 +167,15 @@ def member_table(V, E, profile, node_diameter):
                        setback=back, cut_length=cut_length)
 
 
+def perpendicular(direction):
+    """(k, 3) unit vectors at right angles to the unit ``direction`` (k, 3): the world axis
+    least aligned with each, less its component along it (an IFC placement's RefDirection)."""
+    d = np.asarray(direction, dtype=np.float64).reshape(-1, 3)
+    axis = np.eye(3)[np.argmin(np.abs(d), axis=1)]
+    ref = axis - np.einsum("ij,ij->i", axis, d)[:, None] * d
+    return ref / np.linalg.norm(ref, axis=1)[:, None]
+
+
 @dataclass
 class NodeTable:
     """Per-node data for the node schedule (n nodes)."""

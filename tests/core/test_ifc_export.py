@@ -156,3 +156,50 @@ def test_same_truss_same_ids(demo, tmp_path):
     ids = sorted(e.GlobalId for e in demo["model"].by_type("IfcRoot"))
     assert ids == sorted(e.GlobalId for e in again.by_type("IfcRoot"))
     assert len(set(ids)) == len(ids)
+
+
+def test_the_file_is_valid_ifc4(demo):
+    """IfcOpenShell's schema validation (types, attribute counts, inverse cardinalities)."""
+    import logging
+    import ifcopenshell.validate
+
+    class Collect(logging.Handler):
+        def __init__(self):
+            super().__init__()
+            self.problems = []
+
+        def emit(self, record):
+            self.problems.append(record.getMessage())
+    logger = logging.getLogger("truss-ifc-validate")
+    logger.propagate = False
+    handler = Collect()
+    logger.addHandler(handler)
+    ifcopenshell.validate.validate(demo["model"], logger, express_rules=False)
+    assert [p for p in handler.problems if p] == []
+
+
+def test_the_structural_analysis_model(demo):
+    """The check's IfcStructuralAnalysisModel: a curve member per member on an edge between its
+    nodes' vertices, a point connection per node, the supports of the reactions CSV, and point
+    actions that add up to the check's load (kN)."""
+    model, fab = demo["model"], demo["fab"]
+    (analysis_model,) = model.by_type("IfcStructuralAnalysisModel")
+    assert analysis_model.PredefinedType == "LOADING_3D"
+    members = by_name(model, "IfcStructuralCurveMember")
+    connections = by_name(model, "IfcStructuralPointConnection")
+    assert (len(members), len(connections)) == (438, 163)
+    assert {m.PredefinedType for m in members.values()} == {"RIGID_JOINED_MEMBER"}   # rigid
+    for k in (0, 217, 437):
+        edge = members[fab.members.labels[k]].Representation.Representations[0].Items[0]
+        start = np.array(edge.EdgeStart.VertexGeometry.Coordinates)
+        end = np.array(edge.EdgeEnd.VertexGeometry.Coordinates)
+        assert np.abs(start - fab.members.start[k]).max() < 1e-6
+        assert np.abs(end - fab.members.end[k]).max() < 1e-6
+    supported = sorted(name for name, c in connections.items() if c.AppliedCondition)
+    reactions = rows(demo["out"] / "demo-reactions.csv")
+    assert supported == [row["node"] for row in reactions]
+    condition = connections[supported[0]].AppliedCondition
+    assert condition.RotationalStiffnessX.wrappedValue is True                         # fixed
+    forces = np.array([a.AppliedLoad.ForceZ for a in model.by_type("IfcStructuralPointAction")])
+    assert -forces.sum() == pytest.approx(demo["report"]["analysis"]["load_total"], rel=1e-9)
+    assert analysis_model.LoadedBy[0].is_a("IfcStructuralLoadGroup")
