@@ -22,8 +22,8 @@ def translated(tmp_path_factory):
 
 def test_every_command_menu_text_and_tool_tip_is_translated(translated):
     commands = translated["commands"]
-    # 8 of the chain, Edit, 2 exports
-    assert len(commands) == 11 and set(translated["actions"]) == set(commands)
+    # 8 of the chain, Edit, 3 exports
+    assert len(commands) == 12 and set(translated["actions"]) == set(commands)
     for name, (text, tooltip) in translated["actions"].items():
         menu, tip = commands[name]
         assert text == MARK + menu, name
@@ -50,4 +50,5 @@ def test_task_panel_labels_tool_tips_and_buttons_are_translated(translated):
 def test_the_export_dialogs_are_translated(translated):
     assert translated["export_dialogs"] == [
         {"title": MARK + "Export truss to STEP", "filter": MARK + "STEP (*.step *.stp)"},
+        {"title": MARK + "Export truss to IFC", "filter": MARK + "IFC (*.ifc)"},
         {"title": MARK + "Export cut list", "filter": MARK + "CSV (*.csv)"}]
