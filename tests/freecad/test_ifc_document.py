@@ -123,7 +123,8 @@ try:
     result["classes"] = sorted(getattr(o, "Class", o.TypeId) for o in doc.Objects)
     result["shapes"] = {o.Label: [o.Shape.Volume, [len(o.Shape.Solids)],
                                   list(o.Shape.Solids[0].CenterOfMass)]
-                        for o in doc.Objects if o.Label in ("M0000", "M0217", "N0081")}
+                        for o in doc.Objects if o.Label in ("M0000", "M0217", "N0081")
+                        and getattr(o, "Class", "") in ("IfcMember", "IfcDiscreteAccessory")}
 except Exception:
     result["error"] = traceback.format_exc()
 with open(os.environ["TRUSS_RESULT"], "w") as stream:
