@@ -121,10 +121,10 @@ try:
     ifc_tools.create_children(assembly, recursive=True)
     doc.recompute()
     result["classes"] = sorted(getattr(o, "Class", o.TypeId) for o in doc.Objects)
-    result["shapes"] = {o.Label: [o.Shape.Volume, [len(o.Shape.Solids)],
-                                  list(o.Shape.Solids[0].CenterOfMass)]
-                        for o in doc.Objects if o.Label in ("M0000", "M0217", "N0081")
-                        and getattr(o, "Class", "") in ("IfcMember", "IfcDiscreteAccessory")}
+    wanted = os.environ["TRUSS_WANTED"].split(",")          # GlobalIds: labels may be renamed
+    result["shapes"] = {o.GlobalId: [o.Shape.Volume, [len(o.Shape.Solids)],
+                                     list(o.Shape.Solids[0].CenterOfMass)]
+                        for o in doc.Objects if getattr(o, "GlobalId", None) in wanted}
 except Exception:
     result["error"] = traceback.format_exc()
 with open(os.environ["TRUSS_RESULT"], "w") as stream:
@@ -140,7 +140,11 @@ def test_freecads_own_import_reads_the_run_ifc(demo_run, tmp_path):
     script, result = tmp_path / "import_ifc.py", tmp_path / "result.json"
     script.write_text(IMPORT)
     command = shutil.which("freecadcmd") or shutil.which("FreeCADCmd")
-    env = dict(os.environ, TRUSS_IFC=str(out / "demo.ifc"), TRUSS_RESULT=str(result))
+    members = by_name(model, "IfcMember")
+    node = by_name(model, "IfcDiscreteAccessory")["N0081"]
+    wanted = [members["M0000"].GlobalId, members["M0217"].GlobalId, node.GlobalId]
+    env = dict(os.environ, TRUSS_IFC=str(out / "demo.ifc"), TRUSS_RESULT=str(result),
+               TRUSS_WANTED=",".join(wanted))
     done = subprocess.run([command, str(script)], capture_output=True, text=True, timeout=600,
                           env=env, cwd=tmp_path)
     assert result.exists(), done.stdout[-2000:] + done.stderr[-2000:]
@@ -151,17 +155,15 @@ def test_freecads_own_import_reads_the_run_ifc(demo_run, tmp_path):
     assert (classes.count("IfcMember"), classes.count("IfcDiscreteAccessory")) == (438, 163)
     for kind in ("IfcProject", "IfcSite", "IfcBuilding", "IfcBuildingStorey"):
         assert classes.count(kind) == 1, kind
-    members = by_name(model, "IfcMember")
     for label in ("M0000", "M0217"):
         pset = ifc_element.get_psets(members[label])["Pset_TrussWorkbench"]
-        volume, solids, centre = found["shapes"][label]
+        volume, solids, centre = found["shapes"][members[label].GlobalId]
         assert solids == [1]
         assert volume == pytest.approx(np.pi * (30 ** 2 - 26 ** 2) * pset["CutLength"], rel=1e-3)
         matrix = ifc_placement.get_local_placement(members[label].ObjectPlacement)
         middle = matrix[:3, 3] + 0.5 * pset["NodeToNodeLength"] * matrix[:3, 2]
         assert np.abs(np.array(centre) - middle).max() < 1e-3
-    node = by_name(model, "IfcDiscreteAccessory")["N0081"]
-    volume, solids, centre = found["shapes"]["N0081"]
+    volume, solids, centre = found["shapes"][node.GlobalId]
     assert solids == [1]
     assert volume == pytest.approx(4 / 3 * np.pi * 80 ** 3, rel=1e-3)
     assert np.abs(np.array(centre) -

@@ -152,21 +152,6 @@ def main(result):
                               "file": os.path.exists(step_path)}
     truss.Profile, truss.Wall = "rod", 2.0
     doc.recompute()
-    # --- Export IFC without IfcOpenShell: refused in one line before the file dialog.
-    asked = []
-    commands.ask_save_path = lambda title, name, file_filter: asked.append(name) or step_path
-    hidden = sys.modules.get("ifcopenshell", False)
-    sys.modules["ifcopenshell"] = None                 # `import ifcopenshell` raises
-    before = len(catcher.seen)
-    try:
-        FreeCADGui.runCommand("Truss_ExportIfc")
-        gui_common.pump(0.3)
-    finally:
-        if hidden is False:
-            del sys.modules["ifcopenshell"]
-        else:
-            sys.modules["ifcopenshell"] = hidden
-    result["export_ifc_refused"] = {"dialogs": catcher.seen[before:], "asked": asked}
     # --- Progress: a long solve, cancelled from the dialog's Cancel button.
     seen = {}
 
@@ -263,6 +248,27 @@ def main(result):
     result["reopened"]["panel_open"] = find(QtGui.QWidget, "TrussFormFindingPanel") is not None
     gui_common.click_task_button(QtGui.QDialogButtonBox.Cancel)
     result["report"] = gui_common.report_text()
+    # --- Export IFC without IfcOpenShell: refused in one line before the file dialog (last,
+    # after the Report view was read: on FreeCAD 1.1 the Report view then gets Qt painter
+    # warnings, which the progress checks above counted as lines of their own).
+    from TrussWorkbench.gui import commands
+    asked = []
+    commands.ask_save_path = lambda title, name, file_filter: asked.append(name) or ""
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(truss)
+    gui_common.pump(0.05)
+    hidden = sys.modules.get("ifcopenshell", False)
+    sys.modules["ifcopenshell"] = None                 # `import ifcopenshell` raises
+    before = len(catcher.seen)
+    try:
+        FreeCADGui.runCommand("Truss_ExportIfc")
+        gui_common.pump(0.3)
+    finally:
+        if hidden is False:
+            del sys.modules["ifcopenshell"]
+        else:
+            sys.modules["ifcopenshell"] = hidden
+    result["export_ifc_refused"] = {"dialogs": catcher.seen[before:], "asked": asked}
     catcher.stop()
 
 
