@@ -196,8 +196,11 @@ def test_the_structural_analysis_model(demo):
         assert np.abs(start - fab.members.start[k]).max() < 1e-6
         assert np.abs(end - fab.members.end[k]).max() < 1e-6
     supported = sorted(name for name, c in connections.items() if c.AppliedCondition)
-    reactions = rows(demo["out"] / "demo-reactions.csv")
-    assert supported == [row["node"] for row in reactions]
+    # the reactions CSV has a row per support and combination: the governing one's supports
+    governing = demo["report"]["analysis"]["governing_combination"]
+    reactions = [row for row in rows(demo["out"] / "demo-reactions.csv")
+                 if row["combination"] == governing]
+    assert len(reactions) == 48 and supported == [row["node"] for row in reactions]
     condition = connections[supported[0]].AppliedCondition
     assert condition.RotationalStiffnessX.wrappedValue is True                         # fixed
     forces = np.array([a.AppliedLoad.ForceZ for a in model.by_type("IfcStructuralPointAction")])
