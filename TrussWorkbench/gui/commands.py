@@ -24,7 +24,7 @@ class TrussCommand:
     """One Truss_* command: resources, IsActive from the selection, Activated as a macro."""
 
     def __init__(self, name, menu, tooltip, inputs, macro, icon=None, accel=None,
-                 transaction=True):
+                 transaction=True, needs_valid_inputs=True):
         self.name = name
         self.menu = menu
         self.tooltip = tooltip
@@ -33,6 +33,8 @@ class TrussCommand:
         self.icon = icon or name
         self.accel = accel
         self.transaction = transaction    # False: the command does not change the document
+        # False: the command is how a failed input is fixed (Edit parameters)
+        self.needs_valid_inputs = needs_valid_inputs
 
     def GetResources(self):
         # FreeCAD translates MenuText and ToolTip in the command's context (its name); the
@@ -48,7 +50,12 @@ class TrussCommand:
         if FreeCAD.ActiveDocument is None:
             return False
         try:
-            return bool(self.inputs(selected()))
+            inputs = self.inputs(selected())
+            if not inputs:
+                return False
+            failed = failed_inputs(inputs) if self.needs_valid_inputs else []
+            explain_inactive(self, failed)
+            return not failed
         except Exception:  # IsActive runs on every GUI refresh: never let it raise
             return False
 
@@ -56,15 +63,74 @@ class TrussCommand:
         run_command(self, self.inputs(selected()))
 
 
+def failed_inputs(inputs):
+    """The document objects among a command's ``inputs`` (an object, a pair, a list of
+    (object, subelements)) whose last recompute failed: a command on them would only make
+    another failing object, with its own error dialog (issue 24, point 8)."""
+    failed, pending = [], [inputs]
+    while pending:
+        item = pending.pop()
+        if isinstance(item, (list, tuple)):
+            pending.extend(item)
+        elif hasattr(item, "isValid") and not item.isValid():
+            failed.append(item)
+    return failed
+
+
+# the reason last shown in each command's tool tip ("" = its own tool tip), and the tool tip
+# FreeCAD gave each command's actions (given back as it was once the input is fixed)
+_shown_reasons = {}
+_own_tooltips = {}
+
+
+def explain_inactive(command, failed):
+    """Say in the command's tool tip why it is greyed out (its failed input and the reason),
+    or give the tool tip back once the input is fixed."""
+    reason = "; ".join(f"{obj.Label}: {reporting.status_message(obj)}" for obj in failed)
+    if _shown_reasons.get(command.name, "") == reason:
+        return
+    _shown_reasons[command.name] = reason
+    own = translate(command.tooltip, command.name)
+    for action in command_actions(command.name):
+        key = (command.name, id(action))
+        if reason:
+            _own_tooltips.setdefault(key, action.toolTip())
+            why = translate("{}\n\nUnavailable until the input is fixed and recomputed: "
+                            "{}").format(own, reason)
+            action.setToolTip(why)
+            action.setStatusTip(why)
+        else:
+            action.setToolTip(_own_tooltips.pop(key, own))
+            action.setStatusTip(own)
+
+
+def command_actions(name):
+    """The QActions (toolbar button, menu entry) of the command ``name``."""
+    from PySide import QtGui
+    actions = []
+    for action in FreeCADGui.getMainWindow().findChildren(QtGui.QAction):
+        try:
+            if action.objectName() == name:
+                actions.append(action)
+        except RuntimeError:             # deleted meanwhile
+            pass
+    return actions
+
+
 def run_command(command, inputs):
     """Run ``command``'s macro lines in one undo transaction; report failures.
 
     Returns the objects the command created (they end up selected).
     """
+    from ..core.errors import TrussError
     doc = FreeCAD.ActiveDocument
     if doc is None or not inputs:
         return []
-    lines = command.macro(inputs)
+    try:
+        lines = command.macro(inputs)
+    except TrussError as error:          # refused before anything happened (an export's check)
+        reporting.report_exception(command.name, error)
+        return []
     if not lines:           # a file dialog cancelled
         return []
     before = {obj.Name for obj in doc.Objects}
@@ -196,6 +262,11 @@ EXPORT_DIALOGS = {
 
 def _export_macro(function, title, extension, file_filter):
     def macro(truss):
+        # refused before the file dialog: a name asked for and then refused is a wasted step
+        if not truss.isValid() or "Invalid" in truss.State:
+            from ..core.errors import TrussError
+            raise TrussError(f"{function}: {truss.Label} is invalid "
+                             f"({getattr(truss, 'Status', '')}); fix it and recompute first")
         path = ask_save_path(title, truss.Label + extension, file_filter)
         if not path:
             return []
@@ -272,7 +343,7 @@ COMMANDS = [
                  _truss_of, _structural_check_macro),
     TrussCommand("Truss_Edit", "Edit parameters",
                  "Edit the parameters of the selected Truss object in a task panel",
-                 _edit_inputs, _edit_macro, transaction=False),
+                 _edit_inputs, _edit_macro, transaction=False, needs_valid_inputs=False),
     TrussCommand("Truss_ExportStep", "Export STEP",
                  "STEP file of the selected truss: one part per cut-list group, named instances",
                  _truss_of, _export_macro("export_step", *EXPORT_DIALOGS["export_step"]),

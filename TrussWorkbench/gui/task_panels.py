@@ -153,6 +153,10 @@ class ParameterPanel:
 
     def accept(self):
         self.apply()
+        if not self.obj.isValid() and not outcome.is_cancelled(self.obj):
+            # the recompute failed: the panel stays with its one-line error (apply printed it
+            # and show_status shows it), for the user to correct or Cancel (issue 24, point 8)
+            return False
         self.finished = True
         self.doc.commitTransaction()
         self._close()
@@ -179,7 +183,10 @@ class ParameterPanel:
                 # FreeCAD's error mark; recomputing finds the result up to date (InputHash)
                 # and solves nothing
                 other.recompute()
-            elif "Touched" in other.State and other.Name not in self.touched_before \
+        # a second pass: recompute() of one object leaves it (and what follows it) touched,
+        # and a failed Apply left both the Truss and its StructuralCheck so (issue 24, point 2)
+        for other in self.doc.Objects:
+            if "Touched" in other.State and other.Name not in self.touched_before \
                     and other.isValid():
                 other.purgeTouched()
 

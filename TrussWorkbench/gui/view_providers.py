@@ -23,6 +23,9 @@ BOUNDARY_COLOUR = (0.13, 0.29, 0.53)
 NETWORK_COLOUR = (0.96, 0.47, 0.0)
 NETWORK_LINE_WIDTH = 4.0
 BOUNDARY_LINE_WIDTH = 3.0
+# a result whose recompute failed: its last Shape in a light grey, no group or band colours
+# that would claim it is current (issue 24, point 8)
+STALE_COLOUR = (0.78, 0.78, 0.78)
 
 
 class ViewProviderTruss(Stateless):
@@ -188,7 +191,8 @@ class ViewProviderTrussStructure(ViewProviderTruss):
         # Python's updateData runs before the C++ view rebuilds the new Shape, which draws it
         # in one colour: set the colours now (the property) and again once the event loop
         # runs (the drawing).  Undo restores a Shape through here too.
-        if prop == "Shape":
+        # ErrorKind: a failed recompute keeps the last Shape, which is then shown grey
+        if prop in ("Shape", "ErrorKind"):
             colour_by_group(obj)
             _later(lambda: colour_by_group(obj))
 
@@ -205,7 +209,7 @@ class ViewProviderStructuralCheck(ViewProviderTruss):
         _set(vobj, "PointSize", 1.0)
 
     def updateData(self, obj, prop):
-        if prop in ("Shape", "Utilisations"):
+        if prop in ("Shape", "Utilisations", "ErrorKind"):
             colour_by_utilisation(obj)
             _later(lambda: colour_by_utilisation(obj))
 
@@ -217,12 +221,23 @@ def utilisation_colours(utilisations):
     return [tuple(BAND_COLOURS[band]) + (0.0,) for band in utilisation_band(utilisations)]
 
 
+def is_stale(obj):
+    """The object's last recompute failed (its own input or one upstream): the Shape shown is
+    the one of an earlier recompute, no longer what the inputs say.  A cancelled solve keeps
+    its previous result on purpose and is not stale."""
+    from ..objects import outcome
+    return outcome.kind_of(obj) in (outcome.INPUT, outcome.UPSTREAM, outcome.INTERNAL)
+
+
 def colour_by_utilisation(obj):
     vobj = getattr(obj, "ViewObject", None)
     utilisations = list(getattr(obj, "Utilisations", []))
-    if vobj is None or obj.Shape.isNull() or len(obj.Shape.Edges) != len(utilisations):
+    if vobj is None or obj.Shape.isNull() or "LineColorArray" not in vobj.PropertiesList:
         return
-    if "LineColorArray" in vobj.PropertiesList:
+    edges = len(obj.Shape.Edges)
+    if is_stale(obj):
+        vobj.LineColorArray = [STALE_COLOUR + (0.0,)] * max(edges, 1)
+    elif edges == len(utilisations):
         vobj.LineColorArray = utilisation_colours(utilisations)
 
 
@@ -244,6 +259,46 @@ def attach(obj):
     if cls is None or getattr(obj, "ViewObject", None) is None:
         return None
     return cls(obj.ViewObject)
+
+
+def restore_when_opened(obj):
+    """``obj`` was restored; once the document has opened (the event loop runs again: FreeCAD
+    1.x restores the view providers' proxies after the App objects' onDocumentRestored, 0.20
+    before), an object still without a view provider proxy was saved without the GUI: it gets
+    the one a GUI command gives, with its style, its colours, and its inputs hidden as the
+    command hides them.  A document saved in the GUI keeps what it saved."""
+    _later(lambda: restore_missing(obj))
+
+
+def restore_missing(obj):
+    """Attach the view provider of ``obj`` if it has none (see ``restore_when_opened``)."""
+    vobj = getattr(obj, "ViewObject", None)
+    # a headless save leaves no proxy (0.20 reads it back as the int 0, 1.x as None)
+    if vobj is None or isinstance(getattr(vobj, "Proxy", None), ViewProviderTruss):
+        return None
+    provider = attach(obj)
+    if provider is None:
+        return None
+    if getattr(provider, "Object", None) is None:
+        # FreeCAD attached the view object when it was restored (without a proxy) and does not
+        # call attach for a proxy set later: the tree's children and the side labels need it
+        provider.attach(vobj)
+    from .commands import hide_inputs
+    hide_inputs([obj])
+    # The tree asks claimChildren again only when the object changes: the description set to
+    # itself is such a change, and marks nothing for recompute (the touched state is kept).
+    touched = "Touched" in obj.State
+    obj.Label2 = obj.Label2
+    if not touched:
+        obj.purgeTouched()
+    # updateData does not run for a Shape that was already there
+    if kind(obj) == "Truss":
+        colour_by_group(obj)
+        _later(lambda: colour_by_group(obj))
+    elif kind(obj) == "StructuralCheck":
+        colour_by_utilisation(obj)
+        _later(lambda: colour_by_utilisation(obj))
+    return provider
 
 
 def _later(function):
@@ -295,9 +350,18 @@ def colour_by_group(obj):
     shape = obj.Shape
     if vobj is None or shape.isNull() or not shape.countElement("Solid"):
         return
+    if is_stale(obj):
+        set_face_colours(vobj, [STALE_COLOUR])
+        return
+    from ..core.errors import TrussError
     from ..fabrication.picture import group_colours
     from ..objects.truss import fabrication_of
-    fab = fabrication_of(obj)
+    try:
+        fab = fabrication_of(obj)
+    except TrussError:
+        # sizes the recompute refuses (an undo restores Shape before Diameter, or a failed
+        # Apply): the object's Status says why; the colours follow its next valid Shape
+        return
     colours = group_colours(len(fab.groups))
     colours_of_faces = member_face_colours(shape, fab.group_of_member, colours)
     faces = shape.countElement("Face")

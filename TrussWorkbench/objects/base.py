@@ -224,6 +224,10 @@ class BaseProxy(Stateless):
         reapply_choices(obj, self.properties())
         check_restored(obj, [prop for prop in self.properties() if prop.group == RESULTS])
         upstream.install()
+        if FreeCAD.GuiUp:
+            # a document made headless, opened in the GUI: its view provider (issue 24, 1)
+            from ..document.make import restore_view_provider
+            restore_view_provider(obj)
 
 
 def reapply_constraints(obj: App.DocumentObject, props: Iterable[Prop]) -> None:

@@ -92,6 +92,8 @@ def test_errors_dialog_only_for_a_new_object_report_view_always(panels):
 def test_a_command_that_raises_shows_its_message(panels):
     export = panels["export_error"]
     assert export["truss_valid"] is False and export["file"] is False
+    # greyed out, and refused before the file dialog (issue 24, point 8)
+    assert export["active"] is False and export["asked"] == []
     [dialog] = export["dialogs"]
     assert dialog["title"] == "Truss_ExportStep"
     assert dialog["text"].startswith("export_step: Truss is invalid")

@@ -134,20 +134,24 @@ def main(result):
                           "undo": doc.UndoNames[:1]}
 
     gui_common.checkpoint(result, "truss panel done")
-    # --- A command whose call raises (export of an invalid truss: a tube wall of half the
-    # diameter) shows its message in a dialog, and writes no file.
+    # --- The export of an invalid truss (a tube wall of half the diameter) is greyed out;
+    # reached anyway (a macro) it refuses with its message in a dialog before asking for a
+    # file name, and writes no file.
     truss.Profile, truss.Wall = "tube", 15.0
     doc.recompute()
     from TrussWorkbench.gui import commands
     step_path = os.path.join(gui_common.OUT, "invalid.step")
-    commands.ask_save_path = lambda title, name, file_filter: step_path
+    asked = []
+    commands.ask_save_path = lambda title, name, file_filter: asked.append(name) or step_path
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(doc.getObject("Truss"))
     gui_common.pump(0.05)
     before = len(catcher.seen)
-    FreeCADGui.runCommand("Truss_ExportStep")
+    active = FreeCADGui.isCommandActive("Truss_ExportStep")
+    commands.run_command(commands.REGISTRY["Truss_ExportStep"], doc.getObject("Truss"))
     gui_common.pump(0.3)
     result["export_error"] = {"truss_valid": doc.getObject("Truss").isValid(),
+                              "active": active, "asked": asked,
                               "dialogs": catcher.seen[before:],
                               "file": os.path.exists(step_path)}
     truss.Profile, truss.Wall = "rod", 2.0
@@ -227,7 +231,10 @@ def main(result):
     gui_common.checkpoint(result, "command error done")
 
     # --- Save and reopen: view providers come back from their saved module path, with the
-    # group colours, and double-click still opens the panel.
+    # group colours, and double-click still opens the panel.  (The form finding is mended
+    # first: a truss on a failed one is drawn grey, gui/view_providers.is_stale.)
+    form.Mode = "uniform"
+    doc.recompute()
     path = os.path.join(gui_common.OUT, "panels.FCStd")
     doc.saveAs(path)
     FreeCAD.closeDocument(doc.Name)

@@ -161,3 +161,21 @@ def open_panel(obj, panel_name):
     if panel is None:
         raise AssertionError(f"the {obj.Label} panel did not open")
     return panel
+
+
+def flat_view_shot(doc, names, picture):
+    """A 1000 x 800 PNG of the 3D view showing only the objects ``names``, unlit ("No shading"
+    draw style: every pixel of a face is exactly its colour, so colours can be counted), on
+    white; returns its path.  The draw style is put back."""
+    import FreeCADGui
+    for obj in doc.Objects:
+        obj.ViewObject.Visibility = obj.Name in names
+    view = FreeCADGui.getDocument(doc.Name).ActiveView
+    view.viewIsometric()
+    view.fitAll()
+    FreeCADGui.runCommand("Std_DrawStyle", 4)
+    gui_common.pump(0.3)
+    path = os.path.join(gui_common.OUT, picture)
+    view.saveImage(path, 1000, 800, "White")
+    FreeCADGui.runCommand("Std_DrawStyle", 0)
+    return path
