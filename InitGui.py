@@ -4,5 +4,7 @@
 import FreeCADGui
 
 from TrussWorkbench.gui.workbench import TrussWorkbench as _TrussWorkbench
+from TrussWorkbench.gui.workbench import register_translations as _register_translations
 
+_register_translations()
 FreeCADGui.addWorkbench(_TrussWorkbench())

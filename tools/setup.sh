@@ -94,8 +94,9 @@ if ! "$PY" -c "import PySide6.QtWidgets" 2>/dev/null; then
   "${sudo_cmd[@]}" "$PY" -m pip install -q --break-system-packages --root-user-action=ignore "PySide6-Essentials" || echo "setup: warning: PySide6 unavailable, test_qt_compat fails"
 fi
 
-# FreeCAD 0.20 reads ~/.FreeCAD/Mod, 0.21 and 1.0 ~/.local/share/FreeCAD/Mod, 1.1 a folder per
-# minor version, ~/.local/share/FreeCAD/v1-1/Mod.
+# Each FreeCAD reads FreeCAD.getUserAppDataDir()/Mod: Debian's 0.20.2 and 1.0
+# ~/.local/share/FreeCAD/Mod (Debian builds 0.20 with the XDG layout), 1.1 a folder per minor
+# version, ~/.local/share/FreeCAD/v1-1/Mod; upstream's 0.20 builds (AppImage) ~/.FreeCAD/Mod.
 for mod in "$HOME/.FreeCAD/Mod" "$HOME/.local/share/FreeCAD/Mod" "$HOME/.local/share/FreeCAD/v1-1/Mod"; do
   mkdir -p "$mod"
   ln -sfn "$here" "$mod/TrussWorkbench"

@@ -39,6 +39,8 @@ class TrussCommand:
     def GetResources(self):
         # FreeCAD translates MenuText and ToolTip in the command's context (its name); the
         # table's strings are marked for lupdate with QT_TRANSLATE_NOOP below.
+        # (no "WhatsThis": FreeCAD 0.20 prints it in the tool tip as the command's name;
+        # install_whats_this gives the actions their What's This text instead)
         resources = {"Pixmap": icon_path(self.icon),
                      "MenuText": QT_TRANSLATE_NOOP(self.name, self.menu),
                      "ToolTip": QT_TRANSLATE_NOOP(self.name, self.tooltip)}
@@ -77,35 +79,40 @@ def failed_inputs(inputs):
     return failed
 
 
-# the reason last shown in each command's tool tip ("" = its own tool tip), and the tool tip
-# FreeCAD gave each command's actions (given back as it was once the input is fixed)
-_shown_reasons = {}
+# the tool tip FreeCAD gave each command action, given back once the input is fixed; and the
+# actions of each command (IsActive runs on every GUI refresh: the window is searched once)
 _own_tooltips = {}
+_actions = {}
 
 
 def explain_inactive(command, failed):
     """Say in the command's tool tip why it is greyed out (its failed input and the reason),
-    or give the tool tip back once the input is fixed."""
+    or give the tool tip back once the input is fixed.  Checked on every call: FreeCAD 1.1
+    sets an action's tool tip again by itself."""
     reason = "; ".join(f"{obj.Label}: {reporting.status_message(obj)}" for obj in failed)
-    if _shown_reasons.get(command.name, "") == reason:
-        return
-    _shown_reasons[command.name] = reason
     own = translate(command.tooltip, command.name)
+    why = translate("{}\n\nUnavailable until the input is fixed and recomputed: "
+                    "{}").format(own, reason) if reason else ""
     for action in command_actions(command.name):
         key = (command.name, id(action))
-        if reason:
+        if why and action.toolTip() != why:
             _own_tooltips.setdefault(key, action.toolTip())
-            why = translate("{}\n\nUnavailable until the input is fixed and recomputed: "
-                            "{}").format(own, reason)
             action.setToolTip(why)
             action.setStatusTip(why)
-        else:
-            action.setToolTip(_own_tooltips.pop(key, own))
+        elif not why and key in _own_tooltips:
+            action.setToolTip(_own_tooltips.pop(key))
             action.setStatusTip(own)
 
 
 def command_actions(name):
     """The QActions (toolbar button, menu entry) of the command ``name``."""
+    cached = _actions.get(name)
+    if cached:
+        try:
+            if all(action.objectName() == name for action in cached):
+                return cached
+        except RuntimeError:             # deleted meanwhile: search again
+            pass
     from PySide import QtGui
     actions = []
     for action in FreeCADGui.getMainWindow().findChildren(QtGui.QAction):
@@ -114,6 +121,8 @@ def command_actions(name):
                 actions.append(action)
         except RuntimeError:             # deleted meanwhile
             pass
+    if actions:
+        _actions[name] = actions
     return actions
 
 
@@ -354,6 +363,39 @@ COMMANDS = [
                  transaction=False),
 ]
 
+def open_documentation(path):
+    """Show ``path`` in the desktop's viewer for it (tests replace this)."""
+    from PySide import QtCore, QtGui
+    QtGui.QDesktopServices.openUrl(QtCore.QUrl.fromLocalFile(path))
+
+
+def _help_inputs(selection):
+    return True           # always available, with or without a document
+
+
+def _help_macro(_):
+    from .resources import documentation_path
+    open_documentation(documentation_path())
+    return []             # nothing for the console: the document is not changed
+
+
+class HelpCommand(TrussCommand):
+    """Help > TrussWorkbench documentation: active without a document too."""
+
+    def IsActive(self):
+        return True
+
+    def Activated(self):
+        _help_macro(None)
+
+
+HELP_COMMAND = HelpCommand(
+    "Truss_Help", "TrussWorkbench documentation",
+    "The TrussWorkbench user guide: commands, panels, what a designer sees, scripts",
+    _help_inputs, _help_macro, icon="TrussWorkbench", transaction=False,
+    needs_valid_inputs=False)
+COMMANDS.append(HELP_COMMAND)
+
 REGISTRY = {command.name: command for command in COMMANDS}
 _registered = False
 
@@ -366,6 +408,40 @@ def register_all():
     for command in COMMANDS:
         FreeCADGui.addCommand(command.name, command)
     _registered = True
+
+
+def install_whats_this():
+    """What's This (Help > What's This?, then a click on a button or menu entry) explains
+    each command with its tool tip, in the user's language; FreeCAD's own What's This is the
+    command's name.  FreeCAD sets it again when the language changes: so do we, after it."""
+    for command in COMMANDS:
+        text = translate(command.tooltip, command.name)
+        for action in command_actions(command.name):
+            action.setWhatsThis(text)
+    window = FreeCADGui.getMainWindow()
+    if _language_watch.get("filter") is None:
+        _language_watch["filter"] = _LanguageWatch(window)
+        window.installEventFilter(_language_watch["filter"])
+
+
+_language_watch = {"filter": None}
+
+
+def _language_watch_class():
+    from PySide import QtCore
+
+    class LanguageWatch(QtCore.QObject):
+        """Sets the What's This texts again once FreeCAD has retranslated its actions."""
+
+        def eventFilter(self, watched, event):
+            if event.type() == QtCore.QEvent.LanguageChange:
+                QtCore.QTimer.singleShot(0, install_whats_this)
+            return False
+    return LanguageWatch
+
+
+def _LanguageWatch(parent):
+    return _language_watch_class()(parent)
 
 
 def is_active(name):

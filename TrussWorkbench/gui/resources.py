@@ -38,3 +38,14 @@ def icon_path(name):
 def ui_path(name):
     """Absolute path of ``Resources/ui/<name>.ui``."""
     return os.path.join(resources_dir(), "ui", name + ".ui")
+
+
+def translations_dir():
+    """``Resources/translations``: TrussWorkbench_<language>.qm (and the .ts they are made
+    from), the folder registered with FreeCADGui.addLanguagePath."""
+    return os.path.join(resources_dir(), "translations")
+
+
+def documentation_path():
+    """The workbench's user guide in FreeCAD: docs/freecad-gui.md beside Resources."""
+    return os.path.join(os.path.dirname(resources_dir()), "docs", "freecad-gui.md")

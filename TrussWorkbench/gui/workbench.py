@@ -14,6 +14,16 @@ CHAIN_COMMANDS = ["Truss_Boundary", "Truss_Patch", "Truss_Network", "Truss_FormF
                   "Truss_Remesh", "Truss_Economy", "Truss_Truss", "Truss_StructuralCheck"]
 EDIT_COMMANDS = ["Truss_Edit"]
 EXPORT_COMMANDS = ["Truss_ExportStep", "Truss_ExportCutList"]
+HELP_COMMANDS = ["Truss_Help"]
+
+
+def register_translations():
+    """Let FreeCAD load Resources/translations/TrussWorkbench_<language>.qm for the user's
+    language (Edit > Preferences > General), now and whenever the language changes; InitGui.py
+    calls this when the GUI starts, before any command or menu is made."""
+    from .resources import translations_dir
+    FreeCADGui.addLanguagePath(translations_dir())
+    FreeCADGui.updateLocale()
 
 
 class TrussWorkbench(FreeCADGui.Workbench):
@@ -33,10 +43,14 @@ class TrussWorkbench(FreeCADGui.Workbench):
                              + EXPORT_COMMANDS)
         self.appendToolbar(QT_TRANSLATE_NOOP("Workbench", "Truss"), commands_in_order)
         self.appendMenu(QT_TRANSLATE_NOOP("Workbench", "&Truss"), commands_in_order)
+        # FreeCAD finds its own Help menu by this untranslated name and adds the entry to it
+        self.appendMenu(["&Help"], HELP_COMMANDS)
+        commands.install_whats_this()
 
     def Activated(self):
-        from . import progress
+        from . import commands, progress
         progress.install()
+        commands.install_whats_this()      # the actions exist once the menus are made
 
     def Deactivated(self):
         pass

@@ -121,11 +121,20 @@ class UpstreamObserver:
 
     def __init__(self):
         self.busy = False
+        self.in_document_recompute = False
+
+    def slotBeforeRecomputeDocument(self, doc):
+        self.in_document_recompute = True
 
     def slotRecomputedObject(self, obj):
-        errors_back()
+        # FreeCAD 1.x signals each object of a document recompute too, and then prints every
+        # failed object's error once more when the recompute ends: the quiet lasts until then
+        # (issue 24, point 2: a failed Apply printed its line three times on 1.0 and 1.1)
+        if not self.in_document_recompute:
+            errors_back()
 
     def slotRecomputedDocument(self, doc):
+        self.in_document_recompute = False
         errors_back()
         if self.busy:
             return
