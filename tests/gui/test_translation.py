@@ -108,6 +108,9 @@ def test_whats_this_explains_each_command(german):
 
 
 def test_help_menu_opens_the_user_guide(german):
-    assert german["help_menu"][-1] == "TrussWorkbench documentation"
+    # (after FreeCAD's own entries; 1.x's Start workbench adds its entry after ours)
+    assert "TrussWorkbench documentation" in german["help_menu"]
+    assert german["help_menu"].index("TrussWorkbench documentation") > \
+        german["help_menu"].index("&What's This?")
     [path] = german["help_opened"]
     assert os.path.isfile(path) and path.endswith(os.path.join("docs", "freecad-gui.md"))

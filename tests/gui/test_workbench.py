@@ -9,7 +9,8 @@ from gui_harness import ROOT, run_gui
 
 EXPECTED_COMMANDS = ["Truss_Boundary", "Truss_Economy", "Truss_Edit", "Truss_ExportCutList",
                      "Truss_ExportStep",
-                     "Truss_FormFinding", "Truss_Network", "Truss_Patch", "Truss_Remesh",
+                     "Truss_FormFinding", "Truss_Help", "Truss_Network", "Truss_Patch",
+                     "Truss_Remesh",
                      "Truss_StructuralCheck", "Truss_Truss"]
 
 
@@ -26,7 +27,7 @@ def test_workbench_activates_with_toolbar_menu_and_commands(activated):
     # The GUI imported this checkout's package (through the Mod link), not another copy.
     assert result["package_file"] == os.path.join(ROOT, "TrussWorkbench", "__init__.py")
     assert result["commands"] == EXPECTED_COMMANDS
-    assert result["active_without_selection"] == []
+    assert result["active_without_selection"] == ["Truss_Help"]     # Help needs nothing
     assert result["toolbar_visible"]
     menu_texts = [t for t in result["menu_actions"] if t]
     assert menu_texts == ["Boundary", "Patch", "Curve network", "Form finding",
@@ -41,7 +42,8 @@ def test_workbench_activates_with_toolbar_menu_and_commands(activated):
         assert xml.dom.minidom.parse(icon).documentElement.tagName == "svg"
     # Qt renders each icon: neither empty nor a filled square.
     coverage = result["icon_coverage"]
-    assert sorted(coverage) == sorted(os.path.basename(i) for i in icons)
+    # (Help shows the workbench's icon)
+    assert sorted(coverage) == sorted({os.path.basename(i) for i in icons})
     assert all(0.08 < share < 0.9 for share in coverage.values()), coverage
     shown = result["toolbar_icon_coverage"]
     assert sorted(shown) == sorted(menu_texts)

@@ -26,7 +26,7 @@ def main(result):
     result["resources"] = {name: truss_commands.REGISTRY[name].GetResources()
                            for name in commands}
     # Nothing selected, a document open: only the boundary needs nothing Truss-made, and it
-    # still needs edges selected, so every command is inactive.
+    # still needs edges selected, so every command is inactive but Help (which needs nothing).
     FreeCAD.newDocument("Empty")
     gui_common.pump(0.2)
     result["active_without_selection"] = [c for c in commands if FreeCADGui.isCommandActive(c)]

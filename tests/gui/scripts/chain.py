@@ -24,9 +24,11 @@ def select(doc, name):
 
 
 def active_commands():
+    """The Truss commands the selection enables (Help, always active, left out)."""
     import FreeCADGui
     return sorted(c for c in FreeCADGui.listCommands()
-                  if c.startswith("Truss_") and FreeCADGui.isCommandActive(c))
+                  if c.startswith("Truss_") and c != "Truss_Help" and
+                  FreeCADGui.isCommandActive(c))
 
 
 def main(result):
