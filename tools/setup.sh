@@ -96,7 +96,8 @@ fi
 
 # Each FreeCAD reads FreeCAD.getUserAppDataDir()/Mod: Debian's 0.20.2 and 1.0
 # ~/.local/share/FreeCAD/Mod (Debian builds 0.20 with the XDG layout), 1.1 a folder per minor
-# version, ~/.local/share/FreeCAD/v1-1/Mod; upstream's 0.20 builds (AppImage) ~/.FreeCAD/Mod.
+# version, ~/.local/share/FreeCAD/v1-1/Mod, once it exists (made here; without it 1.1 reads
+# ~/.local/share/FreeCAD/Mod); upstream's 0.20 builds (AppImage) ~/.FreeCAD/Mod.
 for mod in "$HOME/.FreeCAD/Mod" "$HOME/.local/share/FreeCAD/Mod" "$HOME/.local/share/FreeCAD/v1-1/Mod"; do
   mkdir -p "$mod"
   ln -sfn "$here" "$mod/TrussWorkbench"
