@@ -172,8 +172,10 @@ class QuietCancel:
     def _errors_off(self):
         for name in self.OBSERVERS:
             state = FreeCAD.Console.GetStatus(name, "Err")
-            if state is not None and name not in self.saved:
-                self.saved[name] = bool(state)
+            # already off: whoever turned it off (a task panel's Apply) turns it on again;
+            # saving "off" here would keep errors out for good once that is done
+            if state and name not in self.saved:
+                self.saved[name] = True
                 FreeCAD.Console.SetStatus(name, "Err", False)
 
     def _errors_back(self):

@@ -18,6 +18,7 @@ from PySide import QtCore, QtGui
 
 from ..core.catalog import MODES, PATTERNS
 from ..objects import outcome
+from ..objects.upstream import ErrorsQuiet
 from .cancel_display import abort_keeping_shared_shapes
 from .outline_fields import outline_fields
 from .qt_compat import enum_value, is_button, standard_buttons, svg_icon, translate
@@ -306,9 +307,12 @@ class ParameterPanel:
             if binding.hasExpression():
                 binding.apply(f"{target}.{name}")
         self.loaded = self.values()
-        status_before = str(getattr(self.obj, "Status", ""))
+        statuses_before = {o.Name: str(getattr(o, "Status", "")) for o in self.doc.Objects}
         if changes or "Touched" in self.obj.State or not self.obj.isValid():
-            self.doc.recompute()
+            # the errors are printed below, each once (FreeCAD 1.x printed a failed Apply's
+            # line three times: the object's, its own again, its failed-upstream check's)
+            with ErrorsQuiet():
+                self.doc.recompute()
         # a new Sides (or new links) changes how many sides FirstSide may pick from
         _limit_first_side(self.fields.get("FirstSide"), self.obj)
         for extra in self.extras:
@@ -319,16 +323,19 @@ class ParameterPanel:
             self.legend.setParent(None)
             self.legend = add_legend(self.form, self.obj)
         self.show_status()
-        status = str(getattr(self.obj, "Status", ""))
-        # a new error of the object's own has printed its line (objects/base.py); the same
-        # error again, or a failed input, is said here so that Apply never passes in silence
-        printed = outcome.kind_of(self.obj) in (outcome.INPUT, outcome.INTERNAL) and \
-            status != status_before
-        if not self.obj.isValid() and not outcome.is_cancelled(self.obj) and not printed:
-            message = outcome.message_of(self.obj)
-            if not message.startswith(self.obj.Label + ": "):
-                message = f"{self.obj.Label}: {message}"
-            FreeCAD.Console.PrintError(message + "\n")
+        # one line per failure: the panel's object always (Apply never passes in silence),
+        # another object only for a new error of its own (a failed-upstream mark says what
+        # the first line said)
+        for other in self.doc.Objects:
+            if other.isValid() or outcome.is_cancelled(other):
+                continue
+            own_new_error = outcome.kind_of(other) in (outcome.INPUT, outcome.INTERNAL) and \
+                str(getattr(other, "Status", "")) != statuses_before.get(other.Name)
+            if other == self.obj or own_new_error:
+                message = outcome.message_of(other)
+                if not message.startswith(other.Label + ": "):
+                    message = f"{other.Label}: {message}"
+                FreeCAD.Console.PrintError(message + "\n")
         return changes
 
     def show_status(self):

@@ -80,6 +80,22 @@ def mark_stale(doc):
 CONSOLE_OBSERVERS = ("Console", "ReportOutput")
 
 
+class ErrorsQuiet:
+    """``with ErrorsQuiet():`` keeps errors out of the Report view and the terminal (a task
+    panel's recompute, whose errors the panel prints itself, once: FreeCAD 1.0 and 1.1 print
+    each failed object's error again while the recompute ends)."""
+
+    def __enter__(self):
+        errors_back()       # a pending quiet would have "off" saved as the state to restore
+        self.saved = _errors_off()
+        return self
+
+    def __exit__(self, *exc_info):
+        errors_back()       # an input error's quiet begun inside holds the "off" it found
+        _errors_back(self.saved)
+        return False
+
+
 def _errors_off():
     saved = {}
     for name in CONSOLE_OBSERVERS:
@@ -121,20 +137,11 @@ class UpstreamObserver:
 
     def __init__(self):
         self.busy = False
-        self.in_document_recompute = False
-
-    def slotBeforeRecomputeDocument(self, doc):
-        self.in_document_recompute = True
 
     def slotRecomputedObject(self, obj):
-        # FreeCAD 1.x signals each object of a document recompute too, and then prints every
-        # failed object's error once more when the recompute ends: the quiet lasts until then
-        # (issue 24, point 2: a failed Apply printed its line three times on 1.0 and 1.1)
-        if not self.in_document_recompute:
-            errors_back()
+        errors_back()
 
     def slotRecomputedDocument(self, doc):
-        self.in_document_recompute = False
         errors_back()
         if self.busy:
             return
