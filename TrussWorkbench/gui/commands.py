@@ -53,11 +53,9 @@ class TrussCommand:
             return False
         try:
             inputs = self.inputs(selected())
-            if not inputs:
-                return False
-            failed = failed_inputs(inputs) if self.needs_valid_inputs else []
-            explain_inactive(self, failed)
-            return not failed
+            failed = failed_inputs(inputs) if inputs and self.needs_valid_inputs else []
+            explain_inactive(self, failed)    # also gives the tool tip back once deselected
+            return bool(inputs) and not failed
         except Exception:  # IsActive runs on every GUI refresh: never let it raise
             return False
 
