@@ -5,6 +5,8 @@ import FreeCADGui
 
 from TrussWorkbench.gui.workbench import TrussWorkbench as _TrussWorkbench
 from TrussWorkbench.gui.workbench import register_translations as _register_translations
+from TrussWorkbench.gui.view_providers import install_restore_hook as _install_restore_hook
 
 _register_translations()
+_install_restore_hook()         # documents saved headless get their view providers
 FreeCADGui.addWorkbench(_TrussWorkbench())

@@ -385,13 +385,3 @@ def _attach(obj, kind):
     if FreeCAD.GuiUp:
         from ..gui import view_providers    # GUI only (FreeCAD.GuiUp)
         view_providers.attach(obj)
-
-
-def restore_view_provider(obj):
-    """An object restored in the GUI from a document saved without it (``run``, a FreeCADCmd
-    script) has no view provider: the GUI gives it one, its style, colours and visibility once
-    the document has opened (``BaseProxy.onDocumentRestored`` calls this).  This module is the
-    one place the App side reaches the GUI, and only when FreeCAD.GuiUp."""
-    if FreeCAD.GuiUp:
-        from ..gui import view_providers    # GUI only (FreeCAD.GuiUp)
-        view_providers.restore_when_opened(obj)

@@ -261,6 +261,14 @@ def attach(obj):
     return cls(obj.ViewObject)
 
 
+def install_restore_hook():
+    """Have every restored Truss object pass through ``restore_when_opened`` (once; InitGui.py
+    calls this when the GUI starts, before a document opens)."""
+    from ..objects.base import RESTORED_HOOKS
+    if restore_when_opened not in RESTORED_HOOKS:
+        RESTORED_HOOKS.append(restore_when_opened)
+
+
 def restore_when_opened(obj):
     """``obj`` was restored; once the document has opened (the event loop runs again: FreeCAD
     1.x restores the view providers' proxies after the App objects' onDocumentRestored, 0.20

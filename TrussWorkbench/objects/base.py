@@ -30,6 +30,11 @@ if TYPE_CHECKING:        # names for the annotations only
 
 RESULTS = "Results"
 
+# Called with every restored object.  The GUI adds its hook when it starts (InitGui.py:
+# gui.view_providers.install_restore_hook), so that a document saved without the GUI gets its
+# view providers when opened in it; the App side never imports the GUI.
+RESTORED_HOOKS = []
+
 # The core names spec keys in its messages; an object's Status names its properties instead.
 SPEC_KEYS_AS_PROPERTIES = (
     ("redistribution.length", "Length"), ("redistribution.omega", "Omega"),
@@ -224,10 +229,8 @@ class BaseProxy(Stateless):
         reapply_choices(obj, self.properties())
         check_restored(obj, [prop for prop in self.properties() if prop.group == RESULTS])
         upstream.install()
-        if FreeCAD.GuiUp:
-            # a document made headless, opened in the GUI: its view provider (issue 24, 1)
-            from ..document.make import restore_view_provider
-            restore_view_provider(obj)
+        for hook in RESTORED_HOOKS:       # the GUI's, when it is up (issue 24, point 1)
+            hook(obj)
 
 
 def reapply_constraints(obj: App.DocumentObject, props: Iterable[Prop]) -> None:

@@ -25,8 +25,7 @@ LAYERS = {
 # (importer, imported) upward, each for a reason the code says at the import
 UPWARD = {
     ("TrussWorkbench.document.make", "TrussWorkbench.gui.view_providers"):
-        "document.make._attach and restore_view_provider: the view provider, only when "
-        "FreeCAD.GuiUp",
+        "document.make._attach: the view provider, only when FreeCAD.GuiUp",
     ("TrussWorkbench.fabrication.outputs", "TrussWorkbench.fabrication.step_export"):
         "write_outputs: Part and Import only when the STEP file is asked for (run)",
 }
