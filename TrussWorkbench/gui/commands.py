@@ -24,7 +24,7 @@ class TrussCommand:
     """One Truss_* command: resources, IsActive from the selection, Activated as a macro."""
 
     def __init__(self, name, menu, tooltip, inputs, macro, icon=None, accel=None,
-                 transaction=True):
+                 transaction=True, needs_valid_inputs=True):
         self.name = name
         self.menu = menu
         self.tooltip = tooltip
@@ -33,10 +33,14 @@ class TrussCommand:
         self.icon = icon or name
         self.accel = accel
         self.transaction = transaction    # False: the command does not change the document
+        # False: the command is how a failed input is fixed (Edit parameters)
+        self.needs_valid_inputs = needs_valid_inputs
 
     def GetResources(self):
         # FreeCAD translates MenuText and ToolTip in the command's context (its name); the
         # table's strings are marked for lupdate with QT_TRANSLATE_NOOP below.
+        # (no "WhatsThis": FreeCAD 0.20 prints it in the tool tip as the command's name;
+        # install_whats_this gives the actions their What's This text instead)
         resources = {"Pixmap": icon_path(self.icon),
                      "MenuText": QT_TRANSLATE_NOOP(self.name, self.menu),
                      "ToolTip": QT_TRANSLATE_NOOP(self.name, self.tooltip)}
@@ -48,7 +52,10 @@ class TrussCommand:
         if FreeCAD.ActiveDocument is None:
             return False
         try:
-            return bool(self.inputs(selected()))
+            inputs = self.inputs(selected())
+            failed = failed_inputs(inputs) if inputs and self.needs_valid_inputs else []
+            explain_inactive(self, failed)    # also gives the tool tip back once deselected
+            return bool(inputs) and not failed
         except Exception:  # IsActive runs on every GUI refresh: never let it raise
             return False
 
@@ -56,15 +63,81 @@ class TrussCommand:
         run_command(self, self.inputs(selected()))
 
 
+def failed_inputs(inputs):
+    """The document objects among a command's ``inputs`` (an object, a pair, a list of
+    (object, subelements)) whose last recompute failed: a command on them would only make
+    another failing object, with its own error dialog (issue 24, point 8)."""
+    failed, pending = [], [inputs]
+    while pending:
+        item = pending.pop()
+        if isinstance(item, (list, tuple)):
+            pending.extend(item)
+        elif hasattr(item, "isValid") and not item.isValid():
+            failed.append(item)
+    return failed
+
+
+# the tool tip FreeCAD gave each command action, given back once the input is fixed; and the
+# actions of each command (IsActive runs on every GUI refresh: the window is searched once)
+_own_tooltips = {}
+_actions = {}
+
+
+def explain_inactive(command, failed):
+    """Say in the command's tool tip why it is greyed out (its failed input and the reason),
+    or give the tool tip back once the input is fixed.  Checked on every call: FreeCAD 1.1
+    sets an action's tool tip again by itself."""
+    reason = "; ".join(f"{obj.Label}: {reporting.status_message(obj)}" for obj in failed)
+    own = translate(command.tooltip, command.name)
+    why = translate("{}\n\nUnavailable until the input is fixed and recomputed: "
+                    "{}").format(own, reason) if reason else ""
+    for action in command_actions(command.name):
+        key = (command.name, id(action))
+        if why and action.toolTip() != why:
+            _own_tooltips.setdefault(key, action.toolTip())
+            action.setToolTip(why)
+            action.setStatusTip(why)
+        elif not why and key in _own_tooltips:
+            action.setToolTip(_own_tooltips.pop(key))
+            action.setStatusTip(own)
+
+
+def command_actions(name):
+    """The QActions (toolbar button, menu entry) of the command ``name``."""
+    cached = _actions.get(name)
+    if cached:
+        try:
+            if all(action.objectName() == name for action in cached):
+                return cached
+        except RuntimeError:             # deleted meanwhile: search again
+            pass
+    from PySide import QtGui
+    actions = []
+    for action in FreeCADGui.getMainWindow().findChildren(QtGui.QAction):
+        try:
+            if action.objectName() == name:
+                actions.append(action)
+        except RuntimeError:             # deleted meanwhile
+            pass
+    if actions:
+        _actions[name] = actions
+    return actions
+
+
 def run_command(command, inputs):
     """Run ``command``'s macro lines in one undo transaction; report failures.
 
     Returns the objects the command created (they end up selected).
     """
+    from ..core.errors import TrussError
     doc = FreeCAD.ActiveDocument
     if doc is None or not inputs:
         return []
-    lines = command.macro(inputs)
+    try:
+        lines = command.macro(inputs)
+    except TrussError as error:          # refused before anything happened (an export's check)
+        reporting.report_exception(command.name, error)
+        return []
     if not lines:           # a file dialog cancelled
         return []
     before = {obj.Name for obj in doc.Objects}
@@ -218,6 +291,11 @@ EXPORT_DIALOGS = {
 
 def _export_macro(function, title, extension, file_filter):
     def macro(truss):
+        # refused before the file dialog: a name asked for and then refused is a wasted step
+        if not truss.isValid() or "Invalid" in truss.State:
+            from ..core.errors import TrussError
+            raise TrussError(f"{function}: {truss.Label} is invalid "
+                             f"({getattr(truss, 'Status', '')}); fix it and recompute first")
         path = ask_save_path(title, truss.Label + extension, file_filter)
         if not path:
             return []
@@ -311,7 +389,7 @@ COMMANDS = [
                  "CalculiX solver (rigid joints)", _valid_check, _send_to_fem_macro),
     TrussCommand("Truss_Edit", "Edit parameters",
                  "Edit the parameters of the selected Truss object in a task panel",
-                 _edit_inputs, _edit_macro, transaction=False),
+                 _edit_inputs, _edit_macro, transaction=False, needs_valid_inputs=False),
     TrussCommand("Truss_ExportStep", "Export STEP",
                  "STEP file of the selected truss: one part per cut-list group, named instances",
                  _truss_of, _export_macro("export_step", *EXPORT_DIALOGS["export_step"]),
@@ -325,6 +403,39 @@ COMMANDS = [
                  transaction=False),
 ]
 
+def open_documentation(path):
+    """Show ``path`` in the desktop's viewer for it (tests replace this)."""
+    from PySide import QtCore, QtGui
+    QtGui.QDesktopServices.openUrl(QtCore.QUrl.fromLocalFile(path))
+
+
+def _help_inputs(selection):
+    return True           # always available, with or without a document
+
+
+def _help_macro(_):
+    from .resources import documentation_path
+    open_documentation(documentation_path())
+    return []             # nothing for the console: the document is not changed
+
+
+class HelpCommand(TrussCommand):
+    """Help > TrussWorkbench documentation: active without a document too."""
+
+    def IsActive(self):
+        return True
+
+    def Activated(self):
+        _help_macro(None)
+
+
+HELP_COMMAND = HelpCommand(
+    "Truss_Help", "TrussWorkbench documentation",
+    "The TrussWorkbench user guide: commands, panels, what a designer sees, scripts",
+    _help_inputs, _help_macro, icon="TrussWorkbench", transaction=False,
+    needs_valid_inputs=False)
+COMMANDS.append(HELP_COMMAND)
+
 REGISTRY = {command.name: command for command in COMMANDS}
 _registered = False
 
@@ -337,6 +448,40 @@ def register_all():
     for command in COMMANDS:
         FreeCADGui.addCommand(command.name, command)
     _registered = True
+
+
+def install_whats_this():
+    """What's This (Help > What's This?, then a click on a button or menu entry) explains
+    each command with its tool tip, in the user's language; FreeCAD's own What's This is the
+    command's name.  FreeCAD sets it again when the language changes: so do we, after it."""
+    for command in COMMANDS:
+        text = translate(command.tooltip, command.name)
+        for action in command_actions(command.name):
+            action.setWhatsThis(text)
+    window = FreeCADGui.getMainWindow()
+    if _language_watch.get("filter") is None:
+        _language_watch["filter"] = _LanguageWatch(window)
+        window.installEventFilter(_language_watch["filter"])
+
+
+_language_watch = {"filter": None}
+
+
+def _language_watch_class():
+    from PySide import QtCore
+
+    class LanguageWatch(QtCore.QObject):
+        """Sets the What's This texts again once FreeCAD has retranslated its actions."""
+
+        def eventFilter(self, watched, event):
+            if event.type() == QtCore.QEvent.LanguageChange:
+                QtCore.QTimer.singleShot(0, install_whats_this)
+            return False
+    return LanguageWatch
+
+
+def _LanguageWatch(parent):
+    return _language_watch_class()(parent)
 
 
 def is_active(name):

@@ -80,6 +80,22 @@ def mark_stale(doc):
 CONSOLE_OBSERVERS = ("Console", "ReportOutput")
 
 
+class ErrorsQuiet:
+    """``with ErrorsQuiet():`` keeps errors out of the Report view and the terminal (a task
+    panel's recompute, whose errors the panel prints itself, once: FreeCAD 1.0 and 1.1 print
+    each failed object's error again while the recompute ends)."""
+
+    def __enter__(self):
+        errors_back()       # a pending quiet would have "off" saved as the state to restore
+        self.saved = _errors_off()
+        return self
+
+    def __exit__(self, *exc_info):
+        errors_back()       # an input error's quiet begun inside holds the "off" it found
+        _errors_back(self.saved)
+        return False
+
+
 def _errors_off():
     saved = {}
     for name in CONSOLE_OBSERVERS:
