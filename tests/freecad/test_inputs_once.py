@@ -253,6 +253,6 @@ def test_the_en1990_combinations_are_the_same_through_solve_and_run(tmp_path):
         assert len(check.CombinationResults) == len(names)
         check.Psi0Snow = 2.0
         doc.recompute()
-        assert check.Status == f"Error: {check.Label}: Psi0Snow = 2 must be from 0 to 1"
+        assert check.Status == f"Error: {check.Label}: Psi0Snow must be from 0 to 1, got 2.0"
     finally:
         FreeCAD.closeDocument(doc.Name)
