@@ -8,6 +8,7 @@ a script that hangs (a modal dialog nobody closes) is killed by the timeout.
 
 import json
 import os
+import re
 import signal
 import subprocess
 
@@ -63,3 +64,15 @@ def run_gui(script, tmp_path, timeout=90, env=None):
     result = json.loads(result_path.read_text())
     result["out_dir"] = str(out_dir)
     return process.returncode, result, log
+
+
+# Qt's own warnings, which FreeCAD forwards to the Report view ("QPainter::begin: Paint device
+# returned engine == 0, type: 3" when a widget paints while a dialog closes under load): noise
+# of the toolkit, not a line of the workbench's.
+QT_WARNING = re.compile(r"^Q[A-Za-z]+::[A-Za-z_]+")
+
+
+def workbench_lines(report):
+    """The Report view's lines without Qt's own warnings (QT_WARNING)."""
+    return [line for line in report.strip().splitlines() if not QT_WARNING.match(line.strip())]
+

@@ -3,7 +3,7 @@
 
 import pytest
 
-from gui_harness import run_gui
+from gui_harness import run_gui, workbench_lines
 from TrussWorkbench.core.catalog import PATTERNS
 
 
@@ -63,12 +63,12 @@ def test_progress_dialog_cancel_stops_the_solve_and_keeps_the_result(panels):
     assert not after["dialog_left_open"]
     assert after["error_dialogs"] == 0            # a cancel the user asked for: no dialog
     # ... and one calm line in the Report view: no traceback, no "Recompute failed!"
-    lines = panels["cancel_report"].strip().splitlines()
+    lines = workbench_lines(panels["cancel_report"])
     assert len(lines) == 1, lines
     assert lines[0].endswith("Cancelled by the user: FormFinding keeps its last result")
     # the same from the FormFinding panel's Apply; the panel's Cancel then restores
     assert panels["apply_cancel_clicked"]
-    lines = panels["apply_cancel_report"].strip().splitlines()
+    lines = workbench_lines(panels["apply_cancel_report"])
     assert len(lines) == 1 and lines[0].endswith("Cancelled by the user: FormFinding keeps "
                                                  "its last result"), lines
     # valid again (the undo alone left FreeCAD's error mark), without solving again
