@@ -55,5 +55,5 @@ def test_the_readme_script_exits_1_naming_the_failed_object(tmp_path):
     result = run_script(tmp_path, source)
     assert result.returncode == 1, result.stdout[-2000:] + result.stderr[-2000:]
     assert result.stderr.strip().splitlines()[-1].startswith(
-        "Error: Truss: truss tube wall 50.0 must be between 0 and half the diameter")
+        "Error: Truss: Wall must be less than half of Diameter (40), got 50; use profile rod")
     assert not (tmp_path / "roof.step").exists()
