@@ -3,6 +3,7 @@ demo roof's members, cut-list types, profile, properties, forces and placements 
 solution itself (issue 25).  Every lane has IfcOpenShell after `make setup`."""
 
 import csv
+import importlib.util
 import json
 import os
 
@@ -14,8 +15,22 @@ from TrussWorkbench.core.pipeline import solve_spec
 from TrussWorkbench.fabrication.members import fabricate_truss
 from TrussWorkbench.spec import load_spec
 
-ifcopenshell = pytest.importorskip("ifcopenshell", reason="tools/setup.sh installs it")
-from ifcopenshell.util import element as ifc_element, placement as ifc_placement  # noqa: E402
+# IfcOpenShell is imported when these tests run, never when pytest collects them: imported
+# before FreeCAD (which pytest imports while collecting tests/freecad, its conftest), the
+# OpenCASCADE inside IfcOpenShell's wrapper crashes FreeCAD 1.1 at its first Part shape (a
+# segfault that FreeCAD's handler turns into exit 1, without a word).  After FreeCAD it is
+# fine, as in FreeCAD itself, where the export imports it when asked to write.
+if importlib.util.find_spec("ifcopenshell") is None:
+    pytest.skip("IfcOpenShell is not installed (tools/setup.sh installs it)",
+                allow_module_level=True)
+ifcopenshell = ifc_element = ifc_placement = None
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _ifcopenshell():
+    global ifcopenshell, ifc_element, ifc_placement
+    import ifcopenshell
+    from ifcopenshell.util import element as ifc_element, placement as ifc_placement
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEMO = os.path.join(ROOT, "examples", "demo.toml")
