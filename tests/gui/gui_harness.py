@@ -76,3 +76,17 @@ def workbench_lines(report):
     """The Report view's lines without Qt's own warnings (QT_WARNING)."""
     return [line for line in report.strip().splitlines() if not QT_WARNING.match(line.strip())]
 
+
+def run_demo_headless(folder):
+    """`run` of a copy of examples/demo.toml (it has [analysis]) into folder/run, as a user's
+    headless run: the folder with demo.FCStd and the other outputs."""
+    spec = os.path.join(str(folder), "demo.toml")
+    with open(os.path.join(ROOT, "examples", "demo.toml")) as source, \
+            open(spec, "w") as copy:
+        copy.write(source.read())
+    out = os.path.join(str(folder), "run")
+    done = subprocess.run(["/usr/bin/python3", "-m", "TrussWorkbench", "run", spec, "--out", out,
+                           "--quiet"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    return folder / "run"
+

@@ -1,24 +1,15 @@
 """Send to FEM in the real GUI (scripts/fem.py): on the demo's StructuralCheck it makes the FEM
 Analysis of FreeCAD's own objects, FEM's active analysis, and the FEM workbench takes it up."""
 
-import os
-import subprocess
-
 import pytest
 
-from gui_harness import ROOT, run_gui
+from gui_harness import run_demo_headless, run_gui
 
 
 @pytest.fixture(scope="module")
 def sent(tmp_path_factory):
     folder = tmp_path_factory.mktemp("fem")
-    spec = folder / "demo.toml"
-    with open(os.path.join(ROOT, "examples", "demo.toml")) as stream:
-        spec.write_text(stream.read())   # it has [analysis]
-    done = subprocess.run(["/usr/bin/python3", "-m", "TrussWorkbench", "run", str(spec), "--out",
-                           str(folder / "run"), "--quiet"], cwd=ROOT, capture_output=True,
-                          text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
+    run_demo_headless(folder)          # examples/demo.toml, [analysis] included
     rc, result, log = run_gui("fem.py", folder, timeout=180,
                               env={"TRUSS_DOCUMENT": str(folder / "run" / "demo.FCStd")})
     assert rc == 0, result.get("error", log[-2000:])

@@ -4,12 +4,11 @@ inputs under results, the inputs hidden, the group and utilisation colours, and 
 double-click on the Truss opening its task panel (not FreeCAD's Transform dragger)."""
 
 import os
-import subprocess
 
 import numpy as np
 import pytest
 
-from gui_harness import ROOT, run_gui
+from gui_harness import run_demo_headless, run_gui
 from gui_images import background_fraction, colour_counts, read_rgb8
 
 PROVIDERS = {"Boundary": "ViewProviderBoundary", "Patch": "ViewProviderPatch",
@@ -21,13 +20,7 @@ PROVIDERS = {"Boundary": "ViewProviderBoundary", "Patch": "ViewProviderPatch",
 @pytest.fixture(scope="module")
 def reopened(tmp_path_factory):
     folder = tmp_path_factory.mktemp("headless")
-    spec = folder / "demo.toml"
-    with open(os.path.join(ROOT, "examples", "demo.toml")) as stream:
-        spec.write_text(stream.read())       # with [analysis]: a StructuralCheck too
-    done = subprocess.run(["/usr/bin/python3", "-m", "TrussWorkbench", "run", str(spec),
-                           "--out", str(folder / "run"), "--quiet"], cwd=ROOT,
-                          capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
+    run_demo_headless(folder)          # examples/demo.toml, [analysis] included
     rc, result, log = run_gui("headless_reopen.py", folder, timeout=180,
                               env={"TRUSS_DOCUMENT": str(folder / "run" / "demo.FCStd")})
     assert rc == 0, result.get("error", log[-2000:])

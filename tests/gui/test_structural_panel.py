@@ -2,13 +2,11 @@
 same spec (scripts/structural.py), colours the members by utilisation and shows the legend."""
 
 import json
-import os
-import subprocess
 
 import numpy as np
 import pytest
 
-from gui_harness import ROOT, run_gui
+from gui_harness import run_demo_headless, run_gui
 from gui_images import colour_counts, read_rgb8
 
 
@@ -16,13 +14,7 @@ from gui_images import colour_counts, read_rgb8
 @pytest.fixture(scope="module")
 def structural(tmp_path_factory):
     folder = tmp_path_factory.mktemp("structural")
-    spec = folder / "demo.toml"
-    with open(os.path.join(ROOT, "examples", "demo.toml")) as stream:
-        spec.write_text(stream.read())   # it has [analysis]
-    done = subprocess.run(["/usr/bin/python3", "-m", "TrussWorkbench", "run", str(spec), "--out",
-                           str(folder / "run"), "--quiet"], cwd=ROOT, capture_output=True,
-                          text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
+    run_demo_headless(folder)          # examples/demo.toml, [analysis] included
     report = json.loads((folder / "run" / "demo-report.json").read_text())
     rc, result, log = run_gui("structural.py", folder, timeout=180,
                               env={"TRUSS_DOCUMENT": str(folder / "run" / "demo.FCStd")})
